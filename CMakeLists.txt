@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(cohesim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COHESIM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+add_compile_options(-Wall -Wextra)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+if(COHESIM_NATIVE)
+  add_compile_options($<$<CONFIG:Release>:-march=native>)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+enable_testing()
+
+add_subdirectory(engine)
+add_subdirectory(render)
+add_subdirectory(video)
+add_subdirectory(app)
+add_subdirectory(tests)

@@ -1,0 +1,14 @@
+// The subcommands of `cohesim`. Each adds itself to the CLI11 app and returns the exit status it ran with.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace cohesim::app {
+
+using Command = std::function<int()>;
+
+Command add_run_command(CLI::App& app);
+Command add_keys_command(CLI::App& app);
+
+}  // namespace cohesim::app

@@ -1,0 +1,41 @@
+// cohesim: one executable, one subcommand per job. Exit status: 0 success, 2 bad input, 1 failure,
+// 130 interrupted (the run can be resumed).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "app/commands.hpp"
+#include "engine/errors.hpp"
+#include "engine/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cohesim: a laboratory for cohesive particle sedimentation (CFD-DEM, rendering, footage analysis)"};
+  app.set_version_flag("--version", std::string("cohesim ") + cohesim::kCohesimVersion);
+  app.require_subcommand(1);
+  std::map<CLI::App*, cohesim::app::Command> commands;
+  auto add = [&](cohesim::app::Command cmd) { commands[app.get_subcommands({}).back()] = std::move(cmd); };
+  add(cohesim::app::add_run_command(app));
+  add(cohesim::app::add_keys_command(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "cohesim: error: %s (see cohesim --help)\n", e.what());
+    return 2;
+  }
+  try {
+    for (auto* sub : app.get_subcommands())
+      if (commands.count(sub)) return commands[sub]();
+    return 2;
+  } catch (const cohesim::InputError& e) {
+    std::fprintf(stderr, "cohesim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cohesim: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,24 @@
+# The physics library. No graphics, no video.
+add_library(cohesim_engine STATIC
+  case.cpp
+  case_validate.cpp
+  checkpoint.cpp
+  dem_solver.cpp
+  file_util.cpp
+  force_gravity.cpp
+  force_linear_drag.cpp
+  force_models.cpp
+  metrics.cpp
+  neighbor_list.cpp
+  packing.cpp
+  particle_csv.cpp
+  run.cpp
+  simulation.cpp
+  vtk_writer.cpp
+  walls.cpp
+)
+target_include_directories(cohesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cohesim_engine
+  PUBLIC OpenMP::OpenMP_CXX
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_compile_definitions(cohesim_engine PUBLIC COHESIM_VERSION="${PROJECT_VERSION}")

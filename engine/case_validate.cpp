@@ -1,0 +1,112 @@
+// Range and consistency checks of a case, each failing with a one-line message naming the key.
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "engine/case.hpp"
+#include "engine/errors.hpp"
+#include "engine/material.hpp"
+#include "engine/packing.hpp"
+
+namespace cohesim {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& key, double value, const std::string& what) {
+  if (!ok) throw InputError("key '" + key + "' = " + num(value) + ": " + what);
+}
+
+void positive(const std::string& key, double v) { require(std::isfinite(v) && v > 0, key, v, "must be > 0"); }
+void non_negative(const std::string& key, double v) {
+  require(std::isfinite(v) && v >= 0, key, v, "must be >= 0");
+}
+
+}  // namespace
+
+void check_dem_time_step(double dt, double min_radius, double density, double youngs, double poisson) {
+  const double t_r = rayleigh_time(min_radius, density, youngs, poisson);
+  if (dt > kMaxRayleighFraction * t_r)
+    throw InputError("key 'time.dem_dt' = " + num(dt) + " s exceeds 20% of the Rayleigh time (t_R = " + num(t_r) +
+                     " s for R = " + num(min_radius) + " m, Y = " + num(youngs) + " Pa): the limit is " +
+                     num(kMaxRayleighFraction * t_r) + " s");
+}
+
+void validate_case(const Case& c) {
+  const auto& p = c.particles;
+  if (c.init_from_csv()) {
+    for (const char* k : {"particles.count", "particles.diameter"})
+      if (c.explicit_keys.count(k))
+        throw InputError(std::string("key '") + k + "' cannot be set with particles.init = a CSV file: the file "
+                         "defines the particles");
+  } else {
+    require(p.count >= 1, "particles.count", double(p.count), "need at least one particle");
+    positive("particles.diameter", p.diameter);
+  }
+  positive("particles.density", p.density);
+  positive("particles.blob_diameter", p.blob_diameter);
+  positive("particles.blob_height", p.blob_height);
+  non_negative("particles.blob_top_depth", p.blob_top_depth);
+
+  const auto& ct = c.contact;
+  positive("contact.youngs_modulus", ct.youngs_modulus);
+  require(std::isfinite(ct.poisson) && ct.poisson > -1.0 && ct.poisson < 0.5, "contact.poisson", ct.poisson,
+          "must lie in (-1, 0.5)");
+  require(std::isfinite(ct.restitution) && ct.restitution > 0.0 && ct.restitution <= 1.0, "contact.restitution",
+          ct.restitution, "must lie in (0, 1]");
+  non_negative("contact.friction", ct.friction);
+  non_negative("contact.rolling_friction", ct.rolling_friction);
+
+  if (c.cohesion.model != "none" && c.cohesion.model != "sjkr" && c.cohesion.model != "sjkr2")
+    throw InputError("key 'cohesion.model' = \"" + c.cohesion.model + "\": expected none, sjkr or sjkr2");
+  non_negative("cohesion.k", c.cohesion.k);
+
+  if (c.fluid.enabled)
+    throw InputError("key 'fluid.enabled' = true: this build has no liquid solver yet (DEM only); "
+                     "set fluid.enabled = false and use gravity and dem.linear_drag");
+  positive("fluid.density", c.fluid.density);
+  positive("fluid.viscosity", c.fluid.viscosity);
+  for (int a = 0; a < 3; ++a) {
+    require(c.grid.cells[a] >= 1, "grid.cells", double(c.grid.cells[a]), "every count must be >= 1");
+    positive("domain.size", c.domain.size[a]);
+    require(std::isfinite(c.gravity[a]), "gravity", c.gravity[a], "must be finite");
+  }
+  non_negative("dem.linear_drag", c.dem.linear_drag);
+  positive("dem.neighbor_skin", c.dem.neighbor_skin);
+  positive("time.dem_dt", c.time.dem_dt);
+  positive("time.cfd_dt", c.time.cfd_dt);
+  positive("run.duration", c.run.duration);
+  require(c.run.seed >= 0, "run.seed", double(c.run.seed), "must be >= 0");
+  require(c.run.threads >= 0, "run.threads", double(c.run.threads), "must be >= 0 (0: all cores)");
+  const std::pair<const char*, double> intervals[] = {
+      {"output.metrics_every", c.output.metrics_every},       {"output.snapshot_every", c.output.snapshot_every},
+      {"output.slice_every", c.output.slice_every},           {"output.field_every", c.output.field_every},
+      {"output.checkpoint_every", c.output.checkpoint_every}};
+  for (auto [k, v] : intervals) {
+    positive(k, v);
+    require(v >= c.time.dem_dt * (1 - 1e-12), k, v, "must be at least one DEM step (time.dem_dt)");
+  }
+
+  if (c.init_from_csv()) {
+    if (!std::filesystem::is_regular_file(c.init_csv_path()))
+      throw InputError("key 'particles.init': particle file '" + c.init_csv_path() + "' not found");
+    return;  // radii, fit and time step are checked when the file is read
+  }
+  const double lx = c.domain.size[0], ly = c.domain.size[1], lz = c.domain.size[2];
+  require(p.blob_diameter < std::min(lx, ly), "particles.blob_diameter", p.blob_diameter,
+          "the blob cylinder must fit inside the tank (domain.size)");
+  require(p.blob_top_depth + p.blob_height < lz, "particles.blob_top_depth", p.blob_top_depth,
+          "the blob cylinder must lie inside the tank (blob_top_depth + blob_height < Lz)");
+  require(p.diameter < 0.5 * p.blob_diameter && p.diameter < p.blob_height, "particles.diameter", p.diameter,
+          "particles must be smaller than half the blob cylinder");
+  check_dem_time_step(c.time.dem_dt, 0.5 * p.diameter, p.density, ct.youngs_modulus, ct.poisson);
+  check_blob_fits(p.count, p.diameter, p.blob_diameter, p.blob_height);
+}
+
+}  // namespace cohesim

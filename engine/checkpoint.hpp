@@ -1,0 +1,31 @@
+// Checkpoints: the complete state of a run (particles, contact histories, the neighbour list exactly as it
+// was, the clock and the run loop's own state), so that a resumed run continues bit for bit.
+#pragma once
+
+#include <string>
+
+#include "engine/case.hpp"
+#include "engine/dem_solver.hpp"
+#include "engine/metrics.hpp"
+
+namespace cohesim {
+
+// What the run loop carries from one output to the next.
+struct RunLoopState {
+  bool has_last_metrics = false;
+  MetricsRow last_metrics;       // the front velocity is a difference with this row
+  double wall_seconds = 0.0;     // of all segments so far
+  int64_t steps_timed = 0;       // steps those seconds covered
+};
+
+void save_checkpoint(const std::string& path, const Case& c, const DemSolver& dem, const RunLoopState& state);
+
+struct Checkpoint {
+  std::string case_toml;  // the case the checkpoint was written with
+  RunLoopState state;
+  DemSolver dem;
+};
+// Restores the solver for case `c` (walls, contact law and forces come from the case).
+Checkpoint load_checkpoint(const std::string& path, const Case& c);
+
+}  // namespace cohesim

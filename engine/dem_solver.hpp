@@ -1,0 +1,104 @@
+// The discrete element solver: spheres with Hertz contacts, cohesion, friction and rolling resistance as
+// LIGGGHTS implements them, static walls, body forces, velocity Verlet with rotation.
+//
+// One step, as LIGGGHTS's fix nve/sphere and pair gran order it:
+//   1. v += ½dt F/m, ω += ½dt T/I, x += dt v          (half kick, drift)
+//   2. rebuild the neighbour list if some particle moved more than skin/2 (particles are re-sorted)
+//   3. forces: particle pairs, then walls, then body forces (gravity, liquid or its stand-in)
+//   4. v += ½dt F/m, ω += ½dt T/I                     (half kick)
+// Per contact the slots run in the order normal → cohesion → tangential → rolling; the tangential and
+// rolling caps use the normal force without the cohesive part.
+//
+// Threading: advance() runs one OpenMP parallel region over its steps. Pair forces are computed once per
+// pair; the share of the partner particle is stored per pair and summed by that particle in a fixed
+// order, so the result does not depend on the number of threads (the state hash proves it).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/contact_law.hpp"
+#include "engine/force_model.hpp"
+#include "engine/neighbor_list.hpp"
+#include "engine/particles.hpp"
+#include "engine/walls.hpp"
+
+namespace cohesim {
+
+class BinaryReader;
+class BinaryWriter;
+
+struct DemSettings {
+  ContactLaw contact;
+  std::vector<Wall> walls;
+  double dt = 5e-6;              // s
+  double neighbor_skin = 1e-4;   // m
+  int threads = 0;               // 0: all cores
+};
+
+// Pair-contact statistics of the current state (walls excluded).
+struct ContactStats {
+  size_t contacts = 0;             // touching pairs
+  double coordination = 0.0;       // contacts per particle, each contact counted for both
+  double mean_overlap = 0.0;       // m
+  double max_overlap = 0.0;        // m
+  double mean_cohesive_force = 0.0;  // N, k·A of the cohesion model
+};
+
+class DemSolver {
+ public:
+  DemSolver(DemSettings settings, Particles particles, std::vector<std::unique_ptr<ForceModel>> forces);
+
+  // Advances `steps` steps. The first call evaluates the initial forces (without updating contact
+  // histories, as LIGGGHTS's setup does) unless the state came from a checkpoint.
+  void advance(int64_t steps);
+
+  const Particles& particles() const { return particles_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  const DemSettings& settings() const { return settings_; }
+  int64_t step() const { return step_; }
+  double dt() const { return settings_.dt; }
+  int threads() const { return threads_; }
+
+  ContactStats contact_stats() const;
+  // Translational + rotational kinetic energy, J.
+  double kinetic_energy() const;
+  // FNV-1a hash of positions, velocities and angular velocities in particle-id order, and the step.
+  uint64_t state_hash() const;
+
+  // Replaces the walls (the blob preparation removes the cylinder) or the contact law; histories of the
+  // walls that stay are kept.
+  void set_walls(std::vector<Wall> walls);
+  void set_contact_law(const ContactLaw& law);
+  void set_force_models(std::vector<std::unique_ptr<ForceModel>> forces);
+  // Zeroes velocities and angular velocities, keeps positions and contact histories.
+  void stop_motion();
+
+  void save(BinaryWriter& out) const;
+  static DemSolver load(BinaryReader& in, DemSettings settings, std::vector<std::unique_ptr<ForceModel>> forces);
+
+ private:
+  void rebuild_neighbors(bool rolling);  // team call
+  void compute_forces(bool update_history);  // team call
+  template <class Cohesion, bool Rolling>
+  void pair_forces(bool update_history);
+  template <class Cohesion, bool Rolling>
+  void wall_forces(size_t begin, size_t end, bool update_history);
+  void wall_forces_dispatch(size_t begin, size_t end, bool update_history);
+  void pair_forces_dispatch(bool update_history);
+  void resize_wall_history();
+
+  DemSettings settings_;
+  Particles particles_;
+  std::vector<std::unique_ptr<ForceModel>> forces_;
+  NeighborList neighbors_;
+  std::vector<Vec3> wall_shear_;    // [particle × wall], tangential spring elongation, m
+  std::vector<Vec3> wall_rolling_;  // [particle × wall], rolling torque, N·m (empty without rolling)
+  int64_t step_ = 0;
+  bool forces_valid_ = false;
+  int threads_ = 1;
+  bool rebuild_flag_ = false;
+};
+
+}  // namespace cohesim

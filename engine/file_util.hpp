@@ -1,0 +1,11 @@
+// Files that are never seen half-written: write to a temporary name in the same folder, then rename.
+#pragma once
+
+#include <string>
+
+namespace cohesim {
+
+void write_file_atomically(const std::string& path, const std::string& content);
+std::string read_file(const std::string& path);
+
+}  // namespace cohesim

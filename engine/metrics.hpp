@@ -1,0 +1,47 @@
+// The blob's metrics, one row per output.metrics_every: the columns of metrics.csv (the design's contract).
+//
+//   centroid_z_m, centroid_vz_m_s   mass-weighted mean z and z-velocity of all particles (the paper's u_p)
+//   front_z_m, front_vz_m_s         1st percentile of particle bottoms z − R; its backward difference in time
+//   width_m, height_m               silhouette in the front (x–z) view: 1st–99th percentile extent + 2R̄
+//   coordination                    particle–particle contacts per particle (each counted for both)
+//   mean_overlap_m, mean_cohesive_force_N   over particle–particle contacts: δ and k·A
+//   mean_hydro_force_N              mean upward component of the liquid force (or its stand-in) per particle
+//   kinetic_energy_J                particles, translation + rotation
+//   fluid_kinetic_energy_J, max_fluid_speed_m_s, divergence_norm, cfl   the liquid (0 while it is off)
+// Velocities are signed, z up: falling is negative.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/dem_solver.hpp"
+
+namespace cohesim {
+
+struct MetricsRow {
+  double time_s = 0.0;
+  int64_t step = 0;
+  double centroid_z = 0.0, centroid_vz = 0.0;
+  double front_z = 0.0, front_vz = 0.0;
+  double width = 0.0, height = 0.0;
+  double coordination = 0.0, mean_overlap = 0.0, max_overlap = 0.0, mean_cohesive_force = 0.0;
+  double mean_hydro_force = 0.0;
+  double kinetic_energy = 0.0;
+  double fluid_kinetic_energy = 0.0, max_fluid_speed = 0.0, divergence_norm = 0.0, cfl = 0.0;
+  int64_t contacts = 0;
+};
+
+// Measures the current state. `previous` (the last row, or nullptr) gives the front velocity.
+MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow* previous);
+
+// Column names (with units) and values, in file order.
+std::vector<std::pair<std::string, double>> metrics_columns(const MetricsRow& row);
+std::string metrics_csv_header();
+std::string metrics_csv_line(const MetricsRow& row);
+
+// q-quantile (0..1) of values, linear interpolation between order statistics; reorders `values`.
+double quantile(std::vector<double>& values, double q);
+
+}  // namespace cohesim

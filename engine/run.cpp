@@ -1,0 +1,287 @@
+#include "engine/run.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "engine/checkpoint.hpp"
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/metrics.hpp"
+#include "engine/particle_csv.hpp"
+#include "engine/simulation.hpp"
+#include "engine/version.hpp"
+#include "engine/vtk_writer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+using Clock = std::chrono::steady_clock;
+
+int64_t steps_of(double interval, double dt) { return std::max<int64_t>(1, std::llround(interval / dt)); }
+
+std::string hms(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
+  const auto s = int64_t(seconds + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", (long long)(s / 3600), (long long)(s / 60 % 60),
+                (long long)(s % 60));
+  return buf;
+}
+
+std::string hex(uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)v);
+  return buf;
+}
+
+bool is_empty_dir(const fs::path& p) { return fs::is_directory(p) && fs::directory_iterator(p) == fs::directory_iterator(); }
+
+void prepare_directory(const fs::path& dir, DirectoryMode mode) {
+  const bool exists = fs::exists(dir);
+  if (exists && !fs::is_directory(dir)) throw InputError("run directory '" + dir.string() + "' is a file");
+  switch (mode) {
+    case DirectoryMode::fresh:
+      if (exists && !is_empty_dir(dir))
+        throw InputError("run directory '" + dir.string() +
+                         "' exists and is not empty: use --force to replace it or --resume to continue it");
+      break;
+    case DirectoryMode::replace:
+      if (exists && !is_empty_dir(dir)) {
+        if (!fs::exists(dir / "case.toml"))
+          throw InputError("--force: '" + dir.string() + "' is not a cohesim run directory (no case.toml); "
+                           "refusing to delete it");
+        for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
+      }
+      break;
+    case DirectoryMode::resume:
+      if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "case.toml"))
+        throw InputError("--resume: '" + dir.string() + "' holds no checkpoint to continue");
+      return;
+  }
+  fs::create_directories(dir / "snapshots");
+}
+
+// The case stored in DIR must describe the same physics: only how long it runs and on how many threads
+// may change.
+void check_resume_case(const Case& c, const fs::path& dir) {
+  const Case stored = load_case((dir / "case.toml").string());
+  for (const auto& key : differing_keys(c, stored)) {
+    if (key == "run.duration" || key == "run.threads" || key == "name") continue;
+    throw InputError("--resume: key '" + key + "' = " + key_value_text(c, key) + " differs from the run's " +
+                     (dir / "case.toml").string() + " (" + key_value_text(stored, key) + ")");
+  }
+}
+
+class ProgressLine {
+ public:
+  ProgressLine(bool enabled, int64_t total, double dt, size_t particles)
+      : enabled_(enabled), tty_(::isatty(2) != 0), total_(total), dt_(dt), particles_(particles) {}
+
+  void update(int64_t step, int64_t steps_done, double wall, bool force = false) {
+    if (!enabled_) return;
+    const double since = wall - last_print_;
+    if (!force && since < (tty_ ? 0.5 : 10.0)) return;
+    last_print_ = wall;
+    const double rate = wall > 0 ? double(steps_done) / wall : 0.0;
+    const double eta = rate > 0 ? double(total_ - step) / rate : NAN;
+    std::fprintf(stderr, "%sstep %lld/%lld  t = %.4f/%.4f s  wall %s  ETA %s  %.3g particle-steps/s%s",
+                 tty_ ? "\r" : "", (long long)step, (long long)total_, double(step) * dt_, double(total_) * dt_,
+                 hms(wall).c_str(), hms(eta).c_str(), rate * double(particles_), tty_ ? "   " : "\n");
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_ && tty_) std::fputc('\n', stderr);
+  }
+
+ private:
+  bool enabled_, tty_;
+  int64_t total_;
+  double dt_;
+  size_t particles_;
+  double last_print_ = -1e9;
+};
+
+// Keeps the header and the rows up to `step` (the `step` column) of an existing metrics.csv.
+std::string truncated_metrics(const fs::path& file, int64_t step) {
+  std::ifstream in(file);
+  std::string header, line, out;
+  if (!std::getline(in, header)) return metrics_csv_header();
+  if (header + "\n" != metrics_csv_header())
+    throw InputError(file.string() + ": columns differ from this version's; cannot resume into it");
+  out = header + "\n";
+  while (std::getline(in, line)) {
+    const auto comma = line.rfind(',');
+    if (comma == std::string::npos) break;
+    if (std::stoll(line.substr(comma + 1)) > step) break;
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string snapshot_name(int64_t index) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "snapshots/particles_%06lld.vtu", (long long)index);
+  return buf;
+}
+
+}  // namespace
+
+void request_stop() { g_stop.store(true); }
+bool stop_requested() { return g_stop.load(); }
+
+RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions& options) {
+  const fs::path dir(dir_text);
+  const double dt = c.time.dem_dt;
+  const int64_t total = std::llround(c.run.duration / dt);
+  const int64_t metrics_every = steps_of(c.output.metrics_every, dt);
+  const int64_t snapshot_every = steps_of(c.output.snapshot_every, dt);
+  const int64_t checkpoint_every = steps_of(c.output.checkpoint_every, dt);
+  const bool resume = options.mode == DirectoryMode::resume;
+
+  // Everything that can fail on bad input happens before anything in DIR is touched.
+  nlohmann::json packing_json = nlohmann::json::object();
+  std::optional<Simulation> sim;
+  RunLoopState state;
+  if (resume) {
+    prepare_directory(dir, options.mode);
+    check_resume_case(c, dir);
+    Checkpoint ck = load_checkpoint((dir / "checkpoint.bin").string(), c);
+    state = ck.state;
+    sim.emplace(c, std::move(ck.dem));
+    if (sim->step() > total)
+      throw InputError("--resume: the run is already at t = " + std::to_string(sim->time()) +
+                       " s, past run.duration = " + std::to_string(c.run.duration) + " s");
+    try {
+      const auto old = nlohmann::json::parse(read_file((dir / "summary.json").string()));
+      if (old.contains("packing")) packing_json = old["packing"];
+    } catch (const std::exception&) {
+    }
+  } else {
+    PackingReport rep;
+    if (!c.init_from_csv() && options.progress)
+      std::fprintf(stderr, "preparing the blob: %lld particles in a %.4g x %.4g m cylinder...\n",
+                   (long long)c.particles.count, c.particles.blob_diameter, c.particles.blob_height);
+    Particles initial = initial_particles(c, &rep);
+    if (!c.init_from_csv()) {
+      packing_json = {{"solid_fraction", rep.solid_fraction},   {"bed_height_m", rep.bed_height},
+                      {"max_overlap_m", rep.max_overlap},         {"coordination", rep.mean_coordination},
+                      {"from_cache", rep.from_cache},             {"cache_file", rep.cache_file},
+                      {"wall_time_s", rep.wall_seconds}};
+      if (options.progress)
+        std::fprintf(stderr, "blob %s: solid fraction %.4f, bed height %.4g m, coordination %.2f (%.1f s)\n",
+                     rep.from_cache ? "from the cache" : "packed", rep.solid_fraction, rep.bed_height,
+                     rep.mean_coordination, rep.wall_seconds);
+    }
+    prepare_directory(dir, options.mode);
+    sim.emplace(c, std::move(initial));
+    write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
+                       "particles at the release, t = 0");
+  }
+  write_file_atomically((dir / "case.toml").string(), case_to_toml(c));
+
+  const int64_t start_step = sim->step();
+  std::vector<std::pair<double, std::string>> snapshots;
+  for (int64_t k = 0; k * snapshot_every <= start_step && resume; ++k)
+    snapshots.emplace_back(double(k * snapshot_every) * dt, snapshot_name(k));
+  if (resume) {
+    for (const auto& entry : fs::directory_iterator(dir / "snapshots")) {  // outputs past the checkpoint
+      const std::string name = "snapshots/" + entry.path().filename().string();
+      bool kept = false;
+      for (const auto& s : snapshots) kept |= s.second == name;
+      if (!kept) fs::remove(entry.path());
+    }
+    write_file_atomically((dir / "metrics.csv").string(), truncated_metrics(dir / "metrics.csv", start_step));
+  } else {
+    write_file_atomically((dir / "metrics.csv").string(), metrics_csv_header());
+  }
+  std::ofstream metrics(dir / "metrics.csv", std::ios::app);
+
+  const size_t n = sim->dem().particles().size();
+  ProgressLine progress(options.progress, total, dt, n);
+  const auto t0 = Clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+
+  auto outputs_at = [&](int64_t step) {
+    if (step % metrics_every == 0) {
+      const MetricsRow row = measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr);
+      metrics << metrics_csv_line(row) << std::flush;
+      state.last_metrics = row;
+      state.has_last_metrics = true;
+    }
+    if (step % snapshot_every == 0) {
+      const int64_t k = step / snapshot_every;
+      write_particles_vtu((dir / snapshot_name(k)).string(), sim->dem());
+      snapshots.emplace_back(double(step) * dt, snapshot_name(k));
+      write_pvd((dir / "particles.pvd").string(), snapshots);
+    }
+  };
+  auto summary = [&](const char* status) {
+    const double segment = wall();
+    const int64_t steps = sim->step() - start_step;
+    nlohmann::json j;
+    j["cohesim_version"] = kCohesimVersion;
+    j["case"] = c.name;
+    j["status"] = status;
+    j["time_s"] = sim->time();
+    j["steps"] = sim->step();
+    j["particles"] = n;
+    j["threads"] = sim->dem().threads();
+    j["wall_time_s"] = segment;
+    j["wall_time_total_s"] = state.wall_seconds + segment;
+    j["particle_steps_per_s"] = segment > 0 ? double(steps) * double(n) / segment : 0.0;
+    j["neighbor_list_builds"] = sim->dem().neighbors().builds();
+    j["state_hash"] = hex(sim->dem().state_hash());
+    j["packing"] = packing_json;
+    nlohmann::json last = nlohmann::json::object();
+    if (state.has_last_metrics)
+      for (const auto& [name, value] : metrics_columns(state.last_metrics)) last[name] = value;
+    j["final"] = last;
+    write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
+  };
+  auto checkpoint = [&] {
+    RunLoopState s = state;
+    s.wall_seconds += wall();
+    s.steps_timed += sim->step() - start_step;
+    save_checkpoint((dir / "checkpoint.bin").string(), c, sim->dem(), s);
+  };
+
+  if (!resume) outputs_at(0);
+  constexpr int64_t kChunk = 200;  // steps between looks at the clock and the stop flag
+  while (sim->step() < total) {
+    const int64_t step = sim->step();
+    auto next_multiple = [&](int64_t every) { return (step / every + 1) * every; };
+    const int64_t next = std::min({total, next_multiple(metrics_every), next_multiple(snapshot_every),
+                                   next_multiple(checkpoint_every), step + kChunk});
+    sim->advance(next - step);
+    outputs_at(next);
+    if (next % checkpoint_every == 0 && next < total) checkpoint();
+    progress.update(next, next - start_step, wall());
+    if (stop_requested()) {
+      checkpoint();
+      summary("interrupted");
+      progress.update(next, next - start_step, wall(), true);
+      progress.finish();
+      return RunStatus::interrupted;
+    }
+  }
+  checkpoint();
+  summary("completed");
+  progress.update(sim->step(), sim->step() - start_step, wall(), true);
+  progress.finish();
+  return RunStatus::completed;
+}
+
+}  // namespace cohesim

@@ -1,0 +1,36 @@
+// The run loop: from a case to a run directory.
+//
+//   DIR/case.toml               the resolved case, every default included
+//   DIR/initial_particles.csv   the particles at the release, t = 0
+//   DIR/metrics.csv             one row per output.metrics_every (metrics.hpp has the columns)
+//   DIR/particles.pvd           ParaView collection of DIR/snapshots/particles_NNNNNN.vtu
+//   DIR/checkpoint.bin          the last checkpoint (every output.checkpoint_every, at the end, on interrupt)
+//   DIR/summary.json            wall time, steps, throughput, the blob preparation, the final metrics
+//
+// Outputs happen at whole steps: a metrics row every round(metrics_every / dt) steps, and so on, counted
+// from the release. A resumed run truncates the outputs to its checkpoint and continues bit for bit.
+// Progress goes to stderr (step, simulated time, wall time, ETA). SIGINT/SIGTERM (through request_stop)
+// end the run cleanly at the next chunk of steps with a checkpoint.
+#pragma once
+
+#include <string>
+
+#include "engine/case.hpp"
+
+namespace cohesim {
+
+enum class DirectoryMode { fresh, replace, resume };
+enum class RunStatus { completed, interrupted };
+
+struct RunOptions {
+  DirectoryMode mode = DirectoryMode::fresh;
+  bool progress = true;  // the progress line on stderr
+};
+
+RunStatus run_case(const Case& c, const std::string& dir, const RunOptions& options);
+
+// Asks a running run_case to stop at the next chunk boundary (async-signal-safe).
+void request_stop();
+bool stop_requested();
+
+}  // namespace cohesim

@@ -1,0 +1,80 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/errors.hpp"
+#include "engine/particle_csv.hpp"
+
+namespace cohesim {
+
+DemSettings dem_settings_from_case(const Case& c) {
+  DemSettings s;
+  CohesionModel model = CohesionModel::none;
+  if (c.cohesion.model == "sjkr") model = CohesionModel::sjkr;
+  if (c.cohesion.model == "sjkr2") model = CohesionModel::sjkr2;
+  const auto& ct = c.contact;
+  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction, ct.rolling_friction,
+                                        model, c.cohesion.k, c.cohesion.walls);
+  s.walls = tank_walls({c.domain.size[0], c.domain.size[1], c.domain.size[2]});
+  s.dt = c.time.dem_dt;
+  s.neighbor_skin = c.dem.neighbor_skin;
+  s.threads = int(c.run.threads);
+  return s;
+}
+
+BlobSpec blob_spec_from_case(const Case& c) {
+  BlobSpec b;
+  const auto& p = c.particles;
+  b.count = p.count;
+  b.diameter = p.diameter;
+  b.density = p.density;
+  b.center_x = 0.5 * c.domain.size[0];
+  b.center_y = 0.5 * c.domain.size[1];
+  b.bottom_z = c.domain.size[2] - p.blob_top_depth - p.blob_height;
+  b.cylinder_diameter = p.blob_diameter;
+  b.cylinder_height = p.blob_height;
+  b.youngs_modulus = c.contact.youngs_modulus;
+  b.poisson = c.contact.poisson;
+  // The blob rests on the sampler's floor under its weight in the liquid: g(1 − ρ_f/ρ_p) when the liquid
+  // is simulated; with it off the case's gravity is already the reduced one.
+  const double g = std::sqrt(c.gravity[0] * c.gravity[0] + c.gravity[1] * c.gravity[1] + c.gravity[2] * c.gravity[2]);
+  b.settle_gravity = c.fluid.enabled ? g * std::max(0.0, 1.0 - c.fluid.density / p.density) : g;
+  b.seed = uint64_t(c.run.seed);
+  b.threads = int(c.run.threads);
+  return b;
+}
+
+Particles initial_particles(const Case& c, PackingReport* report) {
+  if (!c.init_from_csv()) return prepare_blob(blob_spec_from_case(c), report);
+  const std::string path = c.init_csv_path();
+  Particles p = read_particle_csv(path, c.particles.density);
+  double r_min = 1e300, rho_at_min = c.particles.density;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const double r = p.radius[i];
+    for (int a = 0; a < 3; ++a) {
+      const double v = a == 0 ? x.x : a == 1 ? x.y : x.z;
+      if (v - r < 0.0 || v + r > c.domain.size[size_t(a)]) {
+        char msg[300];
+        std::snprintf(msg, sizeof msg, "%s: particle %zu at (%.6g, %.6g, %.6g) m, radius %.4g m, lies outside the tank",
+                      path.c_str(), i, x.x, x.y, x.z, r);
+        throw InputError(msg);
+      }
+    }
+    if (r < r_min) r_min = r, rho_at_min = p.density[i];
+  }
+  check_dem_time_step(c.time.dem_dt, r_min, rho_at_min, c.contact.youngs_modulus, c.contact.poisson);
+  if (report) *report = PackingReport{};
+  return p;
+}
+
+Simulation::Simulation(const Case& c, Particles initial)
+    : case_(c), dem_(dem_settings_from_case(c), std::move(initial), make_force_models(c)) {
+  dem_.advance(0);  // the forces at t = 0 (LIGGGHTS's setup), so the state at the release is complete
+}
+
+Simulation::Simulation(const Case& c, DemSolver restored) : case_(c), dem_(std::move(restored)) {}
+
+}  // namespace cohesim

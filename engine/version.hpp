@@ -1,0 +1,5 @@
+#pragma once
+
+namespace cohesim {
+inline constexpr const char* kCohesimVersion = COHESIM_VERSION;
+}

@@ -1,0 +1,181 @@
+#include "engine/vtk_writer.hpp"
+
+#include <cstring>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+
+namespace cohesim {
+namespace {
+
+struct Array {
+  std::string name, type;
+  int components;
+  std::string bytes;
+};
+
+template <class T>
+Array make_array(std::string name, const char* type, int components, const std::vector<T>& values) {
+  Array a{std::move(name), type, components, {}};
+  a.bytes.resize(values.size() * sizeof(T));
+  std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
+  return a;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v, const std::vector<size_t>& order) {
+  std::vector<double> out;
+  out.reserve(3 * order.size());
+  for (size_t i : order) out.insert(out.end(), {v[i].x, v[i].y, v[i].z});
+  return out;
+}
+
+std::vector<double> pick(const std::vector<double>& v, const std::vector<size_t>& order, double scale = 1.0) {
+  std::vector<double> out;
+  out.reserve(order.size());
+  for (size_t i : order) out.push_back(v[i] * scale);
+  return out;
+}
+
+}  // namespace
+
+void write_particles_vtu(const std::string& path, const DemSolver& dem) {
+  const Particles& p = dem.particles();
+  const size_t n = p.size();
+  std::vector<size_t> by_id(n);
+  for (size_t i = 0; i < n; ++i) by_id[p.id[i]] = i;
+
+  // Contacts per particle (particle–particle, touching).
+  std::vector<double> contacts(n, 0.0);
+  const auto& nl = dem.neighbors();
+  if (nl.offset.size() == n + 1)
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t s = nl.offset[i]; s < nl.offset[i + 1]; ++s) {
+        const uint32_t j = nl.partner[s];
+        const Vec3 d = p.position[i] - p.position[j];
+        const double touch = p.radius[i] + p.radius[j];
+        if (dot(d, d) < touch * touch) contacts[i] += 1.0, contacts[j] += 1.0;
+      }
+
+  std::vector<int64_t> ids(n), connectivity(n), offsets(n);
+  std::vector<uint8_t> types(n, 1);  // VTK_VERTEX
+  for (size_t k = 0; k < n; ++k) {
+    ids[k] = p.id[by_id[k]];
+    connectivity[k] = int64_t(k);
+    offsets[k] = int64_t(k + 1);
+  }
+  const Array points = make_array("Points", "Float64", 3, flatten(p.position, by_id));
+  const std::vector<Array> point_data = {
+      make_array("id", "Int64", 1, ids),
+      make_array("radius", "Float64", 1, pick(p.radius, by_id)),
+      make_array("diameter", "Float64", 1, pick(p.radius, by_id, 2.0)),
+      make_array("density", "Float64", 1, pick(p.density, by_id)),
+      make_array("velocity", "Float64", 3, flatten(p.velocity, by_id)),
+      make_array("angular_velocity", "Float64", 3, flatten(p.angular_velocity, by_id)),
+      make_array("force", "Float64", 3, flatten(p.force, by_id)),
+      make_array("fluid_force", "Float64", 3, flatten(p.fluid_force, by_id)),
+      make_array("contacts", "Float64", 1, pick(contacts, by_id)),
+  };
+  const std::vector<Array> cells = {make_array("connectivity", "Int64", 1, connectivity),
+                                    make_array("offsets", "Int64", 1, offsets),
+                                    make_array("types", "UInt8", 1, types)};
+
+  std::ostringstream xml;
+  std::string appended;
+  auto data_array = [&](const Array& a) {
+    xml << "        <DataArray type=\"" << a.type << "\" Name=\"" << a.name << "\" NumberOfComponents=\""
+        << a.components << "\" format=\"appended\" offset=\"" << appended.size() << "\"/>\n";
+    const uint64_t bytes = a.bytes.size();
+    appended.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+    appended += a.bytes;
+  };
+  xml << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+         "  <UnstructuredGrid>\n"
+      << "    <FieldData>\n";
+  {
+    const double t = double(dem.step()) * dem.dt();
+    xml << "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">" << t
+        << "</DataArray>\n";
+  }
+  xml << "    </FieldData>\n"
+      << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n"
+      << "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  for (const auto& a : point_data) data_array(a);
+  xml << "      </PointData>\n      <Points>\n";
+  data_array(points);
+  xml << "      </Points>\n      <Cells>\n";
+  for (const auto& a : cells) data_array(a);
+  xml << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
+  std::string out = xml.str();
+  out += appended;
+  out += "\n  </AppendedData>\n</VTKFile>\n";
+  write_file_atomically(path, out);
+}
+
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
+  std::ostringstream xml;
+  xml.precision(10);
+  xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         "  <Collection>\n";
+  for (const auto& [t, file] : entries)
+    xml << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << file << "\"/>\n";
+  xml << "  </Collection>\n</VTKFile>\n";
+  write_file_atomically(path, xml.str());
+}
+
+const std::vector<double>* VtuData::find(const std::string& name) const {
+  for (const auto& [n, v] : arrays)
+    if (n == name) return &v;
+  return nullptr;
+}
+
+VtuData read_particles_vtu(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto mark = text.find("<AppendedData encoding=\"raw\">");
+  const auto underscore = mark == std::string::npos ? mark : text.find('_', mark);
+  if (underscore == std::string::npos) throw InputError(path + ": not a cohesim particle snapshot");
+  const char* base = text.data() + underscore + 1;
+  auto attribute = [](const std::string& tag, const std::string& key) {
+    const auto k = tag.find(key + "=\"");
+    if (k == std::string::npos) return std::string();
+    const auto b = k + key.size() + 2;
+    return tag.substr(b, tag.find('"', b) - b);
+  };
+  VtuData out;
+  size_t pos = 0;
+  bool in_points = false;
+  while ((pos = text.find('<', pos)) != std::string::npos && pos < mark) {
+    const auto end = text.find('>', pos);
+    const std::string tag = text.substr(pos, end - pos + 1);
+    pos = end;
+    if (tag.rfind("<Points", 0) == 0) in_points = true;
+    if (tag.rfind("</Points", 0) == 0) in_points = false;
+    if (tag.rfind("<DataArray", 0) != 0 || attribute(tag, "format") != "appended") continue;
+    const size_t offset = std::stoull(attribute(tag, "offset"));
+    uint64_t bytes = 0;
+    if (underscore + 1 + offset + 8 > text.size()) throw InputError(path + ": truncated snapshot");
+    std::memcpy(&bytes, base + offset, 8);
+    if (underscore + 1 + offset + 8 + bytes > text.size()) throw InputError(path + ": truncated snapshot");
+    const std::string type = attribute(tag, "type");
+    std::vector<double> values;
+    if (type == "Float64") {
+      values.resize(bytes / 8);
+      std::memcpy(values.data(), base + offset + 8, bytes);
+    } else if (type == "Int64") {
+      std::vector<int64_t> ints(bytes / 8);
+      std::memcpy(ints.data(), base + offset + 8, bytes);
+      values.assign(ints.begin(), ints.end());
+    } else {
+      continue;
+    }
+    if (in_points) {
+      for (size_t k = 0; k + 2 < values.size(); k += 3) out.points.push_back({values[k], values[k + 1], values[k + 2]});
+    } else {
+      out.arrays.emplace_back(attribute(tag, "Name"), std::move(values));
+    }
+  }
+  return out;
+}
+
+}  // namespace cohesim

@@ -1,0 +1,28 @@
+// ParaView files: particle snapshots as VTK XML unstructured grids (.vtu, one vertex cell per particle,
+// raw appended binary data, points in particle-id order) and the .pvd collection that lists them in time.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/dem_solver.hpp"
+
+namespace cohesim {
+
+// Writes the solver's particles with id, radius, diameter, density, velocity, angular velocity, force,
+// fluid force and contact count per particle. Atomic.
+void write_particles_vtu(const std::string& path, const DemSolver& dem);
+
+// A .pvd collection: (time, file relative to the .pvd) entries. Atomic.
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
+
+// Reads back a .vtu written by write_particles_vtu: every Float64 point-data array by name, and the points.
+struct VtuData {
+  std::vector<Vec3> points;
+  std::vector<std::pair<std::string, std::vector<double>>> arrays;  // flattened components
+  const std::vector<double>* find(const std::string& name) const;
+};
+VtuData read_particles_vtu(const std::string& path);
+
+}  // namespace cohesim
