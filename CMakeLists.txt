@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(COHESIM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -fno-math-errno)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(COHESIM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)

@@ -6,11 +6,7 @@
 #include <cstring>
 
 #include "engine/binary_io.hpp"
-#include "engine/cohesion_sjkr.hpp"
-#include "engine/cohesion_sjkr2.hpp"
-#include "engine/contact_hertz.hpp"
-#include "engine/rolling_epsd2.hpp"
-#include "engine/tangential_history.hpp"
+#include "engine/contact_batch.hpp"
 
 namespace cohesim {
 namespace {
@@ -32,6 +28,7 @@ DemSolver::DemSolver(DemSettings settings, Particles particles, std::vector<std:
       forces_(std::move(forces)),
       neighbors_(settings_.neighbor_skin),
       threads_(resolve_threads(settings_.threads)) {
+  batches_.resize(size_t(threads_));
   resize_wall_history();
 }
 
@@ -55,6 +52,7 @@ void DemSolver::set_walls(std::vector<Wall> walls) {
   wall_shear_.swap(shear);
   wall_rolling_.swap(rolling);
   forces_valid_ = false;
+  walls_listed_ = false;
 }
 
 void DemSolver::set_contact_law(const ContactLaw& law) {
@@ -65,6 +63,7 @@ void DemSolver::set_contact_law(const ContactLaw& law) {
   if (!rolling) neighbors_.rolling.clear();
   wall_rolling_.assign(rolling ? particles_.size() * settings_.walls.size() : 0, Vec3{});
   forces_valid_ = false;
+  walls_listed_ = false;
 }
 
 void DemSolver::set_force_models(std::vector<std::unique_ptr<ForceModel>> forces) {
@@ -79,89 +78,103 @@ void DemSolver::stop_motion() {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Contacts. Geometry and relative velocity as LIGGGHTS's surface_model_default.h: n points from j to i,
-// δ = R_i + R_j − r, v_n = (v_i − v_j)·n, the contact point sits at c_i = R_i − δ/2 from the centre of i,
-// and the tangential slip velocity is v_t − (c_i ω_i + c_j ω_j) × n.
+// Particle pairs, in blocks of kBlock particles (contact_batch.hpp): find the touching slots, gather, resolve,
+// scatter. A pair that stops touching loses its history (LIGGGHTS's surfacesClose): its `touching` flag
+// drops, and a flag that is down means "no history". Each particle sums its own pairs in slot order.
 
 template <class Cohesion, bool Rolling>
 void DemSolver::pair_forces(bool update_history) {
+  constexpr size_t kBlock = 64;
   const ContactLaw law = settings_.contact;
-  const double dt = settings_.dt, k = law.cohesion_k;
+  const double dt = settings_.dt;
   const Vec3* x = particles_.position.data();
   const Vec3* v = particles_.velocity.data();
   const Vec3* w = particles_.angular_velocity.data();
   const double* rad = particles_.radius.data();
   const double* m = particles_.mass.data();
-  Vec3* force = particles_.force.data();
-  Vec3* torque = particles_.torque.data();
   const uint32_t* off = neighbors_.offset.data();
   const uint32_t* partner = neighbors_.partner.data();
   Vec3* shear = neighbors_.shear.data();
   Vec3* rolling = neighbors_.rolling.data();
+  uint8_t* touching = neighbors_.touching.data();
   Vec3* pf = neighbors_.partner_force.data();
   Vec3* pt = neighbors_.partner_torque.data();
-  const auto n = int64_t(particles_.size());
+  const size_t n = particles_.size();
+  const auto blocks = int64_t((n + kBlock - 1) / kBlock);
+  ContactBatch& b = batches_[size_t(omp_get_thread_num())];
+  std::vector<uint8_t>& was = b.was;
 
 #pragma omp for schedule(static)
-  for (int64_t ii = 0; ii < n; ++ii) {
-    const auto i = size_t(ii);
-    const Vec3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = rad[i], mi = m[i];
-    Vec3 fi{}, ti{};
-    for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
-      const uint32_t j = partner[s];
-      const Vec3 d = xi - x[j];
-      const double rj = rad[j], radsum = ri + rj, r2 = dot(d, d);
-      if (r2 >= radsum * radsum) {  // apart: histories reset (LIGGGHTS surfacesClose)
-        shear[s] = {};
-        if constexpr (Rolling) rolling[s] = {};
-        pf[s] = {};
-        pt[s] = {};
-        continue;
+  for (int64_t block = 0; block < blocks; ++block) {
+    const size_t i0 = size_t(block) * kBlock, i1 = std::min(n, i0 + kBlock);
+    if (b.slot.size() < off[i1] - off[i0]) b.resize(off[i1] - off[i0]);
+    // Touching pairs keep their history only if they touched at the last evaluation as well.
+    size_t count = 0;
+    for (size_t i = i0; i < i1; ++i) {
+      const Vec3 xi = x[i];
+      const double ri = rad[i];
+      for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
+        const Vec3 d = xi - x[partner[s]];
+        const double radsum = ri + rad[partner[s]];
+        const bool touch = dot(d, d) < radsum * radsum;
+        was[count] = touching[s];
+        touching[s] = touch;
+        b.slot[count] = s;
+        b.owner[count] = uint32_t(i);
+        b.dx[count] = d.x, b.dy[count] = d.y, b.dz[count] = d.z;
+        count += touch;
       }
-      const double r = std::sqrt(r2);
-      const Vec3 en = d * (1.0 / r);
-      const double delta = radsum - r;
-      const Vec3 vr = vi - v[j];
-      const double vn = dot(vr, en);
-      const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
-      const Vec3 vt = vr - en * vn - cross(wi * cri + w[j] * crj, en);
-      const double r_eff = ri * rj / radsum, m_eff = mi * m[j] / (mi + m[j]);
-
-      const HertzResult h = hertz_normal(law, delta, r_eff, m_eff, vn);
-      const double f_coh = -k * Cohesion::pair_area(r, ri, rj, delta, r_eff);
-      const Vec3 ft = tangential_history(shear[s], vt, en, h.kt, h.gamma_t, h.fn, law.friction, dt, update_history);
-      const Vec3 f = en * (h.fn + f_coh) + ft;
-      const Vec3 n_x_ft = cross(en, ft);
-      Vec3 tor_i = n_x_ft * -cri, tor_j = n_x_ft * -crj;
-      if constexpr (Rolling) {
-        const Vec3 mr = rolling_epsd2(rolling[s], wi - w[j], en, h.kt, r_eff, h.fn, law.rolling_friction, dt,
-                                      update_history);
-        tor_i -= mr;
-        tor_j += mr;
-      }
-      fi += f;
-      ti += tor_i;
-      pf[s] = -f;
-      pt[s] = tor_j;
     }
-    force[i] = fi;
-    torque[i] = ti;
+    b.count = count;
+    for (size_t c = 0; c < count; ++c) {
+      const uint32_t s = b.slot[c], i = b.owner[c], j = partner[s];
+      const Vec3 dv = v[i] - v[j];
+      b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
+      b.wix[c] = w[i].x, b.wiy[c] = w[i].y, b.wiz[c] = w[i].z;
+      b.wjx[c] = w[j].x, b.wjy[c] = w[j].y, b.wjz[c] = w[j].z;
+      b.ri[c] = rad[i], b.rj[c] = rad[j], b.mi[c] = m[i], b.mj[c] = m[j];
+      const Vec3 xi = was[c] ? shear[s] : Vec3{};
+      b.sx[c] = xi.x, b.sy[c] = xi.y, b.sz[c] = xi.z;
+      if constexpr (Rolling) {
+        const Vec3 q = was[c] ? rolling[s] : Vec3{};
+        b.qx[c] = q.x, b.qy[c] = q.y, b.qz[c] = q.z;
+      }
+    }
+    if (update_history) resolve_contacts<Cohesion, Rolling, true>(law, b, dt);
+    else resolve_contacts<Cohesion, Rolling, false>(law, b, dt);
+
+    Vec3 fi[kBlock] = {}, ti[kBlock] = {};
+    for (size_t c = 0; c < count; ++c) {
+      const uint32_t s = b.slot[c];
+      const size_t local = b.owner[c] - i0;
+      fi[local] += Vec3{b.fx[c], b.fy[c], b.fz[c]};
+      ti[local] += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+      pf[s] = {-b.fx[c], -b.fy[c], -b.fz[c]};
+      pt[s] = {b.tjx[c], b.tjy[c], b.tjz[c]};
+      shear[s] = {b.sx[c], b.sy[c], b.sz[c]};
+      if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
+    }
+    for (size_t i = i0; i < i1; ++i) {
+      particles_.force[i] = fi[i - i0];
+      particles_.torque[i] = ti[i - i0];
+    }
   }
 }
 
-// Walls as LIGGGHTS fix wall/gran: R* = R_i, m* = m_i, the wall at rest.
-template <class Cohesion, bool Rolling>
-void DemSolver::wall_forces(size_t begin, size_t end, bool update_history) {
+// Walls as LIGGGHTS fix wall/gran: R* = R_i, m* = m_i, the wall at rest. Only the (particle, wall) pairs
+// listed at the last neighbour build can touch before the next one.
+template <class Cohesion, bool Rolling, bool UpdateHistory>
+void DemSolver::wall_forces(size_t begin, size_t end) {
   const ContactLaw& law = settings_.contact;
   const double dt = settings_.dt, k = law.wall_cohesion ? law.cohesion_k : 0.0;
   const size_t nw = settings_.walls.size();
   auto& p = particles_;
   for (size_t i = begin; i < end; ++i) {
     const double ri = p.radius[i];
-    for (size_t wall = 0; wall < nw; ++wall) {
+    for (uint32_t c = wall_offset_[i]; c < wall_offset_[i + 1]; ++c) {
+      const uint32_t wall = wall_candidate_[c];
       const size_t h_index = i * nw + wall;
-      const WallGap gap = std::visit([&](const auto& s) { return wall_gap(s, p.position[i]); },
+      const WallGap gap = std::visit([&](const auto& shape) { return wall_gap(shape, p.position[i]); },
                                      settings_.walls[wall].shape);
       if (gap.distance >= ri) {
         wall_shear_[h_index] = {};
@@ -178,17 +191,43 @@ void DemSolver::wall_forces(size_t begin, size_t end, bool update_history) {
       const HertzResult h = hertz_normal(law, delta, ri, p.mass[i], vn);
       const double f_coh = -k * Cohesion::wall_area(ri, gap.distance, delta);
       const Vec3 ft =
-          tangential_history(wall_shear_[h_index], vt, en, h.kt, h.gamma_t, h.fn, law.friction, dt, update_history);
+          tangential_history<UpdateHistory>(wall_shear_[h_index], vt, en, h.kt, h.gamma_t, h.fn, law.friction, dt);
       Vec3 tor = cross(en, ft) * -cr;
       if constexpr (Rolling) {
         // LIGGGHTS passes the wall contact the angular velocity scaled by c_i / r.
         const Vec3 w_rel = p.angular_velocity[i] * (cr / gap.distance);
-        tor -= rolling_epsd2(wall_rolling_[h_index], w_rel, en, h.kt, ri, h.fn, law.rolling_friction, dt,
-                             update_history);
+        tor -= rolling_epsd2<UpdateHistory>(wall_rolling_[h_index], w_rel, en, h.kt, ri, h.fn, law.rolling_friction, dt);
       }
       p.force[i] += en * (h.fn + f_coh) + ft;
       p.torque[i] += tor;
     }
+  }
+}
+
+// Lists, for each particle, the walls within R + skin (team call); clears the histories of the others,
+// which cannot be touching. Until the next neighbour build no particle moves farther than the skin from
+// where it is now (skin/2 from its reference position), so no contact is missed whenever this runs.
+void DemSolver::list_wall_candidates() {
+  const size_t n = particles_.size(), nw = settings_.walls.size();
+  const double reach = settings_.neighbor_skin;
+#pragma omp single
+  {
+    wall_offset_.assign(n + 1, 0);
+    wall_candidate_.clear();
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t wall = 0; wall < nw; ++wall) {
+        const WallGap gap = std::visit([&](const auto& shape) { return wall_gap(shape, particles_.position[i]); },
+                                       settings_.walls[wall].shape);
+        if (gap.distance < particles_.radius[i] + reach) {
+          wall_candidate_.push_back(uint32_t(wall));
+        } else {
+          wall_shear_[i * nw + wall] = {};
+          if (!wall_rolling_.empty()) wall_rolling_[i * nw + wall] = {};
+        }
+      }
+      wall_offset_[i + 1] = uint32_t(wall_candidate_.size());
+    }
+    walls_listed_ = true;
   }
 }
 
@@ -206,14 +245,14 @@ void DemSolver::pair_forces_dispatch(bool update) {
 
 void DemSolver::wall_forces_dispatch(size_t b, size_t e, bool update) {
   const bool rolling = settings_.contact.rolling();
+  auto run = [&]<class Cohesion>() {
+    if (rolling) update ? wall_forces<Cohesion, true, true>(b, e) : wall_forces<Cohesion, true, false>(b, e);
+    else update ? wall_forces<Cohesion, false, true>(b, e) : wall_forces<Cohesion, false, false>(b, e);
+  };
   switch (settings_.contact.cohesion) {
-    case CohesionModel::none:
-      return rolling ? wall_forces<CohesionNone, true>(b, e, update) : wall_forces<CohesionNone, false>(b, e, update);
-    case CohesionModel::sjkr:
-      return rolling ? wall_forces<CohesionSjkr, true>(b, e, update) : wall_forces<CohesionSjkr, false>(b, e, update);
-    case CohesionModel::sjkr2:
-      return rolling ? wall_forces<CohesionSjkr2, true>(b, e, update)
-                     : wall_forces<CohesionSjkr2, false>(b, e, update);
+    case CohesionModel::none: return run.template operator()<CohesionNone>();
+    case CohesionModel::sjkr: return run.template operator()<CohesionSjkr>();
+    case CohesionModel::sjkr2: return run.template operator()<CohesionSjkr2>();
   }
 }
 
@@ -226,8 +265,10 @@ void DemSolver::compute_forces(bool update_history) {
   const auto& nl = neighbors_;
   for (size_t j = begin; j < end; ++j)
     for (uint32_t r = nl.reverse_offset[j]; r < nl.reverse_offset[j + 1]; ++r) {
-      p.force[j] += nl.partner_force[nl.reverse_slot[r]];
-      p.torque[j] += nl.partner_torque[nl.reverse_slot[r]];
+      const uint32_t s = nl.reverse_slot[r];
+      if (!nl.touching[s]) continue;
+      p.force[j] += nl.partner_force[s];
+      p.torque[j] += nl.partner_torque[s];
     }
   wall_forces_dispatch(begin, end, update_history);
   for (size_t i = begin; i < end; ++i) p.fluid_force[i] = {};
@@ -252,6 +293,7 @@ void DemSolver::rebuild_neighbors(bool rolling) {
     permute_rows(wall_rolling_);
   }
   neighbors_.build(particles_, order, rolling);
+  list_wall_candidates();
 }
 
 void DemSolver::advance(int64_t steps) {
@@ -263,8 +305,9 @@ void DemSolver::advance(int64_t steps) {
 
 #pragma omp parallel num_threads(threads_)
   {
+    if (!neighbors_.valid(p.size())) rebuild_neighbors(rolling);
+    if (!walls_listed_) list_wall_candidates();
     if (!forces_valid_) {
-      if (!neighbors_.valid(p.size())) rebuild_neighbors(rolling);
       compute_forces(false);
 #pragma omp barrier
 #pragma omp single
@@ -275,10 +318,8 @@ void DemSolver::advance(int64_t steps) {
       bool moved = false;
       const auto& ref = neighbors_.reference_position();
       for (size_t i = begin; i < end; ++i) {
-        const double inv_m = 1.0 / p.mass[i];
-        const double inv_i = 1.0 / sphere_inertia(p.mass[i], p.radius[i]);
-        p.velocity[i] += p.force[i] * (half * inv_m);
-        p.angular_velocity[i] += p.torque[i] * (half * inv_i);
+        p.velocity[i] += p.force[i] * (half * p.inv_mass[i]);
+        p.angular_velocity[i] += p.torque[i] * (half * p.inv_inertia[i]);
         p.position[i] += p.velocity[i] * dt;
         const Vec3 d = p.position[i] - ref[i];
         moved |= dot(d, d) > limit2;
@@ -298,8 +339,8 @@ void DemSolver::advance(int64_t steps) {
       compute_forces(true);
       // Rebuilding re-sorts particles, but this thread's range holds whichever particles are there now.
       for (size_t i = begin; i < end; ++i) {
-        p.velocity[i] += p.force[i] * (half / p.mass[i]);
-        p.angular_velocity[i] += p.torque[i] * (half / sphere_inertia(p.mass[i], p.radius[i]));
+        p.velocity[i] += p.force[i] * (half * p.inv_mass[i]);
+        p.angular_velocity[i] += p.torque[i] * (half * p.inv_inertia[i]);
       }
     }
   }
@@ -387,6 +428,7 @@ DemSolver DemSolver::load(BinaryReader& in, DemSettings settings, std::vector<st
   for (size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
                       p.fluid_force.size(), p.radius.size(), p.density.size(), p.mass.size(), p.id.size()})
     if (size != n) throw InputError("checkpoint: particle arrays of different lengths");
+  p.derive();
   DemSolver dem(std::move(settings), std::move(p), std::move(forces));
   in.array(dem.wall_shear_);
   in.array(dem.wall_rolling_);

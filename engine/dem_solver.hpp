@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/contact_batch.hpp"
 #include "engine/contact_law.hpp"
 #include "engine/force_model.hpp"
 #include "engine/neighbor_list.hpp"
@@ -83,8 +84,9 @@ class DemSolver {
   void compute_forces(bool update_history);  // team call
   template <class Cohesion, bool Rolling>
   void pair_forces(bool update_history);
-  template <class Cohesion, bool Rolling>
-  void wall_forces(size_t begin, size_t end, bool update_history);
+  template <class Cohesion, bool Rolling, bool UpdateHistory>
+  void wall_forces(size_t begin, size_t end);
+  void list_wall_candidates();  // team call
   void wall_forces_dispatch(size_t begin, size_t end, bool update_history);
   void pair_forces_dispatch(bool update_history);
   void resize_wall_history();
@@ -95,6 +97,9 @@ class DemSolver {
   NeighborList neighbors_;
   std::vector<Vec3> wall_shear_;    // [particle × wall], tangential spring elongation, m
   std::vector<Vec3> wall_rolling_;  // [particle × wall], rolling torque, N·m (empty without rolling)
+  std::vector<uint32_t> wall_offset_, wall_candidate_;  // CSR: walls each particle may touch
+  bool walls_listed_ = false;
+  std::vector<ContactBatch> batches_;  // one per thread
   int64_t step_ = 0;
   bool forces_valid_ = false;
   int threads_ = 1;

@@ -76,6 +76,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     old_partner_.swap(partner);
     old_shear_.swap(shear);
     old_rolling_.swap(rolling);
+    old_touching_.swap(touching);
     count_.assign(size_t(n), 0);
   }
 
@@ -112,6 +113,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     partner.resize(slots);
     shear.assign(slots, Vec3{});
     rolling.assign(with_rolling ? slots : 0, Vec3{});
+    touching.assign(slots, 0);
     partner_force.assign(slots, Vec3{});
     partner_torque.assign(slots, Vec3{});
   }
@@ -122,12 +124,14 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
   auto carry_over = [&](size_t slot, uint32_t oi, uint32_t oj) {
     for (uint32_t s = old_offset_[oi]; s < old_offset_[oi + 1]; ++s)
       if (old_partner_[s] == oj) {
+        touching[slot] = old_touching_[s];
         shear[slot] = old_shear_[s];
         if (!rolling.empty() && !old_rolling_.empty()) rolling[slot] = old_rolling_[s];
         return;
       }
     for (uint32_t s = old_offset_[oj]; s < old_offset_[oj + 1]; ++s)
       if (old_partner_[s] == oi) {
+        touching[slot] = old_touching_[s];
         shear[slot] = -old_shear_[s];
         if (!rolling.empty() && !old_rolling_.empty()) rolling[slot] = -old_rolling_[s];
         return;
@@ -170,6 +174,7 @@ void NeighborList::save(BinaryWriter& out) const {
   out.array(partner);
   out.array(shear);
   out.array(rolling);
+  out.array(touching);
   out.array(reference_position_);
 }
 
@@ -180,8 +185,10 @@ void NeighborList::load(BinaryReader& in, size_t n) {
   in.array(partner);
   in.array(shear);
   in.array(rolling);
+  in.array(touching);
   in.array(reference_position_);
   if (offset.size() != n + 1 || offset.back() != partner.size() || shear.size() != partner.size() ||
+      touching.size() != partner.size() ||
       (!rolling.empty() && rolling.size() != partner.size()) || reference_position_.size() != n)
     throw InputError("checkpoint: neighbour list does not match the particles");
   for (uint32_t j : partner)

@@ -49,6 +49,7 @@ class NeighborList {
   std::vector<uint32_t> offset, partner;
   std::vector<Vec3> shear;    // m, tangential spring elongation ξ of the pair (i, j)
   std::vector<Vec3> rolling;  // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
+  std::vector<uint8_t> touching;  // the pair touched at the last evaluation; histories count only then
   std::vector<Vec3> partner_force, partner_torque;  // on j, from the last force evaluation
   std::vector<uint32_t> reverse_offset, reverse_slot;
 
@@ -71,6 +72,7 @@ class NeighborList {
   std::vector<Vec3> reference_position_;
   std::vector<uint32_t> old_offset_, old_partner_;  // the previous list, in the previous storage order
   std::vector<Vec3> old_shear_, old_rolling_;
+  std::vector<uint8_t> old_touching_;
   std::vector<uint32_t> count_;
 };
 

@@ -20,6 +20,8 @@ struct Particles {
   std::vector<double> radius;          // m
   std::vector<double> density;         // kg/m³
   std::vector<double> mass;            // kg, (4/3)πR³ρ
+  std::vector<double> inv_mass;        // 1/kg
+  std::vector<double> inv_inertia;     // 1/(kg·m²), of I = (2/5) m R²
   std::vector<uint32_t> id;
 
   size_t size() const { return position.size(); }
@@ -35,6 +37,18 @@ struct Particles {
     radius.push_back(r);
     density.push_back(rho);
     mass.push_back(4.0 / 3.0 * std::numbers::pi * r * r * r * rho);
+    inv_mass.push_back(1.0 / mass.back());
+    inv_inertia.push_back(1.0 / (0.4 * mass.back() * r * r));
+  }
+
+  // Recomputes the derived inverse mass and inertia from mass and radius.
+  void derive() {
+    inv_mass.resize(size());
+    inv_inertia.resize(size());
+    for (size_t i = 0; i < size(); ++i) {
+      inv_mass[i] = 1.0 / mass[i];
+      inv_inertia[i] = 1.0 / (0.4 * mass[i] * radius[i] * radius[i]);
+    }
   }
 
   // Reorders every array: new[i] = old[order[i]].
@@ -44,11 +58,11 @@ struct Particles {
       for (size_t i = 0; i < order.size(); ++i) v[i] = old[order[i]];
     };
     apply(position), apply(velocity), apply(angular_velocity), apply(force), apply(torque), apply(fluid_force);
-    apply(radius), apply(density), apply(mass), apply(id);
+    apply(radius), apply(density), apply(mass), apply(inv_mass), apply(inv_inertia), apply(id);
   }
 };
 
-// Moment of inertia of a solid sphere, I = (2/5) m R².
+// Moment of inertia of a solid sphere, I = (2/5) m R² (LIGGGHTS fix nve/sphere: INERTIA = 0.4).
 inline double sphere_inertia(double mass, double radius) { return 0.4 * mass * radius * radius; }
 
 }  // namespace cohesim

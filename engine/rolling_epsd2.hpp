@@ -10,16 +10,16 @@
 
 namespace cohesim {
 
+template <bool UpdateHistory>
 inline Vec3 rolling_epsd2(Vec3& history, const Vec3& w_rel, const Vec3& n, double kt, double r_eff, double fn,
-                          double rolling_friction, double dt, bool update_history) {
-  const Vec3 wt = w_rel - n * dot(w_rel, n);
+                          double rolling_friction, double dt) {
   Vec3 torque = history;
-  if (update_history) torque += wt * (kt * r_eff * r_eff * dt);
-  const double mag = norm(torque);
+  if constexpr (UpdateHistory) torque += (w_rel - n * dot(w_rel, n)) * (kt * r_eff * r_eff * dt);
+  const double mag2 = dot(torque, torque);
   const double cap = std::fabs(fn) * r_eff * rolling_friction;
-  if (mag > cap) torque *= cap / mag;
-  history = torque;
-  return torque;
+  const double scale = mag2 > cap * cap ? cap / std::sqrt(mag2) : 1.0;
+  history = torque * scale;
+  return history;
 }
 
 }  // namespace cohesim
