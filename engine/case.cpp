@@ -93,7 +93,7 @@ const std::vector<CaseKey>& keys() {
       key("time.cfd_dt", &C::time, &C::Time::cfd_dt, "s", "CFD time step; Table 1"),
       key("run.duration", &C::run, &C::Run::duration, "s", "simulated time after the release; paper: 5 s"),
       key("run.seed", &C::run, &C::Run::seed, "", "seed of the random packing"),
-      key("run.threads", &C::run, &C::Run::threads, "", "OpenMP threads; 0: all cores. Results do not depend on it"),
+      key("run.threads", &C::run, &C::Run::threads, "", "OpenMP threads; 0: all cores (at most one per 2000 particles). Results do not depend on it"),
       key("output.metrics_every", &C::output, &C::Output::metrics_every, "s", "interval of metrics.csv rows"),
       key("output.snapshot_every", &C::output, &C::Output::snapshot_every, "s",
           "interval of particle snapshots; 0.04 s = the camera's 25 frames/s"),
@@ -131,6 +131,7 @@ std::string unknown_key_message(const std::string& name) {
   size_t best_d = 4;
   for (const auto& k : keys()) {
     size_t d = edit_distance(name, k.key);
+    if (k.key.rfind(name, 0) == 0) d = 1;  // a truncated key
     if (d < best_d) best_d = d, best = &k;
   }
   if (best) msg += " (did you mean '" + best->key + "'?)";
@@ -294,9 +295,10 @@ CaseOverride parse_override(const std::string& text) {
 }
 
 Case case_from_toml_text(const std::string& text, const std::string& source_name,
-                         const std::vector<CaseOverride>& overrides) {
+                         const std::vector<CaseOverride>& overrides, const std::string& base_dir) {
   Case c;
   c.name = stem_of(source_name);
+  c.base_dir = base_dir;
   toml::table t;
   try {
     t = toml::parse(text, source_name);
@@ -316,29 +318,32 @@ Case load_case(const std::string& path, const std::vector<CaseOverride>& overrid
   if (!in) throw InputError(path + ": cannot read the case file");
   std::stringstream ss;
   ss << in.rdbuf();
-  Case c = case_from_toml_text(ss.str(), path, overrides);
-  c.base_dir = std::filesystem::absolute(path).parent_path().string();
-  return c;
+  return case_from_toml_text(ss.str(), path, overrides, std::filesystem::absolute(path).parent_path().string());
 }
 
 std::string case_to_toml(const Case& c_in) {
   Case c = c_in;
   std::ostringstream out;
   out << "# Resolved case: every key with the value this run used (defaults included).\n";
-  std::string section = "";
+  // Top-level keys first (TOML puts them before any table), then the tables in the key table's order.
+  std::vector<std::string> sections = {""};
   for (const auto& k : keys()) {
     auto dot = k.key.find('.');
     std::string sec = dot == std::string::npos ? "" : k.key.substr(0, dot);
-    std::string leaf = dot == std::string::npos ? k.key : k.key.substr(dot + 1);
-    if (sec != section) {
-      out << "\n[" << sec << "]\n";
-      section = sec;
+    if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
+  }
+  for (const auto& sec : sections) {
+    if (!sec.empty()) out << "\n[" << sec << "]\n";
+    for (const auto& k : keys()) {
+      auto dot = k.key.find('.');
+      if ((dot == std::string::npos ? "" : k.key.substr(0, dot)) != sec) continue;
+      const std::string leaf = dot == std::string::npos ? k.key : k.key.substr(dot + 1);
+      // With a CSV packing, count and diameter come from the file: echo them as comments.
+      const bool from_csv = c.init_from_csv() && (k.key == "particles.count" || k.key == "particles.diameter");
+      out << (from_csv ? "# " : "") << leaf << " = " << value_text(c, k) << "  # ";
+      if (!k.unit.empty()) out << "[" << k.unit << "] ";
+      out << k.doc << "\n";
     }
-    // With a CSV packing, count and diameter come from the file: echo them as comments.
-    bool from_csv = c.init_from_csv() && (k.key == "particles.count" || k.key == "particles.diameter");
-    out << (from_csv ? "# " : "") << leaf << " = " << value_text(c, k) << "  # ";
-    if (!k.unit.empty()) out << "[" << k.unit << "] ";
-    out << k.doc << "\n";
   }
   return out.str();
 }

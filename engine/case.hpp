@@ -109,7 +109,7 @@ CaseOverride parse_override(const std::string& text);  // "a.b=v" → {a.b, v}; 
 // one-line message naming the file position or the key.
 Case load_case(const std::string& path, const std::vector<CaseOverride>& overrides = {});
 Case case_from_toml_text(const std::string& text, const std::string& source_name,
-                         const std::vector<CaseOverride>& overrides = {});
+                         const std::vector<CaseOverride>& overrides = {}, const std::string& base_dir = ".");
 
 // Checks ranges and cross-key consistency (time step against the Rayleigh limit, blob inside the tank...).
 void validate_case(const Case& c);

@@ -18,7 +18,12 @@ std::pair<size_t, size_t> thread_range(size_t n) {
   return {std::min(n, blocks * t / nt * 8), std::min(n, blocks * (t + 1) / nt * 8)};
 }
 
-int resolve_threads(int requested) { return requested > 0 ? requested : std::max(1, omp_get_num_procs()); }
+// 0 asks for all cores, but a small system gets one thread per 2000 particles at most: its steps are too
+// short for a second thread to pay for the barriers. Results do not depend on the choice.
+int resolve_threads(int requested, size_t particles) {
+  if (requested > 0) return requested;
+  return int(std::clamp<size_t>(particles / 2000, 1, size_t(std::max(1, omp_get_num_procs()))));
+}
 
 }  // namespace
 
@@ -27,7 +32,7 @@ DemSolver::DemSolver(DemSettings settings, Particles particles, std::vector<std:
       particles_(std::move(particles)),
       forces_(std::move(forces)),
       neighbors_(settings_.neighbor_skin),
-      threads_(resolve_threads(settings_.threads)) {
+      threads_(resolve_threads(settings_.threads, particles_.size())) {
   batches_.resize(size_t(threads_));
   resize_wall_history();
 }
@@ -303,15 +308,15 @@ void DemSolver::advance(int64_t steps) {
   bool flags[2] = {false, false};  // "a particle left its skin" in step s, alternating by parity
   auto& p = particles_;
 
+  // Decided before the region: every thread must take the same branches (they contain barriers).
+  const bool build_list = !neighbors_.valid(p.size()), list_walls = !walls_listed_, initial_forces = !forces_valid_;
 #pragma omp parallel num_threads(threads_)
   {
-    if (!neighbors_.valid(p.size())) rebuild_neighbors(rolling);
-    if (!walls_listed_) list_wall_candidates();
-    if (!forces_valid_) {
+    if (build_list) rebuild_neighbors(rolling);
+    if (list_walls && !build_list) list_wall_candidates();
+    if (initial_forces) {
       compute_forces(false);
 #pragma omp barrier
-#pragma omp single
-      forces_valid_ = true;
     }
     const auto [begin, end] = thread_range(p.size());
     for (int64_t s = 0; s < steps; ++s) {
@@ -345,6 +350,7 @@ void DemSolver::advance(int64_t steps) {
     }
   }
   step_ += steps;
+  forces_valid_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------------------

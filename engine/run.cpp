@@ -49,28 +49,35 @@ std::string hex(uint64_t v) {
 
 bool is_empty_dir(const fs::path& p) { return fs::is_directory(p) && fs::directory_iterator(p) == fs::directory_iterator(); }
 
-void prepare_directory(const fs::path& dir, DirectoryMode mode) {
+// Refuses a directory the mode may not use; changes nothing.
+void check_directory(const fs::path& dir, DirectoryMode mode) {
   const bool exists = fs::exists(dir);
   if (exists && !fs::is_directory(dir)) throw InputError("run directory '" + dir.string() + "' is a file");
+  const bool occupied = exists && !is_empty_dir(dir);
   switch (mode) {
     case DirectoryMode::fresh:
-      if (exists && !is_empty_dir(dir))
+      if (occupied)
         throw InputError("run directory '" + dir.string() +
                          "' exists and is not empty: use --force to replace it or --resume to continue it");
       break;
     case DirectoryMode::replace:
-      if (exists && !is_empty_dir(dir)) {
-        if (!fs::exists(dir / "case.toml"))
-          throw InputError("--force: '" + dir.string() + "' is not a cohesim run directory (no case.toml); "
-                           "refusing to delete it");
-        for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
-      }
+      if (occupied && !fs::exists(dir / "case.toml"))
+        throw InputError("--force: '" + dir.string() + "' is not a cohesim run directory (no case.toml); "
+                         "refusing to delete it");
       break;
     case DirectoryMode::resume:
       if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "case.toml"))
         throw InputError("--resume: '" + dir.string() + "' holds no checkpoint to continue");
-      return;
+      break;
   }
+}
+
+// Empties (replace) and creates the directory, once everything that could fail on bad input has passed.
+void prepare_directory(const fs::path& dir, DirectoryMode mode) {
+  check_directory(dir, mode);
+  if (mode == DirectoryMode::resume) return;
+  if (mode == DirectoryMode::replace && fs::exists(dir))
+    for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
   fs::create_directories(dir / "snapshots");
 }
 
@@ -155,8 +162,8 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   nlohmann::json packing_json = nlohmann::json::object();
   std::optional<Simulation> sim;
   RunLoopState state;
+  check_directory(dir, options.mode);
   if (resume) {
-    prepare_directory(dir, options.mode);
     check_resume_case(c, dir);
     Checkpoint ck = load_checkpoint((dir / "checkpoint.bin").string(), c);
     state = ck.state;

@@ -1,0 +1,171 @@
+// The cohesim command line: bad input gets one clear line and a non-zero exit, existing results are never
+// touched, an interrupted run resumes to exactly the uninterrupted result.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/file_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+Result run_cli(const std::string& args) {
+  const std::string cmd = std::string(COHESIM_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int st = ::pclose(pipe);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(fs::temp_directory_path() / ("cohesim-cli-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+};
+
+// A small, quick case: 300 particles in a 4 mm blob, DEM only.
+const char* kSmallCase = R"(
+gravity = [0.0, 0.0, -1.761]
+[particles]
+count = 300
+blob_diameter = 0.004
+blob_height = 0.004
+[dem]
+linear_drag = 6.04e-6
+[output]
+metrics_every = 0.002
+snapshot_every = 0.004
+checkpoint_every = 0.05
+)";
+
+void expect_one_line_error(const Result& r, const std::string& needle) {
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("cohesim: error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
+}  // namespace
+
+TEST(Cli, HelpDocumentsTheSubcommands) {
+  const Result r = run_cli("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("run"), std::string::npos);
+  const Result run = run_cli("run --help");
+  EXPECT_EQ(run.status, 0);
+  EXPECT_NE(run.output.find("--resume"), std::string::npos);
+  EXPECT_NE(run.output.find("--set"), std::string::npos);
+}
+
+TEST(Cli, EachKindOfBadInputGetsAClearError) {
+  Scratch s("bad");
+  const std::string out = " --out " + (s.dir / "run").string();
+  expect_one_line_error(run_cli("run " + s.write("a.toml", "[contact\nfriction = 0.3\n") + out), "a.toml:1:");
+  expect_one_line_error(run_cli("run " + s.write("b.toml", "[contact]\nfrition = 0.3\n") + out),
+                        "unknown key 'contact.frition'");
+  expect_one_line_error(run_cli("run " + s.write("c.toml", "[particles]\ndiameter = -5e-4\n") + out),
+                        "'particles.diameter'");
+  expect_one_line_error(run_cli("run " + s.write("d.toml", "[contact]\nrestitution = 1.5\n") + out),
+                        "'contact.restitution'");
+  expect_one_line_error(run_cli("run " + s.write("e.toml", "[particles]\ncount = 0\n") + out), "'particles.count'");
+  expect_one_line_error(run_cli("run " + s.write("f.toml", "[time]\ndem_dt = 2e-5\n") + out),
+                        "exceeds 20% of the Rayleigh time");
+  expect_one_line_error(run_cli("run " + s.write("g.toml", "[particles]\ncount = 9000\n") + out), "more than fit");
+  expect_one_line_error(run_cli("run " + (s.dir / "missing.toml").string() + out), "cannot read the case file");
+  expect_one_line_error(run_cli("run " + s.write("h.toml", "") + " --set cohesion.k=-1" + out), "'cohesion.k'");
+  expect_one_line_error(run_cli("run " + s.write("i.toml", "") + " --set nope=1" + out), "unknown key 'nope'");
+  // A particle file with a particle outside the tank.
+  s.write("p.csv", "x_m,y_m,z_m,radius_m\n0.03,0.03,0.1,0.000265\n0.03,0.03,0.1999,0.000265\n");
+  expect_one_line_error(run_cli("run " + s.write("j.toml", "[particles]\ninit = \"p.csv\"\n") + out),
+                        "lies outside the tank");
+  s.write("q.csv", "x_m,y_m,radius_m\n0.03,0.03,0.000265\n");
+  expect_one_line_error(run_cli("run " + s.write("k.toml", "[particles]\ninit = \"q.csv\"\n") + out),
+                        "header lacks column 'z_m'");
+  expect_one_line_error(run_cli("run " + s.write("l.toml", "[particles]\ninit = \"p.csv\"\ncount = 5\n") + out),
+                        "cannot be set with particles.init");
+  EXPECT_FALSE(fs::exists(s.dir / "run"));  // nothing was written
+}
+
+TEST(Cli, ExistingResultsAreNeverOverwritten) {
+  Scratch s("existing");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path run = s.dir / "run";
+  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.004 --quiet --out " + run.string()).status, 0);
+  const std::string metrics = cohesim::read_file((run / "metrics.csv").string());
+  // Again without --force: refused, untouched.
+  expect_one_line_error(run_cli("run " + c + " --set run.duration=0.004 --quiet --out " + run.string()),
+                        "exists and is not empty");
+  EXPECT_EQ(cohesim::read_file((run / "metrics.csv").string()), metrics);
+  // --force with a bad case: refused before anything is deleted.
+  expect_one_line_error(run_cli("run " + c + " --set contact.restitution=0 --force --out " + run.string()),
+                        "'contact.restitution'");
+  EXPECT_EQ(cohesim::read_file((run / "metrics.csv").string()), metrics);
+  // --force never deletes a folder that is not a run directory.
+  s.write("notes.txt", "precious");
+  expect_one_line_error(run_cli("run " + c + " --force --out " + s.dir.string()), "not a cohesim run directory");
+  EXPECT_TRUE(fs::exists(s.dir / "notes.txt"));
+  // --force replaces a run directory.
+  EXPECT_EQ(run_cli("run " + c + " --set run.duration=0.002 --quiet --force --out " + run.string()).status, 0);
+  EXPECT_NE(cohesim::read_file((run / "metrics.csv").string()), metrics);
+  // --resume needs a checkpoint.
+  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "nothing").string()),
+                        "holds no checkpoint");
+}
+
+TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
+  Scratch s("interrupt");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path whole = s.dir / "whole", parts = s.dir / "parts";
+  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.3 --quiet --out " + whole.string()).status, 0);
+
+  // Start the same run, interrupt it with SIGINT once it is under way.
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const std::string out = parts.string();
+    ::execl(COHESIM_BINARY, "cohesim", "run", c.c_str(), "--set", "run.duration=0.3", "--quiet", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 600 && !fs::exists(parts / "snapshots/particles_000003.vtu"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(child, SIGINT);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130);
+  const auto interrupted = nlohmann::json::parse(cohesim::read_file((parts / "summary.json").string()));
+  EXPECT_EQ(interrupted["status"], "interrupted");
+  ASSERT_LT(interrupted["steps"].get<int64_t>(), 60000);
+
+  const Result resumed = run_cli("run " + c + " --set run.duration=0.3 --quiet --resume --out " + parts.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(cohesim::read_file((whole / "metrics.csv").string()), cohesim::read_file((parts / "metrics.csv").string()));
+  const auto a = nlohmann::json::parse(cohesim::read_file((whole / "summary.json").string()));
+  const auto b = nlohmann::json::parse(cohesim::read_file((parts / "summary.json").string()));
+  EXPECT_EQ(a["state_hash"], b["state_hash"]);
+}

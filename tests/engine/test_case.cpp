@@ -1,0 +1,130 @@
+// Case files: defaults, overrides, the echo, and a clear error for each kind of bad input.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "engine/case.hpp"
+#include "engine/errors.hpp"
+#include "engine/material.hpp"
+
+using namespace cohesim;
+
+namespace {
+
+std::string error_of(const std::string& toml, const std::vector<CaseOverride>& sets = {}) {
+  try {
+    case_from_toml_text(toml, "case.toml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Case, DefaultsAreThePapers85CCase) {
+  const Case c = case_from_toml_text("", "paper.toml");
+  EXPECT_EQ(c.name, "paper");
+  EXPECT_EQ(c.particles.count, 6000);
+  EXPECT_DOUBLE_EQ(c.particles.diameter, 530e-6);
+  EXPECT_DOUBLE_EQ(c.particles.density, 853.0);
+  EXPECT_DOUBLE_EQ(c.fluid.density, 700.0);
+  EXPECT_DOUBLE_EQ(c.fluid.viscosity, 0.591e-3);
+  EXPECT_EQ(c.grid.cells, (std::array<int64_t, 3>{60, 60, 200}));
+  EXPECT_DOUBLE_EQ(c.time.dem_dt, 5e-6);
+  EXPECT_DOUBLE_EQ(c.time.cfd_dt, 5e-4);
+  EXPECT_EQ(c.cohesion.model, "sjkr2");
+}
+
+TEST(Case, FileValuesAndOverridesApplyInOrder) {
+  const Case c = case_from_toml_text("[cohesion]\nk = 5000\n[run]\nduration = 1.5\n", "c.toml",
+                                     {parse_override("cohesion.k=6000"), parse_override("gravity=[0,0,-1.76]"),
+                                      parse_override("cohesion.model=sjkr"), parse_override("run.seed = 7")});
+  EXPECT_DOUBLE_EQ(c.cohesion.k, 6000.0);  // --set wins over the file
+  EXPECT_DOUBLE_EQ(c.run.duration, 1.5);
+  EXPECT_DOUBLE_EQ(c.gravity[2], -1.76);
+  EXPECT_EQ(c.cohesion.model, "sjkr");  // a bare word is a string
+  EXPECT_EQ(c.run.seed, 7);
+  EXPECT_TRUE(c.explicit_keys.count("cohesion.k"));
+  EXPECT_FALSE(c.explicit_keys.count("contact.poisson"));
+}
+
+TEST(Case, EchoReadsBackToTheSameCase) {
+  const Case a = case_from_toml_text("[contact]\nyoungs_modulus = 2.5e6\nfriction = 0.45\n[particles]\ncount = 5000\n",
+                                     "a.toml", {parse_override("output.metrics_every=0.005")});
+  const std::string echo = case_to_toml(a);
+  const Case b = case_from_toml_text(echo, "echo.toml");
+  EXPECT_TRUE(differing_keys(a, b).empty());
+  EXPECT_NE(echo.find("[Pa]"), std::string::npos);  // units are documented in the echo
+  EXPECT_NE(echo.find("youngs_modulus = 2500000.0"), std::string::npos);
+}
+
+TEST(Case, DifferingKeysNamesWhatChanged) {
+  const Case a = case_from_toml_text("", "a.toml");
+  const Case b = case_from_toml_text("[cohesion]\nk = 5000\n", "a.toml");
+  EXPECT_EQ(differing_keys(a, b), std::vector<std::string>{"cohesion.k"});
+}
+
+TEST(CaseErrors, MalformedTomlGivesLineAndColumn) {
+  const std::string e = error_of("[contact]\nfriction = 0.3\nrestitution = = 0.5\n");
+  EXPECT_NE(e.find("case.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed TOML"), std::string::npos) << e;
+}
+
+TEST(CaseErrors, UnknownKeysAreNamed) {
+  std::string e = error_of("[contact]\nyoungs = 1e6\n");
+  EXPECT_NE(e.find("unknown key 'contact.youngs'"), std::string::npos) << e;
+  EXPECT_NE(e.find("contact.youngs_modulus"), std::string::npos) << e;  // the suggestion
+  EXPECT_NE(e.find("case.toml:2:"), std::string::npos) << e;
+  e = error_of("[nonsense]\nvalue = 1\n");
+  EXPECT_NE(e.find("unknown key 'nonsense.value'"), std::string::npos) << e;
+  e = error_of("", {parse_override("run.durashun=2")});
+  EXPECT_NE(e.find("unknown key 'run.durashun'"), std::string::npos) << e;
+}
+
+TEST(CaseErrors, WrongTypesAreNamed) {
+  EXPECT_NE(error_of("[particles]\ncount = 6000.5\n").find("'particles.count' must be an integer"), std::string::npos);
+  EXPECT_NE(error_of("[cohesion]\nk = \"high\"\n").find("'cohesion.k' must be a number"), std::string::npos);
+  EXPECT_NE(error_of("gravity = [0, -9.81]\n").find("'gravity' must be an array of 3 numbers"), std::string::npos);
+  EXPECT_NE(error_of("[fluid]\nenabled = 1\n").find("'fluid.enabled' must be true or false"), std::string::npos);
+}
+
+TEST(CaseErrors, NonPhysicalValuesAreRefused) {
+  EXPECT_NE(error_of("[particles]\ndiameter = -1e-4\n").find("'particles.diameter'"), std::string::npos);
+  EXPECT_NE(error_of("[particles]\ncount = 0\n").find("'particles.count'"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\nrestitution = 0\n").find("must lie in (0, 1]"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\nrestitution = 1.2\n").find("must lie in (0, 1]"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\npoisson = 0.5\n").find("'contact.poisson'"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\nyoungs_modulus = 0\n").find("'contact.youngs_modulus'"), std::string::npos);
+  EXPECT_NE(error_of("[cohesion]\nmodel = \"jkr\"\n").find("expected none, sjkr or sjkr2"), std::string::npos);
+  EXPECT_NE(error_of("[domain]\nsize = [0.06, 0.06, -0.2]\n").find("'domain.size'"), std::string::npos);
+  EXPECT_NE(error_of("[run]\nduration = 0\n").find("'run.duration'"), std::string::npos);
+  EXPECT_NE(error_of("[output]\nmetrics_every = 1e-7\n").find("at least one DEM step"), std::string::npos);
+}
+
+TEST(CaseErrors, TimeStepAboveTheRayleighLimitStatesTheLimit) {
+  // t_R = πR√(ρ/G)/(0.1631ν + 0.8766) for the default particle and Y = 1 MPa.
+  const double limit = 0.2 * rayleigh_time(265e-6, 853.0, 1e6, 0.3);
+  const std::string e = error_of("[time]\ndem_dt = 1e-5\n");
+  EXPECT_NE(e.find("exceeds 20% of the Rayleigh time"), std::string::npos) << e;
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "%.4g s", limit);
+  EXPECT_NE(e.find(expected), std::string::npos) << e << " / " << expected;
+  EXPECT_EQ(error_of("[time]\ndem_dt = 8e-6\n"), "");  // just under 8.47e-6 s
+}
+
+TEST(CaseErrors, MoreParticlesThanFitTheCylinder) {
+  const std::string e = error_of("[particles]\ncount = 7000\n");
+  EXPECT_NE(e.find("more than fit"), std::string::npos) << e;
+  EXPECT_EQ(error_of("[particles]\ncount = 6000\n"), "");
+}
+
+TEST(CaseErrors, ParticleFileRules) {
+  EXPECT_NE(error_of("[particles]\ninit = \"missing.csv\"\n").find("not found"), std::string::npos);
+}
+
+TEST(CaseErrors, OverrideSyntax) {
+  EXPECT_THROW(parse_override("cohesion.k"), InputError);
+  EXPECT_THROW(parse_override("=5"), InputError);
+  EXPECT_THROW(parse_override("cohesion.k="), InputError);
+}
