@@ -3,5 +3,8 @@ add_executable(cohesim
   main.cpp
   cmd_run.cpp
   cmd_keys.cpp
+  cmd_liggghts.cpp
+  liggghts_export.cpp
 )
+target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohesim PRIVATE cohesim_engine CLI11::CLI11)

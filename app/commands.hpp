@@ -10,5 +10,7 @@ using Command = std::function<int()>;
 
 Command add_run_command(CLI::App& app);
 Command add_keys_command(CLI::App& app);
+Command add_liggghts_command(CLI::App& app);
+Command add_convert_dump_command(CLI::App& app);
 
 }  // namespace cohesim::app

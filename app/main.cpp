@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   auto add = [&](cohesim::app::Command cmd) { commands[app.get_subcommands({}).back()] = std::move(cmd); };
   add(cohesim::app::add_run_command(app));
   add(cohesim::app::add_keys_command(app));
+  add(cohesim::app::add_liggghts_command(app));
+  add(cohesim::app::add_convert_dump_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

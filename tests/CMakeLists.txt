@@ -24,3 +24,18 @@ target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohes
                                              COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_tests cohesim)
 gtest_discover_tests(app_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
+# ParaView's own reader (VTK's XML reader, from python3-vtk9) opens the snapshots.
+# Debian's interpreter, where python3-vtk9 lives (not a python3 earlier on PATH, e.g. pyenv's).
+find_program(PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME Snapshots.OpenWithVtkReader
+         COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_snapshots_with_vtk.py $<TARGET_FILE:cohesim>
+                 ${CMAKE_BINARY_DIR}/test-scratch/vtk)
+set_tests_properties(Snapshots.OpenWithVtkReader PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}")
+
+# The DEM peer: a cohesive pair comes to rest at the same overlap in cohesim and in LIGGGHTS 3.8, run live
+# from the same case files (sjkr2 at k = 4000/5000/6000, sjkr at 4000; tolerance 0.5%).
+add_test(NAME Liggghts.PairRestingOverlapAgrees
+         COMMAND ${PROJECT_SOURCE_DIR}/bench/peers/liggghts/crosscheck.sh --pairs-only ${CMAKE_BINARY_DIR}/test-scratch/liggghts)
+set_tests_properties(Liggghts.PairRestingOverlapAgrees PROPERTIES
+                     ENVIRONMENT "${COHESIM_TEST_ENV};COHESIM=$<TARGET_FILE:cohesim>")
