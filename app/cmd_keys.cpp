@@ -13,7 +13,8 @@ Command add_keys_command(CLI::App& app) {
   return [markdown] {
     for (const auto& k : case_key_table()) {
       if (*markdown)
-        std::printf("| `%s` | `%s` | %s | %s |\n", k.key.c_str(), k.default_value.c_str(), k.unit.c_str(), k.doc.c_str());
+        std::printf("| `%s` | `%s` | %s | %s |\n", k.key.c_str(), k.default_value.c_str(), k.unit.c_str(),
+                    k.doc.c_str());
       else
         std::printf("%-26s = %-22s %-8s %s\n", k.key.c_str(), k.default_value.c_str(),
                     k.unit.empty() ? "" : ("[" + k.unit + "]").c_str(), k.doc.c_str());

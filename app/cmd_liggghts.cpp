@@ -30,7 +30,8 @@ Command add_liggghts_command(CLI::App& app) {
     std::vector<CaseOverride> overrides;
     for (const auto& s : a->sets) overrides.push_back(parse_override(s));
     const Case c = load_case(a->case_file, overrides);
-    const Particles p = a->particles.empty() ? initial_particles(c) : read_particle_csv(a->particles, c.particles.density);
+    const Particles p =
+        a->particles.empty() ? initial_particles(c) : read_particle_csv(a->particles, c.particles.density);
     write_liggghts_input(c, p, a->out, a->options);
     std::printf("%s/in.liggghts\n", a->out.c_str());
     return 0;

@@ -36,8 +36,7 @@ void on_signal(int) {
 Command add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* sub = app.add_subcommand("run", "Run a case into a run directory (metrics.csv, snapshots, checkpoint)");
-  sub->add_option("case", args->case_file, "Case file (TOML); every key it leaves out takes its default")
-      ->required();
+  sub->add_option("case", args->case_file, "Case file (TOML); every key it leaves out takes its default")->required();
   sub->add_option("--set", args->sets, "Override a case key: dotted.key=value (value read as TOML)")
       ->type_name("KEY=VALUE");
   sub->add_option("--out", args->out, "Run directory (default: runs/<case name>-<UTC time>/)");

@@ -22,12 +22,13 @@ std::string num(double v) {
 void write_liggghts_input(const Case& c, const Particles& p, const std::string& dir, const LiggghtsOptions& opt) {
   const auto& ct = c.contact;
   if (ct.restitution <= 0.05)
-    throw InputError("LIGGGHTS refuses a coefficient of restitution <= 0.05 (contact.restitution = " +
-                     num(ct.restitution) + ")");
+    throw InputError(
+        "LIGGGHTS refuses a coefficient of restitution <= 0.05 (contact.restitution = " + num(ct.restitution) + ")");
   const double lx = c.domain.size[0], ly = c.domain.size[1], lz = c.domain.size[2];
   const double dt = c.time.dem_dt;
   const int64_t steps = opt.steps > 0 ? opt.steps : std::llround(c.run.duration / dt);
-  const int64_t thermo = opt.thermo_every > 0 ? opt.thermo_every : std::max<int64_t>(1, std::llround(c.output.metrics_every / dt));
+  const int64_t thermo =
+      opt.thermo_every > 0 ? opt.thermo_every : std::max<int64_t>(1, std::llround(c.output.metrics_every / dt));
   std::string cohesion;
   if (c.cohesion.model != "none") cohesion = " cohesion " + c.cohesion.model;
   const std::string rolling = ct.rolling_friction > 0 ? " rolling_friction epsd2" : "";

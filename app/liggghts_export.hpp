@@ -12,9 +12,9 @@
 namespace cohesim::app {
 
 struct LiggghtsOptions {
-  int64_t steps = 0;          // 0: the case's run.duration
-  int64_t thermo_every = 0;   // 0: one line per output.metrics_every
-  int processors_x = 0;       // 0: "*" (LIGGGHTS decides); 2 splits the domain across x, through the blob
+  int64_t steps = 0;         // 0: the case's run.duration
+  int64_t thermo_every = 0;  // 0: one line per output.metrics_every
+  int processors_x = 0;      // 0: "*" (LIGGGHTS decides); 2 splits the domain across x, through the blob
 };
 
 // Writes DIR/in.liggghts and DIR/particles.data. Throws InputError for what LIGGGHTS cannot express.

@@ -20,9 +20,9 @@ namespace {
 
 using Vec3d = std::array<double, 3>;
 using Vec3i = std::array<int64_t, 3>;
-using Accessor = std::variant<std::function<double&(Case&)>, std::function<int64_t&(Case&)>,
-                              std::function<bool&(Case&)>, std::function<std::string&(Case&)>,
-                              std::function<Vec3d&(Case&)>, std::function<Vec3i&(Case&)>>;
+using Accessor =
+    std::variant<std::function<double&(Case&)>, std::function<int64_t&(Case&)>, std::function<bool&(Case&)>,
+                 std::function<std::string&(Case&)>, std::function<Vec3d&(Case&)>, std::function<Vec3i&(Case&)>>;
 
 struct CaseKey {
   std::string key;
@@ -93,7 +93,8 @@ const std::vector<CaseKey>& keys() {
       key("time.cfd_dt", &C::time, &C::Time::cfd_dt, "s", "CFD time step; Table 1"),
       key("run.duration", &C::run, &C::Run::duration, "s", "simulated time after the release; paper: 5 s"),
       key("run.seed", &C::run, &C::Run::seed, "", "seed of the random packing"),
-      key("run.threads", &C::run, &C::Run::threads, "", "OpenMP threads; 0: all cores (at most one per 2000 particles). Results do not depend on it"),
+      key("run.threads", &C::run, &C::Run::threads, "",
+          "OpenMP threads; 0: all cores (at most one per 2000 particles). Results do not depend on it"),
       key("output.metrics_every", &C::output, &C::Output::metrics_every, "s", "interval of metrics.csv rows"),
       key("output.snapshot_every", &C::output, &C::Output::snapshot_every, "s",
           "interval of particle snapshots; 0.04 s = the camera's 25 frames/s"),
@@ -146,13 +147,20 @@ std::string where(const toml::node& node, const std::string& source) {
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -174,14 +182,20 @@ void assign(Case& c, const CaseKey& k, const toml::node& n, const std::string& o
         if constexpr (std::is_same_v<T, double>) {
           if (!read_number(n, field)) fail("a number");
         } else if constexpr (std::is_same_v<T, int64_t>) {
-          if (auto v = n.as_integer()) field = v->get();
-          else fail("an integer");
+          if (auto v = n.as_integer())
+            field = v->get();
+          else
+            fail("an integer");
         } else if constexpr (std::is_same_v<T, bool>) {
-          if (auto v = n.as_boolean()) field = v->get();
-          else fail("true or false");
+          if (auto v = n.as_boolean())
+            field = v->get();
+          else
+            fail("true or false");
         } else if constexpr (std::is_same_v<T, std::string>) {
-          if (auto v = n.as_string()) field = v->get();
-          else fail("a string");
+          if (auto v = n.as_string())
+            field = v->get();
+          else
+            fail("a string");
         } else if constexpr (std::is_same_v<T, Vec3d>) {
           const toml::array* a = n.as_array();
           if (!a || a->size() != 3) fail("an array of 3 numbers");
@@ -236,17 +250,22 @@ std::string value_text(Case& c, const CaseKey& k) {
       [&](auto& access) -> std::string {
         auto& f = access(c);
         using T = std::decay_t<decltype(f)>;
-        if constexpr (std::is_same_v<T, double>) return format_double(f);
-        else if constexpr (std::is_same_v<T, int64_t>) return std::to_string(f);
-        else if constexpr (std::is_same_v<T, bool>) return f ? "true" : "false";
+        if constexpr (std::is_same_v<T, double>)
+          return format_double(f);
+        else if constexpr (std::is_same_v<T, int64_t>)
+          return std::to_string(f);
+        else if constexpr (std::is_same_v<T, bool>)
+          return f ? "true" : "false";
         else if constexpr (std::is_same_v<T, std::string>)
           return quote(k.key == "particles.init" && c.init_from_csv() ? c.init_csv_path() : f);
         else {
           std::string s = "[";
           for (size_t a = 0; a < 3; ++a) {
             if (a) s += ", ";
-            if constexpr (std::is_same_v<T, Vec3d>) s += format_double(f[a]);
-            else s += std::to_string(f[a]);
+            if constexpr (std::is_same_v<T, Vec3d>)
+              s += format_double(f[a]);
+            else
+              s += std::to_string(f[a]);
           }
           return s + "]";
         }
@@ -282,8 +301,7 @@ std::string Case::init_csv_path() const {
 
 CaseOverride parse_override(const std::string& text) {
   auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set '" + text + "': expected dotted.key=value");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set '" + text + "': expected dotted.key=value");
   std::string key = text.substr(0, eq), value = text.substr(eq + 1);
   auto trim = [](std::string& s) {
     s.erase(0, s.find_first_not_of(" \t"));

@@ -70,7 +70,7 @@ struct Case {
   struct Run {
     double duration = 5.0;  // s of simulated time after the release
     int64_t seed = 1;
-    int64_t threads = 0;    // 0: all cores
+    int64_t threads = 0;  // 0: all cores
   } run;
 
   struct Output {

@@ -24,9 +24,7 @@ void require(bool ok, const std::string& key, double value, const std::string& w
 }
 
 void positive(const std::string& key, double v) { require(std::isfinite(v) && v > 0, key, v, "must be > 0"); }
-void non_negative(const std::string& key, double v) {
-  require(std::isfinite(v) && v >= 0, key, v, "must be >= 0");
-}
+void non_negative(const std::string& key, double v) { require(std::isfinite(v) && v >= 0, key, v, "must be >= 0"); }
 
 }  // namespace
 
@@ -43,7 +41,8 @@ void validate_case(const Case& c) {
   if (c.init_from_csv()) {
     for (const char* k : {"particles.count", "particles.diameter"})
       if (c.explicit_keys.count(k))
-        throw InputError(std::string("key '") + k + "' cannot be set with particles.init = a CSV file: the file "
+        throw InputError(std::string("key '") + k +
+                         "' cannot be set with particles.init = a CSV file: the file "
                          "defines the particles");
   } else {
     require(p.count >= 1, "particles.count", double(p.count), "need at least one particle");
@@ -68,8 +67,9 @@ void validate_case(const Case& c) {
   non_negative("cohesion.k", c.cohesion.k);
 
   if (c.fluid.enabled)
-    throw InputError("key 'fluid.enabled' = true: this build has no liquid solver yet (DEM only); "
-                     "set fluid.enabled = false and use gravity and dem.linear_drag");
+    throw InputError(
+        "key 'fluid.enabled' = true: this build has no liquid solver yet (DEM only); "
+        "set fluid.enabled = false and use gravity and dem.linear_drag");
   positive("fluid.density", c.fluid.density);
   positive("fluid.viscosity", c.fluid.viscosity);
   for (int a = 0; a < 3; ++a) {
@@ -84,10 +84,11 @@ void validate_case(const Case& c) {
   positive("run.duration", c.run.duration);
   require(c.run.seed >= 0, "run.seed", double(c.run.seed), "must be >= 0");
   require(c.run.threads >= 0, "run.threads", double(c.run.threads), "must be >= 0 (0: all cores)");
-  const std::pair<const char*, double> intervals[] = {
-      {"output.metrics_every", c.output.metrics_every},       {"output.snapshot_every", c.output.snapshot_every},
-      {"output.slice_every", c.output.slice_every},           {"output.field_every", c.output.field_every},
-      {"output.checkpoint_every", c.output.checkpoint_every}};
+  const std::pair<const char*, double> intervals[] = {{"output.metrics_every", c.output.metrics_every},
+                                                      {"output.snapshot_every", c.output.snapshot_every},
+                                                      {"output.slice_every", c.output.slice_every},
+                                                      {"output.field_every", c.output.field_every},
+                                                      {"output.checkpoint_every", c.output.checkpoint_every}};
   for (auto [k, v] : intervals) {
     positive(k, v);
     require(v >= c.time.dem_dt * (1 - 1e-12), k, v, "must be at least one DEM step (time.dem_dt)");

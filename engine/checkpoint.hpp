@@ -13,9 +13,9 @@ namespace cohesim {
 // What the run loop carries from one output to the next.
 struct RunLoopState {
   bool has_last_metrics = false;
-  MetricsRow last_metrics;       // the front velocity is a difference with this row
-  double wall_seconds = 0.0;     // of all segments so far
-  int64_t steps_timed = 0;       // steps those seconds covered
+  MetricsRow last_metrics;    // the front velocity is a difference with this row
+  double wall_seconds = 0.0;  // of all segments so far
+  int64_t steps_timed = 0;    // steps those seconds covered
 };
 
 void save_checkpoint(const std::string& path, const Case& c, const DemSolver& dem, const RunLoopState& state);

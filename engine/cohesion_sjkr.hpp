@@ -13,7 +13,9 @@ struct CohesionSjkr {
   static double pair_area(double r, double ri, double rj, double /*delta*/, double /*r_eff*/) {
     return -0.25 * std::numbers::pi * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
   }
-  static double wall_area(double ri, double dist, double /*delta*/) { return std::numbers::pi * (ri * ri - dist * dist); }
+  static double wall_area(double ri, double dist, double /*delta*/) {
+    return std::numbers::pi * (ri * ri - dist * dist);
+  }
 };
 
 }  // namespace cohesim

@@ -33,8 +33,8 @@ struct ContactBatch {
   void resize(size_t n) {
     for (auto* v : {&slot, &owner}) v->resize(n);
     was.resize(n);
-    for (auto* v : {&dx, &dy, &dz, &dvx, &dvy, &dvz, &wix, &wiy, &wiz, &wjx, &wjy, &wjz, &ri, &rj, &mi, &mj, &sx, &sy,
-                    &sz, &qx, &qy, &qz, &fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
+    for (auto* v : {&dx, &dy, &dz, &dvx, &dvy, &dvz, &wix, &wiy, &wiz, &wjx, &wjy, &wjz, &ri,  &rj,  &mi, &mj,
+                    &sx, &sy, &sz, &qx,  &qy,  &qz,  &fx,  &fy,  &fz,  &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
       v->resize(n);
   }
 };
@@ -47,17 +47,17 @@ void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
   const double k = law.cohesion_k, mu = law.friction, mu_r = law.rolling_friction;
   const size_t n = b.count;
   // Raw pointers, so the compiler knows the stores below do not move the arrays.
-  const double *__restrict dx = b.dx.data(), *__restrict dy = b.dy.data(), *__restrict dz = b.dz.data();
-  const double *__restrict dvx = b.dvx.data(), *__restrict dvy = b.dvy.data(), *__restrict dvz = b.dvz.data();
-  const double *__restrict wix = b.wix.data(), *__restrict wiy = b.wiy.data(), *__restrict wiz = b.wiz.data();
-  const double *__restrict wjx = b.wjx.data(), *__restrict wjy = b.wjy.data(), *__restrict wjz = b.wjz.data();
-  const double *__restrict rip = b.ri.data(), *__restrict rjp = b.rj.data();
-  const double *__restrict mip = b.mi.data(), *__restrict mjp = b.mj.data();
-  double *__restrict sx = b.sx.data(), *__restrict sy = b.sy.data(), *__restrict sz = b.sz.data();
-  double *__restrict qx = b.qx.data(), *__restrict qy = b.qy.data(), *__restrict qz = b.qz.data();
-  double *__restrict fx = b.fx.data(), *__restrict fy = b.fy.data(), *__restrict fz = b.fz.data();
-  double *__restrict tix = b.tix.data(), *__restrict tiy = b.tiy.data(), *__restrict tiz = b.tiz.data();
-  double *__restrict tjx = b.tjx.data(), *__restrict tjy = b.tjy.data(), *__restrict tjz = b.tjz.data();
+  const double* __restrict dx = b.dx.data(), * __restrict dy = b.dy.data(), * __restrict dz = b.dz.data();
+  const double* __restrict dvx = b.dvx.data(), * __restrict dvy = b.dvy.data(), * __restrict dvz = b.dvz.data();
+  const double* __restrict wix = b.wix.data(), * __restrict wiy = b.wiy.data(), * __restrict wiz = b.wiz.data();
+  const double* __restrict wjx = b.wjx.data(), * __restrict wjy = b.wjy.data(), * __restrict wjz = b.wjz.data();
+  const double* __restrict rip = b.ri.data(), * __restrict rjp = b.rj.data();
+  const double* __restrict mip = b.mi.data(), * __restrict mjp = b.mj.data();
+  double* __restrict sx = b.sx.data(), * __restrict sy = b.sy.data(), * __restrict sz = b.sz.data();
+  double* __restrict qx = b.qx.data(), * __restrict qy = b.qy.data(), * __restrict qz = b.qz.data();
+  double* __restrict fx = b.fx.data(), * __restrict fy = b.fy.data(), * __restrict fz = b.fz.data();
+  double* __restrict tix = b.tix.data(), * __restrict tiy = b.tiy.data(), * __restrict tiz = b.tiz.data();
+  double* __restrict tjx = b.tjx.data(), * __restrict tjy = b.tjy.data(), * __restrict tjz = b.tjz.data();
 #pragma GCC ivdep
   for (size_t c = 0; c < n; ++c) {
     const Vec3 d{dx[c], dy[c], dz[c]};

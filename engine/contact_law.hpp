@@ -16,7 +16,7 @@ struct ContactLaw {
   double friction = 0.0;          // μ
   double rolling_friction = 0.0;  // μ_r (EPSD2); 0: rolling resistance off
   CohesionModel cohesion = CohesionModel::none;
-  double cohesion_k = 0.0;        // J/m³
+  double cohesion_k = 0.0;  // J/m³
   bool wall_cohesion = false;
 
   // γ_n = −2√(5/6) β √(S_n m*) with S_n = 2Y*√(R*δ); γ_t uses S_t = 8G*√(R*δ) = S_n · 4G*/Y*.

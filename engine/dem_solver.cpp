@@ -145,8 +145,10 @@ void DemSolver::pair_forces(bool update_history) {
         b.qx[c] = q.x, b.qy[c] = q.y, b.qz[c] = q.z;
       }
     }
-    if (update_history) resolve_contacts<Cohesion, Rolling, true>(law, b, dt);
-    else resolve_contacts<Cohesion, Rolling, false>(law, b, dt);
+    if (update_history)
+      resolve_contacts<Cohesion, Rolling, true>(law, b, dt);
+    else
+      resolve_contacts<Cohesion, Rolling, false>(law, b, dt);
 
     Vec3 fi[kBlock] = {}, ti[kBlock] = {};
     for (size_t c = 0; c < count; ++c) {
@@ -179,8 +181,8 @@ void DemSolver::wall_forces(size_t begin, size_t end) {
     for (uint32_t c = wall_offset_[i]; c < wall_offset_[i + 1]; ++c) {
       const uint32_t wall = wall_candidate_[c];
       const size_t h_index = i * nw + wall;
-      const WallGap gap = std::visit([&](const auto& shape) { return wall_gap(shape, p.position[i]); },
-                                     settings_.walls[wall].shape);
+      const WallGap gap =
+          std::visit([&](const auto& shape) { return wall_gap(shape, p.position[i]); }, settings_.walls[wall].shape);
       if (gap.distance >= ri) {
         wall_shear_[h_index] = {};
         if constexpr (Rolling) wall_rolling_[h_index] = {};
@@ -201,7 +203,8 @@ void DemSolver::wall_forces(size_t begin, size_t end) {
       if constexpr (Rolling) {
         // LIGGGHTS passes the wall contact the angular velocity scaled by c_i / r.
         const Vec3 w_rel = p.angular_velocity[i] * (cr / gap.distance);
-        tor -= rolling_epsd2<UpdateHistory>(wall_rolling_[h_index], w_rel, en, h.kt, ri, h.fn, law.rolling_friction, dt);
+        tor -=
+            rolling_epsd2<UpdateHistory>(wall_rolling_[h_index], w_rel, en, h.kt, ri, h.fn, law.rolling_friction, dt);
       }
       p.force[i] += en * (h.fn + f_coh) + ft;
       p.torque[i] += tor;
@@ -251,13 +254,18 @@ void DemSolver::pair_forces_dispatch(bool update) {
 void DemSolver::wall_forces_dispatch(size_t b, size_t e, bool update) {
   const bool rolling = settings_.contact.rolling();
   auto run = [&]<class Cohesion>() {
-    if (rolling) update ? wall_forces<Cohesion, true, true>(b, e) : wall_forces<Cohesion, true, false>(b, e);
-    else update ? wall_forces<Cohesion, false, true>(b, e) : wall_forces<Cohesion, false, false>(b, e);
+    if (rolling)
+      update ? wall_forces<Cohesion, true, true>(b, e) : wall_forces<Cohesion, true, false>(b, e);
+    else
+      update ? wall_forces<Cohesion, false, true>(b, e) : wall_forces<Cohesion, false, false>(b, e);
   };
   switch (settings_.contact.cohesion) {
-    case CohesionModel::none: return run.template operator()<CohesionNone>();
-    case CohesionModel::sjkr: return run.template operator()<CohesionSjkr>();
-    case CohesionModel::sjkr2: return run.template operator()<CohesionSjkr2>();
+    case CohesionModel::none:
+      return run.template operator()<CohesionNone>();
+    case CohesionModel::sjkr:
+      return run.template operator()<CohesionSjkr>();
+    case CohesionModel::sjkr2:
+      return run.template operator()<CohesionSjkr2>();
   }
 }
 
@@ -370,8 +378,10 @@ ContactStats DemSolver::contact_stats() const {
       if (delta <= 0.0) continue;
       const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
       double area = 0.0;
-      if (law.cohesion == CohesionModel::sjkr) area = CohesionSjkr::pair_area(r, p.radius[i], p.radius[j], delta, r_eff);
-      if (law.cohesion == CohesionModel::sjkr2) area = CohesionSjkr2::pair_area(r, p.radius[i], p.radius[j], delta, r_eff);
+      if (law.cohesion == CohesionModel::sjkr)
+        area = CohesionSjkr::pair_area(r, p.radius[i], p.radius[j], delta, r_eff);
+      if (law.cohesion == CohesionModel::sjkr2)
+        area = CohesionSjkr2::pair_area(r, p.radius[i], p.radius[j], delta, r_eff);
       ++st.contacts;
       sum_delta += delta;
       sum_coh += law.cohesion_k * area;

@@ -33,17 +33,17 @@ class BinaryWriter;
 struct DemSettings {
   ContactLaw contact;
   std::vector<Wall> walls;
-  double dt = 5e-6;              // s
-  double neighbor_skin = 1e-4;   // m
-  int threads = 0;               // 0: all cores
+  double dt = 5e-6;             // s
+  double neighbor_skin = 1e-4;  // m
+  int threads = 0;              // 0: all cores
 };
 
 // Pair-contact statistics of the current state (walls excluded).
 struct ContactStats {
-  size_t contacts = 0;             // touching pairs
-  double coordination = 0.0;       // contacts per particle, each contact counted for both
-  double mean_overlap = 0.0;       // m
-  double max_overlap = 0.0;        // m
+  size_t contacts = 0;               // touching pairs
+  double coordination = 0.0;         // contacts per particle, each contact counted for both
+  double mean_overlap = 0.0;         // m
+  double max_overlap = 0.0;          // m
   double mean_cohesive_force = 0.0;  // N, k·A of the cohesion model
 };
 
@@ -80,7 +80,7 @@ class DemSolver {
   static DemSolver load(BinaryReader& in, DemSettings settings, std::vector<std::unique_ptr<ForceModel>> forces);
 
  private:
-  void rebuild_neighbors(bool rolling);  // team call
+  void rebuild_neighbors(bool rolling);      // team call
   void compute_forces(bool update_history);  // team call
   template <class Cohesion, bool Rolling>
   void pair_forces(bool update_history);

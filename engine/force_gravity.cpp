@@ -9,8 +9,7 @@ class Gravity final : public ForceModel {
  public:
   explicit Gravity(const Vec3& g) : g_(g) {}
   std::string name() const override { return "gravity"; }
-  void add(const Particles& p, size_t begin, size_t end, std::vector<Vec3>& force,
-           std::vector<Vec3>&) const override {
+  void add(const Particles& p, size_t begin, size_t end, std::vector<Vec3>& force, std::vector<Vec3>&) const override {
     for (size_t i = begin; i < end; ++i) force[i] += g_ * p.mass[i];
   }
 

@@ -12,8 +12,7 @@ class LinearDrag final : public ForceModel {
   explicit LinearDrag(double c) : c_(c) {}
   std::string name() const override { return "linear_drag"; }
   bool fluid() const override { return true; }
-  void add(const Particles& p, size_t begin, size_t end, std::vector<Vec3>& force,
-           std::vector<Vec3>&) const override {
+  void add(const Particles& p, size_t begin, size_t end, std::vector<Vec3>& force, std::vector<Vec3>&) const override {
     for (size_t i = begin; i < end; ++i) force[i] -= p.velocity[i] * c_;
   }
 

@@ -94,8 +94,10 @@ std::string metrics_csv_line(const MetricsRow& row) {
   std::string line;
   char buf[32];
   for (const auto& [name, value] : metrics_columns(row)) {
-    if (name == "step" || name == "contacts") std::snprintf(buf, sizeof buf, "%lld", (long long)value);
-    else std::snprintf(buf, sizeof buf, "%.10g", value);
+    if (name == "step" || name == "contacts")
+      std::snprintf(buf, sizeof buf, "%lld", (long long)value);
+    else
+      std::snprintf(buf, sizeof buf, "%.10g", value);
     if (!line.empty()) line += ',';
     line += buf;
   }

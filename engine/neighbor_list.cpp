@@ -188,8 +188,8 @@ void NeighborList::load(BinaryReader& in, size_t n) {
   in.array(touching);
   in.array(reference_position_);
   if (offset.size() != n + 1 || offset.back() != partner.size() || shear.size() != partner.size() ||
-      touching.size() != partner.size() ||
-      (!rolling.empty() && rolling.size() != partner.size()) || reference_position_.size() != n)
+      touching.size() != partner.size() || (!rolling.empty() && rolling.size() != partner.size()) ||
+      reference_position_.size() != n)
     throw InputError("checkpoint: neighbour list does not match the particles");
   for (uint32_t j : partner)
     if (j >= n) throw InputError("checkpoint: neighbour list does not match the particles");

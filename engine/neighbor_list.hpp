@@ -47,8 +47,8 @@ class NeighborList {
 
   // CSR half list and per-slot data.
   std::vector<uint32_t> offset, partner;
-  std::vector<Vec3> shear;    // m, tangential spring elongation ξ of the pair (i, j)
-  std::vector<Vec3> rolling;  // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
+  std::vector<Vec3> shear;        // m, tangential spring elongation ξ of the pair (i, j)
+  std::vector<Vec3> rolling;      // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
   std::vector<uint8_t> touching;  // the pair touched at the last evaluation; histories count only then
   std::vector<Vec3> partner_force, partner_torque;  // on j, from the last force evaluation
   std::vector<uint32_t> reverse_offset, reverse_slot;
@@ -60,14 +60,14 @@ class NeighborList {
     int64_t nx = 1, ny = 1, nz = 1;
     int64_t cell_of(const Vec3& x) const;
   };
-  void make_grid(const Particles& p);  // single thread
+  void make_grid(const Particles& p);         // single thread
   void index_reverse(size_t particle_count);  // single thread
 
   double skin_;
   size_t builds_ = 0;
   CellGrid grid_;
-  std::vector<int64_t> cell_;          // cell of each particle
-  std::vector<uint32_t> cell_start_;   // first particle of each cell after sorting (size cells + 1)
+  std::vector<int64_t> cell_;         // cell of each particle
+  std::vector<uint32_t> cell_start_;  // first particle of each cell after sorting (size cells + 1)
   std::vector<uint32_t> order_;
   std::vector<Vec3> reference_position_;
   std::vector<uint32_t> old_offset_, old_partner_;  // the previous list, in the previous storage order

@@ -27,10 +27,10 @@ constexpr const char* kPackingVersion = "packing-v1";
 constexpr double kInsertionFraction = 0.30;  // solid fraction of the random insertion
 constexpr double kPrepFriction = 0.05;
 constexpr double kPrepRestitution = 0.3;
-constexpr double kPrepGravity = 9.81;        // m/s²
-constexpr double kPrepRelaxationTime = 0.01; // s, m/c of the damping drag
-constexpr double kLidSpeed = 0.05;           // m/s
-constexpr double kRayleighFraction = 0.15;   // time step of the preparation, of the Rayleigh time
+constexpr double kPrepGravity = 9.81;         // m/s²
+constexpr double kPrepRelaxationTime = 0.01;  // s, m/c of the damping drag
+constexpr double kLidSpeed = 0.05;            // m/s
+constexpr double kRayleighFraction = 0.15;    // time step of the preparation, of the Rayleigh time
 
 double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
@@ -88,7 +88,8 @@ std::string cache_key_text(const BlobSpec& s) {
   k.precision(17);
   k << kPackingVersion << " count=" << s.count << " diameter=" << s.diameter << " density=" << s.density
     << " center=" << s.center_x << "," << s.center_y << " bottom=" << s.bottom_z << " cylinder=" << s.cylinder_diameter
-    << "x" << s.cylinder_height << " gravity=" << s.settle_gravity << " youngs=" << s.youngs_modulus << " poisson=" << s.poisson << " seed=" << s.seed;
+    << "x" << s.cylinder_height << " gravity=" << s.settle_gravity << " youngs=" << s.youngs_modulus
+    << " poisson=" << s.poisson << " seed=" << s.seed;
   return k.str();
 }
 
@@ -138,7 +139,8 @@ Particles pack(const BlobSpec& s) {
   std::mt19937_64 rng(s.seed);
   const double r = 0.5 * s.diameter, rc = 0.5 * s.cylinder_diameter;
   const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  const double insert_height = double(s.count) * vp / (kInsertionFraction * std::numbers::pi * rc * rc) + 2.0 * s.diameter;
+  const double insert_height =
+      double(s.count) * vp / (kInsertionFraction * std::numbers::pi * rc * rc) + 2.0 * s.diameter;
   Particles p;
   for (const Vec3& x : insert_random(s, insert_height, rng)) p.add(x, r, s.density);
   const double mass = p.mass[0];
@@ -161,8 +163,8 @@ Particles pack(const BlobSpec& s) {
     if (!std::getenv("COHESIM_DEBUG_PACKING")) return;
     const ContactStats st = dem.contact_stats();
     std::fprintf(stderr, "[packing] %s: step %lld top %.5g vmax %.3g coord %.2f maxov %.3g meanov %.3g\n", what,
-                 (long long)dem.step(), bed_top(dem.particles()) - s.bottom_z, max_speed(dem.particles()), st.coordination,
-                 st.max_overlap, st.mean_overlap);
+                 (long long)dem.step(), bed_top(dem.particles()) - s.bottom_z, max_speed(dem.particles()),
+                 st.coordination, st.max_overlap, st.mean_overlap);
   };
   dbg("settled");
   // 3. Lower a lid to the cylinder's top.

@@ -21,15 +21,15 @@ namespace cohesim {
 
 struct BlobSpec {
   int64_t count = 6000;
-  double diameter = 530e-6;     // m
-  double density = 853.0;       // kg/m³
-  double center_x = 0.03, center_y = 0.03;  // m
-  double bottom_z = 0.185;      // m, the cylinder's floor
+  double diameter = 530e-6;                                 // m
+  double density = 853.0;                                   // kg/m³
+  double center_x = 0.03, center_y = 0.03;                  // m
+  double bottom_z = 0.185;                                  // m, the cylinder's floor
   double cylinder_diameter = 0.01, cylinder_height = 0.01;  // m
   double youngs_modulus = 1e6, poisson = 0.3;
   double settle_gravity = 9.81;  // m/s², the weight the blob rests under before the release (buoyant in a liquid)
   uint64_t seed = 1;
-  int threads = 0;              // does not change the result
+  int threads = 0;  // does not change the result
 };
 
 struct PackingReport {

@@ -37,7 +37,8 @@ double parse_number(const std::string& text, const std::string& where) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) throw InputError(where + ": '" + text + "' is not a number");
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw InputError(where + ": '" + text + "' is not a number");
   return v;
 }
 
@@ -74,8 +75,8 @@ Particles read_particle_csv(const std::string& path, double default_density) {
     const Vec3 x{parse_number(fields[column["x_m"]], where), parse_number(fields[column["y_m"]], where),
                  parse_number(fields[column["z_m"]], where)};
     const double r = parse_number(fields[column["radius_m"]], where);
-    const double rho = column.count("density_kg_m3") ? parse_number(fields[column["density_kg_m3"]], where)
-                                                      : default_density;
+    const double rho =
+        column.count("density_kg_m3") ? parse_number(fields[column["density_kg_m3"]], where) : default_density;
     check_particle(x, r, rho, where);
     p.add(x, r, rho);
   }
@@ -131,12 +132,12 @@ Particles read_liggghts_dump(const std::string& path, double default_density) {
     auto it = std::find(columns.begin(), columns.end(), name);
     return it == columns.end() ? -1 : long(it - columns.begin());
   };
-  const long cx = col("x"), cy = col("y"), cz = col("z"), cr = col("radius"), cid = col("id"),
-             crho = col("density");
+  const long cx = col("x"), cy = col("y"), cz = col("z"), cr = col("radius"), cid = col("id"), crho = col("density");
   if (cx < 0 || cy < 0 || cz < 0 || cr < 0)
     throw InputError(path + ": the dump needs columns x y z radius (dump custom ... id x y z radius)");
   if (last.empty()) throw InputError(path + ": no atoms in the dump");
-  if (cid >= 0) std::stable_sort(last.begin(), last.end(), [&](auto& a, auto& b) { return a[size_t(cid)] < b[size_t(cid)]; });
+  if (cid >= 0)
+    std::stable_sort(last.begin(), last.end(), [&](auto& a, auto& b) { return a[size_t(cid)] < b[size_t(cid)]; });
   Particles p;
   for (const auto& row : last) {
     const double rho = crho >= 0 ? row[size_t(crho)] : default_density;

@@ -47,7 +47,9 @@ std::string hex(uint64_t v) {
   return buf;
 }
 
-bool is_empty_dir(const fs::path& p) { return fs::is_directory(p) && fs::directory_iterator(p) == fs::directory_iterator(); }
+bool is_empty_dir(const fs::path& p) {
+  return fs::is_directory(p) && fs::directory_iterator(p) == fs::directory_iterator();
+}
 
 // Refuses a directory the mode may not use; changes nothing.
 void check_directory(const fs::path& dir, DirectoryMode mode) {
@@ -62,7 +64,8 @@ void check_directory(const fs::path& dir, DirectoryMode mode) {
       break;
     case DirectoryMode::replace:
       if (occupied && !fs::exists(dir / "case.toml"))
-        throw InputError("--force: '" + dir.string() + "' is not a cohesim run directory (no case.toml); "
+        throw InputError("--force: '" + dir.string() +
+                         "' is not a cohesim run directory (no case.toml); "
                          "refusing to delete it");
       break;
     case DirectoryMode::resume:
@@ -183,9 +186,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
                    (long long)c.particles.count, c.particles.blob_diameter, c.particles.blob_height);
     Particles initial = initial_particles(c, &rep);
     if (!c.init_from_csv()) {
-      packing_json = {{"solid_fraction", rep.solid_fraction},   {"bed_height_m", rep.bed_height},
-                      {"max_overlap_m", rep.max_overlap},         {"coordination", rep.mean_coordination},
-                      {"from_cache", rep.from_cache},             {"cache_file", rep.cache_file},
+      packing_json = {{"solid_fraction", rep.solid_fraction}, {"bed_height_m", rep.bed_height},
+                      {"max_overlap_m", rep.max_overlap},     {"coordination", rep.mean_coordination},
+                      {"from_cache", rep.from_cache},         {"cache_file", rep.cache_file},
                       {"wall_time_s", rep.wall_seconds}};
       if (options.progress)
         std::fprintf(stderr, "blob %s: solid fraction %.4f, bed height %.4g m, coordination %.2f (%.1f s)\n",
@@ -223,7 +226,8 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
 
   auto outputs_at = [&](int64_t step) {
     if (step % metrics_every == 0) {
-      const MetricsRow row = measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr);
+      const MetricsRow row =
+          measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr);
       metrics << metrics_csv_line(row) << std::flush;
       state.last_metrics = row;
       state.has_last_metrics = true;

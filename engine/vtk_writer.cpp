@@ -77,8 +77,7 @@ void write_particles_vtu(const std::string& path, const DemSolver& dem) {
       make_array("contacts", "Float64", 1, pick(contacts, by_id)),
   };
   const std::vector<Array> cells = {make_array("connectivity", "Int64", 1, connectivity),
-                                    make_array("offsets", "Int64", 1, offsets),
-                                    make_array("types", "UInt8", 1, types)};
+                                    make_array("offsets", "Int64", 1, offsets), make_array("types", "UInt8", 1, types)};
 
   std::ostringstream xml;
   std::string appended;

@@ -16,7 +16,7 @@ struct PlaneWall {
   Vec3 normal;  // unit normal, pointing into the side where particles live
 };
 
-struct CylinderWall {  // axis parallel to z; particles live inside
+struct CylinderWall {                     // axis parallel to z; particles live inside
   double center_x = 0.0, center_y = 0.0;  // m
   double radius = 0.0;                    // m
 };

@@ -13,6 +13,7 @@ add_executable(engine_tests
   engine/test_determinism.cpp
   engine/test_packing.cpp
   engine/test_outputs.cpp
+  engine/test_particle_files.cpp
 )
 target_link_libraries(engine_tests PRIVATE cohesim_engine GTest::gtest_main)
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -20,6 +21,7 @@ gtest_discover_tests(engine_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" D
 
 add_executable(app_tests app/test_cli.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_engine GTest::gtest_main)
+target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
                                              COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_tests cohesim)

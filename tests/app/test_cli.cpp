@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/file_util.hpp"
+#include "fixtures/small_blob.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,15 +49,7 @@ struct Scratch {
   }
 };
 
-// A small, quick case: 300 particles in a 4 mm blob, DEM only.
-const char* kSmallCase = R"(
-gravity = [0.0, 0.0, -1.761]
-[particles]
-count = 300
-blob_diameter = 0.004
-blob_height = 0.004
-[dem]
-linear_drag = 6.04e-6
+const std::string kSmallCase = std::string(cohesim::test::kSmallBlobToml) + R"(
 [output]
 metrics_every = 0.002
 snapshot_every = 0.004
@@ -133,8 +126,7 @@ TEST(Cli, ExistingResultsAreNeverOverwritten) {
   EXPECT_EQ(run_cli("run " + c + " --set run.duration=0.002 --quiet --force --out " + run.string()).status, 0);
   EXPECT_NE(cohesim::read_file((run / "metrics.csv").string()), metrics);
   // --resume needs a checkpoint.
-  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "nothing").string()),
-                        "holds no checkpoint");
+  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "nothing").string()), "holds no checkpoint");
 }
 
 TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {

@@ -12,8 +12,8 @@ namespace cohesim::test {
 // The paper's 85 °C particle.
 constexpr double kRadius = 265e-6, kDensity = 853.0, kYoungs = 1e6, kPoisson = 0.3;
 
-inline ContactLaw law(double restitution, double friction, CohesionModel cohesion = CohesionModel::none,
-                      double k = 0.0, double rolling = 0.0) {
+inline ContactLaw law(double restitution, double friction, CohesionModel cohesion = CohesionModel::none, double k = 0.0,
+                      double rolling = 0.0) {
   return ContactLaw::from_material(kYoungs, kPoisson, restitution, friction, rolling, cohesion, k, false);
 }
 

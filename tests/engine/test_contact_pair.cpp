@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/dem_solver.hpp"
 #include "engine/dem_fixture.hpp"
+#include "engine/dem_solver.hpp"
 
 using namespace cohesim;
 using namespace cohesim::test;
@@ -83,8 +83,8 @@ TEST(HeadOnImpact, NearlyElasticContactTimeIsHertzian) {
 
 TEST(CohesivePair, Sjkr2RestsAtTheAnalyticOverlap) {
   // (4/3)Y*√R* δ^1.5 = 4πkR*δ  ⇒  δ = 9π²k²R*/Y*²
-  const double liggghts_overlap[] = {6.2376e-7, 9.7463e-7, 1.4035e-6};   // LIGGGHTS 3.8.0, PHYSICS.md
-  const double liggghts_force[] = {4.154e-6, 8.114e-6, 14.02e-6};         // N
+  const double liggghts_overlap[] = {6.2376e-7, 9.7463e-7, 1.4035e-6};  // LIGGGHTS 3.8.0, PHYSICS.md
+  const double liggghts_force[] = {4.154e-6, 8.114e-6, 14.02e-6};       // N
   int n = 0;
   for (double k : {4000.0, 5000.0, 6000.0}) {
     const double delta = resting_overlap(CohesionModel::sjkr2, k);

@@ -1,6 +1,5 @@
 // The same state on 1 and 2 threads, bit for bit: pair forces are summed per particle in a fixed order.
 #include <gtest/gtest.h>
-
 #include <omp.h>
 
 #include <random>

@@ -22,7 +22,8 @@ double elastic_energy(const DemSolver& dem, const std::vector<Wall>& walls, doub
       const double delta = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
       if (delta <= 0) continue;
       const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      e += 8.0 / 15.0 * y_eff * std::sqrt(r_eff) * std::pow(delta, 2.5) - 2.0 * M_PI * k_cohesion * r_eff * delta * delta;
+      e += 8.0 / 15.0 * y_eff * std::sqrt(r_eff) * std::pow(delta, 2.5) -
+           2.0 * M_PI * k_cohesion * r_eff * delta * delta;
     }
     for (const Wall& w : walls) {
       const WallGap g = wall_gap(std::get<PlaneWall>(w.shape), p.position[i]);

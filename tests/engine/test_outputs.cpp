@@ -13,24 +13,19 @@
 #include "engine/run.hpp"
 #include "engine/simulation.hpp"
 #include "engine/vtk_writer.hpp"
+#include "fixtures/small_blob.hpp"
 
 using namespace cohesim;
 namespace fs = std::filesystem;
 
 namespace {
 
-// A small blob (400 particles in a 4 mm cylinder) falling under reduced gravity with a linear drag.
+// The shared small blob, with frequent outputs.
 Case small_case(double duration) {
-  return case_from_toml_text(R"(
-gravity = [0.0, 0.0, -1.761]
-[particles]
-count = 300
-blob_diameter = 0.004
-blob_height = 0.004
-[dem]
-linear_drag = 6.04e-6
+  return case_from_toml_text(std::string(test::kSmallBlobToml) + R"(
 [run]
-duration = )" + std::to_string(duration) + R"(
+duration = )" + std::to_string(duration) +
+                                 R"(
 threads = 2
 [output]
 metrics_every = 0.002
