@@ -23,17 +23,19 @@ Array make_array(std::string name, const char* type, int components, const std::
   return a;
 }
 
-std::vector<double> flatten(const std::vector<Vec3>& v, const std::vector<size_t>& order) {
-  std::vector<double> out;
+template <class T = double>
+std::vector<T> flatten(const std::vector<Vec3>& v, const std::vector<size_t>& order) {
+  std::vector<T> out;
   out.reserve(3 * order.size());
-  for (size_t i : order) out.insert(out.end(), {v[i].x, v[i].y, v[i].z});
+  for (size_t i : order) out.insert(out.end(), {T(v[i].x), T(v[i].y), T(v[i].z)});
   return out;
 }
 
-std::vector<double> pick(const std::vector<double>& v, const std::vector<size_t>& order, double scale = 1.0) {
-  std::vector<double> out;
+template <class T = double>
+std::vector<T> pick(const std::vector<double>& v, const std::vector<size_t>& order, double scale = 1.0) {
+  std::vector<T> out;
   out.reserve(order.size());
-  for (size_t i : order) out.push_back(v[i] * scale);
+  for (size_t i : order) out.push_back(T(v[i] * scale));
   return out;
 }
 
@@ -57,24 +59,26 @@ void write_particles_vtu(const std::string& path, const DemSolver& dem) {
         if (dot(d, d) < touch * touch) contacts[i] += 1.0, contacts[j] += 1.0;
       }
 
-  std::vector<int64_t> ids(n), connectivity(n), offsets(n);
+  std::vector<int32_t> ids(n);
+  std::vector<int64_t> connectivity(n), offsets(n);
   std::vector<uint8_t> types(n, 1);  // VTK_VERTEX
   for (size_t k = 0; k < n; ++k) {
-    ids[k] = p.id[by_id[k]];
+    ids[k] = int32_t(p.id[by_id[k]]);
     connectivity[k] = int64_t(k);
     offsets[k] = int64_t(k + 1);
   }
+  // Positions and radii exactly (Float64); the rest, for viewing, in Float32.
   const Array points = make_array("Points", "Float64", 3, flatten(p.position, by_id));
   const std::vector<Array> point_data = {
-      make_array("id", "Int64", 1, ids),
+      make_array("id", "Int32", 1, ids),
       make_array("radius", "Float64", 1, pick(p.radius, by_id)),
-      make_array("diameter", "Float64", 1, pick(p.radius, by_id, 2.0)),
-      make_array("density", "Float64", 1, pick(p.density, by_id)),
-      make_array("velocity", "Float64", 3, flatten(p.velocity, by_id)),
-      make_array("angular_velocity", "Float64", 3, flatten(p.angular_velocity, by_id)),
-      make_array("force", "Float64", 3, flatten(p.force, by_id)),
-      make_array("fluid_force", "Float64", 3, flatten(p.fluid_force, by_id)),
-      make_array("contacts", "Float64", 1, pick(contacts, by_id)),
+      make_array("diameter", "Float32", 1, pick<float>(p.radius, by_id, 2.0)),
+      make_array("density", "Float32", 1, pick<float>(p.density, by_id)),
+      make_array("velocity", "Float32", 3, flatten<float>(p.velocity, by_id)),
+      make_array("angular_velocity", "Float32", 3, flatten<float>(p.angular_velocity, by_id)),
+      make_array("force", "Float32", 3, flatten<float>(p.force, by_id)),
+      make_array("fluid_force", "Float32", 3, flatten<float>(p.fluid_force, by_id)),
+      make_array("contacts", "Float32", 1, pick<float>(contacts, by_id)),
   };
   const std::vector<Array> cells = {make_array("connectivity", "Int64", 1, connectivity),
                                     make_array("offsets", "Int64", 1, offsets), make_array("types", "UInt8", 1, types)};
@@ -161,6 +165,14 @@ VtuData read_particles_vtu(const std::string& path) {
     if (type == "Float64") {
       values.resize(bytes / 8);
       std::memcpy(values.data(), base + offset + 8, bytes);
+    } else if (type == "Float32") {
+      std::vector<float> floats(bytes / 4);
+      std::memcpy(floats.data(), base + offset + 8, bytes);
+      values.assign(floats.begin(), floats.end());
+    } else if (type == "Int32") {
+      std::vector<int32_t> ints(bytes / 4);
+      std::memcpy(ints.data(), base + offset + 8, bytes);
+      values.assign(ints.begin(), ints.end());
     } else if (type == "Int64") {
       std::vector<int64_t> ints(bytes / 8);
       std::memcpy(ints.data(), base + offset + 8, bytes);

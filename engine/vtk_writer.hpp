@@ -1,5 +1,6 @@
 // ParaView files: particle snapshots as VTK XML unstructured grids (.vtu, one vertex cell per particle,
-// raw appended binary data, points in particle-id order) and the .pvd collection that lists them in time.
+// raw appended binary data, points in particle-id order; positions and radii in Float64, the other arrays
+// in Float32) and the .pvd collection that lists them in time.
 #pragma once
 
 #include <string>
@@ -17,7 +18,8 @@ void write_particles_vtu(const std::string& path, const DemSolver& dem);
 // A .pvd collection: (time, file relative to the .pvd) entries. Atomic.
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
 
-// Reads back a .vtu written by write_particles_vtu: every Float64 point-data array by name, and the points.
+// Reads back a .vtu written by write_particles_vtu: every numeric point-data array by name (as doubles),
+// and the points. Positions and radii are exact (Float64); velocities and forces are Float32.
 struct VtuData {
   std::vector<Vec3> points;
   std::vector<std::pair<std::string, std::vector<double>>> arrays;  // flattened components

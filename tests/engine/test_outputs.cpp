@@ -69,7 +69,7 @@ TEST(Snapshots, VtuReadsBackExactly) {
     const size_t k = p.id[i];
     EXPECT_EQ((*ids)[k], double(p.id[i]));
     EXPECT_EQ(data.points[k], p.position[i]);
-    EXPECT_EQ((*vel)[3 * k + 2], p.velocity[i].z);
+    EXPECT_EQ((*vel)[3 * k + 2], double(float(p.velocity[i].z)));  // Float32 for viewing
     EXPECT_EQ((*radius)[k], p.radius[i]);
   }
   fs::remove_all(dir);
