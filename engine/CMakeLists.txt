@@ -7,11 +7,13 @@ add_library(cohesim_engine STATIC
   file_util.cpp
   force_gravity.cpp
   force_linear_drag.cpp
+  fluid_solver.cpp
   force_models.cpp
   metrics.cpp
   neighbor_list.cpp
   packing.cpp
   particle_csv.cpp
+  pressure_solver.cpp
   run.cpp
   simulation.cpp
   vtk_writer.cpp

@@ -9,6 +9,7 @@ add_executable(engine_tests
   engine/test_contact_pair.cpp
   engine/test_wall_contact.cpp
   engine/test_energy.cpp
+  engine/test_fluid.cpp
   engine/test_neighbor_list.cpp
   engine/test_determinism.cpp
   engine/test_packing.cpp

@@ -1,0 +1,314 @@
+#include "engine/fluid_solver.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/binary_io.hpp"
+#include "engine/errors.hpp"
+
+namespace cohesim {
+namespace {
+
+constexpr int kGhost = 2;  // velocity ghost layers: the MUSCL stencil reaches two faces out
+
+// a ∂φ/∂s at point 0 of a line of values φ(−2 … 2): third-order upwind-biased differences,
+//   a ≥ 0: (2φ₁ + 3φ₀ − 6φ₋₁ + φ₋₂) / 6h,    a < 0: (−φ₂ + 6φ₁ − 3φ₀ − 2φ₋₁) / 6h,
+// whose leading error is a fourth-derivative dissipation: stable with Adams–Bashforth at the small CFL
+// numbers of these flows, and no limiter to clip smooth extrema.
+inline double advect(double m2, double m1, double c0, double p1, double p2, double a, double inv_h) {
+  const double up = 2.0 * p1 + 3.0 * c0 - 6.0 * m1 + m2;
+  const double down = -p2 + 6.0 * p1 - 3.0 * c0 - 2.0 * m1;
+  return a * (a >= 0.0 ? up : down) * inv_h * (1.0 / 6.0);
+}
+
+// Runs op(i, j, k) over a box of indices, z-planes in parallel.
+template <class Op>
+void for_box(int i0, int i1, int j0, int j1, int k0, int k1, Op&& op) {
+#pragma omp parallel for schedule(static)
+  for (int k = k0; k < k1; ++k)
+    for (int j = j0; j < j1; ++j)
+      for (int i = i0; i < i1; ++i) op(i, j, k);
+}
+
+}  // namespace
+
+FluidSolver::FluidSolver(const Grid& grid, const FluidSettings& settings) : grid_(grid), settings_(settings) {
+  for (int c = 0; c < 3; ++c) {
+    vel_[c] = ScalarField(grid.extent(c), kGhost);
+    explicit_prev_[c] = ScalarField(grid.extent(c), 0);
+    k_[c] = ScalarField(grid.extent(c), 0);
+    ks_[c] = ScalarField(grid.extent(c), 0);
+    hat_[c] = ScalarField(grid.extent(c), 0);
+    beta_[c] = ScalarField(grid.extent(c), 0);
+    epsf_[c] = ScalarField(grid.extent(c), 0, 1.0);
+  }
+  p_ = ScalarField(grid.extent(-1), 1);
+  eps_ = ScalarField(grid.extent(-1), 1, 1.0);
+  deps_dt_ = ScalarField(grid.extent(-1), 0);
+  rhs_ = ScalarField(grid.extent(-1), 0);
+}
+
+void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_previous) {
+  const Grid& g = grid_;
+  for_box(0, g.nx, 0, g.ny, 0, g.nz, [&](int i, int j, int k) {
+    deps_dt_(i, j, k) = dt_since_previous > 0.0 ? (eps(i, j, k) - eps_(i, j, k)) / dt_since_previous : 0.0;
+    eps_(i, j, k) = eps(i, j, k);
+  });
+  // Zero-gradient ghosts.
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j) eps_(-1, j, k) = eps_(0, j, k), eps_(g.nx, j, k) = eps_(g.nx - 1, j, k);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = -1; i <= g.nx; ++i) eps_(i, -1, k) = eps_(i, 0, k), eps_(i, g.ny, k) = eps_(i, g.ny - 1, k);
+  for (int j = -1; j <= g.ny; ++j)
+    for (int i = -1; i <= g.nx; ++i) eps_(i, j, -1) = eps_(i, j, 0), eps_(i, j, g.nz) = eps_(i, j, g.nz - 1);
+  for (int c = 0; c < 3; ++c) {
+    const auto n = epsf_[c].extent();
+    for_box(0, n[0], 0, n[1], 0, n[2], [&](int i, int j, int k) { epsf_[c](i, j, k) = face_void_fraction(c, i, j, k); });
+  }
+}
+
+// Ghost faces of each velocity component. Normal to a wall the component vanishes on the wall and is
+// mirrored oddly; tangential to a wall it is mirrored oddly about the wall (no slip) or evenly (free slip).
+// At an open top the velocity has zero gradient.
+void FluidSolver::apply_velocity_boundaries() {
+  const bool open = settings_.open_top;
+  const double tangential = settings_.free_slip ? 1.0 : -1.0;
+  for (int c = 0; c < 3; ++c) {
+    ScalarField& f = vel_[c];
+    const auto n = f.extent();
+    for (int a = 0; a < 3; ++a) {
+      const bool normal = a == c;
+      const int na = n[a];
+      const int b = (a + 1) % 3, d = (a + 2) % 3;
+      for (int kb = 0; kb < n[b]; ++kb)
+        for (int kd = 0; kd < n[d]; ++kd) {
+          auto at = [&](int ia) -> double& {
+            int idx[3];
+            idx[a] = ia, idx[b] = kb, idx[d] = kd;
+            return f(idx[0], idx[1], idx[2]);
+          };
+          const bool open_high = open && a == 2;
+          if (normal) {
+            at(0) = 0.0;
+            if (!open_high) at(na - 1) = 0.0;
+            for (int m = 1; m <= kGhost; ++m) {
+              at(-m) = -at(m);
+              at(na - 1 + m) = open_high ? at(na - 1) : -at(na - 1 - m);
+            }
+          } else {
+            for (int m = 1; m <= kGhost; ++m) {
+              at(-m) = tangential * at(m - 1);
+              at(na - 1 + m) = open_high ? at(na - 1) : tangential * at(na - m);
+            }
+          }
+        }
+    }
+  }
+}
+
+double FluidSolver::face_void_fraction(int c, int i, int j, int k) const {
+  const int di = c == 0, dj = c == 1, dk = c == 2;
+  return 0.5 * (eps_(i, j, k) + eps_(i - di, j - dj, k - dk));
+}
+
+// The predictor for component C on its interior faces, in one pass:
+//   E = −(u·∇)φ + ν∇²φ + ν(∇ε·∇φ)/ε + body acceleration       (the explicit terms at time n)
+//   û = (φ + Δt(3E − E_prev)/2 + ΔtK u_s/(ρε)) / a,  a = 1 + ΔtK/(ρε),   β = εΔt/(ρa)
+// Rows along x are contiguous in every field, so the inner loop runs on raw pointers with constant strides.
+template <int C>
+void FluidSolver::predict(double dt) {
+  constexpr int D1 = (C + 1) % 3, D2 = (C + 2) % 3;
+  const Grid& g = grid_;
+  const ScalarField& phi = vel_[C];
+  const ScalarField& q1 = vel_[D1];
+  const ScalarField& q2 = vel_[D2];
+  const auto n = phi.extent();
+  const double rho = settings_.density, nu = settings_.viscosity / settings_.density;
+  const double inv_h[3] = {1 / g.dx, 1 / g.dy, 1 / g.dz};
+  const double body = C == 0 ? settings_.body_acceleration.x
+                             : C == 1 ? settings_.body_acceleration.y : settings_.body_acceleration.z;
+  const double ab_new = has_prev_ ? 1.5 : 1.0, ab_old = has_prev_ ? 0.5 : 0.0;
+  auto strides = [](const ScalarField& f) { return std::array<ptrdiff_t, 3>{1, f.stride_y(), f.stride_z()}; };
+  const auto sp = strides(phi), s1 = strides(q1), s2 = strides(q2), se = strides(eps_);
+  int lo[3] = {0, 0, 0}, hi[3] = {n[0], n[1], n[2]};
+  lo[C] = 1;
+  hi[C] = n[C] - ((C == 2 && settings_.open_top) ? 0 : 1);
+
+#pragma omp parallel for schedule(static) collapse(2)
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j) {
+      const double* p = &phi(lo[0], j, k);
+      const double* r1 = &q1(lo[0], j, k);  // this face's index in the other components' index spaces
+      const double* r2 = &q2(lo[0], j, k);
+      const double* e = &eps_(lo[0], j, k);
+      const size_t f0 = hat_[C].index(lo[0], j, k);  // ghost-free face arrays share one layout
+      double* __restrict hat = hat_[C].data() + f0;
+      double* __restrict beta = beta_[C].data() + f0;
+      double* __restrict prev = explicit_prev_[C].data() + f0;
+      const double* kd = k_[C].data() + f0;
+      const double* ks = ks_[C].data() + f0;
+      const double* ef = epsf_[C].data() + f0;
+      const int len = hi[0] - lo[0];
+#pragma GCC ivdep
+      for (int i = 0; i < len; ++i) {
+        const double* u = p + i;
+        const double* v1 = r1 + i;
+        const double* v2 = r2 + i;
+        const double* e0 = e + i;      // the cell above this face along C
+        const double* e1 = e0 - se[C];  // and the one below
+        // The advecting velocity: this component, and the mean of the four faces of each other one.
+        const double a[3] = {u[0], 0.25 * (v1[-s1[C]] + v1[0] + v1[-s1[C] + s1[D1]] + v1[s1[D1]]),
+                             0.25 * (v2[-s2[C]] + v2[0] + v2[-s2[C] + s2[D2]] + v2[s2[D2]])};
+        const int axis[3] = {C, D1, D2};
+        double adv = 0.0, lap = 0.0, grad = 0.0;
+        for (int m = 0; m < 3; ++m) {
+          const int d = axis[m];
+          const ptrdiff_t s = sp[d];
+          adv += advect(u[-2 * s], u[-s], u[0], u[s], u[2 * s], a[m], inv_h[d]);
+          lap += (u[s] - 2.0 * u[0] + u[-s]) * (inv_h[d] * inv_h[d]);
+          const double de = d == C ? (e0[0] - e1[0]) * inv_h[d]
+                                   : 0.25 * inv_h[d] * (e0[se[d]] - e0[-se[d]] + e1[se[d]] - e1[-se[d]]);
+          grad += de * (u[s] - u[-s]) * (0.5 * inv_h[d]);
+        }
+        const double eps_f = ef[i];
+        const double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
+        const double combined = ab_new * explicit_now - ab_old * prev[i];
+        prev[i] = explicit_now;
+        const double drag = dt / (rho * eps_f);
+        const double gain = 1.0 / (1.0 + drag * kd[i]);
+        hat[i] = (u[0] + dt * combined + drag * ks[i]) * gain;
+        beta[i] = eps_f * dt / rho * gain;
+      }
+    }
+}
+
+FluidStepStats FluidSolver::step(double dt) {
+  const Grid& g = grid_;
+  apply_velocity_boundaries();
+  predict<0>(dt);
+  predict<1>(dt);
+  predict<2>(dt);
+  has_prev_ = true;
+
+  // The projection: ∇·(β∇p) = ∇·(ε û) + ∂ε/∂t.
+  divergence(hat_, rhs_);
+  pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top);
+  const PressureSolveStats ps = pressure_.solve(p_, rhs_, settings_.divergence_tolerance);
+
+  // Corrector: u = û − (β/ε) ∂p/∂x (= Δt/(ρa) ∂p/∂x). Above an open top p = 0: the ghost is −p.
+  if (settings_.open_top)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) p_(i, j, g.nz) = -p_(i, j, g.nz - 1);
+  for (int c = 0; c < 3; ++c) {
+    const auto n = vel_[c].extent();
+    const double inv_h = 1.0 / g.spacing(c);
+    const ptrdiff_t sc = c == 0 ? 1 : c == 1 ? p_.stride_y() : p_.stride_z();
+#pragma omp parallel for schedule(static) collapse(2)
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j) {
+        const size_t f0 = hat_[c].index(0, j, k);
+        const double* __restrict hat = hat_[c].data() + f0;
+        const double* __restrict beta = beta_[c].data() + f0;
+        const double* __restrict ef = epsf_[c].data() + f0;
+        const double* pp = &p_(0, j, k);
+        double* u = &vel_[c](0, j, k);
+        for (int i = 0; i < n[0]; ++i) u[i] = hat[i] - beta[i] / ef[i] * (pp[i] - pp[i - sc]) * inv_h;
+      }
+  }
+  apply_velocity_boundaries();
+  divergence(vel_, rhs_);
+  last_divergence_ = divergence_rms_of(rhs_);
+  return {ps.iterations, last_divergence_};
+}
+
+// (∇·(ε f))_c + ∂ε/∂t on cells, for face fields f[0..2] (velocities or predictors).
+void FluidSolver::divergence(const ScalarField* f, ScalarField& out) const {
+  const Grid& g = grid_;
+  const double ix = 1 / g.dx, iy = 1 / g.dy, iz = 1 / g.dz;
+#pragma omp parallel for schedule(static) collapse(2)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        auto flux = [&](int c, int fi, int fj, int fk) { return epsf_[c](fi, fj, fk) * f[c](fi, fj, fk); };
+        out(i, j, k) = (flux(0, i + 1, j, k) - flux(0, i, j, k)) * ix + (flux(1, i, j + 1, k) - flux(1, i, j, k)) * iy +
+                       (flux(2, i, j, k + 1) - flux(2, i, j, k)) * iz + deps_dt_(i, j, k);
+      }
+}
+
+double FluidSolver::divergence_rms_of(const ScalarField& r) const {
+  double s = 0.0;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) s += r(i, j, k) * r(i, j, k);
+  return std::sqrt(s / double(grid_.cells()));
+}
+
+Vec3 FluidSolver::cell_velocity(int i, int j, int k) const {
+  return {0.5 * (vel_[0](i, j, k) + vel_[0](i + 1, j, k)), 0.5 * (vel_[1](i, j, k) + vel_[1](i, j + 1, k)),
+          0.5 * (vel_[2](i, j, k) + vel_[2](i, j, k + 1))};
+}
+
+double FluidSolver::kinetic_energy() const {
+  double e = 0.0;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        const Vec3 u = cell_velocity(i, j, k);
+        e += 0.5 * settings_.density * eps_(i, j, k) * dot(u, u);
+      }
+  return e * grid_.cell_volume();
+}
+
+double FluidSolver::max_speed() const {
+  double m = 0.0;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) m = std::max(m, norm(cell_velocity(i, j, k)));
+  return m;
+}
+
+double FluidSolver::cfl(double dt) const {
+  double m = 0.0;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        const Vec3 u = cell_velocity(i, j, k);
+        m = std::max(m, std::fabs(u.x) / grid_.dx + std::fabs(u.y) / grid_.dy + std::fabs(u.z) / grid_.dz);
+      }
+  return m * dt;
+}
+
+void FluidSolver::check_health(double max_allowed_speed) const {
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        const Vec3 u = cell_velocity(i, j, k);
+        const double s = norm(u);
+        if (!std::isfinite(s) || s > max_allowed_speed || !std::isfinite(p_(i, j, k))) {
+          char msg[200];
+          std::snprintf(msg, sizeof msg, "liquid blow-up in cell (%d, %d, %d): |u| = %.3g m/s, p = %.3g Pa", i, j, k, s,
+                        p_(i, j, k));
+          throw SimulationError(msg);
+        }
+      }
+}
+
+void FluidSolver::save(BinaryWriter& out) const {
+  for (int c = 0; c < 3; ++c) out.array(vel_[c].storage()), out.array(explicit_prev_[c].storage());
+  out.array(p_.storage()), out.array(eps_.storage()), out.array(deps_dt_.storage());
+  out.scalar<uint8_t>(has_prev_);
+}
+
+void FluidSolver::load(BinaryReader& in) {
+  auto read = [&](ScalarField& f) {
+    const size_t n = f.storage().size();
+    in.array(f.storage());
+    if (f.storage().size() != n) throw InputError("checkpoint: liquid fields do not match the case's grid");
+  };
+  for (int c = 0; c < 3; ++c) read(vel_[c]), read(explicit_prev_[c]);
+  read(p_), read(eps_), read(deps_dt_);
+  has_prev_ = in.scalar<uint8_t>() != 0;
+}
+
+}  // namespace cohesim

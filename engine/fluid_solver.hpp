@@ -1,0 +1,96 @@
+// The liquid: volume-averaged incompressible Navier–Stokes in CFDEMcoupling's "model A" form,
+//   ∂(εu)/∂t + ∇·(εuu) = −ε∇p/ρ + ∇·(εν∇u) − K(u − u_s)/ρ,      ∂ε/∂t + ∇·(εu) = 0,
+// p the dynamic pressure (the hydrostatic part is removed: the liquid has no gravity term, the particles
+// get buoyancy explicitly), K the drag coefficient per unit volume of the particles in a cell and u_s
+// their velocity, both handed in by the coupling.
+//
+// Discretisation: a uniform staggered (MAC) grid, u on x-faces, v on y-faces, w on z-faces, p and ε at cell
+// centres. Divided by ε, the momentum equation is advanced in its advective form: advection by third-order
+// upwind-biased differences, diffusion ν∇²u + ν∇ε·∇u/ε by central differences, both
+// explicit with second-order Adams–Bashforth; the drag implicit (it sits on the diagonal); then a
+// projection, ∇·(εΔt/(ρa) ∇p) = ∇·(ε û) + ∂ε/∂t with a = 1 + ΔtK/(ρε), solved by multigrid-preconditioned CG,
+// and u = û − Δt/(ρa) ∇p. Walls are no-slip; the top is open (p = 0, zero-gradient velocity) unless closed.
+//
+// One step reads top to bottom like that list (step()). Threading: OpenMP loops over z-planes.
+#pragma once
+
+#include <string>
+
+#include "engine/grid.hpp"
+#include "engine/pressure_solver.hpp"
+
+namespace cohesim {
+
+class BinaryReader;
+class BinaryWriter;
+
+struct FluidSettings {
+  double density = 700.0;       // kg/m³
+  double viscosity = 0.591e-3;  // Pa·s
+  bool open_top = true;         // the liquid surface at atmospheric pressure; false: a closed lid
+  bool free_slip = false;       // walls without friction (tests: the Taylor–Green vortex); false: no slip
+  double divergence_tolerance = 1e-4;  // 1/s, RMS of ∇·(εu) + ∂ε/∂t after the projection
+  Vec3 body_acceleration{};     // m/s², a uniform driving acceleration (tests: Poiseuille flow)
+};
+
+struct FluidStepStats {
+  int pressure_iterations = 0;
+  double divergence_rms = 0.0;  // 1/s, after the projection
+};
+
+class FluidSolver {
+ public:
+  FluidSolver(const Grid& grid, const FluidSettings& settings);
+
+  // One step of dt with the current void fraction (set_void_fraction) and drag fields (drag_*).
+  FluidStepStats step(double dt);
+
+  // The void fraction of the coming step; the previous one is kept for ∂ε/∂t (dt: time between them).
+  void set_void_fraction(const ScalarField& eps, double dt_since_previous);
+
+  const Grid& grid() const { return grid_; }
+  const FluidSettings& settings() const { return settings_; }
+  // Velocity components on their faces (2 ghost layers), pressure and void fraction on cells (1 ghost).
+  const ScalarField& u() const { return vel_[0]; }
+  const ScalarField& v() const { return vel_[1]; }
+  const ScalarField& w() const { return vel_[2]; }
+  const ScalarField& velocity(int axis) const { return vel_[axis]; }
+  ScalarField& velocity(int axis) { return vel_[axis]; }
+  const ScalarField& pressure() const { return p_; }
+  const ScalarField& void_fraction() const { return eps_; }
+  // Drag coupling on the faces of each velocity component: K (kg/(m³·s)) and K·u_s (kg/(m²·s²)).
+  ScalarField& drag_coefficient(int axis) { return k_[axis]; }
+  ScalarField& drag_source(int axis) { return ks_[axis]; }
+  const ScalarField& drag_coefficient(int axis) const { return k_[axis]; }
+
+  // Diagnostics.
+  double kinetic_energy() const;    // J, Σ ½ ρ ε |u|² V over cells (cell-centred velocity)
+  double max_speed() const;         // m/s, of the cell-centred velocity
+  double divergence_rms() const { return last_divergence_; }
+  double cfl(double dt) const;      // max over cells of Δt (|u|/Δx + |v|/Δy + |w|/Δz)
+  Vec3 cell_velocity(int i, int j, int k) const;
+  // Checks for NaN or a runaway velocity; throws SimulationError naming the cell.
+  void check_health(double max_allowed_speed) const;
+
+  void save(BinaryWriter& out) const;
+  void load(BinaryReader& in);
+
+ private:
+  void apply_velocity_boundaries();
+  template <int C>
+  void predict(double dt);
+  void divergence(const ScalarField* faces, ScalarField& out) const;
+  double face_void_fraction(int axis, int i, int j, int k) const;
+  double divergence_rms_of(const ScalarField& rhs_tmp) const;
+
+  Grid grid_;
+  FluidSettings settings_;
+  ScalarField vel_[3], explicit_prev_[3], k_[3], ks_[3], hat_[3], beta_[3];
+  ScalarField epsf_[3];  // the void fraction on the faces of each component (mean of the two cells)
+  ScalarField p_, eps_, deps_dt_, rhs_;
+  bool has_prev_ = false;
+  double last_divergence_ = 0.0;
+  PressureSolver pressure_;
+};
+
+}  // namespace cohesim
