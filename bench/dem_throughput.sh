@@ -9,7 +9,7 @@ source "$(dirname "$0")/common.sh"
 WORK=${1:-$(mktemp -d /tmp/cohesim-bench.XXXXXX)}
 REPEAT=${REPEAT:-2}
 STEPS=20000
-CASE=$ROOT/assets/cases/paper-85C.toml
+CASE=$ROOT/assets/cases/paper-85C-dem.toml
 mkdir -p "$WORK"
 QUIET=(--set run.duration=0.1 --set output.metrics_every=0.1 --set output.snapshot_every=0.1
        --set output.checkpoint_every=0.1 --quiet)

@@ -2,6 +2,12 @@
 add_library(cohesim_engine STATIC
   case.cpp
   case_validate.cpp
+  coupling.cpp
+  drag_difelice.cpp
+  force_buoyancy.cpp
+  fluid_forces.cpp
+  force_pressure_gradient.cpp
+  force_viscous.cpp
   checkpoint.cpp
   dem_solver.cpp
   file_util.cpp
@@ -9,6 +15,7 @@ add_library(cohesim_engine STATIC
   force_linear_drag.cpp
   fluid_solver.cpp
   force_models.cpp
+  liquid_output.cpp
   metrics.cpp
   neighbor_list.cpp
   packing.cpp
@@ -17,6 +24,7 @@ add_library(cohesim_engine STATIC
   run.cpp
   simulation.cpp
   vtk_writer.cpp
+  void_fraction.cpp
   walls.cpp
 )
 target_include_directories(cohesim_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -42,10 +42,22 @@ struct Case {
   } cohesion;
 
   struct Fluid {
-    bool enabled = false;
+    bool enabled = true;
     double density = 700.0;       // kg/m³, Table 1 (85 °C)
     double viscosity = 0.591e-3;  // Pa·s (dynamic), Table 1 (85 °C)
+    bool open_top = true;         // the surface at atmospheric pressure; false: a closed lid
+    double divergence_tolerance = 1e-4;  // 1/s, RMS divergence left by the pressure solver
+    double min_void_fraction = 0.25;     // a cell below this stops the run
   } fluid;
+
+  struct Coupling {
+    std::string drag = "difelice";  // drag closure (registry in fluid_forces.cpp), or "none"
+    bool pressure_gradient = true;
+    bool viscous = true;
+    bool buoyancy = true;
+    bool drag_every_dem_step = false;  // re-evaluate drag each DEM step against the frozen liquid
+    double smoothing_length = 1e-3;    // m, of the void fraction
+  } coupling;
 
   struct Grid {
     std::array<int64_t, 3> cells = {60, 60, 200};  // [nx, ny, nz]

@@ -1,4 +1,5 @@
 // Range and consistency checks of a case, each failing with a one-line message naming the key.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -6,6 +7,7 @@
 
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
+#include "engine/fluid_force.hpp"
 #include "engine/material.hpp"
 #include "engine/packing.hpp"
 
@@ -66,12 +68,13 @@ void validate_case(const Case& c) {
     throw InputError("key 'cohesion.model' = \"" + c.cohesion.model + "\": expected none, sjkr or sjkr2");
   non_negative("cohesion.k", c.cohesion.k);
 
-  if (c.fluid.enabled)
-    throw InputError(
-        "key 'fluid.enabled' = true: this build has no liquid solver yet (DEM only); "
-        "set fluid.enabled = false and use gravity and dem.linear_drag");
   positive("fluid.density", c.fluid.density);
   positive("fluid.viscosity", c.fluid.viscosity);
+  positive("fluid.divergence_tolerance", c.fluid.divergence_tolerance);
+  require(c.fluid.min_void_fraction > 0 && c.fluid.min_void_fraction < 1, "fluid.min_void_fraction",
+          c.fluid.min_void_fraction, "must lie in (0, 1)");
+  non_negative("coupling.smoothing_length", c.coupling.smoothing_length);
+  make_drag_model(c.coupling.drag);  // throws for an unknown closure
   for (int a = 0; a < 3; ++a) {
     require(c.grid.cells[a] >= 1, "grid.cells", double(c.grid.cells[a]), "every count must be >= 1");
     positive("domain.size", c.domain.size[a]);
@@ -92,6 +95,30 @@ void validate_case(const Case& c) {
   for (auto [k, v] : intervals) {
     positive(k, v);
     require(v >= c.time.dem_dt * (1 - 1e-12), k, v, "must be at least one DEM step (time.dem_dt)");
+  }
+
+  if (c.fluid.enabled) {
+    const double h[3] = {c.domain.size[0] / double(c.grid.cells[0]), c.domain.size[1] / double(c.grid.cells[1]),
+                         c.domain.size[2] / double(c.grid.cells[2])};
+    // The coupling interval is a whole number of DEM steps (the paper: 100).
+    const double ratio = c.time.cfd_dt / c.time.dem_dt;
+    if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
+      throw InputError("key 'time.cfd_dt' = " + num(c.time.cfd_dt) + " s is not a whole number of DEM steps (" +
+                       num(c.time.dem_dt) + " s)");
+    // Adams–Bashforth diffusion limit: ν Δt Σ 1/h² ≤ 1/4.
+    const double nu = c.fluid.viscosity / c.fluid.density;
+    const double sum = 1 / (h[0] * h[0]) + 1 / (h[1] * h[1]) + 1 / (h[2] * h[2]);
+    if (nu * c.time.cfd_dt * sum > 0.25)
+      throw InputError("key 'time.cfd_dt' = " + num(c.time.cfd_dt) + " s violates the diffusion limit of the liquid "
+                       "(nu dt sum 1/h^2 <= 1/4): at most " + num(0.25 / (nu * sum)) + " s on this grid");
+    const double intervals[] = {c.output.metrics_every, c.output.snapshot_every, c.output.slice_every,
+                                c.output.field_every, c.output.checkpoint_every};
+    for (double v : intervals)
+      if (v < c.time.cfd_dt * (1 - 1e-12))
+        throw InputError("output intervals must be at least one CFD step (time.cfd_dt = " + num(c.time.cfd_dt) + " s)");
+    if (!c.init_from_csv() && std::min({h[0], h[1], h[2]}) < p.diameter)
+      throw InputError("grid cells of " + num(std::min({h[0], h[1], h[2]})) + " m are smaller than a particle diameter (" +
+                       num(p.diameter) + " m): the void fraction model needs cells of at least one diameter");
   }
 
   if (c.init_from_csv()) {

@@ -13,11 +13,11 @@ namespace cohesim {
 namespace {
 
 constexpr char kMagic[8] = {'C', 'O', 'H', 'E', 'S', 'I', 'M', 'C'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
 
 }  // namespace
 
-void save_checkpoint(const std::string& path, const Case& c, const DemSolver& dem, const RunLoopState& state) {
+void save_checkpoint(const std::string& path, const Case& c, const Simulation& sim, const RunLoopState& state) {
   std::ostringstream buffer(std::ios::binary);
   BinaryWriter out(buffer);
   buffer.write(kMagic, sizeof kMagic);
@@ -27,7 +27,7 @@ void save_checkpoint(const std::string& path, const Case& c, const DemSolver& de
   out.scalar(state.last_metrics);
   out.scalar(state.wall_seconds);
   out.scalar(state.steps_timed);
-  dem.save(out);
+  sim.save(out);
   write_file_atomically(path, buffer.str());
 }
 
@@ -48,8 +48,8 @@ Checkpoint load_checkpoint(const std::string& path, const Case& c) {
   state.last_metrics = in.scalar<MetricsRow>();
   state.wall_seconds = in.scalar<double>();
   state.steps_timed = in.scalar<int64_t>();
-  DemSolver dem = DemSolver::load(in, dem_settings_from_case(c), make_force_models(c));
-  return {std::move(case_toml), state, std::move(dem)};
+  auto sim = std::make_unique<Simulation>(c, in);
+  return {std::move(case_toml), state, std::move(sim)};
 }
 
 }  // namespace cohesim

@@ -2,6 +2,7 @@
 // was, the clock and the run loop's own state), so that a resumed run continues bit for bit.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "engine/case.hpp"
@@ -18,14 +19,16 @@ struct RunLoopState {
   int64_t steps_timed = 0;    // steps those seconds covered
 };
 
-void save_checkpoint(const std::string& path, const Case& c, const DemSolver& dem, const RunLoopState& state);
+class Simulation;
+
+void save_checkpoint(const std::string& path, const Case& c, const Simulation& sim, const RunLoopState& state);
 
 struct Checkpoint {
   std::string case_toml;  // the case the checkpoint was written with
   RunLoopState state;
-  DemSolver dem;
+  std::unique_ptr<Simulation> simulation;
 };
-// Restores the solver for case `c` (walls, contact law and forces come from the case).
+// Restores the simulation for case `c` (walls, contact law and forces come from the case).
 Checkpoint load_checkpoint(const std::string& path, const Case& c);
 
 }  // namespace cohesim

@@ -62,6 +62,7 @@ class FluidSolver {
   ScalarField& drag_coefficient(int axis) { return k_[axis]; }
   ScalarField& drag_source(int axis) { return ks_[axis]; }
   const ScalarField& drag_coefficient(int axis) const { return k_[axis]; }
+  const ScalarField& drag_source(int axis) const { return ks_[axis]; }
 
   // Diagnostics.
   double kinetic_energy() const;    // J, Σ ½ ρ ε |u|² V over cells (cell-centred velocity)

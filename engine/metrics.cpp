@@ -1,5 +1,7 @@
 #include "engine/metrics.hpp"
 
+#include "engine/coupling.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,7 +20,7 @@ double quantile(std::vector<double>& v, double q) {
   return a + (pos - double(lo)) * (b - a);
 }
 
-MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow* previous) {
+MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow* previous, const Coupling* liquid) {
   const Particles& p = dem.particles();
   MetricsRow row;
   row.time_s = time_s;
@@ -54,6 +56,14 @@ MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow
   row.mean_cohesive_force = st.mean_cohesive_force;
   row.contacts = int64_t(st.contacts);
   row.kinetic_energy = dem.kinetic_energy();
+  if (liquid) {
+    const FluidSolver& f = liquid->fluid();
+    row.fluid_kinetic_energy = f.kinetic_energy();
+    row.max_fluid_speed = f.max_speed();
+    row.divergence_norm = f.divergence_rms();
+    row.cfl = liquid->last_cfl();
+    row.pressure_iterations = liquid->last_step().pressure_iterations;
+  }
   return row;
 }
 
@@ -76,6 +86,7 @@ std::vector<std::pair<std::string, double>> metrics_columns(const MetricsRow& r)
       {"max_fluid_speed_m_s", r.max_fluid_speed},
       {"divergence_norm", r.divergence_norm},
       {"cfl", r.cfl},
+      {"pressure_iterations", double(r.pressure_iterations)},
       {"contacts", double(r.contacts)},
       {"step", double(r.step)},
   };

@@ -7,7 +7,10 @@
 //   mean_overlap_m, mean_cohesive_force_N   over particle–particle contacts: δ and k·A
 //   mean_hydro_force_N              mean upward component of the liquid force (or its stand-in) per particle
 //   kinetic_energy_J                particles, translation + rotation
-//   fluid_kinetic_energy_J, max_fluid_speed_m_s, divergence_norm, cfl   the liquid (0 while it is off)
+//   fluid_kinetic_energy_J, max_fluid_speed_m_s   the liquid (0 while it is off): Σ ½ρε|u|²V, max |u|
+//   divergence_norm                 1/s, RMS over cells of ∇·(εu) + ∂ε/∂t after the last projection
+//   cfl                             max over cells of Δt_CFD Σ |u_d|/Δx_d
+//   pressure_iterations             conjugate-gradient iterations of the last projection
 // Velocities are signed, z up: falling is negative.
 #pragma once
 
@@ -30,11 +33,16 @@ struct MetricsRow {
   double mean_hydro_force = 0.0;
   double kinetic_energy = 0.0;
   double fluid_kinetic_energy = 0.0, max_fluid_speed = 0.0, divergence_norm = 0.0, cfl = 0.0;
+  int64_t pressure_iterations = 0;
   int64_t contacts = 0;
 };
 
-// Measures the current state. `previous` (the last row, or nullptr) gives the front velocity.
-MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow* previous);
+class Coupling;
+
+// Measures the current state. `previous` (the last row, or nullptr) gives the front velocity; the liquid
+// columns come from `liquid` when there is one.
+MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow* previous,
+                           const Coupling* liquid = nullptr);
 
 // Column names (with units) and values, in file order.
 std::vector<std::pair<std::string, double>> metrics_columns(const MetricsRow& row);

@@ -35,7 +35,7 @@ std::vector<Stencil1D> prolongation_1d(int n_fine, bool coarsened, bool dirichle
     for (int i = 0; i < n_fine; ++i) s[size_t(i)] = {i, -1, 1.0, 0.0};
     return s;
   }
-  const int n_coarse = n_fine / 2;
+  const int n_coarse = (n_fine + 1) / 2;
   for (int i = 0; i < n_fine; ++i) {
     const int c = i / 2, nb = (i % 2 == 0) ? c - 1 : c + 1;
     if (nb < 0) s[size_t(i)] = {c, -1, 1.0, 0.0};  // Neumann: the ghost mirrors the cell
@@ -46,6 +46,9 @@ std::vector<Stencil1D> prolongation_1d(int n_fine, bool coarsened, bool dirichle
 }
 
 }  // namespace
+
+// Levels below ~16k cells run on one thread: their loops are shorter than waking a team.
+bool PressureSolver::worth_threads(const Level& l) { return size_t(l.nx) * size_t(l.ny) * size_t(l.nz) > 16384; }
 
 void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, const ScalarField& by,
                                       const ScalarField& bz, bool open_top) {
@@ -88,13 +91,15 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
       for (int j = 0; j < L.ny; ++j)
         for (int i = 0; i < L.nx; ++i) {
           double s = 0.0;
-          for (int b = 0; b < fy; ++b)
-            for (int a = 0; a < fx; ++a) s += top[size_t(j * fy + b) * size_t(F.nx) + size_t(i * fx + a)];
-          coarse[size_t(j) * size_t(L.nx) + size_t(i)] = s / double(fx * fy) * scale;
+          int count = 0;
+          for (int b = 0; b < fy && j * fy + b < F.ny; ++b)
+            for (int a = 0; a < fx && i * fx + a < F.nx; ++a, ++count)
+              s += top[size_t(j * fy + b) * size_t(F.nx) + size_t(i * fx + a)];
+          coarse[size_t(j) * size_t(L.nx) + size_t(i)] = s / double(count) * scale;
         }
       top.swap(coarse);
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(L))
     for (int k = 0; k < L.nz; ++k)
       for (int j = 0; j < L.ny; ++j)
         for (int i = 0; i < L.nx; ++i) {
@@ -118,15 +123,18 @@ void PressureSolver::build_hierarchy(const Grid& grid) {
     const int n[3] = {f.nx, f.ny, f.nz};
     const double h[3] = {f.hx, f.hy, f.hz};
     const double h_min = std::min({h[0], h[1], h[2]});
+    // Coarsen every axis of at least 3 cells whose spacing is not already the largest by far; an odd
+    // count leaves the last coarse cell with one child.
     bool coarsen[3];
     bool any = false;
     for (int a = 0; a < 3; ++a) {
-      coarsen[a] = n[a] % 2 == 0 && n[a] >= 4 && h[a] <= 1.5 * h_min;
+      coarsen[a] = n[a] >= 3 && h[a] <= 1.5 * h_min;
       any |= coarsen[a];
     }
-    if (!any || size_t(n[0]) * size_t(n[1]) * size_t(n[2]) <= 512) break;
+    if (!any || size_t(n[0]) * size_t(n[1]) * size_t(n[2]) <= 64) break;
     Level c;
-    c.nx = coarsen[0] ? n[0] / 2 : n[0], c.ny = coarsen[1] ? n[1] / 2 : n[1], c.nz = coarsen[2] ? n[2] / 2 : n[2];
+    auto half = [](int v) { return (v + 1) / 2; };
+    c.nx = coarsen[0] ? half(n[0]) : n[0], c.ny = coarsen[1] ? half(n[1]) : n[1], c.nz = coarsen[2] ? half(n[2]) : n[2];
     c.hx = coarsen[0] ? 2 * h[0] : h[0], c.hy = coarsen[1] ? 2 * h[1] : h[1], c.hz = coarsen[2] ? 2 * h[2] : h[2];
     for (int a = 0; a < 3; ++a) c.coarsened[a] = coarsen[a];
     levels_.push_back(std::move(c));
@@ -144,32 +152,30 @@ void PressureSolver::build_hierarchy(const Grid& grid) {
 }
 
 // Coarse face weight: the mean of the fine faces it is made of, times (h_fine/h_coarse)² along its normal.
+// Boundary faces stay 0 (walls; an open top enters through the diagonal).
 void PressureSolver::restrict_coefficients(const Level& f, Level& c) const {
   const int fx = c.coarsened[0] ? 2 : 1, fy = c.coarsened[1] ? 2 : 1, fz = c.coarsened[2] ? 2 : 1;
   const double sx = (f.hx * f.hx) / (c.hx * c.hx), sy = (f.hy * f.hy) / (c.hy * c.hy),
                sz = (f.hz * f.hz) / (c.hz * c.hz);
-#pragma omp parallel for schedule(static)
+  // The mean of fine faces (normal index fixed) over the children along the two other axes.
+  auto mean = [](const ScalarField& w, int i0, int ni, int fi, int j0, int nj, int fj, int k0, int nk, int fk) {
+    double s = 0;
+    int count = 0;
+    for (int k = k0; k < k0 + fk && k < nk; ++k)
+      for (int j = j0; j < j0 + fj && j < nj; ++j)
+        for (int i = i0; i < i0 + fi && i < ni; ++i, ++count) s += w(i, j, k);
+    return count ? s / count : 0.0;
+  };
+#pragma omp parallel for schedule(static) if (worth_threads(c))
   for (int k = 0; k <= c.nz; ++k)
     for (int j = 0; j <= c.ny; ++j)
       for (int i = 0; i <= c.nx; ++i) {
-        if (i <= c.nx && j < c.ny && k < c.nz) {
-          double s = 0;
-          for (int b = 0; b < fz; ++b)
-            for (int a = 0; a < fy; ++a) s += f.wx(i * fx, j * fy + a, k * fz + b);
-          c.wx(i, j, k) = s / double(fy * fz) * sx;
-        }
-        if (i < c.nx && j <= c.ny && k < c.nz) {
-          double s = 0;
-          for (int b = 0; b < fz; ++b)
-            for (int a = 0; a < fx; ++a) s += f.wy(i * fx + a, j * fy, k * fz + b);
-          c.wy(i, j, k) = s / double(fx * fz) * sy;
-        }
-        if (i < c.nx && j < c.ny && k <= c.nz) {
-          double s = 0;
-          for (int b = 0; b < fy; ++b)
-            for (int a = 0; a < fx; ++a) s += f.wz(i * fx + a, j * fy + b, k * fz);
-          c.wz(i, j, k) = s / double(fx * fy) * sz;
-        }
+        if (j < c.ny && k < c.nz)
+          c.wx(i, j, k) = (i == 0 || i == c.nx) ? 0.0 : sx * mean(f.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
+        if (i < c.nx && k < c.nz)
+          c.wy(i, j, k) = (j == 0 || j == c.ny) ? 0.0 : sy * mean(f.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
+        if (i < c.nx && j < c.ny)
+          c.wz(i, j, k) = (k == 0 || k == c.nz) ? 0.0 : sz * mean(f.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
       }
 }
 
@@ -180,7 +186,7 @@ struct Rows {
 
 void PressureSolver::apply(const Level& l, const ScalarField& x, ScalarField& out) const {
   const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
-#pragma omp parallel for schedule(static) collapse(2)
+#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(l))
   for (int k = 0; k < l.nz; ++k)
     for (int j = 0; j < l.ny; ++j) {
       const Rows w{&l.wx(0, j, k), &l.wy(0, j, k), &l.wy(0, j + 1, k), &l.wz(0, j, k), &l.wz(0, j, k + 1)};
@@ -203,7 +209,7 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   for (int s = 0; s < sweeps; ++s)
     for (int half = 0; half < 2; ++half) {
       const int color = (half == 0) == red_first ? 0 : 1;
-#pragma omp parallel for schedule(static) collapse(2)
+#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(l))
       for (int k = 0; k < l.nz; ++k)
         for (int j = 0; j < l.ny; ++j) {
           const Rows w{&l.wx(0, j, k), &l.wy(0, j, k), &l.wy(0, j + 1, k), &l.wz(0, j, k), &l.wz(0, j, k + 1)};
@@ -220,7 +226,7 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
 
 void PressureSolver::residual(Level& l) const {
   apply(l, l.x, l.r);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(l))
   for (int k = 0; k < l.nz; ++k)
     for (int j = 0; j < l.ny; ++j)
       for (int i = 0; i < l.nx; ++i) l.r(i, j, k) = l.b(i, j, k) - l.r(i, j, k);
@@ -235,7 +241,7 @@ void PressureSolver::restrict_residual(const Level& f, Level& c) const {
   c.b.fill(0.0);
   // Scatter each fine residual to its coarse stencil; planes of the coarse grid are written by one thread
   // each (fine planes k map to coarse planes within one of k/2 − 1 … k/2 + 1), so go by coarse plane.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(c))
   for (int kc = 0; kc < c.nz; ++kc) {
     const int k_lo = c.coarsened[2] ? std::max(0, 2 * kc - 1) : kc;
     const int k_hi = c.coarsened[2] ? std::min(f.nz - 1, 2 * kc + 2) : kc;
@@ -264,7 +270,7 @@ void PressureSolver::prolong_add(const Level& c, Level& f) const {
   const auto px = prolongation_1d(f.nx, c.coarsened[0], false);
   const auto py = prolongation_1d(f.ny, c.coarsened[1], false);
   const auto pz = prolongation_1d(f.nz, c.coarsened[2], open_top_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threads(f))
   for (int k = 0; k < f.nz; ++k) {
     const Stencil1D sz = pz[size_t(k)];
     for (int j = 0; j < f.ny; ++j) {

@@ -48,6 +48,7 @@ class PressureSolver {
     ScalarField inv_diag;    // 1/diag (0 where diag is 0)
     ScalarField x, b, r;
   };
+  static bool worth_threads(const Level& l);
   void build_hierarchy(const Grid& grid);
   void restrict_coefficients(const Level& fine, Level& coarse) const;
   void smooth(Level& l, int sweeps, bool red_first) const;

@@ -15,6 +15,7 @@
 #include "engine/checkpoint.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/liquid_output.hpp"
 #include "engine/metrics.hpp"
 #include "engine/particle_csv.hpp"
 #include "engine/simulation.hpp"
@@ -30,7 +31,10 @@ std::atomic<bool> g_stop{false};
 
 using Clock = std::chrono::steady_clock;
 
-int64_t steps_of(double interval, double dt) { return std::max<int64_t>(1, std::llround(interval / dt)); }
+// Whole multiples of the coupling interval (one DEM step without the liquid).
+int64_t steps_of(double interval, double dt, int64_t coupling) {
+  return std::max<int64_t>(1, std::llround(interval / (dt * double(coupling)))) * coupling;
+}
 
 std::string hms(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
@@ -141,12 +145,6 @@ std::string truncated_metrics(const fs::path& file, int64_t step) {
   return out;
 }
 
-std::string snapshot_name(int64_t index) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "snapshots/particles_%06lld.vtu", (long long)index);
-  return buf;
-}
-
 }  // namespace
 
 void request_stop() { g_stop.store(true); }
@@ -155,22 +153,25 @@ bool stop_requested() { return g_stop.load(); }
 RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions& options) {
   const fs::path dir(dir_text);
   const double dt = c.time.dem_dt;
-  const int64_t total = std::llround(c.run.duration / dt);
-  const int64_t metrics_every = steps_of(c.output.metrics_every, dt);
-  const int64_t snapshot_every = steps_of(c.output.snapshot_every, dt);
-  const int64_t checkpoint_every = steps_of(c.output.checkpoint_every, dt);
+  const int64_t coupling = c.fluid.enabled ? std::llround(c.time.cfd_dt / dt) : 1;
+  const int64_t total = std::llround(c.run.duration / (dt * double(coupling))) * coupling;
+  const int64_t metrics_every = steps_of(c.output.metrics_every, dt, coupling);
+  const int64_t snapshot_every = steps_of(c.output.snapshot_every, dt, coupling);
+  const int64_t checkpoint_every = steps_of(c.output.checkpoint_every, dt, coupling);
+  const int64_t slice_every = c.fluid.enabled ? steps_of(c.output.slice_every, dt, coupling) : 0;
+  const int64_t field_every = c.fluid.enabled ? steps_of(c.output.field_every, dt, coupling) : 0;
   const bool resume = options.mode == DirectoryMode::resume;
 
   // Everything that can fail on bad input happens before anything in DIR is touched.
   nlohmann::json packing_json = nlohmann::json::object();
-  std::optional<Simulation> sim;
+  std::unique_ptr<Simulation> sim;
   RunLoopState state;
   check_directory(dir, options.mode);
   if (resume) {
     check_resume_case(c, dir);
     Checkpoint ck = load_checkpoint((dir / "checkpoint.bin").string(), c);
     state = ck.state;
-    sim.emplace(c, std::move(ck.dem));
+    sim = std::move(ck.simulation);
     if (sim->step() > total)
       throw InputError("--resume: the run is already at t = " + std::to_string(sim->time()) +
                        " s, past run.duration = " + std::to_string(c.run.duration) + " s");
@@ -196,21 +197,37 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
                      rep.mean_coordination, rep.wall_seconds);
     }
     prepare_directory(dir, options.mode);
-    sim.emplace(c, std::move(initial));
+    sim = std::make_unique<Simulation>(c, std::move(initial));
     write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
                        "particles at the release, t = 0");
   }
   write_file_atomically((dir / "case.toml").string(), case_to_toml(c));
 
   const int64_t start_step = sim->step();
-  std::vector<std::pair<double, std::string>> snapshots;
-  for (int64_t k = 0; k * snapshot_every <= start_step && resume; ++k)
-    snapshots.emplace_back(double(k * snapshot_every) * dt, snapshot_name(k));
+  // The three series of ParaView files: particles, liquid slices, liquid fields.
+  struct Series {
+    const char* stem;  // snapshots/<stem>_NNNNNN.<ext>, listed in <stem>.pvd
+    const char* ext;
+    int64_t every;
+    std::vector<std::pair<double, std::string>> entries;
+    std::string name(int64_t k) const {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "snapshots/%s_%06lld.%s", stem, (long long)k, ext);
+      return buf;
+    }
+  };
+  std::vector<Series> series = {{"particles", "vtu", snapshot_every, {}},
+                                {"liquid_slice", "vti", slice_every, {}},
+                                {"liquid", "vti", field_every, {}}};
+  for (auto& s : series)
+    for (int64_t k = 0; s.every > 0 && k * s.every <= start_step && resume; ++k)
+      s.entries.emplace_back(double(k * s.every) * dt, s.name(k));
   if (resume) {
     for (const auto& entry : fs::directory_iterator(dir / "snapshots")) {  // outputs past the checkpoint
       const std::string name = "snapshots/" + entry.path().filename().string();
       bool kept = false;
-      for (const auto& s : snapshots) kept |= s.second == name;
+      for (const auto& s : series)
+        for (const auto& e : s.entries) kept |= e.second == name;
       if (!kept) fs::remove(entry.path());
     }
     write_file_atomically((dir / "metrics.csv").string(), truncated_metrics(dir / "metrics.csv", start_step));
@@ -227,16 +244,21 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   auto outputs_at = [&](int64_t step) {
     if (step % metrics_every == 0) {
       const MetricsRow row =
-          measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr);
+          measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr,
+                          sim->coupling());
       metrics << metrics_csv_line(row) << std::flush;
       state.last_metrics = row;
       state.has_last_metrics = true;
     }
-    if (step % snapshot_every == 0) {
-      const int64_t k = step / snapshot_every;
-      write_particles_vtu((dir / snapshot_name(k)).string(), sim->dem());
-      snapshots.emplace_back(double(step) * dt, snapshot_name(k));
-      write_pvd((dir / "particles.pvd").string(), snapshots);
+    for (auto& s : series) {
+      if (s.every <= 0 || step % s.every != 0) continue;
+      const std::string name = s.name(step / s.every);
+      const double t = double(step) * dt;
+      if (s.ext == std::string("vtu")) write_particles_vtu((dir / name).string(), sim->dem());
+      else if (s.stem == std::string("liquid_slice")) write_liquid_slice((dir / name).string(), sim->coupling()->fluid(), t);
+      else write_liquid_field((dir / name).string(), sim->coupling()->fluid(), t);
+      s.entries.emplace_back(t, name);
+      write_pvd((dir / (std::string(s.stem) + ".pvd")).string(), s.entries);
     }
   };
   auto summary = [&](const char* status) {
@@ -266,17 +288,31 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     RunLoopState s = state;
     s.wall_seconds += wall();
     s.steps_timed += sim->step() - start_step;
-    save_checkpoint((dir / "checkpoint.bin").string(), c, sim->dem(), s);
+    save_checkpoint((dir / "checkpoint.bin").string(), c, *sim, s);
   };
 
   if (!resume) outputs_at(0);
-  constexpr int64_t kChunk = 200;  // steps between looks at the clock and the stop flag
+  // Steps between looks at the clock and the stop flag: about 200, whole coupling intervals.
+  const int64_t chunk = std::max<int64_t>(1, 200 / coupling) * coupling;
+  auto fail = [&](const std::exception& e) {
+    try {
+      summary(("failed: " + std::string(e.what())).c_str());
+    } catch (const std::exception&) {
+    }
+    progress.finish();
+  };
   while (sim->step() < total) {
     const int64_t step = sim->step();
-    auto next_multiple = [&](int64_t every) { return (step / every + 1) * every; };
+    auto next_multiple = [&](int64_t every) { return every > 0 ? (step / every + 1) * every : total; };
     const int64_t next = std::min({total, next_multiple(metrics_every), next_multiple(snapshot_every),
-                                   next_multiple(checkpoint_every), step + kChunk});
-    sim->advance(next - step);
+                                   next_multiple(checkpoint_every), next_multiple(slice_every),
+                                   next_multiple(field_every), step + chunk});
+    try {
+      sim->advance(next - step);
+    } catch (const SimulationError& e) {
+      fail(e);  // the last good checkpoint stays
+      throw;
+    }
     outputs_at(next);
     if (next % checkpoint_every == 0 && next < total) checkpoint();
     progress.update(next, next - start_step, wall());

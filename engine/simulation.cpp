@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
 #include "engine/particle_csv.hpp"
 
@@ -70,11 +71,66 @@ Particles initial_particles(const Case& c, PackingReport* report) {
   return p;
 }
 
-Simulation::Simulation(const Case& c, Particles initial)
-    : case_(c), dem_(dem_settings_from_case(c), std::move(initial), make_force_models(c)) {
+Grid grid_from_case(const Case& c) {
+  Grid g;
+  g.nx = int(c.grid.cells[0]), g.ny = int(c.grid.cells[1]), g.nz = int(c.grid.cells[2]);
+  g.dx = c.domain.size[0] / g.nx, g.dy = c.domain.size[1] / g.ny, g.dz = c.domain.size[2] / g.nz;
+  return g;
+}
+
+std::unique_ptr<Coupling> Simulation::make_coupling(const Case& c) {
+  if (!c.fluid.enabled) return nullptr;
+  FluidSettings fluid;
+  fluid.density = c.fluid.density;
+  fluid.viscosity = c.fluid.viscosity;
+  fluid.open_top = c.fluid.open_top;
+  fluid.divergence_tolerance = c.fluid.divergence_tolerance;
+  CouplingSettings cs;
+  cs.dem_dt = c.time.dem_dt;
+  cs.dem_steps = std::llround(c.time.cfd_dt / c.time.dem_dt);
+  cs.smoothing_length = c.coupling.smoothing_length;
+  cs.min_void_fraction = c.fluid.min_void_fraction;
+  cs.drag_every_dem_step = c.coupling.drag_every_dem_step;
+  LiquidProperties liquid{c.fluid.density, c.fluid.viscosity, {c.gravity[0], c.gravity[1], c.gravity[2]}};
+  return std::make_unique<Coupling>(grid_from_case(c), fluid, cs, liquid, make_drag_model(c.coupling.drag),
+                                    make_fluid_forces(c));
+}
+
+std::vector<std::unique_ptr<ForceModel>> Simulation::force_models(const Case& c, Coupling* coupling) {
+  auto forces = make_force_models(c);
+  if (coupling) forces.push_back(coupling->make_particle_forces());
+  return forces;
+}
+
+Simulation::Simulation(const Case& c, std::unique_ptr<Coupling> coupling, DemSolver dem)
+    : case_(c), coupling_(std::move(coupling)), dem_(std::move(dem)) {}
+
+Simulation::Simulation(const Case& c, Particles initial) : case_(c), coupling_(make_coupling(c)),
+    dem_(dem_settings_from_case(c), std::move(initial), force_models(c, coupling_.get())) {
   dem_.advance(0);  // the forces at t = 0 (LIGGGHTS's setup), so the state at the release is complete
 }
 
-Simulation::Simulation(const Case& c, DemSolver restored) : case_(c), dem_(std::move(restored)) {}
+Simulation::Simulation(const Case& c, BinaryReader& in) : case_(c), coupling_(make_coupling(c)),
+    dem_(DemSolver::load(in, dem_settings_from_case(c), force_models(c, coupling_.get()))) {
+  const bool had_liquid = in.scalar<uint8_t>() != 0;
+  if (had_liquid != bool(coupling_))
+    throw InputError("checkpoint: written with fluid.enabled = " + std::string(had_liquid ? "true" : "false") +
+                     ", the case says otherwise");
+  if (coupling_) coupling_->load(in);
+}
+
+void Simulation::advance(int64_t steps) {
+  if (!coupling_) {
+    dem_.advance(steps);
+    return;
+  }
+  for (int64_t done = 0; done < steps; done += coupling_->dem_steps()) coupling_->advance(dem_);
+}
+
+void Simulation::save(BinaryWriter& out) const {
+  dem_.save(out);
+  out.scalar<uint8_t>(coupling_ != nullptr);
+  if (coupling_) coupling_->save(out);
+}
 
 }  // namespace cohesim

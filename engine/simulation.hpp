@@ -1,18 +1,24 @@
-// A case turned into a simulation: the tank, the force models of the registry, the initial particles
-// (the packed blob, or a particle file) and the DEM solver that advances them. The liquid joins here.
+// A case turned into a simulation: the tank, the force models of the registries, the initial particles
+// (the packed blob, or a particle file), the DEM solver and, with the liquid on, the CFD-DEM coupling.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "engine/case.hpp"
+#include "engine/coupling.hpp"
 #include "engine/dem_solver.hpp"
 #include "engine/packing.hpp"
 
 namespace cohesim {
 
+class BinaryReader;
+class BinaryWriter;
+
 DemSettings dem_settings_from_case(const Case& c);
 BlobSpec blob_spec_from_case(const Case& c);
+Grid grid_from_case(const Case& c);
 
 // The particles at the release (t = 0): packed in the blob cylinder (cached) or read from the case's file,
 // checked against the tank and the time step.
@@ -21,16 +27,27 @@ Particles initial_particles(const Case& c, PackingReport* report = nullptr);
 class Simulation {
  public:
   Simulation(const Case& c, Particles initial);
-  Simulation(const Case& c, DemSolver restored);
+  Simulation(const Case& c, BinaryReader& checkpoint);  // restores what save() wrote
 
-  void advance(int64_t steps) { dem_.advance(steps); }
+  // Advances `steps` DEM steps, a multiple of coupling_interval().
+  void advance(int64_t steps);
+  // DEM steps per liquid step (1 without the liquid).
+  int64_t coupling_interval() const { return coupling_ ? coupling_->dem_steps() : 1; }
   int64_t step() const { return dem_.step(); }
   double time() const { return double(dem_.step()) * dem_.dt(); }
   const DemSolver& dem() const { return dem_; }
+  const Coupling* coupling() const { return coupling_.get(); }
   const Case& case_data() const { return case_; }
 
+  void save(BinaryWriter& out) const;
+
  private:
+  Simulation(const Case& c, std::unique_ptr<Coupling> coupling, DemSolver dem);
+  static std::unique_ptr<Coupling> make_coupling(const Case& c);
+  static std::vector<std::unique_ptr<ForceModel>> force_models(const Case& c, Coupling* coupling);
+
   Case case_;
+  std::unique_ptr<Coupling> coupling_;  // on the heap: the DEM's liquid force model points to it
   DemSolver dem_;
 };
 

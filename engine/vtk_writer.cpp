@@ -116,6 +116,33 @@ void write_particles_vtu(const std::string& path, const DemSolver& dem) {
   write_file_atomically(path, out);
 }
 
+void write_cell_image(const std::string& path, const Vec3& origin, const Vec3& spacing, const std::array<int, 3>& cells,
+                      const std::vector<CellArray>& arrays, double time) {
+  std::ostringstream xml;
+  std::string appended;
+  xml.precision(10);
+  xml << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      << "  <ImageData WholeExtent=\"0 " << cells[0] << " 0 " << cells[1] << " 0 " << cells[2] << "\" Origin=\""
+      << origin.x << " " << origin.y << " " << origin.z << "\" Spacing=\"" << spacing.x << " " << spacing.y << " "
+      << spacing.z << "\">\n"
+      << "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">"
+      << time << "</DataArray>\n    </FieldData>\n"
+      << "    <Piece Extent=\"0 " << cells[0] << " 0 " << cells[1] << " 0 " << cells[2] << "\">\n      <CellData>\n";
+  for (const auto& a : arrays) {
+    xml << "        <DataArray type=\"Float32\" Name=\"" << a.name << "\" NumberOfComponents=\"" << a.components
+        << "\" format=\"appended\" offset=\"" << appended.size() << "\"/>\n";
+    const uint64_t bytes = a.values.size() * sizeof(float);
+    appended.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+    appended.append(reinterpret_cast<const char*>(a.values.data()), bytes);
+  }
+  xml << "      </CellData>\n    </Piece>\n  </ImageData>\n  <AppendedData encoding=\"raw\">\n   _";
+  std::string out = xml.str();
+  out += appended;
+  out += "\n  </AppendedData>\n</VTKFile>\n";
+  write_file_atomically(path, out);
+}
+
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
   std::ostringstream xml;
   xml.precision(10);

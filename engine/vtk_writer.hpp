@@ -3,6 +3,7 @@
 // in Float32) and the .pvd collection that lists them in time.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,16 @@ namespace cohesim {
 // Writes the solver's particles with id, radius, diameter, density, velocity, angular velocity, force,
 // fluid force and contact count per particle. Atomic.
 void write_particles_vtu(const std::string& path, const DemSolver& dem);
+
+// A box of cells as VTK XML image data (.vti): `cells` along x, y, z (a 1 gives a plane), with cell arrays
+// of 1 or 3 components (Float32), flattened x fastest. Atomic.
+struct CellArray {
+  std::string name;
+  int components;
+  std::vector<float> values;
+};
+void write_cell_image(const std::string& path, const Vec3& origin, const Vec3& spacing, const std::array<int, 3>& cells,
+                      const std::vector<CellArray>& arrays, double time);
 
 // A .pvd collection: (time, file relative to the .pvd) entries. Atomic.
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);

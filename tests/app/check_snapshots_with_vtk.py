@@ -15,7 +15,7 @@ cohesim, scratch = sys.argv[1], sys.argv[2]
 os.makedirs(scratch, exist_ok=True)
 case = os.path.join(scratch, "small.toml")
 with open(case, "w") as f:
-    f.write('gravity = [0.0, 0.0, -1.761]\n[particles]\ncount = 300\nblob_diameter = 0.004\nblob_height = 0.004\n'
+    f.write('gravity = [0.0, 0.0, -1.761]\n[fluid]\nenabled = false\n[particles]\ncount = 300\nblob_diameter = 0.004\nblob_height = 0.004\n'
             '[dem]\nlinear_drag = 6.04e-6\n[run]\nduration = 0.02\n[output]\nsnapshot_every = 0.004\n')
 run = os.path.join(scratch, "run")
 subprocess.run([cohesim, "run", case, "--out", run, "--force", "--quiet"], check=True, stdout=subprocess.DEVNULL)

@@ -29,6 +29,8 @@ x_m,y_m,z_m,radius_m
 CSV
 cat > "$WORK/pair.toml" <<TOML
 gravity = [0.0, 0.0, 0.0]
+[fluid]
+enabled = false
 [particles]
 init = "pair.csv"
 [run]
@@ -51,7 +53,7 @@ done
 if ((PAIRS_ONLY)); then exit $fail; fi
 
 # 2. The blob: the same packing in both codes, 0.1 s = 20000 steps at k = 4000.
-CASE=$ROOT/assets/cases/paper-85C.toml
+CASE=$ROOT/assets/cases/paper-85C-dem.toml
 d="$WORK/blob"
 "$COHESIM" run "$CASE" --set run.duration=0.1 --out "$d/cohesim" --force --quiet >/dev/null
 "$COHESIM" liggghts "$CASE" --set run.duration=0.1 --particles "$d/cohesim/initial_particles.csv" \

@@ -1,0 +1,210 @@
+#include "engine/coupling.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/binary_io.hpp"
+#include "engine/errors.hpp"
+#include "engine/void_fraction.hpp"
+
+namespace cohesim {
+
+// The liquid's forces as the DEM solver sees them: the forces of the last coupling step, by particle id,
+// plus (when asked) the drag re-evaluated at the particle's current position and velocity.
+class LiquidForcesOnParticles final : public ForceModel {
+ public:
+  explicit LiquidForcesOnParticles(const Coupling& c) : c_(c) {}
+  std::string name() const override { return "liquid"; }
+  bool fluid() const override { return true; }
+  void add(const Particles& p, size_t begin, size_t end, std::vector<Vec3>& force, std::vector<Vec3>&) const override {
+    const auto& held = c_.held_by_id_;
+    if (held.size() != p.size()) return;  // before the first coupling step
+    for (size_t i = begin; i < end; ++i) force[i] += held[p.id[i]];
+    if (!c_.settings_.drag_every_dem_step || !c_.drag_) return;
+    const Grid& g = c_.grid();
+    const bool open = c_.fluid_.settings().open_top;
+    for (size_t i = begin; i < end; ++i) {
+      const GridStencil s[3] = {face_stencil(g, p.position[i], 0, open), face_stencil(g, p.position[i], 1, open),
+                                face_stencil(g, p.position[i], 2, open)};
+      const ParticleFlow f = c_.flow_at(p.position[i], s, cell_stencil(g, p.position[i]), false);
+      const ParticleState st{p.radius[i], p.mass[i], p.velocity[i]};
+      force[i] += (f.velocity - p.velocity[i]) * c_.drag_->coefficient(st, f, c_.liquid_);
+    }
+  }
+
+ private:
+  const Coupling& c_;
+};
+
+Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingSettings& settings,
+                   const LiquidProperties& liquid, std::unique_ptr<DragModel> drag,
+                   std::vector<std::unique_ptr<FluidForce>> forces)
+    : fluid_(grid, fluid),
+      settings_(settings),
+      liquid_(liquid),
+      drag_(std::move(drag)),
+      forces_(std::move(forces)),
+      eps_(grid.extent(-1), 1, 1.0) {}
+
+std::unique_ptr<ForceModel> Coupling::make_particle_forces() { return std::make_unique<LiquidForcesOnParticles>(*this); }
+
+ParticleFlow Coupling::flow_at(const Vec3&, const GridStencil s[3], const GridStencil& cell, bool gradients) const {
+  ParticleFlow f;
+  f.velocity = {s[0].sample(fluid_.u()), s[1].sample(fluid_.v()), s[2].sample(fluid_.w())};
+  f.void_fraction = cell.sample(fluid_.void_fraction());
+  if (!gradients) return f;
+  const Grid& g = grid();
+  const ScalarField& p = fluid_.pressure();
+  double grad[3] = {0, 0, 0}, lap[3] = {0, 0, 0};
+  const double h[3] = {g.dx, g.dy, g.dz};
+  for (int c = 0; c < 3; ++c) {
+    const int dc[3] = {c == 0, c == 1, c == 2};
+    const ScalarField& u = fluid_.velocity(c);
+    s[c].for_each([&](int i, int j, int k, double w) {
+      grad[c] += w * (p(i, j, k) - p(i - dc[0], j - dc[1], k - dc[2])) / h[c];
+      const double u0 = u(i, j, k);
+      lap[c] += w * ((u(i + 1, j, k) - 2 * u0 + u(i - 1, j, k)) / (g.dx * g.dx) +
+                     (u(i, j + 1, k) - 2 * u0 + u(i, j - 1, k)) / (g.dy * g.dy) +
+                     (u(i, j, k + 1) - 2 * u0 + u(i, j, k - 1)) / (g.dz * g.dz));
+    });
+  }
+  f.pressure_gradient = {grad[0], grad[1], grad[2]};
+  f.velocity_laplacian = {lap[0], lap[1], lap[2]};
+  return f;
+}
+
+void Coupling::check_particles(const Particles& p) const {
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double v = norm(p.velocity[i]);
+    const Vec3& x = p.position[i];
+    if (!std::isfinite(v) || v > settings_.max_speed || !std::isfinite(x.x + x.y + x.z)) {
+      char msg[200];
+      std::snprintf(msg, sizeof msg, "particle blow-up: particle %u at (%.4g, %.4g, %.4g) m moves at %.3g m/s",
+                    p.id[i], x.x, x.y, x.z, v);
+      throw SimulationError(msg);
+    }
+  }
+}
+
+void Coupling::advance(DemSolver& dem) {
+  const Particles& p = dem.particles();
+  const Grid& g = grid();
+  const size_t n = p.size();
+  const double dt = cfd_dt();
+  const bool open = fluid_.settings().open_top;
+  check_particles(p);
+
+  // 1. Void fraction.
+  compute_void_fraction(g, p, settings_.smoothing_length, eps_);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        if (eps_(i, j, k) < settings_.min_void_fraction) {
+          char msg[240];
+          std::snprintf(msg, sizeof msg,
+                        "void fraction %.3f in cell (%d, %d, %d) after %lld coupling steps is below "
+                        "fluid.min_void_fraction = %.3g: particles are packed beyond what the drag model holds",
+                        eps_(i, j, k), i, j, k, (long long)interval_, settings_.min_void_fraction);
+          throw SimulationError(msg);
+        }
+  fluid_.set_void_fraction(eps_, has_previous_void_fraction_ ? dt : 0.0);
+  has_previous_void_fraction_ = true;
+
+  // 2. Drag coefficients from the liquid as it is, spread to the faces.
+  std::vector<std::array<GridStencil, 3>> faces(n);
+  std::vector<GridStencil> cells(n);
+  std::vector<double> beta(n, 0.0);
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) faces[i][size_t(c)] = face_stencil(g, p.position[i], c, open);
+    cells[i] = cell_stencil(g, p.position[i]);
+    if (drag_) {
+      const ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], false);
+      beta[i] = drag_->coefficient({p.radius[i], p.mass[i], p.velocity[i]}, f, liquid_);
+    }
+  }
+  const double inv_v = 1.0 / g.cell_volume();
+  for (int c = 0; c < 3; ++c) {
+    ScalarField& kf = fluid_.drag_coefficient(c);
+    ScalarField& ks = fluid_.drag_source(c);
+    kf.fill(0.0);
+    ks.fill(0.0);
+    for (size_t i = 0; i < n; ++i) {
+      const double b = beta[i] * inv_v;
+      const double vc = c == 0 ? p.velocity[i].x : c == 1 ? p.velocity[i].y : p.velocity[i].z;
+      faces[i][size_t(c)].for_each([&](int a, int bb, int cc, double w) {
+        kf(a, bb, cc) += w * b;
+        ks(a, bb, cc) += w * b * vc;
+      });
+    }
+  }
+
+  // 3. The liquid.
+  last_step_ = fluid_.step(dt);
+  fluid_.check_health(settings_.max_speed);
+  last_cfl_ = fluid_.cfl(dt);
+  if (last_cfl_ > settings_.max_cfl) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "CFL number %.3g exceeds %.2g after %lld coupling steps: lower time.cfd_dt",
+                  last_cfl_, settings_.max_cfl, (long long)interval_);
+    throw SimulationError(msg);
+  }
+
+  // 4. The forces on the particles from the new liquid.
+  held_by_id_.assign(n, Vec3{});
+  std::vector<Vec3> drag(n);
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    const ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], true);
+    const ParticleState st{p.radius[i], p.mass[i], p.velocity[i]};
+    Vec3 total{};
+    for (const auto& model : forces_) total += model->force(st, f, liquid_);
+    drag[i] = (f.velocity - p.velocity[i]) * beta[i];
+    if (!settings_.drag_every_dem_step) total += drag[i];
+    held_by_id_[p.id[i]] = total;
+  }
+  drag_sum_ = {};
+  for (const Vec3& d : drag) drag_sum_ += d;
+  // 5. The particles.
+  dem.advance(settings_.dem_steps);
+  check_particles(dem.particles());
+  ++interval_;
+}
+
+Vec3 Coupling::drag_on_liquid() const {
+  // What the liquid received through its implicit drag: Σ_faces V (K u_s − K u), with the liquid velocity
+  // of the last step (the DEM steps since have not changed it).
+  const Grid& g = grid();
+  double sums[3] = {0, 0, 0};
+  for (int c = 0; c < 3; ++c) {
+    const ScalarField& kf = fluid_.drag_coefficient(c);
+    const ScalarField& ks = fluid_.drag_source(c);
+    const ScalarField& u = fluid_.velocity(c);
+    const auto e = kf.extent();
+    for (int k = 0; k < e[2]; ++k)
+      for (int j = 0; j < e[1]; ++j)
+        for (int i = 0; i < e[0]; ++i) sums[c] += g.cell_volume() * (ks(i, j, k) - kf(i, j, k) * u(i, j, k));
+  }
+  return {sums[0], sums[1], sums[2]};
+}
+
+double Coupling::momentum_exchange_error() const {
+  const double scale = norm(drag_sum_);
+  return scale > 0 ? norm(drag_sum_ + drag_on_liquid()) / scale : 0.0;
+}
+
+void Coupling::save(BinaryWriter& out) const {
+  fluid_.save(out);
+  out.scalar<uint8_t>(has_previous_void_fraction_);
+  out.scalar(interval_);
+  out.array(held_by_id_);
+}
+
+void Coupling::load(BinaryReader& in) {
+  fluid_.load(in);
+  has_previous_void_fraction_ = in.scalar<uint8_t>() != 0;
+  interval_ = in.scalar<int64_t>();
+  in.array(held_by_id_);
+}
+
+}  // namespace cohesim

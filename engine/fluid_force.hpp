@@ -1,0 +1,66 @@
+// The liquid's forces on a particle, one model per file, each switched by its case key (the registry is
+// fluid_forces.cpp). At each coupling step the liquid is interpolated to every particle (ParticleFlow);
+// drag closures give the coefficient β of F = β (u_f − u_p), which the liquid takes back implicitly; the
+// other forces (pressure gradient, viscous, buoyancy, and the effects added later) are explicit.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/vec3.hpp"
+
+namespace cohesim {
+
+struct Case;
+
+struct LiquidProperties {
+  double density = 700.0;       // kg/m³
+  double viscosity = 0.591e-3;  // Pa·s
+  Vec3 gravity{0, 0, -9.81};    // m/s²
+};
+
+// The liquid at one particle, interpolated from the grid.
+struct ParticleFlow {
+  Vec3 velocity;            // m/s, u_f
+  double void_fraction = 1.0;
+  Vec3 pressure_gradient;   // Pa/m, of the dynamic pressure
+  Vec3 velocity_laplacian;  // 1/(m·s), ∇²u
+};
+
+struct ParticleState {
+  double radius, mass;
+  Vec3 velocity;
+};
+
+class DragModel {
+ public:
+  virtual ~DragModel() = default;
+  virtual std::string name() const = 0;
+  // β in F = β (u_f − u_p), N·s/m.
+  virtual double coefficient(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) const = 0;
+};
+
+class FluidForce {
+ public:
+  virtual ~FluidForce() = default;
+  virtual std::string name() const = 0;
+  virtual Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) const = 0;
+};
+
+struct DragModelInfo {
+  std::string name, doc;
+  std::function<std::unique_ptr<DragModel>()> make;
+};
+struct FluidForceInfo {
+  std::string name, case_key, doc;
+  std::function<std::unique_ptr<FluidForce>(const Case&)> make;  // nullptr when the case leaves it off
+};
+
+const std::vector<DragModelInfo>& drag_model_registry();
+const std::vector<FluidForceInfo>& fluid_force_registry();
+std::unique_ptr<DragModel> make_drag_model(const std::string& name);  // nullptr for "none"; throws if unknown
+std::vector<std::unique_ptr<FluidForce>> make_fluid_forces(const Case& c);
+
+}  // namespace cohesim
