@@ -1,5 +1,6 @@
 #include "engine/run.hpp"
 
+#include <omp.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -152,6 +153,7 @@ bool stop_requested() { return g_stop.load(); }
 
 RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions& options) {
   const fs::path dir(dir_text);
+  if (c.run.threads > 0) omp_set_num_threads(int(c.run.threads));  // the liquid's loops; the DEM sets its own
   const double dt = c.time.dem_dt;
   const int64_t coupling = c.fluid.enabled ? std::llround(c.time.cfd_dt / dt) : 1;
   const int64_t total = std::llround(c.run.duration / (dt * double(coupling))) * coupling;

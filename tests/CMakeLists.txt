@@ -2,11 +2,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Packings prepared by tests are cached inside the build tree, never in the user's cache.
-set(COHESIM_TEST_ENV "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
+# Tests run two at a time (ctest -j2) on two cores: one OpenMP thread each for the liquid's loops (the DEM
+# solver still runs the thread counts a test asks for).
+set(COHESIM_TEST_ENV "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache;OMP_NUM_THREADS=1")
 
 add_executable(engine_tests
   engine/test_case.cpp
   engine/test_contact_pair.cpp
+  engine/test_coupling.cpp
   engine/test_wall_contact.cpp
   engine/test_energy.cpp
   engine/test_fluid.cpp

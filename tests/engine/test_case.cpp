@@ -110,7 +110,7 @@ TEST(CaseErrors, TimeStepAboveTheRayleighLimitStatesTheLimit) {
   char expected[32];
   std::snprintf(expected, sizeof expected, "%.4g s", limit);
   EXPECT_NE(e.find(expected), std::string::npos) << e << " / " << expected;
-  EXPECT_EQ(error_of("[time]\ndem_dt = 8e-6\n"), "");  // just under 8.47e-6 s
+  EXPECT_EQ(error_of("[time]\ndem_dt = 8e-6\ncfd_dt = 4e-4\n"), "");  // just under 8.47e-6 s
 }
 
 TEST(CaseErrors, MoreParticlesThanFitTheCylinder) {

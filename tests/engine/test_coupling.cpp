@@ -1,0 +1,138 @@
+// CFD-DEM coupling: the void fraction conserves solid volume, a lone particle settles at the Di Felice
+// terminal velocity, the drag the liquid receives is exactly what the particles receive, and a settled
+// suspension rests on the floor with its buoyant weight.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/case.hpp"
+#include "engine/simulation.hpp"
+#include "engine/void_fraction.hpp"
+
+using namespace cohesim;
+
+namespace {
+
+// One 85 °C particle (d = 530 µm) in the paper's tank.
+Case lone_particle_case(int cells_xy, int cells_z) {
+  return case_from_toml_text(
+      "[grid]\ncells = [" + std::to_string(cells_xy) + ", " + std::to_string(cells_xy) + ", " + std::to_string(cells_z) +
+          "]\n[run]\nduration = 1.0\n",
+      "lone.toml");
+}
+
+double settle_lone_particle(int cells_xy, int cells_z, double time) {
+  const Case c = lone_particle_case(cells_xy, cells_z);
+  Particles p;
+  p.add({0.031, 0.031, 0.17}, 265e-6, 853.0);  // off the grid's planes of symmetry
+  Simulation sim(c, p);
+  sim.advance(std::llround(time / 5e-6 / 100) * 100);
+  return -sim.dem().particles().velocity[0].z;
+}
+
+// The terminal velocity of Di Felice's drag at ε = 1: (1/8) C_d ρ π d² v² = (ρ_p − ρ_f) g π d³/6.
+double difelice_terminal_velocity() {
+  const double d = 530e-6, rho = 700, mu = 0.591e-3, nu = mu / rho, rp = 853, g = 9.81;
+  const double weight = (rp - rho) * g * std::numbers::pi * d * d * d / 6;
+  double lo = 1e-4, hi = 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double v = 0.5 * (lo + hi), re = d * v / nu, cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+    (0.125 * cd * rho * std::numbers::pi * d * d * v * v < weight ? lo : hi) = v;
+  }
+  return lo;
+}
+
+}  // namespace
+
+TEST(VoidFraction, ConservesSolidVolumeAndStaysInRange) {
+  Grid g;
+  g.nx = g.ny = 10, g.nz = 20, g.dx = g.dy = g.dz = 1e-3;
+  Particles p;
+  double volume = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int b = 0; b < 8; ++b) {
+      // Some in the middle, some pressed against the walls and in the corners.
+      const double x = 0.27e-3 + a * 1.2e-3, y = 0.27e-3 + b * 1.2e-3;
+      p.add({x, y, 5e-3 + 0.1e-3 * a}, 265e-6, 853.0);
+      volume += 4.0 / 3.0 * std::numbers::pi * std::pow(265e-6, 3);
+    }
+  ScalarField eps(g.extent(-1), 1, 1.0);
+  for (double length : {0.0, 1e-3, 3e-3}) {
+    compute_void_fraction(g, p, length, eps);
+    EXPECT_NEAR(solid_volume(g, eps), volume, 1e-14 * volume) << "smoothing " << length;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          EXPECT_LE(eps(i, j, k), 1.0);
+          EXPECT_GT(eps(i, j, k), 0.0);
+        }
+  }
+}
+
+TEST(Coupling, LoneParticleSettlesAtTheDiFeliceTerminalVelocity) {
+  const double vt = difelice_terminal_velocity();
+  EXPECT_NEAR(vt, 0.0194, 0.0001);  // PHYSICS.md: 0.0194 m/s, Re = 12.2
+  // 2 mm cells: within 3%. The particle drags some liquid along, so it falls a little faster.
+  const double v = settle_lone_particle(30, 100, 0.25);
+  EXPECT_NEAR(v, vt, 0.03 * vt) << "v = " << v;
+  EXPECT_GT(v, vt);
+}
+
+TEST(Coupling, DragExchangeIsEqualAndOppositeEveryStep) {
+  Case c = case_from_toml_text(R"(
+[particles]
+count = 300
+blob_diameter = 0.004
+blob_height = 0.004
+[grid]
+cells = [30, 30, 100]
+)",
+                               "exchange.toml");
+  Simulation sim(c, initial_particles(c));
+  sim.advance(100);  // at rest, nothing to exchange yet
+  for (int step = 0; step < 40; ++step) {
+    sim.advance(100);
+    const Coupling& cp = *sim.coupling();
+    ASSERT_GT(norm(cp.drag_on_particles()), 0.0);
+    EXPECT_LT(cp.momentum_exchange_error(), 1e-12) << "coupling step " << step;
+  }
+  EXPECT_LT(sim.dem().particles().velocity[0].z, 0.0);  // falling
+}
+
+TEST(Coupling, SettledSuspensionRestsWithItsBuoyantWeight) {
+  // 200 particles settling onto the floor of a closed 10 × 10 × 20 mm box of liquid.
+  Case c = case_from_toml_text(R"(
+[particles]
+count = 200
+blob_diameter = 0.006
+blob_height = 0.004
+blob_top_depth = 0.002
+[domain]
+size = [0.01, 0.01, 0.02]
+[grid]
+cells = [5, 5, 10]
+[fluid]
+open_top = false
+[cohesion]
+model = "none"
+)",
+                               "box.toml");
+  Particles p = initial_particles(c);
+  for (auto& x : p.position) x.z -= 0.009;  // start near the floor
+  Simulation sim(c, p);
+  sim.advance(100 * 4000);  // 2 s
+  const Particles& q = sim.dem().particles();
+  const double g = 9.81, rho_f = 700;
+  double buoyant_weight = 0, total = 0, weight = 0, liquid = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    const double v = 4.0 / 3.0 * std::numbers::pi * std::pow(q.radius[i], 3);
+    buoyant_weight += (q.mass[i] - rho_f * v) * g;
+    total += q.force[i].z;  // pair forces cancel: walls + gravity + liquid
+    weight -= q.mass[i] * g;
+    liquid += q.fluid_force[i].z;
+    EXPECT_LT(norm(q.velocity[i]), 1e-3);
+  }
+  const double walls = total - weight - liquid;
+  EXPECT_NEAR(walls, buoyant_weight, 0.01 * buoyant_weight);
+}
