@@ -1,5 +1,6 @@
 #include "engine/coupling.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -48,24 +49,27 @@ Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingS
 
 std::unique_ptr<ForceModel> Coupling::make_particle_forces() { return std::make_unique<LiquidForcesOnParticles>(*this); }
 
-ParticleFlow Coupling::flow_at(const Vec3&, const GridStencil s[3], const GridStencil& cell, bool gradients) const {
+ParticleFlow Coupling::flow_at(const Vec3& x, const GridStencil s[3], const GridStencil& cell, bool gradients) const {
   ParticleFlow f;
   f.velocity = {s[0].sample(fluid_.u()), s[1].sample(fluid_.v()), s[2].sample(fluid_.w())};
   f.void_fraction = cell.sample(fluid_.void_fraction());
   if (!gradients) return f;
+  // The pressure gradient and ∇²u on the faces, linearly interpolated (these forces are small and need not
+  // mirror anything on the grid).
   const Grid& g = grid();
   const ScalarField& p = fluid_.pressure();
+  const bool open = fluid_.settings().open_top;
   double grad[3] = {0, 0, 0}, lap[3] = {0, 0, 0};
   const double h[3] = {g.dx, g.dy, g.dz};
+  const double ix2 = 1 / (g.dx * g.dx), iy2 = 1 / (g.dy * g.dy), iz2 = 1 / (g.dz * g.dz);
   for (int c = 0; c < 3; ++c) {
     const int dc[3] = {c == 0, c == 1, c == 2};
     const ScalarField& u = fluid_.velocity(c);
-    s[c].for_each([&](int i, int j, int k, double w) {
+    linear_face_stencil(g, x, c, open).for_each([&](int i, int j, int k, double w) {
       grad[c] += w * (p(i, j, k) - p(i - dc[0], j - dc[1], k - dc[2])) / h[c];
       const double u0 = u(i, j, k);
-      lap[c] += w * ((u(i + 1, j, k) - 2 * u0 + u(i - 1, j, k)) / (g.dx * g.dx) +
-                     (u(i, j + 1, k) - 2 * u0 + u(i, j - 1, k)) / (g.dy * g.dy) +
-                     (u(i, j, k + 1) - 2 * u0 + u(i, j, k - 1)) / (g.dz * g.dz));
+      lap[c] += w * ((u(i + 1, j, k) - 2 * u0 + u(i - 1, j, k)) * ix2 + (u(i, j + 1, k) - 2 * u0 + u(i, j - 1, k)) * iy2 +
+                     (u(i, j, k + 1) - 2 * u0 + u(i, j, k - 1)) * iz2);
     });
   }
   f.pressure_gradient = {grad[0], grad[1], grad[2]};
@@ -93,6 +97,12 @@ void Coupling::advance(DemSolver& dem) {
   const double dt = cfd_dt();
   const bool open = fluid_.settings().open_top;
   check_particles(p);
+  using Clock = std::chrono::steady_clock;
+  auto lap = [last = Clock::now()](double& into) mutable {
+    const auto now = Clock::now();
+    into += std::chrono::duration<double>(now - last).count();
+    last = now;
+  };
 
   // 1. Void fraction.
   compute_void_fraction(g, p, settings_.smoothing_length, eps_);
@@ -109,6 +119,7 @@ void Coupling::advance(DemSolver& dem) {
         }
   fluid_.set_void_fraction(eps_, has_previous_void_fraction_ ? dt : 0.0);
   has_previous_void_fraction_ = true;
+  lap(times_.void_fraction);
 
   // 2. Drag coefficients from the liquid as it is, spread to the faces.
   std::vector<std::array<GridStencil, 3>> faces(n);
@@ -139,6 +150,8 @@ void Coupling::advance(DemSolver& dem) {
     }
   }
 
+  lap(times_.drag);
+
   // 3. The liquid.
   last_step_ = fluid_.step(dt);
   fluid_.check_health(settings_.max_speed);
@@ -149,6 +162,7 @@ void Coupling::advance(DemSolver& dem) {
                   last_cfl_, settings_.max_cfl, (long long)interval_);
     throw SimulationError(msg);
   }
+  lap(times_.fluid);
 
   // 4. The forces on the particles from the new liquid.
   held_by_id_.assign(n, Vec3{});
@@ -165,9 +179,12 @@ void Coupling::advance(DemSolver& dem) {
   }
   drag_sum_ = {};
   for (const Vec3& d : drag) drag_sum_ += d;
+  lap(times_.forces);
+
   // 5. The particles.
   dem.advance(settings_.dem_steps);
   check_particles(dem.particles());
+  lap(times_.dem);
   ++interval_;
 }
 

@@ -35,6 +35,11 @@ struct CouplingSettings {
   double max_cfl = 0.8;
 };
 
+// Wall time spent in each part of the coupling intervals so far, s.
+struct CouplingTimes {
+  double void_fraction = 0, drag = 0, fluid = 0, forces = 0, dem = 0;
+};
+
 class Coupling {
  public:
   Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingSettings& settings,
@@ -54,6 +59,7 @@ class Coupling {
   int64_t dem_steps() const { return settings_.dem_steps; }
   double cfd_dt() const { return double(settings_.dem_steps) * settings_.dem_dt; }
   const FluidStepStats& last_step() const { return last_step_; }
+  const CouplingTimes& times() const { return times_; }
   double last_cfl() const { return last_cfl_; }
   // The drag of the last step: Σ F_drag on the particles, what the liquid received (a sum over the
   // grid's faces), and |sum of both| / |Σ F_drag|.
@@ -81,6 +87,7 @@ class Coupling {
   // is re-evaluated every DEM step.
   std::vector<Vec3> held_by_id_;
   FluidStepStats last_step_;
+  CouplingTimes times_;
   double last_cfl_ = 0.0;
   Vec3 drag_sum_;
 };

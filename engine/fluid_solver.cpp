@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
@@ -81,6 +82,7 @@ void FluidSolver::apply_velocity_boundaries() {
       const bool normal = a == c;
       const int na = n[a];
       const int b = (a + 1) % 3, d = (a + 2) % 3;
+#pragma omp parallel for schedule(static) collapse(2)
       for (int kb = 0; kb < n[b]; ++kb)
         for (int kd = 0; kd < n[d]; ++kd) {
           auto at = [&](int ia) -> double& {
@@ -194,6 +196,8 @@ FluidStepStats FluidSolver::step(double dt) {
   // The projection: ∇·(β∇p) = ∇·(ε û) + ∂ε/∂t.
   divergence(hat_, rhs_);
   pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top);
+  // Start from the last pressure. (Extrapolating it in time, 2pⁿ − pⁿ⁻¹, lets errors below the tolerance
+  // grow step after step when no iteration is needed: the last solution is the stable guess.)
   const PressureSolveStats ps = pressure_.solve(p_, rhs_, settings_.divergence_tolerance);
 
   // Corrector: u = û − (β/ε) ∂p/∂x (= Δt/(ρa) ∂p/∂x). Above an open top p = 0: the ghost is −p.
@@ -217,8 +221,8 @@ FluidStepStats FluidSolver::step(double dt) {
       }
   }
   apply_velocity_boundaries();
-  divergence(vel_, rhs_);
-  last_divergence_ = divergence_rms_of(rhs_);
+  // ∇·(εu) + ∂ε/∂t of the corrected velocity is the pressure equation's residual, to round-off.
+  last_divergence_ = ps.residual_rms;
   return {ps.iterations, last_divergence_};
 }
 
@@ -236,12 +240,14 @@ void FluidSolver::divergence(const ScalarField* f, ScalarField& out) const {
       }
 }
 
-double FluidSolver::divergence_rms_of(const ScalarField& r) const {
-  double s = 0.0;
+FluidSolver::Divergence FluidSolver::measure_divergence() const {
+  ScalarField r(grid_.extent(-1), 0);
+  divergence(vel_, r);
+  double s = 0.0, a = 0.0;
   for (int k = 0; k < grid_.nz; ++k)
     for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) s += r(i, j, k) * r(i, j, k);
-  return std::sqrt(s / double(grid_.cells()));
+      for (int i = 0; i < grid_.nx; ++i) s += r(i, j, k) * r(i, j, k), a += std::fabs(r(i, j, k));
+  return {std::sqrt(s / double(grid_.cells())), a / double(grid_.cells())};
 }
 
 Vec3 FluidSolver::cell_velocity(int i, int j, int k) const {

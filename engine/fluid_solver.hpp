@@ -67,7 +67,12 @@ class FluidSolver {
   // Diagnostics.
   double kinetic_energy() const;    // J, Σ ½ ρ ε |u|² V over cells (cell-centred velocity)
   double max_speed() const;         // m/s, of the cell-centred velocity
-  double divergence_rms() const { return last_divergence_; }
+  double divergence_rms() const { return last_divergence_; }  // 1/s, after the last projection
+  // ∇·(εu) + ∂ε/∂t recomputed from the velocity: RMS and mean of the absolute value, 1/s.
+  struct Divergence {
+    double rms, mean_abs;
+  };
+  Divergence measure_divergence() const;
   double cfl(double dt) const;      // max over cells of Δt (|u|/Δx + |v|/Δy + |w|/Δz)
   Vec3 cell_velocity(int i, int j, int k) const;
   // Checks for NaN or a runaway velocity; throws SimulationError naming the cell.
@@ -82,7 +87,7 @@ class FluidSolver {
   void predict(double dt);
   void divergence(const ScalarField* faces, ScalarField& out) const;
   double face_void_fraction(int axis, int i, int j, int k) const;
-  double divergence_rms_of(const ScalarField& rhs_tmp) const;
+
 
   Grid grid_;
   FluidSettings settings_;
@@ -91,6 +96,7 @@ class FluidSolver {
   ScalarField p_, eps_, deps_dt_, rhs_;
   bool has_prev_ = false;
   double last_divergence_ = 0.0;
+
   PressureSolver pressure_;
 };
 

@@ -45,7 +45,7 @@ namespace detail {
 // Quadratic B-spline weights at coordinate x for samples at (index + offset) h, index in [first, last]:
 // with t the offset from the nearest sample, ½(½ − t)², ¾ − t², ½(½ + t)². Samples beyond the range
 // pass their weight to the last one inside, so the weights stay positive and sum to one.
-inline void axis_weights(double x, double h, double offset, int first, int last, int idx[3], double w[3]) {
+inline void spline_weights(double x, double h, double offset, int first, int last, int idx[3], double w[3]) {
   const double s = std::clamp(x / h - offset, double(first), double(last));
   const int c = std::clamp(int(std::lround(s)), first, last);
   const double t = s - c;
@@ -54,33 +54,52 @@ inline void axis_weights(double x, double h, double offset, int first, int last,
   if (idx[0] < first) w[1] += w[0], w[0] = 0.0, idx[0] = c;
   if (idx[2] > last) w[1] += w[2], w[2] = 0.0, idx[2] = c;
 }
-}  // namespace detail
 
-// Cell-centred scalar (void fraction, pressure).
-inline GridStencil cell_stencil(const Grid& g, const Vec3& x) {
-  GridStencil s;
-  detail::axis_weights(x.x, g.dx, 0.5, 0, g.nx - 1, s.i, s.wi);
-  detail::axis_weights(x.y, g.dy, 0.5, 0, g.ny - 1, s.j, s.wj);
-  detail::axis_weights(x.z, g.dz, 0.5, 0, g.nz - 1, s.k, s.wk);
-  return s;
+// Linear weights (2 samples per axis), held constant beyond the end samples.
+inline void linear_weights(double x, double h, double offset, int first, int last, int idx[3], double w[3]) {
+  const double s = std::clamp(x / h - offset, double(first), double(last));
+  const int i0 = std::min(int(std::floor(s)), std::max(first, last - 1));
+  const double f = last > first ? s - i0 : 0.0;
+  idx[0] = i0, idx[1] = std::min(i0 + 1, last), idx[2] = i0;
+  w[0] = 1.0 - f, w[1] = f, w[2] = 0.0;
 }
 
-// Velocity component `c` on its faces; with an open top the top z-face is a degree of freedom.
-inline GridStencil face_stencil(const Grid& g, const Vec3& x, int c, bool open_top) {
+using Weights = void (*)(double, double, double, int, int, int*, double*);
+
+// Samples of a velocity component c along axis a sit on faces (a == c; walls are no degree of freedom,
+// an open top is) or at cell centres.
+inline GridStencil make_stencil(const Grid& g, const Vec3& x, int c, bool open_top, Weights weights) {
   GridStencil s;
   const int n[3] = {g.nx, g.ny, g.nz};
-  auto axis = [&](int a, double coord, double h, int idx[3], double w[3]) {
+  const double coord[3] = {x.x, x.y, x.z}, h[3] = {g.dx, g.dy, g.dz};
+  int* idx[3] = {s.i, s.j, s.k};
+  double* w[3] = {s.wi, s.wj, s.wk};
+  for (int a = 0; a < 3; ++a) {
     if (a == c) {
       const int last = (a == 2 && open_top) ? n[a] : n[a] - 1;
-      detail::axis_weights(coord, h, 0.0, std::min(1, last), last, idx, w);
+      weights(coord[a], h[a], 0.0, std::min(1, last), last, idx[a], w[a]);
     } else {
-      detail::axis_weights(coord, h, 0.5, 0, n[a] - 1, idx, w);
+      weights(coord[a], h[a], 0.5, 0, n[a] - 1, idx[a], w[a]);
     }
-  };
-  axis(0, x.x, g.dx, s.i, s.wi);
-  axis(1, x.y, g.dy, s.j, s.wj);
-  axis(2, x.z, g.dz, s.k, s.wk);
+  }
   return s;
+}
+}  // namespace detail
+
+// Cell-centred scalar (void fraction).
+inline GridStencil cell_stencil(const Grid& g, const Vec3& x) {
+  return detail::make_stencil(g, x, -1, false, detail::spline_weights);
+}
+
+// Velocity component `c` on its faces: drag (interpolation and spreading).
+inline GridStencil face_stencil(const Grid& g, const Vec3& x, int c, bool open_top) {
+  return detail::make_stencil(g, x, c, open_top, detail::spline_weights);
+}
+
+// Velocity component `c`, linear weights: for the pressure-gradient and viscous forces, which are small and
+// need not mirror anything on the grid.
+inline GridStencil linear_face_stencil(const Grid& g, const Vec3& x, int c, bool open_top) {
+  return detail::make_stencil(g, x, c, open_top, detail::linear_weights);
 }
 
 }  // namespace cohesim

@@ -1,12 +1,14 @@
 #include "engine/pressure_solver.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
 namespace cohesim {
 namespace {
 
-// Sum over the interior cells of a cell field pair, in a fixed order (per z-plane partial sums).
+// Sum over the interior cells, in a fixed order (per z-plane partial sums).
 template <class F>
 double reduce(int nx, int ny, int nz, F&& term) {
   std::vector<double> plane(size_t(nz), 0.0);
@@ -45,6 +47,32 @@ std::vector<Stencil1D> prolongation_1d(int n_fine, bool coarsened, bool dirichle
   return s;
 }
 
+// The 7-point stencil on raw rows of an operator: the low and high faces of a cell along each axis.
+template <class T>
+struct Rows {
+  const T *wx, *wy0, *wy1, *wz0, *wz1;
+  template <class Op>
+  Rows(const Op& op, int j, int k)
+      : wx(&op.wx(0, j, k)), wy0(&op.wy(0, j, k)), wy1(&op.wy(0, j + 1, k)), wz0(&op.wz(0, j, k)), wz1(&op.wz(0, j, k + 1)) {}
+};
+
+// out = A x = diag·x − Σ w x_neighbour, over the interior cells.
+template <class T, class Op>
+void stencil_apply(const Op& op, int nx, int ny, int nz, const Field<T>& x, Field<T>& out, bool parallel) {
+  const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
+#pragma omp parallel for schedule(static) collapse(2) if (parallel)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const Rows<T> w(op, j, k);
+      const T* __restrict d = &op.diag(0, j, k);
+      const T* xr = &x(0, j, k);
+      T* __restrict o = &out(0, j, k);
+      for (int i = 0; i < nx; ++i)
+        o[i] = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
+               w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
+    }
+}
+
 }  // namespace
 
 // Levels below ~16k cells run on one thread: their loops are shorter than waking a team.
@@ -60,56 +88,53 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
     open_top_ = open_top;
     build_hierarchy(grid);
   }
+  // The finest operator, in double for the CG iteration and in float for the V-cycle.
   Level& f = levels_[0];
   const double ix = 1.0 / (f.hx * f.hx), iy = 1.0 / (f.hy * f.hy), iz = 1.0 / (f.hz * f.hz);
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < f.nz; ++k)
-    for (int j = 0; j < f.ny; ++j) {
-      for (int i = 0; i <= f.nx; ++i) f.wx(i, j, k) = (i == 0 || i == f.nx) ? 0.0 : bx(i, j, k) * ix;
-      for (int i = 0; i < f.nx; ++i) {
-        f.wy(i, j, k) = j == 0 ? 0.0 : by(i, j, k) * iy;
-        if (j == f.ny - 1) f.wy(i, j + 1, k) = 0.0;
-        f.wz(i, j, k) = k == 0 ? 0.0 : bz(i, j, k) * iz;
+  for (int k = 0; k <= f.nz; ++k)
+    for (int j = 0; j <= f.ny; ++j)
+      for (int i = 0; i <= f.nx; ++i) {
+        if (j < f.ny && k < f.nz) fine_.wx(i, j, k) = (i == 0 || i == f.nx) ? 0.0 : bx(i, j, k) * ix;
+        if (i < f.nx && k < f.nz) fine_.wy(i, j, k) = (j == 0 || j == f.ny) ? 0.0 : by(i, j, k) * iy;
+        if (i < f.nx && j < f.ny) fine_.wz(i, j, k) = (k == 0 || k == f.nz) ? 0.0 : bz(i, j, k) * iz;
       }
-    }
-  // Top faces: no neighbour term; with an open top their weight goes into the diagonal (ghost = −p).
-  std::vector<double> top(size_t(f.nx) * size_t(f.ny), 0.0);
   for (int j = 0; j < f.ny; ++j)
-    for (int i = 0; i < f.nx; ++i) {
-      f.wz(i, j, f.nz) = 0.0;
-      if (open_top) top[size_t(j) * size_t(f.nx) + size_t(i)] = bz(i, j, f.nz) * iz;
-    }
-  for (size_t l = 0; l < levels_.size(); ++l) {
-    Level& L = levels_[l];
-    if (l > 0) {
-      restrict_coefficients(levels_[l - 1], L);
-      // The coarse top weight: the mean of its children's, rescaled to the coarse spacing.
-      const Level& F = levels_[l - 1];
-      const int fy = L.coarsened[1] ? 2 : 1, fx = L.coarsened[0] ? 2 : 1;
-      const double scale = (F.hz * F.hz) / (L.hz * L.hz);
-      std::vector<double> coarse(size_t(L.nx) * size_t(L.ny), 0.0);
-      for (int j = 0; j < L.ny; ++j)
-        for (int i = 0; i < L.nx; ++i) {
-          double s = 0.0;
-          int count = 0;
-          for (int b = 0; b < fy && j * fy + b < F.ny; ++b)
-            for (int a = 0; a < fx && i * fx + a < F.nx; ++a, ++count)
-              s += top[size_t(j * fy + b) * size_t(F.nx) + size_t(i * fx + a)];
-          coarse[size_t(j) * size_t(L.nx) + size_t(i)] = s / double(count) * scale;
-        }
-      top.swap(coarse);
-    }
-#pragma omp parallel for schedule(static) if (worth_threads(L))
-    for (int k = 0; k < L.nz; ++k)
-      for (int j = 0; j < L.ny; ++j)
-        for (int i = 0; i < L.nx; ++i) {
-          double d = L.wx(i, j, k) + L.wx(i + 1, j, k) + L.wy(i, j, k) + L.wy(i, j + 1, k) + L.wz(i, j, k) +
-                     L.wz(i, j, k + 1);
-          if (k == L.nz - 1) d += 2.0 * top[size_t(j) * size_t(L.nx) + size_t(i)];
-          L.diag(i, j, k) = d;
-          L.inv_diag(i, j, k) = d > 0.0 ? 1.0 / d : 0.0;
-        }
+    for (int i = 0; i < f.nx; ++i) f.top[size_t(j) * size_t(f.nx) + size_t(i)] = open_top ? float(bz(i, j, f.nz) * iz) : 0.0f;
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < f.nz; ++k)
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i) {
+        double d = fine_.wx(i, j, k) + fine_.wx(i + 1, j, k) + fine_.wy(i, j, k) + fine_.wy(i, j + 1, k) +
+                   fine_.wz(i, j, k) + fine_.wz(i, j, k + 1);
+        if (k == f.nz - 1 && open_top) d += 2.0 * bz(i, j, f.nz) * iz;
+        fine_.diag(i, j, k) = d;
+      }
+  auto to_float = [](const ScalarField& from, FloatField& to) {
+    const auto& a = from.storage();
+    auto& b = to.storage();
+#pragma omp parallel for schedule(static)
+    for (size_t n = 0; n < a.size(); ++n) b[n] = float(a[n]);
+  };
+  to_float(fine_.wx, f.op.wx), to_float(fine_.wy, f.op.wy), to_float(fine_.wz, f.op.wz);
+  finish_level(f);
+  for (size_t l = 1; l < levels_.size(); ++l) {
+    restrict_coefficients(levels_[l - 1], levels_[l]);
+    finish_level(levels_[l]);
   }
+}
+
+void PressureSolver::finish_level(Level& L) const {
+#pragma omp parallel for schedule(static) if (worth_threads(L))
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) +
+                  L.op.wz(i, j, k) + L.op.wz(i, j, k + 1);
+        if (k == L.nz - 1) d += 2.0f * L.top[size_t(j) * size_t(L.nx) + size_t(i)];
+        L.op.diag(i, j, k) = d;
+        L.inv_diag(i, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
+      }
 }
 
 void PressureSolver::build_hierarchy(const Grid& grid) {
@@ -140,92 +165,113 @@ void PressureSolver::build_hierarchy(const Grid& grid) {
     levels_.push_back(std::move(c));
   }
   for (Level& l : levels_) {
-    l.wx = ScalarField({l.nx + 1, l.ny, l.nz}, 0);
-    l.wy = ScalarField({l.nx, l.ny + 1, l.nz}, 0);
-    l.wz = ScalarField({l.nx, l.ny, l.nz + 1}, 0);
-    l.diag = ScalarField({l.nx, l.ny, l.nz}, 0);
-    l.inv_diag = ScalarField({l.nx, l.ny, l.nz}, 0);
-    l.x = ScalarField({l.nx, l.ny, l.nz}, 1);
-    l.b = ScalarField({l.nx, l.ny, l.nz}, 0);
-    l.r = ScalarField({l.nx, l.ny, l.nz}, 0);
+    l.op.wx = FloatField({l.nx + 1, l.ny, l.nz}, 0);
+    l.op.wy = FloatField({l.nx, l.ny + 1, l.nz}, 0);
+    l.op.wz = FloatField({l.nx, l.ny, l.nz + 1}, 0);
+    l.op.diag = FloatField({l.nx, l.ny, l.nz}, 0);
+    l.inv_diag = FloatField({l.nx, l.ny, l.nz}, 0);
+    l.x = FloatField({l.nx, l.ny, l.nz}, 1);
+    l.b = FloatField({l.nx, l.ny, l.nz}, 0);
+    l.r = FloatField({l.nx, l.ny, l.nz}, 0);
+    l.top.assign(size_t(l.nx) * size_t(l.ny), 0.0f);
   }
+  const Level& f = levels_[0];
+  fine_.wx = ScalarField({f.nx + 1, f.ny, f.nz}, 0);
+  fine_.wy = ScalarField({f.nx, f.ny + 1, f.nz}, 0);
+  fine_.wz = ScalarField({f.nx, f.ny, f.nz + 1}, 0);
+  fine_.diag = ScalarField({f.nx, f.ny, f.nz}, 0);
 }
 
 // Coarse face weight: the mean of the fine faces it is made of, times (h_fine/h_coarse)² along its normal.
-// Boundary faces stay 0 (walls; an open top enters through the diagonal).
+// Boundary faces stay 0 (walls; an open top enters through the diagonal, `top`).
 void PressureSolver::restrict_coefficients(const Level& f, Level& c) const {
   const int fx = c.coarsened[0] ? 2 : 1, fy = c.coarsened[1] ? 2 : 1, fz = c.coarsened[2] ? 2 : 1;
-  const double sx = (f.hx * f.hx) / (c.hx * c.hx), sy = (f.hy * f.hy) / (c.hy * c.hy),
-               sz = (f.hz * f.hz) / (c.hz * c.hz);
+  const float sx = float((f.hx * f.hx) / (c.hx * c.hx)), sy = float((f.hy * f.hy) / (c.hy * c.hy)),
+              sz = float((f.hz * f.hz) / (c.hz * c.hz));
   // The mean of fine faces (normal index fixed) over the children along the two other axes.
-  auto mean = [](const ScalarField& w, int i0, int ni, int fi, int j0, int nj, int fj, int k0, int nk, int fk) {
-    double s = 0;
+  auto mean = [](const FloatField& w, int i0, int ni, int fi, int j0, int nj, int fj, int k0, int nk, int fk) {
+    float s = 0;
     int count = 0;
     for (int k = k0; k < k0 + fk && k < nk; ++k)
       for (int j = j0; j < j0 + fj && j < nj; ++j)
         for (int i = i0; i < i0 + fi && i < ni; ++i, ++count) s += w(i, j, k);
-    return count ? s / count : 0.0;
+    return count ? s / float(count) : 0.0f;
   };
 #pragma omp parallel for schedule(static) if (worth_threads(c))
   for (int k = 0; k <= c.nz; ++k)
     for (int j = 0; j <= c.ny; ++j)
       for (int i = 0; i <= c.nx; ++i) {
         if (j < c.ny && k < c.nz)
-          c.wx(i, j, k) = (i == 0 || i == c.nx) ? 0.0 : sx * mean(f.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
+          c.op.wx(i, j, k) = (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
         if (i < c.nx && k < c.nz)
-          c.wy(i, j, k) = (j == 0 || j == c.ny) ? 0.0 : sy * mean(f.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
+          c.op.wy(i, j, k) = (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
         if (i < c.nx && j < c.ny)
-          c.wz(i, j, k) = (k == 0 || k == c.nz) ? 0.0 : sz * mean(f.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
+          c.op.wz(i, j, k) = (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
       }
+  for (int j = 0; j < c.ny; ++j)
+    for (int i = 0; i < c.nx; ++i) {
+      float s = 0.0f;
+      int count = 0;
+      for (int b = 0; b < fy && j * fy + b < f.ny; ++b)
+        for (int a = 0; a < fx && i * fx + a < f.nx; ++a, ++count) s += f.top[size_t(j * fy + b) * size_t(f.nx) + size_t(i * fx + a)];
+      c.top[size_t(j) * size_t(c.nx) + size_t(i)] = s / float(count) * sz;
+    }
 }
 
-// The 7-point stencil on raw rows: w0/w1 are the low/high faces of a cell along each axis.
-struct Rows {
-  const double *wx, *wy0, *wy1, *wz0, *wz1;
-};
-
-void PressureSolver::apply(const Level& l, const ScalarField& x, ScalarField& out) const {
-  const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
-#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(l))
-  for (int k = 0; k < l.nz; ++k)
-    for (int j = 0; j < l.ny; ++j) {
-      const Rows w{&l.wx(0, j, k), &l.wy(0, j, k), &l.wy(0, j + 1, k), &l.wz(0, j, k), &l.wz(0, j, k + 1)};
-      const double* __restrict d = &l.diag(0, j, k);
-      const double* xr = &x(0, j, k);
-      double* __restrict o = &out(0, j, k);
-      for (int i = 0; i < l.nx; ++i)
-        o[i] = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
-               w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
-    }
+void PressureSolver::apply_fine(const ScalarField& x, ScalarField& out) const {
+  const Level& l = levels_[0];
+  stencil_apply(fine_, l.nx, l.ny, l.nz, x, out, true);
 }
 
 void PressureSolver::apply_laplacian(const ScalarField& p, ScalarField& out) const {
-  apply(levels_[0], p, out);
+  apply_fine(p, out);
   for (auto& v : out.storage()) v = -v;
 }
 
+// Red-black Gauss–Seidel, both colours in one pass over memory: along z, the red cells of plane k are
+// updated, then the black cells of plane k − 1 (whose red neighbours, in planes k − 2 … k, are all new by
+// then). Each thread takes a slab of planes; the black cells of its slab's first and last planes wait for
+// the neighbouring slab's red ones, after a barrier. Rows are updated whole (so the loop vectorises):
+// the new values of every cell go to a scratch row and only the cells of the colour being swept take
+// theirs; the cells of one colour only read cells of the other, so this is the point-wise sweep.
 void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
-  for (int s = 0; s < sweeps; ++s)
-    for (int half = 0; half < 2; ++half) {
-      const int color = (half == 0) == red_first ? 0 : 1;
-#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(l))
-      for (int k = 0; k < l.nz; ++k)
-        for (int j = 0; j < l.ny; ++j) {
-          const Rows w{&l.wx(0, j, k), &l.wy(0, j, k), &l.wy(0, j + 1, k), &l.wz(0, j, k), &l.wz(0, j, k + 1)};
-          const double* __restrict id = &l.inv_diag(0, j, k);
-          const double* __restrict b = &l.b(0, j, k);
-          double* x = &l.x(0, j, k);
-          for (int i = (j + k + color) & 1; i < l.nx; i += 2)
-            x[i] = (b[i] + w.wx[i] * x[i - 1] + w.wx[i + 1] * x[i + 1] + w.wy0[i] * x[i - sy] + w.wy1[i] * x[i + sy] +
-                    w.wz0[i] * x[i - sz] + w.wz1[i] * x[i + sz]) *
-                   id[i];
-        }
+  const int nx = l.nx, ny = l.ny, nz = l.nz;
+  auto sweep_plane = [&](int k, int color, float* __restrict t) {
+    for (int j = 0; j < ny; ++j) {
+      const Rows<float> w(l.op, j, k);
+      const float* __restrict id = &l.inv_diag(0, j, k);
+      const float* __restrict b = &l.b(0, j, k);
+      float* x = &l.x(0, j, k);
+      for (int i = 0; i < nx; ++i)
+        t[i] = (b[i] + w.wx[i] * x[i - 1] + w.wx[i + 1] * x[i + 1] + w.wy0[i] * x[i - sy] + w.wy1[i] * x[i + sy] +
+                w.wz0[i] * x[i - sz] + w.wz1[i] * x[i + sz]) *
+               id[i];
+      for (int i = (j + k + color) & 1; i < nx; i += 2) x[i] = t[i];
     }
+  };
+  for (int s = 0; s < sweeps; ++s) {
+    const int first = red_first ? 0 : 1, second = 1 - first;
+#pragma omp parallel if (worth_threads(l))
+    {
+      std::vector<float> scratch(static_cast<size_t>(nx));
+      const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+      const int k0 = int(int64_t(nz) * t / nt), k1 = int(int64_t(nz) * (t + 1) / nt);
+      // The first colour on the whole slab, the second one plane behind, inside the slab.
+      for (int k = k0; k < k1; ++k) {
+        sweep_plane(k, first, scratch.data());
+        if (k - 1 > k0) sweep_plane(k - 1, second, scratch.data());
+      }
+#pragma omp barrier
+      // The slab's edge planes (and a one-plane slab), once the neighbours' first colour is done.
+      if (k1 > k0) sweep_plane(k0, second, scratch.data());
+      if (k1 - 1 > k0) sweep_plane(k1 - 1, second, scratch.data());
+    }
+  }
 }
 
 void PressureSolver::residual(Level& l) const {
-  apply(l, l.x, l.r);
+  stencil_apply(l.op, l.nx, l.ny, l.nz, l.x, l.r, worth_threads(l));
 #pragma omp parallel for schedule(static) if (worth_threads(l))
   for (int k = 0; k < l.nz; ++k)
     for (int j = 0; j < l.ny; ++j)
@@ -237,28 +283,28 @@ void PressureSolver::restrict_residual(const Level& f, Level& c) const {
   const auto px = prolongation_1d(f.nx, c.coarsened[0], false);
   const auto py = prolongation_1d(f.ny, c.coarsened[1], false);
   const auto pz = prolongation_1d(f.nz, c.coarsened[2], open_top_);
-  const double children = double((c.coarsened[0] ? 2 : 1) * (c.coarsened[1] ? 2 : 1) * (c.coarsened[2] ? 2 : 1));
-  c.b.fill(0.0);
-  // Scatter each fine residual to its coarse stencil; planes of the coarse grid are written by one thread
-  // each (fine planes k map to coarse planes within one of k/2 − 1 … k/2 + 1), so go by coarse plane.
+  const float children = float((c.coarsened[0] ? 2 : 1) * (c.coarsened[1] ? 2 : 1) * (c.coarsened[2] ? 2 : 1));
+  c.b.fill(0.0f);
+  // Scatter each fine residual to its coarse stencil. Coarse planes are written by one thread each (fine
+  // planes k feed coarse planes k/2 − 1 … k/2 + 1), so the loop goes by coarse plane.
 #pragma omp parallel for schedule(static) if (worth_threads(c))
   for (int kc = 0; kc < c.nz; ++kc) {
     const int k_lo = c.coarsened[2] ? std::max(0, 2 * kc - 1) : kc;
     const int k_hi = c.coarsened[2] ? std::min(f.nz - 1, 2 * kc + 2) : kc;
     for (int k = k_lo; k <= k_hi; ++k) {
       const Stencil1D sz = pz[size_t(k)];
-      const double wz = sz.i0 == kc ? sz.w0 : (sz.i1 == kc ? sz.w1 : 0.0);
-      if (wz == 0.0) continue;
+      const float wz = float(sz.i0 == kc ? sz.w0 : (sz.i1 == kc ? sz.w1 : 0.0));
+      if (wz == 0.0f) continue;
       for (int j = 0; j < f.ny; ++j) {
         const Stencil1D sy = py[size_t(j)];
         for (int i = 0; i < f.nx; ++i) {
           const Stencil1D sx = px[size_t(i)];
-          const double r = f.r(i, j, k) * wz / children;
-          c.b(sx.i0, sy.i0, kc) += sx.w0 * sy.w0 * r;
-          if (sx.i1 >= 0) c.b(sx.i1, sy.i0, kc) += sx.w1 * sy.w0 * r;
+          const float r = f.r(i, j, k) * wz / children;
+          c.b(sx.i0, sy.i0, kc) += float(sx.w0 * sy.w0) * r;
+          if (sx.i1 >= 0) c.b(sx.i1, sy.i0, kc) += float(sx.w1 * sy.w0) * r;
           if (sy.i1 >= 0) {
-            c.b(sx.i0, sy.i1, kc) += sx.w0 * sy.w1 * r;
-            if (sx.i1 >= 0) c.b(sx.i1, sy.i1, kc) += sx.w1 * sy.w1 * r;
+            c.b(sx.i0, sy.i1, kc) += float(sx.w0 * sy.w1) * r;
+            if (sx.i1 >= 0) c.b(sx.i1, sy.i1, kc) += float(sx.w1 * sy.w1) * r;
           }
         }
       }
@@ -288,7 +334,7 @@ void PressureSolver::prolong_add(const Level& c, Level& f) const {
         };
         double e = sz.w0 * at(sx, sy, sz.i0);
         if (sz.i1 >= 0) e += sz.w1 * at(sx, sy, sz.i1);
-        f.x(i, j, k) += e;
+        f.x(i, j, k) += float(e);
       }
     }
   }
@@ -305,7 +351,7 @@ void PressureSolver::vcycle(size_t l) {
   residual(L);
   Level& C = levels_[l + 1];
   restrict_residual(L, C);
-  C.x.fill(0.0);
+  C.x.fill(0.0f);
   vcycle(l + 1);
   prolong_add(C, L);
   smooth(L, 2, false);
@@ -332,9 +378,9 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
 
   // A = −∇·β∇ is positive (semi-)definite: solve A p = −f.
   if (cg_r_.extent() != std::array<int, 3>{nx, ny, nz})
-    for (ScalarField* f : {&cg_r_, &cg_z_, &cg_d_, &cg_q_}) *f = ScalarField({nx, ny, nz}, 1);
+    for (ScalarField* v : {&cg_r_, &cg_z_, &cg_d_, &cg_q_}) *v = ScalarField({nx, ny, nz}, 1);
   ScalarField &r = cg_r_, &z = cg_z_, &d = cg_d_, &q = cg_q_;
-  apply(L, p, q);
+  apply_fine(p, q);
   interior([&](int i, int j, int k) { r(i, j, k) = -f(i, j, k) - q(i, j, k); });
   if (singular) remove_mean(r);
   PressureSolveStats st;
@@ -342,10 +388,10 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
   st.initial_rms = std::sqrt(rr / n_cells);
   st.residual_rms = st.initial_rms;
   auto precondition = [&] {
-    interior([&](int i, int j, int k) { L.b(i, j, k) = r(i, j, k); });
-    L.x.fill(0.0);
+    interior([&](int i, int j, int k) { L.b(i, j, k) = float(r(i, j, k)); });
+    L.x.fill(0.0f);
     vcycle(0);
-    interior([&](int i, int j, int k) { z(i, j, k) = L.x(i, j, k); });
+    interior([&](int i, int j, int k) { z(i, j, k) = double(L.x(i, j, k)); });
     if (singular) remove_mean(z);
   };
   if (st.residual_rms > tolerance) {
@@ -353,7 +399,7 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
     interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k); });
     double rz = dot(r, z);
     while (st.iterations < max_iterations) {
-      apply(L, d, q);
+      apply_fine(d, q);
       const double alpha = rz / dot(d, q);
       interior([&](int i, int j, int k) {
         p(i, j, k) += alpha * d(i, j, k);

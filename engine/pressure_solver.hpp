@@ -2,13 +2,17 @@
 // no flux through walls (β = 0 on wall faces) and, when the top is open, p = 0 on the top face (the liquid
 // surface at atmospheric pressure; p is the dynamic pressure).
 //
-// Conjugate gradients preconditioned by one geometric multigrid V-cycle: cell-centred coarsening by two
-// along every axis that allows it (spacings kept within a factor of two of each other), face-averaged
-// coefficients, linear prolongation and its transpose as restriction, red-black Gauss-Seidel smoothing
-// (symmetric, so the preconditioner is), a fixed number of sweeps on the coarsest grid. A closed box (no
-// open top) is singular: the right-hand side's mean is removed and p is returned with zero mean.
+// Conjugate gradients in double precision, preconditioned by one geometric multigrid V-cycle in single
+// precision (the V-cycle is memory-bound: floats halve its traffic, and a preconditioner need not be exact):
+// cell-centred coarsening by two along every axis of three cells or more (an odd count leaves the last
+// coarse cell one child; spacings kept within a factor of two of each other), face-averaged coefficients,
+// linear prolongation and its transpose as restriction, two red-black Gauss–Seidel sweeps before and after
+// (the post-sweeps in reverse colour order, so the preconditioner is symmetric), many sweeps on the
+// coarsest grid. A closed box (no open top) is singular: the right-hand side's mean is removed and p is
+// returned with zero mean.
 //
-// Threading: every kernel is an OpenMP loop over z-planes; call it from outside a parallel region.
+// Threading: every kernel is an OpenMP loop over z-planes (one thread on small levels); call it from
+// outside a parallel region.
 #pragma once
 
 #include <vector>
@@ -39,30 +43,38 @@ class PressureSolver {
   int levels() const { return int(levels_.size()); }
 
  private:
+  using FloatField = Field<float>;
+  // The operator A = −∇·β∇ on one grid: face weights β/h² (0 on boundary faces) and the diagonal (their
+  // sum, + 2 w on a Dirichlet top face).
+  template <class T>
+  struct Operator {
+    Field<T> wx, wy, wz, diag;
+  };
   struct Level {
     int nx = 0, ny = 0, nz = 0;
     double hx = 0, hy = 0, hz = 0;
     bool coarsened[3] = {false, false, false};  // relative to the finer level
-    ScalarField wx, wy, wz;  // β/h² on faces (0 on boundary faces)
-    ScalarField diag;        // Σ of the cell's face weights (+ 2 w on a Dirichlet top face)
-    ScalarField inv_diag;    // 1/diag (0 where diag is 0)
-    ScalarField x, b, r;
+    Operator<float> op;
+    FloatField inv_diag, x, b, r;
+    std::vector<float> top;  // β/h² of the top faces, nx·ny (0 when closed)
   };
   static bool worth_threads(const Level& l);
   void build_hierarchy(const Grid& grid);
   void restrict_coefficients(const Level& fine, Level& coarse) const;
+  void finish_level(Level& l) const;  // diagonal and its inverse from the weights and the top
   void smooth(Level& l, int sweeps, bool red_first) const;
   void residual(Level& l) const;
   void restrict_residual(const Level& fine, Level& coarse) const;
   void prolong_add(const Level& coarse, Level& fine) const;
   void vcycle(size_t level);
-  void apply(const Level& l, const ScalarField& x, ScalarField& out) const;  // out = A x, A = −∇·β∇
+  void apply_fine(const ScalarField& x, ScalarField& out) const;  // out = A x on the finest grid, in double
 
   std::vector<Level> levels_;
-  ScalarField cg_r_, cg_z_, cg_d_, cg_q_;  // conjugate-gradient work vectors, kept between solves
+  Operator<double> fine_;  // the finest operator in double precision, for the CG iteration itself
   bool open_top_ = true;
   std::array<int, 3> shape_{0, 0, 0};
   double spacing_[3] = {0, 0, 0};
+  ScalarField cg_r_, cg_z_, cg_d_, cg_q_;  // conjugate-gradient work vectors, kept between solves
 };
 
 }  // namespace cohesim

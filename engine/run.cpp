@@ -280,6 +280,13 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     j["neighbor_list_builds"] = sim->dem().neighbors().builds();
     j["state_hash"] = hex(sim->dem().state_hash());
     j["packing"] = packing_json;
+    if (const Coupling* cp = sim->coupling()) {
+      const CouplingTimes& t = cp->times();
+      j["time_split_s"] = {{"dem", t.dem}, {"fluid", t.fluid}, {"void_fraction", t.void_fraction},
+                           {"drag_to_grid", t.drag}, {"forces_on_particles", t.forces}};
+      j["cfd_steps"] = sim->step() / cp->dem_steps();
+      j["fluid_cells"] = cp->grid().cells();
+    }
     nlohmann::json last = nlohmann::json::object();
     if (state.has_last_metrics)
       for (const auto& [name, value] : metrics_columns(state.last_metrics)) last[name] = value;

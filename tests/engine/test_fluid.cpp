@@ -81,7 +81,10 @@ double taylor_green_error(int n, double U, double* max_divergence = nullptr) {
   const int steps = int(std::ceil(T / std::min(0.2 * g.dx / U, 0.1 * g.dx * g.dx / nu)));
   const double dt = T / steps;
   double worst = 0.0;
-  for (int s_ = 0; s_ < steps; ++s_) worst = std::max(worst, fluid.step(dt).divergence_rms);
+  for (int s_ = 0; s_ < steps; ++s_) {
+    fluid.step(dt);
+    worst = std::max(worst, fluid.measure_divergence().rms);  // recomputed from the velocity itself
+  }
   if (max_divergence) *max_divergence = worst;
   const double decay = std::exp(-2.0 * nu * k * k * T);
   double err = 0.0;

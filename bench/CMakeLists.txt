@@ -1,0 +1,3 @@
+# Benchmarks: built with the project, run by the scripts in this folder, never as tests.
+add_executable(bench_fluid_step fluid_step.cpp)
+target_link_libraries(bench_fluid_step PRIVATE cohesim_engine)
