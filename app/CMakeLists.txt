@@ -4,6 +4,7 @@ add_executable(cohesim
   cmd_run.cpp
   cmd_keys.cpp
   cmd_liggghts.cpp
+  cmd_validate.cpp
   liggghts_export.cpp
 )
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR})

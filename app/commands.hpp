@@ -12,5 +12,6 @@ Command add_run_command(CLI::App& app);
 Command add_keys_command(CLI::App& app);
 Command add_liggghts_command(CLI::App& app);
 Command add_convert_dump_command(CLI::App& app);
+Command add_validate_command(CLI::App& app);
 
 }  // namespace cohesim::app

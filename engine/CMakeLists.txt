@@ -25,6 +25,7 @@ add_library(cohesim_engine STATIC
   simulation.cpp
   vtk_writer.cpp
   void_fraction.cpp
+  validation.cpp
   walls.cpp
 )
 target_include_directories(cohesim_engine PUBLIC ${PROJECT_SOURCE_DIR})

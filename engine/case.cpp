@@ -83,6 +83,8 @@ const std::vector<CaseKey>& keys() {
           "dynamic viscosity; Table 1, 85 C (labelled kinematic there, but the unit is mPa s)"),
       key("fluid.open_top", &C::fluid, &C::Fluid::open_top, "",
           "the top is the liquid surface at atmospheric pressure (the paper); false: a closed lid"),
+      key("fluid.free_slip_walls", &C::fluid, &C::Fluid::free_slip_walls, "",
+          "walls without friction for the liquid (mirror images: an unbounded suspension); false: no slip, the glass tank"),
       key("fluid.divergence_tolerance", &C::fluid, &C::Fluid::divergence_tolerance, "1/s",
           "RMS of div(eps u) + d eps/dt left by the pressure solver; 1e-4 = 1e-6 of the 100/s velocity gradients "
           "of the blob's wake"),

@@ -46,6 +46,7 @@ struct Case {
     double density = 700.0;       // kg/m³, Table 1 (85 °C)
     double viscosity = 0.591e-3;  // Pa·s (dynamic), Table 1 (85 °C)
     bool open_top = true;         // the surface at atmospheric pressure; false: a closed lid
+    bool free_slip_walls = false; // walls without friction for the liquid (validation: an unbounded suspension)
     double divergence_tolerance = 1e-4;  // 1/s, RMS divergence left by the pressure solver
     double min_void_fraction = 0.25;     // a cell below this stops the run
   } fluid;

@@ -45,7 +45,7 @@ Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingS
       liquid_(liquid),
       drag_(std::move(drag)),
       forces_(std::move(forces)),
-      eps_(grid.extent(-1), 1, 1.0) {}
+      void_fraction_(grid, settings.smoothing_length) {}
 
 std::unique_ptr<ForceModel> Coupling::make_particle_forces() { return std::make_unique<LiquidForcesOnParticles>(*this); }
 
@@ -105,19 +105,20 @@ void Coupling::advance(DemSolver& dem) {
   };
 
   // 1. Void fraction.
-  compute_void_fraction(g, p, settings_.smoothing_length, eps_);
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i)
-        if (eps_(i, j, k) < settings_.min_void_fraction) {
+  const CellBox changed = void_fraction_.update(p);
+  const ScalarField& eps = void_fraction_.field();
+  for (int k = changed.lo[2]; k < changed.hi[2]; ++k)
+    for (int j = changed.lo[1]; j < changed.hi[1]; ++j)
+      for (int i = changed.lo[0]; i < changed.hi[0]; ++i)
+        if (eps(i, j, k) < settings_.min_void_fraction) {
           char msg[240];
           std::snprintf(msg, sizeof msg,
                         "void fraction %.3f in cell (%d, %d, %d) after %lld coupling steps is below "
                         "fluid.min_void_fraction = %.3g: particles are packed beyond what the drag model holds",
-                        eps_(i, j, k), i, j, k, (long long)interval_, settings_.min_void_fraction);
+                        eps(i, j, k), i, j, k, (long long)interval_, settings_.min_void_fraction);
           throw SimulationError(msg);
         }
-  fluid_.set_void_fraction(eps_, has_previous_void_fraction_ ? dt : 0.0);
+  fluid_.set_void_fraction(eps, has_previous_void_fraction_ ? dt : 0.0, changed);
   has_previous_void_fraction_ = true;
   lap(times_.void_fraction);
 
@@ -135,11 +136,27 @@ void Coupling::advance(DemSolver& dem) {
     }
   }
   const double inv_v = 1.0 / g.cell_volume();
+  // The faces the particles' stencils reach (this step and the last: those are the faces to clear).
+  CellBox reach;
+  if (n) {
+    reach.lo = {g.nx + 1, g.ny + 1, g.nz + 1};
+    for (size_t i = 0; i < n; ++i)
+      for (const GridStencil& s : faces[i]) {
+        const int lo[3] = {s.i[0], s.j[0], s.k[0]}, hi[3] = {s.i[2], s.j[2], s.k[2]};
+        for (int a = 0; a < 3; ++a)
+          reach.lo[size_t(a)] = std::min(reach.lo[size_t(a)], lo[a]), reach.hi[size_t(a)] = std::max(reach.hi[size_t(a)], hi[a] + 1);
+      }
+  }
+  const CellBox clear = reach.united(drag_reach_);
+  drag_reach_ = reach;
   for (int c = 0; c < 3; ++c) {
     ScalarField& kf = fluid_.drag_coefficient(c);
     ScalarField& ks = fluid_.drag_source(c);
-    kf.fill(0.0);
-    ks.fill(0.0);
+    const auto e = kf.extent();
+#pragma omp parallel for schedule(static)
+    for (int k = clear.lo[2]; k < std::min(clear.hi[2], e[2]); ++k)
+      for (int j = clear.lo[1]; j < std::min(clear.hi[1], e[1]); ++j)
+        for (int i = clear.lo[0]; i < std::min(clear.hi[0], e[0]); ++i) kf(i, j, k) = 0.0, ks(i, j, k) = 0.0;
     for (size_t i = 0; i < n; ++i) {
       const double b = beta[i] * inv_v;
       const double vc = c == 0 ? p.velocity[i].x : c == 1 ? p.velocity[i].y : p.velocity[i].z;

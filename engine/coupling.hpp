@@ -22,6 +22,7 @@
 #include "engine/fluid_force.hpp"
 #include "engine/fluid_solver.hpp"
 #include "engine/grid_interpolation.hpp"
+#include "engine/void_fraction.hpp"
 
 namespace cohesim {
 
@@ -80,7 +81,8 @@ class Coupling {
   LiquidProperties liquid_;
   std::unique_ptr<DragModel> drag_;
   std::vector<std::unique_ptr<FluidForce>> forces_;
-  ScalarField eps_;
+  VoidFraction void_fraction_;
+  CellBox drag_reach_;  // the faces the drag was spread to at the last step
   bool has_previous_void_fraction_ = false;
   int64_t interval_ = 0;
   // The liquid's forces on each particle, by particle id: all of them, or all but the drag when the drag

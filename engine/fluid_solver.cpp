@@ -50,9 +50,11 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidSettings& settings) : grid
   rhs_ = ScalarField(grid.extent(-1), 0);
 }
 
-void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_previous) {
+void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_previous, const CellBox& changed) {
   const Grid& g = grid_;
-  for_box(0, g.nx, 0, g.ny, 0, g.nz, [&](int i, int j, int k) {
+  const CellBox& b = changed;
+  if (b.empty()) return;
+  for_box(b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], [&](int i, int j, int k) {
     deps_dt_(i, j, k) = dt_since_previous > 0.0 ? (eps(i, j, k) - eps_(i, j, k)) / dt_since_previous : 0.0;
     eps_(i, j, k) = eps(i, j, k);
   });
@@ -63,10 +65,18 @@ void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_prev
     for (int i = -1; i <= g.nx; ++i) eps_(i, -1, k) = eps_(i, 0, k), eps_(i, g.ny, k) = eps_(i, g.ny - 1, k);
   for (int j = -1; j <= g.ny; ++j)
     for (int i = -1; i <= g.nx; ++i) eps_(i, j, -1) = eps_(i, j, 0), eps_(i, j, g.nz) = eps_(i, j, g.nz - 1);
+  // The faces of the changed cells (one more along each face's normal).
   for (int c = 0; c < 3; ++c) {
     const auto n = epsf_[c].extent();
-    for_box(0, n[0], 0, n[1], 0, n[2], [&](int i, int j, int k) { epsf_[c](i, j, k) = face_void_fraction(c, i, j, k); });
+    int hi[3] = {b.hi[0], b.hi[1], b.hi[2]};
+    hi[c] = std::min(n[c], hi[c] + 1);
+    for_box(b.lo[0], hi[0], b.lo[1], hi[1], b.lo[2], hi[2],
+            [&](int i, int j, int k) { epsf_[c](i, j, k) = face_void_fraction(c, i, j, k); });
   }
+}
+
+void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_previous) {
+  set_void_fraction(eps, dt_since_previous, CellBox::everything(grid_));
 }
 
 // Ghost faces of each velocity component. Normal to a wall the component vanishes on the wall and is

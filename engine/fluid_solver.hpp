@@ -46,6 +46,8 @@ class FluidSolver {
   FluidStepStats step(double dt);
 
   // The void fraction of the coming step; the previous one is kept for ∂ε/∂t (dt: time between them).
+  // Only the cells in `changed` are read (ε is unchanged elsewhere).
+  void set_void_fraction(const ScalarField& eps, double dt_since_previous, const CellBox& changed);
   void set_void_fraction(const ScalarField& eps, double dt_since_previous);
 
   const Grid& grid() const { return grid_; }

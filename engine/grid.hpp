@@ -32,6 +32,30 @@ struct Grid {
   }
 };
 
+// A box of cell indices [lo, hi) (empty when some hi ≤ lo).
+struct CellBox {
+  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  bool empty() const { return hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]; }
+  static CellBox everything(const Grid& g) { return {{0, 0, 0}, {g.nx, g.ny, g.nz}}; }
+  // The smallest box holding both (an empty box adds nothing).
+  CellBox united(const CellBox& b) const {
+    if (empty()) return b;
+    if (b.empty()) return *this;
+    CellBox u;
+    for (int a = 0; a < 3; ++a) u.lo[size_t(a)] = std::min(lo[size_t(a)], b.lo[size_t(a)]), u.hi[size_t(a)] = std::max(hi[size_t(a)], b.hi[size_t(a)]);
+    return u;
+  }
+  // Grown by m cells each way and clipped to the grid.
+  CellBox grown(int m, const Grid& g) const {
+    if (empty()) return *this;
+    const int n[3] = {g.nx, g.ny, g.nz};
+    CellBox b;
+    for (int a = 0; a < 3; ++a)
+      b.lo[size_t(a)] = std::max(0, lo[size_t(a)] - m), b.hi[size_t(a)] = std::min(n[a], hi[size_t(a)] + m);
+    return b;
+  }
+};
+
 template <class T>
 class Field {
  public:

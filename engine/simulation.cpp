@@ -84,6 +84,7 @@ std::unique_ptr<Coupling> Simulation::make_coupling(const Case& c) {
   fluid.density = c.fluid.density;
   fluid.viscosity = c.fluid.viscosity;
   fluid.open_top = c.fluid.open_top;
+  fluid.free_slip = c.fluid.free_slip_walls;
   fluid.divergence_tolerance = c.fluid.divergence_tolerance;
   CouplingSettings cs;
   cs.dem_dt = c.time.dem_dt;

@@ -24,9 +24,40 @@ int clamp_cell(double x, double h, int n) { return std::clamp(int(std::floor(x /
 
 }  // namespace
 
-void compute_void_fraction(const Grid& g, const Particles& p, double smoothing_length, ScalarField& eps) {
+VoidFraction::VoidFraction(const Grid& g, double smoothing_length)
+    : g_(g), solid_(g.extent(-1), 0, 0.0), next_(g.extent(-1), 0, 0.0), eps_(g.extent(-1), 1, 1.0) {
+  // n explicit steps of φ += τ Σ_d (φ_{+d} − 2φ + φ_{−d})/h_d², τ n = L², τ Σ 2/h_d² ≤ 1/2 for stability.
+  const double sum_inv_h2 = 1 / (g.dx * g.dx) + 1 / (g.dy * g.dy) + 1 / (g.dz * g.dz);
+  const double l2 = smoothing_length * smoothing_length;
+  steps_ = l2 > 0 ? int(std::ceil(l2 / (0.25 / sum_inv_h2))) : 0;
+  tau_ = steps_ ? l2 / steps_ : 0.0;
+}
+
+CellBox VoidFraction::update(const Particles& p) {
   static const std::array<Vec3, 29> points = divided_points();
-  ScalarField solid(g.extent(-1), 0, 0.0);
+  const Grid& g = g_;
+  // The cells the points fall in, grown by the smoothing's reach.
+  CellBox box;
+  if (p.size()) {
+    box.lo = {g.nx, g.ny, g.nz};
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Vec3& x = p.position[i];
+      const double r = p.radius[i];
+      const int lo[3] = {clamp_cell(x.x - r, g.dx, g.nx), clamp_cell(x.y - r, g.dy, g.ny), clamp_cell(x.z - r, g.dz, g.nz)};
+      const int hi[3] = {clamp_cell(x.x + r, g.dx, g.nx), clamp_cell(x.y + r, g.dy, g.ny), clamp_cell(x.z + r, g.dz, g.nz)};
+      for (int a = 0; a < 3; ++a) box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a]), box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 1);
+    }
+    box = box.grown(steps_ + 1, g);
+  }
+  const CellBox work = box.united(last_);
+  auto for_box = [&](const CellBox& b, auto&& op) {
+#pragma omp parallel for schedule(static)
+    for (int k = b.lo[2]; k < b.hi[2]; ++k)
+      for (int j = b.lo[1]; j < b.hi[1]; ++j)
+        for (int i = b.lo[0]; i < b.hi[0]; ++i) op(i, j, k);
+  };
+  for_box(work, [&](int i, int j, int k) { solid_(i, j, k) = 0.0, next_(i, j, k) = 0.0; });
+
   const double inv_cell = 1.0 / g.cell_volume();
   // Serial scatter, in particle order: the same sums whatever the thread count.
   for (size_t i = 0; i < p.size(); ++i) {
@@ -34,39 +65,36 @@ void compute_void_fraction(const Grid& g, const Particles& p, double smoothing_l
     const double share = 4.0 / 3.0 * std::numbers::pi * r * r * r / 29.0 * inv_cell;
     for (const Vec3& q : points) {
       const Vec3 x = p.position[i] + q * r;
-      solid(clamp_cell(x.x, g.dx, g.nx), clamp_cell(x.y, g.dy, g.ny), clamp_cell(x.z, g.dz, g.nz)) += share;
+      solid_(clamp_cell(x.x, g.dx, g.nx), clamp_cell(x.y, g.dy, g.ny), clamp_cell(x.z, g.dz, g.nz)) += share;
     }
   }
-  // Smoothing: n explicit steps of φ += τ Σ_d (φ_{+d} − 2φ + φ_{−d})/h_d², the wall faces carrying no
-  // flux; τ n = L² and τ Σ 2/h_d² ≤ 1/2 for stability.
-  const double sum_inv_h2 = 1 / (g.dx * g.dx) + 1 / (g.dy * g.dy) + 1 / (g.dz * g.dz);
-  const double tau_max = 0.25 / sum_inv_h2;
-  const double l2 = smoothing_length * smoothing_length;
-  const int steps = l2 > 0 ? int(std::ceil(l2 / tau_max)) : 0;
-  const double tau = steps ? l2 / steps : 0.0;
-  ScalarField next(g.extent(-1), 0, 0.0);
-  const double cx = tau / (g.dx * g.dx), cy = tau / (g.dy * g.dy), cz = tau / (g.dz * g.dz);
-  for (int s = 0; s < steps; ++s) {
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < g.nz; ++k)
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) {
-          const double c = solid(i, j, k);
-          double flux = 0.0;
-          if (i > 0) flux += cx * (solid(i - 1, j, k) - c);
-          if (i < g.nx - 1) flux += cx * (solid(i + 1, j, k) - c);
-          if (j > 0) flux += cy * (solid(i, j - 1, k) - c);
-          if (j < g.ny - 1) flux += cy * (solid(i, j + 1, k) - c);
-          if (k > 0) flux += cz * (solid(i, j, k - 1) - c);
-          if (k < g.nz - 1) flux += cz * (solid(i, j, k + 1) - c);
-          next(i, j, k) = c + flux;
-        }
-    std::swap(solid, next);
+  // Smoothing, the wall faces carrying no flux (inside the box nothing reaches its edge).
+  const double cx = tau_ / (g.dx * g.dx), cy = tau_ / (g.dy * g.dy), cz = tau_ / (g.dz * g.dz);
+  for (int s = 0; s < steps_; ++s) {
+    for_box(box, [&](int i, int j, int k) {
+      const double c = solid_(i, j, k);
+      double flux = 0.0;
+      if (i > 0) flux += cx * (solid_(i - 1, j, k) - c);
+      if (i < g.nx - 1) flux += cx * (solid_(i + 1, j, k) - c);
+      if (j > 0) flux += cy * (solid_(i, j - 1, k) - c);
+      if (j < g.ny - 1) flux += cy * (solid_(i, j + 1, k) - c);
+      if (k > 0) flux += cz * (solid_(i, j, k - 1) - c);
+      if (k < g.nz - 1) flux += cz * (solid_(i, j, k + 1) - c);
+      next_(i, j, k) = c + flux;
+    });
+    std::swap(solid_, next_);
   }
-#pragma omp parallel for schedule(static)
+  for_box(work, [&](int i, int j, int k) { eps_(i, j, k) = 1.0 - solid_(i, j, k); });
+  last_ = box;
+  return work;
+}
+
+void compute_void_fraction(const Grid& g, const Particles& p, double smoothing_length, ScalarField& eps) {
+  VoidFraction vf(g, smoothing_length);
+  vf.update(p);
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) eps(i, j, k) = 1.0 - solid(i, j, k);
+      for (int i = 0; i < g.nx; ++i) eps(i, j, k) = vf.field()(i, j, k);
 }
 
 double solid_volume(const Grid& g, const ScalarField& eps) {

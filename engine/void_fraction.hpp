@@ -5,6 +5,10 @@
 // into the cell that holds it. A 0.53 mm particle is 7% of a 1 mm cell, so the field is then smoothed:
 // explicit diffusion with no flux through the walls, to a smoothing length L (diffusivity × time = L²),
 // which leaves the total solid volume unchanged to round-off.
+//
+// The particles fill a small part of the tank: only the box around them is touched. n explicit steps
+// spread a field by at most n cells, so working in the particles' box grown by n + 1 cells gives exactly
+// the values of the whole grid.
 #pragma once
 
 #include "engine/grid.hpp"
@@ -12,7 +16,24 @@
 
 namespace cohesim {
 
-// Writes ε on the cells of g (a cell field with 1 ghost layer; ghosts untouched).
+class VoidFraction {
+ public:
+  VoidFraction(const Grid& g, double smoothing_length);
+
+  // Recomputes ε from the particles. Returns the cells that can have changed since the last call (those
+  // of this box and the previous one); ε is 1 everywhere else.
+  CellBox update(const Particles& p);
+  const ScalarField& field() const { return eps_; }  // cells, 1 ghost layer (not filled)
+
+ private:
+  Grid g_;
+  int steps_ = 0;
+  double tau_ = 0.0;
+  ScalarField solid_, next_, eps_;
+  CellBox last_;
+};
+
+// The whole-grid convenience form: writes ε on the cells of g (a cell field with 1 ghost layer).
 void compute_void_fraction(const Grid& g, const Particles& p, double smoothing_length, ScalarField& eps);
 
 // Total solid volume in the field, Σ (1 − ε) V_cell (m³): equals Σ V_p.

@@ -8,42 +8,10 @@
 
 #include "engine/case.hpp"
 #include "engine/simulation.hpp"
+#include "engine/validation.hpp"
 #include "engine/void_fraction.hpp"
 
 using namespace cohesim;
-
-namespace {
-
-// One 85 °C particle (d = 530 µm) in the paper's tank.
-Case lone_particle_case(int cells_xy, int cells_z) {
-  return case_from_toml_text(
-      "[grid]\ncells = [" + std::to_string(cells_xy) + ", " + std::to_string(cells_xy) + ", " + std::to_string(cells_z) +
-          "]\n[run]\nduration = 1.0\n",
-      "lone.toml");
-}
-
-double settle_lone_particle(int cells_xy, int cells_z, double time) {
-  const Case c = lone_particle_case(cells_xy, cells_z);
-  Particles p;
-  p.add({0.031, 0.031, 0.17}, 265e-6, 853.0);  // off the grid's planes of symmetry
-  Simulation sim(c, p);
-  sim.advance(std::llround(time / 5e-6 / 100) * 100);
-  return -sim.dem().particles().velocity[0].z;
-}
-
-// The terminal velocity of Di Felice's drag at ε = 1: (1/8) C_d ρ π d² v² = (ρ_p − ρ_f) g π d³/6.
-double difelice_terminal_velocity() {
-  const double d = 530e-6, rho = 700, mu = 0.591e-3, nu = mu / rho, rp = 853, g = 9.81;
-  const double weight = (rp - rho) * g * std::numbers::pi * d * d * d / 6;
-  double lo = 1e-4, hi = 1.0;
-  for (int i = 0; i < 200; ++i) {
-    const double v = 0.5 * (lo + hi), re = d * v / nu, cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
-    (0.125 * cd * rho * std::numbers::pi * d * d * v * v < weight ? lo : hi) = v;
-  }
-  return lo;
-}
-
-}  // namespace
 
 TEST(VoidFraction, ConservesSolidVolumeAndStaysInRange) {
   Grid g;
@@ -71,10 +39,11 @@ TEST(VoidFraction, ConservesSolidVolumeAndStaysInRange) {
 }
 
 TEST(Coupling, LoneParticleSettlesAtTheDiFeliceTerminalVelocity) {
-  const double vt = difelice_terminal_velocity();
+  const double vt = difelice_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81);
   EXPECT_NEAR(vt, 0.0194, 0.0001);  // PHYSICS.md: 0.0194 m/s, Re = 12.2
+  EXPECT_NEAR(schiller_naumann_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81), 0.0210, 0.0001);
   // 2 mm cells: within 3%. The particle drags some liquid along, so it falls a little faster.
-  const double v = settle_lone_particle(30, 100, 0.25);
+  const double v = lone_particle_speed(case_from_toml_text("[grid]\ncells = [30, 30, 100]\n", "lone.toml"), 0.25);
   EXPECT_NEAR(v, vt, 0.03 * vt) << "v = " << v;
   EXPECT_GT(v, vt);
 }

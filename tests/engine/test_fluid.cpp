@@ -7,6 +7,7 @@
 
 #include "engine/fluid_solver.hpp"
 #include "engine/pressure_solver.hpp"
+#include "engine/validation.hpp"
 
 using namespace cohesim;
 constexpr double kPi = std::numbers::pi;
@@ -58,45 +59,6 @@ double manufactured_error(int n, bool variable_beta, int* iterations = nullptr) 
   return std::sqrt(err / double(g.cells()));
 }
 
-// The Taylor–Green vortex u = U sin(kx) cos(ky), v = −U cos(kx) sin(ky) in a box with free-slip walls
-// decays as exp(−2νk²t). Returns the RMS velocity error relative to U at time T on an n × n × 1 grid.
-// The error is the sum of the diffusion's (second order) and the advection's (third order, of opposite
-// sign): at U = 0.01 m/s (Re = 100) the total converges faster than second order on these grids.
-double taylor_green_error(int n, double U, double* max_divergence = nullptr) {
-  const double L = 0.01, nu = 1e-6, k = kPi / L, T = 0.5;
-  Grid g;
-  g.nx = g.ny = n, g.nz = 1;
-  g.dx = g.dy = L / n, g.dz = L / n;
-  FluidSettings s;
-  s.density = 1000.0, s.viscosity = nu * 1000.0, s.open_top = false, s.free_slip = true;
-  s.divergence_tolerance = 1e-8;
-  FluidSolver fluid(g, s);
-  for (int kk = 0; kk < g.nz; ++kk)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i <= g.nx; ++i) {
-        fluid.velocity(0)(i, j, kk) = U * std::sin(k * i * g.dx) * std::cos(k * (j + 0.5) * g.dy);
-        if (i < g.nx) fluid.velocity(1)(i, j, kk) = -U * std::cos(k * (i + 0.5) * g.dx) * std::sin(k * j * g.dy);
-      }
-  // Advective CFL 0.2, and within Adams–Bashforth's diffusion limit ν Δt Σ 1/h² ≤ 1/4.
-  const int steps = int(std::ceil(T / std::min(0.2 * g.dx / U, 0.1 * g.dx * g.dx / nu)));
-  const double dt = T / steps;
-  double worst = 0.0;
-  for (int s_ = 0; s_ < steps; ++s_) {
-    fluid.step(dt);
-    worst = std::max(worst, fluid.measure_divergence().rms);  // recomputed from the velocity itself
-  }
-  if (max_divergence) *max_divergence = worst;
-  const double decay = std::exp(-2.0 * nu * k * k * T);
-  double err = 0.0;
-  size_t count = 0;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 1; i < g.nx; ++i, ++count) {
-      const double e = fluid.u()(i, j, 0) - U * decay * std::sin(k * i * g.dx) * std::cos(k * (j + 0.5) * g.dy);
-      err += e * e;
-    }
-  return std::sqrt(err / double(count)) / U;
-}
-
 }  // namespace
 
 TEST(PressureSolver, ManufacturedSolutionConvergesAtSecondOrder) {
@@ -111,16 +73,17 @@ TEST(PressureSolver, ManufacturedSolutionConvergesAtSecondOrder) {
 }
 
 TEST(FluidSolver, TaylorGreenVortexConvergesAtSecondOrder) {
-  double div = 0.0;
-  // Re = 100: advection, pressure and diffusion together.
-  const double e16 = taylor_green_error(16, 0.01), e32 = taylor_green_error(32, 0.01, &div),
-               e64 = taylor_green_error(64, 0.01);
+  // The Taylor–Green vortex u = U sin(kx) cos(ky), v = −U cos(kx) sin(ky) in a free-slip box decays as
+  // exp(−2νk²t). The error is the sum of the diffusion's (second order) and the advection's (third order,
+  // of opposite sign): at U = 0.01 m/s (Re = 100) the total converges faster than second order here.
+  const TaylorGreenResult r32 = taylor_green(32, 0.01);
+  const double e16 = taylor_green(16, 0.01).error, e32 = r32.error, e64 = taylor_green(64, 0.01).error, div = r32.max_divergence;
   EXPECT_GT(std::log2(e16 / e32), 1.8) << e16 << " " << e32;
   EXPECT_GT(std::log2(e32 / e64), 1.8) << e32 << " " << e64;
   EXPECT_LT(e64, 1e-5);
   EXPECT_LE(div, 1e-8);  // every projection reached the solver's tolerance
   // Viscous-dominated (Re = 0.001): the diffusion's second order alone.
-  const double d16 = taylor_green_error(16, 1e-5), d32 = taylor_green_error(32, 1e-5), d64 = taylor_green_error(64, 1e-5);
+  const double d16 = taylor_green(16, 1e-5).error, d32 = taylor_green(32, 1e-5).error, d64 = taylor_green(64, 1e-5).error;
   EXPECT_NEAR(std::log2(d16 / d32), 2.0, 0.15);
   EXPECT_NEAR(std::log2(d32 / d64), 2.0, 0.1);
 }
