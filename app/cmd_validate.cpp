@@ -67,20 +67,38 @@ void terminal_checks(Report& r) {
   }
 }
 
+// Di Felice's drag in model A at solid fraction φ: the pressure gradient carries φ of the buoyant weight W,
+// so β(ε, Re) u_slip = εW with u_slip = v/ε; v/v_t of a uniform suspension.
+double model_a_hindered_ratio(double phi) {
+  const double d = 530e-6, rho = 700, mu = 0.591e-3, nu = mu / rho, W = (853 - rho) * std::numbers::pi / 6 * d * d * d * 9.81;
+  auto speed = [&](double eps) {
+    double lo = 1e-9, hi = 1.0;
+    for (int i = 0; i < 200; ++i) {
+      const double u = 0.5 * (lo + hi), re = d * eps * u / nu;
+      const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2), lg = 1.5 - std::log10(re);
+      const double chi = 3.7 - 0.65 * std::exp(-0.5 * lg * lg);
+      (0.125 * cd * rho * std::numbers::pi * d * d * std::pow(eps, 2 - chi) * u * u < eps * W ? lo : hi) = u;
+    }
+    return eps * lo;
+  };
+  return speed(1.0 - phi) / speed(1.0);
+}
+
 void batch_checks(Report& r, bool quick) {
   const Case base = case_from_toml_text("[grid]\ncells = [5, 5, 20]\n", "batch.toml");
   const double vt = difelice_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81);
   const double t_end = quick ? 0.3 : 0.5;
   r.section("Batch settling: a homogeneous suspension in a closed 10 x 10 x 40 mm column (2 mm cells, free-slip walls)",
-            "| solid fraction | particles | interface speed | v / v_t | (1 − φ)^3.5 |\n|---|---|---|---|---|");
+            "| solid fraction | particles | bulk settling speed v | v / v_t | model A's v / v_t | interface speed (99th percentile) |\n"
+            "|---|---|---|---|---|---|");
   std::vector<BatchSettlingResult> runs;
   for (double phi : {0.1, 0.2, 0.3, 0.4}) {
     const BatchSettlingResult b = batch_settling(base, phi, 0.1, t_end);
     runs.push_back(b);
-    r.row(fmt("| %.3f | %.0f | %.5f m/s | %.3f | %.3f |", b.solid_fraction, double(b.particles), b.interface_speed,
-              b.interface_speed / vt, std::pow(1 - b.solid_fraction, 3.5)));
+    r.row(fmt("| %.3f | %.0f | %.5f m/s | %.3f | ", b.solid_fraction, double(b.particles), b.bulk_speed, b.bulk_speed / vt) +
+          fmt("%.3f | %.5f m/s |", model_a_hindered_ratio(b.solid_fraction), b.interface_speed));
   }
-  const double lone = lone_particle_speed(base, 0.3);
+  const double lone = lone_particle_speed(case_from_toml_text("[grid]\ncells = [30, 30, 100]\n", "lone.toml"), 0.3);
   r.row(fmt("\nRichardson–Zaki exponent n (v = v_t (1 − φ)^n, least squares over φ = 0.1–0.4): %.2f with v_t = Di Felice's "
             "%.4f m/s, %.2f with v_t = the lone particle on this grid (%.4f m/s); expected 3.2–3.9.",
             richardson_zaki_exponent(runs, vt), vt, richardson_zaki_exponent(runs, lone), lone));

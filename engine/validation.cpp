@@ -110,14 +110,21 @@ BatchSettlingResult batch_settling(const Case& base, double phi, double t_fit, d
   Simulation sim(c, std::move(p));
   const int64_t interval = sim.coupling_interval(), per_sample = std::llround(0.01 / (c.time.dem_dt * double(interval)));
   std::vector<double> t, z;
+  double bulk = 0.0;
+  size_t bulk_samples = 0;
   while (sim.time() < t_end - 1e-12) {
     sim.advance(per_sample * interval);
     if (sim.time() < t_fit - 1e-12) continue;
+    const Particles& q = sim.dem().particles();
     std::vector<double> heights;
-    for (const Vec3& x : sim.dem().particles().position) heights.push_back(x.z);
+    for (size_t i = 0; i < q.size(); ++i) {
+      heights.push_back(q.position[i].z);
+      if (q.position[i].z > 0.008 && q.position[i].z < 0.02) bulk -= q.velocity[i].z, ++bulk_samples;
+    }
     t.push_back(sim.time());
     z.push_back(quantile(heights, 0.99));
   }
+  out.bulk_speed = bulk_samples ? bulk / double(bulk_samples) : 0.0;
   // Least-squares slope of z(t).
   double tm = 0, zm = 0;
   for (size_t i = 0; i < t.size(); ++i) tm += t[i], zm += z[i];
@@ -131,7 +138,7 @@ BatchSettlingResult batch_settling(const Case& base, double phi, double t_fit, d
 double richardson_zaki_exponent(const std::vector<BatchSettlingResult>& runs, double vt) {
   double num = 0, den = 0;
   for (const auto& r : runs) {
-    const double x = std::log(1.0 - r.solid_fraction), y = std::log(r.interface_speed / vt);
+    const double x = std::log(1.0 - r.solid_fraction), y = std::log(r.bulk_speed / vt);
     num += x * y, den += x * x;
   }
   return num / den;

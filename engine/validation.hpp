@@ -28,16 +28,19 @@ TaylorGreenResult taylor_green(int n, double U);
 double lone_particle_speed(const Case& c, double time);
 
 // A homogeneous suspension of the case's particles at solid fraction phi (a jittered cubic lattice) in a
-// closed 10 × 10 × 40 mm column with free-slip walls, filled to 30 mm; returns the speed of its upper
-// interface (the 99th percentile of particle heights), fitted over [t_fit, t_end].
+// closed 10 × 10 × 40 mm column with free-slip walls, filled to 30 mm. Over [t_fit, t_end]: the mean
+// settling speed of the particles in the bulk (between 8 and 20 mm, clear of the sediment below and the
+// interface above), which is the upper interface's speed in Kynch's theory, and the speed of the
+// interface itself (the 99th percentile of particle heights), which a coarse grid blurs.
 struct BatchSettlingResult {
   double solid_fraction;  // as placed
   size_t particles;
+  double bulk_speed;       // m/s, positive down
   double interface_speed;  // m/s, positive down
 };
 BatchSettlingResult batch_settling(const Case& base, double phi, double t_fit, double t_end, uint64_t seed = 1);
 
-// Least-squares Richardson–Zaki exponent n of v/v_t = (1 − φ)^n, through the origin in logs.
+// Least-squares Richardson–Zaki exponent n of v/v_t = (1 − φ)^n (v the bulk speed), through the origin in logs.
 double richardson_zaki_exponent(const std::vector<BatchSettlingResult>& runs, double terminal_velocity);
 
 }  // namespace cohesim

@@ -45,9 +45,11 @@ CellBox VoidFraction::update(const Particles& p) {
       const double r = p.radius[i];
       const int lo[3] = {clamp_cell(x.x - r, g.dx, g.nx), clamp_cell(x.y - r, g.dy, g.ny), clamp_cell(x.z - r, g.dz, g.nz)};
       const int hi[3] = {clamp_cell(x.x + r, g.dx, g.nx), clamp_cell(x.y + r, g.dy, g.ny), clamp_cell(x.z + r, g.dz, g.nz)};
-      for (int a = 0; a < 3; ++a) box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a]), box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 1);
+      // (+1 cell each way: the linear weights reach the neighbouring cell centres)
+      for (int a = 0; a < 3; ++a)
+        box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a] - 1), box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 2);
     }
-    box = box.grown(steps_ + 1, g);
+    box = box.grown(steps_ + 1, g);  // (grown() also clips the −1 / +2 above to the grid)
   }
   const CellBox work = box.united(last_);
   auto for_box = [&](const CellBox& b, auto&& op) {
@@ -59,13 +61,26 @@ CellBox VoidFraction::update(const Particles& p) {
   for_box(work, [&](int i, int j, int k) { solid_(i, j, k) = 0.0, next_(i, j, k) = 0.0; });
 
   const double inv_cell = 1.0 / g.cell_volume();
-  // Serial scatter, in particle order: the same sums whatever the thread count.
+  // Each point's share goes to the 8 cell centres around it with linear weights (held at the walls), so ε
+  // changes continuously as particles move: a share jumping from cell to cell would make ∂ε/∂t, and with
+  // it the pressure, flicker. Serial, in particle order: the same sums whatever the thread count.
+  auto axis = [](double x, double h, int n, int idx[2], double w[2]) {
+    const double s = std::clamp(x / h - 0.5, 0.0, double(n - 1));
+    const int i0 = std::min(int(s), std::max(0, n - 2));
+    const double f = n > 1 ? s - i0 : 0.0;
+    idx[0] = i0, idx[1] = std::min(i0 + 1, n - 1), w[0] = 1.0 - f, w[1] = f;
+  };
   for (size_t i = 0; i < p.size(); ++i) {
     const double r = p.radius[i];
     const double share = 4.0 / 3.0 * std::numbers::pi * r * r * r / 29.0 * inv_cell;
     for (const Vec3& q : points) {
       const Vec3 x = p.position[i] + q * r;
-      solid_(clamp_cell(x.x, g.dx, g.nx), clamp_cell(x.y, g.dy, g.ny), clamp_cell(x.z, g.dz, g.nz)) += share;
+      int ix[2], iy[2], iz[2];
+      double wx[2], wy[2], wz[2];
+      axis(x.x, g.dx, g.nx, ix, wx), axis(x.y, g.dy, g.ny, iy, wy), axis(x.z, g.dz, g.nz, iz, wz);
+      for (int c = 0; c < 2; ++c)
+        for (int b = 0; b < 2; ++b)
+          for (int a = 0; a < 2; ++a) solid_(ix[a], iy[b], iz[c]) += share * wx[a] * wy[b] * wz[c];
     }
   }
   // Smoothing, the wall faces carrying no flux (inside the box nothing reaches its edge).

@@ -2,7 +2,9 @@
 //
 // CFDEMcoupling's "divided" model: each particle's volume is split over 29 points, its centre and two
 // shells of 14 points (the 6 axis and 8 diagonal directions) at 0.6239 R and 0.9179 R, each carrying V/29
-// into the cell that holds it. A 0.53 mm particle is 7% of a 1 mm cell, so the field is then smoothed:
+// (here to the 8 nearest cell centres with linear weights, where CFDEMcoupling puts it in the one cell that
+// holds it, so that ε, and the pressure through ∂ε/∂t, vary smoothly in time). A 0.53 mm particle is 7% of
+// a 1 mm cell, so the field is then smoothed:
 // explicit diffusion with no flux through the walls, to a smoothing length L (diffusivity × time = L²),
 // which leaves the total solid volume unchanged to round-off.
 //

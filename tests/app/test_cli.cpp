@@ -161,3 +161,43 @@ TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
   const auto b = nlohmann::json::parse(cohesim::read_file((parts / "summary.json").string()));
   EXPECT_EQ(a["state_hash"], b["state_hash"]);
 }
+
+TEST(Cli, LiquidInputErrorsAreNamed) {
+  Scratch s("liquid");
+  const std::string out = " --out " + (s.dir / "run").string();
+  // A CFD step beyond the diffusion limit of the liquid, cells smaller than a particle, a coupling interval
+  // that is not a whole number of DEM steps, an unknown drag closure.
+  expect_one_line_error(run_cli("run " + s.write("a.toml", "[time]\ncfd_dt = 0.5\n") + out), "diffusion limit");
+  expect_one_line_error(run_cli("run " + s.write("b.toml", "[grid]\ncells = [200, 200, 400]\n") + out),
+                        "smaller than a particle diameter");
+  expect_one_line_error(run_cli("run " + s.write("c.toml", "[time]\ncfd_dt = 5.2e-5\n") + out),
+                        "not a whole number of DEM steps");
+  expect_one_line_error(run_cli("run " + s.write("d.toml", "[coupling]\ndrag = \"ergun\"\n") + out),
+                        "unknown drag model");
+  EXPECT_FALSE(fs::exists(s.dir / "run"));
+}
+
+TEST(Cli, BlowUpAndVoidFractionFloorStopTheRunNamingWhere) {
+  Scratch s("blowup");
+  // Particles stacked 1 µm apart: the contacts blow them apart at once. The run stops naming the particle,
+  // with a non-zero exit, what was written kept and the summary saying why.
+  s.write("dense.csv", [] {
+    std::string csv = "x_m,y_m,z_m,radius_m\n";
+    for (int i = 0; i < 400; ++i) csv += "0.03,0.03," + std::to_string(0.1 + 1e-6 * i) + ",0.000265\n";
+    return csv;
+  }());
+  const std::string c = s.write("dense.toml", "[particles]\ninit = \"dense.csv\"\n[grid]\ncells = [30, 30, 100]\n");
+  Result r = run_cli("run " + c + " --quiet --out " + (s.dir / "run").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("particle blow-up: particle "), std::string::npos) << r.output;
+  auto summary = nlohmann::json::parse(cohesim::read_file((s.dir / "run" / "summary.json").string()));
+  EXPECT_NE(summary["status"].get<std::string>().find("failed"), std::string::npos);
+  EXPECT_TRUE(fs::exists(s.dir / "run" / "metrics.csv"));
+  // The packed blob against a floor no packing can meet: stopped at the first coupling step, naming the cell.
+  const std::string floor = s.write("floor.toml", kSmallCase);
+  r = run_cli("run " + floor + " --set fluid.enabled=true --set fluid.min_void_fraction=0.9 --set 'grid.cells=[30,30,100]'" +
+              " --quiet --out " + (s.dir / "floor").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("void fraction"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("in cell ("), std::string::npos) << r.output;
+}

@@ -48,6 +48,13 @@ TEST(Coupling, LoneParticleSettlesAtTheDiFeliceTerminalVelocity) {
   EXPECT_GT(v, vt);
 }
 
+TEST(Coupling, DragReEvaluatedEveryDemStepGivesTheSameTerminalVelocity) {
+  const double vt = difelice_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81);
+  const double v = lone_particle_speed(
+      case_from_toml_text("[grid]\ncells = [30, 30, 100]\n[coupling]\ndrag_every_dem_step = true\n", "lone.toml"), 0.25);
+  EXPECT_NEAR(v, vt, 0.03 * vt) << "v = " << v;
+}
+
 TEST(Coupling, DragExchangeIsEqualAndOppositeEveryStep) {
   Case c = case_from_toml_text(R"(
 [particles]
