@@ -11,6 +11,7 @@ Command add_keys_command(CLI::App& app) {
   auto markdown = std::make_shared<bool>(false);
   sub->add_flag("--markdown", *markdown, "Print a Markdown table");
   return [markdown] {
+    if (*markdown) std::printf("| key | default | unit | meaning |\n|---|---|---|---|\n");
     for (const auto& k : case_key_table()) {
       if (*markdown)
         std::printf("| `%s` | `%s` | %s | %s |\n", k.key.c_str(), k.default_value.c_str(), k.unit.c_str(),

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
+#include "engine/slab_scatter.hpp"
 #include "engine/void_fraction.hpp"
 
 namespace cohesim {
@@ -150,29 +152,36 @@ void Coupling::advance(DemSolver& dem) {
   const CellBox clear = reach.united(drag_reach_);
   drag_reach_ = reach;
   for (int c = 0; c < 3; ++c) {
-    ScalarField& kf = fluid_.drag_coefficient(c);
-    ScalarField& ks = fluid_.drag_source(c);
+    ScalarField& kf = fluid_.drag_coefficient(c, clear);
+    ScalarField& ks = fluid_.drag_source(c, clear);
     const auto e = kf.extent();
 #pragma omp parallel for schedule(static)
     for (int k = clear.lo[2]; k < std::min(clear.hi[2], e[2]); ++k)
       for (int j = clear.lo[1]; j < std::min(clear.hi[1], e[1]); ++j)
         for (int i = clear.lo[0]; i < std::min(clear.hi[0], e[0]); ++i) kf(i, j, k) = 0.0, ks(i, j, k) = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-      const double b = beta[i] * inv_v;
-      const double vc = c == 0 ? p.velocity[i].x : c == 1 ? p.velocity[i].y : p.velocity[i].z;
-      faces[i][size_t(c)].for_each([&](int a, int bb, int cc, double w) {
-        kf(a, bb, cc) += w * b;
-        ks(a, bb, cc) += w * b * vc;
-      });
-    }
+    // Each face sums its particles in storage order (slab_scatter.hpp): the same bits on any thread count.
+    scatter_in_z_slabs(
+        e[2], n,
+        [&](size_t i) {
+          const GridStencil& s = faces[i][size_t(c)];
+          return std::pair{std::max(0, s.k[0]), std::min(e[2] - 1, s.k[2])};
+        },
+        [&](size_t i, int k0, int k1) {
+          const double b = beta[i] * inv_v;
+          const double vc = c == 0 ? p.velocity[i].x : c == 1 ? p.velocity[i].y : p.velocity[i].z;
+          faces[i][size_t(c)].for_each([&](int a, int bb, int cc, double w) {
+            if (cc < k0 || cc >= k1) return;
+            kf(a, bb, cc) += w * b;
+            ks(a, bb, cc) += w * b * vc;
+          });
+        });
   }
 
   lap(times_.drag);
 
   // 3. The liquid.
   last_step_ = fluid_.step(dt);
-  fluid_.check_health(settings_.max_speed);
-  last_cfl_ = fluid_.cfl(dt);
+  last_cfl_ = fluid_.check_health(settings_.max_speed, dt).cfl;
   if (last_cfl_ > settings_.max_cfl) {
     char msg[200];
     std::snprintf(msg, sizeof msg, "CFL number %.3g exceeds %.2g after %lld coupling steps: lower time.cfd_dt",

@@ -11,8 +11,9 @@
 // The spreading in 2 is the transpose of the interpolation in 4 (grid_interpolation.hpp), so with held
 // forces the liquid receives exactly −Σ F_drag, to round-off: momentum_exchange_error() checks it.
 //
-// Threading: particle loops that write the grid are serial, in storage order (deterministic); the liquid
-// and the DEM thread themselves.
+// Threading: particle loops that write the grid split the grid into z-slabs, one per thread, each cell
+// summing its particles in storage order (slab_scatter.hpp: deterministic); the liquid and the DEM thread
+// themselves.
 #pragma once
 
 #include <memory>

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
@@ -48,12 +49,14 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidSettings& settings) : grid
   eps_ = ScalarField(grid.extent(-1), 1, 1.0);
   deps_dt_ = ScalarField(grid.extent(-1), 0);
   rhs_ = ScalarField(grid.extent(-1), 0);
+  changed_ = CellBox::everything(grid);
 }
 
 void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_previous, const CellBox& changed) {
   const Grid& g = grid_;
   const CellBox& b = changed;
   if (b.empty()) return;
+  mark_changed(b);
   for_box(b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], [&](int i, int j, int k) {
     deps_dt_(i, j, k) = dt_since_previous > 0.0 ? (eps(i, j, k) - eps_(i, j, k)) / dt_since_previous : 0.0;
     eps_(i, j, k) = eps(i, j, k);
@@ -205,7 +208,10 @@ FluidStepStats FluidSolver::step(double dt) {
 
   // The projection: ∇·(β∇p) = ∇·(ε û) + ∂ε/∂t.
   divergence(hat_, rhs_);
-  pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top);
+  // β = εΔt/(ρa) changes where ε or K did (or everywhere with a new Δt).
+  if (dt != last_dt_) changed_ = CellBox::everything(g);
+  pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top, changed_);
+  changed_ = CellBox{}, last_dt_ = dt;
   // Start from the last pressure. (Extrapolating it in time, 2pⁿ − pⁿ⁻¹, lets errors below the tolerance
   // grow step after step when no iteration is needed: the last solution is the stable guess.)
   const PressureSolveStats ps = pressure_.solve(p_, rhs_, settings_.divergence_tolerance);
@@ -276,38 +282,53 @@ double FluidSolver::kinetic_energy() const {
   return e * grid_.cell_volume();
 }
 
-double FluidSolver::max_speed() const {
-  double m = 0.0;
-  for (int k = 0; k < grid_.nz; ++k)
-    for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) m = std::max(m, norm(cell_velocity(i, j, k)));
-  return m;
-}
+double FluidSolver::max_speed() const { return survey(0.0).max_speed; }
 
-double FluidSolver::cfl(double dt) const {
-  double m = 0.0;
-  for (int k = 0; k < grid_.nz; ++k)
-    for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) {
-        const Vec3 u = cell_velocity(i, j, k);
-        m = std::max(m, std::fabs(u.x) / grid_.dx + std::fabs(u.y) / grid_.dy + std::fabs(u.z) / grid_.dz);
-      }
-  return m * dt;
-}
-
-void FluidSolver::check_health(double max_allowed_speed) const {
-  for (int k = 0; k < grid_.nz; ++k)
-    for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) {
-        const Vec3 u = cell_velocity(i, j, k);
-        const double s = norm(u);
-        if (!std::isfinite(s) || s > max_allowed_speed || !std::isfinite(p_(i, j, k))) {
-          char msg[200];
-          std::snprintf(msg, sizeof msg, "liquid blow-up in cell (%d, %d, %d): |u| = %.3g m/s, p = %.3g Pa", i, j, k, s,
-                        p_(i, j, k));
-          throw SimulationError(msg);
+FluidSolver::Survey FluidSolver::survey(double dt) const {
+  const Grid& g = grid_;
+  Survey all;
+  long long first_bad = std::numeric_limits<long long>::max();
+#pragma omp parallel
+  {
+    Survey mine;
+    long long my_bad = std::numeric_limits<long long>::max();
+#pragma omp for schedule(static) collapse(2) nowait
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const Vec3 u = cell_velocity(i, j, k);
+          const double s2 = dot(u, u);
+          const double c = std::fabs(u.x) / g.dx + std::fabs(u.y) / g.dy + std::fabs(u.z) / g.dz;
+          if (!std::isfinite(s2 + p_(i, j, k))) {
+            const long long at = (static_cast<long long>(k) * g.ny + j) * g.nx + i;
+            if (at < my_bad) my_bad = at, mine.non_finite = {i, j, k};
+            continue;
+          }
+          if (s2 > mine.max_speed) mine.max_speed = s2, mine.fastest = {i, j, k};
+          mine.cfl = std::max(mine.cfl, c);
         }
-      }
+#pragma omp critical
+    {
+      if (mine.max_speed > all.max_speed) all.max_speed = mine.max_speed, all.fastest = mine.fastest;
+      all.cfl = std::max(all.cfl, mine.cfl);
+      if (my_bad < first_bad) first_bad = my_bad, all.non_finite = mine.non_finite;
+    }
+  }
+  all.max_speed = std::sqrt(all.max_speed);
+  all.cfl *= dt;
+  return all;
+}
+
+FluidSolver::Survey FluidSolver::check_health(double max_allowed_speed, double dt) const {
+  const Survey s = survey(dt);
+  const bool finite = s.non_finite[0] < 0;
+  if (finite && s.max_speed <= max_allowed_speed) return s;
+  const auto [i, j, k] = finite ? s.fastest : s.non_finite;
+  const Vec3 u = cell_velocity(i, j, k);
+  char msg[200];
+  std::snprintf(msg, sizeof msg, "liquid blow-up in cell (%d, %d, %d): |u| = %.3g m/s, p = %.3g Pa", i, j, k,
+                norm(u), p_(i, j, k));
+  throw SimulationError(msg);
 }
 
 void FluidSolver::save(BinaryWriter& out) const {
@@ -325,6 +346,7 @@ void FluidSolver::load(BinaryReader& in) {
   for (int c = 0; c < 3; ++c) read(vel_[c]), read(explicit_prev_[c]);
   read(p_), read(eps_), read(deps_dt_);
   has_prev_ = in.scalar<uint8_t>() != 0;
+  changed_ = CellBox::everything(grid_);
 }
 
 }  // namespace cohesim

@@ -14,6 +14,7 @@
 // One step reads top to bottom like that list (step()). Threading: OpenMP loops over z-planes.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "engine/grid.hpp"
@@ -60,9 +61,17 @@ class FluidSolver {
   ScalarField& velocity(int axis) { return vel_[axis]; }
   const ScalarField& pressure() const { return p_; }
   const ScalarField& void_fraction() const { return eps_; }
-  // Drag coupling on the faces of each velocity component: K (kg/(m³·s)) and K·u_s (kg/(m²·s²)).
-  ScalarField& drag_coefficient(int axis) { return k_[axis]; }
-  ScalarField& drag_source(int axis) { return ks_[axis]; }
+  // Drag coupling on the faces of each velocity component: K (kg/(m³·s)) and K·u_s (kg/(m²·s²)). A
+  // writer names the box of faces it writes (face indices of that component), where the pressure
+  // operator is then refreshed.
+  ScalarField& drag_coefficient(int axis, const CellBox& written) {
+    mark_changed(written.grown(1, grid_));
+    return k_[axis];
+  }
+  ScalarField& drag_source(int axis, const CellBox& written) {
+    mark_changed(written.grown(1, grid_));
+    return ks_[axis];
+  }
   const ScalarField& drag_coefficient(int axis) const { return k_[axis]; }
   const ScalarField& drag_source(int axis) const { return ks_[axis]; }
 
@@ -75,16 +84,24 @@ class FluidSolver {
     double rms, mean_abs;
   };
   Divergence measure_divergence() const;
-  double cfl(double dt) const;      // max over cells of Δt (|u|/Δx + |v|/Δy + |w|/Δz)
+  double cfl(double dt) const { return survey(dt).cfl; }  // max over cells of Δt (|u|/Δx + |v|/Δy + |w|/Δz)
   Vec3 cell_velocity(int i, int j, int k) const;
-  // Checks for NaN or a runaway velocity; throws SimulationError naming the cell.
-  void check_health(double max_allowed_speed) const;
+  // One parallel pass over the cells (cell-centred velocity): the largest speed and where, the CFL number,
+  // and the first cell (in storage order) whose velocity or pressure is not finite.
+  struct Survey {
+    double max_speed = 0.0, cfl = 0.0;
+    std::array<int, 3> fastest{}, non_finite{-1, -1, -1};
+  };
+  Survey survey(double dt) const;
+  // Checks for NaN or a runaway velocity; throws SimulationError naming the cell. Returns the survey.
+  Survey check_health(double max_allowed_speed, double dt) const;
 
   void save(BinaryWriter& out) const;
   void load(BinaryReader& in);
 
  private:
   void apply_velocity_boundaries();
+  void mark_changed(const CellBox& cells) { changed_ = changed_.united(cells); }
   template <int C>
   void predict(double dt);
   void divergence(const ScalarField* faces, ScalarField& out) const;
@@ -97,6 +114,8 @@ class FluidSolver {
   ScalarField epsf_[3];  // the void fraction on the faces of each component (mean of the two cells)
   ScalarField p_, eps_, deps_dt_, rhs_;
   bool has_prev_ = false;
+  CellBox changed_;          // cells whose faces' ε or K changed since the last step (pressure operator)
+  double last_dt_ = -1.0;    // the step of the last pressure operator
   double last_divergence_ = 0.0;
 
   PressureSolver pressure_;

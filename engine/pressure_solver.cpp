@@ -8,15 +8,21 @@
 namespace cohesim {
 namespace {
 
-// Sum over the interior cells, in a fixed order (per z-plane partial sums).
+// Sum over the interior cells, in a fixed order (per z-plane partial sums, each row summed in SIMD
+// lanes): the same bits on any thread count. term(i, j, k) may also write the cell it visits, so one
+// pass can update a vector and sum over it.
 template <class F>
 double reduce(int nx, int ny, int nz, F&& term) {
   std::vector<double> plane(size_t(nz), 0.0);
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k) {
     double s = 0.0;
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) s += term(i, j, k);
+    for (int j = 0; j < ny; ++j) {
+      double row = 0.0;
+#pragma omp simd reduction(+ : row)
+      for (int i = 0; i < nx; ++i) row += term(i, j, k);
+      s += row;
+    }
     plane[size_t(k)] = s;
   }
   double s = 0.0;
@@ -73,68 +79,123 @@ void stencil_apply(const Op& op, int nx, int ny, int nz, const Field<T>& x, Fiel
     }
 }
 
+// out = A x on the finest grid (double), returning x·out in the same pass, summed as reduce() does.
+template <class Op>
+double stencil_apply_dot(const Op& op, int nx, int ny, int nz, const ScalarField& x, ScalarField& out) {
+  const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
+  std::vector<double> plane(size_t(nz), 0.0);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k) {
+    double s = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const Rows<double> w(op, j, k);
+      const double* __restrict d = &op.diag(0, j, k);
+      const double* xr = &x(0, j, k);
+      double* __restrict o = &out(0, j, k);
+      double row = 0.0;
+#pragma omp simd reduction(+ : row)
+      for (int i = 0; i < nx; ++i) {
+        o[i] = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
+               w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
+        row += xr[i] * o[i];
+      }
+      s += row;
+    }
+    plane[size_t(k)] = s;
+  }
+  double s = 0.0;
+  for (double v : plane) s += v;
+  return s;
+}
+
+// Runs op(i, j, k) over the cells (or faces) of [lo, hi), on z-planes in parallel when `parallel`.
+template <class Op>
+void over(const std::array<int, 3>& lo, const std::array<int, 3>& hi, bool parallel, Op&& op) {
+#pragma omp parallel for schedule(static) collapse(2) if (parallel)
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j)
+      for (int i = lo[0]; i < hi[0]; ++i) op(i, j, k);
+}
+
+// A level's cells that hold the faces of region's cells: the cells themselves and their neighbours, whose
+// diagonals read those faces.
+CellBox with_neighbours(const CellBox& r, int nx, int ny, int nz) {
+  CellBox b;
+  const int n[3] = {nx, ny, nz};
+  for (size_t a = 0; a < 3; ++a) b.lo[a] = std::max(0, r.lo[a] - 1), b.hi[a] = std::min(n[a], r.hi[a] + 1);
+  return b;
+}
+
 }  // namespace
 
 // Levels below ~16k cells run on one thread: their loops are shorter than waking a team.
 bool PressureSolver::worth_threads(const Level& l) { return size_t(l.nx) * size_t(l.ny) * size_t(l.nz) > 16384; }
 
 void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, const ScalarField& by,
-                                      const ScalarField& bz, bool open_top) {
+                                      const ScalarField& bz, bool open_top, const CellBox& changed) {
   const std::array<int, 3> shape{grid.nx, grid.ny, grid.nz};
+  CellBox region = changed;
   if (levels_.empty() || shape != shape_ || open_top != open_top_ || grid.dx != spacing_[0] ||
       grid.dy != spacing_[1] || grid.dz != spacing_[2]) {
     shape_ = shape;
     spacing_[0] = grid.dx, spacing_[1] = grid.dy, spacing_[2] = grid.dz;
     open_top_ = open_top;
     build_hierarchy(grid);
+    region = CellBox::everything(grid);
   }
-  // The finest operator, in double for the CG iteration and in float for the V-cycle.
+  if (region.empty()) return;
+  // The finest operator on the faces of the region's cells, in double for the CG iteration and in float
+  // for the V-cycle.
   Level& f = levels_[0];
   const double ix = 1.0 / (f.hx * f.hx), iy = 1.0 / (f.hy * f.hy), iz = 1.0 / (f.hz * f.hz);
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k <= f.nz; ++k)
-    for (int j = 0; j <= f.ny; ++j)
-      for (int i = 0; i <= f.nx; ++i) {
-        if (j < f.ny && k < f.nz) fine_.wx(i, j, k) = (i == 0 || i == f.nx) ? 0.0 : bx(i, j, k) * ix;
-        if (i < f.nx && k < f.nz) fine_.wy(i, j, k) = (j == 0 || j == f.ny) ? 0.0 : by(i, j, k) * iy;
-        if (i < f.nx && j < f.ny) fine_.wz(i, j, k) = (k == 0 || k == f.nz) ? 0.0 : bz(i, j, k) * iz;
-      }
-  for (int j = 0; j < f.ny; ++j)
-    for (int i = 0; i < f.nx; ++i) f.top[size_t(j) * size_t(f.nx) + size_t(i)] = open_top ? float(bz(i, j, f.nz) * iz) : 0.0f;
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < f.nz; ++k)
-    for (int j = 0; j < f.ny; ++j)
-      for (int i = 0; i < f.nx; ++i) {
-        double d = fine_.wx(i, j, k) + fine_.wx(i + 1, j, k) + fine_.wy(i, j, k) + fine_.wy(i, j + 1, k) +
-                   fine_.wz(i, j, k) + fine_.wz(i, j, k + 1);
-        if (k == f.nz - 1 && open_top) d += 2.0 * bz(i, j, f.nz) * iz;
-        fine_.diag(i, j, k) = d;
-      }
-  auto to_float = [](const ScalarField& from, FloatField& to) {
-    const auto& a = from.storage();
-    auto& b = to.storage();
-#pragma omp parallel for schedule(static)
-    for (size_t n = 0; n < a.size(); ++n) b[n] = float(a[n]);
-  };
-  to_float(fine_.wx, f.op.wx), to_float(fine_.wy, f.op.wy), to_float(fine_.wz, f.op.wz);
-  finish_level(f);
+  const CellBox& r = region;
+  over(r.lo, {r.hi[0] + 1, r.hi[1], r.hi[2]}, true, [&](int i, int j, int k) {
+    const double w = (i == 0 || i == f.nx) ? 0.0 : bx(i, j, k) * ix;
+    fine_.wx(i, j, k) = w, f.op.wx(i, j, k) = float(w);
+  });
+  over(r.lo, {r.hi[0], r.hi[1] + 1, r.hi[2]}, true, [&](int i, int j, int k) {
+    const double w = (j == 0 || j == f.ny) ? 0.0 : by(i, j, k) * iy;
+    fine_.wy(i, j, k) = w, f.op.wy(i, j, k) = float(w);
+  });
+  over(r.lo, {r.hi[0], r.hi[1], r.hi[2] + 1}, true, [&](int i, int j, int k) {
+    const double w = (k == 0 || k == f.nz) ? 0.0 : bz(i, j, k) * iz;
+    fine_.wz(i, j, k) = w, f.op.wz(i, j, k) = float(w);
+  });
+  if (r.hi[2] == f.nz)
+    for (int j = r.lo[1]; j < r.hi[1]; ++j)
+      for (int i = r.lo[0]; i < r.hi[0]; ++i)
+        f.top[size_t(j) * size_t(f.nx) + size_t(i)] = open_top ? float(bz(i, j, f.nz) * iz) : 0.0f;
+  const CellBox fd = with_neighbours(r, f.nx, f.ny, f.nz);
+  over(fd.lo, fd.hi, true, [&](int i, int j, int k) {
+    double d = fine_.wx(i, j, k) + fine_.wx(i + 1, j, k) + fine_.wy(i, j, k) + fine_.wy(i, j + 1, k) +
+               fine_.wz(i, j, k) + fine_.wz(i, j, k + 1);
+    if (k == f.nz - 1 && open_top) d += 2.0 * bz(i, j, f.nz) * iz;
+    fine_.diag(i, j, k) = d;
+  });
+  finish_level(f, fd);
+  // Coarser levels: a coarse face averages fine faces, so the coarse cells over the region change.
   for (size_t l = 1; l < levels_.size(); ++l) {
-    restrict_coefficients(levels_[l - 1], levels_[l]);
-    finish_level(levels_[l]);
+    Level& c = levels_[l];
+    CellBox rc;
+    const int n[3] = {c.nx, c.ny, c.nz};
+    for (size_t a = 0; a < 3; ++a) {
+      rc.lo[a] = c.coarsened[a] ? region.lo[a] / 2 : region.lo[a];
+      rc.hi[a] = std::min(n[a], c.coarsened[a] ? (region.hi[a] + 1) / 2 : region.hi[a]);
+    }
+    restrict_coefficients(levels_[l - 1], c, rc);
+    finish_level(c, with_neighbours(rc, c.nx, c.ny, c.nz));
+    region = rc;
   }
 }
 
-void PressureSolver::finish_level(Level& L) const {
-#pragma omp parallel for schedule(static) if (worth_threads(L))
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j)
-      for (int i = 0; i < L.nx; ++i) {
-        float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) +
-                  L.op.wz(i, j, k) + L.op.wz(i, j, k + 1);
-        if (k == L.nz - 1) d += 2.0f * L.top[size_t(j) * size_t(L.nx) + size_t(i)];
-        L.op.diag(i, j, k) = d;
-        L.inv_diag(i, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
-      }
+void PressureSolver::finish_level(Level& L, const CellBox& region) const {
+  over(region.lo, region.hi, worth_threads(L), [&](int i, int j, int k) {
+    float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) +
+              L.op.wz(i, j, k) + L.op.wz(i, j, k + 1);
+    if (k == L.nz - 1) d += 2.0f * L.top[size_t(j) * size_t(L.nx) + size_t(i)];
+    L.op.diag(i, j, k) = d;
+    L.inv_diag(i, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
+  });
 }
 
 void PressureSolver::build_hierarchy(const Grid& grid) {
@@ -184,7 +245,7 @@ void PressureSolver::build_hierarchy(const Grid& grid) {
 
 // Coarse face weight: the mean of the fine faces it is made of, times (h_fine/h_coarse)² along its normal.
 // Boundary faces stay 0 (walls; an open top enters through the diagonal, `top`).
-void PressureSolver::restrict_coefficients(const Level& f, Level& c) const {
+void PressureSolver::restrict_coefficients(const Level& f, Level& c, const CellBox& region) const {
   const int fx = c.coarsened[0] ? 2 : 1, fy = c.coarsened[1] ? 2 : 1, fz = c.coarsened[2] ? 2 : 1;
   const float sx = float((f.hx * f.hx) / (c.hx * c.hx)), sy = float((f.hy * f.hy) / (c.hy * c.hy)),
               sz = float((f.hz * f.hz) / (c.hz * c.hz));
@@ -197,19 +258,20 @@ void PressureSolver::restrict_coefficients(const Level& f, Level& c) const {
         for (int i = i0; i < i0 + fi && i < ni; ++i, ++count) s += w(i, j, k);
     return count ? s / float(count) : 0.0f;
   };
-#pragma omp parallel for schedule(static) if (worth_threads(c))
-  for (int k = 0; k <= c.nz; ++k)
-    for (int j = 0; j <= c.ny; ++j)
-      for (int i = 0; i <= c.nx; ++i) {
-        if (j < c.ny && k < c.nz)
-          c.op.wx(i, j, k) = (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
-        if (i < c.nx && k < c.nz)
-          c.op.wy(i, j, k) = (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
-        if (i < c.nx && j < c.ny)
-          c.op.wz(i, j, k) = (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
-      }
-  for (int j = 0; j < c.ny; ++j)
-    for (int i = 0; i < c.nx; ++i) {
+  const CellBox& r = region;
+  const bool threads = worth_threads(c);
+  over(r.lo, {r.hi[0] + 1, r.hi[1], r.hi[2]}, threads, [&](int i, int j, int k) {
+    c.op.wx(i, j, k) = (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
+  });
+  over(r.lo, {r.hi[0], r.hi[1] + 1, r.hi[2]}, threads, [&](int i, int j, int k) {
+    c.op.wy(i, j, k) = (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
+  });
+  over(r.lo, {r.hi[0], r.hi[1], r.hi[2] + 1}, threads, [&](int i, int j, int k) {
+    c.op.wz(i, j, k) = (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
+  });
+  if (r.hi[2] < c.nz) return;  // the top faces lie outside the region
+  for (int j = r.lo[1]; j < r.hi[1]; ++j)
+    for (int i = r.lo[0]; i < r.hi[0]; ++i) {
       float s = 0.0f;
       int count = 0;
       for (int b = 0; b < fy && j * fy + b < f.ny; ++b)
@@ -376,41 +438,55 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
     return reduce(nx, ny, nz, [&](int i, int j, int k) { return a(i, j, k) * b(i, j, k); });
   };
 
-  // A = −∇·β∇ is positive (semi-)definite: solve A p = −f.
+  // A = −∇·β∇ is positive (semi-)definite: solve A p = −f. The vector updates are fused with the sums
+  // over them (one pass over memory each): r with |r|² and the preconditioner's float copy of r; z with
+  // r·z; A d with d·A d.
   if (cg_r_.extent() != std::array<int, 3>{nx, ny, nz})
     for (ScalarField* v : {&cg_r_, &cg_z_, &cg_d_, &cg_q_}) *v = ScalarField({nx, ny, nz}, 1);
   ScalarField &r = cg_r_, &z = cg_z_, &d = cg_d_, &q = cg_q_;
   apply_fine(p, q);
-  interior([&](int i, int j, int k) { r(i, j, k) = -f(i, j, k) - q(i, j, k); });
-  if (singular) remove_mean(r);
+  double rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
+    const double v = -f(i, j, k) - q(i, j, k);
+    r(i, j, k) = v, L.b(i, j, k) = float(v);
+    return v * v;
+  });
+  if (singular) {
+    remove_mean(r);
+    rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
+      L.b(i, j, k) = float(r(i, j, k));
+      return r(i, j, k) * r(i, j, k);
+    });
+  }
   PressureSolveStats st;
-  double rr = dot(r, r);
   st.initial_rms = std::sqrt(rr / n_cells);
   st.residual_rms = st.initial_rms;
-  auto precondition = [&] {
-    interior([&](int i, int j, int k) { L.b(i, j, k) = float(r(i, j, k)); });
+  auto precondition = [&] {  // z = M⁻¹ r (M⁻¹: one V-cycle on L.b = r); returns r·z
     L.x.fill(0.0f);
     vcycle(0);
+    if (!singular)
+      return reduce(nx, ny, nz, [&](int i, int j, int k) {
+        z(i, j, k) = double(L.x(i, j, k));
+        return r(i, j, k) * z(i, j, k);
+      });
     interior([&](int i, int j, int k) { z(i, j, k) = double(L.x(i, j, k)); });
-    if (singular) remove_mean(z);
+    remove_mean(z);
+    return dot(r, z);
   };
   if (st.residual_rms > tolerance) {
-    precondition();
+    double rz = precondition();
     interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k); });
-    double rz = dot(r, z);
     while (st.iterations < max_iterations) {
-      apply_fine(d, q);
-      const double alpha = rz / dot(d, q);
-      interior([&](int i, int j, int k) {
+      const double alpha = rz / stencil_apply_dot(fine_, nx, ny, nz, d, q);
+      rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
         p(i, j, k) += alpha * d(i, j, k);
-        r(i, j, k) -= alpha * q(i, j, k);
+        const double v = r(i, j, k) - alpha * q(i, j, k);
+        r(i, j, k) = v, L.b(i, j, k) = float(v);
+        return v * v;
       });
       ++st.iterations;
-      rr = dot(r, r);
       st.residual_rms = std::sqrt(rr / n_cells);
       if (st.residual_rms <= tolerance) break;
-      precondition();
-      const double rz_new = dot(r, z);
+      const double rz_new = precondition();
       const double beta = rz_new / rz;
       rz = rz_new;
       interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k) + beta * d(i, j, k); });

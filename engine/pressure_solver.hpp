@@ -30,9 +30,15 @@ struct PressureSolveStats {
 class PressureSolver {
  public:
   // β on x-, y- and z-faces of `grid` (extents (nx+1)·ny·nz etc.). Wall faces must hold 0; when
-  // `open_top`, the top faces' β couples p to the zero pressure of the surface.
+  // `open_top`, the top faces' β couples p to the zero pressure of the surface. `changed`: the cells
+  // whose faces' β can differ from the last call (the operator is refreshed there only; everything on
+  // the first call or a new grid).
   void set_coefficients(const Grid& grid, const ScalarField& beta_x, const ScalarField& beta_y,
-                        const ScalarField& beta_z, bool open_top);
+                        const ScalarField& beta_z, bool open_top, const CellBox& changed);
+  void set_coefficients(const Grid& grid, const ScalarField& beta_x, const ScalarField& beta_y,
+                        const ScalarField& beta_z, bool open_top) {
+    set_coefficients(grid, beta_x, beta_y, beta_z, open_top, CellBox::everything(grid));
+  }
 
   // Solves to residual_rms ≤ tolerance (in the units of f), starting from p (a cell field with 1 ghost).
   PressureSolveStats solve(ScalarField& p, const ScalarField& f, double tolerance, int max_iterations = 200);
@@ -60,8 +66,10 @@ class PressureSolver {
   };
   static bool worth_threads(const Level& l);
   void build_hierarchy(const Grid& grid);
-  void restrict_coefficients(const Level& fine, Level& coarse) const;
-  void finish_level(Level& l) const;  // diagonal and its inverse from the weights and the top
+  // The faces of the cells of `region` (coarse cells) from the finer level's.
+  void restrict_coefficients(const Level& fine, Level& coarse, const CellBox& region) const;
+  // Diagonal and its inverse from the weights and the top, on the cells of `region`.
+  void finish_level(Level& l, const CellBox& region) const;
   void smooth(Level& l, int sweeps, bool red_first) const;
   void residual(Level& l) const;
   void restrict_residual(const Level& fine, Level& coarse) const;

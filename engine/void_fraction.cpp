@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
+
+#include "engine/slab_scatter.hpp"
 
 namespace cohesim {
 namespace {
@@ -22,10 +25,30 @@ std::array<Vec3, 29> divided_points() {
 
 int clamp_cell(double x, double h, int n) { return std::clamp(int(std::floor(x / h)), 0, n - 1); }
 
+// The ghost cells beyond the walls that box b touches take the value of the cell inside: no flux.
+void mirror_walls(ScalarField& f, const CellBox& b) {
+  const auto n = f.extent();
+  for (int k = b.lo[2]; k < b.hi[2]; ++k)
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      if (b.lo[0] == 0) f(-1, j, k) = f(0, j, k);
+      if (b.hi[0] == n[0]) f(n[0], j, k) = f(n[0] - 1, j, k);
+    }
+  for (int k = b.lo[2]; k < b.hi[2]; ++k)
+    for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+      if (b.lo[1] == 0) f(i, -1, k) = f(i, 0, k);
+      if (b.hi[1] == n[1]) f(i, n[1], k) = f(i, n[1] - 1, k);
+    }
+  for (int j = b.lo[1]; j < b.hi[1]; ++j)
+    for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+      if (b.lo[2] == 0) f(i, j, -1) = f(i, j, 0);
+      if (b.hi[2] == n[2]) f(i, j, n[2]) = f(i, j, n[2] - 1);
+    }
+}
+
 }  // namespace
 
 VoidFraction::VoidFraction(const Grid& g, double smoothing_length)
-    : g_(g), solid_(g.extent(-1), 0, 0.0), next_(g.extent(-1), 0, 0.0), eps_(g.extent(-1), 1, 1.0) {
+    : g_(g), solid_(g.extent(-1), 1, 0.0), next_(g.extent(-1), 1, 0.0), eps_(g.extent(-1), 1, 1.0) {
   // n explicit steps of φ += τ Σ_d (φ_{+d} − 2φ + φ_{−d})/h_d², τ n = L², τ Σ 2/h_d² ≤ 1/2 for stability.
   const double sum_inv_h2 = 1 / (g.dx * g.dx) + 1 / (g.dy * g.dy) + 1 / (g.dz * g.dz);
   const double l2 = smoothing_length * smoothing_length;
@@ -63,40 +86,56 @@ CellBox VoidFraction::update(const Particles& p) {
   const double inv_cell = 1.0 / g.cell_volume();
   // Each point's share goes to the 8 cell centres around it with linear weights (held at the walls), so ε
   // changes continuously as particles move: a share jumping from cell to cell would make ∂ε/∂t, and with
-  // it the pressure, flicker. Serial, in particle order: the same sums whatever the thread count.
+  // it the pressure, flicker. Each cell sums its shares in particle order (slab_scatter.hpp): the same
+  // bits whatever the thread count.
   auto axis = [](double x, double h, int n, int idx[2], double w[2]) {
     const double s = std::clamp(x / h - 0.5, 0.0, double(n - 1));
     const int i0 = std::min(int(s), std::max(0, n - 2));
     const double f = n > 1 ? s - i0 : 0.0;
     idx[0] = i0, idx[1] = std::min(i0 + 1, n - 1), w[0] = 1.0 - f, w[1] = f;
   };
-  for (size_t i = 0; i < p.size(); ++i) {
-    const double r = p.radius[i];
-    const double share = 4.0 / 3.0 * std::numbers::pi * r * r * r / 29.0 * inv_cell;
-    for (const Vec3& q : points) {
-      const Vec3 x = p.position[i] + q * r;
-      int ix[2], iy[2], iz[2];
-      double wx[2], wy[2], wz[2];
-      axis(x.x, g.dx, g.nx, ix, wx), axis(x.y, g.dy, g.ny, iy, wy), axis(x.z, g.dz, g.nz, iz, wz);
-      for (int c = 0; c < 2; ++c)
-        for (int b = 0; b < 2; ++b)
-          for (int a = 0; a < 2; ++a) solid_(ix[a], iy[b], iz[c]) += share * wx[a] * wy[b] * wz[c];
-    }
-  }
-  // Smoothing, the wall faces carrying no flux (inside the box nothing reaches its edge).
+  auto layer = [&](double z) { return std::clamp(int(std::floor(z / g.dz - 0.5)), 0, g.nz - 1); };
+  scatter_in_z_slabs(
+      g.nz, p.size(),
+      [&](size_t i) {  // the points lie within 0.92 R of the centre; their weights reach one layer up
+        return std::pair{layer(p.position[i].z - p.radius[i]), std::min(g.nz - 1, layer(p.position[i].z + p.radius[i]) + 1)};
+      },
+      [&](size_t i, int k0, int k1) {
+        const double r = p.radius[i];
+        const double share = 4.0 / 3.0 * std::numbers::pi * r * r * r / 29.0 * inv_cell;
+        for (const Vec3& q : points) {
+          const Vec3 x = p.position[i] + q * r;
+          int ix[2], iy[2], iz[2];
+          double wx[2], wy[2], wz[2];
+          axis(x.z, g.dz, g.nz, iz, wz);
+          if (iz[1] < k0 || iz[0] >= k1) continue;
+          axis(x.x, g.dx, g.nx, ix, wx), axis(x.y, g.dy, g.ny, iy, wy);
+          for (int c = 0; c < 2; ++c) {
+            if (iz[c] < k0 || iz[c] >= k1) continue;
+            for (int b = 0; b < 2; ++b)
+              for (int a = 0; a < 2; ++a) solid_(ix[a], iy[b], iz[c]) += share * wx[a] * wy[b] * wz[c];
+          }
+        }
+      });
+  // Smoothing, the wall faces carrying no flux: before each sweep the ghost cells beyond the walls the box
+  // touches mirror their neighbour (zero gradient), so one branch-free stencil serves every cell. (Inside
+  // the box nothing reaches its edge, where the cells beyond hold 0.)
   const double cx = tau_ / (g.dx * g.dx), cy = tau_ / (g.dy * g.dy), cz = tau_ / (g.dz * g.dz);
+  const ptrdiff_t sy = solid_.stride_y(), sz = solid_.stride_z();
   for (int s = 0; s < steps_; ++s) {
-    for_box(box, [&](int i, int j, int k) {
-      const double c = solid_(i, j, k);
-      double flux = 0.0;
-      if (i > 0) flux += cx * (solid_(i - 1, j, k) - c);
-      if (i < g.nx - 1) flux += cx * (solid_(i + 1, j, k) - c);
-      if (j > 0) flux += cy * (solid_(i, j - 1, k) - c);
-      if (j < g.ny - 1) flux += cy * (solid_(i, j + 1, k) - c);
-      if (k > 0) flux += cz * (solid_(i, j, k - 1) - c);
-      if (k < g.nz - 1) flux += cz * (solid_(i, j, k + 1) - c);
-      next_(i, j, k) = c + flux;
-    });
+    mirror_walls(solid_, box);
+#pragma omp parallel for schedule(static) collapse(2)
+    for (int k = box.lo[2]; k < box.hi[2]; ++k)
+      for (int j = box.lo[1]; j < box.hi[1]; ++j) {
+        const double* __restrict a = &solid_(box.lo[0], j, k);
+        double* __restrict out = &next_(box.lo[0], j, k);
+        const int len = box.hi[0] - box.lo[0];
+        for (int i = 0; i < len; ++i) {
+          const double c2 = 2.0 * a[i];
+          out[i] = a[i] + cx * (a[i - 1] + a[i + 1] - c2) + cy * (a[i - sy] + a[i + sy] - c2) +
+                   cz * (a[i - sz] + a[i + sz] - c2);
+        }
+      }
     std::swap(solid_, next_);
   }
   for_box(work, [&](int i, int j, int k) { eps_(i, j, k) = 1.0 - solid_(i, j, k); });

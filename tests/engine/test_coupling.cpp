@@ -2,6 +2,7 @@
 // terminal velocity, the drag the liquid receives is exactly what the particles receive, and a settled
 // suspension rests on the floor with its buoyant weight.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <numbers>
@@ -74,6 +75,34 @@ cells = [30, 30, 100]
     EXPECT_LT(cp.momentum_exchange_error(), 1e-12) << "coupling step " << step;
   }
   EXPECT_LT(sim.dem().particles().velocity[0].z, 0.0);  // falling
+}
+
+TEST(Coupling, OneAndTwoThreadsGiveTheSameState) {
+  // The liquid's sums run per z-plane and the particle-to-grid scatters per z-slab, each in a fixed order:
+  // a falling cohesive blob reaches the same bits on 1 and 2 threads (particles and liquid).
+  Case c = case_from_toml_text(R"(
+[particles]
+count = 1200
+blob_diameter = 0.006
+blob_height = 0.006
+[grid]
+cells = [30, 30, 100]
+)",
+                               "threads.toml");
+  const Particles start = initial_particles(c);
+  auto run = [&](int threads) {
+    c.run.threads = threads;
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation sim(c, start);
+    sim.advance(100 * 30);
+    omp_set_num_threads(before);
+    EXPECT_GT(norm(sim.coupling()->drag_on_particles()), 0.0);
+    return std::pair{sim.dem().state_hash(), sim.coupling()->fluid().kinetic_energy()};
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);  // exactly
 }
 
 TEST(Coupling, SettledSuspensionRestsWithItsBuoyantWeight) {

@@ -72,6 +72,37 @@ TEST(PressureSolver, ManufacturedSolutionConvergesAtSecondOrder) {
   }
 }
 
+TEST(PressureSolver, RefreshingTheChangedCellsEqualsARebuild) {
+  // An odd-sized grid (ragged coarsening) with an open top; β changes in a box that touches the top and
+  // a wall. The operator refreshed on that box solves to the same bits as one built from scratch.
+  Grid g;
+  g.nx = 13, g.ny = 10, g.nz = 27, g.dx = g.dy = g.dz = 1e-3;
+  ScalarField bx(g.extent(0), 0, 1.0), by(g.extent(1), 0, 1.0), bz(g.extent(2), 0, 1.0), f(g.extent(-1), 1);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) f(i, j, k) = std::sin(0.3 * i + 0.2 * j * j - 0.1 * k);
+  PressureSolver incremental;
+  incremental.set_coefficients(g, bx, by, bz, true);
+  CellBox box{{0, 3, 20}, {5, 8, 27}};
+  auto touch = [&](ScalarField& b, int c) {
+    const auto n = b.extent();
+    for (int k = box.lo[2]; k < std::min(n[2], box.hi[2] + (c == 2)); ++k)
+      for (int j = box.lo[1]; j < std::min(n[1], box.hi[1] + (c == 1)); ++j)
+        for (int i = box.lo[0]; i < std::min(n[0], box.hi[0] + (c == 0)); ++i) b(i, j, k) = 0.3 + 0.01 * (i + 2 * j + 3 * k + c);
+  };
+  touch(bx, 0), touch(by, 1), touch(bz, 2);
+  incremental.set_coefficients(g, bx, by, bz, true, box);
+  PressureSolver fresh;
+  fresh.set_coefficients(g, bx, by, bz, true);
+  ScalarField p1(g.extent(-1), 1), p2(g.extent(-1), 1);
+  const auto s1 = incremental.solve(p1, f, 1e-9), s2 = fresh.solve(p2, f, 1e-9);
+  EXPECT_EQ(s1.iterations, s2.iterations);
+  EXPECT_GT(s1.iterations, 3);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) ASSERT_EQ(p1(i, j, k), p2(i, j, k)) << i << " " << j << " " << k;
+}
+
 TEST(FluidSolver, TaylorGreenVortexConvergesAtSecondOrder) {
   // The Taylor–Green vortex u = U sin(kx) cos(ky), v = −U cos(kx) sin(ky) in a free-slip box decays as
   // exp(−2νk²t). The error is the sum of the diffusion's (second order) and the advection's (third order,
