@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "engine/case.hpp"
@@ -13,6 +14,19 @@
 #include "engine/void_fraction.hpp"
 
 using namespace cohesim;
+
+namespace {
+
+// The paper's case with a smaller blob (`count` particles in a cylinder of diameter = height = size) on
+// the quick grid (2 mm cells).
+Case blob_case(int count, double size) {
+  char text[160];
+  std::snprintf(text, sizeof text, "[particles]\ncount = %d\nblob_diameter = %g\nblob_height = %g\n[grid]\ncells = [30, 30, 100]\n",
+                count, size, size);
+  return case_from_toml_text(text, "blob.toml");
+}
+
+}  // namespace
 
 TEST(VoidFraction, ConservesSolidVolumeAndStaysInRange) {
   Grid g;
@@ -57,15 +71,7 @@ TEST(Coupling, DragReEvaluatedEveryDemStepGivesTheSameTerminalVelocity) {
 }
 
 TEST(Coupling, DragExchangeIsEqualAndOppositeEveryStep) {
-  Case c = case_from_toml_text(R"(
-[particles]
-count = 300
-blob_diameter = 0.004
-blob_height = 0.004
-[grid]
-cells = [30, 30, 100]
-)",
-                               "exchange.toml");
+  Case c = blob_case(300, 0.004);
   Simulation sim(c, initial_particles(c));
   sim.advance(100);  // at rest, nothing to exchange yet
   for (int step = 0; step < 40; ++step) {
@@ -80,15 +86,7 @@ cells = [30, 30, 100]
 TEST(Coupling, OneAndTwoThreadsGiveTheSameState) {
   // The liquid's sums run per z-plane and the particle-to-grid scatters per z-slab, each in a fixed order:
   // a falling cohesive blob reaches the same bits on 1 and 2 threads (particles and liquid).
-  Case c = case_from_toml_text(R"(
-[particles]
-count = 1200
-blob_diameter = 0.006
-blob_height = 0.006
-[grid]
-cells = [30, 30, 100]
-)",
-                               "threads.toml");
+  Case c = blob_case(1200, 0.006);
   const Particles start = initial_particles(c);
   auto run = [&](int threads) {
     c.run.threads = threads;
