@@ -11,6 +11,8 @@ PACKAGES=(
   liggghts                                       # the DEM peer in cross-checks and benchmarks
   openmpi-bin                                    # mpirun, for LIGGGHTS on 2 ranks in the benchmark
   python3-vtk9                                   # VTK's own reader opens the .vtu snapshots in a test
+  python3-glad libosmesa6-dev                    # render: the GL loader generator, off-screen OpenGL
+  libopencv-dev                                  # video: image files
 )
 
 missing=()

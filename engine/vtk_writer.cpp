@@ -1,6 +1,8 @@
 #include "engine/vtk_writer.hpp"
 
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -158,6 +160,28 @@ const std::vector<double>* VtuData::find(const std::string& name) const {
   for (const auto& [n, v] : arrays)
     if (n == name) return &v;
   return nullptr;
+}
+
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file");
+  const std::string text = read_file(path);
+  if (text.find("<VTKFile type=\"Collection\"") == std::string::npos) throw InputError(path + ": not a .pvd collection");
+  std::vector<std::pair<double, std::string>> entries;
+  auto attribute = [](const std::string& tag, const std::string& name) -> std::string {
+    const auto a = tag.find(" " + name + "=\"");
+    if (a == std::string::npos) return {};
+    const auto start = a + name.size() + 3;
+    return tag.substr(start, tag.find('"', start) - start);
+  };
+  for (size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
+    const std::string tag = text.substr(at, text.find('>', at) - at);
+    const std::string t = attribute(tag, "timestep"), file = attribute(tag, "file");
+    char* end = nullptr;
+    const double time = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || file.empty()) throw InputError(path + ": a DataSet without timestep or file");
+    entries.emplace_back(time, file);
+  }
+  return entries;
 }
 
 VtuData read_particles_vtu(const std::string& path) {

@@ -29,6 +29,10 @@ void write_cell_image(const std::string& path, const Vec3& origin, const Vec3& s
 // A .pvd collection: (time, file relative to the .pvd) entries. Atomic.
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
 
+// Reads a .pvd collection back: (time, file relative to the .pvd), in file order. Throws InputError naming
+// the file when it is missing or not a collection.
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
+
 // Reads back a .vtu written by write_particles_vtu: every numeric point-data array by name (as doubles),
 // and the points. Positions and radii are exact (Float64); velocities and forces are Float32.
 struct VtuData {

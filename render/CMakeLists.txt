@@ -1,4 +1,26 @@
-# The renderer (OpenGL 3.3 core; GLFW window and OSMesa off-screen backends) arrives with the render issue.
-# The target exists so the layout and the link graph are fixed from the start: render reads engine state.
-add_library(cohesim_render INTERFACE)
-target_link_libraries(cohesim_render INTERFACE cohesim_engine)
+# The renderer: OpenGL 3.3 core, drawing a read-only scene (render/scene.hpp) through a camera. The GL entry
+# points come from a glad loader generated at build time (Debian's python3-glad, offline with
+# --reproducible) and resolved through each backend's own lookup, so no libGL dispatcher is linked in.
+find_program(GLAD_EXECUTABLE glad REQUIRED)
+set(GLAD_DIR ${CMAKE_CURRENT_BINARY_DIR}/glad)
+add_custom_command(
+  OUTPUT ${GLAD_DIR}/src/gl.c ${GLAD_DIR}/include/glad/gl.h
+  COMMAND ${GLAD_EXECUTABLE} --quiet --reproducible --api gl:core=3.3 --out-path ${GLAD_DIR} c
+  COMMENT "Generating the OpenGL 3.3 core loader (glad)"
+  VERBATIM)
+add_library(cohesim_glad STATIC ${GLAD_DIR}/src/gl.c)
+target_include_directories(cohesim_glad PUBLIC ${GLAD_DIR}/include)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(cohesim_render STATIC
+  camera.cpp
+  colour_map.cpp
+  context_osmesa.cpp
+  gl_context.cpp
+  gl_program.cpp
+  renderer.cpp
+)
+target_include_directories(cohesim_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cohesim_render PUBLIC cohesim_engine Eigen3::Eigen PRIVATE cohesim_glad PkgConfig::OSMESA)

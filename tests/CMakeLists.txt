@@ -23,6 +23,11 @@ target_link_libraries(engine_tests PRIVATE cohesim_engine GTest::gtest_main)
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(engine_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+add_executable(render_tests render/test_render.cpp)
+target_link_libraries(render_tests PRIVATE cohesim_render GTest::gtest_main)
+target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
 add_executable(app_tests app/test_cli.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_engine GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -201,3 +201,20 @@ TEST(Cli, BlowUpAndVoidFractionFloorStopTheRunNamingWhere) {
   EXPECT_NE(r.output.find("void fraction"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("in cell ("), std::string::npos) << r.output;
 }
+
+TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
+  Scratch s("render");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path run = s.dir / "run", frames = s.dir / "frames";
+  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.004 --set output.snapshot_every=0.002 --quiet --out " +
+                    run.string()).status, 0);
+  const auto r = run_cli("render " + run.string() + " --views front,top,3d --size 64x48 --out " + frames.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"front_000000.png", "top_000001.png", "3d_000002.png"}) EXPECT_TRUE(fs::is_regular_file(frames / f)) << f;
+  EXPECT_FALSE(fs::exists(frames / "front_000003.png"));  // three snapshots: t = 0, 0.002, 0.004 s
+  expect_one_line_error(run_cli("render " + (s.dir / "missing").string()), "does not exist");
+  expect_one_line_error(run_cli("render " + s.dir.string()), "not a run directory");
+  expect_one_line_error(run_cli("render " + run.string() + " --views front,side"), "unknown view 'side'");
+  expect_one_line_error(run_cli("render " + run.string() + " --size 0x100"), "--size 0x100");
+  expect_one_line_error(run_cli("render " + run.string() + " --size 100000x100"), "exceeds");
+}

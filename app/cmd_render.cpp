@@ -1,0 +1,117 @@
+// `cohesim render RUN_DIR`: the run's particle snapshots drawn off screen (OSMesa, no display needed) as PNG
+// frames, one per snapshot and view: front (x–z projection), top (x–y), 3d (orbit).
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "engine/case.hpp"
+#include "engine/errors.hpp"
+#include "engine/vtk_writer.hpp"
+#include "render/camera.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
+#include "video/image_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim::app {
+namespace {
+
+struct RenderOptions {
+  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform";
+};
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::stringstream in(s);
+  for (std::string p; std::getline(in, p, sep);)
+    if (!p.empty()) parts.push_back(p);
+  return parts;
+}
+
+render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h) {
+  if (view == "front") return render::front_camera(box, w, h);
+  if (view == "top") return render::top_camera(box, w, h);
+  // 3d: the whole tank in a 30° field of view, from 30° azimuth and 20° elevation.
+  const double extent = std::max({box.x, box.y, box.z});
+  return render::orbit_camera(box, -60.0, 20.0, 2.2 * extent, w, h);
+}
+
+render::Scene scene_from(const VtuData& d, const Vec3& box, double time, render::ColourMode colour) {
+  render::Scene s;
+  s.box = box, s.time = time, s.colour = colour;
+  s.particles.position = d.points;
+  const std::vector<double>* r = d.find("radius");
+  if (!r || r->size() != d.points.size()) throw InputError("snapshot without a radius per particle");
+  s.particles.radius = *r;
+  if (const std::vector<double>* v = d.find("velocity"); v && v->size() == 3 * d.points.size())
+    for (size_t i = 0; i < d.points.size(); ++i) s.particles.velocity.push_back({(*v)[3 * i], (*v)[3 * i + 1], (*v)[3 * i + 2]});
+  return s;
+}
+
+int render_run(const RenderOptions& o) {
+  const fs::path dir(o.run_dir);
+  if (!fs::is_directory(dir)) throw InputError("run directory " + o.run_dir + " does not exist");
+  if (!fs::is_regular_file(dir / "case.toml") || !fs::is_regular_file(dir / "particles.pvd"))
+    throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
+  const std::vector<std::string> views = split(o.views, ',');
+  if (views.empty()) throw InputError("--views is empty");
+  for (const std::string& v : views)
+    if (v != "front" && v != "top" && v != "3d") throw InputError("unknown view '" + v + "' (front, top, 3d)");
+  int w = 0, h = 0;
+  if (std::sscanf(o.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
+    throw InputError("--size " + o.size + " is not WIDTHxHEIGHT with both above 0");
+  static const std::map<std::string, render::ColourMode> colours = {{"uniform", render::ColourMode::uniform},
+                                                                    {"speed", render::ColourMode::speed},
+                                                                    {"height", render::ColourMode::height}};
+  if (!colours.count(o.colour)) throw InputError("unknown colour mode '" + o.colour + "' (uniform, speed, height)");
+
+  const Case c = load_case((dir / "case.toml").string());
+  const Vec3 box{c.domain.size[0], c.domain.size[1], c.domain.size[2]};
+  const auto snapshots = read_pvd((dir / "particles.pvd").string());
+  if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
+  const fs::path out = o.out.empty() ? dir / "frames" : fs::path(o.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
+
+  std::unique_ptr<render::GlContext> ctx;
+  try {
+    ctx = render::make_offscreen_context(w, h);
+  } catch (const render::RenderError& e) {
+    throw InputError(e.what());
+  }
+  render::Renderer renderer;
+  size_t frames = 0;
+  for (size_t n = 0; n < snapshots.size(); ++n) {
+    const auto& [time, file] = snapshots[n];
+    const render::Scene scene = scene_from(read_particles_vtu((dir / file).string()), box, time, colours.at(o.colour));
+    for (const std::string& v : views) {
+      renderer.draw(scene, camera_for(v, box, w, h));
+      const render::Image img = ctx->read_frame();
+      char name[64];
+      std::snprintf(name, sizeof name, "%s_%06zu.png", v.c_str(), n);
+      video::write_png((out / name).string(), img.width, img.height, img.rgb.data());
+      ++frames;
+    }
+  }
+  std::printf("%zu frames (%zu snapshots x %zu views) in %s\n", frames, snapshots.size(), views.size(), out.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("render", "Draw a run's snapshots off screen as PNG frames (no display needed)");
+  auto o = std::make_shared<RenderOptions>();
+  sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
+  sub->add_option("--views", o->views, "Comma-separated views: front (x-z), top (x-y), 3d")->capture_default_str();
+  sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels")->capture_default_str();
+  sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height")->capture_default_str();
+  sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
+  return [o] { return render_run(*o); };
+}
+
+}  // namespace cohesim::app

@@ -1,0 +1,44 @@
+// The drawing code shared by the window and the off-screen backends: a scene seen through a camera,
+// into the current context's framebuffer. Particles are sphere impostors (one camera-facing quad per
+// particle, instanced; the fragment shader intersects the view ray with the sphere, shades it and writes
+// its true depth), the tank is its twelve edges.
+#pragma once
+
+#include <memory>
+
+#include "render/camera.hpp"
+#include "render/colour_map.hpp"
+#include "render/gl_program.hpp"
+#include "render/scene.hpp"
+
+namespace cohesim::render {
+
+struct Style {
+  Rgb background{1.0f, 1.0f, 1.0f};
+  Rgb particle{0.12f, 0.12f, 0.14f};   // colour mode "uniform"
+  Rgb outline{0.35f, 0.35f, 0.35f};
+  bool tank = true;
+};
+
+// The colour of each particle for the scene's colour mode, and the range of the mapped quantity.
+std::vector<Rgb> particle_colours(const Scene& scene, const Style& style, Range* range = nullptr);
+
+class Renderer {
+ public:
+  Renderer();  // with a current GL 3.3 context
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Clears the framebuffer (the camera's size) and draws the scene.
+  void draw(const Scene& scene, const Camera& camera, const Style& style = {});
+
+ private:
+  void draw_particles(const Scene& scene, const Camera& camera, const Style& style);
+  void draw_tank(const Scene& scene, const Camera& camera, const Style& style);
+
+  std::unique_ptr<GlProgram> spheres_, lines_;
+  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0;
+};
+
+}  // namespace cohesim::render
