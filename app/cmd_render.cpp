@@ -1,5 +1,8 @@
 // `cohesim render RUN_DIR`: the run's particle snapshots drawn off screen (OSMesa, no display needed) as PNG
-// frames, one per snapshot and view: front (x–z projection), top (x–y), 3d (orbit).
+// frames, one per snapshot and view: front (x–z projection), top (x–y), 3d (orbit), slice (the liquid's
+// speed on the central x–z plane with arrows, the particles over it: the paper's Fig. 9).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -32,7 +35,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 }
 
 render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h) {
-  if (view == "front") return render::front_camera(box, w, h);
+  if (view == "front" || view == "slice") return render::front_camera(box, w, h);
   if (view == "top") return render::top_camera(box, w, h);
   // 3d: the whole tank in a 30° field of view, from 30° azimuth and 20° elevation.
   const double extent = std::max({box.x, box.y, box.z});
@@ -59,7 +62,8 @@ int render_run(const RenderOptions& o) {
   const std::vector<std::string> views = split(o.views, ',');
   if (views.empty()) throw InputError("--views is empty");
   for (const std::string& v : views)
-    if (v != "front" && v != "top" && v != "3d") throw InputError("unknown view '" + v + "' (front, top, 3d)");
+    if (v != "front" && v != "top" && v != "3d" && v != "slice")
+      throw InputError("unknown view '" + v + "' (front, top, 3d, slice)");
   int w = 0, h = 0;
   if (std::sscanf(o.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
     throw InputError("--size " + o.size + " is not WIDTHxHEIGHT with both above 0");
@@ -77,6 +81,30 @@ int render_run(const RenderOptions& o) {
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
 
+  // Liquid slices, when the view asks for them: the one nearest in time to each particle snapshot.
+  std::vector<std::pair<double, std::string>> slices;
+  if (std::find(views.begin(), views.end(), "slice") != views.end()) {
+    if (!fs::is_regular_file(dir / "liquid_slice.pvd"))
+      throw InputError(o.run_dir + " has no liquid slices (liquid_slice.pvd): the run had no liquid");
+    slices = read_pvd((dir / "liquid_slice.pvd").string());
+    if (slices.empty()) throw InputError(o.run_dir + "/liquid_slice.pvd lists no slices");
+  }
+  auto slice_at = [&](double t) {
+    const auto best = std::min_element(slices.begin(), slices.end(), [&](const auto& a, const auto& b) {
+      return std::fabs(a.first - t) < std::fabs(b.first - t);
+    });
+    const CellImage img = read_cell_image((dir / best->second).string());
+    const std::vector<double>* u = img.data.find("velocity");
+    const size_t n = size_t(img.cells[0]) * size_t(img.cells[2]);
+    if (!u || u->size() != 3 * n || img.cells[1] != 0) throw InputError(best->second + ": not an x-z velocity slice");
+    render::LiquidSlice s;
+    s.origin = img.origin, s.dx = img.spacing.x, s.dz = img.spacing.z, s.nx = img.cells[0], s.nz = img.cells[2];
+    for (size_t i = 0; i < n; ++i) s.velocity.push_back({(*u)[3 * i], (*u)[3 * i + 1], (*u)[3 * i + 2]});
+    return s;
+  };
+  char caption[96];
+  std::snprintf(caption, sizeof caption, "%s   k = %g J/m^3", c.name.c_str(), c.cohesion.k);
+
   std::unique_ptr<render::GlContext> ctx;
   try {
     ctx = render::make_offscreen_context(w, h);
@@ -87,9 +115,12 @@ int render_run(const RenderOptions& o) {
   size_t frames = 0;
   for (size_t n = 0; n < snapshots.size(); ++n) {
     const auto& [time, file] = snapshots[n];
-    const render::Scene scene = scene_from(read_particles_vtu((dir / file).string()), box, time, colours.at(o.colour));
+    render::Scene scene = scene_from(read_particles_vtu((dir / file).string()), box, time, colours.at(o.colour));
+    scene.caption = caption;
     for (const std::string& v : views) {
+      if (v == "slice") scene.slice = slice_at(time);
       renderer.draw(scene, camera_for(v, box, w, h));
+      scene.slice.reset();
       const render::Image img = ctx->read_frame();
       char name[64];
       std::snprintf(name, sizeof name, "%s_%06zu.png", v.c_str(), n);
@@ -107,7 +138,7 @@ Command add_render_command(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Draw a run's snapshots off screen as PNG frames (no display needed)");
   auto o = std::make_shared<RenderOptions>();
   sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
-  sub->add_option("--views", o->views, "Comma-separated views: front (x-z), top (x-y), 3d")->capture_default_str();
+  sub->add_option("--views", o->views, "Comma-separated views: front (x-z), top (x-y), 3d, slice (liquid speed on the central x-z plane)")->capture_default_str();
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels")->capture_default_str();
   sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height")->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");

@@ -1,5 +1,6 @@
 #include "engine/vtk_writer.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -162,40 +163,22 @@ const std::vector<double>* VtuData::find(const std::string& name) const {
   return nullptr;
 }
 
-std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file");
-  const std::string text = read_file(path);
-  if (text.find("<VTKFile type=\"Collection\"") == std::string::npos) throw InputError(path + ": not a .pvd collection");
-  std::vector<std::pair<double, std::string>> entries;
-  auto attribute = [](const std::string& tag, const std::string& name) -> std::string {
-    const auto a = tag.find(" " + name + "=\"");
-    if (a == std::string::npos) return {};
-    const auto start = a + name.size() + 3;
-    return tag.substr(start, tag.find('"', start) - start);
-  };
-  for (size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
-    const std::string tag = text.substr(at, text.find('>', at) - at);
-    const std::string t = attribute(tag, "timestep"), file = attribute(tag, "file");
-    char* end = nullptr;
-    const double time = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end != '\0' || file.empty()) throw InputError(path + ": a DataSet without timestep or file");
-    entries.emplace_back(time, file);
-  }
-  return entries;
+namespace {
+
+// The value of attribute `key` in an XML tag ("" when absent).
+std::string xml_attribute(const std::string& tag, const std::string& key) {
+  const auto k = tag.find(" " + key + "=\"");
+  if (k == std::string::npos) return {};
+  const auto b = k + key.size() + 3;
+  return tag.substr(b, tag.find('"', b) - b);
 }
 
-VtuData read_particles_vtu(const std::string& path) {
-  const std::string text = read_file(path);
+// The raw appended arrays of a VTK XML file cohesim wrote: the points (if any) and the named arrays.
+VtuData read_appended(const std::string& path, const std::string& text) {
   const auto mark = text.find("<AppendedData encoding=\"raw\">");
   const auto underscore = mark == std::string::npos ? mark : text.find('_', mark);
-  if (underscore == std::string::npos) throw InputError(path + ": not a cohesim particle snapshot");
+  if (underscore == std::string::npos) throw InputError(path + ": not a cohesim VTK file");
   const char* base = text.data() + underscore + 1;
-  auto attribute = [](const std::string& tag, const std::string& key) {
-    const auto k = tag.find(key + "=\"");
-    if (k == std::string::npos) return std::string();
-    const auto b = k + key.size() + 2;
-    return tag.substr(b, tag.find('"', b) - b);
-  };
   VtuData out;
   size_t pos = 0;
   bool in_points = false;
@@ -205,13 +188,13 @@ VtuData read_particles_vtu(const std::string& path) {
     pos = end;
     if (tag.rfind("<Points", 0) == 0) in_points = true;
     if (tag.rfind("</Points", 0) == 0) in_points = false;
-    if (tag.rfind("<DataArray", 0) != 0 || attribute(tag, "format") != "appended") continue;
-    const size_t offset = std::stoull(attribute(tag, "offset"));
+    if (tag.rfind("<DataArray", 0) != 0 || xml_attribute(tag, "format") != "appended") continue;
+    const size_t offset = std::stoull(xml_attribute(tag, "offset"));
     uint64_t bytes = 0;
-    if (underscore + 1 + offset + 8 > text.size()) throw InputError(path + ": truncated snapshot");
+    if (underscore + 1 + offset + 8 > text.size()) throw InputError(path + ": truncated file");
     std::memcpy(&bytes, base + offset, 8);
-    if (underscore + 1 + offset + 8 + bytes > text.size()) throw InputError(path + ": truncated snapshot");
-    const std::string type = attribute(tag, "type");
+    if (underscore + 1 + offset + 8 + bytes > text.size()) throw InputError(path + ": truncated file");
+    const std::string type = xml_attribute(tag, "type");
     std::vector<double> values;
     if (type == "Float64") {
       values.resize(bytes / 8);
@@ -234,10 +217,48 @@ VtuData read_particles_vtu(const std::string& path) {
     if (in_points) {
       for (size_t k = 0; k + 2 < values.size(); k += 3) out.points.push_back({values[k], values[k + 1], values[k + 2]});
     } else {
-      out.arrays.emplace_back(attribute(tag, "Name"), std::move(values));
+      out.arrays.emplace_back(xml_attribute(tag, "Name"), std::move(values));
     }
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file");
+  const std::string text = read_file(path);
+  if (text.find("<VTKFile type=\"Collection\"") == std::string::npos) throw InputError(path + ": not a .pvd collection");
+  std::vector<std::pair<double, std::string>> entries;
+  for (size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
+    const std::string tag = text.substr(at, text.find('>', at) - at);
+    const std::string t = xml_attribute(tag, "timestep"), file = xml_attribute(tag, "file");
+    char* end = nullptr;
+    const double time = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || file.empty()) throw InputError(path + ": a DataSet without timestep or file");
+    entries.emplace_back(time, file);
+  }
+  return entries;
+}
+
+VtuData read_particles_vtu(const std::string& path) { return read_appended(path, read_file(path)); }
+
+CellImage read_cell_image(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto at = text.find("<ImageData");
+  if (at == std::string::npos) throw InputError(path + ": not a VTK image (.vti)");
+  const std::string tag = text.substr(at, text.find('>', at) - at);
+  CellImage img;
+  int e[6] = {0, 0, 0, 0, 0, 0};
+  double o[3] = {0, 0, 0}, s[3] = {0, 0, 0};
+  if (std::sscanf(xml_attribute(tag, "WholeExtent").c_str(), "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6 ||
+      std::sscanf(xml_attribute(tag, "Origin").c_str(), "%lf %lf %lf", &o[0], &o[1], &o[2]) != 3 ||
+      std::sscanf(xml_attribute(tag, "Spacing").c_str(), "%lf %lf %lf", &s[0], &s[1], &s[2]) != 3)
+    throw InputError(path + ": ImageData without extent, origin or spacing");
+  img.origin = {o[0], o[1], o[2]}, img.spacing = {s[0], s[1], s[2]};
+  img.cells = {e[1] - e[0], e[3] - e[2], e[5] - e[4]};
+  img.data = read_appended(path, text);
+  return img;
 }
 
 }  // namespace cohesim

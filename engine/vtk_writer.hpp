@@ -42,4 +42,13 @@ struct VtuData {
 };
 VtuData read_particles_vtu(const std::string& path);
 
+// Reads back a .vti written by write_cell_image: origin, spacing, cells per axis (0 for a plane's flat
+// axis) and the cell arrays (flattened x fastest, components interleaved).
+struct CellImage {
+  Vec3 origin, spacing;
+  std::array<int, 3> cells{};
+  VtuData data;
+};
+CellImage read_cell_image(const std::string& path);
+
 }  // namespace cohesim

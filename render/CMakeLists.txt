@@ -20,6 +20,7 @@ add_library(cohesim_render STATIC
   context_osmesa.cpp
   gl_context.cpp
   gl_program.cpp
+  overlay.cpp
   renderer.cpp
 )
 target_include_directories(cohesim_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace cohesim::render {
 namespace {
@@ -65,6 +66,21 @@ out vec4 frag;
 void main() { frag = vec4(colour, 1.0); }
 )";
 
+const char* kTexturedVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec2 uv;
+uniform mat4 view, projection;
+out vec2 v_uv;
+void main() { v_uv = uv; gl_Position = projection * view * vec4(position, 1.0); }
+)";
+
+const char* kTexturedFragment = R"(#version 330 core
+in vec2 v_uv;
+uniform sampler2D image;
+out vec4 frag;
+void main() { frag = vec4(texture(image, v_uv).rgb, 1.0); }
+)";
+
 void set_matrix(const GlProgram& p, const char* name, const Eigen::Matrix4d& m) {
   const Eigen::Matrix4f f = m.cast<float>();  // column-major, as GL wants it
   glUniformMatrix4fv(p.uniform(name), 1, GL_FALSE, f.data());
@@ -101,9 +117,17 @@ std::vector<Rgb> particle_colours(const Scene& scene, const Style& style, Range*
   return c;
 }
 
+std::vector<double> slice_speeds(const LiquidSlice& s) {
+  std::vector<double> v(s.velocity.size());
+  for (size_t i = 0; i < v.size(); ++i) v[i] = norm(s.velocity[i]);
+  return v;
+}
+
 Renderer::Renderer()
     : spheres_(std::make_unique<GlProgram>(kSphereVertex, kSphereFragment)),
-      lines_(std::make_unique<GlProgram>(kLineVertex, kLineFragment)) {
+      lines_(std::make_unique<GlProgram>(kLineVertex, kLineFragment)),
+      textured_(std::make_unique<GlProgram>(kTexturedVertex, kTexturedFragment)),
+      overlay_(std::make_unique<Overlay>()) {
   glGenVertexArrays(1, &vao_);
   glBindVertexArray(vao_);
   const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
@@ -129,14 +153,25 @@ Renderer::Renderer()
   glBindBuffer(GL_ARRAY_BUFFER, line_vbo_);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+
+  glGenVertexArrays(1, &tex_vao_);
+  glBindVertexArray(tex_vao_);
+  glGenBuffers(1, &tex_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, tex_vbo_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
   glBindVertexArray(0);
+  glGenTextures(1, &texture_);
 }
 
 Renderer::~Renderer() {
-  const GLuint buffers[] = {quad_, instances_, line_vbo_};
-  glDeleteBuffers(3, buffers);
-  const GLuint arrays[] = {vao_, line_vao_};
-  glDeleteVertexArrays(2, arrays);
+  const GLuint buffers[] = {quad_, instances_, line_vbo_, tex_vbo_};
+  glDeleteBuffers(4, buffers);
+  const GLuint arrays[] = {vao_, line_vao_, tex_vao_};
+  glDeleteVertexArrays(3, arrays);
+  glDeleteTextures(1, &texture_);
 }
 
 void Renderer::draw(const Scene& scene, const Camera& camera, const Style& style) {
@@ -144,8 +179,11 @@ void Renderer::draw(const Scene& scene, const Camera& camera, const Style& style
   glClearColor(style.background[0], style.background[1], style.background[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
+  // The slice under everything (the paper's Fig. 9 draws the particles over the liquid).
+  if (scene.slice) draw_slice(*scene.slice, camera, style);
   if (style.tank) draw_tank(scene, camera, style);
   draw_particles(scene, camera, style);
+  if (style.annotations) draw_annotations(scene, camera, style);
   glFinish();
 }
 
@@ -177,15 +215,117 @@ void Renderer::draw_tank(const Scene& scene, const Camera& camera, const Style& 
   std::vector<float> v;
   for (const auto& e : edges)
     for (int end : e) v.insert(v.end(), c[end], c[end] + 3);
+  draw_lines(v, camera, style.outline);
+}
+
+void Renderer::draw_lines(const std::vector<float>& xyz, const Camera& camera, const Rgb& colour) {
+  if (xyz.empty()) return;
   glUseProgram(lines_->id());
   set_matrix(*lines_, "view", camera.view);
   set_matrix(*lines_, "projection", camera.projection);
-  glUniform3f(lines_->uniform("colour"), style.outline[0], style.outline[1], style.outline[2]);
+  glUniform3f(lines_->uniform("colour"), colour[0], colour[1], colour[2]);
   glBindVertexArray(line_vao_);
   glBindBuffer(GL_ARRAY_BUFFER, line_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STREAM_DRAW);
-  glDrawArrays(GL_LINES, 0, GLsizei(v.size() / 3));
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(xyz.size() * sizeof(float)), xyz.data(), GL_STREAM_DRAW);
+  glDrawArrays(GL_LINES, 0, GLsizei(xyz.size() / 3));
   glBindVertexArray(0);
+}
+
+void Renderer::draw_slice(const LiquidSlice& s, const Camera& camera, const Style& style) {
+  if (s.nx <= 0 || s.nz <= 0 || s.velocity.size() != size_t(s.nx) * size_t(s.nz)) return;
+  // |u| through the colour map, one texel a cell (nearest: the cells stay visible), rows bottom up.
+  const std::vector<double> speed = slice_speeds(s);
+  const Range r = range_of(speed);
+  std::vector<uint8_t> texels(speed.size() * 3);
+  for (size_t i = 0; i < speed.size(); ++i) {
+    const Rgb c = colour_at(r.hi > r.lo ? (speed[i] - r.lo) / (r.hi - r.lo) : 0.0);
+    for (size_t a = 0; a < 3; ++a) texels[3 * i + a] = uint8_t(std::lround(255.0f * c[a]));
+  }
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, s.nx, s.nz, 0, GL_RGB, GL_UNSIGNED_BYTE, texels.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  const float x0 = float(s.origin.x), x1 = float(s.origin.x + s.nx * s.dx), y = float(s.origin.y),
+              z0 = float(s.origin.z), z1 = float(s.origin.z + s.nz * s.dz);
+  const float quad[] = {x0, y, z0, 0, 0, x1, y, z0, 1, 0, x0, y, z1, 0, 1, x1, y, z1, 1, 1};
+  glUseProgram(textured_->id());
+  set_matrix(*textured_, "view", camera.view);
+  set_matrix(*textured_, "projection", camera.projection);
+  glUniform1i(textured_->uniform("image"), 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(tex_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, tex_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STREAM_DRAW);
+  glDepthMask(GL_FALSE);  // under the particles, whichever side of the plane they are
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  // Arrows (u_x, u_z) from the centres of every `step`-th cell, the fastest as long as `step` cells.
+  if (style.arrows_across > 0 && r.hi > 0.0) {
+    const int step = std::max(1, s.nx / style.arrows_across);
+    const double scale = step * std::min(s.dx, s.dz) / r.hi;
+    std::vector<float> v;
+    for (int k = step / 2; k < s.nz; k += step)
+      for (int i = step / 2; i < s.nx; i += step) {
+        const Vec3& u = s.at(i, k);
+        const double ax = s.origin.x + (i + 0.5) * s.dx, az = s.origin.z + (k + 0.5) * s.dz;
+        const double bx = ax + u.x * scale, bz = az + u.z * scale;
+        const double hx = (ax - bx) * 0.3, hz = (az - bz) * 0.3;  // the head: two strokes back at ±30°
+        const double c30 = 0.866, s30 = 0.5;
+        const float pts[] = {float(ax), y, float(az), float(bx), y, float(bz),
+                             float(bx), y, float(bz), float(bx + c30 * hx - s30 * hz), y, float(bz + s30 * hx + c30 * hz),
+                             float(bx), y, float(bz), float(bx + c30 * hx + s30 * hz), y, float(bz - s30 * hx + c30 * hz)};
+        if (u.x * u.x + u.z * u.z > 1e-4 * r.hi * r.hi) v.insert(v.end(), pts, pts + 18);
+      }
+    draw_lines(v, camera, style.ink);
+  }
+  glDepthMask(GL_TRUE);
+  glBindVertexArray(0);
+}
+
+void Renderer::legend(const Range& r, const std::string& label, const Camera& camera, const Style& style) {
+  const float h = float(camera.height), w = float(camera.width);
+  const float text = std::max(10.0f, 0.022f * h);
+  const float x1 = w - 0.03f * w, x0 = x1 - std::max(8.0f, 0.015f * w), top = 0.12f * h, bottom = 0.6f * h;
+  const int bands = 64;
+  for (int b = 0; b < bands; ++b) {
+    const float ya = bottom - (bottom - top) * b / bands, yb = bottom - (bottom - top) * (b + 1) / bands;
+    const Rgb lo = colour_at(double(b) / bands), hi = colour_at(double(b + 1) / bands);
+    const Rgb four[4] = {hi, hi, lo, lo};
+    overlay_->rect(x0, yb, x1, ya, four);
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", r.hi);
+  overlay_->text(x0 - Overlay::text_width(buf, text) - 4, top - 0.4f * text, buf, text, style.ink);
+  std::snprintf(buf, sizeof buf, "%.3g", r.lo);
+  overlay_->text(x0 - Overlay::text_width(buf, text) - 4, bottom - 0.4f * text, buf, text, style.ink);
+  overlay_->text(x1 - Overlay::text_width(label, text), top - 1.8f * text, label, text, style.ink);
+}
+
+void Renderer::draw_annotations(const Scene& scene, const Camera& camera, const Style& style) {
+  const float h = float(camera.height), w = float(camera.width);
+  const float text = std::max(10.0f, 0.028f * h);
+  char caption[160];
+  std::snprintf(caption, sizeof caption, "t = %.2f s%s%s", scene.time, scene.caption.empty() ? "" : "   ",
+                scene.caption.c_str());
+  overlay_->text(0.02f * w, 0.02f * h, caption, text, style.ink);
+  // A 10 mm scale bar where the scale is the same everywhere (orthographic views).
+  if (camera.orthographic) {
+    const float px = float(0.01 * camera.pixels_per_metre(scene.box * 0.5));
+    const float x0 = 0.02f * w, y = h - 0.04f * h;
+    overlay_->rect(x0, y - 2, x0 + px, y + 2, style.ink);
+    overlay_->text(x0, y - 1.5f * text, "10 mm", text, style.ink);
+  }
+  if (scene.slice) {
+    legend(range_of(slice_speeds(*scene.slice)), "|u| (m/s)", camera, style);
+  } else if (scene.colour != ColourMode::uniform) {
+    Range r;
+    particle_colours(scene, style, &r);
+    const char* label = scene.colour == ColourMode::speed ? "|v| (m/s)" : scene.colour == ColourMode::height ? "z (m)" : "F (N)";
+    legend(r, label, camera, style);
+  }
+  overlay_->flush(camera.width, camera.height);
 }
 
 }  // namespace cohesim::render

@@ -9,6 +9,7 @@
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
 #include "render/gl_program.hpp"
+#include "render/overlay.hpp"
 #include "render/scene.hpp"
 
 namespace cohesim::render {
@@ -17,8 +18,14 @@ struct Style {
   Rgb background{1.0f, 1.0f, 1.0f};
   Rgb particle{0.12f, 0.12f, 0.14f};   // colour mode "uniform"
   Rgb outline{0.35f, 0.35f, 0.35f};
+  Rgb ink{0.05f, 0.05f, 0.05f};        // text, scale bar, arrows
   bool tank = true;
+  bool annotations = true;             // caption, scale bar (orthographic views), colour legend
+  int arrows_across = 15;              // velocity arrows along the slice's width (0: none)
 };
+
+// The speeds of a slice's cells, |u| in m/s, x fastest.
+std::vector<double> slice_speeds(const LiquidSlice& s);
 
 // The colour of each particle for the scene's colour mode, and the range of the mapped quantity.
 std::vector<Rgb> particle_colours(const Scene& scene, const Style& style, Range* range = nullptr);
@@ -35,10 +42,16 @@ class Renderer {
 
  private:
   void draw_particles(const Scene& scene, const Camera& camera, const Style& style);
+  void draw_lines(const std::vector<float>& xyz, const Camera& camera, const Rgb& colour);
   void draw_tank(const Scene& scene, const Camera& camera, const Style& style);
+  void draw_slice(const LiquidSlice& slice, const Camera& camera, const Style& style);
+  void draw_annotations(const Scene& scene, const Camera& camera, const Style& style);
+  // A colour bar with its range, at the right edge.
+  void legend(const Range& r, const std::string& label, const Camera& camera, const Style& style);
 
-  std::unique_ptr<GlProgram> spheres_, lines_;
-  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0;
+  std::unique_ptr<GlProgram> spheres_, lines_, textured_;
+  std::unique_ptr<Overlay> overlay_;
+  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0, tex_vao_ = 0, tex_vbo_ = 0, texture_ = 0;
 };
 
 }  // namespace cohesim::render

@@ -51,6 +51,28 @@ TEST(Quantile, InterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(quantile(v, 0.125), 1.5);
 }
 
+TEST(Snapshots, ImageAndCollectionReadBack) {
+  const fs::path dir = scratch("vti");
+  fs::create_directories(dir);
+  CellArray speed{"speed", 1, {0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f}};
+  CellArray vel{"velocity", 3, std::vector<float>(18)};
+  for (size_t i = 0; i < 18; ++i) vel.values[i] = float(i) * 0.25f;
+  write_cell_image((dir / "s.vti").string(), {0.0, 0.03, 0.0}, {1e-3, 1e-3, 2e-3}, {3, 0, 2}, {speed, vel}, 0.04);
+  const CellImage img = read_cell_image((dir / "s.vti").string());
+  EXPECT_EQ(img.cells, (std::array<int, 3>{3, 0, 2}));
+  EXPECT_EQ(img.origin, (Vec3{0.0, 0.03, 0.0}));
+  EXPECT_EQ(img.spacing, (Vec3{1e-3, 1e-3, 2e-3}));
+  ASSERT_TRUE(img.data.find("speed") && img.data.find("velocity"));
+  EXPECT_EQ(*img.data.find("speed"), std::vector<double>(speed.values.begin(), speed.values.end()));
+  EXPECT_EQ(img.data.find("velocity")->at(17), 4.25);
+  write_pvd((dir / "s.pvd").string(), {{0.0, "a.vti"}, {0.04, "b.vti"}});
+  const auto entries = read_pvd((dir / "s.pvd").string());
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[1], (std::pair<double, std::string>{0.04, "b.vti"}));
+  EXPECT_THROW(read_pvd((dir / "s.vti").string()), InputError);
+  fs::remove_all(dir);
+}
+
 TEST(Snapshots, VtuReadsBackExactly) {
   const Case c = small_case(0.001);
   Simulation sim(c, initial_particles(c));

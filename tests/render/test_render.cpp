@@ -45,6 +45,7 @@ TEST(Render, SphereCentroidIsItsProjectionInEveryView) {
   scene.particles.radius = {1.5e-3};
   Style style;
   style.tank = false;
+  style.annotations = false;
   const Camera cameras[] = {front_camera(scene.box, w, h), top_camera(scene.box, w, h),
                             orbit_camera(scene.box, 35, 20, 0.3, w, h),
                             look_at_camera({0.03, -0.25, 0.12}, {0.03, 0.03, 0.12}, {0, 0, 1}, 40, w, h)};
