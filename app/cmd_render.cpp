@@ -16,6 +16,7 @@
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "video/image_io.hpp"
+#include "video/video_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,7 +24,8 @@ namespace cohesim::app {
 namespace {
 
 struct RenderOptions {
-  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform";
+  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video;
+  double fps = 25.0;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -64,6 +66,8 @@ int render_run(const RenderOptions& o) {
   for (const std::string& v : views)
     if (v != "front" && v != "top" && v != "3d" && v != "slice")
       throw InputError("unknown view '" + v + "' (front, top, 3d, slice)");
+  if (!(o.fps > 0) || o.fps > 1000) throw InputError("--fps must be in (0, 1000]");
+  if (!o.video.empty() && fs::path(o.video).extension() != ".mp4") throw InputError("--video " + o.video + " must end in .mp4");
   int w = 0, h = 0;
   if (std::sscanf(o.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
     throw InputError("--size " + o.size + " is not WIDTHxHEIGHT with both above 0");
@@ -112,23 +116,46 @@ int render_run(const RenderOptions& o) {
     throw InputError(e.what());
   }
   render::Renderer renderer;
-  size_t frames = 0;
-  for (size_t n = 0; n < snapshots.size(); ++n) {
+  // The views of one snapshot, side by side in one RGB image (the video frame); each view also a PNG.
+  std::vector<uint8_t> composite(size_t(w) * views.size() * size_t(h) * 3);
+  auto render_snapshot = [&](size_t n) {
     const auto& [time, file] = snapshots[n];
     render::Scene scene = scene_from(read_particles_vtu((dir / file).string()), box, time, colours.at(o.colour));
     scene.caption = caption;
-    for (const std::string& v : views) {
-      if (v == "slice") scene.slice = slice_at(time);
-      renderer.draw(scene, camera_for(v, box, w, h));
+    for (size_t v = 0; v < views.size(); ++v) {
+      if (views[v] == "slice") scene.slice = slice_at(time);
+      renderer.draw(scene, camera_for(views[v], box, w, h));
       scene.slice.reset();
       const render::Image img = ctx->read_frame();
       char name[64];
-      std::snprintf(name, sizeof name, "%s_%06zu.png", v.c_str(), n);
+      std::snprintf(name, sizeof name, "%s_%06zu.png", views[v].c_str(), n);
       video::write_png((out / name).string(), img.width, img.height, img.rgb.data());
-      ++frames;
+      const size_t row = size_t(w) * 3, wide = row * views.size();
+      for (int y = 0; y < h; ++y) std::copy_n(&img.rgb[size_t(y) * row], row, &composite[size_t(y) * wide + v * row]);
     }
+  };
+  if (o.video.empty()) {
+    for (size_t n = 0; n < snapshots.size(); ++n) render_snapshot(n);
+    std::printf("%zu frames (%zu snapshots x %zu views) in %s\n", snapshots.size() * views.size(), snapshots.size(),
+                views.size(), out.string().c_str());
+    return 0;
   }
-  std::printf("%zu frames (%zu snapshots x %zu views) in %s\n", frames, snapshots.size(), views.size(), out.string().c_str());
+  // The video: one frame per 1/fps of simulated time, each showing the snapshot nearest to it.
+  const double duration = snapshots.back().first;
+  const int count = int(std::floor(duration * o.fps + 1e-9)) + 1;
+  video::VideoWriter writer(o.video, w * int(views.size()), h, o.fps);
+  size_t shown = snapshots.size();
+  for (int f = 0; f < count; ++f) {
+    const double t = f / o.fps;
+    size_t n = 0;
+    for (size_t s = 1; s < snapshots.size(); ++s)
+      if (std::fabs(snapshots[s].first - t) < std::fabs(snapshots[n].first - t)) n = s;
+    if (n != shown) render_snapshot(n), shown = n;
+    writer.write(composite.data());
+  }
+  writer.finish();
+  std::printf("%s: %d frames at %g fps (%zu views side by side, %dx%d); PNG frames in %s\n", o.video.c_str(),
+              writer.frames(), o.fps, views.size(), w * int(views.size()), h, out.string().c_str());
   return 0;
 }
 
@@ -142,6 +169,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels")->capture_default_str();
   sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height")->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
+  sub->add_option("--video", o->video, "Also an H.264 .mp4: the views side by side, one frame per 1/fps of simulated time");
+  sub->add_option("--fps", o->fps, "Video frames per second of simulated time")->capture_default_str();
   return [o] { return render_run(*o); };
 }
 

@@ -28,8 +28,12 @@ target_link_libraries(render_tests PRIVATE cohesim_render GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+add_executable(video_tests video/test_video.cpp)
+target_link_libraries(video_tests PRIVATE cohesim_video GTest::gtest_main)
+gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
 add_executable(app_tests app/test_cli.cpp)
-target_link_libraries(app_tests PRIVATE cohesim_engine GTest::gtest_main)
+target_link_libraries(app_tests PRIVATE cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
                                              COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "engine/file_util.hpp"
+#include "video/video_file.hpp"
 #include "fixtures/small_blob.hpp"
 
 namespace fs = std::filesystem;
@@ -212,6 +213,18 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"front_000000.png", "top_000001.png", "3d_000002.png"}) EXPECT_TRUE(fs::is_regular_file(frames / f)) << f;
   EXPECT_FALSE(fs::exists(frames / "front_000003.png"));  // three snapshots: t = 0, 0.002, 0.004 s
+  // The video: one frame per 1/fps of simulated time (0.004 s at 500 fps: 3 frames), two views side by side.
+  const fs::path mp4 = s.dir / "v.mp4";
+  ASSERT_EQ(run_cli("render " + run.string() + " --views front,top --size 64x48 --fps 500 --video " + mp4.string() +
+                    " --out " + frames.string()).status, 0);
+  const cohesim::video::VideoInfo info = cohesim::video::probe_video(mp4.string());
+  EXPECT_EQ(info.frames, 3);
+  EXPECT_EQ(info.width, 128);
+  EXPECT_EQ(info.height, 48);
+  expect_one_line_error(run_cli("render " + run.string() + " --size 63x48 --video " + (s.dir / "odd.mp4").string()),
+                        "must be positive and even");
+  EXPECT_FALSE(fs::exists(s.dir / "odd.mp4"));
+  expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "v.avi").string()), "must end in .mp4");
   expect_one_line_error(run_cli("render " + (s.dir / "missing").string()), "does not exist");
   expect_one_line_error(run_cli("render " + s.dir.string()), "not a run directory");
   expect_one_line_error(run_cli("render " + run.string() + " --views front,side"), "unknown view 'side'");

@@ -85,3 +85,39 @@ TEST(Render, ImpossibleSizesAreRefused) {
   EXPECT_THROW(make_offscreen_context(0, 100), RenderError);
   EXPECT_THROW(make_offscreen_context(100000, 100), RenderError);
 }
+
+TEST(Render, AnalyticVelocitySliceRendersToItsColours) {
+  // u = (0, 0, −U (x/L)²) on a 12 × 40 slice: each cell, sampled at its centre on screen, shows the colour
+  // map at its speed over the field's range.
+  const int w = 400, h = 800;
+  auto ctx = make_offscreen_context(w, h);
+  Renderer renderer;
+  Scene scene;
+  scene.box = {0.06, 0.06, 0.2};
+  LiquidSlice s;
+  s.origin = {0.0, 0.03, 0.0}, s.nx = 12, s.nz = 40, s.dx = 0.005, s.dz = 0.005;
+  for (int k = 0; k < s.nz; ++k)
+    for (int i = 0; i < s.nx; ++i) {
+      const double x = (i + 0.5) * s.dx / 0.06;
+      s.velocity.push_back({0.0, 0.0, -0.1 * x * x * (1.0 + 0.01 * k)});
+    }
+  scene.slice = s;
+  Style style;
+  style.tank = false, style.annotations = false, style.arrows_across = 0;
+  const Camera cam = front_camera(scene.box, w, h);
+  renderer.draw(scene, cam, style);
+  const Image img = ctx->read_frame();
+  const Range r = range_of(slice_speeds(s));
+  EXPECT_NEAR(r.lo, 0.1 / 576.0, 1e-12);                   // the slowest cell: x = 1/24 L, k = 0
+  EXPECT_NEAR(r.hi, 0.1 * (23.0 / 24) * (23.0 / 24) * 1.39, 1e-12);  // the fastest: x = 23/24 L, k = 39
+  int checked = 0;
+  for (int k = 1; k < s.nz; k += 5)
+    for (int i = 0; i < s.nx; i += 3) {
+      const Eigen::Vector2d p = cam.project({(i + 0.5) * s.dx, 0.03, (k + 0.5) * s.dz});
+      const uint8_t* px = img.at(int(p.x()), int(p.y()));
+      const Rgb want = colour_at((norm(s.at(i, k)) - r.lo) / (r.hi - r.lo));
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(px[a], 255.0 * want[size_t(a)], 1.5) << i << " " << k;
+      ++checked;
+    }
+  EXPECT_GT(checked, 20);
+}

@@ -1,0 +1,84 @@
+// H.264 .mp4 round trip: frame count, timestamps and content survive encode → decode; a failed or
+// abandoned encode leaves no file behind.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "video/video_file.hpp"
+
+namespace fs = std::filesystem;
+using namespace cohesim::video;
+
+namespace {
+
+// A smooth pattern that moves from frame to frame (what rendered frames look like to an encoder).
+std::vector<uint8_t> pattern(int w, int h, int n) {
+  std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = &rgb[(size_t(y) * size_t(w) + size_t(x)) * 3];
+      const double cx = 40 + 6 * n, cy = 60 + 2 * n, r2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+      const bool disc = r2 < 400;
+      p[0] = uint8_t(disc ? 30 : 128 + 100 * std::sin(0.02 * x));
+      p[1] = uint8_t(disc ? 40 : 128 + 100 * std::cos(0.03 * y));
+      p[2] = uint8_t(disc ? 200 : (x + y + 3 * n) % 256 / 4 + 96);
+    }
+  return rgb;
+}
+
+double psnr(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  double se = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
+  const double mse = se / double(a.size());
+  return mse == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 / mse);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("cohesim-video-" + name + "-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Video, EncodeDecodeRoundTripsFramesTimesAndContent) {
+  const fs::path dir = scratch("roundtrip");
+  const int w = 320, h = 240, n = 30;
+  const std::string path = (dir / "v.mp4").string();
+  {
+    VideoWriter v(path, w, h, 25.0);
+    for (int i = 0; i < n; ++i) v.write(pattern(w, h, i).data());
+    EXPECT_FALSE(fs::exists(path));  // in place only when complete
+    v.finish();
+  }
+  const DecodedVideo d = decode_video(path);
+  EXPECT_EQ(d.info.frames, n);
+  EXPECT_EQ(d.info.width, w);
+  EXPECT_EQ(d.info.height, h);
+  EXPECT_NEAR(d.info.fps, 25.0, 1e-6);
+  ASSERT_EQ(int(d.frames.size()), n);
+  for (int i = 0; i < n; ++i) {
+    // OpenCV reports no timestamp (0) for the last frames the decoder hands back when flushed; exact
+    // timestamps of every frame come with the libav decoder of the footage issue.
+    if (i < n - 2) EXPECT_NEAR(d.times[size_t(i)], i / 25.0, 1e-3) << i;
+    EXPECT_GT(psnr(d.frames[size_t(i)], pattern(w, h, i)), 35.0) << i;
+  }
+  // A frame compared with its neighbour is clearly worse: the check sees content, not just noise.
+  EXPECT_LT(psnr(d.frames[10], pattern(w, h, 14)), 30.0);
+  fs::remove_all(dir);
+}
+
+TEST(Video, AbandonedOrImpossibleEncodesLeaveNoFile) {
+  const fs::path dir = scratch("abandon");
+  const std::string path = (dir / "v.mp4").string();
+  {
+    VideoWriter v(path, 64, 48, 25.0);
+    v.write(pattern(64, 48, 0).data());
+  }  // no finish(): dropped
+  EXPECT_TRUE(fs::is_empty(dir));
+  EXPECT_THROW(VideoWriter((dir / "odd.mp4").string(), 63, 48, 25.0), std::runtime_error);
+  EXPECT_THROW(VideoWriter((dir / "missing" / "v.mp4").string(), 64, 48, 25.0), std::runtime_error);
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
