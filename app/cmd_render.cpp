@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -24,8 +25,9 @@ namespace cohesim::app {
 namespace {
 
 struct RenderOptions {
-  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video;
+  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video, times;
   double fps = 25.0;
+  bool montage = false;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -121,7 +123,7 @@ int render_run(const RenderOptions& o) {
   auto render_snapshot = [&](size_t n) {
     const auto& [time, file] = snapshots[n];
     render::Scene scene = scene_from(read_particles_vtu((dir / file).string()), box, time, colours.at(o.colour));
-    scene.caption = caption;
+    scene.caption = o.montage ? "" : caption;  // montage tiles are narrow: the time alone
     for (size_t v = 0; v < views.size(); ++v) {
       if (views[v] == "slice") scene.slice = slice_at(time);
       renderer.draw(scene, camera_for(views[v], box, w, h));
@@ -134,6 +136,38 @@ int render_run(const RenderOptions& o) {
       for (int y = 0; y < h; ++y) std::copy_n(&img.rgb[size_t(y) * row], row, &composite[size_t(y) * wide + v * row]);
     }
   };
+  auto nearest = [&](double t) {
+    size_t n = 0;
+    for (size_t s = 1; s < snapshots.size(); ++s)
+      if (std::fabs(snapshots[s].first - t) < std::fabs(snapshots[n].first - t)) n = s;
+    return n;
+  };
+  if (o.montage) {
+    // The paper's figures: each view at six instants in a row (Figs. 5-8: front and top projections;
+    // Fig. 9: the slice), spread evenly over the run unless --times names them.
+    std::vector<double> times;
+    for (const std::string& t : split(o.times, ',')) {
+      char* end = nullptr;
+      times.push_back(std::strtod(t.c_str(), &end));
+      if (*end != '\0' || times.back() < 0) throw InputError("--times " + o.times + ": not a list of times in s");
+    }
+    if (times.empty())
+      for (int i = 0; i < 6; ++i) times.push_back(snapshots.back().first * i / 5.0);
+    const size_t row = size_t(w) * 3, wide = row * times.size();
+    std::vector<std::vector<uint8_t>> sheets(views.size(), std::vector<uint8_t>(wide * size_t(h)));
+    for (size_t i = 0; i < times.size(); ++i) {
+      render_snapshot(nearest(times[i]));
+      for (size_t v = 0; v < views.size(); ++v)
+        for (int y = 0; y < h; ++y)
+          std::copy_n(&composite[(size_t(y) * views.size() + v) * row], row, &sheets[v][size_t(y) * wide + i * row]);
+    }
+    for (size_t v = 0; v < views.size(); ++v) {
+      const fs::path png = out / ("montage_" + views[v] + ".png");
+      video::write_png(png.string(), w * int(times.size()), h, sheets[v].data());
+      std::printf("%s\n", png.string().c_str());
+    }
+    return 0;
+  }
   if (o.video.empty()) {
     for (size_t n = 0; n < snapshots.size(); ++n) render_snapshot(n);
     std::printf("%zu frames (%zu snapshots x %zu views) in %s\n", snapshots.size() * views.size(), snapshots.size(),
@@ -146,10 +180,7 @@ int render_run(const RenderOptions& o) {
   video::VideoWriter writer(o.video, w * int(views.size()), h, o.fps);
   size_t shown = snapshots.size();
   for (int f = 0; f < count; ++f) {
-    const double t = f / o.fps;
-    size_t n = 0;
-    for (size_t s = 1; s < snapshots.size(); ++s)
-      if (std::fabs(snapshots[s].first - t) < std::fabs(snapshots[n].first - t)) n = s;
+    const size_t n = nearest(f / o.fps);
     if (n != shown) render_snapshot(n), shown = n;
     writer.write(composite.data());
   }
@@ -171,6 +202,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
   sub->add_option("--video", o->video, "Also an H.264 .mp4: the views side by side, one frame per 1/fps of simulated time");
   sub->add_option("--fps", o->fps, "Video frames per second of simulated time")->capture_default_str();
+  sub->add_flag("--montage", o->montage, "The paper-style figures instead: each view at six instants in a row (montage_<view>.png)");
+  sub->add_option("--times", o->times, "With --montage: the instants, comma-separated (s); default six spread over the run");
   return [o] { return render_run(*o); };
 }
 
