@@ -37,6 +37,19 @@ class OsMesaContext final : public GlContext {
   ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
   int width() const override { return w_; }
   int height() const override { return h_; }
+  // The drawing lands in our own buffer (RGBA, bottom row first): read it there, after the GL finishes.
+  Image read_frame() const override {
+    glFinish();
+    Image img;
+    img.width = w_, img.height = h_;
+    img.rgb.resize(size_t(w_) * size_t(h_) * 3);
+    for (int y = 0; y < h_; ++y) {
+      const unsigned char* src = &buffer_[size_t(h_ - 1 - y) * size_t(w_) * 4];
+      uint8_t* dst = &img.rgb[size_t(y) * size_t(w_) * 3];
+      for (int x = 0; x < w_; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
+    }
+    return img;
+  }
   void make_current() override {
     if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, w_, h_))
       throw RenderError("OSMesa could not make its context current");

@@ -24,8 +24,8 @@ class GlContext {
   virtual int width() const = 0;
   virtual int height() const = 0;
   virtual void make_current() = 0;
-  // The finished frame (after drawing, before any swap), top row first.
-  Image read_frame() const;
+  // The finished frame (after drawing, before any swap), top row first. By default glReadPixels.
+  virtual Image read_frame() const;
 };
 
 // Off-screen rendering with OSMesa (llvmpipe): no display needed. Throws RenderError when the size is
