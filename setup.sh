@@ -11,8 +11,9 @@ PACKAGES=(
   liggghts                                       # the DEM peer in cross-checks and benchmarks
   openmpi-bin                                    # mpirun, for LIGGGHTS on 2 ranks in the benchmark
   python3-vtk9                                   # VTK's own reader opens the .vtu snapshots in a test
-  python3-glad libosmesa6-dev                    # render: the GL loader generator, off-screen OpenGL
-  libopencv-dev                                  # video: image files
+  python3-glad libosmesa6-dev libglfw3-dev libstb-dev   # render: GL loader generator, off-screen GL, window, font
+  xvfb xauth                                     # a virtual display for the window test
+  libopencv-dev                                  # video: images and H.264 video (OpenCV's FFmpeg backend)
 )
 
 missing=()

@@ -13,10 +13,12 @@ target_include_directories(cohesim_glad PUBLIC ${GLAD_DIR}/include)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(glfw3 REQUIRED)
 
 add_library(cohesim_render STATIC
   camera.cpp
   colour_map.cpp
+  context_glfw.cpp
   context_osmesa.cpp
   gl_context.cpp
   gl_program.cpp
@@ -24,4 +26,4 @@ add_library(cohesim_render STATIC
   renderer.cpp
 )
 target_include_directories(cohesim_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cohesim_render PUBLIC cohesim_engine Eigen3::Eigen PRIVATE cohesim_glad PkgConfig::OSMESA)
+target_link_libraries(cohesim_render PUBLIC cohesim_engine Eigen3::Eigen PRIVATE cohesim_glad PkgConfig::OSMESA glfw)

@@ -32,7 +32,6 @@ class OsMesaContext final : public GlContext {
     }
     buffer_.resize(size_t(w) * size_t(h) * 4);
     make_current();
-    if (!gladLoadGL(lookup)) throw RenderError("could not load the OpenGL functions through OSMesa");
   }
   ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
   int width() const override { return w_; }
@@ -53,6 +52,8 @@ class OsMesaContext final : public GlContext {
   void make_current() override {
     if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, w_, h_))
       throw RenderError("OSMesa could not make its context current");
+    // Another backend may have loaded its own entry points since (glad's are process-wide).
+    if (!gladLoadGL(lookup)) throw RenderError("could not load the OpenGL functions through OSMesa");
   }
 
  private:

@@ -32,6 +32,10 @@ class GlContext {
 // zero or beyond what the implementation supports, or when a 3.3 core context cannot be made.
 std::unique_ptr<GlContext> make_offscreen_context(int width, int height);
 
+// A desktop window (GLFW) with a GL 3.3 core context; needs a display (DISPLAY, or Xvfb). Throws
+// RenderError when there is none or the context cannot be made.
+std::unique_ptr<GlContext> make_window_context(int width, int height, const std::string& title, bool visible = true);
+
 struct RenderError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

@@ -28,6 +28,13 @@ target_link_libraries(render_tests PRIVATE cohesim_render GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+# The window backend needs a display: its test runs under a virtual X server (xvfb-run).
+add_executable(window_tests render/test_window.cpp)
+target_link_libraries(window_tests PRIVATE cohesim_render GTest::gtest_main)
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_test(NAME Window.SameFrameOnScreenAndOffScreen COMMAND ${XVFB_RUN} -a $<TARGET_FILE:window_tests>)
+set_tests_properties(Window.SameFrameOnScreenAndOffScreen PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}")
+
 add_executable(video_tests video/test_video.cpp)
 target_link_libraries(video_tests PRIVATE cohesim_video GTest::gtest_main)
 gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
