@@ -26,7 +26,8 @@ namespace {
 
 struct RenderOptions {
   std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video, times;
-  double fps = 25.0;
+  std::string camera_position, camera_target;
+  double fps = 25.0, fov = 25.0;
   bool montage = false;
 };
 
@@ -38,9 +39,24 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return parts;
 }
 
-render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h) {
+// A real camera's placement: position and aim (m, tank coordinates), vertical field of view (°).
+struct CameraPlacement {
+  Vec3 position{0.03, -0.5, 0.1}, target{0.03, 0.03, 0.1};
+  double fov_deg = 25.0;
+};
+
+Vec3 parse_point(const std::string& option, const std::string& s) {
+  Vec3 p;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%lf,%lf,%lf%c", &p.x, &p.y, &p.z, &tail) != 3)
+    throw InputError(option + " " + s + " is not x,y,z (m)");
+  return p;
+}
+
+render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h, const CameraPlacement& cam) {
   if (view == "front" || view == "slice") return render::front_camera(box, w, h);
   if (view == "top") return render::top_camera(box, w, h);
+  if (view == "camera") return render::look_at_camera(cam.position, cam.target, {0, 0, 1}, cam.fov_deg, w, h);
   // 3d: the whole tank in a 30° field of view, from 30° azimuth and 20° elevation.
   const double extent = std::max({box.x, box.y, box.z});
   return render::orbit_camera(box, -60.0, 20.0, 2.2 * extent, w, h);
@@ -66,8 +82,13 @@ int render_run(const RenderOptions& o) {
   const std::vector<std::string> views = split(o.views, ',');
   if (views.empty()) throw InputError("--views is empty");
   for (const std::string& v : views)
-    if (v != "front" && v != "top" && v != "3d" && v != "slice")
-      throw InputError("unknown view '" + v + "' (front, top, 3d, slice)");
+    if (v != "front" && v != "top" && v != "3d" && v != "slice" && v != "camera")
+      throw InputError("unknown view '" + v + "' (front, top, 3d, slice, camera)");
+  CameraPlacement placement;
+  if (!o.camera_position.empty()) placement.position = parse_point("--camera-position", o.camera_position);
+  if (!o.camera_target.empty()) placement.target = parse_point("--camera-target", o.camera_target);
+  if (!(o.fov > 0 && o.fov < 170)) throw InputError("--fov must be in (0, 170) degrees");
+  placement.fov_deg = o.fov;
   if (!(o.fps > 0) || o.fps > 1000) throw InputError("--fps must be in (0, 1000]");
   if (!o.video.empty() && fs::path(o.video).extension() != ".mp4") throw InputError("--video " + o.video + " must end in .mp4");
   int w = 0, h = 0;
@@ -126,7 +147,7 @@ int render_run(const RenderOptions& o) {
     scene.caption = o.montage ? "" : caption;  // montage tiles are narrow: the time alone
     for (size_t v = 0; v < views.size(); ++v) {
       if (views[v] == "slice") scene.slice = slice_at(time);
-      renderer.draw(scene, camera_for(views[v], box, w, h));
+      renderer.draw(scene, camera_for(views[v], box, w, h, placement));
       scene.slice.reset();
       const render::Image img = ctx->read_frame();
       char name[64];
@@ -196,10 +217,13 @@ Command add_render_command(CLI::App& app) {
   auto* sub = app.add_subcommand("render", "Draw a run's snapshots off screen as PNG frames (no display needed)");
   auto o = std::make_shared<RenderOptions>();
   sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
-  sub->add_option("--views", o->views, "Comma-separated views: front (x-z), top (x-y), 3d, slice (liquid speed on the central x-z plane)")->capture_default_str();
+  sub->add_option("--views", o->views, "Comma-separated views: front (x-z), top (x-y), 3d, slice (liquid speed on the central x-z plane), camera (a real camera's placement and lens)")->capture_default_str();
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels")->capture_default_str();
   sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height")->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
+  sub->add_option("--camera-position", o->camera_position, "View 'camera': where a real camera stands, x,y,z (m; default 0.03,-0.5,0.1)");
+  sub->add_option("--camera-target", o->camera_target, "View 'camera': the point it aims at, x,y,z (m; default 0.03,0.03,0.1)");
+  sub->add_option("--fov", o->fov, "View 'camera': vertical field of view (degrees); --size is its resolution")->capture_default_str();
   sub->add_option("--video", o->video, "Also an H.264 .mp4: the views side by side, one frame per 1/fps of simulated time");
   sub->add_option("--fps", o->fps, "Video frames per second of simulated time")->capture_default_str();
   sub->add_flag("--montage", o->montage, "The paper-style figures instead: each view at six instants in a row (montage_<view>.png)");
