@@ -6,6 +6,7 @@ add_executable(cohesim
   cmd_liggghts.cpp
   cmd_validate.cpp
   cmd_render.cpp
+  view_set.cpp
   liggghts_export.cpp
 )
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR})

@@ -5,9 +5,13 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "app/view_set.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "engine/run.hpp"
+#include "engine/simulation.hpp"
+#include "render/snapshot.hpp"
+#include "video/video_file.hpp"
 
 namespace cohesim::app {
 namespace {
@@ -17,6 +21,37 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string out;
   bool force = false, resume = false, quiet = false;
+  bool render = false;  // a video of the live state, DIR/render.mp4
+  std::string render_views = "front", render_size = "1280x720", render_colour = "uniform";
+  double render_fps = 25.0;
+};
+
+// `--render`: the live state drawn every 1/fps of simulated time into DIR/render.mp4 (the views side by
+// side), without the states being stored. The file appears when the run completes.
+class LiveVideo {
+ public:
+  LiveVideo(const RunArgs& a, const Case& c, const std::string& dir)
+      : views_(parse_views(a.render_views), parse_size(a.render_size).first, parse_size(a.render_size).second, {}),
+        colour_(parse_colour(a.render_colour)), caption_(caption_of(c)), path_(dir + "/render.mp4"), fps_(a.render_fps) {
+    if (!(fps_ > 0) || fps_ > 1000) throw InputError("--render-fps must be in (0, 1000]");
+  }
+  void frame(const Simulation& sim) {
+    render::Scene scene = render::snapshot_of(sim);
+    scene.colour = colour_, scene.caption = caption_;
+    if (!writer_) writer_ = std::make_unique<video::VideoWriter>(path_, views_.width(), views_.height(), fps_);
+    writer_->write(views_.draw(scene).data());
+  }
+  void finish() {
+    if (writer_) writer_->finish();
+  }
+  double every() const { return 1.0 / fps_; }
+
+ private:
+  ViewSet views_;
+  render::ColourMode colour_;
+  std::string caption_, path_;
+  double fps_;
+  std::unique_ptr<video::VideoWriter> writer_;
 };
 
 std::string default_run_dir(const Case& c) {
@@ -43,6 +78,11 @@ Command add_run_command(CLI::App& app) {
   sub->add_flag("--force", args->force, "Replace an existing run directory");
   sub->add_flag("--resume", args->resume, "Continue the run directory's checkpoint (run.duration may grow)");
   sub->add_flag("--quiet", args->quiet, "No progress line");
+  sub->add_flag("--render", args->render, "Also draw the live state into DIR/render.mp4 (no DISPLAY needed)");
+  sub->add_option("--render-views", args->render_views, "With --render: front, top, 3d, slice, camera")->capture_default_str();
+  sub->add_option("--render-size", args->render_size, "With --render: WIDTHxHEIGHT of each view")->capture_default_str();
+  sub->add_option("--render-fps", args->render_fps, "With --render: frames per second of simulated time")->capture_default_str();
+  sub->add_option("--render-colour", args->render_colour, "With --render: uniform, speed, height")->capture_default_str();
   sub->footer("Interrupting (Ctrl-C, SIGTERM) writes a checkpoint; --resume continues it bit for bit.");
   return [args] {
     if (args->force && args->resume) throw InputError("--force and --resume exclude each other");
@@ -54,9 +94,16 @@ Command add_run_command(CLI::App& app) {
     RunOptions options;
     options.mode = args->resume ? DirectoryMode::resume : args->force ? DirectoryMode::replace : DirectoryMode::fresh;
     options.progress = !args->quiet;
+    std::unique_ptr<LiveVideo> live;
+    if (args->render) {
+      live = std::make_unique<LiveVideo>(*args, c, dir);
+      options.frame_every = live->every();
+      options.on_frame = [&live](const Simulation& sim, double) { live->frame(sim); };
+    }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const RunStatus status = run_case(c, dir, options);
+    if (live && status == RunStatus::completed) live->finish();
     if (status == RunStatus::interrupted) {
       std::fprintf(stderr, "cohesim: interrupted; continue with: cohesim run %s --out %s --resume\n",
                    args->case_file.c_str(), dir.c_str());

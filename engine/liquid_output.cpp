@@ -2,6 +2,8 @@
 
 #include "engine/vtk_writer.hpp"
 
+#include <utility>
+
 namespace cohesim {
 namespace {
 
@@ -35,12 +37,23 @@ std::vector<CellArray> liquid_arrays(const FluidSolver& f, int j0, int j1, bool 
 
 }  // namespace
 
+// The cells [j0, j1) whose mean is the central slice: y = Ly/2 is a face for an even ny (the two cells
+// beside it), else the middle cell.
+static std::pair<int, int> central_cells(const Grid& g) { return {g.ny % 2 == 0 ? g.ny / 2 - 1 : g.ny / 2, g.ny / 2 + 1}; }
+
 void write_liquid_slice(const std::string& path, const FluidSolver& f, double time) {
   const Grid& g = f.grid();
-  // y = Ly/2 is a face for an even ny: the mean of the two cells beside it; else the middle cell.
-  const int j0 = g.ny % 2 == 0 ? g.ny / 2 - 1 : g.ny / 2, j1 = g.ny / 2 + 1;
+  const auto [j0, j1] = central_cells(g);
   write_cell_image(path, {0.0, 0.5 * g.ny * g.dy, 0.0}, {g.dx, g.dy, g.dz}, {g.nx, 0, g.nz},
                    liquid_arrays(f, j0, j1, true), time);
+}
+
+std::vector<Vec3> central_slice_velocity(const FluidSolver& f) {
+  const auto [j0, j1] = central_cells(f.grid());
+  const std::vector<float>& v = liquid_arrays(f, j0, j1, true)[0].values;  // "velocity", 3 components
+  std::vector<Vec3> out(v.size() / 3);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+  return out;
 }
 
 void write_liquid_field(const std::string& path, const FluidSolver& f, double time) {

@@ -162,6 +162,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   const int64_t checkpoint_every = steps_of(c.output.checkpoint_every, dt, coupling);
   const int64_t slice_every = c.fluid.enabled ? steps_of(c.output.slice_every, dt, coupling) : 0;
   const int64_t field_every = c.fluid.enabled ? steps_of(c.output.field_every, dt, coupling) : 0;
+  const int64_t frame_every = options.on_frame && options.frame_every > 0 ? steps_of(options.frame_every, dt, coupling) : 0;
   const bool resume = options.mode == DirectoryMode::resume;
 
   // Everything that can fail on bad input happens before anything in DIR is touched.
@@ -301,6 +302,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   };
 
   if (!resume) outputs_at(0);
+  if (frame_every) options.on_frame(*sim, double(sim->step()) * dt);
   // Steps between looks at the clock and the stop flag: about 200, whole coupling intervals.
   const int64_t chunk = std::max<int64_t>(1, 200 / coupling) * coupling;
   auto fail = [&](const std::exception& e) {
@@ -315,7 +317,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     auto next_multiple = [&](int64_t every) { return every > 0 ? (step / every + 1) * every : total; };
     const int64_t next = std::min({total, next_multiple(metrics_every), next_multiple(snapshot_every),
                                    next_multiple(checkpoint_every), next_multiple(slice_every),
-                                   next_multiple(field_every), step + chunk});
+                                   next_multiple(field_every), next_multiple(frame_every), step + chunk});
     try {
       sim->advance(next - step);
     } catch (const SimulationError& e) {
@@ -323,6 +325,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       throw;
     }
     outputs_at(next);
+    if (frame_every && next % frame_every == 0) options.on_frame(*sim, double(next) * dt);
     if (next % checkpoint_every == 0 && next < total) checkpoint();
     progress.update(next, next - start_step, wall());
     if (stop_requested()) {

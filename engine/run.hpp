@@ -13,6 +13,7 @@
 // end the run cleanly at the next chunk of steps with a checkpoint.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "engine/case.hpp"
@@ -22,9 +23,16 @@ namespace cohesim {
 enum class DirectoryMode { fresh, replace, resume };
 enum class RunStatus { completed, interrupted };
 
+class Simulation;
+
 struct RunOptions {
   DirectoryMode mode = DirectoryMode::fresh;
   bool progress = true;  // the progress line on stderr
+  // Called with the live state every `frame_every` seconds of simulated time (rounded to whole coupling
+  // intervals), from t = 0 or the resumed step: the app renders video frames there without the states
+  // being stored. 0: never.
+  double frame_every = 0.0;
+  std::function<void(const Simulation&, double time)> on_frame;
 };
 
 RunStatus run_case(const Case& c, const std::string& dir, const RunOptions& options);

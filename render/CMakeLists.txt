@@ -24,6 +24,7 @@ add_library(cohesim_render STATIC
   gl_program.cpp
   overlay.cpp
   renderer.cpp
+  snapshot.cpp
 )
 target_include_directories(cohesim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohesim_render PUBLIC cohesim_engine Eigen3::Eigen PRIVATE cohesim_glad PkgConfig::OSMESA glfw)

@@ -225,6 +225,16 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
                         "must be positive and even");
   EXPECT_FALSE(fs::exists(s.dir / "odd.mp4"));
   expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "v.avi").string()), "must end in .mp4");
+  // Rendering while running: the live state every 1/fps of simulated time, nothing stored in between.
+  const fs::path live = s.dir / "live";
+  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.004 --quiet --render --render-views front,slice --render-size 64x48 "
+                    "--render-fps 500 --out " + live.string()).status, 0);
+  const cohesim::video::VideoInfo li = cohesim::video::probe_video((live / "render.mp4").string());
+  EXPECT_EQ(li.frames, 3);
+  EXPECT_EQ(li.width, 128);
+  expect_one_line_error(run_cli("run " + c + " --render --render-views side --out " + (s.dir / "live2").string()),
+                        "unknown view 'side'");
+  EXPECT_FALSE(fs::exists(s.dir / "live2"));
   expect_one_line_error(run_cli("render " + (s.dir / "missing").string()), "does not exist");
   expect_one_line_error(run_cli("render " + s.dir.string()), "not a run directory");
   expect_one_line_error(run_cli("render " + run.string() + " --views front,side"), "unknown view 'side'");
