@@ -8,11 +8,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "app/view_set.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/version.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/snapshot.hpp"
 #include "video/image_io.hpp"
@@ -55,6 +58,16 @@ int render_run(const RenderOptions& o) {
   const auto [w, h] = parse_size(o.size);
   const std::vector<double> times = parse_times(o.times);
 
+  // A run written by a newer cohesim may hold what this one cannot read.
+  if (fs::is_regular_file(dir / "summary.json")) {
+    const std::string text = read_file((dir / "summary.json").string());
+    const auto at = text.find("\"cohesim_version\": \"");
+    int a = 0, b = 0, d = 0, x = 0, y = 0, z = 0;
+    if (at != std::string::npos && std::sscanf(text.c_str() + at + 20, "%d.%d.%d", &a, &b, &d) == 3 &&
+        std::sscanf(kCohesimVersion, "%d.%d.%d", &x, &y, &z) == 3 && std::tie(a, b, d) > std::tie(x, y, z))
+      throw InputError(o.run_dir + " was written by cohesim " + std::to_string(a) + "." + std::to_string(b) + "." +
+                       std::to_string(d) + ", newer than this " + kCohesimVersion);
+  }
   const Case c = load_case((dir / "case.toml").string());
   const Vec3 box{c.domain.size[0], c.domain.size[1], c.domain.size[2]};
   const auto snapshots = read_pvd((dir / "particles.pvd").string());
@@ -82,6 +95,8 @@ int render_run(const RenderOptions& o) {
   const std::string caption = caption_of(c);
   auto draw_snapshot = [&](size_t n) -> const std::vector<uint8_t>& {
     const auto& [time, file] = snapshots[n];
+    if (!fs::is_regular_file(dir / file))
+      throw InputError(file + ", listed in particles.pvd, is missing: the run directory is incomplete");
     render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / file).string()), box, time);
     scene.colour = colour;
     scene.caption = o.montage ? "" : caption;  // montage tiles are narrow: the time alone
@@ -150,7 +165,7 @@ Command add_render_command(CLI::App& app) {
                   "camera (a real camera's placement and lens)")
       ->capture_default_str();
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels (of each view)")->capture_default_str();
-  sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height")->capture_default_str();
+  sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height, cluster (the blob and its fragments), cohesive_force")->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
   sub->add_option("--camera-position", o->camera_position, "View 'camera': where a real camera stands, x,y,z (m; default 0.03,-0.5,0.1)");
   sub->add_option("--camera-target", o->camera_target, "View 'camera': the point it aims at, x,y,z (m; default 0.03,0.03,0.1)");

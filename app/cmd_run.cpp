@@ -82,7 +82,7 @@ Command add_run_command(CLI::App& app) {
   sub->add_option("--render-views", args->render_views, "With --render: front, top, 3d, slice, camera")->capture_default_str();
   sub->add_option("--render-size", args->render_size, "With --render: WIDTHxHEIGHT of each view")->capture_default_str();
   sub->add_option("--render-fps", args->render_fps, "With --render: frames per second of simulated time")->capture_default_str();
-  sub->add_option("--render-colour", args->render_colour, "With --render: uniform, speed, height")->capture_default_str();
+  sub->add_option("--render-colour", args->render_colour, "With --render: uniform, speed, height, cluster, cohesive_force")->capture_default_str();
   sub->footer("Interrupting (Ctrl-C, SIGTERM) writes a checkpoint; --resume continues it bit for bit.");
   return [args] {
     if (args->force && args->resume) throw InputError("--force and --resume exclude each other");

@@ -55,7 +55,8 @@ Vec3 parse_point(const std::string& option, const std::string& text) {
 namespace {
 const std::map<std::string, render::ColourMode>& colour_modes() {
   static const std::map<std::string, render::ColourMode> m = {
-      {"uniform", render::ColourMode::uniform}, {"speed", render::ColourMode::speed}, {"height", render::ColourMode::height}};
+      {"uniform", render::ColourMode::uniform}, {"speed", render::ColourMode::speed}, {"height", render::ColourMode::height},
+      {"cluster", render::ColourMode::cluster}, {"cohesive_force", render::ColourMode::cohesive_force}};
   return m;
 }
 
@@ -63,7 +64,7 @@ const std::map<std::string, render::ColourMode>& colour_modes() {
 
 render::ColourMode parse_colour(const std::string& name) {
   const auto it = colour_modes().find(name);
-  if (it == colour_modes().end()) throw InputError("unknown colour mode '" + name + "' (uniform, speed, height)");
+  if (it == colour_modes().end()) throw InputError("unknown colour mode '" + name + "' (uniform, speed, height, cluster, cohesive_force)");
   return it->second;
 }
 

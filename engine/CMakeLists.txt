@@ -9,6 +9,7 @@ add_library(cohesim_engine STATIC
   force_pressure_gradient.cpp
   force_viscous.cpp
   checkpoint.cpp
+  clusters.cpp
   dem_solver.cpp
   file_util.cpp
   force_gravity.cpp

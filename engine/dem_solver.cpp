@@ -363,13 +363,13 @@ void DemSolver::advance(int64_t steps) {
 
 // ---------------------------------------------------------------------------------------------------------
 
-ContactStats DemSolver::contact_stats() const {
-  ContactStats st;
+// Every touching particle pair of the neighbour list: f(i, j, overlap, cohesive force k·A).
+template <class F>
+void DemSolver::for_each_contact(F&& f) const {
   const auto& p = particles_;
   const auto& nl = neighbors_;
   const ContactLaw& law = settings_.contact;
-  double sum_delta = 0.0, sum_coh = 0.0;
-  if (nl.offset.size() != p.size() + 1) return st;  // no list yet
+  if (nl.offset.size() != p.size() + 1) return;  // no list yet
   for (size_t i = 0; i < p.size(); ++i)
     for (uint32_t s = nl.offset[i]; s < nl.offset[i + 1]; ++s) {
       const uint32_t j = nl.partner[s];
@@ -382,17 +382,31 @@ ContactStats DemSolver::contact_stats() const {
         area = CohesionSjkr::pair_area(r, p.radius[i], p.radius[j], delta, r_eff);
       if (law.cohesion == CohesionModel::sjkr2)
         area = CohesionSjkr2::pair_area(r, p.radius[i], p.radius[j], delta, r_eff);
-      ++st.contacts;
-      sum_delta += delta;
-      sum_coh += law.cohesion_k * area;
-      st.max_overlap = std::max(st.max_overlap, delta);
+      f(i, size_t(j), delta, law.cohesion_k * area);
     }
+}
+
+ContactStats DemSolver::contact_stats() const {
+  ContactStats st;
+  double sum_delta = 0.0, sum_coh = 0.0;
+  for_each_contact([&](size_t, size_t, double delta, double cohesion) {
+    ++st.contacts;
+    sum_delta += delta;
+    sum_coh += cohesion;
+    st.max_overlap = std::max(st.max_overlap, delta);
+  });
   if (st.contacts) {
     st.mean_overlap = sum_delta / double(st.contacts);
     st.mean_cohesive_force = sum_coh / double(st.contacts);
   }
-  if (p.size()) st.coordination = 2.0 * double(st.contacts) / double(p.size());
+  if (particles_.size()) st.coordination = 2.0 * double(st.contacts) / double(particles_.size());
   return st;
+}
+
+std::vector<double> DemSolver::cohesive_force_per_particle() const {
+  std::vector<double> f(particles_.size(), 0.0);
+  for_each_contact([&](size_t i, size_t j, double, double cohesion) { f[i] += cohesion, f[j] += cohesion; });
+  return f;
 }
 
 double DemSolver::kinetic_energy() const {

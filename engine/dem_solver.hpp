@@ -63,6 +63,8 @@ class DemSolver {
   int threads() const { return threads_; }
 
   ContactStats contact_stats() const;
+  // Per particle (storage order): the sum of the cohesive forces k·A of its particle contacts, N.
+  std::vector<double> cohesive_force_per_particle() const;
   // Translational + rotational kinetic energy, J.
   double kinetic_energy() const;
   // FNV-1a hash of positions, velocities and angular velocities in particle-id order, and the step.
@@ -90,6 +92,8 @@ class DemSolver {
   void wall_forces_dispatch(size_t begin, size_t end, bool update_history);
   void pair_forces_dispatch(bool update_history);
   void resize_wall_history();
+  template <class F>
+  void for_each_contact(F&& f) const;
 
   DemSettings settings_;
   Particles particles_;

@@ -82,6 +82,7 @@ void write_particles_vtu(const std::string& path, const DemSolver& dem) {
       make_array("force", "Float32", 3, flatten<float>(p.force, by_id)),
       make_array("fluid_force", "Float32", 3, flatten<float>(p.fluid_force, by_id)),
       make_array("contacts", "Float32", 1, pick<float>(contacts, by_id)),
+      make_array("cohesive_force", "Float32", 1, pick<float>(dem.cohesive_force_per_particle(), by_id)),
   };
   const std::vector<Array> cells = {make_array("connectivity", "Int64", 1, connectivity),
                                     make_array("offsets", "Int64", 1, offsets), make_array("types", "UInt8", 1, types)};

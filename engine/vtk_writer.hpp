@@ -13,7 +13,7 @@
 namespace cohesim {
 
 // Writes the solver's particles with id, radius, diameter, density, velocity, angular velocity, force,
-// fluid force and contact count per particle. Atomic.
+// fluid force, contact count and summed cohesive force (N) per particle. Atomic.
 void write_particles_vtu(const std::string& path, const DemSolver& dem);
 
 // A box of cells as VTK XML image data (.vti): `cells` along x, y, z (a 1 gives a plane), with cell arrays

@@ -2,6 +2,8 @@
 
 #include <glad/gl.h>
 
+#include "engine/clusters.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,6 +83,15 @@ out vec4 frag;
 void main() { frag = vec4(texture(image, v_uv).rgb, 1.0); }
 )";
 
+// A quad in pixel coordinates (origin top-left) with texture coordinates.
+const char* kScreenVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;  // pixel x, y (z unused)
+layout(location = 1) in vec2 uv;
+uniform vec2 size;
+out vec2 v_uv;
+void main() { v_uv = uv; gl_Position = vec4(2.0 * position.x / size.x - 1.0, 1.0 - 2.0 * position.y / size.y, 0.0, 1.0); }
+)";
+
 void set_matrix(const GlProgram& p, const char* name, const Eigen::Matrix4d& m) {
   const Eigen::Matrix4f f = m.cast<float>();  // column-major, as GL wants it
   glUniformMatrix4fv(p.uniform(name), 1, GL_FALSE, f.data());
@@ -106,9 +117,29 @@ std::vector<Rgb> particle_colours(const Scene& scene, const Style& style, Range*
       for (const Vec3& x : p.position) q.push_back(x.z);
       break;
     case ColourMode::cohesive_force:
-      q = p.contact_force;
+      q = p.cohesive_force;
       q.resize(p.size(), 0.0);
       break;
+    case ColourMode::cluster: {
+      // The largest cluster (the blob) in the particle colour, the fragments in a cycle of distinct
+      // colours, lone particles light grey. The "range" is the number of clusters.
+      static const Rgb kCycle[8] = {{0.89f, 0.10f, 0.11f}, {0.22f, 0.49f, 0.72f}, {0.30f, 0.69f, 0.29f},
+                                    {0.60f, 0.31f, 0.64f}, {1.00f, 0.50f, 0.00f}, {0.65f, 0.34f, 0.16f},
+                                    {0.97f, 0.51f, 0.75f}, {0.10f, 0.60f, 0.60f}};
+      const std::vector<int> label = cluster_labels(p.position, p.radius);
+      std::vector<size_t> size;
+      for (int l : label) {
+        if (size_t(l) >= size.size()) size.resize(size_t(l) + 1, 0);
+        ++size[size_t(l)];
+      }
+      if (range) *range = {0.0, double(size.size())};
+      std::vector<Rgb> c(p.size());
+      for (size_t i = 0; i < p.size(); ++i) {
+        const int l = label[i];
+        c[i] = l == 0 ? style.particle : size[size_t(l)] == 1 ? Rgb{0.75f, 0.75f, 0.75f} : kCycle[size_t(l - 1) % 8];
+      }
+      return c;
+    }
   }
   const Range r = range_of(q);
   if (range) *range = r;
@@ -127,6 +158,7 @@ Renderer::Renderer()
     : spheres_(std::make_unique<GlProgram>(kSphereVertex, kSphereFragment)),
       lines_(std::make_unique<GlProgram>(kLineVertex, kLineFragment)),
       textured_(std::make_unique<GlProgram>(kTexturedVertex, kTexturedFragment)),
+      screen_(std::make_unique<GlProgram>(kScreenVertex, kTexturedFragment)),
       overlay_(std::make_unique<Overlay>()) {
   glGenVertexArrays(1, &vao_);
   glBindVertexArray(vao_);
@@ -164,6 +196,7 @@ Renderer::Renderer()
   glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
   glBindVertexArray(0);
   glGenTextures(1, &texture_);
+  glGenTextures(1, &image_texture_);
 }
 
 Renderer::~Renderer() {
@@ -172,6 +205,33 @@ Renderer::~Renderer() {
   const GLuint arrays[] = {vao_, line_vao_, tex_vao_};
   glDeleteVertexArrays(3, arrays);
   glDeleteTextures(1, &texture_);
+  glDeleteTextures(1, &image_texture_);
+}
+
+void Renderer::draw_image(const Image& image, float x0, float y0, float x1, float y1, int width, int height, bool linear) {
+  if (image.width <= 0 || image.height <= 0) return;
+  glBindTexture(GL_TEXTURE_2D, image_texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.width, image.height, 0, GL_RGB, GL_UNSIGNED_BYTE, image.rgb.data());
+  const GLint filter = linear ? GL_LINEAR : GL_NEAREST;
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  // The image's rows run top to bottom, so its first row (v = 0) goes to the top edge y0.
+  const float quad[] = {x0, y0, 0, 0, 0, x1, y0, 0, 1, 0, x0, y1, 0, 0, 1, x1, y1, 0, 1, 1};
+  glViewport(0, 0, width, height);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(screen_->id());
+  glUniform2f(screen_->uniform("size"), float(width), float(height));
+  glUniform1i(screen_->uniform("image"), 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(tex_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, tex_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  glBindVertexArray(0);
+  glEnable(GL_DEPTH_TEST);
 }
 
 void Renderer::draw(const Scene& scene, const Camera& camera, const Style& style) {
@@ -319,10 +379,10 @@ void Renderer::draw_annotations(const Scene& scene, const Camera& camera, const 
   }
   if (scene.slice) {
     legend(range_of(slice_speeds(*scene.slice)), "|u| (m/s)", camera, style);
-  } else if (scene.colour != ColourMode::uniform) {
+  } else if (scene.colour != ColourMode::uniform && scene.colour != ColourMode::cluster) {
     Range r;
     particle_colours(scene, style, &r);
-    const char* label = scene.colour == ColourMode::speed ? "|v| (m/s)" : scene.colour == ColourMode::height ? "z (m)" : "F (N)";
+    const char* label = scene.colour == ColourMode::speed ? "|v| (m/s)" : scene.colour == ColourMode::height ? "z (m)" : "F_coh (N)";
     legend(r, label, camera, style);
   }
   overlay_->flush(camera.width, camera.height);

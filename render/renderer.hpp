@@ -8,6 +8,7 @@
 
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
+#include "render/gl_context.hpp"
 #include "render/gl_program.hpp"
 #include "render/overlay.hpp"
 #include "render/scene.hpp"
@@ -39,6 +40,9 @@ class Renderer {
 
   // Clears the framebuffer (the camera's size) and draws the scene.
   void draw(const Scene& scene, const Camera& camera, const Style& style = {});
+  // A footage frame (or any image) on a textured quad over the pixels [x0, x1) × [y0, y1) of a
+  // width × height framebuffer (origin top-left); `linear` filters it when scaled, else nearest.
+  void draw_image(const Image& image, float x0, float y0, float x1, float y1, int width, int height, bool linear = true);
 
  private:
   void draw_particles(const Scene& scene, const Camera& camera, const Style& style);
@@ -49,9 +53,9 @@ class Renderer {
   // A colour bar with its range, at the right edge.
   void legend(const Range& r, const std::string& label, const Camera& camera, const Style& style);
 
-  std::unique_ptr<GlProgram> spheres_, lines_, textured_;
+  std::unique_ptr<GlProgram> spheres_, lines_, textured_, screen_;
   std::unique_ptr<Overlay> overlay_;
-  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0, tex_vao_ = 0, tex_vbo_ = 0, texture_ = 0;
+  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0, tex_vao_ = 0, tex_vbo_ = 0, texture_ = 0, image_texture_ = 0;
 };
 
 }  // namespace cohesim::render

@@ -10,13 +10,13 @@
 
 namespace cohesim::render {
 
-enum class ColourMode { uniform, speed, height, cohesive_force };
+enum class ColourMode { uniform, speed, height, cluster, cohesive_force };
 
 struct ParticleCloud {
   std::vector<Vec3> position;   // m
   std::vector<double> radius;   // m
   std::vector<Vec3> velocity;   // m/s (colour by speed)
-  std::vector<double> contact_force;  // N, per particle (colour by cohesive force); may be empty
+  std::vector<double> cohesive_force;  // N, summed over each particle's contacts (colour by it); may be empty
   size_t size() const { return position.size(); }
 };
 

@@ -14,6 +14,7 @@ Scene snapshot_of(const Simulation& sim) {
   s.particles.position = p.position;
   s.particles.radius = p.radius;
   s.particles.velocity = p.velocity;
+  s.particles.cohesive_force = sim.dem().cohesive_force_per_particle();
   if (const Coupling* cp = sim.coupling()) {
     const Grid& g = cp->grid();
     LiquidSlice l;
@@ -33,6 +34,7 @@ Scene scene_from_vtu(const VtuData& d, const Vec3& box, double time) {
   s.particles.radius = *r;
   if (const std::vector<double>* v = d.find("velocity"); v && v->size() == 3 * d.points.size())
     for (size_t i = 0; i < d.points.size(); ++i) s.particles.velocity.push_back({(*v)[3 * i], (*v)[3 * i + 1], (*v)[3 * i + 2]});
+  if (const std::vector<double>* f = d.find("cohesive_force"); f && f->size() == d.points.size()) s.particles.cohesive_force = *f;
   return s;
 }
 

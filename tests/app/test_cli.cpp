@@ -236,8 +236,22 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
                         "unknown view 'side'");
   EXPECT_FALSE(fs::exists(s.dir / "live2"));
   expect_one_line_error(run_cli("render " + (s.dir / "missing").string()), "does not exist");
+  // Incomplete: a listed snapshot gone; no half-written video left behind.
+  fs::remove(run / "snapshots" / "particles_000002.vtu");
+  expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "broken.mp4").string() + " --fps 500"),
+                        "is missing: the run directory is incomplete");
+  EXPECT_FALSE(fs::exists(s.dir / "broken.mp4"));
+  EXPECT_FALSE(fs::exists(s.dir / "broken.mp4.part.mp4"));
+  // From a newer cohesim.
+  const std::string summary = cohesim::read_file((run / "summary.json").string());
+  std::string newer = summary;
+  newer.replace(newer.find("\"cohesim_version\": \"") + 20, 5, "9.0.0");
+  { std::ofstream(run / "summary.json") << newer; }
+  expect_one_line_error(run_cli("render " + run.string()), "newer than this");
+  { std::ofstream(run / "summary.json") << summary; }
   expect_one_line_error(run_cli("render " + s.dir.string()), "not a run directory");
   expect_one_line_error(run_cli("render " + run.string() + " --views front,side"), "unknown view 'side'");
   expect_one_line_error(run_cli("render " + run.string() + " --size 0x100"), "--size 0x100");
+  expect_one_line_error(run_cli("render " + run.string() + " --out /proc/cohesim-frames"), "cannot create the output folder");
   expect_one_line_error(run_cli("render " + run.string() + " --size 100000x100"), "exceeds");
 }

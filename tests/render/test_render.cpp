@@ -121,3 +121,46 @@ TEST(Render, AnalyticVelocitySliceRendersToItsColours) {
     }
   EXPECT_GT(checked, 20);
 }
+
+TEST(Render, ClusterColoursTellTheBlobFromItsFragments) {
+  Scene scene;
+  scene.colour = ColourMode::cluster;
+  const double r = 2.65e-4;
+  for (int i = 0; i < 5; ++i) scene.particles.position.push_back({0.01 + 1.9 * r * i, 0.03, 0.1});  // the blob
+  for (int i = 0; i < 2; ++i) scene.particles.position.push_back({0.04 + 1.9 * r * i, 0.03, 0.1});  // a fragment
+  scene.particles.position.push_back({0.03, 0.01, 0.05});                                            // alone
+  scene.particles.radius.assign(scene.particles.position.size(), r);
+  Style style;
+  Range range;
+  const auto c = particle_colours(scene, style, &range);
+  EXPECT_EQ(range.hi, 3.0);  // three clusters
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(c[size_t(i)], style.particle);
+  EXPECT_EQ(c[5], c[6]);
+  EXPECT_NE(c[5], style.particle);
+  EXPECT_NE(c[7], c[5]);
+  EXPECT_NE(c[7], style.particle);
+}
+
+TEST(Render, FootageQuadShowsTheImageWhereAsked) {
+  const int w = 320, h = 200;
+  auto ctx = make_offscreen_context(w, h);
+  Renderer renderer;
+  Image img;
+  img.width = 4, img.height = 2;
+  img.rgb = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 0,     // top row: red, green, blue, yellow
+             0, 0, 0, 128, 128, 128, 255, 255, 255, 0, 255, 255};  // bottom row: black, grey, white, cyan
+  Scene empty;
+  Style style;
+  style.tank = false, style.annotations = false;
+  renderer.draw(empty, front_camera(empty.box, w, h), style);
+  renderer.draw_image(img, 40, 20, 240, 120, w, h, false);  // 4 × 2 texels onto 200 × 100 pixels
+  const Image out = ctx->read_frame();
+  for (int ty = 0; ty < 2; ++ty)
+    for (int tx = 0; tx < 4; ++tx) {
+      const uint8_t* p = out.at(40 + 50 * tx + 25, 20 + 50 * ty + 25);
+      const uint8_t* want = &img.rgb[size_t(ty * 4 + tx) * 3];
+      for (int a = 0; a < 3; ++a) EXPECT_EQ(p[a], want[a]) << tx << " " << ty;
+    }
+  const uint8_t* outside = out.at(20, 150);
+  EXPECT_EQ(outside[0], 255);  // the background around it
+}
