@@ -13,7 +13,7 @@ PACKAGES=(
   python3-vtk9                                   # VTK's own reader opens the .vtu snapshots in a test
   python3-glad libosmesa6-dev libglfw3-dev libstb-dev   # render: GL loader generator, off-screen GL, window, font
   xvfb xauth                                     # a virtual display for the window test
-  libopencv-dev                                  # video: images and H.264 video (OpenCV's FFmpeg backend)
+  libopencv-dev ffmpeg                           # video: images and H.264 video (OpenCV's FFmpeg backend); ffprobe in a test
 )
 
 missing=()

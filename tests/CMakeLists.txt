@@ -38,6 +38,8 @@ set_tests_properties(Window.SameFrameOnScreenAndOffScreen PROPERTIES ENVIRONMENT
 
 add_executable(video_tests video/test_video.cpp)
 target_link_libraries(video_tests PRIVATE cohesim_video GTest::gtest_main)
+find_program(FFPROBE ffprobe REQUIRED)
+target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
 gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 add_executable(app_tests app/test_cli.cpp)

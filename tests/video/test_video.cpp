@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "video/video_file.hpp"
@@ -59,11 +60,22 @@ TEST(Video, EncodeDecodeRoundTripsFramesTimesAndContent) {
   EXPECT_NEAR(d.info.fps, 25.0, 1e-6);
   ASSERT_EQ(int(d.frames.size()), n);
   for (int i = 0; i < n; ++i) {
-    // OpenCV reports no timestamp (0) for the last frames the decoder hands back when flushed; exact
-    // timestamps of every frame come with the libav decoder of the footage issue.
+    // (OpenCV reports no timestamp, 0, for the last frames the decoder hands back when flushed: the
+    // file's own timestamps are checked with ffprobe below.)
     if (i < n - 2) EXPECT_NEAR(d.times[size_t(i)], i / 25.0, 1e-3) << i;
     EXPECT_GT(psnr(d.frames[size_t(i)], pattern(w, h, i)), 35.0) << i;
   }
+  // Every frame's timestamp as the file stores it (FFmpeg's own reader): i/25 s, the last ones included.
+  const std::string cmd = std::string(FFPROBE) + " -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 " + path;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::vector<double> pts;
+  char line[256];
+  while (std::fgets(line, sizeof line, pipe))  // "0.040000" (the first may carry a trailing comma)
+    if (double t = 0; std::sscanf(line, "%lf", &t) == 1) pts.push_back(t);
+  pclose(pipe);
+  ASSERT_EQ(int(pts.size()), n);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(pts[size_t(i)], i / 25.0, 1e-6) << i;
   // A frame compared with its neighbour is clearly worse: the check sees content, not just noise.
   EXPECT_LT(psnr(d.frames[10], pattern(w, h, 14)), 30.0);
   fs::remove_all(dir);
