@@ -29,7 +29,7 @@ namespace {
 
 struct RenderOptions {
   std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video, times;
-  std::string camera_position, camera_target;
+  std::string camera_position, camera_target, caption;
   double fps = 25.0, fov = 25.0;
   bool montage = false;
 };
@@ -92,7 +92,7 @@ int render_run(const RenderOptions& o) {
   if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
 
   // One snapshot: every view drawn, each written as DIR/<view>_<snapshot>.png; the views side by side.
-  const std::string caption = caption_of(c);
+  const std::string caption = o.caption.empty() ? caption_of(c) : o.caption;
   auto draw_snapshot = [&](size_t n) -> const std::vector<uint8_t>& {
     const auto& [time, file] = snapshots[n];
     if (!fs::is_regular_file(dir / file))
@@ -167,6 +167,7 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels (of each view)")->capture_default_str();
   sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height, cluster (the blob and its fragments), cohesive_force")->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
+  sub->add_option("--caption", o->caption, "Caption after the time (default: the case name and k, e.g. 'paper-85C   k = 4000 J/m^3')");
   sub->add_option("--camera-position", o->camera_position, "View 'camera': where a real camera stands, x,y,z (m; default 0.03,-0.5,0.1)");
   sub->add_option("--camera-target", o->camera_target, "View 'camera': the point it aims at, x,y,z (m; default 0.03,0.03,0.1)");
   sub->add_option("--fov", o->fov, "View 'camera': vertical field of view (degrees); --size is its resolution")->capture_default_str();
