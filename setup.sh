@@ -14,6 +14,7 @@ PACKAGES=(
   python3-glad libosmesa6-dev libglfw3-dev libstb-dev   # render: GL loader generator, off-screen GL, window, font
   xvfb xauth                                     # a virtual display for the window test
   libopencv-dev ffmpeg                           # video: images and H.264 video (OpenCV's FFmpeg backend); ffprobe in a test
+  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev   # video: footage decoding, frame-accurate seeking
 )
 
 missing=()

@@ -36,8 +36,9 @@ find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME Window.SameFrameOnScreenAndOffScreen COMMAND ${XVFB_RUN} -a $<TARGET_FILE:window_tests>)
 set_tests_properties(Window.SameFrameOnScreenAndOffScreen PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}")
 
-add_executable(video_tests video/test_video.cpp)
-target_link_libraries(video_tests PRIVATE cohesim_video GTest::gtest_main)
+find_package(OpenCV REQUIRED COMPONENTS core videoio)  # a test writes MJPEG through OpenCV
+add_executable(video_tests video/test_video.cpp video/test_footage.cpp)
+target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_core GTest::gtest_main)
 find_program(FFPROBE ffprobe REQUIRED)
 target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
 gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)

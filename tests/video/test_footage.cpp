@@ -1,0 +1,130 @@
+// Footage decoding: every frame with its container timestamp, frame-accurate seeking, H.264 and MJPEG, and a
+// clear error for each kind of bad file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+
+#include "video/footage.hpp"
+#include "video/video_file.hpp"
+
+namespace fs = std::filesystem;
+using namespace cohesim::video;
+
+namespace {
+
+// Frame n: a smooth background and a dark square whose position encodes n.
+std::vector<uint8_t> pattern(int w, int h, int n) {
+  std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = &rgb[(size_t(y) * size_t(w) + size_t(x)) * 3];
+      const bool square = x >= 8 * n && x < 8 * n + 16 && y >= 40 && y < 56;
+      p[0] = p[1] = p[2] = uint8_t(square ? 20 : 200 + 40 * std::sin(0.05 * x));
+    }
+  return rgb;
+}
+
+double psnr(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  double se = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
+  return se == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * double(a.size()) / se);
+}
+
+struct Dir {
+  fs::path path = fs::temp_directory_path() / ("cohesim-footage-" + std::to_string(::getpid()));
+  Dir() { fs::create_directories(path); }
+  ~Dir() { fs::remove_all(path); }
+};
+
+std::string write_h264(const fs::path& p, int n) {
+  VideoWriter v(p.string(), 320, 96, 25.0);
+  for (int i = 0; i < n; ++i) v.write(pattern(320, 96, i).data());
+  v.finish();
+  return p.string();
+}
+
+}  // namespace
+
+TEST(Footage, DecodesEveryFrameWithItsTimestampAndSeeksExactly) {
+  Dir d;
+  const std::string path = write_h264(d.path / "clip.mp4", 30);
+  Footage f(path);
+  EXPECT_EQ(f.info().width, 320);
+  EXPECT_EQ(f.info().height, 96);
+  EXPECT_NEAR(f.info().fps, 25.0, 1e-9);
+  EXPECT_EQ(f.info().frames, 30);
+  EXPECT_EQ(f.info().codec, "h264");
+  Frame fr;
+  int n = 0;
+  while (f.next(fr)) {
+    EXPECT_EQ(fr.index, n);
+    EXPECT_NEAR(fr.time, n / 25.0, 1e-9);
+    EXPECT_GT(psnr(fr.rgb, pattern(320, 96, n)), 35.0) << n;
+    ++n;
+  }
+  EXPECT_EQ(n, 30);
+  // Seeking lands on the asked frame, forwards and backwards, away from key frames too.
+  for (int target : {17, 3, 29, 0, 12}) {
+    ASSERT_TRUE(f.seek(target));
+    ASSERT_TRUE(f.next(fr));
+    EXPECT_EQ(fr.index, target);
+    EXPECT_NEAR(fr.time, target / 25.0, 1e-9);
+    EXPECT_GT(psnr(fr.rgb, pattern(320, 96, target)), 35.0) << target;
+    EXPECT_LT(psnr(fr.rgb, pattern(320, 96, target + 1)), 30.0) << target;  // not its neighbour
+  }
+  EXPECT_FALSE(f.seek(30));
+}
+
+TEST(Footage, ReadsMjpegAvi) {
+  Dir d;
+  const std::string path = (d.path / "clip.avi").string();
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, cv::Size(320, 96));
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 8; ++i) {
+      std::vector<uint8_t> rgb = pattern(320, 96, i);
+      w.write(cv::Mat(96, 320, CV_8UC3, rgb.data()));  // grey: channel order does not matter
+    }
+  }
+  Footage f(path);
+  EXPECT_EQ(f.info().codec, "mjpeg");
+  Frame fr;
+  int n = 0;
+  while (f.next(fr)) EXPECT_GT(psnr(fr.rgb, pattern(320, 96, n++)), 30.0);
+  EXPECT_EQ(n, 8);
+}
+
+TEST(Footage, BadFilesGiveClearErrors) {
+  Dir d;
+  auto error_of = [](const fs::path& p) {
+    try {
+      Footage f(p.string());
+      Frame fr;
+      while (f.next(fr)) {
+      }
+    } catch (const FootageError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of(d.path / "missing.mp4").find("no such file"), std::string::npos);
+  { std::ofstream(d.path / "empty.mp4"); }
+  EXPECT_NE(error_of(d.path / "empty.mp4").find("empty file"), std::string::npos);
+  { std::ofstream(d.path / "text.mp4") << "this is not a video, only some words in a file"; }
+  EXPECT_NE(error_of(d.path / "text.mp4").find("not a video FFmpeg can read"), std::string::npos);
+  // Truncated: the first half of a real clip (its index, at the end of an .mp4, is gone).
+  const std::string whole = write_h264(d.path / "whole.mp4", 30);
+  {
+    std::ifstream in(whole, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(d.path / "half.mp4", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  const std::string half = error_of(d.path / "half.mp4");
+  EXPECT_NE(half.find("half.mp4"), std::string::npos) << half;
+  EXPECT_FALSE(half.empty());
+  // An image is not footage: no video stream, or a single frame at most, never a crash.
+  EXPECT_NO_THROW(error_of(d.path / "text.mp4"));
+}

@@ -1,0 +1,141 @@
+#include "video/footage.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libswscale/swscale.h>
+}
+
+#include <cmath>
+#include <filesystem>
+
+namespace cohesim::video {
+
+struct Footage::Impl {
+  AVFormatContext* format = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVPacket* packet = nullptr;
+  AVFrame* decoded = nullptr;
+  SwsContext* sws = nullptr;
+  int stream = -1;
+  AVRational time_base{1, 1};
+  int64_t start_pts = 0;
+  double fps = 0.0;
+  bool draining = false, finished = false;
+  int64_t skip_until = -1;  // after a seek: drop frames before this index
+
+  ~Impl() {
+    sws_freeContext(sws);
+    av_frame_free(&decoded);
+    av_packet_free(&packet);
+    avcodec_free_context(&codec);
+    avformat_close_input(&format);
+  }
+  double seconds(int64_t pts) const { return double(pts - start_pts) * av_q2d(time_base); }
+  int64_t index_of(int64_t pts) const { return std::llround(seconds(pts) * fps); }
+};
+
+namespace {
+
+std::string av_error(int code) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(code, buf, sizeof buf);
+  return buf;
+}
+
+}  // namespace
+
+Footage::Footage(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw FootageError(path + ": no such file");
+  if (std::filesystem::file_size(path, ec) == 0) throw FootageError(path + ": empty file (0 bytes)");
+  av_log_set_level(AV_LOG_QUIET);
+  Impl& m = *impl_;
+  if (int e = avformat_open_input(&m.format, path.c_str(), nullptr, nullptr); e < 0)
+    throw FootageError(path + ": not a video FFmpeg can read (" + av_error(e) + ")");
+  if (int e = avformat_find_stream_info(m.format, nullptr); e < 0)
+    throw FootageError(path + ": cannot read its streams (" + av_error(e) + "); truncated or corrupt?");
+  const AVCodec* decoder = nullptr;
+  m.stream = av_find_best_stream(m.format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
+  if (m.stream < 0) throw FootageError(path + ": holds no video stream");
+  AVStream* s = m.format->streams[m.stream];
+  if (!decoder)
+    throw FootageError(path + ": no decoder for its video codec (" + std::string(avcodec_get_name(s->codecpar->codec_id)) + ")");
+  m.codec = avcodec_alloc_context3(decoder);
+  avcodec_parameters_to_context(m.codec, s->codecpar);
+  if (int e = avcodec_open2(m.codec, decoder, nullptr); e < 0)
+    throw FootageError(path + ": cannot open its decoder (" + av_error(e) + ")");
+  if (m.codec->width <= 0 || m.codec->height <= 0) throw FootageError(path + ": video stream without a frame size");
+  m.packet = av_packet_alloc();
+  m.decoded = av_frame_alloc();
+  m.time_base = s->time_base;
+  m.start_pts = s->start_time == AV_NOPTS_VALUE ? 0 : s->start_time;
+  const AVRational rate = s->avg_frame_rate.num ? s->avg_frame_rate : s->r_frame_rate;
+  m.fps = rate.num && rate.den ? av_q2d(rate) : 0.0;
+  if (!(m.fps > 0)) throw FootageError(path + ": video stream without a frame rate");
+  info_.width = m.codec->width, info_.height = m.codec->height, info_.fps = m.fps;
+  info_.frames = s->nb_frames;
+  info_.duration = s->duration != AV_NOPTS_VALUE ? double(s->duration) * av_q2d(s->time_base)
+                                                 : double(m.format->duration) / AV_TIME_BASE;
+  if (info_.frames == 0 && info_.duration > 0) info_.frames = std::llround(info_.duration * m.fps);
+  info_.codec = avcodec_get_name(s->codecpar->codec_id);
+}
+
+Footage::~Footage() = default;
+
+bool Footage::next(Frame& out) {
+  Impl& m = *impl_;
+  while (!m.finished) {
+    int e = avcodec_receive_frame(m.codec, m.decoded);
+    if (e == 0) {
+      const int64_t pts = m.decoded->best_effort_timestamp != AV_NOPTS_VALUE ? m.decoded->best_effort_timestamp : m.decoded->pts;
+      const int64_t index = m.index_of(pts);
+      if (index < m.skip_until) continue;
+      m.skip_until = -1;
+      const int w = m.decoded->width, h = m.decoded->height;
+      m.sws = sws_getCachedContext(m.sws, w, h, AVPixelFormat(m.decoded->format), w, h, AV_PIX_FMT_RGB24,
+                                   SWS_BILINEAR, nullptr, nullptr, nullptr);
+      out.width = w, out.height = h, out.time = m.seconds(pts), out.index = index;
+      out.rgb.resize(size_t(w) * size_t(h) * 3);
+      uint8_t* dst[1] = {out.rgb.data()};
+      const int stride[1] = {3 * w};
+      sws_scale(m.sws, m.decoded->data, m.decoded->linesize, 0, h, dst, stride);
+      return true;
+    }
+    if (e == AVERROR_EOF) {
+      m.finished = true;
+      break;
+    }
+    if (e != AVERROR(EAGAIN)) throw FootageError(path_ + ": corrupt video data (" + av_error(e) + ")");
+    // The decoder wants more input.
+    if (m.draining) continue;
+    e = av_read_frame(m.format, m.packet);
+    if (e == AVERROR_EOF) {
+      avcodec_send_packet(m.codec, nullptr);  // flush the frames the decoder still holds
+      m.draining = true;
+      continue;
+    }
+    if (e < 0) throw FootageError(path_ + ": cannot read (" + av_error(e) + "); truncated or corrupt?");
+    if (m.packet->stream_index == m.stream) {
+      e = avcodec_send_packet(m.codec, m.packet);
+      if (e < 0 && e != AVERROR(EAGAIN) && e != AVERROR_INVALIDDATA)
+        throw FootageError(path_ + ": corrupt video data (" + av_error(e) + ")");
+    }
+    av_packet_unref(m.packet);
+  }
+  return false;
+}
+
+bool Footage::seek(int64_t index) {
+  Impl& m = *impl_;
+  if (index < 0 || (info_.frames > 0 && index >= info_.frames)) return false;
+  const int64_t target = m.start_pts + std::llround(double(index) / m.fps / av_q2d(m.time_base));
+  if (av_seek_frame(m.format, m.stream, target, AVSEEK_FLAG_BACKWARD) < 0) return false;
+  avcodec_flush_buffers(m.codec);
+  m.draining = false, m.finished = false;
+  m.skip_until = index;
+  return true;
+}
+
+}  // namespace cohesim::video
