@@ -37,7 +37,7 @@ add_test(NAME Window.SameFrameOnScreenAndOffScreen COMMAND ${XVFB_RUN} -a $<TARG
 set_tests_properties(Window.SameFrameOnScreenAndOffScreen PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}")
 
 find_package(OpenCV REQUIRED COMPONENTS core videoio)  # a test writes MJPEG through OpenCV
-add_executable(video_tests video/test_video.cpp video/test_footage.cpp)
+add_executable(video_tests video/test_video.cpp video/test_footage.cpp video/test_blob_metrics.cpp)
 target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_core GTest::gtest_main)
 find_program(FFPROBE ffprobe REQUIRED)
 target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
