@@ -6,8 +6,10 @@ add_executable(cohesim
   cmd_liggghts.cpp
   cmd_validate.cpp
   cmd_render.cpp
+  cmd_measure.cpp
+  footage_calibration.cpp
   view_set.cpp
   liggghts_export.cpp
 )
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11)
+target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus)

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -254,4 +255,59 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   expect_one_line_error(run_cli("render " + run.string() + " --size 0x100"), "--size 0x100");
   expect_one_line_error(run_cli("render " + run.string() + " --out /proc/cohesim-frames"), "cannot create the output folder");
   expect_one_line_error(run_cli("render " + run.string() + " --size 100000x100"), "exceeds");
+}
+
+TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
+  // A dark disc on a bright, slightly noisy backlight: still for 10 frames, then falling at 0.05 m/s
+  // (0.1 mm a pixel at 25 fps: 20 px a frame). The sidecar calibration is found next to the clip.
+  Scratch s("measure");
+  const int w = 320, h = 720, still = 10, n = 30;
+  const double px = 1e-4, fps = 25.0, v = 0.05, surface = 30;
+  const fs::path clip = s.dir / "drop.mp4";
+  {
+    cohesim::video::VideoWriter out(clip.string(), w, h, fps);
+    for (int f = 0; f < n; ++f) {
+      std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
+      const double cy = 100 + (f < still ? 0.0 : v / fps / px * (f - still));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const bool in = (x + 0.5 - 160) * (x + 0.5 - 160) + (y + 0.5 - cy) * (y + 0.5 - cy) < 30 * 30;
+          const uint8_t g = uint8_t(in ? 40 : 200 + (x * 7 + y * 13 + f) % 5);
+          for (int c = 0; c < 3; ++c) rgb[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] = g;
+        }
+      out.write(rgb.data());
+    }
+    out.finish();
+  }
+  s.write("drop.calib.toml", "mm_per_px = 0.1\nsurface_row = 30\n");
+  const fs::path csv = s.dir / "m.csv";
+  const auto r = run_cli("measure " + clip.string() + " --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream in(cohesim::read_file(csv.string()));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("time_s,front_depth_m,", 0), 0u) << line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) row.push_back(c.empty() ? NAN : std::stod(c));
+    rows.push_back(row);
+  }
+  ASSERT_EQ(int(rows.size()), n);
+  // Released between the last still frame and the first moving one: time 0 at frame 9 or 10.
+  EXPECT_NEAR(rows[size_t(still)][0], 0.0, 1.01 / fps);
+  EXPECT_NEAR(rows[0][1], (130 - surface) * px, 1.5 * px);  // front depth of the still disc
+  for (int f = still + 6; f < n; ++f) {
+    EXPECT_NEAR(rows[size_t(f)][6], v, 1.5 * px * fps / 5) << f;  // s/t over 5 frames
+    EXPECT_NEAR(rows[size_t(f)][7], 60 * px, 1.5 * px) << f;      // width
+  }
+  expect_one_line_error(run_cli("measure " + (s.dir / "none.mp4").string() + " --mm-per-px 0.1 --surface-row 3"), "no such file");
+  s.write("bare.mp4", "");
+  expect_one_line_error(run_cli("measure " + (s.dir / "bare.mp4").string() + " --mm-per-px 0.1 --surface-row 3"), "empty file");
+  fs::copy(clip, s.dir / "raw.mp4");
+  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "no calibration");
+  s.write("raw.calib.toml", "mm_per_px = -1\nsurface_row = 3\n");
+  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "'mm_per_px' must be a positive number");
+  EXPECT_FALSE(fs::exists(s.dir / "raw.metrics.csv"));
 }

@@ -1,0 +1,62 @@
+#include "app/footage_calibration.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <toml++/toml.h>
+
+#include "engine/errors.hpp"
+
+namespace cohesim::app {
+
+FootageCalibration read_calibration(const std::string& path) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+  }
+  FootageCalibration c;
+  static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time"};
+  for (const auto& [key, value] : t) {
+    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) == std::end(known))
+      throw InputError(path + ": unknown key '" + std::string(key.str()) + "'");
+    (void)value;
+  }
+  const auto mm = t["mm_per_px"].value<double>();
+  const auto row = t["surface_row"].value<double>();
+  if (!mm || !(*mm > 0)) throw InputError(path + ": 'mm_per_px' must be a positive number");
+  if (!row) throw InputError(path + ": 'surface_row' is missing");
+  c.scale.m_per_px = *mm * 1e-3, c.scale.surface_row = *row;
+  if (const toml::array* roi = t["roi"].as_array()) {
+    if (roi->size() != 4) throw InputError(path + ": 'roi' must be [x, y, w, h]");
+    int v[4];
+    for (size_t i = 0; i < 4; ++i) {
+      const auto n = (*roi)[i].value<int64_t>();
+      if (!n || *n < 0) throw InputError(path + ": 'roi' must be 4 non-negative integers");
+      v[i] = int(*n);
+    }
+    c.scale.roi_x = v[0], c.scale.roi_y = v[1], c.scale.roi_w = v[2], c.scale.roi_h = v[3];
+  }
+  const std::string pol = t["polarity"].value_or(std::string("detect"));
+  if (pol == "detect") c.scale.polarity = video::Polarity::detect;
+  else if (pol == "dark_on_bright") c.scale.polarity = video::Polarity::dark_on_bright;
+  else if (pol == "bright_on_dark") c.scale.polarity = video::Polarity::bright_on_dark;
+  else throw InputError(path + ": 'polarity' = \"" + pol + "\" (detect, dark_on_bright, bright_on_dark)");
+  c.scale.threshold = t["threshold"].value_or(0.0);
+  c.background = t["background"].value_or(std::string("median"));
+  if (c.background != "median" && c.background != "pre_release")
+    throw InputError(path + ": 'background' = \"" + c.background + "\" (median, pre_release)");
+  c.release_time = t["release_time"].value_or(-1.0);
+  return c;
+}
+
+std::string sidecar_of(const std::string& footage) {
+  // clip.calib.toml beside clip.mp4, or clip.mp4.calib.toml.
+  const std::filesystem::path f(footage);
+  for (const std::filesystem::path& s : {std::filesystem::path(f).replace_extension(".calib.toml"),
+                                         std::filesystem::path(footage + ".calib.toml")})
+    if (std::filesystem::is_regular_file(s)) return s.string();
+  return "";
+}
+
+}  // namespace cohesim::app

@@ -1,0 +1,29 @@
+// The calibration of a clip, kept beside it as `<clip>.calib.toml` (or `<clip>.mp4.calib.toml`) and found
+// automatically:
+//   mm_per_px = 0.05          # scale (orthographic camera)
+//   surface_row = 112.0       # image row of the liquid surface
+//   roi = [x, y, w, h]        # region of interest, pixels (optional: the whole frame)
+//   polarity = "detect"       # or "dark_on_bright" (a backlit blob), "bright_on_dark"
+//   threshold = 0             # grey levels; 0: Otsu
+//   background = "median"     # the clip's temporal median, or "pre_release" (frames before t0)
+//   release_time = -1.0       # s into the clip; < 0: detected from the onset of motion
+#pragma once
+
+#include <string>
+
+#include "video/blob_metrics.hpp"
+
+namespace cohesim::app {
+
+struct FootageCalibration {
+  video::ImageScale scale;
+  std::string background = "median";
+  double release_time = -1.0;
+};
+
+// Reads FILE (InputError naming the key or line when malformed).
+FootageCalibration read_calibration(const std::string& path);
+// The sidecar calibration of a clip if there is one ("" otherwise).
+std::string sidecar_of(const std::string& footage);
+
+}  // namespace cohesim::app
