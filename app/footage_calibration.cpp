@@ -16,7 +16,8 @@ FootageCalibration read_calibration(const std::string& path) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }
   FootageCalibration c;
-  static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time"};
+  static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time",
+                                "open_px", "min_fragment_px"};
   for (const auto& [key, value] : t) {
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) == std::end(known))
       throw InputError(path + ": unknown key '" + std::string(key.str()) + "'");
@@ -43,6 +44,9 @@ FootageCalibration read_calibration(const std::string& path) {
   else if (pol == "bright_on_dark") c.scale.polarity = video::Polarity::bright_on_dark;
   else throw InputError(path + ": 'polarity' = \"" + pol + "\" (detect, dark_on_bright, bright_on_dark)");
   c.scale.threshold = t["threshold"].value_or(0.0);
+  c.scale.open_px = int(t["open_px"].value_or(int64_t(3)));
+  c.scale.min_fragment_px = int(t["min_fragment_px"].value_or(int64_t(6)));
+  if (c.scale.open_px < 0 || c.scale.min_fragment_px < 1) throw InputError(path + ": 'open_px' must be >= 0 and 'min_fragment_px' >= 1");
   c.background = t["background"].value_or(std::string("median"));
   if (c.background != "median" && c.background != "pre_release")
     throw InputError(path + ": 'background' = \"" + c.background + "\" (median, pre_release)");

@@ -5,6 +5,7 @@
 //   roi = [x, y, w, h]        # region of interest, pixels (optional: the whole frame)
 //   polarity = "detect"       # or "dark_on_bright" (a backlit blob), "bright_on_dark"
 //   threshold = 0             # grey levels; 0: Otsu
+//   open_px = 3               # opening against sensor noise (0: none); min_fragment_px = 6
 //   background = "median"     # the clip's temporal median, or "pre_release" (frames before t0)
 //   release_time = -1.0       # s into the clip; < 0: detected from the onset of motion
 #pragma once

@@ -75,6 +75,17 @@ Camera top_camera(const Vec3& box, int width, int height, double margin) {
   return fitted_ortho(v, box.x, box.y, std::max({box.x, box.y, box.z}), width, height, margin);
 }
 
+Camera calibrated_front_camera(const Vec3& box, int width, int height, double m_per_px, double surface_row) {
+  Camera c;
+  c.view = view_matrix({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0, -1, 0});  // camera x = world x, camera y = world z
+  c.width = width, c.height = height, c.orthographic = true;
+  const double half_w = 0.5 * width * m_per_px;
+  const double top = box.z + surface_row * m_per_px, bottom = top - height * m_per_px;  // row 0 is the top edge
+  const double depth = std::max({box.x, box.y, box.z});
+  c.projection = ortho(0.5 * box.x - half_w, 0.5 * box.x + half_w, bottom, top, -depth, 2 * depth);
+  return c;
+}
+
 Camera look_at_camera(const Vec3& eye, const Vec3& target, const Vec3& up, double fov_y_deg, int width, int height) {
   const Eigen::Vector3d e = v3(eye), back = (e - v3(target)).normalized();
   const Eigen::Vector3d right = v3(up).cross(back).normalized(), true_up = back.cross(right);

@@ -43,6 +43,11 @@ find_program(FFPROBE ffprobe REQUIRED)
 target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
 gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+# Across libraries: simulation state → render → image metrics.
+add_executable(pipeline_tests pipeline/test_image_route.cpp)
+target_link_libraries(pipeline_tests PRIVATE cohesim_render cohesim_video GTest::gtest_main)
+gtest_discover_tests(pipeline_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
 add_executable(app_tests app/test_cli.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -41,7 +41,7 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
     cv::threshold(signal, mask, s.threshold, 255, cv::THRESH_BINARY);
   else
     cv::threshold(signal, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  if (s.open_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {s.open_px, s.open_px}));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   std::vector<char> keep(size_t(n), 0);

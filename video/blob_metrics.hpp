@@ -4,7 +4,7 @@
 //
 // Segmentation: the grey level's difference from a background image when there is one (frames before the
 // release, or the clip's median), else the grey level itself; a threshold by Otsu's method (or a set one);
-// polarity picked so that the blob is the minority of the region; a 3 × 3 opening against sensor noise;
+// polarity picked so that the blob is the minority of the region; an opening against sensor noise;
 // connected components of at least `min_fragment_px` pixels are the blob and its fragments.
 #pragma once
 
@@ -22,6 +22,8 @@ struct ImageScale {
   Polarity polarity = Polarity::detect;
   double threshold = 0;     // grey levels (0: Otsu)
   int min_fragment_px = 6;  // smaller components are noise
+  int open_px = 3;          // side of the opening against sensor noise (0: none; a lone particle narrower
+                            // than this is removed with the noise)
 };
 
 struct BlobMeasurement {
