@@ -7,9 +7,10 @@ add_executable(cohesim
   cmd_validate.cpp
   cmd_render.cpp
   cmd_measure.cpp
+  cmd_compare.cpp
   footage_calibration.cpp
   view_set.cpp
   liggghts_export.cpp
 )
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(cohesim::app::add_validate_command(app));
   add(cohesim::app::add_render_command(app));
   add(cohesim::app::add_measure_command(app));
+  add(cohesim::app::add_compare_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

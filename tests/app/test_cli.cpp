@@ -311,3 +311,29 @@ TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
   expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "'mm_per_px' must be a positive number");
   EXPECT_FALSE(fs::exists(s.dir / "raw.metrics.csv"));
 }
+
+TEST(Cli, CompareReadsTheTableAsItWasMeasured) {
+  // A front falling at exactly 0.05 m/s, a centroid at 0.03 m/s; tables of each quantity.
+  Scratch s("compare");
+  const fs::path run = s.dir / "run";
+  fs::create_directories(run);
+  std::string metrics = "time_s,centroid_z_m,centroid_vz_m_s,front_z_m\n";
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 0.01 * i;
+    metrics += std::to_string(t) + "," + std::to_string(0.19 - 0.03 * t) + ",-0.03," + std::to_string(0.18 - 0.05 * t) + "\n";
+  }
+  s.write("run/metrics.csv", metrics);
+  const std::string front = s.write("front.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.04\n0.4,0.05\n0.6,0.06\n");
+  const auto r = run_cli("compare " + run.string() + " --table " + front + " --out " + (s.dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(cohesim::read_file((s.dir / "out" / "summary.json").string()));
+  EXPECT_NEAR(j["mean_abs_difference_m_s"].get<double>(), 0.02 / 3, 1e-6);
+  EXPECT_NEAR(j["rms_difference_m_s"].get<double>(), std::sqrt(2e-4 / 3), 1e-6);
+  const std::string centroid = s.write("centroid.csv", "# quantity: centroid\ntime_s,velocity_m_s\n0.5,0.03\n");
+  ASSERT_EQ(run_cli("compare " + run.string() + " --table " + centroid + " --out " + (s.dir / "c").string()).status, 0);
+  EXPECT_NEAR(nlohmann::json::parse(cohesim::read_file((s.dir / "c" / "summary.json").string()))["rms_difference_m_s"].get<double>(), 0.0, 1e-9);
+  expect_one_line_error(run_cli("compare " + run.string() + " --table " + s.write("bad.csv", "time_s,velocity_m_s\n0.2\n")), "bad.csv:2:");
+  expect_one_line_error(run_cli("compare " + run.string() + " --table " + s.write("late.csv", "time_s,velocity_m_s\n2.0,0.05\n")),
+                        "does not cover t = 2");
+  expect_one_line_error(run_cli("compare " + (s.dir / "nope").string() + " --table " + front), "does not exist");
+}
