@@ -9,6 +9,7 @@ add_executable(cohesim
   cmd_measure.cpp
   cmd_compare.cpp
   footage_calibration.cpp
+  footage_series.cpp
   view_set.cpp
   liggghts_export.cpp
 )

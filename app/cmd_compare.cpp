@@ -1,4 +1,4 @@
-// `cohesim compare RUN_DIR --table FILE`: a run against a measured velocity table (the paper's Table 3),
+// `cohesim compare RUN_DIR --footage CLIP | --table FILE`. Against a table (the paper's Table 3): the run
 // read the way the table was measured (its `# quantity:` line: front_interval, front_cumulative or
 // centroid), on the table's times. Writes DIR/comparison.csv (time, measured, simulated, difference) and
 // DIR/summary.json (mean absolute and relative difference, RMS), and prints the table.
@@ -6,10 +6,19 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/footage_series.hpp"
+#include "engine/case.hpp"
+#include "engine/vtk_writer.hpp"
+#include "render/camera.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
+#include "render/snapshot.hpp"
+#include "video/video_file.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 
@@ -19,7 +28,7 @@ namespace cohesim::app {
 namespace {
 
 struct CompareOptions {
-  std::string run_dir, table, out;
+  std::string run_dir, table, footage, calib, out;
 };
 
 struct VelocityTable {
@@ -95,8 +104,143 @@ Metrics read_metrics(const fs::path& file) {
   return m;
 }
 
+// The run against a clip: the clip measured as `cohesim measure` does; the run drawn through a front camera
+// set from the clip's calibration, at the clip's size, in the backlit look (dark particles on white),
+// against the empty tank drawn the same way as its background, and measured by the same code at every
+// frame time of the clip (the nearest stored snapshot). Writes comparison.csv, summary.json (per metric,
+// overall and per 0.5-s window) and compare.mp4 (clip | simulation | liquid slice, side by side).
+int compare_footage(const CompareOptions& o) {
+  const fs::path dir(o.run_dir);
+  if (!fs::is_directory(dir) || !fs::is_regular_file(dir / "particles.pvd") || !fs::is_regular_file(dir / "case.toml"))
+    throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
+  const FootageCalibration cal = resolve_calibration(o.footage, o.calib, 0, -1, -1);
+  video::FootageInfo info;
+  const BlobSeries clip = measure_footage(o.footage, cal, &info);
+  const Case c = load_case((dir / "case.toml").string());
+  const Vec3 box{c.domain.size[0], c.domain.size[1], c.domain.size[2]};
+  const auto snapshots = read_pvd((dir / "particles.pvd").string());
+  std::vector<std::pair<double, std::string>> slices;
+  if (fs::is_regular_file(dir / "liquid_slice.pvd")) slices = read_pvd((dir / "liquid_slice.pvd").string());
+  if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
+  auto nearest = [](const std::vector<std::pair<double, std::string>>& list, double t) {
+    return size_t(std::min_element(list.begin(), list.end(), [&](const auto& a, const auto& b) {
+                    return std::fabs(a.first - t) < std::fabs(b.first - t);
+                  }) - list.begin());
+  };
+  const fs::path out = o.out.empty() ? dir / "comparison" : fs::path(o.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
+
+  const int w = info.width, h = info.height;
+  std::unique_ptr<render::GlContext> ctx;
+  try {
+    ctx = render::make_offscreen_context(w, h);
+  } catch (const render::RenderError& e) {
+    throw InputError(e.what());
+  }
+  render::Renderer renderer;
+  const render::Camera cam = render::calibrated_front_camera(box, w, h, cal.scale.m_per_px, cal.scale.surface_row);
+  render::Style look;
+  look.tank = false, look.annotations = false;
+  renderer.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, cam, look);
+  const render::Image empty = ctx->read_frame();
+
+  BlobSeries sim;
+  sim.fps = clip.fps;
+  std::unique_ptr<video::VideoWriter> video;
+  const int vw = 3 * w - (3 * w) % 2, vh = h - h % 2;
+  video::Footage reader(o.footage);
+  std::vector<uint8_t> composite(size_t(vw) * size_t(vh) * 3);
+  video::Frame fr;
+  size_t shown = snapshots.size();
+  render::Image sim_img, slice_img;
+  for (size_t i = 0; i < clip.time.size(); ++i) {
+    const double t = clip.time[i];
+    if (!reader.next(fr)) break;
+    if (t < -1e-9 || t > snapshots.back().first + 1e-9) continue;
+    const size_t n = nearest(snapshots, t);
+    if (n != shown) {
+      render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
+      renderer.draw(scene, cam, look);
+      sim_img = ctx->read_frame();
+      if (!slices.empty()) {
+        const std::string& f = slices[nearest(slices, snapshots[n].first)].second;
+        scene.slice = render::slice_from_vti(read_cell_image((dir / f).string()), f);
+        render::Style annotated;
+        renderer.draw(scene, cam, annotated);
+        slice_img = ctx->read_frame();
+      }
+      shown = n;
+    }
+    sim.time.push_back(t);
+    sim.blob.push_back(video::measure_blob(sim_img.rgb.data(), w, h, cal.scale, cal.background == "none" ? nullptr : empty.rgb.data()));
+    // The video frame: the clip, the simulation, the slice.
+    if (!video) video = std::make_unique<video::VideoWriter>((out / "compare.mp4").string(), vw, vh, clip.fps);
+    const std::vector<uint8_t>* panels[3] = {&fr.rgb, &sim_img.rgb, slice_img.rgb.empty() ? &sim_img.rgb : &slice_img.rgb};
+    for (int y = 0; y < vh; ++y)
+      for (int p = 0; p < 3; ++p) {
+        const int cols = std::min(w, vw - p * w);
+        std::copy_n(&(*panels[p])[size_t(y) * size_t(w) * 3], size_t(cols) * 3, &composite[(size_t(y) * size_t(vw) + size_t(p * w)) * 3]);
+      }
+    video->write(composite.data());
+  }
+  if (sim.time.empty()) throw InputError("the clip and the run share no time after the release");
+  // Both series on the clip's frame times from the release on.
+  const size_t first = size_t(std::find_if(clip.time.begin(), clip.time.end(), [](double t) { return t >= -1e-9; }) - clip.time.begin());
+  BlobSeries measured;
+  measured.fps = clip.fps;
+  for (size_t i = 0; i < sim.time.size(); ++i) measured.time.push_back(clip.time[first + i]), measured.blob.push_back(clip.blob[first + i]);
+  const std::vector<double> fd = measured.front_depth(), sd = sim.front_depth();
+  const std::vector<double> fv = measured.interval_velocity(), sv = sim.interval_velocity();
+  std::vector<double> fwid, swid;
+  for (size_t i = 0; i < sim.time.size(); ++i) fwid.push_back(measured.blob[i].found ? measured.blob[i].width_m : NAN),
+                                                 swid.push_back(sim.blob[i].found ? sim.blob[i].width_m : NAN);
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "time_s,footage_front_depth_m,simulated_front_depth_m,footage_width_m,simulated_width_m,"
+         "footage_front_interval_velocity_m_s,simulated_front_interval_velocity_m_s\n";
+  auto num = [](double v) { return std::isfinite(v) ? std::to_string(v) : std::string(); };
+  for (size_t i = 0; i < sim.time.size(); ++i)
+    csv << sim.time[i] << "," << num(fd[i]) << "," << num(sd[i]) << "," << num(fwid[i]) << "," << num(swid[i]) << ","
+        << num(fv[i]) << "," << num(sv[i]) << "\n";
+  // Differences per metric: overall and per 0.5-s window.
+  nlohmann::json summary = {{"run", o.run_dir}, {"footage", o.footage}, {"frames", sim.time.size()}, {"release_s", clip.release}};
+  const std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>> metrics[] = {
+      {"front_depth_m", {&fd, &sd}}, {"width_m", {&fwid, &swid}}, {"front_interval_velocity_m_s", {&fv, &sv}}};
+  std::string report;
+  for (const auto& [name, series] : metrics) {
+    auto stats = [&](double t0, double t1) {
+      double a = 0, r = 0, q = 0;
+      int n = 0;
+      for (size_t i = 0; i < sim.time.size(); ++i) {
+        const double f = (*series.first)[i], s = (*series.second)[i];
+        if (sim.time[i] < t0 - 1e-9 || sim.time[i] >= t1 - 1e-9 || !std::isfinite(f) || !std::isfinite(s)) continue;
+        a += std::fabs(s - f), r += f != 0 ? std::fabs(s - f) / std::fabs(f) : 0, q += (s - f) * (s - f), ++n;
+      }
+      return nlohmann::json{{"from_s", t0}, {"to_s", t1}, {"points", n}, {"mean_abs", n ? a / n : NAN},
+                            {"mean_relative", n ? r / n : NAN}, {"rms", n ? std::sqrt(q / n) : NAN}};
+    };
+    nlohmann::json m = {{"overall", stats(0, 1e9)}, {"windows", nlohmann::json::array()}};
+    for (double t0 = 0; t0 < sim.time.back() + 1e-9; t0 += 0.5) m["windows"].push_back(stats(t0, t0 + 0.5));
+    summary[name] = m;
+    char line[200];
+    std::snprintf(line, sizeof line, "%-30s mean |difference| %.4g (%.0f%%), RMS %.4g\n", name,
+                  m["overall"]["mean_abs"].get<double>(), 100 * m["overall"]["mean_relative"].get<double>(),
+                  m["overall"]["rms"].get<double>());
+    report += line;
+  }
+  video->finish();
+  write_file_atomically((out / "comparison.csv").string(), csv.str());
+  write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
+  std::printf("%s%zu frames compared; %s/{comparison.csv, summary.json, compare.mp4}\n", report.c_str(), sim.time.size(),
+              out.string().c_str());
+  return 0;
+}
+
 int compare(const CompareOptions& o) {
-  if (o.table.empty()) throw InputError("give --table FILE (a measured velocity table)");
+  if (o.table.empty() == o.footage.empty()) throw InputError("give one of --table FILE (a measured velocity table) or --footage CLIP");
+  if (!o.footage.empty()) return compare_footage(o);
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir)) throw InputError("run directory " + o.run_dir + " does not exist");
   const Metrics m = read_metrics(dir / "metrics.csv");
@@ -144,9 +288,11 @@ int compare(const CompareOptions& o) {
 }  // namespace
 
 Command add_compare_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("compare", "Compare a run with a measured velocity table (e.g. the paper's Table 3)");
+  auto* sub = app.add_subcommand("compare", "Compare a run with a clip of the experiment or a measured velocity table (e.g. the paper's Table 3)");
   auto o = std::make_shared<CompareOptions>();
   sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
+  sub->add_option("--footage", o->footage, "A clip of the experiment, calibrated (its sidecar <clip>.calib.toml or --calib)");
+  sub->add_option("--calib", o->calib, "With --footage: the calibration TOML (default: the clip's sidecar)");
   sub->add_option("--table", o->table, "Velocity table CSV: time_s,velocity_m_s and a '# quantity:' line (assets/paper/table3.csv)");
   sub->add_option("--out", o->out, "Folder for comparison.csv and summary.json (default: RUN_DIR/comparison)");
   return [o] { return compare(*o); };

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "app/commands.hpp"
+#include "app/footage_calibration.hpp"
 #include "app/view_set.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
@@ -29,9 +30,9 @@ namespace {
 
 struct RenderOptions {
   std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video, times;
-  std::string camera_position, camera_target, caption;
+  std::string camera_position, camera_target, caption, calib;
   double fps = 25.0, fov = 25.0;
-  bool montage = false;
+  bool montage = false, plain = false;
 };
 
 std::vector<double> parse_times(const std::string& list) {
@@ -51,7 +52,13 @@ int render_run(const RenderOptions& o) {
   if (!fs::is_regular_file(dir / "case.toml") || !fs::is_regular_file(dir / "particles.pvd"))
     throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
   const std::vector<std::string> views = parse_views(o.views);
-  const CameraPlacement placement = parse_camera(o.camera_position, o.camera_target, o.fov);
+  CameraPlacement placement = parse_camera(o.camera_position, o.camera_target, o.fov);
+  if (!o.calib.empty()) {
+    const FootageCalibration cal = resolve_calibration("", o.calib, 0, -1, -1);
+    placement.m_per_px = cal.scale.m_per_px, placement.surface_row = cal.scale.surface_row;
+  }
+  render::Style style;
+  if (o.plain) style.tank = false, style.annotations = false;
   const render::ColourMode colour = parse_colour(o.colour);
   if (!(o.fps > 0) || o.fps > 1000) throw InputError("--fps must be in (0, 1000]");
   if (!o.video.empty() && fs::path(o.video).extension() != ".mp4") throw InputError("--video " + o.video + " must end in .mp4");
@@ -74,7 +81,7 @@ int render_run(const RenderOptions& o) {
   if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
   // Liquid slices, when a view asks for them: the one nearest in time to each particle snapshot.
   std::vector<std::pair<double, std::string>> slices;
-  ViewSet set(views, w, h, placement);
+  ViewSet set(views, w, h, placement, style);
   if (set.wants_slice()) {
     if (!fs::is_regular_file(dir / "liquid_slice.pvd"))
       throw InputError(o.run_dir + " has no liquid slices (liquid_slice.pvd): the run had no liquid");
@@ -167,6 +174,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels (of each view)")->capture_default_str();
   sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height, cluster (the blob and its fragments), cohesive_force")->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
+  sub->add_option("--calib", o->calib, "Front and slice views through a footage calibration's camera (scale, surface row)");
+  sub->add_flag("--plain", o->plain, "No tank outline, caption, scale bar or legend: frames as a camera sees them");
   sub->add_option("--caption", o->caption, "Caption after the time (default: the case name and k, e.g. 'paper-85C   k = 4000 J/m^3')");
   sub->add_option("--camera-position", o->camera_position, "View 'camera': where a real camera stands, x,y,z (m; default 0.03,-0.5,0.1)");
   sub->add_option("--camera-target", o->camera_target, "View 'camera': the point it aims at, x,y,z (m; default 0.03,0.03,0.1)");

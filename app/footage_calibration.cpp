@@ -48,8 +48,8 @@ FootageCalibration read_calibration(const std::string& path) {
   c.scale.min_fragment_px = int(t["min_fragment_px"].value_or(int64_t(6)));
   if (c.scale.open_px < 0 || c.scale.min_fragment_px < 1) throw InputError(path + ": 'open_px' must be >= 0 and 'min_fragment_px' >= 1");
   c.background = t["background"].value_or(std::string("median"));
-  if (c.background != "median" && c.background != "pre_release")
-    throw InputError(path + ": 'background' = \"" + c.background + "\" (median, pre_release)");
+  if (c.background != "median" && c.background != "pre_release" && c.background != "none")
+    throw InputError(path + ": 'background' = \"" + c.background + "\" (median, pre_release, none)");
   c.release_time = t["release_time"].value_or(-1.0);
   return c;
 }
@@ -61,6 +61,22 @@ std::string sidecar_of(const std::string& footage) {
                                          std::filesystem::path(footage + ".calib.toml")})
     if (std::filesystem::is_regular_file(s)) return s.string();
   return "";
+}
+
+FootageCalibration resolve_calibration(const std::string& footage, const std::string& calib, double mm_per_px,
+                                       double surface_row, double release_time) {
+  FootageCalibration cal;
+  const std::string sidecar = calib.empty() ? sidecar_of(footage) : calib;
+  if (!calib.empty() && !std::filesystem::is_regular_file(calib)) throw InputError("calibration " + calib + " does not exist");
+  if (!sidecar.empty()) cal = read_calibration(sidecar);
+  if (sidecar.empty() && (mm_per_px <= 0 || surface_row < 0))
+    throw InputError("no calibration for " + footage + ": give --calib FILE, a sidecar " +
+                     std::filesystem::path(footage).replace_extension(".calib.toml").string() +
+                     ", or --mm-per-px and --surface-row");
+  if (mm_per_px > 0) cal.scale.m_per_px = mm_per_px * 1e-3;
+  if (surface_row >= 0) cal.scale.surface_row = surface_row;
+  if (release_time >= 0) cal.release_time = release_time;
+  return cal;
 }
 
 }  // namespace cohesim::app

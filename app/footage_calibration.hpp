@@ -6,7 +6,8 @@
 //   polarity = "detect"       # or "dark_on_bright" (a backlit blob), "bright_on_dark"
 //   threshold = 0             # grey levels; 0: Otsu
 //   open_px = 3               # opening against sensor noise (0: none); min_fragment_px = 6
-//   background = "median"     # the clip's temporal median, or "pre_release" (frames before t0)
+//   background = "median"     # the clip's temporal median, "pre_release" (frames before t0), or "none"
+//                             # (the grey level alone: a clean backlight, or a blob that barely moves)
 //   release_time = -1.0       # s into the clip; < 0: detected from the onset of motion
 #pragma once
 
@@ -26,5 +27,9 @@ struct FootageCalibration {
 FootageCalibration read_calibration(const std::string& path);
 // The sidecar calibration of a clip if there is one ("" otherwise).
 std::string sidecar_of(const std::string& footage);
+// The calibration a command uses: FILE (or the sidecar), then the values given on the command line
+// (mm_per_px > 0, surface_row >= 0, release_time >= 0 override). InputError when there is none.
+FootageCalibration resolve_calibration(const std::string& footage, const std::string& calib, double mm_per_px,
+                                       double surface_row, double release_time);
 
 }  // namespace cohesim::app

@@ -14,6 +14,8 @@ namespace {
 const char* kViews[] = {"front", "top", "3d", "slice", "camera"};
 
 render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h, const CameraPlacement& cam) {
+  if ((view == "front" || view == "slice") && cam.m_per_px > 0)
+    return render::calibrated_front_camera(box, w, h, cam.m_per_px, cam.surface_row);
   if (view == "front" || view == "slice") return render::front_camera(box, w, h);
   if (view == "top") return render::top_camera(box, w, h);
   if (view == "camera") return render::look_at_camera(cam.position, cam.target, {0, 0, 1}, cam.fov_deg, w, h);
@@ -83,8 +85,9 @@ std::string caption_of(const Case& c) {
   return caption;
 }
 
-ViewSet::ViewSet(std::vector<std::string> views, int width, int height, const CameraPlacement& camera)
-    : views_(std::move(views)), width_(width), height_(height), camera_(camera) {
+ViewSet::ViewSet(std::vector<std::string> views, int width, int height, const CameraPlacement& camera,
+                 const render::Style& style)
+    : views_(std::move(views)), width_(width), height_(height), camera_(camera), style_(style) {
   try {
     context_ = render::make_offscreen_context(width, height);
   } catch (const render::RenderError& e) {
@@ -102,7 +105,7 @@ const std::vector<uint8_t>& ViewSet::draw(const render::Scene& scene,
   const size_t row = size_t(width_) * 3, wide = row * views_.size();
   for (size_t v = 0; v < views_.size(); ++v) {
     s.slice = views_[v] == "slice" ? scene.slice : std::nullopt;
-    renderer_->draw(s, camera_for(views_[v], scene.box, width_, height_, camera_));
+    renderer_->draw(s, camera_for(views_[v], scene.box, width_, height_, camera_), style_);
     const render::Image img = context_->read_frame();
     if (each) each(views_[v], img);
     for (int y = 0; y < height_; ++y) std::copy_n(&img.rgb[size_t(y) * row], row, &composite_[size_t(y) * wide + v * row]);

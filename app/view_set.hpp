@@ -22,6 +22,9 @@ namespace cohesim::app {
 struct CameraPlacement {
   Vec3 position{0.03, -0.5, 0.1}, target{0.03, 0.03, 0.1};
   double fov_deg = 25.0;
+  // A footage calibration (m_per_px > 0): the front and slice views are then the calibrated camera's
+  // (render::calibrated_front_camera) instead of the fitted projection.
+  double m_per_px = 0.0, surface_row = 0.0;
 };
 
 // "front,top" → the names, each checked (InputError naming an unknown one).
@@ -38,7 +41,8 @@ std::string caption_of(const Case& c);
 class ViewSet {
  public:
   // Makes the off-screen context (InputError for a size the GL cannot hold).
-  ViewSet(std::vector<std::string> views, int width, int height, const CameraPlacement& camera);
+  ViewSet(std::vector<std::string> views, int width, int height, const CameraPlacement& camera,
+          const render::Style& style = {});
   // Draws every view of the scene (the slice, when the scene has one, only in the "slice" view) and
   // calls each(view name, image) per view; returns the views side by side.
   const std::vector<uint8_t>& draw(const render::Scene& scene,
@@ -52,6 +56,7 @@ class ViewSet {
   std::vector<std::string> views_;
   int width_, height_;
   CameraPlacement camera_;
+  render::Style style_;
   std::unique_ptr<render::GlContext> context_;
   std::unique_ptr<render::Renderer> renderer_;
   std::vector<uint8_t> composite_;

@@ -337,3 +337,32 @@ TEST(Cli, CompareReadsTheTableAsItWasMeasured) {
                         "does not cover t = 2");
   expect_one_line_error(run_cli("compare " + (s.dir / "nope").string() + " --table " + front), "does not exist");
 }
+
+TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
+  // Footage made from a run through a calibrated camera compares with that run at zero difference; a
+  // calibration that puts the surface 10 rows lower makes every footage front exactly 10 px shallower.
+  Scratch s("footage");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path run = s.dir / "run";
+  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.04 --set output.snapshot_every=0.002 --quiet --out " + run.string()).status, 0);
+  s.write("make.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\nrelease_time = 0\n");
+  const fs::path clip = s.dir / "clip.mp4";
+  ASSERT_EQ(run_cli("render " + run.string() + " --views front --size 400x600 --plain --fps 500 --calib " +
+                    (s.dir / "make.calib.toml").string() + " --video " + clip.string() + " --out " + (s.dir / "f").string()).status, 0);
+  // (The blob barely moves in 0.04 s: no background from the clip's median; the grey level alone.)
+  s.write("clip.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\nrelease_time = 0\nopen_px = 0\nmin_fragment_px = 2\nbackground = \"none\"\n");
+  const auto same = run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "same").string());
+  ASSERT_EQ(same.status, 0) << same.output;
+  auto j = nlohmann::json::parse(cohesim::read_file((s.dir / "same" / "summary.json").string()));
+  EXPECT_GT(j["frames"].get<int>(), 15);
+  EXPECT_LE(j["front_depth_m"]["overall"]["mean_abs"].get<double>(), 0.05e-3);  // within 1 px
+  EXPECT_LE(j["width_m"]["overall"]["mean_relative"].get<double>(), 0.02);
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "same" / "compare.mp4"));
+  s.write("clip.calib.toml", "mm_per_px = 0.05\nsurface_row = 30\nrelease_time = 0\nopen_px = 0\nmin_fragment_px = 2\nbackground = \"none\"\n");
+  ASSERT_EQ(run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "shift").string()).status, 0);
+  j = nlohmann::json::parse(cohesim::read_file((s.dir / "shift" / "summary.json").string()));
+  EXPECT_NEAR(j["front_depth_m"]["overall"]["mean_abs"].get<double>(), 10 * 0.05e-3, 0.05e-3);
+  expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"), "give one of");
+  expect_one_line_error(run_cli("compare " + run.string() + " --footage " + (s.dir / "nope.mp4").string() + " --calib " +
+                                (s.dir / "clip.calib.toml").string()), "no such file");
+}

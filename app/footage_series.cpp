@@ -1,0 +1,103 @@
+#include "app/footage_series.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "engine/errors.hpp"
+
+namespace cohesim::app {
+namespace {
+
+// The per-pixel median of `count` frames spread over [first, last] (a background without the moving blob).
+std::vector<uint8_t> median_background(video::Footage& f, int64_t first, int64_t last, int count) {
+  std::vector<std::vector<uint8_t>> samples;
+  video::Frame fr;
+  for (int i = 0; i < count; ++i) {
+    const int64_t index = first + (last - first) * i / std::max(1, count - 1);
+    if (f.seek(index) && f.next(fr)) samples.push_back(fr.rgb);
+  }
+  if (samples.empty()) throw InputError("cannot read frames for the background");
+  std::vector<uint8_t> bg(samples[0].size()), column(samples.size());
+  for (size_t p = 0; p < bg.size(); ++p) {
+    for (size_t s = 0; s < samples.size(); ++s) column[s] = samples[s][p];
+    std::nth_element(column.begin(), column.begin() + column.size() / 2, column.end());
+    bg[p] = column[column.size() / 2];
+  }
+  return bg;
+}
+
+}  // namespace
+
+std::vector<double> BlobSeries::front_depth() const {
+  std::vector<double> d;
+  for (const auto& b : blob) d.push_back(b.found ? b.front_depth_m : std::nan(""));
+  return d;
+}
+
+double detect_release(const std::vector<double>& t, const std::vector<double>& depth, double m_per_px) {
+  const double step = 2 * m_per_px;
+  for (size_t i = 0; i + 5 < depth.size(); ++i) {
+    bool moving = std::isfinite(depth[i]);
+    for (size_t j = i + 1; j <= i + 5 && moving; ++j)
+      moving = std::isfinite(depth[j]) && depth[j] > depth[i] + step * double(j - i) / 5;
+    if (moving) return t[i > 0 ? i - 1 : 0];
+  }
+  return t.empty() ? 0.0 : t.front();
+}
+
+BlobSeries measure_footage(const std::string& path, const FootageCalibration& cal, video::FootageInfo* info_out) {
+  std::unique_ptr<video::Footage> f;
+  try {
+    f = std::make_unique<video::Footage>(path);
+  } catch (const video::FootageError& e) {
+    throw InputError(e.what());
+  }
+  const auto info = f->info();
+  if (info_out) *info_out = info;
+  const int64_t frames = std::max<int64_t>(info.frames, 1);
+  const int64_t pre = cal.release_time > 0 ? std::llround(cal.release_time * info.fps) : 0;
+  const std::vector<uint8_t> background =
+      cal.background == "none"                    ? std::vector<uint8_t>()
+      : cal.background == "pre_release" && pre >= 1 ? median_background(*f, 0, pre - 1, int(std::min<int64_t>(pre, 9)))
+                                                    : median_background(*f, 0, frames - 1, 15);
+  f->seek(0);
+  BlobSeries s;
+  s.fps = info.fps;
+  std::vector<double> clip_time;
+  video::Frame fr;
+  try {
+    while (f->next(fr)) {
+      s.blob.push_back(video::measure_blob(fr.rgb.data(), fr.width, fr.height, cal.scale,
+                                           background.empty() ? nullptr : background.data()));
+      clip_time.push_back(fr.time);
+    }
+  } catch (const video::FootageError& e) {
+    throw InputError(e.what());
+  }
+  if (s.blob.empty()) throw InputError(path + ": no frames");
+  s.release = cal.release_time >= 0 ? cal.release_time : detect_release(clip_time, s.front_depth(), cal.scale.m_per_px);
+  for (double t : clip_time) s.time.push_back(t - s.release);
+  return s;
+}
+
+std::string series_csv(const BlobSeries& s) {
+  const std::vector<double> interval = s.interval_velocity(), smooth = s.smoothed_velocity();
+  std::ostringstream csv;
+  csv << "time_s,front_depth_m,rear_depth_m,centroid_depth_m,front_z_m,front_vz_m_s,front_interval_velocity_m_s,"
+         "width_m,width_5_95_m,height_m,area_m2,fragments\n";
+  auto num = [](double v) { return std::isfinite(v) ? std::to_string(v) : std::string(); };
+  for (size_t i = 0; i < s.blob.size(); ++i) {
+    const auto& x = s.blob[i];
+    const double nan = std::nan("");
+    csv << s.time[i] << "," << num(x.found ? x.front_depth_m : nan) << "," << num(x.found ? x.rear_depth_m : nan) << ","
+        << num(x.found ? x.centroid_depth_m : nan) << "," << num(x.found ? -x.front_depth_m : nan) << ","
+        << num(-smooth[i]) << "," << num(interval[i]) << "," << num(x.found ? x.width_m : nan) << ","
+        << num(x.found ? x.width_5_95_m : nan) << "," << num(x.found ? x.height_m : nan) << ","
+        << num(x.found ? x.area_m2 : nan) << "," << x.fragments << "\n";
+  }
+  return csv.str();
+}
+
+}  // namespace cohesim::app

@@ -1,0 +1,35 @@
+// A clip measured frame by frame (video/blob_metrics.hpp) against its background, with the release time
+// found: what `cohesim measure` writes and what `cohesim compare --footage` compares with a run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/footage_calibration.hpp"
+#include "video/blob_metrics.hpp"
+#include "video/footage.hpp"
+
+namespace cohesim::app {
+
+struct BlobSeries {
+  std::vector<double> time;  // s since the release
+  std::vector<video::BlobMeasurement> blob;
+  double fps = 25.0;
+  double release = 0.0;      // s into the clip
+  // Front depth per frame (NaN where no blob), the paper's s/t over 5 frames and a smoothed velocity.
+  std::vector<double> front_depth() const;
+  std::vector<double> interval_velocity() const { return video::interval_velocity(front_depth(), fps, 5); }
+  std::vector<double> smoothed_velocity() const { return video::smoothed_velocity(front_depth(), fps, 5); }
+};
+
+// Measures every frame of the clip (InputError for a file FFmpeg cannot read).
+BlobSeries measure_footage(const std::string& path, const FootageCalibration& calibration, video::FootageInfo* info = nullptr);
+
+// The release: the frame before the front first moves down by more than 2 px and keeps moving for the
+// next 5 frames (the first frame's time when it never does).
+double detect_release(const std::vector<double>& clip_time, const std::vector<double>& depth, double m_per_px);
+
+// The metrics CSV of a series (`cohesim measure`'s format).
+std::string series_csv(const BlobSeries& s);
+
+}  // namespace cohesim::app
