@@ -8,6 +8,7 @@ add_executable(cohesim
   cmd_render.cpp
   cmd_measure.cpp
   cmd_compare.cpp
+  cmd_synth.cpp
   footage_calibration.cpp
   footage_series.cpp
   view_set.cpp

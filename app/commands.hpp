@@ -16,5 +16,6 @@ Command add_validate_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_measure_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
+Command add_synth_command(CLI::App& app);
 
 }  // namespace cohesim::app

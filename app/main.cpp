@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(cohesim::app::add_render_command(app));
   add(cohesim::app::add_measure_command(app));
   add(cohesim::app::add_compare_command(app));
+  add(cohesim::app::add_synth_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -362,6 +362,14 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
   ASSERT_EQ(run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "shift").string()).status, 0);
   j = nlohmann::json::parse(cohesim::read_file((s.dir / "shift" / "summary.json").string()));
   EXPECT_NEAR(j["front_depth_m"]["overall"]["mean_abs"].get<double>(), 10 * 0.05e-3, 0.05e-3);
+  // A synthetic experiment from the run: a lead-in, the clip, its sidecar calibration and, apart, the truth.
+  const fs::path synth = s.dir / "synth" / "exp.mp4";
+  fs::create_directories(synth.parent_path());
+  ASSERT_EQ(run_cli("synth " + run.string() + " --calib " + (s.dir / "make.calib.toml").string() + " --size 320x480 --fps 500 "
+                    "--lead-in 0.01 --out " + synth.string()).status, 0);
+  EXPECT_EQ(cohesim::video::probe_video(synth.string()).frames, 5 + 21);  // 0.01 s of lead-in, 0.04 s of run at 500 fps
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "synth" / "exp.calib.toml"));
+  EXPECT_NE(cohesim::read_file((s.dir / "synth" / "exp.truth.toml").string()).find("release_time = 0.01"), std::string::npos);
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"), "give one of");
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + (s.dir / "nope.mp4").string() + " --calib " +
                                 (s.dir / "clip.calib.toml").string()), "no such file");

@@ -1,0 +1,105 @@
+// `cohesim synth RUN_DIR --calib CLIP.calib.toml --out CLIP.mp4`: a synthetic experiment clip from a run —
+// its front view through the calibration's camera, in the backlit look, through an experiment-like optical
+// model (video/optics.hpp), H.264 — with the calibration copied beside it as its sidecar and the generating
+// parameters in CLIP.truth.toml, which no analysis reads.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/footage_calibration.hpp"
+#include "app/view_set.hpp"
+#include "engine/case.hpp"
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/vtk_writer.hpp"
+#include "render/snapshot.hpp"
+#include "video/optics.hpp"
+#include "video/video_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim::app {
+namespace {
+
+struct SynthOptions {
+  std::string run_dir, calib, out, size = "960x540";
+  double fps = 25.0, lead_in = 0.2;
+  video::OpticalModel optics;
+};
+
+int synth(const SynthOptions& o) {
+  const fs::path dir(o.run_dir);
+  if (!fs::is_regular_file(dir / "particles.pvd") || !fs::is_regular_file(dir / "case.toml"))
+    throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
+  if (fs::path(o.out).extension() != ".mp4") throw InputError("--out " + o.out + " must end in .mp4");
+  const FootageCalibration cal = resolve_calibration("", o.calib, 0, -1, -1);
+  const auto [w, h] = parse_size(o.size);
+  const Case c = load_case((dir / "case.toml").string());
+  const auto snapshots = read_pvd((dir / "particles.pvd").string());
+  if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
+  CameraPlacement cam;
+  cam.m_per_px = cal.scale.m_per_px, cam.surface_row = cal.scale.surface_row;
+  render::Style look;
+  look.tank = false, look.annotations = false;
+  ViewSet view({"front"}, w, h, cam, look);
+  video::VideoWriter writer(o.out, w, h, o.fps);
+  // A still lead-in before the release (as a camera started before the drop), then the run.
+  const int lead = int(std::lround(o.lead_in * o.fps));
+  const int count = lead + int(std::floor(snapshots.back().first * o.fps + 1e-9)) + 1;
+  std::vector<uint8_t> frame;
+  size_t shown = snapshots.size();
+  for (int f = 0; f < count; ++f) {
+    const double t = std::max(0.0, (f - lead) / o.fps);
+    size_t n = 0;
+    for (size_t s = 1; s < snapshots.size(); ++s)
+      if (std::fabs(snapshots[s].first - t) < std::fabs(snapshots[n].first - t)) n = s;
+    if (n != shown) {
+      render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()),
+                                                   {c.domain.size[0], c.domain.size[1], c.domain.size[2]}, snapshots[n].first);
+      frame = view.draw(scene);
+      shown = n;
+    }
+    std::vector<uint8_t> seen = frame;
+    video::apply_optics(seen, w, h, o.optics, f);
+    writer.write(seen.data());
+  }
+  writer.finish();
+  // The sidecar: the calibration with the release at the end of the lead-in; the truth, apart.
+  const fs::path sidecar = fs::path(o.out).replace_extension(".calib.toml");
+  std::string calib_text = read_file(o.calib);
+  write_file_atomically(sidecar.string(), calib_text);
+  std::ostringstream truth;
+  truth << "# How " << fs::path(o.out).filename().string() << " was made. No analysis reads this file.\n"
+        << "run = \"" << o.run_dir << "\"\nrelease_time = " << lead / o.fps << "  # s into the clip\n"
+        << "fps = " << o.fps << "\n[case]\nname = \"" << c.name << "\"\ncohesion_k = " << c.cohesion.k
+        << "\nyoungs_modulus = " << c.contact.youngs_modulus << "\nparticle_diameter = " << c.particles.diameter
+        << "\n[optics]\ngradient = " << o.optics.gradient << "\nvignette = " << o.optics.vignette
+        << "\nblur_px = " << o.optics.blur_px << "\nnoise = " << o.optics.noise << "\nseed = " << o.optics.seed << "\n";
+  write_file_atomically(fs::path(o.out).replace_extension(".truth.toml").string(), truth.str());
+  std::printf("%s: %d frames at %g fps (%dx%d), release at %.2f s; %s\n", o.out.c_str(), count, o.fps, w, h,
+              lead / o.fps, sidecar.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_synth_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("synth", "Make a synthetic experiment clip from a run (backlit camera, optics, H.264)");
+  auto o = std::make_shared<SynthOptions>();
+  sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
+  sub->add_option("--calib", o->calib, "The camera: a calibration TOML (scale, surface row); copied beside the clip")->required();
+  sub->add_option("--out", o->out, "The clip, .mp4")->required();
+  sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+  sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str();
+  sub->add_option("--lead-in", o->lead_in, "Seconds of still blob before the release")->capture_default_str();
+  sub->add_option("--gradient", o->optics.gradient, "Backlight gradient, left to right (relative)")->capture_default_str();
+  sub->add_option("--vignette", o->optics.vignette, "Backlight fall-off in the corners (relative)")->capture_default_str();
+  sub->add_option("--blur", o->optics.blur_px, "Lens blur, Gaussian sigma in pixels")->capture_default_str();
+  sub->add_option("--noise", o->optics.noise, "Sensor noise, sigma in grey levels")->capture_default_str();
+  sub->add_option("--seed", o->optics.seed, "Noise seed")->capture_default_str();
+  return [o] { return synth(*o); };
+}
+
+}  // namespace cohesim::app
