@@ -1,6 +1,7 @@
 #include "app/footage_calibration.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <toml++/toml.h>
 
@@ -17,15 +18,36 @@ FootageCalibration read_calibration(const std::string& path) {
   }
   FootageCalibration c;
   static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time",
-                                "open_px", "min_fragment_px"};
+                                "open_px", "min_fragment_px", "scale_points", "scale_distance_mm", "tank_width_px",
+                                "tank_width_mm"};
   for (const auto& [key, value] : t) {
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) == std::end(known))
       throw InputError(path + ": unknown key '" + std::string(key.str()) + "'");
     (void)value;
   }
-  const auto mm = t["mm_per_px"].value<double>();
+  // The scale: given, or from two image points a known distance apart, or from the tank's inner width.
+  auto mm = t["mm_per_px"].value<double>();
+  if (!mm) {
+    if (const toml::array* pts = t["scale_points"].as_array()) {
+      const auto d = t["scale_distance_mm"].value<double>();
+      double xy[4];
+      bool ok = pts->size() == 2 && d && *d > 0;
+      for (size_t i = 0; ok && i < 2; ++i) {
+        const toml::array* p = (*pts)[i].as_array();
+        ok = p && p->size() == 2 && (*p)[0].value<double>() && (*p)[1].value<double>();
+        if (ok) xy[2 * i] = *(*p)[0].value<double>(), xy[2 * i + 1] = *(*p)[1].value<double>();
+      }
+      if (!ok) throw InputError(path + ": 'scale_points' must be [[x1, y1], [x2, y2]] with 'scale_distance_mm' > 0");
+      const double px = std::hypot(xy[2] - xy[0], xy[3] - xy[1]);
+      if (px <= 0) throw InputError(path + ": the two 'scale_points' coincide");
+      mm = *d / px;
+    } else if (const auto tw = t["tank_width_px"].value<double>()) {
+      if (!(*tw > 0)) throw InputError(path + ": 'tank_width_px' must be positive");
+      mm = t["tank_width_mm"].value_or(60.0) / *tw;  // the paper's tank: 60 mm inside
+    }
+  }
   const auto row = t["surface_row"].value<double>();
-  if (!mm || !(*mm > 0)) throw InputError(path + ": 'mm_per_px' must be a positive number");
+  if (!mm || !(*mm > 0)) throw InputError(path + ": give the scale: 'mm_per_px' > 0, 'scale_points' with 'scale_distance_mm', or 'tank_width_px'");
   if (!row) throw InputError(path + ": 'surface_row' is missing");
   c.scale.m_per_px = *mm * 1e-3, c.scale.surface_row = *row;
   if (const toml::array* roi = t["roi"].as_array()) {

@@ -1,6 +1,8 @@
 // The calibration of a clip, kept beside it as `<clip>.calib.toml` (or `<clip>.mp4.calib.toml`) and found
 // automatically:
-//   mm_per_px = 0.05          # scale (orthographic camera)
+//   mm_per_px = 0.05          # scale (orthographic camera); or from two points a known distance apart,
+//                             #   scale_points = [[x1, y1], [x2, y2]], scale_distance_mm = 50.0,
+//                             # or from the tank's inner width, tank_width_px = 1200 (tank_width_mm = 60)
 //   surface_row = 112.0       # image row of the liquid surface
 //   roi = [x, y, w, h]        # region of interest, pixels (optional: the whole frame)
 //   polarity = "detect"       # or "dark_on_bright" (a backlit blob), "bright_on_dark"

@@ -308,8 +308,15 @@ TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
   fs::copy(clip, s.dir / "raw.mp4");
   expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "no calibration");
   s.write("raw.calib.toml", "mm_per_px = -1\nsurface_row = 3\n");
-  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "'mm_per_px' must be a positive number");
-  EXPECT_FALSE(fs::exists(s.dir / "raw.metrics.csv"));
+  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "give the scale");
+  EXPECT_FALSE(fs::exists(s.dir / "raw.metrics.csv"));  // nothing written
+  // The same scale from two points 30 mm apart, or from the tank's width: the same metrics.
+  s.write("raw.calib.toml", "scale_points = [[10.0, 50.0], [10.0, 350.0]]\nscale_distance_mm = 30.0\nsurface_row = 30\n");
+  ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "p.csv").string()).status, 0);
+  EXPECT_EQ(cohesim::read_file((s.dir / "p.csv").string()), cohesim::read_file(csv.string()));
+  s.write("raw.calib.toml", "tank_width_px = 600\nsurface_row = 30\n");
+  ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "t.csv").string()).status, 0);
+  EXPECT_EQ(cohesim::read_file((s.dir / "t.csv").string()), cohesim::read_file(csv.string()));
 }
 
 TEST(Cli, CompareReadsTheTableAsItWasMeasured) {
