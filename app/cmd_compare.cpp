@@ -16,6 +16,7 @@
 #include "engine/vtk_writer.hpp"
 #include "render/camera.hpp"
 #include "render/gl_context.hpp"
+#include "render/overlay.hpp"
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
 #include "video/video_file.hpp"
@@ -108,7 +109,7 @@ Metrics read_metrics(const fs::path& file) {
 // set from the clip's calibration, at the clip's size, in the backlit look (dark particles on white),
 // against the empty tank drawn the same way as its background, and measured by the same code at every
 // frame time of the clip (the nearest stored snapshot). Writes comparison.csv, summary.json (per metric,
-// overall and per 0.5-s window) and compare.mp4 (clip | simulation | liquid slice, side by side).
+// overall and per 0.5-s window) and compare.mp4 (clip | simulation | liquid slice | both front depths).
 int compare_footage(const CompareOptions& o) {
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir) || !fs::is_regular_file(dir / "particles.pvd") || !fs::is_regular_file(dir / "case.toml"))
@@ -149,7 +150,47 @@ int compare_footage(const CompareOptions& o) {
   BlobSeries sim;
   sim.fps = clip.fps;
   std::unique_ptr<video::VideoWriter> video;
-  const int vw = 3 * w - (3 * w) % 2, vh = h - h % 2;
+  const int vw = 4 * w - (4 * w) % 2, vh = h - h % 2;
+  const size_t first_clip = size_t(std::find_if(clip.time.begin(), clip.time.end(), [](double t) { return t >= -1e-9; }) - clip.time.begin());
+  // The fourth panel: both front depths against time, drawn up to the current frame.
+  render::Overlay plot;
+  const double t_end = std::min(clip.time.back(), snapshots.back().first);
+  double depth_max = 0;
+  for (const auto& b : clip.blob)
+    if (b.found) depth_max = std::max(depth_max, b.front_depth_m);
+  depth_max = std::max(depth_max, 0.01) * 1.15;
+  auto draw_plot = [&]() {
+    renderer.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, cam, look);  // a white page
+    const float x0 = 0.16f * w, x1 = 0.95f * w, y0 = 0.08f * h, y1 = 0.88f * h, text = std::max(10.0f, 0.022f * h);
+    const render::Rgb ink{0.1f, 0.1f, 0.1f}, footage_colour{0.0f, 0.0f, 0.0f}, sim_colour{0.13f, 0.4f, 0.85f};
+    auto px = [&](double t, double d) { return std::pair{float(x0 + (x1 - x0) * t / std::max(t_end, 1e-9)), float(y0 + (y1 - y0) * d / depth_max)}; };
+    plot.line(x0, y0, x0, y1, ink), plot.line(x0, y1, x1, y1, ink);
+    char label[64];
+    std::snprintf(label, sizeof label, "%.0f", depth_max * 1e3);
+    plot.text(x0 - render::Overlay::text_width(label, text) - 6, y1 - 0.5f * text, label, text, ink);
+    plot.text(x0 - render::Overlay::text_width("0", text) - 6, y0 - 0.5f * text, "0", text, ink);
+    std::snprintf(label, sizeof label, "%.1f s", t_end);
+    plot.text(x1 - render::Overlay::text_width(label, text), y1 + 0.5f * text, label, text, ink);
+    plot.text(x0, y0 - 2.2f * text, "front depth (mm) vs time", text, ink);
+    plot.text(x0 + 0.05f * w, y0 + text, "footage", text, footage_colour);
+    plot.text(x0 + 0.05f * w, y0 + 2.4f * text, "cohesim", text, sim_colour);
+    const std::vector<double> fd = clip.front_depth(), sd = sim.front_depth();
+    for (size_t k = 1; k < sim.time.size(); ++k) {
+      const size_t a = first_clip + k - 1, b = first_clip + k;
+      if (std::isfinite(fd[a]) && std::isfinite(fd[b])) {
+        const auto [xa, ya] = px(clip.time[a], fd[a]);
+        const auto [xb, yb] = px(clip.time[b], fd[b]);
+        plot.line(xa, ya, xb, yb, footage_colour, 2.0f);
+      }
+      if (std::isfinite(sd[k - 1]) && std::isfinite(sd[k])) {
+        const auto [xa, ya] = px(sim.time[k - 1], sd[k - 1]);
+        const auto [xb, yb] = px(sim.time[k], sd[k]);
+        plot.line(xa, ya, xb, yb, sim_colour, 2.0f);
+      }
+    }
+    plot.flush(w, h);
+    return ctx->read_frame();
+  };
   video::Footage reader(o.footage);
   std::vector<uint8_t> composite(size_t(vw) * size_t(vh) * 3);
   video::Frame fr;
@@ -177,9 +218,10 @@ int compare_footage(const CompareOptions& o) {
     sim.blob.push_back(video::measure_blob(sim_img.rgb.data(), w, h, cal.scale, cal.background == "none" ? nullptr : empty.rgb.data()));
     // The video frame: the clip, the simulation, the slice.
     if (!video) video = std::make_unique<video::VideoWriter>((out / "compare.mp4").string(), vw, vh, clip.fps);
-    const std::vector<uint8_t>* panels[3] = {&fr.rgb, &sim_img.rgb, slice_img.rgb.empty() ? &sim_img.rgb : &slice_img.rgb};
+    const render::Image plot_img = draw_plot();
+    const std::vector<uint8_t>* panels[4] = {&fr.rgb, &sim_img.rgb, slice_img.rgb.empty() ? &sim_img.rgb : &slice_img.rgb, &plot_img.rgb};
     for (int y = 0; y < vh; ++y)
-      for (int p = 0; p < 3; ++p) {
+      for (int p = 0; p < 4; ++p) {
         const int cols = std::min(w, vw - p * w);
         std::copy_n(&(*panels[p])[size_t(y) * size_t(w) * 3], size_t(cols) * 3, &composite[(size_t(y) * size_t(vw) + size_t(p * w)) * 3]);
       }
@@ -187,7 +229,7 @@ int compare_footage(const CompareOptions& o) {
   }
   if (sim.time.empty()) throw InputError("the clip and the run share no time after the release");
   // Both series on the clip's frame times from the release on.
-  const size_t first = size_t(std::find_if(clip.time.begin(), clip.time.end(), [](double t) { return t >= -1e-9; }) - clip.time.begin());
+  const size_t first = first_clip;
   BlobSeries measured;
   measured.fps = clip.fps;
   for (size_t i = 0; i < sim.time.size(); ++i) measured.time.push_back(clip.time[first + i]), measured.blob.push_back(clip.blob[first + i]);
