@@ -12,6 +12,7 @@
 
 #include "app/commands.hpp"
 #include "app/footage_series.hpp"
+#include "app/view_set.hpp"
 #include "engine/case.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/camera.hpp"
@@ -141,7 +142,7 @@ int compare_footage(const CompareOptions& o) {
     throw InputError(e.what());
   }
   render::Renderer renderer;
-  const render::Camera cam = render::calibrated_front_camera(box, w, h, cal.scale.m_per_px, cal.scale.surface_row);
+  const render::Camera cam = footage_camera(placement_of(cal), box, w, h);
   render::Style look;
   look.tank = false, look.annotations = false;
   renderer.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, cam, look);

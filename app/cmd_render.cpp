@@ -54,8 +54,9 @@ int render_run(const RenderOptions& o) {
   const std::vector<std::string> views = parse_views(o.views);
   CameraPlacement placement = parse_camera(o.camera_position, o.camera_target, o.fov);
   if (!o.calib.empty()) {
-    const FootageCalibration cal = resolve_calibration("", o.calib, 0, -1, -1);
-    placement.m_per_px = cal.scale.m_per_px, placement.surface_row = cal.scale.surface_row;
+    const CameraPlacement calibrated = placement_of(resolve_calibration("", o.calib, 0, -1, -1));
+    placement.m_per_px = calibrated.m_per_px, placement.surface_row = calibrated.surface_row;
+    placement.distance_m = calibrated.distance_m, placement.focal_px = calibrated.focal_px;
   }
   render::Style style;
   if (o.plain) style.tank = false, style.annotations = false;

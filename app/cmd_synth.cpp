@@ -39,8 +39,7 @@ int synth(const SynthOptions& o) {
   const Case c = load_case((dir / "case.toml").string());
   const auto snapshots = read_pvd((dir / "particles.pvd").string());
   if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
-  CameraPlacement cam;
-  cam.m_per_px = cal.scale.m_per_px, cam.surface_row = cal.scale.surface_row;
+  const CameraPlacement cam = placement_of(cal);
   render::Style look;
   look.tank = false, look.annotations = false;
   ViewSet view({"front"}, w, h, cam, look);

@@ -19,14 +19,27 @@ FootageCalibration read_calibration(const std::string& path) {
   FootageCalibration c;
   static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time",
                                 "open_px", "min_fragment_px", "scale_points", "scale_distance_mm", "tank_width_px",
-                                "tank_width_mm"};
+                                "tank_width_mm", "camera", "distance_mm", "focal_length_px"};
   for (const auto& [key, value] : t) {
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) == std::end(known))
       throw InputError(path + ": unknown key '" + std::string(key.str()) + "'");
     (void)value;
   }
-  // The scale: given, or from two image points a known distance apart, or from the tank's inner width.
+  // The camera model.
+  const std::string camera = t["camera"].value_or(std::string("orthographic"));
+  if (camera != "orthographic" && camera != "perspective")
+    throw InputError(path + ": 'camera' = \"" + camera + "\" (orthographic, perspective)");
+  c.perspective = camera == "perspective";
+  if (c.perspective) {
+    const auto d = t["distance_mm"].value<double>(), f = t["focal_length_px"].value<double>();
+    if (!d || !f || !(*d > 0) || !(*f > 0))
+      throw InputError(path + ": a perspective camera needs 'distance_mm' > 0 and 'focal_length_px' > 0");
+    c.distance_m = *d * 1e-3, c.focal_px = *f;
+  }
+  // The scale: given, or from two image points a known distance apart, or from the tank's inner width, or
+  // from the lens (on the mid-plane).
   auto mm = t["mm_per_px"].value<double>();
+  if (!mm && c.perspective) mm = c.distance_m * 1e3 / c.focal_px;
   if (!mm) {
     if (const toml::array* pts = t["scale_points"].as_array()) {
       const auto d = t["scale_distance_mm"].value<double>();

@@ -11,6 +11,8 @@
 //   background = "median"     # the clip's temporal median, "pre_release" (frames before t0), or "none"
 //                             # (the grey level alone: a clean backlight, or a blob that barely moves)
 //   release_time = -1.0       # s into the clip; < 0: detected from the onset of motion
+//   camera = "orthographic"   # or "perspective", with distance_mm (lens to the tank's mid-plane) and
+//                             # focal_length_px; mm_per_px then defaults to distance_mm / focal_length_px
 #pragma once
 
 #include <string>
@@ -21,6 +23,10 @@ namespace cohesim::app {
 
 struct FootageCalibration {
   video::ImageScale scale;
+  // The camera: orthographic (scale only), or a pinhole `distance` in front of the tank's mid-plane with a
+  // focal length in pixels (the scale on the mid-plane is then distance / focal length).
+  bool perspective = false;
+  double distance_m = 0.0, focal_px = 0.0;
   std::string background = "median";
   double release_time = -1.0;
 };

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "app/footage_calibration.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 
@@ -14,8 +15,7 @@ namespace {
 const char* kViews[] = {"front", "top", "3d", "slice", "camera"};
 
 render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h, const CameraPlacement& cam) {
-  if ((view == "front" || view == "slice") && cam.m_per_px > 0)
-    return render::calibrated_front_camera(box, w, h, cam.m_per_px, cam.surface_row);
+  if ((view == "front" || view == "slice") && cam.m_per_px > 0) return footage_camera(cam, box, w, h);
   if (view == "front" || view == "slice") return render::front_camera(box, w, h);
   if (view == "top") return render::top_camera(box, w, h);
   if (view == "camera") return render::look_at_camera(cam.position, cam.target, {0, 0, 1}, cam.fov_deg, w, h);
@@ -24,6 +24,18 @@ render::Camera camera_for(const std::string& view, const Vec3& box, int w, int h
 }
 
 }  // namespace
+
+CameraPlacement placement_of(const FootageCalibration& cal) {
+  CameraPlacement p;
+  p.m_per_px = cal.scale.m_per_px, p.surface_row = cal.scale.surface_row;
+  if (cal.perspective) p.distance_m = cal.distance_m, p.focal_px = cal.focal_px;
+  return p;
+}
+
+render::Camera footage_camera(const CameraPlacement& p, const Vec3& box, int w, int h) {
+  if (p.distance_m > 0 && p.focal_px > 0) return render::calibrated_perspective_camera(box, w, h, p.distance_m, p.focal_px, p.surface_row);
+  return render::calibrated_front_camera(box, w, h, p.m_per_px, p.surface_row);
+}
 
 std::vector<std::string> parse_views(const std::string& list) {
   std::vector<std::string> views;

@@ -25,7 +25,14 @@ struct CameraPlacement {
   // A footage calibration (m_per_px > 0): the front and slice views are then the calibrated camera's
   // (render::calibrated_front_camera) instead of the fitted projection.
   double m_per_px = 0.0, surface_row = 0.0;
+  double distance_m = 0.0, focal_px = 0.0;  // > 0: the calibrated camera has a lens (perspective)
 };
+
+struct FootageCalibration;
+// The placement of a clip's camera, from its calibration.
+CameraPlacement placement_of(const FootageCalibration& calibration);
+// The camera of a clip's calibration (orthographic or perspective) for the tank `box`, at width × height.
+render::Camera footage_camera(const CameraPlacement& placement, const Vec3& box, int width, int height);
 
 // "front,top" → the names, each checked (InputError naming an unknown one).
 std::vector<std::string> parse_views(const std::string& list);

@@ -32,6 +32,11 @@ Camera top_camera(const Vec3& box, int width, int height, double margin = 0.05);
 // The front projection as a calibrated footage camera sees it: `m_per_px` metres a pixel, the liquid surface
 // (z = box.z) on image row `surface_row`, the tank's centre line x = box.x/2 on the image's middle column.
 Camera calibrated_front_camera(const Vec3& box, int width, int height, double m_per_px, double surface_row);
+// A footage camera with a lens: a pinhole `distance` (m) in front of the tank's mid-plane (y = box.y/2),
+// looking along +y, focal length `focal_px` pixels (so distance/focal_px metres a pixel on the mid-plane),
+// the surface line of the mid-plane on image row `surface_row`, the tank's centre line on the middle column.
+Camera calibrated_perspective_camera(const Vec3& box, int width, int height, double distance, double focal_px,
+                                     double surface_row);
 // A perspective camera at `eye` looking at `target` (`up` gives the roll), vertical field of view in
 // degrees: a real camera's placement, lens and sensor resolution.
 Camera look_at_camera(const Vec3& eye, const Vec3& target, const Vec3& up, double fov_y_deg, int width, int height);

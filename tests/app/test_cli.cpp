@@ -314,6 +314,11 @@ TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
   s.write("raw.calib.toml", "scale_points = [[10.0, 50.0], [10.0, 350.0]]\nscale_distance_mm = 30.0\nsurface_row = 30\n");
   ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "p.csv").string()).status, 0);
   EXPECT_EQ(cohesim::read_file((s.dir / "p.csv").string()), cohesim::read_file(csv.string()));
+  s.write("raw.calib.toml", "camera = \"perspective\"\ndistance_mm = 3000\nfocal_length_px = 30000\nsurface_row = 30\n");
+  ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "l.csv").string()).status, 0);
+  EXPECT_EQ(cohesim::read_file((s.dir / "l.csv").string()), cohesim::read_file(csv.string()));  // 0.1 mm a pixel on the mid-plane
+  s.write("raw.calib.toml", "camera = \"perspective\"\nsurface_row = 30\n");
+  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "needs 'distance_mm' > 0 and 'focal_length_px' > 0");
   s.write("raw.calib.toml", "tank_width_px = 600\nsurface_row = 30\n");
   ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "t.csv").string()).status, 0);
   EXPECT_EQ(cohesim::read_file((s.dir / "t.csv").string()), cohesim::read_file(csv.string()));
