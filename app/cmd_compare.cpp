@@ -124,11 +124,6 @@ int compare_footage(const CompareOptions& o) {
   std::vector<std::pair<double, std::string>> slices;
   if (fs::is_regular_file(dir / "liquid_slice.pvd")) slices = read_pvd((dir / "liquid_slice.pvd").string());
   if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
-  auto nearest = [](const std::vector<std::pair<double, std::string>>& list, double t) {
-    return size_t(std::min_element(list.begin(), list.end(), [&](const auto& a, const auto& b) {
-                    return std::fabs(a.first - t) < std::fabs(b.first - t);
-                  }) - list.begin());
-  };
   const fs::path out = o.out.empty() ? dir / "comparison" : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -201,13 +196,13 @@ int compare_footage(const CompareOptions& o) {
     const double t = clip.time[i];
     if (!reader.next(fr)) break;
     if (t < -1e-9 || t > snapshots.back().first + 1e-9) continue;
-    const size_t n = nearest(snapshots, t);
+    const size_t n = nearest_entry(snapshots, t);
     if (n != shown) {
       render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
       renderer.draw(scene, cam, look);
       sim_img = ctx->read_frame();
       if (!slices.empty()) {
-        const std::string& f = slices[nearest(slices, snapshots[n].first)].second;
+        const std::string& f = slices[nearest_entry(slices, snapshots[n].first)].second;
         scene.slice = render::slice_from_vti(read_cell_image((dir / f).string()), f);
         render::Style annotated;
         renderer.draw(scene, cam, annotated);

@@ -89,11 +89,6 @@ int render_run(const RenderOptions& o) {
     slices = read_pvd((dir / "liquid_slice.pvd").string());
     if (slices.empty()) throw InputError(o.run_dir + "/liquid_slice.pvd lists no slices");
   }
-  auto nearest = [](const std::vector<std::pair<double, std::string>>& list, double t) {
-    return size_t(std::min_element(list.begin(), list.end(), [&](const auto& a, const auto& b) {
-                    return std::fabs(a.first - t) < std::fabs(b.first - t);
-                  }) - list.begin());
-  };
   const fs::path out = o.out.empty() ? dir / "frames" : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -109,7 +104,7 @@ int render_run(const RenderOptions& o) {
     scene.colour = colour;
     scene.caption = o.montage ? "" : caption;  // montage tiles are narrow: the time alone
     if (set.wants_slice()) {
-      const std::string& f = slices[nearest(slices, time)].second;
+      const std::string& f = slices[nearest_entry(slices, time)].second;
       scene.slice = render::slice_from_vti(read_cell_image((dir / f).string()), f);
     }
     return set.draw(scene, [&](const std::string& view, const render::Image& img) {
@@ -128,7 +123,7 @@ int render_run(const RenderOptions& o) {
     const size_t row = size_t(w) * 3, wide = row * at.size();
     std::vector<std::vector<uint8_t>> sheets(views.size(), std::vector<uint8_t>(wide * size_t(h)));
     for (size_t i = 0; i < at.size(); ++i) {
-      const std::vector<uint8_t>& composite = draw_snapshot(nearest(snapshots, at[i]));
+      const std::vector<uint8_t>& composite = draw_snapshot(nearest_entry(snapshots, at[i]));
       for (size_t v = 0; v < views.size(); ++v)
         for (int y = 0; y < h; ++y)
           std::copy_n(&composite[(size_t(y) * views.size() + v) * row], row, &sheets[v][size_t(y) * wide + i * row]);
@@ -152,7 +147,7 @@ int render_run(const RenderOptions& o) {
   size_t shown = snapshots.size();
   const std::vector<uint8_t>* frame = nullptr;
   for (int f = 0; f < count; ++f) {
-    const size_t n = nearest(snapshots, f / o.fps);
+    const size_t n = nearest_entry(snapshots, f / o.fps);
     if (n != shown) frame = &draw_snapshot(n), shown = n;
     writer.write(frame->data());
   }

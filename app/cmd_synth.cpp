@@ -51,9 +51,7 @@ int synth(const SynthOptions& o) {
   size_t shown = snapshots.size();
   for (int f = 0; f < count; ++f) {
     const double t = std::max(0.0, (f - lead) / o.fps);
-    size_t n = 0;
-    for (size_t s = 1; s < snapshots.size(); ++s)
-      if (std::fabs(snapshots[s].first - t) < std::fabs(snapshots[n].first - t)) n = s;
+    const size_t n = nearest_entry(snapshots, t);
     if (n != shown) {
       render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()),
                                                    {c.domain.size[0], c.domain.size[1], c.domain.size[2]}, snapshots[n].first);

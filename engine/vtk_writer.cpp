@@ -1,5 +1,6 @@
 #include "engine/vtk_writer.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -240,6 +241,13 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
     entries.emplace_back(time, file);
   }
   return entries;
+}
+
+size_t nearest_entry(const std::vector<std::pair<double, std::string>>& entries, double t) {
+  size_t best = 0;
+  for (size_t i = 1; i < entries.size(); ++i)
+    if (std::fabs(entries[i].first - t) < std::fabs(entries[best].first - t)) best = i;
+  return best;
 }
 
 VtuData read_particles_vtu(const std::string& path) { return read_appended(path, read_file(path)); }

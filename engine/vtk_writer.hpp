@@ -32,6 +32,8 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
 // Reads a .pvd collection back: (time, file relative to the .pvd), in file order. Throws InputError naming
 // the file when it is missing or not a collection.
 std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
+// The index of the entry nearest in time to t (the first of equals); the list must not be empty.
+size_t nearest_entry(const std::vector<std::pair<double, std::string>>& entries, double t);
 
 // Reads back a .vtu written by write_particles_vtu: every numeric point-data array by name (as doubles),
 // and the points. Positions and radii are exact (Float64); velocities and forces are Float32.

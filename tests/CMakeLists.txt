@@ -36,9 +36,10 @@ find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME Window.SameFrameOnScreenAndOffScreen COMMAND ${XVFB_RUN} -a $<TARGET_FILE:window_tests>)
 set_tests_properties(Window.SameFrameOnScreenAndOffScreen PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}")
 
-find_package(OpenCV REQUIRED COMPONENTS core videoio)  # a test writes MJPEG through OpenCV
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)  # a test writes MJPEG through OpenCV
 add_executable(video_tests video/test_video.cpp video/test_footage.cpp video/test_blob_metrics.cpp)
-target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_core GTest::gtest_main)
+target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_imgproc opencv_core GTest::gtest_main)
+target_include_directories(video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_program(FFPROBE ffprobe REQUIRED)
 target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
 gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)

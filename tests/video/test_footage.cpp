@@ -5,33 +5,21 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "video/footage.hpp"
+#include "video/frames.hpp"
 #include "video/video_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace cohesim::video;
+using cohesim::test::psnr;
+const auto pattern = cohesim::test::moving_square;
 
 namespace {
 
-// Frame n: a smooth background and a dark square whose position encodes n.
-std::vector<uint8_t> pattern(int w, int h, int n) {
-  std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      uint8_t* p = &rgb[(size_t(y) * size_t(w) + size_t(x)) * 3];
-      const bool square = x >= 8 * n && x < 8 * n + 16 && y >= 40 && y < 56;
-      p[0] = p[1] = p[2] = uint8_t(square ? 20 : 200 + 40 * std::sin(0.05 * x));
-    }
-  return rgb;
-}
 
-double psnr(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
-  double se = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-  return se == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 * double(a.size()) / se);
-}
 
 struct Dir {
   fs::path path = fs::temp_directory_path() / ("cohesim-footage-" + std::to_string(::getpid()));
@@ -86,7 +74,9 @@ TEST(Footage, ReadsMjpegAvi) {
     ASSERT_TRUE(w.isOpened());
     for (int i = 0; i < 8; ++i) {
       std::vector<uint8_t> rgb = pattern(320, 96, i);
-      w.write(cv::Mat(96, 320, CV_8UC3, rgb.data()));  // grey: channel order does not matter
+      cv::Mat bgr;
+      cv::cvtColor(cv::Mat(96, 320, CV_8UC3, rgb.data()), bgr, cv::COLOR_RGB2BGR);  // OpenCV writes BGR
+      w.write(bgr);
     }
   }
   Footage f(path);

@@ -6,34 +6,17 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "video/frames.hpp"
 #include "video/video_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace cohesim::video;
+using cohesim::test::psnr;
+const auto pattern = cohesim::test::moving_square;
 
 namespace {
 
-// A smooth pattern that moves from frame to frame (what rendered frames look like to an encoder).
-std::vector<uint8_t> pattern(int w, int h, int n) {
-  std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      uint8_t* p = &rgb[(size_t(y) * size_t(w) + size_t(x)) * 3];
-      const double cx = 40 + 6 * n, cy = 60 + 2 * n, r2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
-      const bool disc = r2 < 400;
-      p[0] = uint8_t(disc ? 30 : 128 + 100 * std::sin(0.02 * x));
-      p[1] = uint8_t(disc ? 40 : 128 + 100 * std::cos(0.03 * y));
-      p[2] = uint8_t(disc ? 200 : (x + y + 3 * n) % 256 / 4 + 96);
-    }
-  return rgb;
-}
 
-double psnr(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
-  double se = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-  const double mse = se / double(a.size());
-  return mse == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 / mse);
-}
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("cohesim-video-" + name + "-" + std::to_string(::getpid()));
@@ -62,7 +45,9 @@ TEST(Video, EncodeDecodeRoundTripsFramesTimesAndContent) {
   for (int i = 0; i < n; ++i) {
     // (OpenCV reports no timestamp, 0, for the last frames the decoder hands back when flushed: the
     // file's own timestamps are checked with ffprobe below.)
-    if (i < n - 2) EXPECT_NEAR(d.times[size_t(i)], i / 25.0, 1e-3) << i;
+    if (i < n - 2) {
+      EXPECT_NEAR(d.times[size_t(i)], i / 25.0, 1e-3) << i;
+    }
     EXPECT_GT(psnr(d.frames[size_t(i)], pattern(w, h, i)), 35.0) << i;
   }
   // Every frame's timestamp as the file stores it (FFmpeg's own reader): i/25 s, the last ones included.
