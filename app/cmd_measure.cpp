@@ -7,6 +7,7 @@
 //                                derivative (negative falling), as in the simulation's metrics.csv
 //   front_interval_velocity_m_s  the paper's v = s/t over 5-frame intervals (positive down)
 //   width_m, width_5_95_m, height_m, area_m2, fragments
+// and, beside it, <out>.width_profile.csv: time_s, depth_m, width_m for every image row of the blob.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,8 +36,11 @@ int measure(const MeasureOptions& o) {
   const FootageCalibration cal = resolve_calibration(o.footage, o.calib, o.mm_per_px, o.surface_row, o.release_time);
   const BlobSeries series = measure_footage(o.footage, cal);
   const std::string out = o.out.empty() ? fs::path(o.footage).replace_extension(".metrics.csv").string() : o.out;
+  const std::string profile = fs::path(out).replace_extension(".width_profile.csv").string();
   write_file_atomically(out, series_csv(series));
-  std::printf("%s: %zu frames, release at %.3f s, %s\n", o.footage.c_str(), series.blob.size(), series.release, out.c_str());
+  write_file_atomically(profile, width_profile_csv(series, cal.scale.m_per_px));
+  std::printf("%s: %zu frames, release at %.3f s, %s (width profiles: %s)\n", o.footage.c_str(), series.blob.size(),
+              series.release, out.c_str(), profile.c_str());
   return 0;
 }
 

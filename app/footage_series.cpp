@@ -100,4 +100,16 @@ std::string series_csv(const BlobSeries& s) {
   return csv.str();
 }
 
+std::string width_profile_csv(const BlobSeries& s, double m_per_px) {
+  std::ostringstream csv;
+  csv << "time_s,depth_m,width_m\n";
+  for (size_t i = 0; i < s.blob.size(); ++i) {
+    const auto& b = s.blob[i];
+    if (!b.found) continue;
+    for (size_t r = 0; r < b.width_profile_m.size(); ++r)  // rows from the rear down to the front
+      csv << s.time[i] << "," << b.rear_depth_m + (double(r) + 0.5) * m_per_px << "," << b.width_profile_m[r] << "\n";
+  }
+  return csv.str();
+}
+
 }  // namespace cohesim::app

@@ -31,5 +31,7 @@ double detect_release(const std::vector<double>& clip_time, const std::vector<do
 
 // The metrics CSV of a series (`cohesim measure`'s format).
 std::string series_csv(const BlobSeries& s);
+// The width profiles: one row per frame and image row of the blob, time_s,depth_m,width_m.
+std::string width_profile_csv(const BlobSeries& s, double m_per_px);
 
 }  // namespace cohesim::app

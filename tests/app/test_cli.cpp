@@ -295,6 +295,21 @@ TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
     rows.push_back(row);
   }
   ASSERT_EQ(int(rows.size()), n);
+  // The width profile of the first frame: widest (the diameter, 60 px) at the disc's middle row (depth 70 px).
+  std::istringstream prof(cohesim::read_file((s.dir / "m.width_profile.csv").string()));
+  std::getline(prof, line);
+  std::vector<std::pair<double, double>> first;  // (depth, width) of the first frame
+  while (std::getline(prof, line)) {
+    double t = 0, d = 0, wd = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &t, &d, &wd) == 3 && std::fabs(t - rows[0][0]) < 1e-6) first.push_back({d, wd});
+  }
+  ASSERT_NEAR(double(first.size()), 60.0, 2.0);  // one row per pixel of the disc's height
+  double widest = 0, sum = 0, count = 0;
+  for (const auto& [d, wd] : first) widest = std::max(widest, wd);
+  for (const auto& [d, wd] : first)
+    if (wd >= widest - 1.5 * px) sum += d, ++count;  // the rows of the widest chords, about the middle
+  EXPECT_NEAR(widest, 60 * px, 1.5 * px);
+  EXPECT_NEAR(sum / count, (100 - surface) * px, 1.0 * px);
   // Released between the last still frame and the first moving one: time 0 at frame 9 or 10.
   EXPECT_NEAR(rows[size_t(still)][0], 0.0, 1.01 / fps);
   EXPECT_NEAR(rows[0][1], (130 - surface) * px, 1.5 * px);  // front depth of the still disc
