@@ -9,10 +9,14 @@ add_executable(cohesim
   cmd_measure.cpp
   cmd_compare.cpp
   cmd_synth.cpp
+  cmd_gui.cpp
   footage_calibration.cpp
   footage_series.cpp
   view_set.cpp
   liggghts_export.cpp
 )
-target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui.a holds the GLFW and OpenGL3 backends
+find_package(glfw3 REQUIRED)
+target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
+target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})

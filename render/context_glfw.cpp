@@ -49,7 +49,8 @@ class GlfwWindow final : public GlContext {
     glfwMakeContextCurrent(window_);
     if (!gladLoadGL(glfwGetProcAddress)) throw RenderError("could not load the OpenGL functions through GLFW");
   }
-  GLFWwindow* handle() const { return window_; }
+  void* native_handle() const override { return window_; }
+  void present() override { glfwSwapBuffers(window_); }
 
  private:
   GLFWwindow* window_ = nullptr;

@@ -24,6 +24,10 @@ class GlContext {
   virtual int width() const = 0;
   virtual int height() const = 0;
   virtual void make_current() = 0;
+  // The window system's handle (GLFWwindow* for a window; null off screen), for a UI toolkit's backend.
+  virtual void* native_handle() const { return nullptr; }
+  // Shows the frame drawn (a window's buffer swap); nothing off screen.
+  virtual void present() {}
   // The finished frame (after drawing, before any swap), top row first. By default glReadPixels.
   virtual Image read_frame() const;
 };

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "engine/file_util.hpp"
+#include "video/footage.hpp"
 #include "video/video_file.hpp"
 #include "fixtures/small_blob.hpp"
 
@@ -400,4 +401,29 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"), "give one of");
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + (s.dir / "nope.mp4").string() + " --calib " +
                                 (s.dir / "clip.calib.toml").string()), "no such file");
+}
+
+TEST(Cli, GuiRunsInAWindowAndSavesIt) {
+  // Under a virtual display: the window with the controls panel (dark, top right) over the live front view.
+  Scratch s("gui");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path shot = s.dir / "gui.png";
+  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --frames 30 --screenshot " + shot.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  cohesim::video::Footage png(shot.string());  // FFmpeg reads PNG too
+  cohesim::video::Frame f;
+  ASSERT_TRUE(png.next(f));
+  EXPECT_EQ(f.width, 1600);
+  EXPECT_EQ(f.height, 900);
+  auto mean_grey = [&](int x0, int y0, int x1, int y1) {
+    double sum = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const uint8_t* p = &f.rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
+        sum += (p[0] + p[1] + p[2]) / 3.0;
+      }
+    return sum / double((x1 - x0) * (y1 - y0));
+  };
+  EXPECT_LT(mean_grey(1260, 120, 1560, 220), 80.0);  // the panel
+  EXPECT_GT(mean_grey(20, 200, 400, 600), 240.0);    // the white page beside the tank
 }
