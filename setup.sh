@@ -12,7 +12,7 @@ PACKAGES=(
   openmpi-bin                                    # mpirun, for LIGGGHTS on 2 ranks in the benchmark
   python3-vtk9                                   # VTK's own reader opens the .vtu snapshots in a test
   python3-glad libosmesa6-dev libglfw3-dev libstb-dev   # render: GL loader generator, off-screen GL, window, font
-  xvfb xauth                                     # a virtual display for the window tests
+  xvfb xauth libgl1-mesa-dri                     # a virtual display (and its software GL) for the window tests
   libimgui-dev                                   # the desktop app (Dear ImGui with its GLFW and OpenGL3 backends)
   libopencv-dev ffmpeg                           # video: images and H.264 video (OpenCV's FFmpeg backend); ffprobe in a test
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev   # video: footage decoding, frame-accurate seeking
