@@ -19,4 +19,5 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui.a holds the GLFW and OpenGL3 backends
 find_package(glfw3 REQUIRED)
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
+target_compile_definitions(cohesim PRIVATE COHESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")  # the GUI's presets
 target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})

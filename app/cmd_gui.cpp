@@ -1,6 +1,6 @@
 // `cohesim gui [CASE]`: the desktop app (GLFW + Dear ImGui over the shared renderer). This first version:
-// the case's blob falling live in the front view, the simulation on a worker thread, a k slider that
-// restarts the run from the same packing, play/pause and readouts; `--frames N --screenshot FILE` runs N UI
+// the case's blob falling live (front, top, 3d or slice view), the simulation on a worker thread, a k slider
+// that restarts the run from the same packing, the paper's temperature presets, play/pause and readouts; `--frames N --screenshot FILE` runs N UI
 // frames and saves the window (for tests under Xvfb).
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -73,7 +73,8 @@ class LiveRun {
 
 int gui(const GuiOptions& o) {
   Case c = o.case_file.empty() ? Case{} : load_case(o.case_file);
-  const Particles start = initial_particles(c);
+  Particles start = initial_particles(c);
+  int view = 0, temperature = 2;
   std::unique_ptr<render::GlContext> window;
   try {
     window = render::make_window_context(1600, 900, "cohesim", o.frames == 0);
@@ -94,7 +95,12 @@ int gui(const GuiOptions& o) {
     render::Scene scene = run->scene();
     scene.caption = c.name;
     const int w = window->width(), h = window->height();
-    renderer.draw(scene, render::front_camera(scene.box, w, h));
+    static const char* kViews[] = {"front", "top", "3d", "slice"};
+    if (view != 3) scene.slice.reset();  // the liquid only in the slice view
+    const render::Camera cam = view == 1   ? render::top_camera(scene.box, w, h)
+                               : view == 2 ? render::orbit_camera(scene.box, -60.0, 20.0, 0.45, w, h)
+                                           : render::front_camera(scene.box, w, h);
+    renderer.draw(scene, cam);
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -103,6 +109,20 @@ int gui(const GuiOptions& o) {
     ImGui::Begin("Controls");
     bool restart = ImGui::SliderFloat("k (J/m^3)", &k, 0.0f, 12000.0f, "%.0f");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("cohesion energy density k of SJKR2, F = k A (J/m^3)");
+    ImGui::Combo("view", &view, kViews, 4);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("front: x-z projection; top: x-y; 3d: orbit; slice: liquid speed (m/s) on the central x-z plane");
+    // Temperature presets (Table 1), on the quick grid: particle size and density, liquid density and viscosity.
+    static const char* kTemperatures[] = {"75 C", "80 C", "85 C"};
+    if (ImGui::Combo("temperature", &temperature, kTemperatures, 3)) {
+      const char* files[] = {"paper-75C-quick.toml", "paper-80C-quick.toml", "paper-85C-quick.toml"};
+      const std::string path = std::string(COHESIM_ASSETS) + "/cases/" + files[temperature];
+      Case preset = load_case(path);
+      preset.cohesion.k = k;
+      c = preset;
+      start = initial_particles(c);
+      restart = true;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the paper's Table 1: swollen particle diameter and density, dodecane density and viscosity (quick grid)");
     bool playing = run->playing;
     if (ImGui::Button(playing ? "Pause" : "Play")) run->playing = !playing;
     ImGui::SameLine();
