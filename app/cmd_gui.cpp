@@ -33,7 +33,7 @@ struct GuiOptions {
 };
 
 // The simulation on its own thread: advances in coupling intervals while playing and publishes a
-// snapshot every 0.02 s of simulated time.
+// snapshot every 0.005 s of simulated time (the quick case computes at about 1/100 of real time here).
 class LiveRun {
  public:
   LiveRun(Case c, const Particles& start) : case_(std::move(c)), sim_(case_, start), scene_(render::snapshot_of(sim_)) {
@@ -51,7 +51,7 @@ class LiveRun {
 
  private:
   void loop() {
-    const int64_t chunk = std::max<int64_t>(1, std::llround(0.02 / case_.time.dem_dt / sim_.coupling_interval())) * sim_.coupling_interval();
+    const int64_t chunk = std::max<int64_t>(1, std::llround(0.005 / case_.time.dem_dt / sim_.coupling_interval())) * sim_.coupling_interval();
     while (!stop_) {
       if (!playing || sim_.time() >= case_.run.duration) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
