@@ -192,6 +192,7 @@ int compare_footage(const CompareOptions& o) {
   video::Frame fr;
   size_t shown = snapshots.size();
   render::Image sim_img, slice_img;
+  video::BlobMeasurement sim_blob;  // of the snapshot shown
   for (size_t i = 0; i < clip.time.size(); ++i) {
     const double t = clip.time[i];
     if (!reader.next(fr)) break;
@@ -208,10 +209,11 @@ int compare_footage(const CompareOptions& o) {
         renderer.draw(scene, cam, annotated);
         slice_img = ctx->read_frame();
       }
+      sim_blob = video::measure_blob(sim_img.rgb.data(), w, h, cal.scale, cal.background == "none" ? nullptr : empty.rgb.data());
       shown = n;
     }
     sim.time.push_back(t);
-    sim.blob.push_back(video::measure_blob(sim_img.rgb.data(), w, h, cal.scale, cal.background == "none" ? nullptr : empty.rgb.data()));
+    sim.blob.push_back(sim_blob);
     // The video frame: the clip, the simulation, the slice.
     if (!video) video = std::make_unique<video::VideoWriter>((out / "compare.mp4").string(), vw, vh, clip.fps);
     const render::Image plot_img = draw_plot();
@@ -225,10 +227,9 @@ int compare_footage(const CompareOptions& o) {
   }
   if (sim.time.empty()) throw InputError("the clip and the run share no time after the release");
   // Both series on the clip's frame times from the release on.
-  const size_t first = first_clip;
   BlobSeries measured;
   measured.fps = clip.fps;
-  for (size_t i = 0; i < sim.time.size(); ++i) measured.time.push_back(clip.time[first + i]), measured.blob.push_back(clip.blob[first + i]);
+  for (size_t i = 0; i < sim.time.size(); ++i) measured.time.push_back(clip.time[first_clip + i]), measured.blob.push_back(clip.blob[first_clip + i]);
   const std::vector<double> fd = measured.front_depth(), sd = sim.front_depth();
   const std::vector<double> fv = measured.interval_velocity(), sv = sim.interval_velocity();
   std::vector<double> fwid, swid;

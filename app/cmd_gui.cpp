@@ -17,6 +17,7 @@
 #include "app/commands.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
+#include "engine/metrics.hpp"
 #include "engine/simulation.hpp"
 #include "render/camera.hpp"
 #include "render/gl_context.hpp"
@@ -47,6 +48,10 @@ class LiveRun {
     std::lock_guard<std::mutex> lock(mutex_);
     return scene_;
   }
+  MetricsRow metrics() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return metrics_;
+  }
   std::atomic<bool> playing{true};
 
  private:
@@ -59,14 +64,16 @@ class LiveRun {
       }
       sim_.advance(chunk);
       render::Scene s = render::snapshot_of(sim_);
+      const MetricsRow m = measure_metrics(sim_.dem(), sim_.time(), nullptr, sim_.coupling());
       std::lock_guard<std::mutex> lock(mutex_);
-      scene_ = std::move(s);
+      scene_ = std::move(s), metrics_ = m;
     }
   }
   Case case_;
   Simulation sim_;
   std::mutex mutex_;
   render::Scene scene_;
+  MetricsRow metrics_;
   std::atomic<bool> stop_{false};
   std::thread worker_;
 };
@@ -127,13 +134,9 @@ int gui(const GuiOptions& o) {
     if (ImGui::Button(playing ? "Pause" : "Play")) run->playing = !playing;
     ImGui::SameLine();
     if (ImGui::Button("Reset")) restart = true;
+    const MetricsRow m = run->metrics();  // the run's own metrics (metrics.csv's definitions)
     ImGui::Text("t = %.3f s", scene.time);
-    double vz = 0, mass = 0;
-    for (size_t i = 0; i < scene.particles.size(); ++i) {
-      const double m = scene.particles.radius[i] * scene.particles.radius[i] * scene.particles.radius[i];
-      vz += m * (i < scene.particles.velocity.size() ? scene.particles.velocity[i].z : 0.0), mass += m;
-    }
-    ImGui::Text("u_p = %.4f m/s", mass > 0 ? -vz / mass : 0.0);
+    ImGui::Text("u_p = %.4f m/s", -m.centroid_vz);
     ImGui::Text("%zu particles", scene.particles.size());
     ImGui::End();
     ImGui::Render();

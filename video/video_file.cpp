@@ -52,25 +52,4 @@ void VideoWriter::finish() {
   }
 }
 
-VideoInfo probe_video(const std::string& path) {
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  if (!cap.isOpened()) throw std::runtime_error("cannot open the video " + path);
-  return {int(cap.get(cv::CAP_PROP_FRAME_COUNT)), int(cap.get(cv::CAP_PROP_FRAME_WIDTH)),
-          int(cap.get(cv::CAP_PROP_FRAME_HEIGHT)), cap.get(cv::CAP_PROP_FPS)};
-}
-
-DecodedVideo decode_video(const std::string& path) {
-  DecodedVideo d;
-  d.info = probe_video(path);
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  cv::Mat bgr, rgb;
-  while (cap.read(bgr)) {
-    const double t = cap.get(cv::CAP_PROP_POS_MSEC) / 1000.0;  // of the frame just read
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    d.frames.emplace_back(rgb.data, rgb.data + rgb.total() * 3);
-    d.times.push_back(t);
-  }
-  return d;
-}
-
 }  // namespace cohesim::video

@@ -1,11 +1,10 @@
 // Video files: H.264 in .mp4 (OpenCV's FFmpeg backend, fourcc avc1: libx264, yuv420p), written to a
-// temporary name and moved into place only when complete, and read back frame by frame.
+// temporary name and moved into place only when complete. Reading is footage.hpp's.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
 
 namespace cohesim::video {
 
@@ -27,19 +26,5 @@ class VideoWriter {
   std::string path_, partial_;
   int width_, height_, frames_ = 0;
 };
-
-struct VideoInfo {
-  int frames = 0, width = 0, height = 0;
-  double fps = 0.0;
-};
-VideoInfo probe_video(const std::string& path);
-
-// Every frame of a video as RGB, rows top to bottom, and each frame's timestamp in seconds.
-struct DecodedVideo {
-  VideoInfo info;
-  std::vector<std::vector<uint8_t>> frames;
-  std::vector<double> times;
-};
-DecodedVideo decode_video(const std::string& path);
 
 }  // namespace cohesim::video

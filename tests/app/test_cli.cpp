@@ -219,7 +219,7 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   const fs::path mp4 = s.dir / "v.mp4";
   ASSERT_EQ(run_cli("render " + run.string() + " --views front,top --size 64x48 --fps 500 --video " + mp4.string() +
                     " --out " + frames.string()).status, 0);
-  const cohesim::video::VideoInfo info = cohesim::video::probe_video(mp4.string());
+  const cohesim::video::FootageInfo info = cohesim::video::Footage(mp4.string()).info();
   EXPECT_EQ(info.frames, 3);
   EXPECT_EQ(info.width, 128);
   EXPECT_EQ(info.height, 48);
@@ -231,7 +231,7 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   const fs::path live = s.dir / "live";
   ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.004 --quiet --render --render-views front,slice --render-size 64x48 "
                     "--render-fps 500 --out " + live.string()).status, 0);
-  const cohesim::video::VideoInfo li = cohesim::video::probe_video((live / "render.mp4").string());
+  const cohesim::video::FootageInfo li = cohesim::video::Footage((live / "render.mp4").string()).info();
   EXPECT_EQ(li.frames, 3);
   EXPECT_EQ(li.width, 128);
   expect_one_line_error(run_cli("run " + c + " --render --render-views side --out " + (s.dir / "live2").string()),
@@ -395,7 +395,7 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
   fs::create_directories(synth.parent_path());
   ASSERT_EQ(run_cli("synth " + run.string() + " --calib " + (s.dir / "make.calib.toml").string() + " --size 320x480 --fps 500 "
                     "--lead-in 0.01 --out " + synth.string()).status, 0);
-  EXPECT_EQ(cohesim::video::probe_video(synth.string()).frames, 5 + 21);  // 0.01 s of lead-in, 0.04 s of run at 500 fps
+  EXPECT_EQ(cohesim::video::Footage(synth.string()).info().frames, 5 + 21);  // 0.01 s of lead-in, 0.04 s of run at 500 fps
   EXPECT_TRUE(fs::is_regular_file(s.dir / "synth" / "exp.calib.toml"));
   EXPECT_NE(cohesim::read_file((s.dir / "synth" / "exp.truth.toml").string()).find("release_time = 0.01"), std::string::npos);
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"), "give one of");

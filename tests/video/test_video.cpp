@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "video/footage.hpp"
 #include "video/frames.hpp"
 #include "video/video_file.hpp"
 
@@ -36,19 +37,17 @@ TEST(Video, EncodeDecodeRoundTripsFramesTimesAndContent) {
     EXPECT_FALSE(fs::exists(path));  // in place only when complete
     v.finish();
   }
-  const DecodedVideo d = decode_video(path);
-  EXPECT_EQ(d.info.frames, n);
-  EXPECT_EQ(d.info.width, w);
-  EXPECT_EQ(d.info.height, h);
-  EXPECT_NEAR(d.info.fps, 25.0, 1e-6);
-  ASSERT_EQ(int(d.frames.size()), n);
+  Footage clip(path);  // the project's decoder (FFmpeg's libraries)
+  EXPECT_EQ(clip.info().frames, n);
+  EXPECT_EQ(clip.info().width, w);
+  EXPECT_EQ(clip.info().height, h);
+  EXPECT_NEAR(clip.info().fps, 25.0, 1e-6);
+  std::vector<Frame> frames;
+  for (Frame f; clip.next(f);) frames.push_back(f);
+  ASSERT_EQ(int(frames.size()), n);
   for (int i = 0; i < n; ++i) {
-    // (OpenCV reports no timestamp, 0, for the last frames the decoder hands back when flushed: the
-    // file's own timestamps are checked with ffprobe below.)
-    if (i < n - 2) {
-      EXPECT_NEAR(d.times[size_t(i)], i / 25.0, 1e-3) << i;
-    }
-    EXPECT_GT(psnr(d.frames[size_t(i)], pattern(w, h, i)), 35.0) << i;
+    EXPECT_NEAR(frames[size_t(i)].time, i / 25.0, 1e-3) << i;
+    EXPECT_GT(psnr(frames[size_t(i)].rgb, pattern(w, h, i)), 35.0) << i;
   }
   // Every frame's timestamp as the file stores it (FFmpeg's own reader): i/25 s, the last ones included.
   const std::string cmd = std::string(FFPROBE) + " -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 " + path;
@@ -62,7 +61,7 @@ TEST(Video, EncodeDecodeRoundTripsFramesTimesAndContent) {
   ASSERT_EQ(int(pts.size()), n);
   for (int i = 0; i < n; ++i) EXPECT_NEAR(pts[size_t(i)], i / 25.0, 1e-6) << i;
   // A frame compared with its neighbour is clearly worse: the check sees content, not just noise.
-  EXPECT_LT(psnr(d.frames[10], pattern(w, h, 14)), 30.0);
+  EXPECT_LT(psnr(frames[10].rgb, pattern(w, h, 14)), 30.0);
   fs::remove_all(dir);
 }
 
