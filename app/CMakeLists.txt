@@ -10,6 +10,13 @@ add_executable(cohesim
   cmd_compare.cpp
   cmd_synth.cpp
   cmd_gui.cpp
+  gui/desktop.cpp
+  gui/footage_view.cpp
+  gui/lessons.cpp
+  gui/live_run.cpp
+  gui/plot.cpp
+  gui/script.cpp
+  velocity_table.cpp
   footage_calibration.cpp
   footage_series.cpp
   view_set.cpp

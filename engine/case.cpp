@@ -294,22 +294,6 @@ std::string value_text(Case& c, const CaseKey& k) {
       k.access);
 }
 
-void apply_overrides(Case& c, const std::vector<CaseOverride>& overrides) {
-  for (const auto& o : overrides) {
-    const CaseKey* k = find_key(o.key);
-    if (!k) throw InputError("--set " + o.key + ": " + unknown_key_message(o.key));
-    // The value is read as TOML; anything that is not a TOML value (a bare word) is taken as a string.
-    toml::table holder;
-    try {
-      holder = toml::parse("v = " + o.value);
-    } catch (const toml::parse_error&) {
-      holder = toml::table{{"v", o.value}};
-    }
-    assign(c, *k, *holder.get("v"), "--set " + o.key + ": ");
-    c.explicit_keys.insert(o.key);
-  }
-}
-
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 }  // namespace
@@ -331,6 +315,22 @@ CaseOverride parse_override(const std::string& text) {
   trim(key), trim(value);
   if (value.empty()) throw InputError("--set " + key + ": empty value");
   return {key, value};
+}
+
+void apply_overrides(Case& c, const std::vector<CaseOverride>& overrides) {
+  for (const auto& o : overrides) {
+    const CaseKey* k = find_key(o.key);
+    if (!k) throw InputError("--set " + o.key + ": " + unknown_key_message(o.key));
+    // The value is read as TOML; anything that is not a TOML value (a bare word) is taken as a string.
+    toml::table holder;
+    try {
+      holder = toml::parse("v = " + o.value);
+    } catch (const toml::parse_error&) {
+      holder = toml::table{{"v", o.value}};
+    }
+    assign(c, *k, *holder.get("v"), "--set " + o.key + ": ");
+    c.explicit_keys.insert(o.key);
+  }
 }
 
 Case case_from_toml_text(const std::string& text, const std::string& source_name,

@@ -117,6 +117,8 @@ struct CaseOverride {
   std::string value;
 };
 CaseOverride parse_override(const std::string& text);  // "a.b=v" → {a.b, v}; throws InputError
+// Applies overrides to a case in order (InputError naming an unknown key or a bad value); validate_case after.
+void apply_overrides(Case& c, const std::vector<CaseOverride>& overrides);
 
 // Read a case file (may be empty for "all defaults"), apply overrides, validate. Throws InputError with a
 // one-line message naming the file position or the key.

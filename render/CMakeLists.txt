@@ -23,6 +23,7 @@ add_library(cohesim_render STATIC
   gl_context.cpp
   gl_program.cpp
   overlay.cpp
+  render_target.cpp
   renderer.cpp
   snapshot.cpp
 )

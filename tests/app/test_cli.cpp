@@ -403,27 +403,105 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
                                 (s.dir / "clip.calib.toml").string()), "no such file");
 }
 
+namespace {
+
+cohesim::video::Frame read_png(const fs::path& png) {
+  cohesim::video::Footage reader(png.string());  // FFmpeg reads PNG too
+  cohesim::video::Frame f;
+  EXPECT_TRUE(reader.next(f)) << png;
+  return f;
+}
+
+double mean_grey(const cohesim::video::Frame& f, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const uint8_t* p = &f.rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
+      sum += (p[0] + p[1] + p[2]) / 3.0;
+    }
+  return sum / double((x1 - x0) * (y1 - y0));
+}
+
+// The fraction of pixels of [x0, x1) x [y0, y1) that differ between two frames.
+double changed_fraction(const cohesim::video::Frame& a, const cohesim::video::Frame& b, int x0, int y0, int x1, int y1) {
+  size_t changed = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const size_t i = (size_t(y) * size_t(a.width) + size_t(x)) * 3;
+      if (std::abs(a.rgb[i] - b.rgb[i]) + std::abs(a.rgb[i + 1] - b.rgb[i + 1]) + std::abs(a.rgb[i + 2] - b.rgb[i + 2]) > 12) ++changed;
+    }
+  return double(changed) / double((x1 - x0) * (y1 - y0));
+}
+
+}  // namespace
+
 TEST(Cli, GuiRunsInAWindowAndSavesIt) {
-  // Under a virtual display: the window with the controls panel (dark, top right) over the live front view.
+  // Under a virtual display: the controls (dark, left) beside the live front view (a white page).
   Scratch s("gui");
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path shot = s.dir / "gui.png";
   const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --frames 30 --screenshot " + shot.string() + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  cohesim::video::Footage png(shot.string());  // FFmpeg reads PNG too
-  cohesim::video::Frame f;
-  ASSERT_TRUE(png.next(f));
+  const cohesim::video::Frame f = read_png(shot);
   EXPECT_EQ(f.width, 1600);
   EXPECT_EQ(f.height, 900);
-  auto mean_grey = [&](int x0, int y0, int x1, int y1) {
-    double sum = 0;
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        const uint8_t* p = &f.rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
-        sum += (p[0] + p[1] + p[2]) / 3.0;
-      }
-    return sum / double((x1 - x0) * (y1 - y0));
-  };
-  EXPECT_LT(mean_grey(1260, 120, 1560, 220), 80.0);  // the panel
-  EXPECT_GT(mean_grey(20, 200, 400, 600), 240.0);    // the white page beside the tank
+  EXPECT_LT(mean_grey(f, 250, 860, 370, 895), 80.0);  // the controls panel
+  EXPECT_GT(mean_grey(f, 400, 150, 640, 500), 240.0);  // the white page beside the tank
+}
+
+TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
+  // The script: open a case and the sample footage, screenshot, change k, step, screenshot again.
+  Scratch s("gui-script");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path a = s.dir / "a.png", b = s.dir / "b.png";
+  const std::string footage = std::string(COHESIM_SOURCE_DIR) + "/assets/footage/synthetic-blob.mp4";
+  const std::string script = s.write("session.txt", "# open, look, change k, step, look again\n"
+                                                    "open " + c + "\nfootage " + footage + "\nview front\nstep 2\n"
+                                                    "screenshot " + a.string() + "\nk 9000\nstep 2\nrecord " + (s.dir / "session.mp4").string() +
+                                                    "\nstep 40\nstop\nscreenshot " + b.string() + "\n");
+  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
+  const auto ja = nlohmann::json::parse(cohesim::read_file(a.string() + ".panels.json"));
+  const auto jb = nlohmann::json::parse(cohesim::read_file(b.string() + ".panels.json"));
+  // Every panel is there, and in the same place in both shots.
+  for (const char* panel : {"Controls", "Views", "Footage", "Plots"}) {
+    ASSERT_TRUE(ja["panels"].contains(panel)) << panel;
+    EXPECT_EQ(ja["panels"][panel], jb["panels"][panel]) << panel;
+  }
+  // The run restarted at the new k and has gone on further; the clip follows it.
+  EXPECT_DOUBLE_EQ(ja["runs"][0]["k"].get<double>(), 4000.0);
+  EXPECT_DOUBLE_EQ(jb["runs"][0]["k"].get<double>(), 9000.0);
+  EXPECT_NEAR(ja["runs"][0]["time_s"].get<double>(), 0.010, 1e-9);  // 2 steps of 5 ms
+  EXPECT_NEAR(jb["runs"][0]["time_s"].get<double>(), 0.210, 1e-9);
+  EXPECT_GT(jb["footage_frame"].get<int>(), ja["footage_frame"].get<int>());
+  // The recording: the window, one frame per 0.04 s simulated from 0.01 s to 0.21 s.
+  cohesim::video::Footage video((s.dir / "session.mp4").string());
+  EXPECT_EQ(video.info().width, 1600);
+  EXPECT_EQ(video.info().height, 900);
+  int frames = 0;
+  for (cohesim::video::Frame f; video.next(f);) ++frames;
+  EXPECT_EQ(frames, 6);
+  const cohesim::video::Frame fa = read_png(a), fb = read_png(b);
+  auto rect = [](const nlohmann::json& r) { return std::array<int, 4>{int(r[0]), int(r[1]), int(r[0]) + int(r[2]), int(r[1]) + int(r[3])}; };
+  const auto views = rect(ja["panels"]["Views"]), controls = rect(ja["panels"]["Controls"]), clip = rect(ja["panels"]["Footage"]),
+             plots = rect(ja["panels"]["Plots"]);
+  // The controls are dark ImGui panels that stayed put: only their readouts and the k fields changed.
+  EXPECT_LT(mean_grey(fa, controls[0], controls[1], controls[2], controls[3]), 90.0);
+  EXPECT_LT(changed_fraction(fa, fb, controls[0], controls[1], controls[2], controls[3]), 0.05);
+  EXPECT_EQ(changed_fraction(fa, fb, controls[0], controls[1], controls[2], controls[1] + 20), 0.0);  // the title bar
+  // The views drew the blob further down: their pixels changed below the captions (a 4-mm blob that
+  // moved by about its size covers some 500 pixels).
+  EXPECT_GT(changed_fraction(fa, fb, views[0], views[1] + 100, views[2], views[3]) * (views[2] - views[0]) * (views[3] - views[1] - 100), 200.0);
+  // The footage panel shows the clip (its bright backlight) and moved on with the run; the plots drew more.
+  EXPECT_GT(mean_grey(fa, (clip[0] + clip[2]) / 2 - 40, clip[1] + 150, (clip[0] + clip[2]) / 2 + 40, clip[3] - 20), 150.0);
+  EXPECT_GT(changed_fraction(fa, fb, clip[0], clip[1], clip[2], clip[3]), 0.001);
+  EXPECT_GT(changed_fraction(fa, fb, plots[0], plots[1], plots[2], plots[3]), 0.0005);
+}
+
+TEST(Cli, GuiRefusesABadScriptBeforeOpeningAWindow) {
+  Scratch s("gui-bad-script");
+  const std::string script = s.write("bad.txt", "step 2\nzoom 3\n");
+  expect_one_line_error(run_cli("gui --script " + script), "bad.txt:2: unknown action 'zoom'");
+  const std::string arity = s.write("arity.txt", "k\n");
+  expect_one_line_error(run_cli("gui --script " + arity), "arity.txt:1: 'k' takes 1 argument(s), got 0");
 }

@@ -1,0 +1,61 @@
+#include "app/gui/lessons.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace cohesim::app::gui {
+namespace {
+
+// The liquid replaced by a linear drag c v that gives a lone particle its terminal velocity in still liquid,
+// u_t = 0.0194 m/s (Di Felice at Re ~ 12; `cohesim validate` checks the coupled solver against it), so
+// c = (rho_p - rho_f) V g / u_t, and gravity reduced by buoyancy, g (1 - rho_f/rho_p): every particle then
+// falls as if it were alone (Table 1, 85 C).
+std::vector<CaseOverride> lone_particle_drag() {
+  const double d = 530e-6, rho_f = 700.0, rho_p = 853.0, g = 9.81, u_t = 0.0194;
+  char drag[64], gravity[64];
+  std::snprintf(drag, sizeof drag, "%.6g", (rho_p - rho_f) * M_PI / 6.0 * d * d * d * g / u_t);
+  std::snprintf(gravity, sizeof gravity, "[0.0, 0.0, %.6g]", -9.81 * (1.0 - rho_f / rho_p));
+  return {{"fluid.enabled", "false"}, {"dem.linear_drag", drag}, {"gravity", gravity}};
+}
+
+}  // namespace
+
+const std::vector<Lesson>& lessons() {
+  static const std::vector<Lesson> all = {
+      {"what-k-does", "What does k do?",
+       "k, the cohesion energy density (J/m^3), sets how hard touching particles pull on each other: "
+       "SJKR2 gives F = k A with A = 4 pi R* delta, the area of the overlap. At k = 0 nothing holds the blob "
+       "together: it spreads and sheds particles. At the paper's k = 4000 to 5000 the particles stay in "
+       "touching clusters (colours), and at a large k the blob falls as one body. A compact body has less "
+       "surface per weight, so it falls faster: this is how the paper matched k to the filmed velocity.",
+       "front", "cluster", 120.0,
+       {{"k = 0", {{"cohesion.k", "0.0"}}}, {"k = 4000", {{"cohesion.k", "4000.0"}}}, {"k = 12000", {{"cohesion.k", "12000.0"}}}}},
+      {"ring", "Why does the blob turn into a ring?",
+       "A falling cloud of particles drags the liquid inside it along, and the liquid circulates: down "
+       "through the middle, out at the bottom, up around the sides and back in at the top (the slice shows "
+       "this circulation). The circulation carries particles from the axis outwards, so the blob flattens "
+       "into a cap, then a ring (a torus) which leaks particles into a tail and can break into pieces - what "
+       "suspension drops do in viscous liquids. Cohesion resists it: the higher k, the longer the blob stays "
+       "whole.",
+       "slice", "speed", 120.0, {{"k = 4000", {{"cohesion.k", "4000.0"}}}}},
+      {"drag", "Where does the drag come from?",
+       "The liquid pulls on each particle in proportion to the velocity of the particle relative to the "
+       "liquid around it (Di Felice drag, corrected for the crowding of the particles). Alone, a particle "
+       "settles at about 0.02 m/s. In the blob, the liquid moves down with the particles, the relative "
+       "velocity is small, and the blob falls several times faster. On the right the liquid is replaced by "
+       "each particle's own drag in still liquid: the blob falls slowly and evenly. The mean liquid force "
+       "on a particle equals its weight once the blob settles steadily (Table 4); with the lone-particle drag "
+       "it equals only the weight less the buoyancy, which gravity here already leaves out.",
+       "slice", "speed", 120.0,
+       {{"liquid simulated", {{"cohesion.k", "4000.0"}}}, {"drag of a lone particle", lone_particle_drag()}}},
+  };
+  return all;
+}
+
+const Lesson* find_lesson(const std::string& name) {
+  for (const auto& l : lessons())
+    if (l.name == name) return &l;
+  return nullptr;
+}
+
+}  // namespace cohesim::app::gui
