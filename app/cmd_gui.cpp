@@ -5,10 +5,13 @@
 #include <GLFW/glfw3.h>
 
 #include "app/commands.hpp"
+#include "app/footage_calibration.hpp"
 #include "app/gui/desktop.hpp"
 #include "app/gui/script.hpp"
+#include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "render/gl_context.hpp"
+#include "video/footage.hpp"
 
 namespace cohesim::app {
 namespace {
@@ -22,7 +25,17 @@ int gui_main(const GuiOptions& o) {
   if (!o.screenshot.empty() && o.frames <= 0) throw InputError("--screenshot needs --frames N");
   if (o.frames > 0 && !o.script.empty()) throw InputError("give --frames or --script, not both");
   std::vector<gui::ScriptAction> script;
-  if (!o.script.empty()) script = gui::read_script(o.script);  // checked before a window opens
+  // The inputs are checked before a window opens.
+  if (!o.script.empty()) script = gui::read_script(o.script);
+  if (!o.case_file.empty()) load_case(o.case_file);
+  if (!o.footage.empty()) {
+    try {
+      video::Footage clip(o.footage);
+    } catch (const video::FootageError& e) {
+      throw InputError(e.what());
+    }
+    if (sidecar_of(o.footage).empty()) throw InputError("no calibration beside " + o.footage + " (" + o.footage + ".calib.toml; see `cohesim measure --help`)");
+  }
   const bool headless = o.frames > 0 || !o.script.empty();
   std::unique_ptr<render::GlContext> window;
   try {

@@ -132,28 +132,56 @@ const Particles& Desktop::packing_for(const Case& c) {
 }
 
 void Desktop::restart(Slot& s) {
+  const Case c = case_of(s);  // throws before the running run is touched
+  const Particles& start = packing_for(c);
   s.run.reset();
-  const Case c = case_of(s);
-  s.run = std::make_unique<LiveRun>(c, packing_for(c), playing_);
+  s.run = std::make_unique<LiveRun>(c, start, playing_);
   s.run->set_speed_limit(kSpeedLimits[speed_]);
   s.drawn = ~uint64_t(0);
 }
 
 void Desktop::restart_all() {
-  for (auto& s : slots_) s.run.reset();  // free the cores before the new runs start
+  for (const auto& s : slots_) packing_for(case_of(s));  // throws before any run is touched
+  for (auto& s : slots_) s.run.reset();                   // free the cores before the new runs start
   for (auto& s : slots_) restart(s);
   clip_key_.clear();
 }
 
+void Desktop::replace_runs(std::vector<Slot> next) {
+  std::swap(slots_, next);
+  try {
+    for (const auto& s : slots_) packing_for(case_of(s));
+  } catch (...) {
+    std::swap(slots_, next);  // the old runs, untouched
+    throw;
+  }
+  next.clear();  // the old runs stop before the new ones start
+  restart_all();
+}
+
+void Desktop::rebase(const Case& c) {
+  const Case previous = base_;
+  base_ = c;
+  try {
+    restart_all();
+  } catch (...) {
+    base_ = previous;
+    throw;
+  }
+}
+
 void Desktop::open_case(const std::string& path) {
-  Case c = load_case(path);
+  const Case c = load_case(path);
+  Slot first;
+  first.k = c.cohesion.k;
+  first.run = std::make_unique<LiveRun>(c, packing_for(c), playing_);
+  first.run->set_speed_limit(kSpeedLimits[speed_]);
+  slots_.clear();
+  slots_.push_back(std::move(first));
   base_ = c;
   case_path_ = save_path_ = path;
   lesson_ = nullptr;
-  slots_.clear();
-  slots_.emplace_back();
-  slots_[0].k = c.cohesion.k;
-  restart_all();
+  clip_key_.clear();
 }
 
 void Desktop::save_case(const std::string& path) const {
@@ -171,10 +199,10 @@ void Desktop::load_footage(const std::string& path) {
 
 void Desktop::set_runs(const std::vector<double>& k) {
   if (k.empty() || k.size() > size_t(kMaxRuns)) throw InputError("one to three runs side by side");
+  std::vector<Slot> next(k.size());
+  for (size_t i = 0; i < k.size(); ++i) next[i].k = k[i];
+  replace_runs(std::move(next));
   lesson_ = nullptr;
-  slots_.clear();
-  for (double v : k) slots_.emplace_back().k = v;
-  restart_all();
 }
 
 void Desktop::set_k(size_t run, double k) {
@@ -188,25 +216,24 @@ void Desktop::set_key(const std::string& key, const std::string& value) {
   Case c = base_;
   apply_overrides(c, {{key, value}});
   validate_case(c);
-  base_ = c;
   if (key == "cohesion.k")
     for (auto& s : slots_) s.k = c.cohesion.k;
-  restart_all();
+  rebase(c);
 }
 
 void Desktop::set_preset(int temperature_c, bool paper_resolution) {
   if (temperature_c != 75 && temperature_c != 80 && temperature_c != 85) throw InputError("temperature presets: 75, 80, 85 (C, Table 1)");
   Case c = load_case(preset_path(temperature_c, paper_resolution));
   c.run.seed = base_.run.seed;
-  base_ = c;
+  rebase(c);
   temperature_ = temperature_c, paper_resolution_ = paper_resolution;
-  restart_all();
 }
 
 void Desktop::set_seed(int64_t seed) {
   if (seed < 0) throw InputError("the seed must be >= 0");
-  base_.run.seed = seed;
-  restart_all();
+  Case c = base_;
+  c.run.seed = seed;
+  rebase(c);
 }
 
 void Desktop::set_view(const std::string& name) {
@@ -220,9 +247,9 @@ void Desktop::set_colour(const std::string& name) {
 }
 
 void Desktop::start_lesson(const Lesson& lesson) {
-  slots_.clear();
+  std::vector<Slot> next;
   for (const auto& r : lesson.runs) {
-    Slot& s = slots_.emplace_back();
+    Slot& s = next.emplace_back();
     s.k = base_.cohesion.k;
     for (const auto& o : r.overrides)
       if (o.key == "cohesion.k")
@@ -231,11 +258,11 @@ void Desktop::start_lesson(const Lesson& lesson) {
         s.overrides.push_back(o);
     if (r.label.rfind("k =", 0) != 0) s.note = r.label;
   }
+  replace_runs(std::move(next));
   set_view(lesson.view);
   set_colour(lesson.colour);
   field_mm_ = lesson.field_mm;
   lesson_ = &lesson;
-  restart_all();
 }
 
 void Desktop::play(bool on) {
@@ -330,6 +357,32 @@ void Desktop::draw_view(Slot& s, int width, int height) {
   s.drawn = s.run->version();
 }
 
+// The run's numbers above its view: its own metrics (metrics.csv's definitions).
+void Desktop::readouts(const Slot& s) const {
+  const auto h = s.run->history();
+  const std::string e = s.run->error();
+  if (!e.empty()) {
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "stopped: %s", e.c_str());
+    tooltip(e.c_str());
+  }
+  if (h.empty()) {
+    for (int i = e.empty() ? 0 : 1; i < 4; ++i) ImGui::TextUnformatted(" ");
+    return;
+  }
+  const MetricsRow& m = h.back();
+  const double weight = base_.particles.density * M_PI / 6.0 * std::pow(base_.particles.diameter, 3) * 9.81;
+  ImGui::Text("t = %.3f s   u_p = %.4f m/s", m.time_s, -m.centroid_vz);
+  tooltip("t: simulated time since the release (s); u_p: the mass-weighted mean downward particle velocity (m/s), the paper's u_p");
+  ImGui::Text("front %.1f mm deep, %.2f contacts", (base_.domain.size[2] - m.front_z) * 1e3, m.coordination);
+  tooltip("front: depth below the surface of the blob's lowest 1% of particle bottoms (mm); particle-particle contacts per particle");
+  ImGui::Text("liquid %.3f uN, weight %.3f uN", m.mean_hydro_force * 1e6, weight * 1e6);
+  tooltip("mean upward liquid force per particle (drag + pressure gradient + viscous + buoyancy, uN); it equals the weight m g at steady settling (Table 4)");
+  if (e.empty()) {
+    ImGui::Text("cohesion %.2f uN per contact", m.mean_cohesive_force * 1e6);
+    tooltip("mean cohesive force k A per particle-particle contact (uN); Table 4 has 2.81 uN at k = 4000 J/m^3");
+  }
+}
+
 void Desktop::views_panel(const Rect& r) {
   ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
   ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
@@ -337,14 +390,14 @@ void Desktop::views_panel(const Rect& r) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float line = ImGui::GetTextLineHeightWithSpacing();
   const int n = int(slots_.size());
-  const int w = std::max(16, int((avail.x - 8.0f * float(n - 1)) / float(n))), h = std::max(16, int(avail.y - 2.0f * line));
+  const int w = std::max(16, int((avail.x - 8.0f * float(n - 1)) / float(n))), h = std::max(16, int(avail.y - 5.0f * line));
   for (int i = 0; i < n; ++i) {
     Slot& s = slots_[size_t(i)];
     draw_view(s, w, h);
     if (i) ImGui::SameLine(0, 8);
     ImGui::BeginGroup();
-    ImGui::TextColored(ImColor(kRunColours[i]).Value, "run %d: k = %.0f J/m^3", i + 1, s.k);
-    ImGui::TextUnformatted(s.note.empty() ? " " : s.note.c_str());
+    ImGui::TextColored(ImColor(kRunColours[i]).Value, "run %d: k = %.0f J/m^3 %s", i + 1, s.k, s.note.c_str());
+    readouts(s);
     ImGui::Image(texture_id(s.target->texture()), ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
     if (view_ == 2 && ImGui::IsItemHovered() && ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
       const ImVec2 d = ImGui::GetIO().MouseDelta;  // drag to turn the 3D view
@@ -512,8 +565,10 @@ void Desktop::controls_panel(const Rect& r) {
       if (slots_.size() > 1) {
         ImGui::SameLine();
         if (ImGui::Button("remove")) {
-          slots_.erase(slots_.begin() + long(i));
-          attempt([&] { restart_all(); });
+          std::vector<Slot> next;
+          for (size_t j = 0; j < slots_.size(); ++j)
+            if (j != i) next.push_back(Slot{slots_[j].note, slots_[j].overrides, slots_[j].k, nullptr, nullptr});
+          attempt([&] { replace_runs(std::move(next)); });
           ImGui::PopID();
           break;
         }
@@ -522,8 +577,10 @@ void Desktop::controls_panel(const Rect& r) {
       ImGui::PopID();
     }
     if (slots_.size() < size_t(kMaxRuns) && ImGui::Button("add a run")) {
-      slots_.emplace_back().k = slots_.back().k + 1000.0;
-      attempt([&] { restart_all(); });
+      std::vector<Slot> next;
+      for (const auto& s : slots_) next.push_back(Slot{s.note, s.overrides, s.k, nullptr, nullptr});
+      next.emplace_back().k = slots_.back().k + 1000.0;
+      attempt([&] { replace_runs(std::move(next)); });
     }
     tooltip("another run side by side (up to three, like the paper's Fig. 7 at k = 4000 / 5000 / 6000 J/m^3)");
     if (ImGui::Button(playing_ ? "Pause" : "Play")) play(!playing_);
@@ -539,25 +596,6 @@ void Desktop::controls_panel(const Rect& r) {
     tooltip("at most this much simulated time per second of wall time (s/s); the quick case computes at about 1/100 of real time here");
   }
 
-  if (ImGui::CollapsingHeader("Readouts", ImGuiTreeNodeFlags_DefaultOpen)) {
-    const double weight = base_.particles.density * M_PI / 6.0 * std::pow(base_.particles.diameter, 3) * 9.81;
-    for (size_t i = 0; i < slots_.size(); ++i) {
-      const auto h = slots_[i].run->history();
-      if (h.empty()) continue;
-      const MetricsRow& m = h.back();
-      ImGui::TextColored(ImColor(kRunColours[i]).Value, "run %zu  t = %.3f s  u_p = %.4f m/s", i + 1, m.time_s, -m.centroid_vz);
-      tooltip("t: simulated time since the release (s); u_p: the mass-weighted mean downward particle velocity (m/s), the paper's u_p");
-      ImGui::Text("  front %.1f mm deep, %.2f contacts/particle", (base_.domain.size[2] - m.front_z) * 1e3, m.coordination);
-      tooltip("front: depth of the blob's lowest 1% of particle bottoms below the surface (mm); contacts per particle (walls excluded)");
-      ImGui::Text("  liquid force %.3f uN (weight %.3f uN)", m.mean_hydro_force * 1e6, weight * 1e6);
-      tooltip("mean upward liquid force per particle (drag + pressure gradient + viscous + buoyancy), uN; it equals the weight m g at steady settling (Table 4)");
-      ImGui::Text("  cohesion %.2f uN per contact", m.mean_cohesive_force * 1e6);
-      tooltip("mean cohesive force k A per particle-particle contact (uN); Table 4 has 2.81 uN at k = 4000 J/m^3");
-      const std::string e = slots_[i].run->error();
-      if (!e.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "  stopped: %s", e.c_str());
-    }
-  }
-
   if (ImGui::CollapsingHeader("Views", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::Combo("view", &view_, kViews, 4)) views_dirty_ = true;
     tooltip("front: the x-z projection, as the camera films; top: x-y; 3d: an orbit (drag to turn); slice: the liquid speed (m/s) on the central x-z plane, particles over it");
@@ -568,6 +606,16 @@ void Desktop::controls_panel(const Rect& r) {
     tooltip("height of the front and slice views' window (mm), which follows the blob; 0: the whole tank");
   }
 
+  if (ImGui::CollapsingHeader("Lessons", ImGuiTreeNodeFlags_DefaultOpen)) {
+    for (const auto& l : lessons()) {
+      if (ImGui::Selectable(l.title.c_str(), lesson_ == &l)) attempt([&] { start_lesson(l); });
+      tooltip("a guided preset: sets the runs, the view and the colours, and explains what to look at");
+    }
+    if (lesson_) {
+      ImGui::Separator();
+      ImGui::TextWrapped("%s", lesson_->text.c_str());
+    }
+  }
   if (ImGui::CollapsingHeader("Models")) {
     ImGui::TextDisabled("the engine's force registries; a change restarts the runs");
     std::vector<const char*> drags = {"none"};
@@ -623,16 +671,6 @@ void Desktop::controls_panel(const Rect& r) {
     if (ImGui::Button(recording_ ? "Stop" : "Record")) attempt([&] { recording_ ? stop_recording() : start_recording(video_path_); });
   }
 
-  if (ImGui::CollapsingHeader("Lessons", ImGuiTreeNodeFlags_DefaultOpen)) {
-    for (const auto& l : lessons()) {
-      if (ImGui::Selectable(l.title.c_str(), lesson_ == &l)) attempt([&] { start_lesson(l); });
-      tooltip("a guided preset: sets the runs, the view and the colours, and explains what to look at");
-    }
-    if (lesson_) {
-      ImGui::Separator();
-      ImGui::TextWrapped("%s", lesson_->text.c_str());
-    }
-  }
   ImGui::PopItemWidth();
   ImGui::End();
 }
@@ -724,13 +762,17 @@ bool Desktop::run_script(const std::vector<ScriptAction>& actions, const std::st
       else if (v == "frames") pump(int(number(arg, "frames")));
       else if (v == "fps") {
         const int n = int(number(arg, "fps"));
-        play(true);
+        const bool computing = a.args.size() < 2;
+        if (a.args.size() == 2 && a.args[1] != "paused") throw InputError("fps N [paused]");
+        play(computing);
+        if (!computing) wait_for_runs();
         const auto t0 = std::chrono::steady_clock::now();
         const double sim0 = slots_.front().run->time();
         pump(n);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("gui: %d frames in %.2f s = %.1f frames/s at %dx%d, %zu run(s) computing (%.3f s simulated meanwhile)\n", n, wall,
-                    n / wall, window_.width(), window_.height(), slots_.size(), slots_.front().run->time() - sim0);
+        std::printf("gui: %-6s %d frames in %.2f s = %5.1f frames/s at %dx%d, %zu run(s) %s (%.3f s simulated meanwhile)\n", kViews[view_], n,
+                    wall, n / wall, window_.width(), window_.height(), slots_.size(), computing ? "computing" : "paused",
+                    slots_.front().run->time() - sim0);
         std::fflush(stdout);
       } else if (v == "screenshot") {
         screenshot(arg);

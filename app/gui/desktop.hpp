@@ -75,6 +75,8 @@ class Desktop {
   Case case_of(const Slot& s) const;
   void restart(Slot& s);
   void restart_all();
+  void rebase(const Case& c);
+  void replace_runs(std::vector<Slot> next);  // new runs; the old ones kept when the new cannot start  // a new base case for every run (the old one kept when the runs cannot start)
   const Particles& packing_for(const Case& c);
   void wait_for_runs();
   double shown_time() const;  // the clip's time: the first run's, or the scrubber's
@@ -84,6 +86,7 @@ class Desktop {
   void footage_panel(const Rect& r);
   void plots_panel(const Rect& r);
   void draw_view(Slot& s, int width, int height);
+  void readouts(const Slot& s) const;
   void update_footage_image();
   void record_frame();
   void report(const std::exception& e);

@@ -14,7 +14,7 @@ std::vector<ScriptAction> read_script(const std::string& path) {
       {"open", {1, 1}},     {"footage", {1, 1}},  {"k", {1, 1}},          {"runs", {1, 3}},  {"set", {2, 2}},
       {"lesson", {1, 1}},   {"temperature", {1, 1}}, {"resolution", {1, 1}}, {"seed", {1, 1}}, {"view", {1, 1}},
       {"colour", {1, 1}},   {"play", {0, 0}},     {"pause", {0, 0}},      {"step", {0, 1}},  {"until", {1, 1}},
-      {"scrub", {1, 1}},    {"overlay", {1, 1}},  {"frames", {1, 1}},     {"fps", {1, 1}},   {"screenshot", {1, 1}},
+      {"scrub", {1, 1}},    {"overlay", {1, 1}},  {"frames", {1, 1}},     {"fps", {1, 2}},   {"screenshot", {1, 1}},
       {"record", {1, 1}},   {"stop", {0, 0}},     {"save", {1, 1}},       {"quit", {0, 0}},
   };
   std::ifstream in(path);

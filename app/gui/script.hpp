@@ -10,7 +10,8 @@
 //   until T              play until the runs reach T s, then pause
 //   scrub T              show the clip at T s since the release (stops following the runs)
 //   overlay on|off       the simulated silhouette over the clip
-//   frames N             draw N frames          fps N    draw N frames while the runs compute; print the rate
+//   frames N             draw N frames
+//   fps N [paused]       draw N frames while the runs compute (or paused), print the frame rate
 //   screenshot FILE      save the window as PNG, and the panels' places as FILE.panels.json
 //   record FILE | stop   a video of the window, one frame per 0.04 s simulated
 //   save CASE            write the current case          quit

@@ -458,7 +458,7 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
   const std::string script = s.write("session.txt", "# open, look, change k, step, look again\n"
                                                     "open " + c + "\nfootage " + footage + "\nview front\nstep 2\n"
                                                     "screenshot " + a.string() + "\nk 9000\nstep 2\nrecord " + (s.dir / "session.mp4").string() +
-                                                    "\nstep 40\nstop\nscreenshot " + b.string() + "\n");
+                                                    "\nstep 40\nstop\nscreenshot " + b.string() + "\noverlay off\nscreenshot " + (s.dir / "c.png").string() + "\n");
   const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const auto ja = nlohmann::json::parse(cohesim::read_file(a.string() + ".panels.json"));
@@ -496,12 +496,26 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
   EXPECT_GT(mean_grey(fa, (clip[0] + clip[2]) / 2 - 40, clip[1] + 150, (clip[0] + clip[2]) / 2 + 40, clip[3] - 20), 150.0);
   EXPECT_GT(changed_fraction(fa, fb, clip[0], clip[1], clip[2], clip[3]), 0.001);
   EXPECT_GT(changed_fraction(fa, fb, plots[0], plots[1], plots[2], plots[3]), 0.0005);
+  // The silhouette overlay: the run drawn in orange over the clip, gone when switched off.
+  auto orange = [&](const cohesim::video::Frame& f) {
+    int n = 0;
+    for (int y = clip[1]; y < clip[3]; ++y)
+      for (int x = clip[0]; x < clip[2]; ++x) {
+        const uint8_t* p = &f.rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
+        n += p[0] > 120 && p[0] - p[2] > 100;  // orange over the grey clip, light or dark
+      }
+    return n;
+  };
+  EXPECT_GT(orange(fb), 20);
+  EXPECT_EQ(orange(read_png(s.dir / "c.png")), 0);
 }
 
-TEST(Cli, GuiRefusesABadScriptBeforeOpeningAWindow) {
+TEST(Cli, GuiRefusesBadInputBeforeOpeningAWindow) {
   Scratch s("gui-bad-script");
   const std::string script = s.write("bad.txt", "step 2\nzoom 3\n");
   expect_one_line_error(run_cli("gui --script " + script), "bad.txt:2: unknown action 'zoom'");
   const std::string arity = s.write("arity.txt", "k\n");
   expect_one_line_error(run_cli("gui --script " + arity), "arity.txt:1: 'k' takes 1 argument(s), got 0");
+  expect_one_line_error(run_cli("gui --footage " + (s.dir / "missing.mp4").string()), "missing.mp4");
+  expect_one_line_error(run_cli("gui " + (s.dir / "missing.toml").string()), "missing.toml: cannot read the case file");
 }
