@@ -17,6 +17,7 @@ add_executable(cohesim
   gui/plot.cpp
   gui/script.cpp
   velocity_table.cpp
+  run_metrics.cpp
   footage_calibration.cpp
   footage_series.cpp
   view_set.cpp

@@ -12,6 +12,7 @@
 
 #include "app/commands.hpp"
 #include "app/footage_series.hpp"
+#include "app/run_metrics.hpp"
 #include "app/velocity_table.hpp"
 #include "app/view_set.hpp"
 #include "engine/case.hpp"
@@ -33,41 +34,6 @@ namespace {
 struct CompareOptions {
   std::string run_dir, table, footage, calib, out;
 };
-
-// metrics.csv as columns.
-struct Metrics {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  double at(double time, const std::string& column) const {  // linear interpolation in time
-    const size_t c = size_t(std::find(names.begin(), names.end(), column) - names.begin());
-    if (c >= names.size()) throw InputError("metrics.csv has no column " + column);
-    if (rows.empty() || time < rows.front()[0] - 1e-9 || time > rows.back()[0] + 1e-9)
-      throw InputError("the run does not cover t = " + std::to_string(time) + " s");
-    size_t i = 1;
-    while (i < rows.size() && rows[i][0] < time) ++i;
-    if (i >= rows.size()) return rows.back()[c];
-    const double t0 = rows[i - 1][0], t1 = rows[i][0], f = t1 > t0 ? (time - t0) / (t1 - t0) : 0.0;
-    return rows[i - 1][c] * (1 - f) + rows[i][c] * f;
-  }
-};
-
-Metrics read_metrics(const fs::path& file) {
-  if (!fs::is_regular_file(file)) throw InputError(file.string() + " does not exist: not a run directory");
-  Metrics m;
-  std::istringstream in(read_file(file.string()));
-  std::string line;
-  std::getline(in, line);
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) m.names.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
-    if (row.size() == m.names.size()) m.rows.push_back(row);
-  }
-  if (m.rows.empty()) throw InputError(file.string() + " has no rows");
-  return m;
-}
 
 // The run against a clip: the clip measured as `cohesim measure` does; the run drawn through a front camera
 // set from the clip's calibration, at the clip's size, in the backlit look (dark particles on white),
@@ -247,6 +213,7 @@ int compare(const CompareOptions& o) {
   if (!fs::is_directory(dir)) throw InputError("run directory " + o.run_dir + " does not exist");
   const Metrics m = read_metrics(dir / "metrics.csv");
   const VelocityTable t = read_table(o.table);
+  const std::vector<double> simulated = table_reading(m, t);
   std::ostringstream csv;
   csv.precision(6);
   csv << "time_s,measured_m_s,simulated_m_s,difference_m_s,relative_difference\n";
@@ -254,15 +221,7 @@ int compare(const CompareOptions& o) {
   std::string table = "| t (s) | measured (m/s) | cohesim (m/s) | difference |\n|---|---|---|---|\n";
   for (size_t i = 0; i < t.time.size(); ++i) {
     const double ti = t.time[i];
-    double sim = 0;
-    if (t.quantity == "front_interval") {  // s/t over the interval since the previous row (or the release)
-      const double from = i ? t.time[i - 1] : 0.0;
-      sim = (m.at(from, "front_z_m") - m.at(ti, "front_z_m")) / (ti - from);
-    } else if (t.quantity == "front_cumulative") {
-      sim = (m.at(0.0, "front_z_m") - m.at(ti, "front_z_m")) / ti;
-    } else {
-      sim = -m.at(ti, "centroid_vz_m_s");
-    }
+    const double sim = simulated[i];
     const double d = sim - t.velocity[i], rel = d / t.velocity[i];
     sum_abs += std::fabs(d), sum_rel += std::fabs(rel), sum_sq += d * d;
     csv << ti << "," << t.velocity[i] << "," << sim << "," << d << "," << rel << "\n";
