@@ -9,7 +9,11 @@ add_executable(cohesim
   cmd_measure.cpp
   cmd_compare.cpp
   cmd_synth.cpp
+  cmd_calibrate.cpp
   cmd_gui.cpp
+  calibration.cpp
+  ensemble.cpp
+  mpi_world.cpp
   gui/desktop.cpp
   gui/footage_view.cpp
   gui/lessons.cpp
@@ -26,6 +30,8 @@ add_executable(cohesim
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui.a holds the GLFW and OpenGL3 backends
 find_package(glfw3 REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)  # OpenMPI: calibration ensembles across ranks
+find_package(OpenMP REQUIRED)
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
 target_compile_definitions(cohesim PRIVATE COHESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")  # the GUI's presets
-target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw MPI::MPI_C OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})

@@ -17,6 +17,7 @@ find_package(glfw3 REQUIRED)
 
 add_library(cohesim_render STATIC
   camera.cpp
+  chart.cpp
   colour_map.cpp
   context_glfw.cpp
   context_osmesa.cpp

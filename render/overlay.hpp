@@ -24,6 +24,7 @@ class Overlay {
   void rect(float x0, float y0, float x1, float y1, const Rgb c[4]);
   void rect(float x0, float y0, float x1, float y1, const Rgb& c);
   void line(float x0, float y0, float x1, float y1, const Rgb& c, float width = 1.0f);
+  void triangle(float x0, float y0, float x1, float y1, float x2, float y2, const Rgb& c);
   // Text with its top-left corner at (x, y); `height` in pixels (the font's capitals are 7 units tall).
   void text(float x, float y, const std::string& s, float height, const Rgb& c);
   static float text_width(const std::string& s, float height);

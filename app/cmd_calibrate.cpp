@@ -1,0 +1,304 @@
+// `cohesim calibrate CASE --against TABLE|CLIP`: the cohesion energy density k from an experiment, by
+// running the case on a grid of k with several seeds (app/ensemble.hpp: cached, resumable, on a local pool
+// or over MPI ranks) and setting the runs against the measurement (app/calibration.hpp: the paper's
+// correlation method and a likelihood with the seed-to-seed spread and the measurement noise).
+//
+//   DIR/calibration.json  k_best, k_interval [low, high] (90%), the method, every run used
+//   DIR/runs.csv          one row per run: index, tag, k, seed, hash, its observables
+//   DIR/misfit.png        the misfit against k and the posterior; DIR/curves.png the runs' curves, band, data
+//   DIR/plan.csv          (--plan) the runs to make, one per index, and DIR/members/NNNN.toml their cases
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/calibration.hpp"
+#include "app/commands.hpp"
+#include "app/ensemble.hpp"
+#include "app/footage_calibration.hpp"
+#include "app/footage_series.hpp"
+#include "app/mpi_world.hpp"
+#include "app/run_metrics.hpp"
+#include "app/velocity_table.hpp"
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/run.hpp"
+#include "render/chart.hpp"
+#include "video/image_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim::app {
+namespace {
+
+struct CalibrateOptions {
+  std::string case_file, against, k_grid = "2000:8000:500", metrics, out, cache;
+  std::vector<std::string> sets;
+  int seeds = 3, seed_base = 1, workers = 0, only = -1;
+  double noise = 0.005;  // m/s, a table's measurement sd
+  bool plan = false;
+};
+
+std::vector<double> parse_grid(const std::string& text) {
+  double a = 0, b = 0, c = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &c, &tail) != 3 || !(c > 0) || !(b > a) || a < 0)
+    throw InputError("--k '" + text + "': expected FIRST:LAST:STEP with 0 <= FIRST < LAST and STEP > 0 (J/m^3)");
+  const double n = (b - a) / c;
+  if (std::abs(n - std::round(n)) > 1e-6) throw InputError("--k '" + text + "': (LAST - FIRST) is not a whole number of steps (both ends are included)");
+  std::vector<double> k;
+  for (long i = 0; i <= std::lround(n); ++i) k.push_back(a + double(i) * c);
+  return k;
+}
+
+bool is_clip(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext != ".csv" && ext != ".txt";
+}
+
+// What is measured: named observables at times, with their values and noise, and how to read them off a run.
+struct Experiment {
+  std::string kind;  // "table" or "footage"
+  std::vector<std::string> names;
+  std::vector<double> time, measured, noise;
+  double last_time = 0;
+  std::function<std::vector<double>(const Metrics&)> read;
+};
+
+Experiment table_experiment(const std::string& path, double noise, const std::string& metrics) {
+  if (!metrics.empty() && metrics != "velocity") throw InputError("--metrics: a velocity table gives 'velocity' only");
+  const VelocityTable t = read_table(path);
+  Experiment e;
+  e.kind = "table";
+  for (size_t i = 0; i < t.time.size(); ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
+    e.names.push_back(name), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
+  }
+  e.last_time = t.time.back();
+  e.read = [t](const Metrics& m) { return table_reading(m, t); };
+  return e;
+}
+
+// The clip measured as `cohesim measure` does, every 0.1 s from 0.1 s on: the front's depth and the blob's
+// width and height, against the run's (metrics.csv: particle percentiles). Noise: 1.5 px for the front, 3 px
+// for the sizes, at the clip's scale.
+Experiment footage_experiment(const std::string& path, const std::string& metrics_list, double lz, double until) {
+  const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
+  const BlobSeries clip = measure_footage(path, cal);
+  std::vector<std::string> metrics;
+  std::stringstream list(metrics_list.empty() ? "front_depth,width" : metrics_list);
+  for (std::string m; std::getline(list, m, ',');) {
+    if (m != "front_depth" && m != "width" && m != "height") throw InputError("--metrics: '" + m + "' (footage: front_depth, width, height)");
+    metrics.push_back(m);
+  }
+  const double px = cal.scale.m_per_px;
+  Experiment e;
+  e.kind = "footage";
+  std::vector<std::pair<std::string, double>> reads;  // metric, time
+  for (double t = 0.1; t <= std::min(clip.time.back(), until) + 1e-9; t += 0.1) {
+    const size_t f = size_t(std::min_element(clip.time.begin(), clip.time.end(), [t](double a, double b) { return std::abs(a - t) < std::abs(b - t); }) -
+                            clip.time.begin());
+    const video::BlobMeasurement& b = clip.blob[f];
+    if (!b.found) continue;
+    for (const auto& m : metrics) {
+      const double v = m == "front_depth" ? b.front_depth_m : m == "width" ? b.width_m : b.height_m;
+      char name[64];
+      std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
+      e.names.push_back(name), e.time.push_back(t), e.measured.push_back(v), e.noise.push_back((m == "front_depth" ? 1.5 : 3.0) * px);
+      reads.emplace_back(m, t);
+    }
+    e.last_time = t;
+  }
+  if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
+  e.read = [reads, lz](const Metrics& m) {
+    std::vector<double> v;
+    for (const auto& [name, t] : reads)
+      v.push_back(name == "front_depth" ? lz - m.at(t, "front_z_m") : name == "width" ? m.at(t, "width_m") : m.at(t, "height_m"));
+    return v;
+  };
+  return e;
+}
+
+void write_png(const fs::path& file, const render::Image& img) { video::write_png(file.string(), img.width, img.height, img.rgb.data()); }
+
+void on_signal(int) {
+  request_stop();
+  std::signal(SIGINT, SIG_DFL);
+}
+
+int calibrate_main(const CalibrateOptions& o) {
+  MpiWorld world;
+  std::vector<CaseOverride> overrides;
+  for (const auto& s : o.sets) overrides.push_back(parse_override(s));
+  const Case base = load_case(o.case_file, overrides);
+  const std::vector<double> grid = parse_grid(o.k_grid);
+  if (o.seeds < 1) throw InputError("--seeds must be >= 1");
+  if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
+  const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, base.domain.size[2], base.run.duration)
+                                          : table_experiment(o.against, o.noise, o.metrics);
+  const fs::path out = o.out.empty() ? fs::path("runs") / ("calibrate-" + base.name) : fs::path(o.out);
+  const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
+  // The members: every k with every seed, each run to the last measured time plus 0.2 s, keeping what the
+  // analysis reads (metrics) and a checkpoint to resume from.
+  std::vector<Member> members;
+  const double duration = e.last_time + 0.2;
+  for (double k : grid)
+    for (int s = 0; s < o.seeds; ++s) {
+      Member m;
+      m.c = base;
+      m.c.cohesion.k = k;
+      m.c.run.seed = o.seed_base + s;
+      m.c.run.duration = duration;
+      m.c.output.snapshot_every = m.c.output.slice_every = m.c.output.field_every = duration;
+      m.c.output.checkpoint_every = std::min(m.c.output.checkpoint_every, 0.1);
+      validate_case(m.c);
+      char tag[64];
+      std::snprintf(tag, sizeof tag, "k=%g,seed=%lld", k, static_cast<long long>(m.c.run.seed));
+      m.tag = tag;
+      members.push_back(std::move(m));
+    }
+  if (o.plan) {  // for an external driver: one run per index
+    if (world.rank() != 0) return 0;
+    fs::create_directories(out / "members");
+    std::string csv = "index,tag,k_J_m3,seed,hash,case,run_dir\n";
+    for (size_t i = 0; i < members.size(); ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%04zu.toml", i);
+      const fs::path file = out / "members" / name;
+      write_file_atomically(file.string(), case_to_toml(members[i].c));
+      csv += std::to_string(i) + ",\"" + members[i].tag + "\"," + std::to_string(members[i].c.cohesion.k) + "," +
+             std::to_string(members[i].c.run.seed) + "," + case_hash(members[i].c) + "," + file.string() + "," + member_dir(cache, members[i]) + "\n";
+    }
+    write_file_atomically((out / "plan.csv").string(), csv);
+    std::printf("%zu runs planned: %s (run one with --only INDEX, e.g. from a Slurm job array)\n", members.size(), (out / "plan.csv").string().c_str());
+    return 0;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  EnsembleOptions eo;
+  eo.cache = cache, eo.workers = o.workers, eo.rank = world.rank(), eo.ranks = world.size();
+  std::vector<Member> share = members;
+  if (o.only >= 0) {
+    if (size_t(o.only) >= members.size()) throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) + " runs");
+    share = {members[size_t(o.only)]}, eo.rank = 0, eo.ranks = 1;
+  }
+  std::string failure;
+  EnsembleReport rep;
+  try {
+    rep = run_ensemble(share, eo);
+  } catch (const std::exception& ex) {
+    failure = ex.what();
+  }
+  if (!world.all(failure.empty())) throw InputError(failure.empty() ? "another rank failed (see its message)" : failure);
+  std::fprintf(stderr, "rank %d/%d: %zu members, %d cached, %d resumed, %d computed\n", world.rank(), world.size(), rep.mine.size(), rep.hits,
+               rep.resumed, rep.computed);
+  const int computed = world.sum(rep.computed + rep.resumed);
+  if (o.only >= 0 || world.rank() != 0) return 0;
+
+  // The analysis, on rank 0: every run read back from the cache.
+  CalibrationData data;
+  data.k = grid, data.measured = e.measured, data.noise = e.noise;
+  data.runs.assign(grid.size(), {});
+  nlohmann::json runs = nlohmann::json::array();
+  std::string csv = "index,tag,k_J_m3,seed,hash";
+  for (const auto& n : e.names) csv += "," + n;
+  csv += "\n";
+  for (size_t i = 0; i < members.size(); ++i) {
+    const std::vector<double> v = e.read(read_metrics(fs::path(member_dir(cache, members[i])) / "metrics.csv"));
+    data.runs[i / size_t(o.seeds)].push_back(v);
+    runs.push_back({{"index", i}, {"tag", members[i].tag}, {"k", members[i].c.cohesion.k}, {"seed", members[i].c.run.seed},
+                    {"hash", case_hash(members[i].c)}, {"dir", member_dir(cache, members[i])}, {"observables", v}});
+    std::ostringstream row;
+    row.precision(8);
+    row << i << ",\"" << members[i].tag << "\"," << members[i].c.cohesion.k << "," << members[i].c.run.seed << "," << case_hash(members[i].c);
+    for (double x : v) row << "," << x;
+    csv += row.str() + "\n";
+  }
+  const CalibrationResult r = calibrate(data);
+
+  // The plots, then every file.
+  render::Chart misfit{"misfit against k: RMS(seed mean - measured), and the posterior", "k (J/m^3)", "RMS misfit", {}, {}, 0, 0};
+  render::ChartSeries mis{"correlation method", {0.1f, 0.3f, 0.8f}, grid, r.misfit, {}, {}, false, 2.0f};
+  for (size_t i = 0; i < grid.size(); ++i) mis.lo.push_back(std::max(0.0, r.misfit[i] - r.spread[i])), mis.hi.push_back(r.misfit[i] + r.spread[i]);
+  render::ChartSeries post{"posterior (scaled)", {0.85f, 0.4f, 0.1f}, r.k_fine, {}, {}, {}, false, 1.5f};
+  const double mis_max = *std::max_element(mis.hi.begin(), mis.hi.end()), post_max = *std::max_element(r.posterior.begin(), r.posterior.end());
+  for (double p : r.posterior) post.y.push_back(p / post_max * mis_max);
+  misfit.series = {mis, post};
+  misfit.markers = {{r.k_low, "5%"}, {r.k_high, "95%"}, {r.k_best, "best", {0.1f, 0.5f, 0.1f}}};
+  render::Chart curves{"the runs at every k (grey), the best grid k's seed mean and range (blue), the measurement", "t (s)",
+                       e.kind == "table" ? "velocity (m/s, downward)" : "front depth, width (m)", {}, {}, 0, 0};
+  const size_t nearest = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - r.k_best) < std::abs(b - r.k_best); }) - grid.begin());
+  // One curve per observable kind: the table's velocities, or the footage's first metric.
+  std::vector<size_t> first;
+  for (size_t j = 0; j < e.names.size(); ++j)
+    if (e.kind == "table" || e.names[j].rfind(e.names[0].substr(0, e.names[0].find("_at_")), 0) == 0) first.push_back(j);
+  for (size_t g = 0; g < grid.size(); ++g) {
+    for (const auto& seed : data.runs[g]) {
+      render::ChartSeries s{"", {0.75f, 0.75f, 0.75f}, {}, {}, {}, {}, false, 1.0f};
+      for (size_t j : first) s.x.push_back(e.time[j]), s.y.push_back(seed[j]);
+      curves.series.push_back(s);
+    }
+  }
+  char label[64];
+  std::snprintf(label, sizeof label, "k = %g, seed mean and range", grid[nearest]);
+  render::ChartSeries band{label, {0.1f, 0.3f, 0.8f}, {}, {}, {}, {}, false, 2.5f};
+  for (size_t j : first) {
+    double lo = 1e300, hi = -1e300, mean = 0;
+    for (const auto& seed : data.runs[nearest]) lo = std::min(lo, seed[j]), hi = std::max(hi, seed[j]), mean += seed[j];
+    band.x.push_back(e.time[j]), band.y.push_back(mean / double(data.runs[nearest].size())), band.lo.push_back(lo), band.hi.push_back(hi);
+  }
+  curves.series.push_back(band);
+  render::ChartSeries meas{"measured", {0.8f, 0.1f, 0.1f}, {}, {}, {}, {}, true};
+  for (size_t j : first) meas.x.push_back(e.time[j]), meas.y.push_back(e.measured[j]);
+  curves.series.push_back(meas);
+  render::Image misfit_png, curves_png;
+  try {
+    misfit_png = render::draw_chart(misfit, 1200, 700), curves_png = render::draw_chart(curves, 1200, 700);
+  } catch (const render::RenderError& ex) {
+    throw InputError(ex.what());
+  }
+  nlohmann::json j = {{"case", o.case_file}, {"against", o.against}, {"kind", e.kind},
+                      {"k_best", r.k_best}, {"k_interval", {r.k_low, r.k_high}}, {"credible_level", 0.9},
+                      {"method", "likelihood: y ~ N(seed mean(k), diag(noise^2) + (1 + 1/n) seed covariance(k)), flat prior on the grid, "
+                                 "linear interpolation in k; best = posterior mode, interval = 5% and 95% quantiles"},
+                      {"k_posterior_mean", r.k_mean}, {"k_posterior_sd", r.k_sd}, {"interval_at_grid_edge", r.at_edge},
+                      {"correlation", {{"method", "the paper's: RMS(seed mean - measured) at each grid k, minimum refined by a parabola"},
+                                       {"k_best", r.k_correlation}, {"misfit", r.misfit}, {"seed_spread", r.spread}}},
+                      {"k_grid", grid}, {"seeds", o.seeds}, {"observables", e.names}, {"measured", e.measured}, {"noise", e.noise},
+                      {"runs", runs}, {"computed_now", computed}};
+  fs::create_directories(out);
+  write_file_atomically((out / "calibration.json").string(), j.dump(2) + "\n");
+  write_file_atomically((out / "runs.csv").string(), csv);
+  write_png(out / "misfit.png", misfit_png);
+  write_png(out / "curves.png", curves_png);
+  std::printf("k = %.0f J/m^3, 90%% interval [%.0f, %.0f]%s (likelihood, %zu runs: %zu k x %d seeds)\n", r.k_best, r.k_low, r.k_high,
+              r.at_edge ? " - it reaches the end of the grid: widen --k" : "", members.size(), grid.size(), o.seeds);
+  std::printf("correlation method (the paper's): k = %.0f J/m^3\n%s\n", r.k_correlation, out.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_calibrate_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("calibrate", "Find k from an experiment: run the case on a grid of k and seeds, set it against a velocity table or a clip");
+  auto o = std::make_shared<CalibrateOptions>();
+  sub->add_option("case", o->case_file, "Case file")->required();
+  sub->add_option("--against", o->against, "A velocity table (.csv, e.g. assets/paper/table3.csv) or a clip with its .calib.toml")->required();
+  sub->add_option("--k", o->k_grid, "FIRST:LAST:STEP, both ends included (J/m^3)")->capture_default_str();
+  sub->add_option("--seeds", o->seeds, "Runs per k, each from its own random packing")->capture_default_str();
+  sub->add_option("--seed-base", o->seed_base, "The first seed (the others follow)")->capture_default_str();
+  sub->add_option("--metrics", o->metrics, "Observables: a table's 'velocity'; a clip's front_depth,width,height (default front_depth,width)");
+  sub->add_option("--noise", o->noise, "A table's measurement sd (m/s)")->capture_default_str();
+  sub->add_option("--out", o->out, "Output folder (default runs/calibrate-<case name>)");
+  sub->add_option("--cache", o->cache, "Run cache shared by calibrations (default runs/cache)");
+  sub->add_option("--workers", o->workers, "Runs at a time on each rank (default: one per core)");
+  sub->add_option("--set", o->sets, "dotted.key=value on the case, e.g. --set grid.cells=[60,60,200]");
+  sub->add_flag("--plan", o->plan, "Only write DIR/plan.csv and the runs' cases (one per index) for an external driver");
+  sub->add_option("--only", o->only, "Only compute run INDEX of the plan into the cache (a Slurm array task)");
+  return [o] { return calibrate_main(*o); };
+}
+
+}  // namespace cohesim::app

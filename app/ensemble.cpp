@@ -1,0 +1,115 @@
+#include "app/ensemble.hpp"
+
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim::app {
+
+std::string case_hash(const Case& c_in) {
+  Case c = c_in;
+  c.name = "member";
+  c.run.threads = 0;
+  const std::string text = case_to_toml(c);
+  uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bit
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string member_dir(const std::string& cache, const Member& m) { return (fs::path(cache) / case_hash(m.c)).string(); }
+
+CacheState cache_state(const std::string& run_dir) {
+  const fs::path dir(run_dir);
+  if (fs::is_regular_file(dir / "summary.json")) {
+    try {
+      if (nlohmann::json::parse(read_file((dir / "summary.json").string())).value("status", "") == "completed") return CacheState::completed;
+    } catch (const std::exception&) {
+    }
+  }
+  return fs::is_regular_file(dir / "checkpoint.bin") ? CacheState::partial : CacheState::missing;
+}
+
+EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOptions& o) {
+  EnsembleReport report;
+  for (size_t i = size_t(o.rank); i < members.size(); i += size_t(std::max(1, o.ranks))) report.mine.push_back(i);
+  const int cores = std::max(1, omp_get_num_procs());
+  const int workers = std::max(1, std::min(o.workers > 0 ? o.workers : cores, int(report.mine.size())));
+  const int threads = std::max(1, cores / workers);
+  std::mutex mutex;
+  auto log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (o.log)
+      o.log(line);
+    else
+      std::fprintf(stderr, "%s\n", line.c_str());
+  };
+  fs::create_directories(o.cache);
+  std::atomic<size_t> next{0};
+  std::atomic<int> hits{0}, resumed{0}, computed{0};
+  std::string failure;
+  auto work = [&] {
+    for (size_t j; (j = next++) < report.mine.size();) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure.empty()) return;
+      }
+      const size_t i = report.mine[j];
+      const Member& m = members[i];
+      const std::string dir = member_dir(o.cache, m);
+      const CacheState state = cache_state(dir);
+      char head[160];
+      std::snprintf(head, sizeof head, "rank %d/%d: member %zu/%zu (%s, %s)", o.rank, o.ranks, i + 1, members.size(), m.tag.c_str(),
+                    case_hash(m.c).c_str());
+      if (state == CacheState::completed) {
+        ++hits;
+        log(std::string(head) + ": cached");
+        continue;
+      }
+      Case c = m.c;
+      c.run.threads = threads;
+      RunOptions ro;
+      ro.progress = false;
+      ro.mode = state == CacheState::partial ? DirectoryMode::resume : DirectoryMode::replace;
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        if (run_case(c, dir, ro) != RunStatus::completed) {
+          log(std::string(head) + ": interrupted, its checkpoint kept");
+          return;
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure.empty()) failure = m.tag + ": " + e.what();
+        return;
+      }
+      ++(state == CacheState::partial ? resumed : computed);
+      char tail[96];
+      std::snprintf(tail, sizeof tail, ": %s in %.1f s on %d thread(s)", state == CacheState::partial ? "resumed" : "computed",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), threads);
+      log(head + std::string(tail));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (!failure.empty()) throw InputError("ensemble member " + failure);
+  if (stop_requested()) throw InputError("interrupted: the finished runs are cached, run the same command again to resume");
+  report.hits = hits, report.resumed = resumed, report.computed = computed;
+  return report;
+}
+
+}  // namespace cohesim::app

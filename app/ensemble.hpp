@@ -1,0 +1,50 @@
+// Ensembles of runs: many cases (k values × seeds × model switches) computed on a pool of workers on one
+// machine, or spread over MPI ranks, with every run cached by a hash of its resolved case.
+//
+//   CACHE/<hash>/           a run directory (engine/run.hpp) of the case whose hash it is
+//
+// A run whose summary.json says "completed" is a cache hit and is never computed again; one with a
+// checkpoint (a sweep that was interrupted or killed) is resumed from it; anything else is computed afresh.
+// Runs are bit-identical whatever the thread count (the engine's determinism tests), so the number of
+// threads a run gets is not part of its hash.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/case.hpp"
+
+namespace cohesim::app {
+
+struct Member {
+  std::string tag;  // "k=4000,seed=1": what distinguishes it in logs and result tables
+  Case c;
+};
+
+// The hash of the resolved case (its TOML echo with name and thread count left out), 16 hex digits.
+std::string case_hash(const Case& c);
+
+enum class CacheState { missing, partial, completed };
+CacheState cache_state(const std::string& run_dir);
+
+struct EnsembleOptions {
+  std::string cache;      // the cache root
+  int workers = 0;        // runs at a time on this rank (0: one per core)
+  int rank = 0, ranks = 1;  // this process's share: members i with i % ranks == rank
+  std::function<void(const std::string&)> log;  // one line per event (nullptr: stderr)
+};
+
+struct EnsembleReport {
+  int hits = 0, resumed = 0, computed = 0;  // by this rank
+  std::vector<size_t> mine;                 // the members this rank was responsible for
+};
+
+// Makes sure every member of this rank's share is in the cache (InputError naming the member whose run
+// fails). Returns what it did.
+EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOptions& options);
+
+// Where a member's run lives.
+std::string member_dir(const std::string& cache, const Member& m);
+
+}  // namespace cohesim::app

@@ -1,0 +1,49 @@
+#include "app/mpi_world.hpp"
+
+#define OMPI_SKIP_MPICXX 1  // the C API only (OpenMPI would pull in its deprecated C++ bindings)
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+
+#include <cstdlib>
+#include <initializer_list>
+
+namespace cohesim::app {
+namespace {
+
+// Started by an MPI launcher: OpenMPI's mpirun, a PMI/PMIx launcher (srun, MPICH's hydra).
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+}  // namespace
+
+MpiWorld::MpiWorld() {
+  if (!launched_by_mpi()) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  initialised_ = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiWorld::~MpiWorld() {
+  if (initialised_) MPI_Finalize();
+}
+
+bool MpiWorld::all(bool ok) const {
+  if (!initialised_) return ok;
+  int mine = ok ? 1 : 0, every = 0;
+  MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return every == 1;
+}
+
+int MpiWorld::sum(int value) const {
+  if (!initialised_) return value;
+  int total = 0;
+  MPI_Allreduce(&value, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  return total;
+}
+
+}  // namespace cohesim::app

@@ -1,0 +1,108 @@
+#include "render/chart.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "render/overlay.hpp"
+#include "render/renderer.hpp"
+
+namespace cohesim::render {
+namespace {
+
+// A tick spacing of 1, 2 or 5 × 10^n giving about `count` ticks over `span`.
+double tick_step(double span, int count) {
+  const double raw = span / std::max(count, 1);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= raw) return m * p;
+  return 10.0 * p;
+}
+
+}  // namespace
+
+Image draw_chart(const Chart& chart, int width, int height) {
+  auto context = make_offscreen_context(width, height);
+  Renderer page;
+  Style blank;
+  blank.tank = false, blank.annotations = false;
+  page.draw(Scene{}, front_camera(Vec3{1, 1, 1}, width, height), blank);  // a white page
+  double x_min = 1e300, x_max = -1e300, y_min = chart.y_min, y_max = chart.y_max;
+  const bool fit_y = !(y_max > y_min);
+  if (fit_y) y_min = 1e300, y_max = -1e300;
+  for (const auto& s : chart.series)
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      x_min = std::min(x_min, s.x[i]), x_max = std::max(x_max, s.x[i]);
+      if (!fit_y) continue;
+      for (double v : {s.y[i], s.lo.empty() ? s.y[i] : s.lo[i], s.hi.empty() ? s.y[i] : s.hi[i]})
+        if (std::isfinite(v)) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
+    }
+  if (!(x_max > x_min)) x_min -= 0.5, x_max += 0.5;
+  if (fit_y) {
+    if (!(y_max > y_min)) y_min -= 0.5, y_max += 0.5;
+    const double pad = 0.08 * (y_max - y_min);
+    y_min -= pad, y_max += pad;
+  }
+  const float text = std::max(11.0f, 0.028f * float(height));
+  const float x0 = 0.13f * float(width), x1 = 0.97f * float(width), y0 = 0.10f * float(height), y1 = 0.85f * float(height);
+  auto px = [&](double x) { return float(x0 + (x1 - x0) * (x - x_min) / (x_max - x_min)); };
+  auto py = [&](double y) { return float(y1 - (y1 - y0) * (y - y_min) / (y_max - y_min)); };
+  const Rgb ink{0.1f, 0.1f, 0.1f}, grid{0.85f, 0.85f, 0.85f};
+  Overlay o;
+  char label[64];
+  const double xs = tick_step(x_max - x_min, 6), ys = tick_step(y_max - y_min, 5);
+  for (double x = std::ceil(x_min / xs) * xs; x <= x_max + 1e-9 * xs; x += xs) {
+    o.line(px(x), y0, px(x), y1, grid);
+    std::snprintf(label, sizeof label, "%g", std::abs(x) < 1e-9 * xs ? 0.0 : x);
+    o.text(px(x) - 0.5f * Overlay::text_width(label, text), y1 + 0.4f * text, label, text, ink);
+  }
+  for (double y = std::ceil(y_min / ys) * ys; y <= y_max + 1e-9 * ys; y += ys) {
+    o.line(x0, py(y), x1, py(y), grid);
+    std::snprintf(label, sizeof label, "%g", std::abs(y) < 1e-9 * ys ? 0.0 : y);
+    o.text(x0 - Overlay::text_width(label, text) - 0.4f * text, py(y) - 0.5f * text, label, text, ink);
+  }
+  o.line(x0, y1, x1, y1, ink), o.line(x0, y0, x0, y1, ink);
+  o.text(x0, y0 - 2.6f * text, chart.title, 1.15f * text, ink);
+  o.text(x0, y0 - 1.3f * text, chart.y_label, text, ink);
+  o.text(x1 - Overlay::text_width(chart.x_label, text), y1 + 1.8f * text, chart.x_label, text, ink);
+  auto clip_y = [&](double y) { return std::clamp(py(y), y0, y1); };
+  for (const auto& s : chart.series) {  // bands first, lines over them
+    if (s.lo.size() != s.x.size() || s.hi.size() != s.x.size()) continue;
+    const Rgb pale{0.55f + 0.45f * s.colour[0], 0.55f + 0.45f * s.colour[1], 0.55f + 0.45f * s.colour[2]};
+    for (size_t i = 1; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.lo[i - 1] + s.hi[i - 1] + s.lo[i] + s.hi[i])) continue;
+      const float a = px(s.x[i - 1]), b = px(s.x[i]);
+      o.triangle(a, clip_y(s.lo[i - 1]), b, clip_y(s.lo[i]), b, clip_y(s.hi[i]), pale);
+      o.triangle(a, clip_y(s.lo[i - 1]), b, clip_y(s.hi[i]), a, clip_y(s.hi[i - 1]), pale);
+    }
+  }
+  for (const auto& m : chart.markers) {
+    o.line(px(m.x), y0, px(m.x), y1, m.colour, 1.5f);
+    o.text(px(m.x) + 0.3f * text, y0 + 0.3f * text, m.label, text, m.colour);
+  }
+  for (const auto& s : chart.series)
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.y[i])) continue;
+      if (s.markers) {
+        const float r = 0.25f * text;
+        o.rect(px(s.x[i]) - r, py(s.y[i]) - r, px(s.x[i]) + r, py(s.y[i]) + r, s.colour);
+      } else if (i && std::isfinite(s.y[i - 1])) {
+        o.line(px(s.x[i - 1]), clip_y(s.y[i - 1]), px(s.x[i]), clip_y(s.y[i]), s.colour, s.width);
+      }
+    }
+  float ly = y0 + 0.5f * text;
+  for (const auto& s : chart.series) {
+    if (s.label.empty()) continue;
+    const float lx = x1 - Overlay::text_width(s.label, text) - 0.5f * text;
+    if (s.markers)
+      o.rect(lx - 1.5f * text, ly + 0.25f * text, lx - 1.0f * text, ly + 0.75f * text, s.colour);
+    else
+      o.line(lx - 2.2f * text, ly + 0.5f * text, lx - 0.6f * text, ly + 0.5f * text, s.colour, s.width);
+    o.text(lx, ly, s.label, text, ink);
+    ly += 1.4f * text;
+  }
+  o.flush(width, height);
+  return context->read_frame();
+}
+
+}  // namespace cohesim::render

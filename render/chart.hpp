@@ -1,0 +1,39 @@
+// Line charts as images, off screen (OSMesa): the plots of a study's report (calibration misfit, velocity
+// curves with their band). Series of lines or markers, optional bands (lo..hi), vertical marker lines, tick
+// labels, a legend; white page, dark ink.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/colour_map.hpp"
+#include "render/gl_context.hpp"
+
+namespace cohesim::render {
+
+struct ChartSeries {
+  std::string label;  // empty: not in the legend
+  Rgb colour{0.1f, 0.1f, 0.1f};
+  std::vector<double> x, y;   // NaN y: a gap
+  std::vector<double> lo, hi;  // a band under the line (same length as x), or empty
+  bool markers = false;        // points instead of a line
+  float width = 2.0f;
+};
+
+struct ChartMarker {
+  double x;
+  std::string label;
+  Rgb colour{0.8f, 0.1f, 0.1f};
+};
+
+struct Chart {
+  std::string title, x_label, y_label;
+  std::vector<ChartSeries> series;
+  std::vector<ChartMarker> markers;  // vertical lines
+  double y_min = 0, y_max = 0;       // y_max <= y_min: from the data
+};
+
+// Draws the chart at width × height (RenderError when no off-screen context can be made).
+Image draw_chart(const Chart& chart, int width, int height);
+
+}  // namespace cohesim::render
