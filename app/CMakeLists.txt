@@ -1,3 +1,15 @@
+# The study logic without graphics (calibration statistics, ensembles, measured tables, run metrics): its own
+# library, so that the tests link it directly.
+find_package(OpenMP REQUIRED)
+add_library(cohesim_study STATIC
+  calibration.cpp
+  ensemble.cpp
+  run_metrics.cpp
+  velocity_table.cpp
+)
+target_include_directories(cohesim_study PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cohesim_study PUBLIC cohesim_engine Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
+
 # What a user runs: the cohesim command line.
 add_executable(cohesim
   main.cpp
@@ -11,8 +23,6 @@ add_executable(cohesim
   cmd_synth.cpp
   cmd_calibrate.cpp
   cmd_gui.cpp
-  calibration.cpp
-  ensemble.cpp
   mpi_world.cpp
   gui/desktop.cpp
   gui/footage_view.cpp
@@ -20,8 +30,6 @@ add_executable(cohesim
   gui/live_run.cpp
   gui/plot.cpp
   gui/script.cpp
-  velocity_table.cpp
-  run_metrics.cpp
   footage_calibration.cpp
   footage_series.cpp
   view_set.cpp
@@ -31,7 +39,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui.a holds the GLFW and OpenGL3 backends
 find_package(glfw3 REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)  # OpenMPI: calibration ensembles across ranks
-find_package(OpenMP REQUIRED)
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
 target_compile_definitions(cohesim PRIVATE COHESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")  # the GUI's presets
-target_link_libraries(cohesim PRIVATE cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw MPI::MPI_C OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+target_link_libraries(cohesim PRIVATE cohesim_study cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw MPI::MPI_C OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})

@@ -48,6 +48,17 @@ CalibrationResult calibrate(const CalibrationData& d) {
     mom.push_back(moments(at_k, m));
     seeds = at_k.size();
   }
+  // The seed covariance from a handful of seeds is itself uncertain (2 degrees of freedom for 3 seeds), which
+  // would make the likelihood overconfident: it is pooled over each grid point and its neighbours (the
+  // spread changes slowly with k), tripling the degrees of freedom.
+  std::vector<Eigen::MatrixXd> pooled(g);
+  std::vector<double> dof(g);
+  for (size_t i = 0; i < g; ++i) {
+    const size_t lo = i ? i - 1 : 0, hi = std::min(g - 1, i + 1);
+    pooled[i] = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+    for (size_t q = lo; q <= hi; ++q) pooled[i] += mom[q].cov / double(hi - lo + 1);
+    dof[i] = double((hi - lo + 1) * (seeds - 1));
+  }
   const Eigen::Map<const Eigen::VectorXd> y(d.measured.data(), Eigen::Index(m));
   CalibrationResult r;
   // The correlation method.
@@ -75,13 +86,23 @@ CalibrationResult calibrate(const CalibrationData& d) {
     for (int s = 0; s < per + (i + 2 == g ? 1 : 0); ++s) {
       const double f = double(s) / per;
       const Eigen::VectorXd mu = (1 - f) * mom[i].mean + f * mom[i + 1].mean;
-      const Eigen::MatrixXd sigma = noise + inflate * ((1 - f) * mom[i].cov + f * mom[i + 1].cov);
+      const Eigen::MatrixXd scatter = inflate * ((1 - f) * pooled[i] + f * pooled[i + 1]);
+      const Eigen::MatrixXd sigma = noise + scatter;
       const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
       const Eigen::VectorXd z = llt.matrixL().solve(y - mu);
       double log_det = 0;
       for (Eigen::Index j = 0; j < Eigen::Index(m); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
       r.k_fine.push_back((1 - f) * d.k[i] + f * d.k[i + 1]);
-      log_l.push_back(-0.5 * (z.squaredNorm() + log_det));
+      // With the scatter estimated from nu degrees of freedom the predictive is a multivariate Student t
+      // (heavier tails than the Gaussian it tends to as nu grows). The known measurement noise adds degrees
+      // of freedom as in Welch-Satterthwaite, nu_eff = nu (tr Sigma / tr scatter)^2: without seed scatter the
+      // likelihood is the Gaussian.
+      const double share = scatter.trace() / sigma.trace();
+      const double nu = ((1 - f) * dof[i] + f * dof[i + 1]) / std::max(share * share, 1e-12);
+      if (seeds > 1 && nu < 1e4)
+        log_l.push_back(-0.5 * log_det - 0.5 * (nu + double(m)) * std::log1p(z.squaredNorm() / nu));
+      else
+        log_l.push_back(-0.5 * (z.squaredNorm() + log_det));
     }
   const double top = *std::max_element(log_l.begin(), log_l.end());
   std::vector<double> cdf(log_l.size(), 0.0);

@@ -1,0 +1,138 @@
+// The calibration statistics (app/calibration.hpp) against analytic answers, and the run cache's keys.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+
+#include "app/calibration.hpp"
+#include "app/ensemble.hpp"
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+
+using cohesim::app::calibrate;
+using cohesim::app::CalibrationData;
+
+namespace {
+
+// Observables linear in k, y_j = a_j + b_j k, on a grid of k; `seeds` runs per k with seed-to-seed noise tau
+// (drawn), the experiment at k_true with its own seed noise and measurement noise sigma.
+CalibrationData linear_experiment(double k_true, double sigma, double tau, int seeds, std::mt19937& rng) {
+  const std::vector<double> a = {0.01, 0.02, 0.015, 0.03}, b = {1e-5, 2e-5, 3e-5, 4e-5};
+  std::normal_distribution<double> unit(0.0, 1.0);
+  CalibrationData d;
+  for (double k = 0; k <= 10000; k += 1000) d.k.push_back(k);
+  for (double k : d.k) {
+    std::vector<std::vector<double>> at_k;
+    for (int s = 0; s < seeds; ++s) {
+      std::vector<double> y;
+      for (size_t j = 0; j < a.size(); ++j) y.push_back(a[j] + b[j] * k + tau * unit(rng));
+      at_k.push_back(y);
+    }
+    d.runs.push_back(at_k);
+  }
+  for (size_t j = 0; j < a.size(); ++j) {
+    d.measured.push_back(a[j] + b[j] * k_true + tau * unit(rng) + sigma * unit(rng));
+    d.noise.push_back(sigma);
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(Calibration, LinearModelGivesTheAnalyticPosterior) {
+  // No seed noise: the posterior of a linear Gaussian model with a flat prior is N(k_hat, sigma^2 / sum b^2),
+  // k_hat = sum b_j (y_j - a_j) / sum b^2; its 90% interval is k_hat -/+ 1.6449 sd.
+  std::mt19937 rng(7);
+  const double sigma = 0.0438;  // sd = sigma / |b| = 800 J/m^3
+  const CalibrationData d = linear_experiment(5200.0, sigma, 0.0, 3, rng);
+  const std::vector<double> a = {0.01, 0.02, 0.015, 0.03}, b = {1e-5, 2e-5, 3e-5, 4e-5};
+  double num = 0, b2 = 0;
+  for (size_t j = 0; j < a.size(); ++j) num += b[j] * (d.measured[j] - a[j]), b2 += b[j] * b[j];
+  const double k_hat = num / b2, sd = sigma / std::sqrt(b2);
+  ASSERT_GT(k_hat - 2 * sd, 0.0);
+  ASSERT_LT(k_hat + 2 * sd, 10000.0);
+  const auto r = calibrate(d);
+  EXPECT_NEAR(r.k_best, k_hat, 50.0);  // the fine grid: 50 J/m^3
+  EXPECT_NEAR(r.k_low, k_hat - 1.6449 * sd, 15.0);
+  EXPECT_NEAR(r.k_high, k_hat + 1.6449 * sd, 15.0);
+  EXPECT_NEAR(r.k_sd, sd, 0.01 * sd);
+  EXPECT_FALSE(r.at_edge);
+  // The correlation method: the misfit's minimum lies at the grid point nearest k_hat (or its neighbour).
+  EXPECT_LT(std::abs(r.k_correlation - k_hat), 1000.0);
+}
+
+TEST(Calibration, NinetyPercentIntervalsCoverTheTruthNinetyPercentOfTheTime) {
+  // With seed-to-seed scatter estimated from 3 seeds and measurement noise: over 400 experiments the 90%
+  // interval covers the truth close to 90% of the time, and is not wider than the exact posterior would be
+  // by more than a third.
+  std::mt19937 rng(std::getenv("COHESIM_TEST_SEED") ? unsigned(std::atoi(std::getenv("COHESIM_TEST_SEED"))) : 11u);
+  std::uniform_real_distribution<double> truth(3000.0, 7000.0);
+  int covered = 0;
+  double width = 0;
+  const int trials = 400;
+  const double sigma = 0.02, tau = 0.02;
+  for (int i = 0; i < trials; ++i) {
+    const double k = truth(rng);
+    const auto r = calibrate(linear_experiment(k, sigma, tau, 3, rng));
+    covered += r.k_low <= k && k <= r.k_high;
+    width += (r.k_high - r.k_low) / trials;
+  }
+  const double b2 = 1e-10 + 4e-10 + 9e-10 + 16e-10;
+  const double exact = 2 * 1.6449 * std::sqrt((sigma * sigma + tau * tau) / b2);  // the truth's own scatter known
+  std::printf("coverage %.3f, mean interval width %.0f J/m^3 (exact posterior %.0f)\n", double(covered) / trials, width, exact);
+  EXPECT_GE(covered, int(0.85 * trials));
+  EXPECT_LE(covered, int(0.96 * trials));
+  EXPECT_LT(width, 1.35 * exact);
+  EXPECT_GT(width, 0.8 * exact);
+}
+
+TEST(Calibration, RefusesInconsistentData) {
+  std::mt19937 rng(3);
+  CalibrationData d = linear_experiment(5000.0, 0.01, 0.0, 2, rng);
+  CalibrationData bad = d;
+  bad.noise[1] = 0;
+  EXPECT_THROW(calibrate(bad), cohesim::InputError);
+  bad = d;
+  bad.runs[3][1].pop_back();
+  EXPECT_THROW(calibrate(bad), cohesim::InputError);
+  bad = d;
+  std::swap(bad.k[2], bad.k[3]);
+  EXPECT_THROW(calibrate(bad), cohesim::InputError);
+  bad = d;
+  bad.k.resize(1), bad.runs.resize(1);
+  EXPECT_THROW(calibrate(bad), cohesim::InputError);
+}
+
+TEST(RunCache, TheHashIgnoresThreadsAndNameButNotPhysics) {
+  cohesim::Case c;
+  const std::string h = cohesim::app::case_hash(c);
+  EXPECT_EQ(h.size(), 16u);
+  cohesim::Case threads = c;
+  threads.run.threads = 7, threads.name = "other";
+  EXPECT_EQ(cohesim::app::case_hash(threads), h);
+  cohesim::Case k = c;
+  k.cohesion.k = 4001;
+  EXPECT_NE(cohesim::app::case_hash(k), h);
+  cohesim::Case seed = c;
+  seed.run.seed = 2;
+  EXPECT_NE(cohesim::app::case_hash(seed), h);
+}
+
+TEST(RunCache, StateFollowsTheRunDirectory) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "cohesim-cache-state";
+  fs::remove_all(dir);
+  using cohesim::app::CacheState;
+  EXPECT_EQ(cohesim::app::cache_state(dir.string()), CacheState::missing);
+  fs::create_directories(dir);
+  cohesim::write_file_atomically((dir / "checkpoint.bin").string(), "x");
+  EXPECT_EQ(cohesim::app::cache_state(dir.string()), CacheState::partial);
+  cohesim::write_file_atomically((dir / "summary.json").string(), "{\"status\": \"interrupted\"}");
+  EXPECT_EQ(cohesim::app::cache_state(dir.string()), CacheState::partial);
+  cohesim::write_file_atomically((dir / "summary.json").string(), "{\"status\": \"completed\"}");
+  EXPECT_EQ(cohesim::app::cache_state(dir.string()), CacheState::completed);
+  fs::remove_all(dir);
+}
