@@ -7,6 +7,8 @@
 //   DIR/runs.csv          one row per run: index, tag, k, seed, hash, its observables
 //   DIR/misfit.png        the misfit against k and the posterior; DIR/curves.png the runs' curves, band, data
 //   DIR/plan.csv          (--plan) the runs to make, one per index, and DIR/members/NNNN.toml their cases
+#include <omp.h>
+
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -36,7 +38,7 @@ namespace {
 struct CalibrateOptions {
   std::string case_file, against, k_grid = "2000:8000:500", metrics, out, cache;
   std::vector<std::string> sets;
-  int seeds = 3, seed_base = 1, workers = 0, only = -1;
+  int seeds = 3, seed_base = 1, workers = 0, threads = 0, only = -1;
   double noise = 0.005;  // m/s, a table's measurement sd
   bool plan = false;
 };
@@ -179,7 +181,8 @@ int calibrate_main(const CalibrateOptions& o) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   EnsembleOptions eo;
-  eo.cache = cache, eo.workers = o.workers, eo.rank = world.rank(), eo.ranks = world.size();
+  eo.cache = cache, eo.workers = o.workers, eo.threads = o.threads, eo.rank = world.rank(), eo.ranks = world.size();
+  eo.cores = std::max(1, omp_get_num_procs() / world.local_size());  // the machine's cores shared by its ranks
   std::vector<Member> share = members;
   if (o.only >= 0) {
     if (size_t(o.only) >= members.size()) throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) + " runs");
@@ -295,6 +298,7 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--out", o->out, "Output folder (default runs/calibrate-<case name>)");
   sub->add_option("--cache", o->cache, "Run cache shared by calibrations (default runs/cache)");
   sub->add_option("--workers", o->workers, "Runs at a time on each rank (default: one per core)");
+  sub->add_option("--threads", o->threads, "Threads per run (default: the rank's cores / workers)");
   sub->add_option("--set", o->sets, "dotted.key=value on the case, e.g. --set grid.cells=[60,60,200]");
   sub->add_flag("--plan", o->plan, "Only write DIR/plan.csv and the runs' cases (one per index) for an external driver");
   sub->add_option("--only", o->only, "Only compute run INDEX of the plan into the cache (a Slurm array task)");

@@ -46,9 +46,9 @@ CacheState cache_state(const std::string& run_dir) {
 EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOptions& o) {
   EnsembleReport report;
   for (size_t i = size_t(o.rank); i < members.size(); i += size_t(std::max(1, o.ranks))) report.mine.push_back(i);
-  const int cores = std::max(1, omp_get_num_procs());
+  const int cores = o.cores > 0 ? o.cores : std::max(1, omp_get_num_procs());
   const int workers = std::max(1, std::min(o.workers > 0 ? o.workers : cores, int(report.mine.size())));
-  const int threads = std::max(1, cores / workers);
+  const int threads = o.threads > 0 ? o.threads : std::max(1, cores / workers);
   std::mutex mutex;
   auto log = [&](const std::string& line) {
     std::lock_guard<std::mutex> lock(mutex);

@@ -12,6 +12,8 @@ class MpiWorld {
   MpiWorld& operator=(const MpiWorld&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
+  // The ranks on this machine (the launcher's local size; 1 without a launcher).
+  int local_size() const { return local_size_; }
   // Whether every rank says ok (a collective: every rank must call it).
   bool all(bool ok) const;
   // The sum over the ranks (a collective).
@@ -19,7 +21,7 @@ class MpiWorld {
 
  private:
   bool initialised_ = false;
-  int rank_ = 0, size_ = 1;
+  int rank_ = 0, size_ = 1, local_size_ = 1;
 };
 
 }  // namespace cohesim::app

@@ -17,40 +17,16 @@
 #include "engine/file_util.hpp"
 #include "video/footage.hpp"
 #include "video/video_file.hpp"
+#include "app/cli_helpers.hpp"
 #include "fixtures/small_blob.hpp"
 
 namespace fs = std::filesystem;
 
+using cohesim::test::Result;
+using cohesim::test::run_cli;
+using cohesim::test::Scratch;
+
 namespace {
-
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-Result run_cli(const std::string& args) {
-  const std::string cmd = std::string(COHESIM_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("cohesim-cli-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
-};
 
 const std::string kSmallCase = std::string(cohesim::test::kSmallBlobToml) + R"(
 [output]

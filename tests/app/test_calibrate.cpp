@@ -1,0 +1,211 @@
+// `cohesim calibrate` end to end on a tiny liquid case: synthetic experiments made at known k with seeds the
+// calibration does not use are recovered; the run cache hits; a killed sweep resumes; two MPI ranks share the
+// work and give the local pool's results.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "app/cli_helpers.hpp"
+#include "engine/file_util.hpp"
+#include "fixtures/tiny_liquid.hpp"
+
+namespace fs = std::filesystem;
+using cohesim::test::run_cli;
+using cohesim::test::Scratch;
+
+namespace {
+
+// A Table-3-like experiment from a run: the front's mean speed over each 0.05 s up to `last`, plus noise.
+std::string synthetic_table(const fs::path& run, double last, double noise, unsigned seed) {
+  std::istringstream in(cohesim::read_file((run / "metrics.csv").string()));
+  std::string line;
+  std::getline(in, line);
+  size_t front = 0;
+  {
+    std::stringstream h(line);
+    std::string c;
+    for (size_t i = 0; std::getline(h, c, ','); ++i)
+      if (c == "front_z_m") front = i;
+  }
+  std::vector<std::pair<double, double>> rows;  // time, front z
+  while (std::getline(in, line)) {
+    std::stringstream cells(line);
+    std::string c;
+    std::vector<double> v;
+    while (std::getline(cells, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
+    rows.emplace_back(v[0], v[front]);
+  }
+  auto z_at = [&](double t) {
+    for (const auto& [time, z] : rows)
+      if (std::abs(time - t) < 1e-6) return z;
+    ADD_FAILURE() << "no metrics row at " << t;
+    return 0.0;
+  };
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, noise);
+  std::string csv = "# quantity: front_interval\ntime_s,velocity_m_s\n";
+  for (double t = 0.05, prev = 0.0; t <= last + 1e-9; prev = t, t += 0.05) {
+    char row[64];
+    std::snprintf(row, sizeof row, "%.2f,%.6f\n", t, (z_at(prev) - z_at(t)) / (t - prev) + n(rng));
+    csv += row;
+  }
+  return csv;
+}
+
+nlohmann::json read_json(const fs::path& f) { return nlohmann::json::parse(cohesim::read_file(f.string())); }
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(Calibrate, RecoversTheKOfSyntheticExperiments) {
+  Scratch s("calibrate-recover");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string cache = (s.dir / "cache").string();
+  const std::vector<double> truths = {2600, 2900, 3200, 3500, 3800};
+  int covered = 0;
+  double width = 0, error = 0;
+  for (size_t i = 0; i < truths.size(); ++i) {
+    // The experiment: a run at the true k from a packing the calibration never uses (seed 101...).
+    const fs::path truth = s.dir / ("truth" + std::to_string(i));
+    char k[32];
+    std::snprintf(k, sizeof k, "%g", truths[i]);
+    ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=" + k + " --set run.seed=" + std::to_string(101 + i) +
+                      " --set run.duration=0.3 --quiet --out " + truth.string()).status, 0);
+    const std::string table = s.write("table" + std::to_string(i) + ".csv", synthetic_table(truth, 0.3, 0.002, unsigned(i)));
+    const fs::path out = s.dir / ("cal" + std::to_string(i));
+    const auto r = run_cli("calibrate " + c + " --against " + table + " --k 2000:4500:250 --seeds 3 --noise 0.002 --cache " + cache +
+                           " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    // The first calibration computes the 33 runs; the others find all of them in the cache.
+    EXPECT_NE(r.output.find(i == 0 ? "33 members, 0 cached, 0 resumed, 33 computed" : "33 members, 33 cached, 0 resumed, 0 computed"),
+              std::string::npos) << r.output;
+    const auto j = read_json(out / "calibration.json");
+    const double lo = j["k_interval"][0], hi = j["k_interval"][1], best = j["k_best"];
+    std::printf("truth %.0f: k = %.0f [%.0f, %.0f], correlation %.0f\n", truths[i], best, lo, hi, j["correlation"]["k_best"].get<double>());
+    covered += lo <= truths[i] && truths[i] <= hi;
+    width += (hi - lo) / double(truths.size());
+    error += std::abs(best - truths[i]) / double(truths.size());
+    EXPECT_EQ(j["runs"].size(), 33u);
+    EXPECT_TRUE(fs::is_regular_file(out / "misfit.png") && fs::is_regular_file(out / "curves.png"));
+  }
+  std::printf("%d of %zu intervals cover the truth; mean width %.0f, mean |error| %.0f J/m^3\n", covered, truths.size(), width, error);
+  EXPECT_GE(covered, 4);
+  // Not wider than the data justify: the intervals are a fraction of the grid, and not many times the errors.
+  EXPECT_LT(width, 1200.0);
+  EXPECT_LT(width, 8.0 * error + 500.0);
+}
+
+TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
+  Scratch s("calibrate-mpi");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string table = s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.05,0.017\n0.10,0.030\n0.15,0.037\n");
+  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:4000:500 --seeds 2 --noise 0.002 --workers 1";
+  // The local pool, then again: every run is a cache hit, the result the same.
+  const auto local = run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "local-out").string());
+  ASSERT_EQ(local.status, 0) << local.output;
+  const auto again = run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "again-out").string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("6 members, 6 cached, 0 resumed, 0 computed"), std::string::npos) << again.output;
+  const auto jl = read_json(s.dir / "local-out" / "calibration.json");
+  EXPECT_EQ(read_json(s.dir / "again-out" / "calibration.json")["runs"], jl["runs"]);
+
+  // Two MPI ranks: each computes its share (its log says so), and the results are the local pool's.
+  const auto mpi = cohesim::test::run_command("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -n 2 " +
+                           std::string(COHESIM_BINARY) + " " + args + " --cache " + (s.dir / "mpi").string() + " --out " + (s.dir / "mpi-out").string());
+  ASSERT_EQ(mpi.status, 0) << mpi.output;
+  EXPECT_EQ(count(mpi.output, "rank 0/2: member"), 3) << mpi.output;
+  EXPECT_EQ(count(mpi.output, "rank 1/2: member"), 3) << mpi.output;
+  EXPECT_NE(mpi.output.find("rank 1/2: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << mpi.output;
+  const auto jm = read_json(s.dir / "mpi-out" / "calibration.json");
+  EXPECT_EQ(jm["k_best"], jl["k_best"]);
+  EXPECT_EQ(jm["k_interval"], jl["k_interval"]);
+  for (size_t i = 0; i < jl["runs"].size(); ++i) EXPECT_EQ(jm["runs"][i]["observables"], jl["runs"][i]["observables"]) << i;
+
+  // A sweep killed (SIGKILL) after its first run: the rerun reuses the finished runs and resumes or redoes the
+  // rest, with the same results.
+  const fs::path cache = s.dir / "killed";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string log = (s.dir / "killed.log").string();
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen(log.c_str(), "a", stdout);
+    const std::string full = std::string(COHESIM_BINARY) + " " + args + " --cache " + cache.string() + " --out " + (s.dir / "killed-out").string();
+    ::execl("/bin/sh", "sh", "-c", ("exec " + full).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  auto finished = [&] {
+    int n = 0;
+    if (fs::is_directory(cache))
+      for (const auto& d : fs::directory_iterator(cache))
+        if (fs::is_regular_file(d.path() / "summary.json") && cohesim::read_file((d.path() / "summary.json").string()).find("\"completed\"") != std::string::npos) ++n;
+    return n;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  while (finished() < 1 && std::chrono::steady_clock::now() - start < std::chrono::seconds(120)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const int done = finished();
+  ASSERT_GE(done, 1);
+  ASSERT_LT(done, 6) << "the sweep finished before it was killed";
+  const auto resumed = run_cli(args + " --cache " + cache.string() + " --out " + (s.dir / "killed-out").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(count(resumed.output, ": cached"), done) << resumed.output;
+  const auto jr = read_json(s.dir / "killed-out" / "calibration.json");
+  EXPECT_EQ(jr["k_best"], jl["k_best"]);
+  for (size_t i = 0; i < jl["runs"].size(); ++i) EXPECT_EQ(jr["runs"][i]["observables"], jl["runs"][i]["observables"]) << i;
+}
+
+TEST(Calibrate, RefusesBadInput) {
+  Scratch s("calibrate-bad");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.1,0.03\n");
+  auto error = [&](const std::string& a, const std::string& needle) {
+    const auto r = run_cli("calibrate " + c + " --against " + table + " " + a);
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+  };
+  error("--k 2000:8000:700", "not a whole number of steps");
+  error("--k 8000:2000:500", "FIRST:LAST:STEP");
+  error("--seeds 0", "--seeds must be >= 1");
+  error("--noise 0", "--noise must be > 0");
+  error("--metrics width", "a velocity table gives 'velocity' only");
+  const auto missing = run_cli("calibrate " + c + " --against " + (s.dir / "none.csv").string());
+  EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
+}
+
+TEST(Calibrate, PlanWritesOneCasePerIndexAndOnlyRunsOne) {
+  Scratch s("calibrate-plan");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.05,0.02\n");
+  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:4000:500 --seeds 2 --cache " + (s.dir / "cache").string() +
+                           " --out " + (s.dir / "out").string();
+  ASSERT_EQ(run_cli(args + " --plan").status, 0);
+  const std::string plan = cohesim::read_file((s.dir / "out" / "plan.csv").string());
+  EXPECT_EQ(count(plan, "\n"), 7);  // header + 3 k x 2 seeds
+  EXPECT_NE(plan.find("\"k=3500,seed=2\""), std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "members" / "0005.toml"));
+  // A job-array task: exactly its run lands in the cache, at the directory the plan names.
+  ASSERT_EQ(run_cli(args + " --only 3").status, 0);
+  int runs = 0;
+  for (const auto& d : fs::directory_iterator(s.dir / "cache")) runs += fs::is_regular_file(d.path() / "summary.json");
+  EXPECT_EQ(runs, 1);
+  std::stringstream rows(plan);
+  std::string row;
+  for (int i = 0; i <= 4; ++i) std::getline(rows, row);  // the header, then indices 0..3
+  EXPECT_TRUE(fs::is_regular_file(fs::path(row.substr(row.rfind(',') + 1)) / "metrics.csv")) << row;
+  EXPECT_NE(run_cli(args + " --only 6").status, 0);
+}
