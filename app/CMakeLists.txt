@@ -31,6 +31,7 @@ add_executable(cohesim
   gui/plot.cpp
   gui/script.cpp
   footage_calibration.cpp
+  filmed_run.cpp
   footage_series.cpp
   view_set.cpp
   liggghts_export.cpp

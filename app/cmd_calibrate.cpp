@@ -14,11 +14,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <memory>
 #include <sstream>
 
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "app/ensemble.hpp"
+#include "app/filmed_run.hpp"
 #include "app/footage_calibration.hpp"
 #include "app/footage_series.hpp"
 #include "app/mpi_world.hpp"
@@ -27,6 +30,8 @@
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/run.hpp"
+#include "engine/vtk_writer.hpp"
+#include "render/snapshot.hpp"
 #include "render/chart.hpp"
 #include "video/image_io.hpp"
 
@@ -66,7 +71,8 @@ struct Experiment {
   std::vector<std::string> names;
   std::vector<double> time, measured, noise;
   double last_time = 0;
-  std::function<std::vector<double>(const Metrics&)> read;
+  double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
+  std::function<std::vector<double>(const fs::path& run_dir)> read;
 };
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics) {
@@ -80,45 +86,74 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
     e.names.push_back(name), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
   }
   e.last_time = t.time.back();
-  e.read = [t](const Metrics& m) { return table_reading(m, t); };
+  e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
   return e;
 }
 
-// The clip measured as `cohesim measure` does, every 0.1 s from 0.1 s on: the front's depth and the blob's
-// width and height, against the run's (metrics.csv: particle percentiles). Noise: 1.5 px for the front, 3 px
-// for the sizes, at the clip's scale.
-Experiment footage_experiment(const std::string& path, const std::string& metrics_list, double lz, double until) {
+// The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
+// code (filmed_run.hpp), every 0.1 s from 0.1 s on: the front's depth and the blob's width and height. The
+// runs keep a snapshot every 0.1 s; the clip's values are interpolated to those times between its frames.
+// Noise: 1.5 px for the front, 3 px for the sizes, at the clip's scale.
+Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
-  const BlobSeries clip = measure_footage(path, cal);
+  video::FootageInfo info;
+  const BlobSeries clip = measure_footage(path, cal, &info);
   std::vector<std::string> metrics;
   std::stringstream list(metrics_list.empty() ? "front_depth,width" : metrics_list);
   for (std::string m; std::getline(list, m, ',');) {
     if (m != "front_depth" && m != "width" && m != "height") throw InputError("--metrics: '" + m + "' (footage: front_depth, width, height)");
     metrics.push_back(m);
   }
-  const double px = cal.scale.m_per_px;
+  auto value = [](const video::BlobMeasurement& b, const std::string& m) {
+    return m == "front_depth" ? b.front_depth_m : m == "width" ? b.width_m : b.height_m;
+  };
   Experiment e;
   e.kind = "footage";
+  e.snapshot_every = 0.1;
   std::vector<std::pair<std::string, double>> reads;  // metric, time
-  for (double t = 0.1; t <= std::min(clip.time.back(), until) + 1e-9; t += 0.1) {
-    const size_t f = size_t(std::min_element(clip.time.begin(), clip.time.end(), [t](double a, double b) { return std::abs(a - t) < std::abs(b - t); }) -
-                            clip.time.begin());
-    const video::BlobMeasurement& b = clip.blob[f];
-    if (!b.found) continue;
+  for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + 1e-9; ++step) {
+    const double t = 0.1 * step;
+    const size_t after = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), t) - clip.time.begin());
+    if (after == 0 || after >= clip.time.size() || !clip.blob[after - 1].found || !clip.blob[after].found) continue;
+    const double f = (t - clip.time[after - 1]) / (clip.time[after] - clip.time[after - 1]);
     for (const auto& m : metrics) {
-      const double v = m == "front_depth" ? b.front_depth_m : m == "width" ? b.width_m : b.height_m;
       char name[64];
       std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
-      e.names.push_back(name), e.time.push_back(t), e.measured.push_back(v), e.noise.push_back((m == "front_depth" ? 1.5 : 3.0) * px);
+      e.names.push_back(name), e.time.push_back(t);
+      e.measured.push_back((1 - f) * value(clip.blob[after - 1], m) + f * value(clip.blob[after], m));
+      e.noise.push_back((m == "front_depth" ? 1.5 : 3.0) * cal.scale.m_per_px);
       reads.emplace_back(m, t);
     }
     e.last_time = t;
   }
   if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
-  e.read = [reads, lz](const Metrics& m) {
+  // One camera for every run, made on first use.
+  struct Camera {
+    std::unique_ptr<render::GlContext> context;
+    std::unique_ptr<render::Renderer> renderer;
+    std::unique_ptr<FilmedRun> film;
+  };
+  auto camera = std::make_shared<Camera>();
+  e.read = [reads, cal, box, info, camera, value](const fs::path& run) {
+    if (!camera->film) {
+      try {
+        camera->context = render::make_offscreen_context(info.width, info.height);
+      } catch (const render::RenderError& ex) {
+        throw InputError(ex.what());
+      }
+      camera->renderer = std::make_unique<render::Renderer>();
+      camera->film = std::make_unique<FilmedRun>(*camera->context, *camera->renderer, cal, box);
+    }
+    const auto snapshots = read_pvd((run / "particles.pvd").string());
     std::vector<double> v;
-    for (const auto& [name, t] : reads)
-      v.push_back(name == "front_depth" ? lz - m.at(t, "front_z_m") : name == "width" ? m.at(t, "width_m") : m.at(t, "height_m"));
+    double shown = -1;
+    video::BlobMeasurement b;
+    for (const auto& [metric, t] : reads) {
+      const auto& [time, file] = snapshots[nearest_entry(snapshots, t)];
+      if (std::abs(time - t) > 1e-6) throw InputError(run.string() + ": no snapshot at t = " + std::to_string(t) + " s");
+      if (time != shown) b = camera->film->measure(camera->film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, time))), shown = time;
+      v.push_back(b.found ? value(b, metric) : std::nan(""));
+    }
     return v;
   };
   return e;
@@ -139,7 +174,8 @@ int calibrate_main(const CalibrateOptions& o) {
   const std::vector<double> grid = parse_grid(o.k_grid);
   if (o.seeds < 1) throw InputError("--seeds must be >= 1");
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
-  const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, base.domain.size[2], base.run.duration)
+  const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
+  const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
                                           : table_experiment(o.against, o.noise, o.metrics);
   const fs::path out = o.out.empty() ? fs::path("runs") / ("calibrate-" + base.name) : fs::path(o.out);
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
@@ -154,7 +190,8 @@ int calibrate_main(const CalibrateOptions& o) {
       m.c.cohesion.k = k;
       m.c.run.seed = o.seed_base + s;
       m.c.run.duration = duration;
-      m.c.output.snapshot_every = m.c.output.slice_every = m.c.output.field_every = duration;
+      m.c.output.snapshot_every = e.snapshot_every > 0 ? e.snapshot_every : duration;
+      m.c.output.slice_every = m.c.output.field_every = duration;
       m.c.output.checkpoint_every = std::min(m.c.output.checkpoint_every, 0.1);
       validate_case(m.c);
       char tag[64];
@@ -210,7 +247,7 @@ int calibrate_main(const CalibrateOptions& o) {
   for (const auto& n : e.names) csv += "," + n;
   csv += "\n";
   for (size_t i = 0; i < members.size(); ++i) {
-    const std::vector<double> v = e.read(read_metrics(fs::path(member_dir(cache, members[i])) / "metrics.csv"));
+    const std::vector<double> v = e.read(fs::path(member_dir(cache, members[i])));
     data.runs[i / size_t(o.seeds)].push_back(v);
     runs.push_back({{"index", i}, {"tag", members[i].tag}, {"k", members[i].c.cohesion.k}, {"seed", members[i].c.run.seed},
                     {"hash", case_hash(members[i].c)}, {"dir", member_dir(cache, members[i])}, {"observables", v}});

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/filmed_run.hpp"
 #include "app/footage_series.hpp"
 #include "app/run_metrics.hpp"
 #include "app/velocity_table.hpp"
@@ -66,11 +67,10 @@ int compare_footage(const CompareOptions& o) {
     throw InputError(e.what());
   }
   render::Renderer renderer;
-  const render::Camera cam = footage_camera(placement_of(cal), box, w, h);
+  FilmedRun camera(*ctx, renderer, cal, box);
+  const render::Camera& cam = camera.camera();
   render::Style look;
   look.tank = false, look.annotations = false;
-  renderer.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, cam, look);
-  const render::Image empty = ctx->read_frame();
 
   BlobSeries sim;
   sim.fps = clip.fps;
@@ -129,8 +129,7 @@ int compare_footage(const CompareOptions& o) {
     const size_t n = nearest_entry(snapshots, t);
     if (n != shown) {
       render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
-      renderer.draw(scene, cam, look);
-      sim_img = ctx->read_frame();
+      sim_img = camera.film(scene);
       if (!slices.empty()) {
         const std::string& f = slices[nearest_entry(slices, snapshots[n].first)].second;
         scene.slice = render::slice_from_vti(read_cell_image((dir / f).string()), f);
@@ -138,7 +137,7 @@ int compare_footage(const CompareOptions& o) {
         renderer.draw(scene, cam, annotated);
         slice_img = ctx->read_frame();
       }
-      sim_blob = video::measure_blob(sim_img.rgb.data(), w, h, cal.scale, cal.background == "none" ? nullptr : empty.rgb.data());
+      sim_blob = camera.measure(sim_img);
       shown = n;
     }
     sim.time.push_back(t);

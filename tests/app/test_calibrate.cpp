@@ -108,6 +108,32 @@ TEST(Calibrate, RecoversTheKOfSyntheticExperiments) {
   EXPECT_LT(width, 8.0 * error + 500.0);
 }
 
+TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
+  // A synthetic clip (cohesim synth: backlight, blur, sensor noise) of a run at k = 3200 from a packing the
+  // calibration does not use; the runs are filmed through the clip's calibrated camera and measured by the
+  // same code (front depth and width every 0.1 s).
+  Scratch s("calibrate-clip");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\n");
+  const fs::path truth = s.dir / "truth";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3200 --set run.seed=101 --set run.duration=0.4 --set output.snapshot_every=0.04 --quiet --out " +
+                    truth.string()).status, 0);
+  const std::string clip = (s.dir / "clip.mp4").string();
+  ASSERT_EQ(run_cli("synth " + truth.string() + " --calib " + cam + " --out " + clip + " --size 480x540").status, 0);
+  fs::remove(s.dir / "clip.truth.toml");  // what made it stays unknown to the calibration
+  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2000:4500:500 --seeds 2 --cache " + (s.dir / "cache").string() +
+                         " --out " + (s.dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = read_json(s.dir / "out" / "calibration.json");
+  EXPECT_EQ(j["kind"], "footage");
+  EXPECT_EQ(j["observables"].size(), 8u);  // front depth and width at 0.1 ... 0.4 s
+  const double lo = j["k_interval"][0], hi = j["k_interval"][1];
+  std::printf("clip at k = 3200: k = %.0f [%.0f, %.0f]\n", j["k_best"].get<double>(), lo, hi);
+  EXPECT_LE(lo, 3200.0);
+  EXPECT_GE(hi, 3200.0);
+  EXPECT_LT(hi - lo, 2000.0);
+}
+
 TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   Scratch s("calibrate-mpi");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);

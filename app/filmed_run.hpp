@@ -1,0 +1,36 @@
+// A run as the experiment's camera films it: a state drawn through the camera of a clip's calibration
+// (orthographic or perspective), at the clip's size, in the backlit look (dark particles on white, no tank,
+// no captions), and measured by the same blob-metric code as the clip, against the empty tank drawn the
+// same way as its background. `compare --footage` and `calibrate --against CLIP` both set runs against clips
+// this way, so that simulation and experiment are read in one metric space.
+#pragma once
+
+#include "app/footage_calibration.hpp"
+#include "render/camera.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
+#include "render/scene.hpp"
+#include "video/blob_metrics.hpp"
+
+namespace cohesim::app {
+
+class FilmedRun {
+ public:
+  // `context` is current and of the clip's size; `renderer` draws into it.
+  FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& calibration, const Vec3& box);
+  // The frame the camera would record of this state.
+  const render::Image& film(const render::Scene& scene);
+  // The clip's metrics of a filmed frame.
+  video::BlobMeasurement measure(const render::Image& frame) const;
+  const render::Camera& camera() const { return camera_; }
+
+ private:
+  render::GlContext& context_;
+  render::Renderer& renderer_;
+  FootageCalibration calibration_;
+  render::Camera camera_;
+  render::Style look_;
+  render::Image empty_, frame_;
+};
+
+}  // namespace cohesim::app
