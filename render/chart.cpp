@@ -8,9 +8,6 @@
 #include "render/renderer.hpp"
 
 namespace cohesim::render {
-namespace {
-
-// A tick spacing of 1, 2 or 5 × 10^n giving about `count` ticks over `span`.
 double tick_step(double span, int count) {
   const double raw = span / std::max(count, 1);
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
@@ -18,8 +15,6 @@ double tick_step(double span, int count) {
     if (m * p >= raw) return m * p;
   return 10.0 * p;
 }
-
-}  // namespace
 
 Image draw_chart(const Chart& chart, int width, int height) {
   auto context = make_offscreen_context(width, height);

@@ -33,6 +33,9 @@ struct Chart {
   double y_min = 0, y_max = 0;       // y_max <= y_min: from the data
 };
 
+// A tick spacing of 1, 2 or 5 × 10^n giving about `count` ticks over `span` (also the GUI's plots).
+double tick_step(double span, int count);
+
 // Draws the chart at width × height (RenderError when no off-screen context can be made).
 Image draw_chart(const Chart& chart, int width, int height);
 

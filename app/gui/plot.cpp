@@ -4,20 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/chart.hpp"
+
 namespace cohesim::app::gui {
-namespace {
-
-// A "nice" tick spacing (1, 2 or 5 × 10^n) giving about `count` ticks over `span`.
-double tick_step(double span, int count) {
-  const double raw = span / std::max(count, 1);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * p >= raw) return m * p;
-  return 10.0 * p;
-}
-
-}  // namespace
-
 void plot(const char* id, const PlotAxes& axes, const std::vector<PlotSeries>& series, ImVec2 size) {
   ImGui::BeginChild(id, size, false, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -40,7 +29,7 @@ void plot(const char* id, const PlotAxes& axes, const std::vector<PlotSeries>& s
   const ImU32 ink = ImGui::GetColorU32(ImGuiCol_Text), grid = ImGui::GetColorU32(ImGuiCol_Border);
   dl->AddRectFilled(lo, hi, ImGui::GetColorU32(ImGuiCol_FrameBg));
   char label[64];
-  const double xs = tick_step(axes.x_max - axes.x_min, 6), ys = tick_step(y_max - y_min, 4);
+  const double xs = render::tick_step(axes.x_max - axes.x_min, 6), ys = render::tick_step(y_max - y_min, 4);
   for (double x = std::ceil(axes.x_min / xs) * xs; x <= axes.x_max + 1e-9; x += xs) {
     const ImVec2 p = to_screen(x, y_min);
     dl->AddLine(ImVec2(p.x, lo.y), ImVec2(p.x, hi.y), grid);
