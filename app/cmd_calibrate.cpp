@@ -220,15 +220,19 @@ int calibrate_main(const CalibrateOptions& o) {
   EnsembleOptions eo;
   eo.cache = cache, eo.workers = o.workers, eo.threads = o.threads, eo.rank = world.rank(), eo.ranks = world.size();
   eo.cores = std::max(1, omp_get_num_procs() / world.local_size());  // the machine's cores shared by its ranks
-  std::vector<Member> share = members;
   if (o.only >= 0) {
+    if (world.rank() != 0) return 0;  // one run: one rank
     if (size_t(o.only) >= members.size()) throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) + " runs");
-    share = {members[size_t(o.only)]}, eo.rank = 0, eo.ranks = 1;
+    eo.rank = 0, eo.ranks = 1;
+    const EnsembleReport one = run_ensemble({members[size_t(o.only)]}, eo);
+    std::printf("run %d (%s): %s %s\n", o.only, members[size_t(o.only)].tag.c_str(), one.hits ? "cached in" : "computed into",
+                member_dir(cache, members[size_t(o.only)]).c_str());
+    return 0;
   }
   std::string failure;
   EnsembleReport rep;
   try {
-    rep = run_ensemble(share, eo);
+    rep = run_ensemble(members, eo);
   } catch (const std::exception& ex) {
     failure = ex.what();
   }
@@ -236,7 +240,7 @@ int calibrate_main(const CalibrateOptions& o) {
   std::fprintf(stderr, "rank %d/%d: %zu members, %d cached, %d resumed, %d computed\n", world.rank(), world.size(), rep.mine.size(), rep.hits,
                rep.resumed, rep.computed);
   const int computed = world.sum(rep.computed + rep.resumed);
-  if (o.only >= 0 || world.rank() != 0) return 0;
+  if (world.rank() != 0) return 0;
 
   // The analysis, on rank 0: every run read back from the cache.
   CalibrationData data;
