@@ -22,6 +22,7 @@ add_executable(cohesim
   cmd_compare.cpp
   cmd_synth.cpp
   cmd_calibrate.cpp
+  cmd_effects.cpp
   cmd_gui.cpp
   mpi_world.cpp
   gui/desktop.cpp

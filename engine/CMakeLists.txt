@@ -1,6 +1,8 @@
 # The physics library. No graphics, no video.
 add_library(cohesim_engine STATIC
   case.cpp
+  effects.cpp
+  effect_rolling_resistance.cpp
   case_validate.cpp
   coupling.cpp
   drag_difelice.cpp

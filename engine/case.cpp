@@ -13,6 +13,7 @@
 #include <sstream>
 #include <variant>
 
+#include "engine/effect.hpp"
 #include "engine/errors.hpp"
 
 namespace cohesim {
@@ -123,7 +124,21 @@ const std::vector<CaseKey>& keys() {
       key("output.field_every", &C::output, &C::Output::field_every, "s", "interval of full liquid fields"),
       key("output.checkpoint_every", &C::output, &C::Output::checkpoint_every, "s", "interval of checkpoints"),
   };
-  return table;
+  static const std::vector<CaseKey> with_effects = [] {
+    std::vector<CaseKey> all = table;
+    // Two keys per registered effect; reading one makes the effect's entry with its default strength.
+    for (const EffectInfo& e : effect_registry()) {
+      auto entry = [name = e.name, strength = e.default_strength](Case& c) -> Case::Effect& {
+        return c.effects.try_emplace(name, Case::Effect{false, strength}).first->second;
+      };
+      all.push_back({"effects." + e.name + ".enabled", "", std::string(e.measurement ? "measurement: " : "") + e.what + "; off by default",
+                     std::function<bool&(Case&)>([entry](Case& c) -> bool& { return entry(c).enabled; })});
+      all.push_back({"effects." + e.name + ".strength", e.unit, "strength of " + e.name + " when enabled",
+                     std::function<double&(Case&)>([entry](Case& c) -> double& { return entry(c).strength; })});
+    }
+    return all;
+  }();
+  return with_effects;
 }
 
 const CaseKey* find_key(const std::string& name) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -93,6 +94,18 @@ struct Case {
     double field_every = 0.5;       // s
     double checkpoint_every = 0.5;  // s
   } output;
+
+  // The effects the paper leaves out (engine/effect.hpp), by name; a missing entry is off.
+  struct Effect {
+    bool enabled = false;
+    double strength = 0.0;
+  };
+  std::map<std::string, Effect> effects;
+  // The strength of an effect that is switched on, or nullptr.
+  const double* effect(const std::string& name) const {
+    const auto it = effects.find(name);
+    return it != effects.end() && it->second.enabled ? &it->second.strength : nullptr;
+  }
 
   // Keys given explicitly (file or --set), dotted; the rest took their defaults.
   std::set<std::string> explicit_keys;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "engine/binary_io.hpp"
+#include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/particle_csv.hpp"
 
@@ -16,7 +17,7 @@ DemSettings dem_settings_from_case(const Case& c) {
   if (c.cohesion.model == "sjkr") model = CohesionModel::sjkr;
   if (c.cohesion.model == "sjkr2") model = CohesionModel::sjkr2;
   const auto& ct = c.contact;
-  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction, ct.rolling_friction,
+  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction, rolling_friction_of(c),
                                         model, c.cohesion.k, c.cohesion.walls);
   s.walls = tank_walls({c.domain.size[0], c.domain.size[1], c.domain.size[2]});
   s.dt = c.time.dem_dt;

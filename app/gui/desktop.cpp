@@ -17,6 +17,7 @@
 #include "app/gui/lessons.hpp"
 #include "app/gui/plot.hpp"
 #include "app/view_set.hpp"
+#include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/fluid_force.hpp"
@@ -643,6 +644,17 @@ void Desktop::controls_panel(const Rect& r) {
     };
     for (const auto& f : fluid_force_registry()) switch_of(f.case_key, f.name, f.doc);
     for (const auto& f : force_model_registry()) switch_of(f.case_key, f.name, f.doc);
+    ImGui::Separator();
+    ImGui::TextDisabled("effects the paper leaves out (cohesim effects)");
+    for (const auto& e : effect_registry()) {
+      if (e.measurement) continue;  // they act on the camera, not on a run
+      ImGui::PushID(e.name.c_str());
+      switch_of("effects." + e.name + ".enabled", e.name, e.what);
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(90);
+      switch_of("effects." + e.name + ".strength", "##strength", "strength of " + e.name + (e.unit.empty() ? "" : " (" + e.unit + ")"));
+      ImGui::PopID();
+    }
   }
 
   if (ImGui::CollapsingHeader("Footage", ImGuiTreeNodeFlags_DefaultOpen)) {

@@ -495,3 +495,12 @@ TEST(Cli, GuiRefusesBadInputBeforeOpeningAWindow) {
   expect_one_line_error(run_cli("gui --footage " + (s.dir / "missing.mp4").string()), "missing.mp4");
   expect_one_line_error(run_cli("gui " + (s.dir / "missing.toml").string()), "missing.toml: cannot read the case file");
 }
+
+TEST(Cli, EffectsListsTheRegistryWithItsKeys) {
+  const Result r = run_cli("effects");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("rolling_resistance"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("effects.rolling_resistance.enabled, effects.rolling_resistance.strength"), std::string::npos) << r.output;
+  const Result keys = run_cli("keys");
+  EXPECT_NE(keys.output.find("effects.rolling_resistance.strength"), std::string::npos);
+}

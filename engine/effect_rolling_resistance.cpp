@@ -1,0 +1,19 @@
+// Rolling resistance as an effect: the contact law's rolling slot (EPSD2, rolling_epsd2.hpp: a rolling
+// spring whose torque is capped at mu_r R* |F_n|; a sphere rolling on a flat then decelerates at
+// (5/7) mu_r g, tests/engine/test_wall_contact.cpp). Swollen, soft particles in a liquid resist rolling;
+// the paper's model has none. Strength: mu_r; when enabled it replaces contact.rolling_friction.
+#include "engine/case.hpp"
+#include "engine/effect.hpp"
+
+namespace cohesim {
+
+EffectInfo rolling_resistance_effect() {
+  return {"rolling_resistance", "rolling resistance of the contacts (EPSD2, torque capped at mu_r R* F_n)", "", 0.05, false};
+}
+
+double rolling_friction_of(const Case& c) {
+  const double* mu_r = c.effect("rolling_resistance");
+  return mu_r ? *mu_r : c.contact.rolling_friction;
+}
+
+}  // namespace cohesim
