@@ -4,6 +4,8 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <filesystem>
+
 #include "app/commands.hpp"
 #include "app/footage_calibration.hpp"
 #include "app/gui/desktop.hpp"
@@ -13,6 +15,8 @@
 #include "render/gl_context.hpp"
 #include "video/footage.hpp"
 
+namespace fs = std::filesystem;
+
 namespace cohesim::app {
 namespace {
 
@@ -21,7 +25,11 @@ struct GuiOptions {
   int frames = 0;
 };
 
-int gui_main(const GuiOptions& o) {
+int gui_main(const GuiOptions& options) {
+  GuiOptions o = options;
+  // Without a case: the paper's 85 C case next to the sample experiment.
+  if (o.case_file.empty() && o.footage.empty() && fs::is_regular_file(std::string(COHESIM_ASSETS) + "/footage/synthetic-blob.mp4"))
+    o.footage = std::string(COHESIM_ASSETS) + "/footage/synthetic-blob.mp4";
   if (!o.screenshot.empty() && o.frames <= 0) throw InputError("--screenshot needs --frames N");
   if (o.frames > 0 && !o.script.empty()) throw InputError("give --frames or --script, not both");
   std::vector<gui::ScriptAction> script;
@@ -69,7 +77,7 @@ int gui_main(const GuiOptions& o) {
 Command add_gui_command(CLI::App& app) {
   auto* sub = app.add_subcommand("gui", "The desktop app: explore k live next to the footage (needs a display; Xvfb works)");
   auto o = std::make_shared<GuiOptions>();
-  sub->add_option("case", o->case_file, "Case file (default: the paper's 85 C case on the quick grid)");
+  sub->add_option("case", o->case_file, "Case file (default: the paper's 85 C case on the quick grid, next to the sample clip)");
   sub->add_option("--footage", o->footage, "A clip of the experiment, its .calib.toml beside it, shown next to the runs");
   sub->add_option("--frames", o->frames, "Run this many UI frames in a hidden window, then exit (tests)");
   sub->add_option("--screenshot", o->screenshot, "With --frames: save the last frame as PNG");
