@@ -16,7 +16,7 @@ run() {  # name, then the command's prefix and options
   start=$(date +%s.%N)
   "$@" --cache "$work/cache-$name" --out "$work/out-$name" > "$work/$name.log" 2>&1
   end=$(date +%s.%N)
-  echo "$name $(echo "$end - $start" | bc)"
+  echo "$name $start $end" | awk '{ print $1, $3 - $2 }'
 }
 {
   run serial $cohesim $args --workers 1 --threads 1
@@ -24,4 +24,4 @@ run() {  # name, then the command's prefix and options
   run pool $cohesim $args --workers 2 --threads 1
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 run mpi mpirun --oversubscribe -n 2 $cohesim $args --workers 1 --threads 1
 } > "$work/times"
-awk 'NR == 1 { t1 = $2 } { printf "%-8s %6.1f s for 4 runs  %6.1f runs/hour  efficiency vs 1 x 1 on 2 cores: %.2f\n", $1, $2, 4 * 3600 / $2, t1 / (2 * $2) }' "$work/times"
+awk 'NR == 1 { t1 = $2 } { printf "%-8s %6.1f s for 4 runs  %6.1f runs/hour  efficiency against 1 x 1 on 2 cores: %.2f\n", $1, $2, 4 * 3600 / $2, t1 / (2 * $2) }' "$work/times"
