@@ -68,7 +68,7 @@ bool is_clip(const std::string& path) {
 // What is measured: named observables at times, with their values and noise, and how to read them off a run.
 struct Experiment {
   std::string kind;  // "table" or "footage"
-  std::vector<std::string> names;
+  std::vector<std::string> names, metric;  // per observable: its name, and what it measures ("velocity", "width"...)
   std::vector<double> time, measured, noise;
   double last_time = 0;
   double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
@@ -83,7 +83,7 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
   for (size_t i = 0; i < t.time.size(); ++i) {
     char name[64];
     std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
-    e.names.push_back(name), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
+    e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
   }
   e.last_time = t.time.back();
   e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
@@ -110,7 +110,6 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   Experiment e;
   e.kind = "footage";
   e.snapshot_every = 0.1;
-  std::vector<std::pair<std::string, double>> reads;  // metric, time
   for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + 1e-9; ++step) {
     const double t = 0.1 * step;
     const size_t after = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), t) - clip.time.begin());
@@ -119,10 +118,9 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     for (const auto& m : metrics) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
-      e.names.push_back(name), e.time.push_back(t);
+      e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t);
       e.measured.push_back((1 - f) * value(clip.blob[after - 1], m) + f * value(clip.blob[after], m));
       e.noise.push_back((m == "front_depth" ? 1.5 : 3.0) * cal.scale.m_per_px);
-      reads.emplace_back(m, t);
     }
     e.last_time = t;
   }
@@ -134,7 +132,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     std::unique_ptr<FilmedRun> film;
   };
   auto camera = std::make_shared<Camera>();
-  e.read = [reads, cal, box, info, camera, value](const fs::path& run) {
+  e.read = [metric = e.metric, time = e.time, cal, box, info, camera, value](const fs::path& run) {
     if (!camera->film) {
       try {
         camera->context = render::make_offscreen_context(info.width, info.height);
@@ -148,11 +146,11 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     std::vector<double> v;
     double shown = -1;
     video::BlobMeasurement b;
-    for (const auto& [metric, t] : reads) {
-      const auto& [time, file] = snapshots[nearest_entry(snapshots, t)];
-      if (std::abs(time - t) > 1e-6) throw InputError(run.string() + ": no snapshot at t = " + std::to_string(t) + " s");
-      if (time != shown) b = camera->film->measure(camera->film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, time))), shown = time;
-      v.push_back(b.found ? value(b, metric) : std::nan(""));
+    for (size_t j = 0; j < metric.size(); ++j) {
+      const auto& [at, file] = snapshots[nearest_entry(snapshots, time[j])];
+      if (std::abs(at - time[j]) > 1e-6) throw InputError(run.string() + ": no snapshot at t = " + std::to_string(time[j]) + " s");
+      if (at != shown) b = camera->film->measure(camera->film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, at))), shown = at;
+      v.push_back(b.found ? value(b, metric[j]) : std::nan(""));
     }
     return v;
   };
@@ -275,10 +273,10 @@ int calibrate_main(const CalibrateOptions& o) {
   render::Chart curves{"the runs at every k (grey), the best grid k's seed mean and range (blue), the measurement", "t (s)",
                        e.kind == "table" ? "velocity (m/s, downward)" : "front depth, width (m)", {}, {}, 0, 0};
   const size_t nearest = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - r.k_best) < std::abs(b - r.k_best); }) - grid.begin());
-  // One curve per observable kind: the table's velocities, or the footage's first metric.
+  // The curves of the first metric (a table's velocities; a clip's front depth, say).
   std::vector<size_t> first;
-  for (size_t j = 0; j < e.names.size(); ++j)
-    if (e.kind == "table" || e.names[j].rfind(e.names[0].substr(0, e.names[0].find("_at_")), 0) == 0) first.push_back(j);
+  for (size_t j = 0; j < e.metric.size(); ++j)
+    if (e.metric[j] == e.metric.front()) first.push_back(j);
   for (size_t g = 0; g < grid.size(); ++g) {
     for (const auto& seed : data.runs[g]) {
       render::ChartSeries s{"", {0.75f, 0.75f, 0.75f}, {}, {}, {}, {}, false, 1.0f};

@@ -13,6 +13,7 @@
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/run.hpp"
+#include "engine/text_hash.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,12 +23,7 @@ std::string case_hash(const Case& c_in) {
   Case c = c_in;
   c.name = "member";
   c.run.threads = 0;
-  const std::string text = case_to_toml(c);
-  uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bit
-  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return text_hash(case_to_toml(c));
 }
 
 std::string member_dir(const std::string& cache, const Member& m) { return (fs::path(cache) / case_hash(m.c)).string(); }

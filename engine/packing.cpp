@@ -14,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "engine/material.hpp"
 #include "engine/particle_csv.hpp"
+#include "engine/text_hash.hpp"
 
 namespace cohesim {
 namespace {
@@ -83,23 +84,6 @@ double bed_top(const Particles& p) {
   return top;
 }
 
-std::string cache_key_text(const BlobSpec& s) {
-  std::ostringstream k;
-  k.precision(17);
-  k << kPackingVersion << " count=" << s.count << " diameter=" << s.diameter << " density=" << s.density
-    << " center=" << s.center_x << "," << s.center_y << " bottom=" << s.bottom_z << " cylinder=" << s.cylinder_diameter
-    << "x" << s.cylinder_height << " gravity=" << s.settle_gravity << " youngs=" << s.youngs_modulus
-    << " poisson=" << s.poisson << " seed=" << s.seed;
-  return k.str();
-}
-
-std::string hex_hash(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 DemSettings prep_settings(const BlobSpec& s, std::vector<Wall> walls) {
   DemSettings set;
@@ -198,6 +182,16 @@ Particles pack(const BlobSpec& s) {
 
 }  // namespace
 
+std::string packing_cache_key(const BlobSpec& s) {
+  std::ostringstream k;
+  k.precision(17);
+  k << kPackingVersion << " count=" << s.count << " diameter=" << s.diameter << " density=" << s.density
+    << " center=" << s.center_x << "," << s.center_y << " bottom=" << s.bottom_z << " cylinder=" << s.cylinder_diameter
+    << "x" << s.cylinder_height << " gravity=" << s.settle_gravity << " youngs=" << s.youngs_modulus
+    << " poisson=" << s.poisson << " seed=" << s.seed;
+  return k.str();
+}
+
 void check_blob_fits(int64_t count, double diameter, double cylinder_diameter, double cylinder_height) {
   const double vp = std::numbers::pi / 6.0 * diameter * diameter * diameter;
   const double vc = std::numbers::pi / 4.0 * cylinder_diameter * cylinder_diameter * cylinder_height;
@@ -223,8 +217,8 @@ std::string cache_directory() {
 Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache) {
   check_blob_fits(s.count, s.diameter, s.cylinder_diameter, s.cylinder_height);
   const auto start = std::chrono::steady_clock::now();
-  const std::string key = cache_key_text(s);
-  const std::string file = cache_directory() + "/packings/" + hex_hash(key) + ".csv";
+  const std::string key = packing_cache_key(s);
+  const std::string file = cache_directory() + "/packings/" + text_hash(key) + ".csv";
   Particles p;
   bool hit = false;
   if (use_cache && std::filesystem::is_regular_file(file)) {

@@ -46,6 +46,9 @@ struct PackingReport {
 void check_blob_fits(int64_t count, double diameter, double cylinder_diameter, double cylinder_height);
 constexpr double kMaxBlobSolidFraction = 0.625;
 
+// What a packing depends on, as text: the key of its cache entry (runs with equal keys share a packing).
+std::string packing_cache_key(const BlobSpec& spec);
+
 // Prepares (or loads from the cache) the packed blob.
 Particles prepare_blob(const BlobSpec& spec, PackingReport* report = nullptr, bool use_cache = true);
 

@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -22,6 +21,7 @@
 #include "engine/file_util.hpp"
 #include "engine/fluid_force.hpp"
 #include "engine/force_model.hpp"
+#include "engine/packing.hpp"
 #include "engine/simulation.hpp"
 #include "render/camera.hpp"
 #include "video/image_io.hpp"
@@ -61,16 +61,8 @@ double number(const std::string& text, const std::string& what) {
   return v;
 }
 
-// The inputs prepare_blob reads (simulation.cpp, blob_spec_from_case): runs that share them share a packing.
-std::string packing_key(const Case& c) {
-  if (c.init_from_csv()) return c.init_csv_path();
-  std::string key;
-  for (const char* k : {"particles.count", "particles.diameter", "particles.density", "particles.blob_diameter",
-                        "particles.blob_height", "particles.blob_top_depth", "contact.youngs_modulus", "contact.poisson",
-                        "domain.size", "gravity", "fluid.enabled", "fluid.density", "run.seed"})
-    key += key_value_text(c, k) + ";";
-  return key;
-}
+// Runs that share a packing's inputs (the engine's packing cache key) start from the same packing.
+std::string packing_key(const Case& c) { return c.init_from_csv() ? c.init_csv_path() : packing_cache_key(blob_spec_from_case(c)); }
 
 // The front projection of a `field` m tall window following the blob, or the whole tank.
 render::Camera front_view(const render::Scene& s, double field, int w, int h) {
@@ -180,7 +172,7 @@ void Desktop::open_case(const std::string& path) {
   slots_.clear();
   slots_.push_back(std::move(first));
   base_ = c;
-  case_path_ = save_path_ = path;
+  save_path_ = path;
   lesson_ = nullptr;
   clip_key_.clear();
 }
@@ -360,17 +352,17 @@ void Desktop::draw_view(Slot& s, int width, int height) {
 
 // The run's numbers above its view: its own metrics (metrics.csv's definitions).
 void Desktop::readouts(const Slot& s) const {
-  const auto h = s.run->history();
+  MetricsRow m;
+  const bool published = s.run->latest(m);
   const std::string e = s.run->error();
   if (!e.empty()) {
     ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "stopped: %s", e.c_str());
     tooltip(e.c_str());
   }
-  if (h.empty()) {
+  if (!published) {
     for (int i = e.empty() ? 0 : 1; i < 4; ++i) ImGui::TextUnformatted(" ");
     return;
   }
-  const MetricsRow& m = h.back();
   const double weight = base_.particles.density * M_PI / 6.0 * std::pow(base_.particles.diameter, 3) * 9.81;
   ImGui::Text("t = %.3f s   u_p = %.4f m/s", m.time_s, -m.centroid_vz);
   tooltip("t: simulated time since the release (s); u_p: the mass-weighted mean downward particle velocity (m/s), the paper's u_p");

@@ -95,7 +95,7 @@ class Desktop {
   render::GlContext& window_;
   render::Renderer renderer_;
   Case base_;
-  std::string case_path_, footage_path_, frame_path_ = "cohesim-frame.png", video_path_ = "cohesim-session.mp4", save_path_;
+  std::string footage_path_, frame_path_ = "cohesim-frame.png", video_path_ = "cohesim-session.mp4", save_path_;
   std::vector<Slot> slots_;
   std::map<std::string, Particles> packings_;  // by the inputs of the packing
   bool playing_;

@@ -53,6 +53,13 @@ render::Scene LiveRun::scene_at(double t) const {
   return frames_[i];
 }
 
+bool LiveRun::latest(MetricsRow& row) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (history_.empty()) return false;
+  row = history_.back();
+  return true;
+}
+
 double LiveRun::time() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return scene_.time;
