@@ -3,6 +3,22 @@ add_library(cohesim_engine STATIC
   case.cpp
   effects.cpp
   effect_rolling_resistance.cpp
+  effect_added_mass.cpp
+  effect_basset.cpp
+  effect_lift.cpp
+  effect_lubrication.cpp
+  effect_wet_restitution.cpp
+  effect_cohesion_range.cpp
+  effect_polydispersity.cpp
+  effect_drag_closure.cpp
+  effect_release.cpp
+  effect_wall_friction.cpp
+  effect_camera_scale.cpp
+  effect_camera_perspective.cpp
+  effect_threshold_bias.cpp
+  effect_time_origin.cpp
+  effect_frame_jitter.cpp
+  effect_velocity_window.cpp
   case_validate.cpp
   coupling.cpp
   drag_difelice.cpp

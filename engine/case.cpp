@@ -126,15 +126,22 @@ const std::vector<CaseKey>& keys() {
   };
   static const std::vector<CaseKey> with_effects = [] {
     std::vector<CaseKey> all = table;
-    // Two keys per registered effect; reading one makes the effect's entry with its default strength.
+    // Two keys per registered effect and one per option; reading one makes the effect's entry with its
+    // defaults.
     for (const EffectInfo& e : effect_registry()) {
-      auto entry = [name = e.name, strength = e.default_strength](Case& c) -> Case::Effect& {
-        return c.effects.try_emplace(name, Case::Effect{false, strength}).first->second;
+      auto entry = [&e](Case& c) -> EffectSetting& {
+        auto [it, made] = c.effects.try_emplace(e.name, EffectSetting{false, e.default_strength, {}});
+        if (made)
+          for (const EffectOption& o : e.options) it->second.options.emplace_back(o.name, o.default_value);
+        return it->second;
       };
       all.push_back({"effects." + e.name + ".enabled", "", std::string(e.measurement ? "measurement: " : "") + e.what + "; off by default",
                      std::function<bool&(Case&)>([entry](Case& c) -> bool& { return entry(c).enabled; })});
       all.push_back({"effects." + e.name + ".strength", e.unit, "strength of " + e.name + " when enabled",
                      std::function<double&(Case&)>([entry](Case& c) -> double& { return entry(c).strength; })});
+      for (size_t i = 0; i < e.options.size(); ++i)
+        all.push_back({"effects." + e.name + "." + e.options[i].name, e.options[i].unit, e.options[i].doc,
+                       std::function<double&(Case&)>([entry, i](Case& c) -> double& { return entry(c).options[i].second; })});
     }
     return all;
   }();

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/effect.hpp"
+
 namespace cohesim {
 
 struct Case {
@@ -96,15 +98,16 @@ struct Case {
   } output;
 
   // The effects the paper leaves out (engine/effect.hpp), by name; a missing entry is off.
-  struct Effect {
-    bool enabled = false;
-    double strength = 0.0;
-  };
-  std::map<std::string, Effect> effects;
+  std::map<std::string, EffectSetting> effects;
+  // The settings of an effect that is switched on, or nullptr.
+  const EffectSetting* effect_setting(const std::string& name) const {
+    const auto it = effects.find(name);
+    return it != effects.end() && it->second.enabled ? &it->second : nullptr;
+  }
   // The strength of an effect that is switched on, or nullptr.
   const double* effect(const std::string& name) const {
-    const auto it = effects.find(name);
-    return it != effects.end() && it->second.enabled ? &it->second.strength : nullptr;
+    const EffectSetting* s = effect_setting(name);
+    return s ? &s->strength : nullptr;
   }
 
   // Keys given explicitly (file or --set), dotted; the rest took their defaults.

@@ -40,6 +40,7 @@ void check_dem_time_step(double dt, double min_radius, double density, double yo
 
 void validate_case(const Case& c) {
   const auto& p = c.particles;
+  check_effects(c);
   if (c.init_from_csv()) {
     for (const char* k : {"particles.count", "particles.diameter"})
       if (c.explicit_keys.count(k))

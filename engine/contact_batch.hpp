@@ -27,6 +27,7 @@ struct ContactBatch {
   // inputs: x_i − x_j, v_i − v_j, ω_i, ω_j, radii, masses, histories
   std::vector<double> dx, dy, dz, dvx, dvy, dvz, wix, wiy, wiz, wjx, wjy, wjz, ri, rj, mi, mj;
   std::vector<double> sx, sy, sz, qx, qy, qz;  // tangential elongation ξ; rolling torque (in and out)
+  std::vector<double> vimp;                    // normal impact speed of the contact (wet restitution; in and out)
   // outputs: force on i, torques on i and j
   std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
 
@@ -34,7 +35,7 @@ struct ContactBatch {
     for (auto* v : {&slot, &owner}) v->resize(n);
     was.resize(n);
     for (auto* v : {&dx, &dy, &dz, &dvx, &dvy, &dvz, &wix, &wiy, &wiz, &wjx, &wjy, &wjz, &ri,  &rj,  &mi, &mj,
-                    &sx, &sy, &sz, &qx,  &qy,  &qz,  &fx,  &fy,  &fz,  &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
+                    &sx, &sy, &sz, &qx,  &qy,  &qz, &vimp, &fx,  &fy,  &fz,  &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
       v->resize(n);
   }
 };
@@ -42,7 +43,7 @@ struct ContactBatch {
 // Geometry and relative velocity as LIGGGHTS's surface_model_default.h: n points from j to i,
 // δ = R_i + R_j − r, v_n = (v_i − v_j)·n, the contact point sits at c_i = R_i − δ/2 from the centre of i,
 // and the tangential slip velocity is v_t − (c_i ω_i + c_j ω_j) × n.
-template <class Cohesion, bool Rolling, bool UpdateHistory>
+template <class Cohesion, bool Rolling, bool UpdateHistory, bool Wet = false>
 void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
   const double k = law.cohesion_k, mu = law.friction, mu_r = law.rolling_friction;
   const size_t n = b.count;
@@ -58,6 +59,7 @@ void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
   double* __restrict fx = b.fx.data(), * __restrict fy = b.fy.data(), * __restrict fz = b.fz.data();
   double* __restrict tix = b.tix.data(), * __restrict tiy = b.tiy.data(), * __restrict tiz = b.tiz.data();
   double* __restrict tjx = b.tjx.data(), * __restrict tjy = b.tjy.data(), * __restrict tjz = b.tjz.data();
+  double* __restrict vimp = b.vimp.data();
 #pragma GCC ivdep
   for (size_t c = 0; c < n; ++c) {
     const Vec3 d{dx[c], dy[c], dz[c]};
@@ -72,7 +74,14 @@ void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
     const Vec3 vt = vr - en * vn - cross(wi * cri + wj * crj, en);
     const double r_eff = ri * rj / radsum, m_eff = mip[c] * mjp[c] / (mip[c] + mjp[c]);
 
-    const HertzResult h = hertz_normal(law, delta, r_eff, m_eff, vn);
+    double gamma_factor = law.gamma_factor();
+    if constexpr (Wet) {
+      // A new contact (vimp < 0) takes its impact speed now; the damping then stays that of its impact.
+      const double impact = vimp[c] < 0.0 ? std::max(-vn, 0.0) : vimp[c];
+      vimp[c] = impact;
+      gamma_factor = wet_gamma_factor(law, impact, r_eff, m_eff);
+    }
+    const HertzResult h = hertz_normal(law, delta, r_eff, m_eff, vn, gamma_factor);
     const double f_coh = -k * Cohesion::pair_area(r, ri, rj, delta, r_eff);
     Vec3 shear{sx[c], sy[c], sz[c]};
     const Vec3 ft = tangential_history<UpdateHistory>(shear, vt, en, h.kt, h.gamma_t, h.fn, mu, dt);

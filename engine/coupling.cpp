@@ -47,7 +47,11 @@ Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingS
       liquid_(liquid),
       drag_(std::move(drag)),
       forces_(std::move(forces)),
-      void_fraction_(grid, settings.smoothing_length) {}
+      void_fraction_(grid, settings.smoothing_length) {
+  // A force that adds mass says so for any particle; probe with a nominal one.
+  for (const auto& f : forces_)
+    if (f->added_mass({1e-4, 1e-9, {}, 0}, ParticleFlow{}, liquid_) > 0.0) adds_mass_ = true;
+}
 
 std::unique_ptr<ForceModel> Coupling::make_particle_forces() { return std::make_unique<LiquidForcesOnParticles>(*this); }
 
@@ -190,15 +194,28 @@ void Coupling::advance(DemSolver& dem) {
   }
   lap(times_.fluid);
 
-  // 4. The forces on the particles from the new liquid.
+  // 4. The forces on the particles from the new liquid, and the mass it adds to them.
   held_by_id_.assign(n, Vec3{});
   std::vector<Vec3> drag(n);
+  bool vorticity = false;
+  for (const auto& model : forces_) {
+    model->begin_step(n, double(dem.step()) * settings_.dem_dt + dt, dt);
+    vorticity = vorticity || model->needs_vorticity();
+  }
+  const bool adds_mass = adds_mass_;
+  if (adds_mass) added_mass_by_id_.assign(n, 0.0);
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; ++i) {
-    const ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], true);
-    const ParticleState st{p.radius[i], p.mass[i], p.velocity[i]};
+    ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], true);
+    if (vorticity) f.vorticity = vorticity_at(p.position[i]);
+    const ParticleState st{p.radius[i], p.mass[i], p.velocity[i], p.id[i]};
     Vec3 total{};
-    for (const auto& model : forces_) total += model->force(st, f, liquid_);
+    double added = 0.0;
+    for (const auto& model : forces_) {
+      total += model->force(st, f, liquid_);
+      if (adds_mass) added += model->added_mass(st, f, liquid_);
+    }
+    if (adds_mass) added_mass_by_id_[p.id[i]] = added;
     drag[i] = (f.velocity - p.velocity[i]) * beta[i];
     if (!settings_.drag_every_dem_step) total += drag[i];
     held_by_id_[p.id[i]] = total;
@@ -208,10 +225,26 @@ void Coupling::advance(DemSolver& dem) {
   lap(times_.forces);
 
   // 5. The particles.
+  if (adds_mass) dem.set_added_mass(added_mass_by_id_);
   dem.advance(settings_.dem_steps);
   check_particles(dem.particles());
   lap(times_.dem);
   ++interval_;
+}
+
+Vec3 Coupling::vorticity_at(const Vec3& x) const {
+  // ∇×u by central differences of the interpolated velocity one cell either side (exact for a linear field).
+  const Grid& g = grid();
+  const bool open = fluid_.settings().open_top;
+  const double h[3] = {g.dx, g.dy, g.dz};
+  auto sample = [&](int c, Vec3 at) { return face_stencil(g, at, c, open).sample(fluid_.velocity(c)); };
+  auto derivative = [&](int c, int a) {  // ∂u_c/∂x_a
+    Vec3 up = x, down = x;
+    (a == 0 ? up.x : a == 1 ? up.y : up.z) += h[a];
+    (a == 0 ? down.x : a == 1 ? down.y : down.z) -= h[a];
+    return (sample(c, up) - sample(c, down)) / (2.0 * h[a]);
+  };
+  return {derivative(2, 1) - derivative(1, 2), derivative(0, 2) - derivative(2, 0), derivative(1, 0) - derivative(0, 1)};
 }
 
 Vec3 Coupling::drag_on_liquid() const {
@@ -241,6 +274,7 @@ void Coupling::save(BinaryWriter& out) const {
   out.scalar<uint8_t>(has_previous_void_fraction_);
   out.scalar(interval_);
   out.array(held_by_id_);
+  for (const auto& f : forces_) f->save(out);
 }
 
 void Coupling::load(BinaryReader& in) {
@@ -248,6 +282,7 @@ void Coupling::load(BinaryReader& in) {
   has_previous_void_fraction_ = in.scalar<uint8_t>() != 0;
   interval_ = in.scalar<int64_t>();
   in.array(held_by_id_);
+  for (const auto& f : forces_) f->load(in);
 }
 
 }  // namespace cohesim

@@ -57,6 +57,7 @@ class Coupling {
   void advance(DemSolver& dem);
 
   const FluidSolver& fluid() const { return fluid_; }
+  FluidSolver& fluid() { return fluid_; }
   const Grid& grid() const { return fluid_.grid(); }
   int64_t dem_steps() const { return settings_.dem_steps; }
   double cfd_dt() const { return double(settings_.dem_steps) * settings_.dem_dt; }
@@ -76,6 +77,7 @@ class Coupling {
   friend class LiquidForcesOnParticles;
   ParticleFlow flow_at(const Vec3& x, const GridStencil stencils[3], const GridStencil& cell, bool gradients) const;
   void check_particles(const Particles& p) const;
+  Vec3 vorticity_at(const Vec3& x) const;
 
   FluidSolver fluid_;
   CouplingSettings settings_;
@@ -89,6 +91,8 @@ class Coupling {
   // The liquid's forces on each particle, by particle id: all of them, or all but the drag when the drag
   // is re-evaluated every DEM step.
   std::vector<Vec3> held_by_id_;
+  bool adds_mass_ = false;                // some force adds mass (added_mass effect)
+  std::vector<double> added_mass_by_id_;  // kg
   FluidStepStats last_step_;
   CouplingTimes times_;
   double last_cfl_ = 0.0;

@@ -7,6 +7,7 @@
 
 #include "engine/binary_io.hpp"
 #include "engine/contact_batch.hpp"
+#include "engine/near_pair.hpp"
 
 namespace cohesim {
 namespace {
@@ -87,7 +88,7 @@ void DemSolver::stop_motion() {
 // scatter. A pair that stops touching loses its history (LIGGGHTS's surfacesClose): its `touching` flag
 // drops, and a flag that is down means "no history". Each particle sums its own pairs in slot order.
 
-template <class Cohesion, bool Rolling>
+template <class Cohesion, bool Rolling, bool Wet>
 void DemSolver::pair_forces(bool update_history) {
   constexpr size_t kBlock = 64;
   const ContactLaw law = settings_.contact;
@@ -102,6 +103,10 @@ void DemSolver::pair_forces(bool update_history) {
   Vec3* shear = neighbors_.shear.data();
   Vec3* rolling = neighbors_.rolling.data();
   uint8_t* touching = neighbors_.touching.data();
+  double* impact = neighbors_.impact.data();
+  Vec3* near_force = neighbors_.near_force.data();
+  const bool near = law.near_forces();
+  const double near_reach = law.near_reach();
   Vec3* pf = neighbors_.partner_force.data();
   Vec3* pt = neighbors_.partner_torque.data();
   const size_t n = particles_.size();
@@ -144,11 +149,12 @@ void DemSolver::pair_forces(bool update_history) {
         const Vec3 q = was[c] ? rolling[s] : Vec3{};
         b.qx[c] = q.x, b.qy[c] = q.y, b.qz[c] = q.z;
       }
+      if constexpr (Wet) b.vimp[c] = was[c] ? impact[s] : -1.0;
     }
     if (update_history)
-      resolve_contacts<Cohesion, Rolling, true>(law, b, dt);
+      resolve_contacts<Cohesion, Rolling, true, Wet>(law, b, dt);
     else
-      resolve_contacts<Cohesion, Rolling, false>(law, b, dt);
+      resolve_contacts<Cohesion, Rolling, false, Wet>(law, b, dt);
 
     Vec3 fi[kBlock] = {}, ti[kBlock] = {};
     for (size_t c = 0; c < count; ++c) {
@@ -160,7 +166,26 @@ void DemSolver::pair_forces(bool update_history) {
       pt[s] = {b.tjx[c], b.tjy[c], b.tjz[c]};
       shear[s] = {b.sx[c], b.sy[c], b.sz[c]};
       if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
+      if constexpr (Wet) impact[s] = b.vimp[c];
     }
+    // Near-pair forces (near_pair.hpp), touching or not, on every listed pair within reach: the list holds
+    // all pairs closer than skin/2 beyond contact, which the effects' checks keep above the reach.
+    if (near)
+      for (size_t i = i0; i < i1; ++i)
+        for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
+          const uint32_t j = partner[s];
+          const Vec3 d = x[i] - x[j];
+          const double r = std::sqrt(dot(d, d)), gap = r - rad[i] - rad[j];
+          if (gap >= near_reach) {
+            near_force[s] = {};
+            continue;
+          }
+          const Vec3 en = d * (1.0 / r);
+          const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
+          const Vec3 f = en * near_pair_force(law, gap, dot(v[i] - v[j], en), r_eff);
+          fi[i - i0] += f;
+          near_force[s] = -f;
+        }
     for (size_t i = i0; i < i1; ++i) {
       particles_.force[i] = fi[i - i0];
       particles_.torque[i] = ti[i - i0];
@@ -198,7 +223,7 @@ void DemSolver::wall_forces(size_t begin, size_t end) {
       const HertzResult h = hertz_normal(law, delta, ri, p.mass[i], vn);
       const double f_coh = -k * Cohesion::wall_area(ri, gap.distance, delta);
       const Vec3 ft =
-          tangential_history<UpdateHistory>(wall_shear_[h_index], vt, en, h.kt, h.gamma_t, h.fn, law.friction, dt);
+          tangential_history<UpdateHistory>(wall_shear_[h_index], vt, en, h.kt, h.gamma_t, h.fn, law.wall_mu(), dt);
       Vec3 tor = cross(en, ft) * -cr;
       if constexpr (Rolling) {
         // LIGGGHTS passes the wall contact the angular velocity scaled by c_i / r.
@@ -240,14 +265,20 @@ void DemSolver::list_wall_candidates() {
 }
 
 void DemSolver::pair_forces_dispatch(bool update) {
-  const bool rolling = settings_.contact.rolling();
+  const bool rolling = settings_.contact.rolling(), wet = settings_.contact.wet();
+  auto run = [&]<class Cohesion>() {
+    if (wet)
+      rolling ? pair_forces<Cohesion, true, true>(update) : pair_forces<Cohesion, false, true>(update);
+    else
+      rolling ? pair_forces<Cohesion, true, false>(update) : pair_forces<Cohesion, false, false>(update);
+  };
   switch (settings_.contact.cohesion) {
     case CohesionModel::none:
-      return rolling ? pair_forces<CohesionNone, true>(update) : pair_forces<CohesionNone, false>(update);
+      return run.template operator()<CohesionNone>();
     case CohesionModel::sjkr:
-      return rolling ? pair_forces<CohesionSjkr, true>(update) : pair_forces<CohesionSjkr, false>(update);
+      return run.template operator()<CohesionSjkr>();
     case CohesionModel::sjkr2:
-      return rolling ? pair_forces<CohesionSjkr2, true>(update) : pair_forces<CohesionSjkr2, false>(update);
+      return run.template operator()<CohesionSjkr2>();
   }
 }
 
@@ -274,11 +305,13 @@ void DemSolver::wall_forces_dispatch(size_t b, size_t e, bool update) {
 void DemSolver::compute_forces(bool update_history) {
   pair_forces_dispatch(update_history);  // ends with a barrier
   auto& p = particles_;
+  const bool near = settings_.contact.near_forces();
   const auto [begin, end] = thread_range(p.size());
   const auto& nl = neighbors_;
   for (size_t j = begin; j < end; ++j)
     for (uint32_t r = nl.reverse_offset[j]; r < nl.reverse_offset[j + 1]; ++r) {
       const uint32_t s = nl.reverse_slot[r];
+      if (near) p.force[j] += nl.near_force[s];
       if (!nl.touching[s]) continue;
       p.force[j] += nl.partner_force[s];
       p.torque[j] += nl.partner_torque[s];
@@ -305,7 +338,7 @@ void DemSolver::rebuild_neighbors(bool rolling) {
     permute_rows(wall_shear_);
     permute_rows(wall_rolling_);
   }
-  neighbors_.build(particles_, order, rolling);
+  neighbors_.build(particles_, order, rolling, settings_.contact.wet());
   list_wall_candidates();
 }
 
@@ -409,6 +442,16 @@ std::vector<double> DemSolver::cohesive_force_per_particle() const {
   return f;
 }
 
+void DemSolver::set_added_mass(const std::vector<double>& by_id) {
+  auto& p = particles_;
+  for (size_t i = 0; i < p.size(); ++i) p.inv_mass[i] = 1.0 / (p.mass[i] + by_id[p.id[i]]);
+}
+
+void DemSolver::set_velocities(const std::vector<Vec3>& velocity) {
+  particles_.velocity = velocity;
+  forces_valid_ = false;  // the velocity-dependent forces (damping, the liquid's) of the new state
+}
+
 double DemSolver::kinetic_energy() const {
   const auto& p = particles_;
   double e = 0.0;
@@ -464,7 +507,7 @@ DemSolver DemSolver::load(BinaryReader& in, DemSettings settings, std::vector<st
   in.array(dem.wall_rolling_);
   if (dem.wall_shear_.size() != n * dem.settings_.walls.size())
     throw InputError("checkpoint: wall contacts do not match the case's walls");
-  dem.neighbors_.load(in, n);
+  dem.neighbors_.load(in, n, dem.settings_.contact.wet());
   dem.step_ = step;
   dem.forces_valid_ = forces_valid;
   return dem;

@@ -77,6 +77,11 @@ class DemSolver {
   void set_force_models(std::vector<std::unique_ptr<ForceModel>> forces);
   // Zeroes velocities and angular velocities, keeps positions and contact histories.
   void stop_motion();
+  // Sets the velocities (storage order), as an effect does at the release.
+  void set_velocities(const std::vector<Vec3>& velocity);
+  // Mass added to each particle's translation (by id, kg): the liquid it carries (the added_mass effect).
+  // The integrator then uses 1/(m + m_a); contacts and gravity keep m. Until the next call.
+  void set_added_mass(const std::vector<double>& by_id);
 
   void save(BinaryWriter& out) const;
   static DemSolver load(BinaryReader& in, DemSettings settings, std::vector<std::unique_ptr<ForceModel>> forces);
@@ -84,7 +89,7 @@ class DemSolver {
  private:
   void rebuild_neighbors(bool rolling);      // team call
   void compute_forces(bool update_history);  // team call
-  template <class Cohesion, bool Rolling>
+  template <class Cohesion, bool Rolling, bool Wet>
   void pair_forces(bool update_history);
   template <class Cohesion, bool Rolling, bool UpdateHistory>
   void wall_forces(size_t begin, size_t end);

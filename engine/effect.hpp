@@ -1,29 +1,81 @@
 // Effects the paper's model leaves out (shared/PHYSICS.md, "Effects the paper's model leaves out"), each a
-// switchable model with a physical strength: `effects.<name>.enabled` (off by default) and
-// `effects.<name>.strength`. Each effect is one file that gives its EffectInfo and acts where it belongs
-// (a force model, the contact law, the packing, the camera), and one line in the registry (effects.cpp).
-// When off, an effect adds nothing to a step. Measurement-side effects act on how an experiment is filmed
-// and read (`cohesim synth`), not on the simulation.
+// switchable model with a physical strength: `effects.<name>.enabled` (off by default),
+// `effects.<name>.strength`, and the effect's own options `effects.<name>.<option>`.
+//
+// Each effect is one file (effect_<name>.cpp) that gives its EffectInfo, and one line in the registry
+// (effects.cpp). The EffectInfo carries the hooks through which the effect acts, each where it belongs:
+// the contact law, the blob's packing, the liquid's forces on the particles, the drag closure, the state at
+// the release, or the camera and the reading of an experiment (Measurement). The engine calls the hooks of
+// the effects a case switches on and nothing else, so an effect that is off costs nothing. Measurement-side
+// effects act on how an experiment is filmed and read (`cohesim synth`, and the filmed runs a diagnosis
+// compares with it), not on the simulation.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace cohesim {
 
+struct Case;
+struct ContactLaw;
+struct BlobSpec;
+struct Measurement;
+class FluidForce;
+class DragModel;
+class ReleaseState;
+
+// The settings of one effect in a case (Case::effects).
+struct EffectSetting {
+  bool enabled = false;
+  double strength = 0.0;
+  std::vector<std::pair<std::string, double>> options;  // the effect's options, in its EffectInfo's order
+  double option(const std::string& name) const;         // throws std::logic_error for an undeclared option
+};
+
+struct EffectOption {
+  std::string name, unit, doc;
+  double default_value;
+};
+
 struct EffectInfo {
-  std::string name;      // the case key's middle part: effects.<name>.strength
-  std::string what;      // what it models, one line
-  std::string unit;      // of the strength
+  std::string name;  // the case key's middle part: effects.<name>.strength
+  std::string what;  // what it models, one line
+  std::string unit;  // of the strength
   double default_strength;
-  bool measurement;      // acts on the camera and the reading, not on the simulation
+  bool measurement;  // acts on the camera and the reading, not on the simulation
+  std::vector<EffectOption> options = {};
+
+  // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws
+  // InputError naming the key when the strength or an option is out of range for the case.
+  std::function<void(const EffectSetting&, const Case&)> check = {};
+  std::function<void(const EffectSetting&, const Case&, ContactLaw&)> contact = {};
+  std::function<void(const EffectSetting&, const Case&, BlobSpec&)> blob = {};
+  std::function<std::unique_ptr<FluidForce>(const EffectSetting&, const Case&)> fluid_force = {};
+  // Replaces the drag closure (given the case's own, which it may blend with).
+  std::function<std::unique_ptr<DragModel>(const EffectSetting&, const Case&, std::unique_ptr<DragModel>)> drag = {};
+  std::function<void(const EffectSetting&, const Case&, ReleaseState&)> release = {};
+  std::function<void(const EffectSetting&, Measurement&)> reading = {};
 };
 
 const std::vector<EffectInfo>& effect_registry();
-struct Case;
-// The rolling friction coefficient a case's contacts use: the rolling_resistance effect's strength when it
-// is on, else contact.rolling_friction.
-double rolling_friction_of(const Case& c);
 const EffectInfo* find_effect(const std::string& name);  // nullptr when unknown
+
+// The effects a case switches on, in registry order, with their settings.
+struct ActiveEffect {
+  const EffectInfo* info;
+  const EffectSetting* setting;
+};
+std::vector<ActiveEffect> active_effects(const Case& c);
+
+// The hooks of a case's active effects, applied in registry order.
+void check_effects(const Case& c);
+void apply_contact_effects(const Case& c, ContactLaw& law);
+void apply_blob_effects(const Case& c, BlobSpec& blob);
+std::vector<std::unique_ptr<FluidForce>> effect_fluid_forces(const Case& c);
+std::unique_ptr<DragModel> apply_drag_effects(const Case& c, std::unique_ptr<DragModel> drag);
+void apply_release_effects(const Case& c, ReleaseState& state);
+Measurement measurement_of(const Case& c);  // the reading with the case's measurement effects on
 
 }  // namespace cohesim

@@ -3,17 +3,19 @@
 // (5/7) mu_r g, tests/engine/test_wall_contact.cpp). Swollen, soft particles in a liquid resist rolling;
 // the paper's model has none. Strength: mu_r; when enabled it replaces contact.rolling_friction.
 #include "engine/case.hpp"
+#include "engine/contact_law.hpp"
 #include "engine/effect.hpp"
+#include "engine/errors.hpp"
 
 namespace cohesim {
 
 EffectInfo rolling_resistance_effect() {
-  return {"rolling_resistance", "rolling resistance of the contacts (EPSD2, torque capped at mu_r R* F_n)", "", 0.05, false};
-}
-
-double rolling_friction_of(const Case& c) {
-  const double* mu_r = c.effect("rolling_resistance");
-  return mu_r ? *mu_r : c.contact.rolling_friction;
+  EffectInfo e{"rolling_resistance", "rolling resistance of the contacts (EPSD2, torque capped at mu_r R* F_n)", "", 0.05, false};
+  e.check = [](const EffectSetting& s, const Case&) {
+    if (s.strength < 0.0) throw InputError("key 'effects.rolling_resistance.strength' must be >= 0 (mu_r)");
+  };
+  e.contact = [](const EffectSetting& s, const Case&, ContactLaw& law) { law.rolling_friction = s.strength; };
+  return e;
 }
 
 }  // namespace cohesim

@@ -4,6 +4,7 @@
 // other forces (pressure gradient, viscous, buoyancy, and the effects added later) are explicit.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -27,11 +28,13 @@ struct ParticleFlow {
   double void_fraction = 1.0;
   Vec3 pressure_gradient;   // Pa/m, of the dynamic pressure
   Vec3 velocity_laplacian;  // 1/(m·s), ∇²u
+  Vec3 vorticity;           // 1/s, ∇×u (computed only when a force needs it)
 };
 
 struct ParticleState {
   double radius, mass;
   Vec3 velocity;
+  uint32_t id = 0;  // stable identity, for forces with a memory
 };
 
 class DragModel {
@@ -46,7 +49,17 @@ class FluidForce {
  public:
   virtual ~FluidForce() = default;
   virtual std::string name() const = 0;
-  virtual Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) const = 0;
+  // The force at a coupling step. Called once per particle per step, in parallel over particles: a force
+  // with a memory (history, previous velocities) keeps it by ParticleState::id, sized in begin_step.
+  virtual Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) = 0;
+  // Before the step's force() calls: the particle count, the time of the new liquid state and the step.
+  virtual void begin_step(size_t /*particles*/, double /*time*/, double /*dt*/) {}
+  // Mass the liquid adds to the particle's translation, kg; the DEM integrates it implicitly.
+  virtual double added_mass(const ParticleState&, const ParticleFlow&, const LiquidProperties&) const { return 0.0; }
+  virtual bool needs_vorticity() const { return false; }
+  // The memory, for checkpoints.
+  virtual void save(class BinaryWriter&) const {}
+  virtual void load(class BinaryReader&) {}
 };
 
 struct DragModelInfo {

@@ -1,5 +1,6 @@
 // The registries of drag closures and of the liquid's other forces: one line per model file.
 #include "engine/case.hpp"
+#include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/fluid_force.hpp"
 
@@ -40,6 +41,7 @@ std::vector<std::unique_ptr<FluidForce>> make_fluid_forces(const Case& c) {
   std::vector<std::unique_ptr<FluidForce>> forces;
   for (const auto& info : fluid_force_registry())
     if (auto f = info.make(c)) forces.push_back(std::move(f));
+  for (auto& f : effect_fluid_forces(c)) forces.push_back(std::move(f));  // added mass, Basset, lift
   return forces;
 }
 

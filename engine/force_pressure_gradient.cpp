@@ -10,7 +10,7 @@ namespace {
 class PressureGradientForce final : public FluidForce {
  public:
   std::string name() const override { return "pressure_gradient"; }
-  Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties&) const override {
+  Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties&) override {
     return f.pressure_gradient * (-4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius);
   }
 };

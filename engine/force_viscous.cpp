@@ -10,7 +10,7 @@ namespace {
 class ViscousForce final : public FluidForce {
  public:
   std::string name() const override { return "viscous"; }
-  Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) const override {
+  Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) override {
     return f.velocity_laplacian * (4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius * l.viscosity);
   }
 };

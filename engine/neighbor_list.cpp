@@ -67,7 +67,7 @@ const std::vector<uint32_t>& NeighborList::spatial_order(const Particles& p) {
   return order_;
 }
 
-void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order, bool with_rolling) {
+void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order, bool with_rolling, bool with_impact) {
   const auto n = int64_t(p.size());
   const double skin = skin_;
 #pragma omp single
@@ -76,6 +76,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     old_partner_.swap(partner);
     old_shear_.swap(shear);
     old_rolling_.swap(rolling);
+    old_impact_.swap(impact);
     old_touching_.swap(touching);
     count_.assign(size_t(n), 0);
   }
@@ -113,9 +114,11 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     partner.resize(slots);
     shear.assign(slots, Vec3{});
     rolling.assign(with_rolling ? slots : 0, Vec3{});
+    impact.assign(with_impact ? slots : 0, -1.0);
     touching.assign(slots, 0);
     partner_force.assign(slots, Vec3{});
     partner_torque.assign(slots, Vec3{});
+    near_force.assign(slots, Vec3{});
   }
 
   const bool carry = old_offset_.size() == size_t(n) + 1;
@@ -127,6 +130,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
         touching[slot] = old_touching_[s];
         shear[slot] = old_shear_[s];
         if (!rolling.empty() && !old_rolling_.empty()) rolling[slot] = old_rolling_[s];
+        if (!impact.empty() && !old_impact_.empty()) impact[slot] = old_impact_[s];
         return;
       }
     for (uint32_t s = old_offset_[oj]; s < old_offset_[oj + 1]; ++s)
@@ -134,6 +138,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
         touching[slot] = old_touching_[s];
         shear[slot] = -old_shear_[s];
         if (!rolling.empty() && !old_rolling_.empty()) rolling[slot] = -old_rolling_[s];
+        if (!impact.empty() && !old_impact_.empty()) impact[slot] = old_impact_[s];
         return;
       }
   };
@@ -175,10 +180,11 @@ void NeighborList::save(BinaryWriter& out) const {
   out.array(shear);
   out.array(rolling);
   out.array(touching);
+  if (!impact.empty()) out.array(impact);
   out.array(reference_position_);
 }
 
-void NeighborList::load(BinaryReader& in, size_t n) {
+void NeighborList::load(BinaryReader& in, size_t n, bool with_impact) {
   skin_ = in.scalar<double>();
   builds_ = in.scalar<uint64_t>();
   in.array(offset);
@@ -186,15 +192,19 @@ void NeighborList::load(BinaryReader& in, size_t n) {
   in.array(shear);
   in.array(rolling);
   in.array(touching);
+  impact.clear();
+  if (with_impact) in.array(impact);
   in.array(reference_position_);
   if (offset.size() != n + 1 || offset.back() != partner.size() || shear.size() != partner.size() ||
       touching.size() != partner.size() || (!rolling.empty() && rolling.size() != partner.size()) ||
+      (with_impact && impact.size() != partner.size()) ||
       reference_position_.size() != n)
     throw InputError("checkpoint: neighbour list does not match the particles");
   for (uint32_t j : partner)
     if (j >= n) throw InputError("checkpoint: neighbour list does not match the particles");
   partner_force.assign(partner.size(), Vec3{});
   partner_torque.assign(partner.size(), Vec3{});
+  near_force.assign(partner.size(), Vec3{});
   index_reverse(n);
 }
 

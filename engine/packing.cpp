@@ -35,10 +35,15 @@ constexpr double kRayleighFraction = 0.15;    // time step of the preparation, o
 
 double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
-// Random sequential insertion of non-overlapping spheres in a cylinder of the given height.
-std::vector<Vec3> insert_random(const BlobSpec& s, double height, std::mt19937_64& rng) {
-  const double r = 0.5 * s.diameter, rc = 0.5 * s.cylinder_diameter - r;
-  const double cell = s.diameter;
+// The smallest radius a spec can draw and the largest density it may have with it (the time-step limit).
+std::pair<double, double> smallest_particle(const BlobSpec& s) {
+  return {0.5 * s.diameter * (1.0 - std::sqrt(3.0) * s.diameter_spread), s.density * (1.0 + std::sqrt(3.0) * s.density_spread)};
+}
+
+// Random sequential insertion of non-overlapping spheres of the given radii in a cylinder of the given height.
+std::vector<Vec3> insert_random(const BlobSpec& s, const std::vector<double>& radius, double height, std::mt19937_64& rng) {
+  const double r_max = *std::max_element(radius.begin(), radius.end());
+  const double cell = 2.0 * r_max;
   const int64_t nxy = int64_t(std::ceil(s.cylinder_diameter / cell)) + 1;
   const int64_t nz = int64_t(std::ceil(height / cell)) + 1;
   std::vector<std::vector<uint32_t>> grid(size_t(nxy * nxy * nz));
@@ -49,6 +54,7 @@ std::vector<Vec3> insert_random(const BlobSpec& s, double height, std::mt19937_6
   int64_t failures = 0;
   while (int64_t(placed.size()) < s.count) {
     if (++failures > 200000) throw SimulationError("blob preparation: random insertion is stuck");
+    const double r = radius[placed.size()], rc = 0.5 * s.cylinder_diameter - r;
     const double rho = rc * std::sqrt(uniform01(rng)), phi = 2.0 * std::numbers::pi * uniform01(rng);
     const Vec3 x{s.center_x + rho * std::cos(phi), s.center_y + rho * std::sin(phi),
                  s.bottom_z + r + (height - 2.0 * r) * uniform01(rng)};
@@ -59,7 +65,8 @@ std::vector<Vec3> insert_random(const BlobSpec& s, double height, std::mt19937_6
         for (int64_t xx = std::max<int64_t>(ix - 1, 0); free && xx <= std::min(ix + 1, nxy - 1); ++xx)
           for (uint32_t k : grid[size_t((z * nxy + y) * nxy + xx)]) {
             const Vec3 d = placed[k] - x;
-            if (dot(d, d) < s.diameter * s.diameter) {
+            const double contact = r + radius[k];
+            if (dot(d, d) < contact * contact) {
               free = false;
               break;
             }
@@ -90,7 +97,8 @@ DemSettings prep_settings(const BlobSpec& s, std::vector<Wall> walls) {
   set.contact = ContactLaw::from_material(s.youngs_modulus, s.poisson, kPrepRestitution, kPrepFriction, 0.0,
                                           CohesionModel::none, 0.0, false);
   set.walls = std::move(walls);
-  set.dt = kRayleighFraction * rayleigh_time(0.5 * s.diameter, s.density, s.youngs_modulus, s.poisson);
+  const auto [r_min, rho_min] = smallest_particle(s);
+  set.dt = kRayleighFraction * rayleigh_time(r_min, rho_min, s.youngs_modulus, s.poisson);
   set.neighbor_skin = 0.2 * s.diameter;
   set.threads = s.threads;
   return set;
@@ -121,12 +129,18 @@ PackingReport measure(const BlobSpec& s, const Particles& p) {
 
 Particles pack(const BlobSpec& s) {
   std::mt19937_64 rng(s.seed);
-  const double r = 0.5 * s.diameter, rc = 0.5 * s.cylinder_diameter;
-  const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  const double insert_height =
-      double(s.count) * vp / (kInsertionFraction * std::numbers::pi * rc * rc) + 2.0 * s.diameter;
+  const double rc = 0.5 * s.cylinder_diameter;
+  const ParticleSizes sizes = draw_particle_sizes(s);
+  const double r0 = 0.5 * s.diameter;
+  double solid = double(s.count) * 4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0;
+  if (s.diameter_spread > 0.0) {
+    solid = 0.0;
+    for (double r : sizes.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  const double insert_height = solid / (kInsertionFraction * std::numbers::pi * rc * rc) + 2.0 * s.diameter;
   Particles p;
-  for (const Vec3& x : insert_random(s, insert_height, rng)) p.add(x, r, s.density);
+  const std::vector<Vec3> placed = insert_random(s, sizes.radius, insert_height, rng);
+  for (size_t i = 0; i < placed.size(); ++i) p.add(placed[i], sizes.radius[i], sizes.density[i]);
   const double mass = p.mass[0];
 
   const Wall cylinder{"sampler_wall", CylinderWall{s.center_x, s.center_y, rc}};
@@ -182,6 +196,22 @@ Particles pack(const BlobSpec& s) {
 
 }  // namespace
 
+ParticleSizes draw_particle_sizes(const BlobSpec& s) {
+  ParticleSizes out;
+  out.radius.assign(size_t(s.count), 0.5 * s.diameter);
+  out.density.assign(size_t(s.count), s.density);
+  if (s.diameter_spread <= 0.0 && s.density_spread <= 0.0) return out;
+  // Uniform on [1 − √3 s, 1 + √3 s] times the nominal value: mean 1, standard deviation s. Independent of
+  // the insertion's random stream, so a spread changes the sizes only.
+  std::mt19937_64 rng(s.seed ^ 0x9e3779b97f4a7c15ull);
+  const double a = std::sqrt(3.0);
+  for (size_t i = 0; i < size_t(s.count); ++i) {
+    out.radius[i] *= 1.0 + a * s.diameter_spread * (2.0 * uniform01(rng) - 1.0);
+    out.density[i] *= 1.0 + a * s.density_spread * (2.0 * uniform01(rng) - 1.0);
+  }
+  return out;
+}
+
 std::string packing_cache_key(const BlobSpec& s) {
   std::ostringstream k;
   k.precision(17);
@@ -189,6 +219,8 @@ std::string packing_cache_key(const BlobSpec& s) {
     << " center=" << s.center_x << "," << s.center_y << " bottom=" << s.bottom_z << " cylinder=" << s.cylinder_diameter
     << "x" << s.cylinder_height << " gravity=" << s.settle_gravity << " youngs=" << s.youngs_modulus
     << " poisson=" << s.poisson << " seed=" << s.seed;
+  if (s.diameter_spread > 0.0 || s.density_spread > 0.0)
+    k << " spread=" << s.diameter_spread << "," << s.density_spread;  // monodisperse keys stay as they were
   return k.str();
 }
 

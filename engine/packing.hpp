@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/particles.hpp"
 
@@ -30,7 +31,16 @@ struct BlobSpec {
   double settle_gravity = 9.81;  // m/s², the weight the blob rests under before the release (buoyant in a liquid)
   uint64_t seed = 1;
   int threads = 0;  // does not change the result
+  // Polydispersity (effect_polydispersity.cpp): relative standard deviations of the diameter and the
+  // density, each drawn uniformly and independently; 0: all alike.
+  double diameter_spread = 0.0, density_spread = 0.0;
 };
+
+// The diameters and densities a spec's particles are drawn with, in creation order.
+struct ParticleSizes {
+  std::vector<double> radius, density;  // m, kg/m³
+};
+ParticleSizes draw_particle_sizes(const BlobSpec& spec);
 
 struct PackingReport {
   double solid_fraction = 0.0;  // N V_p / (π R_c² h)

@@ -8,6 +8,7 @@
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/particle_csv.hpp"
+#include "engine/release_state.hpp"
 
 namespace cohesim {
 
@@ -17,8 +18,9 @@ DemSettings dem_settings_from_case(const Case& c) {
   if (c.cohesion.model == "sjkr") model = CohesionModel::sjkr;
   if (c.cohesion.model == "sjkr2") model = CohesionModel::sjkr2;
   const auto& ct = c.contact;
-  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction, rolling_friction_of(c),
-                                        model, c.cohesion.k, c.cohesion.walls);
+  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction,
+                                        ct.rolling_friction, model, c.cohesion.k, c.cohesion.walls);
+  apply_contact_effects(c, s.contact);  // rolling resistance, lubrication, wet restitution, ...
   s.walls = tank_walls({c.domain.size[0], c.domain.size[1], c.domain.size[2]});
   s.dt = c.time.dem_dt;
   s.neighbor_skin = c.dem.neighbor_skin;
@@ -45,6 +47,7 @@ BlobSpec blob_spec_from_case(const Case& c) {
   b.settle_gravity = c.fluid.enabled ? g * std::max(0.0, 1.0 - c.fluid.density / p.density) : g;
   b.seed = uint64_t(c.run.seed);
   b.threads = int(c.run.threads);
+  apply_blob_effects(c, b);  // polydispersity
   return b;
 }
 
@@ -94,8 +97,8 @@ std::unique_ptr<Coupling> Simulation::make_coupling(const Case& c) {
   cs.min_void_fraction = c.fluid.min_void_fraction;
   cs.drag_every_dem_step = c.coupling.drag_every_dem_step;
   LiquidProperties liquid{c.fluid.density, c.fluid.viscosity, {c.gravity[0], c.gravity[1], c.gravity[2]}};
-  return std::make_unique<Coupling>(grid_from_case(c), fluid, cs, liquid, make_drag_model(c.coupling.drag),
-                                    make_fluid_forces(c));
+  return std::make_unique<Coupling>(grid_from_case(c), fluid, cs, liquid,
+                                    apply_drag_effects(c, make_drag_model(c.coupling.drag)), make_fluid_forces(c));
 }
 
 std::vector<std::unique_ptr<ForceModel>> Simulation::force_models(const Case& c, Coupling* coupling) {
@@ -109,6 +112,12 @@ Simulation::Simulation(const Case& c, std::unique_ptr<Coupling> coupling, DemSol
 
 Simulation::Simulation(const Case& c, Particles initial) : case_(c), coupling_(make_coupling(c)),
     dem_(dem_settings_from_case(c), std::move(initial), force_models(c, coupling_.get())) {
+  // Effects on the state at the release (the sampler's withdrawal), before the forces of that state.
+  std::vector<Vec3> velocity = dem_.particles().velocity;
+  const BlobSpec blob = blob_spec_from_case(c);
+  ReleaseState release(dem_.particles().position, velocity, coupling_ ? &coupling_->fluid() : nullptr, blob);
+  apply_release_effects(c, release);
+  if (velocity != dem_.particles().velocity) dem_.set_velocities(velocity);
   dem_.advance(0);  // the forces at t = 0 (LIGGGHTS's setup), so the state at the release is complete
 }
 

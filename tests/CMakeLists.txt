@@ -8,6 +8,7 @@ set(COHESIM_TEST_ENV "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache;OMP_NUM_T
 
 add_executable(engine_tests
   engine/test_effects.cpp
+  engine/test_effect_physics.cpp
   engine/test_case.cpp
   engine/test_clusters.cpp
   engine/test_contact_pair.cpp
