@@ -10,6 +10,19 @@ add_library(cohesim_study STATIC
 target_include_directories(cohesim_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohesim_study PUBLIC cohesim_engine Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
 
+# Experiments on film: footage calibrations, clips measured frame by frame, runs filmed through a clip's
+# camera, the measurement-side effects and the synthetic experiments made with them (linked by the tests).
+add_library(cohesim_filming STATIC
+  footage_calibration.cpp
+  footage_series.cpp
+  filmed_run.cpp
+  measurement_model.cpp
+  synthetic_experiment.cpp
+  view_set.cpp
+)
+target_include_directories(cohesim_filming PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cohesim_filming PUBLIC cohesim_study cohesim_engine cohesim_render cohesim_video PRIVATE tomlplusplus::tomlplusplus)
+
 # What a user runs: the cohesim command line.
 add_executable(cohesim
   main.cpp
@@ -31,10 +44,6 @@ add_executable(cohesim
   gui/live_run.cpp
   gui/plot.cpp
   gui/script.cpp
-  footage_calibration.cpp
-  filmed_run.cpp
-  footage_series.cpp
-  view_set.cpp
   liggghts_export.cpp
 )
 find_package(PkgConfig REQUIRED)
@@ -43,4 +52,4 @@ find_package(glfw3 REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)  # OpenMPI: calibration ensembles across ranks
 target_include_directories(cohesim PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
 target_compile_definitions(cohesim PRIVATE COHESIM_ASSETS="${PROJECT_SOURCE_DIR}/assets")  # the GUI's presets
-target_link_libraries(cohesim PRIVATE cohesim_study cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw MPI::MPI_C OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+target_link_libraries(cohesim PRIVATE cohesim_filming cohesim_study cohesim_engine cohesim_render cohesim_video CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw MPI::MPI_C OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})

@@ -1,3 +1,5 @@
+// `cohesim synth CASE --effect NAME[=S]... [--camera FILE] --out DIR`: a synthetic experiment with withheld
+// effects (app/synthetic_experiment.hpp).
 // `cohesim synth RUN_DIR --calib CLIP.calib.toml --out CLIP.mp4`: a synthetic experiment clip from a run —
 // its front view through the calibration's camera, in the backlit look, through an experiment-like optical
 // model (video/optics.hpp), H.264 — with the calibration copied beside it as its sidecar and the generating
@@ -6,9 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "app/footage_calibration.hpp"
+#include "app/synthetic_experiment.hpp"
 #include "app/view_set.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
@@ -83,11 +87,22 @@ int synth(const SynthOptions& o) {
 }  // namespace
 
 Command add_synth_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("synth", "Make a synthetic experiment clip from a run (backlit camera, optics, H.264)");
+  auto* sub = app.add_subcommand(
+      "synth", "Make a synthetic experiment: from a case with withheld effects (--effect, --out DIR), or a clip from a run");
   auto o = std::make_shared<SynthOptions>();
-  sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
-  sub->add_option("--calib", o->calib, "The camera: a calibration TOML (scale, surface row); copied beside the clip")->required();
-  sub->add_option("--out", o->out, "The clip, .mp4")->required();
+  auto e = std::make_shared<ExperimentSpec>();
+  auto input = std::make_shared<std::string>();
+  auto effects = std::make_shared<std::vector<std::string>>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  sub->add_option("input", *input, "A case file (a synthetic experiment, --out DIR) or a run directory (a clip, --out CLIP.mp4)")->required();
+  sub->add_option("--effect", *effects, "Case mode: switch an effect on, NAME or NAME=STRENGTH (cohesim effects lists them)")
+      ->type_name("NAME[=S]");
+  sub->add_option("--set", *sets, "Case mode: override a case key, dotted.key=value (after the synth defaults)")->type_name("KEY=VALUE");
+  sub->add_option("--camera", e->camera, "Case mode: the camera, a calibration TOML (default: 0.4 mm/px, surface row 20)");
+  sub->add_flag("--force", e->force, "Case mode: replace DIR");
+  sub->add_flag("--quiet", e->quiet, "Case mode: no progress line");
+  sub->add_option("--calib", o->calib, "Run mode: the camera, a calibration TOML (scale, surface row); copied beside the clip");
+  sub->add_option("--out", o->out, "Case mode: the experiment's directory; run mode: the clip, .mp4")->required();
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str();
   sub->add_option("--lead-in", o->lead_in, "Seconds of still blob before the release")->capture_default_str();
@@ -95,8 +110,29 @@ Command add_synth_command(CLI::App& app) {
   sub->add_option("--vignette", o->optics.vignette, "Backlight fall-off in the corners (relative)")->capture_default_str();
   sub->add_option("--blur", o->optics.blur_px, "Lens blur, Gaussian sigma in pixels")->capture_default_str();
   sub->add_option("--noise", o->optics.noise, "Sensor noise, sigma in grey levels")->capture_default_str();
-  sub->add_option("--seed", o->optics.seed, "Noise seed")->capture_default_str();
-  return [o] { return synth(*o); };
+  auto* seed = sub->add_option("--seed", o->optics.seed, "Noise seed; case mode: also the packing's and the frame jitter's (default 101)");
+  sub->footer("Case mode: DIR/footage.mp4, DIR/footage.mp4.calib.toml, DIR/velocity.csv, and DIR.truth.toml beside DIR.\n"
+              "The run uses the paper's 1 mm grid (grid.cells = [60, 60, 200]) unless --set says otherwise.");
+  return [o, e, input, effects, sets, seed] {
+    if (fs::is_directory(*input)) {
+      if (!effects->empty() || !sets->empty() || !e->camera.empty())
+        throw InputError("--effect, --set and --camera need a case file; " + *input + " is a run directory");
+      if (o->calib.empty()) throw InputError("a clip from a run needs --calib CAMERA.calib.toml");
+      o->run_dir = *input;
+      return synth(*o);
+    }
+    if (!fs::is_regular_file(*input)) throw InputError(*input + ": no such case file or run directory");
+    if (!o->calib.empty()) throw InputError("--calib is for a clip from a run; a case takes --camera");
+    e->case_file = *input;
+    for (const auto& text : *effects) e->effects.push_back(parse_effect(text));
+    for (const auto& text : *sets) e->sets.push_back(parse_override(text));
+    e->out = o->out;
+    std::tie(e->width, e->height) = parse_size(o->size);
+    e->fps = o->fps, e->lead_in = o->lead_in, e->optics = o->optics;
+    if (seed->count()) e->seed = int64_t(o->optics.seed);
+    e->optics.seed = uint64_t(e->seed);
+    return make_synthetic_experiment(*e);
+  };
 }
 
 }  // namespace cohesim::app

@@ -15,6 +15,11 @@ FilmedRun::FilmedRun(render::GlContext& context, render::Renderer& renderer, con
 }
 
 const render::Image& FilmedRun::film(const render::Scene& scene) {
+  if (scene.slice) {  // a camera sees the particles, not the liquid's velocity
+    render::Scene particles_only = scene;
+    particles_only.slice.reset();
+    return film(particles_only);
+  }
   renderer_.draw(scene, camera_, look_);
   frame_ = context_.read_frame();
   return frame_;

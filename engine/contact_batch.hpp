@@ -23,19 +23,20 @@ namespace cohesim {
 struct ContactBatch {
   size_t count = 0;
   std::vector<uint32_t> slot, owner;  // the pair's slot; the particle i it belongs to
+  std::vector<uint32_t> near_slot, near_owner;  // the same for the pairs within the near-pair forces' reach
   std::vector<uint8_t> was;           // whether the pair touched at the last evaluation
   // inputs: x_i − x_j, v_i − v_j, ω_i, ω_j, radii, masses, histories
   std::vector<double> dx, dy, dz, dvx, dvy, dvz, wix, wiy, wiz, wjx, wjy, wjz, ri, rj, mi, mj;
   std::vector<double> sx, sy, sz, qx, qy, qz;  // tangential elongation ξ; rolling torque (in and out)
-  std::vector<double> vimp;                    // normal impact speed of the contact (wet restitution; in and out)
+  std::vector<double> wet_gamma;               // the contact's damping factor from its impact (wet restitution)
   // outputs: force on i, torques on i and j
   std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
 
   void resize(size_t n) {
-    for (auto* v : {&slot, &owner}) v->resize(n);
+    for (auto* v : {&slot, &owner, &near_slot, &near_owner}) v->resize(n);
     was.resize(n);
     for (auto* v : {&dx, &dy, &dz, &dvx, &dvy, &dvz, &wix, &wiy, &wiz, &wjx, &wjy, &wjz, &ri,  &rj,  &mi, &mj,
-                    &sx, &sy, &sz, &qx,  &qy,  &qz, &vimp, &fx,  &fy,  &fz,  &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
+                    &sx, &sy, &sz, &qx,  &qy,  &qz, &wet_gamma, &fx,  &fy,  &fz,  &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
       v->resize(n);
   }
 };
@@ -59,7 +60,7 @@ void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
   double* __restrict fx = b.fx.data(), * __restrict fy = b.fy.data(), * __restrict fz = b.fz.data();
   double* __restrict tix = b.tix.data(), * __restrict tiy = b.tiy.data(), * __restrict tiz = b.tiz.data();
   double* __restrict tjx = b.tjx.data(), * __restrict tjy = b.tjy.data(), * __restrict tjz = b.tjz.data();
-  double* __restrict vimp = b.vimp.data();
+  const double* __restrict wet_gamma = b.wet_gamma.data();
 #pragma GCC ivdep
   for (size_t c = 0; c < n; ++c) {
     const Vec3 d{dx[c], dy[c], dz[c]};
@@ -74,13 +75,7 @@ void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
     const Vec3 vt = vr - en * vn - cross(wi * cri + wj * crj, en);
     const double r_eff = ri * rj / radsum, m_eff = mip[c] * mjp[c] / (mip[c] + mjp[c]);
 
-    double gamma_factor = law.gamma_factor();
-    if constexpr (Wet) {
-      // A new contact (vimp < 0) takes its impact speed now; the damping then stays that of its impact.
-      const double impact = vimp[c] < 0.0 ? std::max(-vn, 0.0) : vimp[c];
-      vimp[c] = impact;
-      gamma_factor = wet_gamma_factor(law, impact, r_eff, m_eff);
-    }
+    const double gamma_factor = Wet ? wet_gamma[c] : law.gamma_factor();  // wet: set at the contact's first touch
     const HertzResult h = hertz_normal(law, delta, r_eff, m_eff, vn, gamma_factor);
     const double f_coh = -k * Cohesion::pair_area(r, ri, rj, delta, r_eff);
     Vec3 shear{sx[c], sy[c], sz[c]};

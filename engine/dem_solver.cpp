@@ -105,6 +105,7 @@ void DemSolver::pair_forces(bool update_history) {
   uint8_t* touching = neighbors_.touching.data();
   double* impact = neighbors_.impact.data();
   Vec3* near_force = neighbors_.near_force.data();
+  uint8_t* near_flag = neighbors_.near.data();
   const bool near = law.near_forces();
   const double near_reach = law.near_reach();
   Vec3* pf = neighbors_.partner_force.data();
@@ -119,20 +120,27 @@ void DemSolver::pair_forces(bool update_history) {
     const size_t i0 = size_t(block) * kBlock, i1 = std::min(n, i0 + kBlock);
     if (b.slot.size() < off[i1] - off[i0]) b.resize(off[i1] - off[i0]);
     // Touching pairs keep their history only if they touched at the last evaluation as well.
-    size_t count = 0;
+    size_t count = 0, near_count = 0;
     for (size_t i = i0; i < i1; ++i) {
       const Vec3 xi = x[i];
       const double ri = rad[i];
       for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
         const Vec3 d = xi - x[partner[s]];
-        const double radsum = ri + rad[partner[s]];
-        const bool touch = dot(d, d) < radsum * radsum;
+        const double radsum = ri + rad[partner[s]], d2 = dot(d, d);
+        const bool touch = d2 < radsum * radsum;
         was[count] = touching[s];
         touching[s] = touch;
         b.slot[count] = s;
         b.owner[count] = uint32_t(i);
         b.dx[count] = d.x, b.dy[count] = d.y, b.dz[count] = d.z;
         count += touch;
+        if (near) {  // the pairs within reach of the near-pair forces, touching or not
+          const double reach = radsum + near_reach;
+          const bool close = d2 < reach * reach;
+          near_flag[s] = close;
+          b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
+          near_count += close;
+        }
       }
     }
     b.count = count;
@@ -149,7 +157,16 @@ void DemSolver::pair_forces(bool update_history) {
         const Vec3 q = was[c] ? rolling[s] : Vec3{};
         b.qx[c] = q.x, b.qy[c] = q.y, b.qz[c] = q.z;
       }
-      if constexpr (Wet) b.vimp[c] = was[c] ? impact[s] : -1.0;
+      if constexpr (Wet) {
+        // A new contact takes the damping of its impact speed now (contact_hertz.hpp) and keeps it.
+        if (was[c]) {
+          b.wet_gamma[c] = impact[s];
+        } else {
+          const double r = std::sqrt(b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c]);
+          const double vn = (dv.x * b.dx[c] + dv.y * b.dy[c] + dv.z * b.dz[c]) / r;
+          b.wet_gamma[c] = wet_gamma_factor(law, std::max(-vn, 0.0), rad[i] * rad[j] / (rad[i] + rad[j]), m[i] * m[j] / (m[i] + m[j]));
+        }
+      }
     }
     if (update_history)
       resolve_contacts<Cohesion, Rolling, true, Wet>(law, b, dt);
@@ -166,26 +183,20 @@ void DemSolver::pair_forces(bool update_history) {
       pt[s] = {b.tjx[c], b.tjy[c], b.tjz[c]};
       shear[s] = {b.sx[c], b.sy[c], b.sz[c]};
       if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
-      if constexpr (Wet) impact[s] = b.vimp[c];
+      if constexpr (Wet) impact[s] = b.wet_gamma[c];
     }
-    // Near-pair forces (near_pair.hpp), touching or not, on every listed pair within reach: the list holds
-    // all pairs closer than skin/2 beyond contact, which the effects' checks keep above the reach.
-    if (near)
-      for (size_t i = i0; i < i1; ++i)
-        for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
-          const uint32_t j = partner[s];
-          const Vec3 d = x[i] - x[j];
-          const double r = std::sqrt(dot(d, d)), gap = r - rad[i] - rad[j];
-          if (gap >= near_reach) {
-            near_force[s] = {};
-            continue;
-          }
-          const Vec3 en = d * (1.0 / r);
-          const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
-          const Vec3 f = en * near_pair_force(law, gap, dot(v[i] - v[j], en), r_eff);
-          fi[i - i0] += f;
-          near_force[s] = -f;
-        }
+    // Near-pair forces (near_pair.hpp) on the pairs within reach: the list holds all pairs closer than
+    // skin/2 beyond contact, which the effects' checks keep above the reach.
+    for (size_t c = 0; c < near_count; ++c) {
+      const uint32_t s = b.near_slot[c], i = b.near_owner[c], j = partner[s];
+      const Vec3 d = x[i] - x[j];
+      const double r = std::sqrt(dot(d, d));
+      const Vec3 en = d * (1.0 / r);
+      const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
+      const Vec3 f = en * near_pair_force(law, r - rad[i] - rad[j], dot(v[i] - v[j], en), r_eff);
+      fi[i - i0] += f;
+      near_force[s] = -f;
+    }
     for (size_t i = i0; i < i1; ++i) {
       particles_.force[i] = fi[i - i0];
       particles_.torque[i] = ti[i - i0];
@@ -311,7 +322,7 @@ void DemSolver::compute_forces(bool update_history) {
   for (size_t j = begin; j < end; ++j)
     for (uint32_t r = nl.reverse_offset[j]; r < nl.reverse_offset[j + 1]; ++r) {
       const uint32_t s = nl.reverse_slot[r];
-      if (near) p.force[j] += nl.near_force[s];
+      if (near && nl.near[s]) p.force[j] += nl.near_force[s];
       if (!nl.touching[s]) continue;
       p.force[j] += nl.partner_force[s];
       p.torque[j] += nl.partner_torque[s];

@@ -1,6 +1,6 @@
 // Camera scale error: the calibration's mm/px is off, so every length the reading measures is (1 + s) times
 // the true one (a scale bar read a pixel short over 50 px is s = 0.02). Exact on a frame: a disc of radius R
-// measures (1 + s) R (tests/video/test_measurement_effects.cpp).
+// measures (1 + s) R (tests/pipeline/test_measurement_effects.cpp).
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/measurement.hpp"

@@ -119,6 +119,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     partner_force.assign(slots, Vec3{});
     partner_torque.assign(slots, Vec3{});
     near_force.assign(slots, Vec3{});
+    near.assign(slots, 0);
   }
 
   const bool carry = old_offset_.size() == size_t(n) + 1;
@@ -205,6 +206,7 @@ void NeighborList::load(BinaryReader& in, size_t n, bool with_impact) {
   partner_force.assign(partner.size(), Vec3{});
   partner_torque.assign(partner.size(), Vec3{});
   near_force.assign(partner.size(), Vec3{});
+  near.assign(partner.size(), 0);
   index_reverse(n);
 }
 

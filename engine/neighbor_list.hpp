@@ -39,7 +39,7 @@ class NeighborList {
 
   // Rebuilds the list for particles that were reordered with `order` (new[i] = old[order[i]]) since the
   // last build, carrying contact histories over. `rolling` keeps a rolling-torque history, `impact` the
-  // contacts' impact speeds (wet restitution). Team call.
+  // contacts' damping from their impact speeds (wet restitution). Team call.
   void build(const Particles& p, const std::vector<uint32_t>& order, bool rolling, bool impact = false);
 
   // Checkpoints: the list and its reference positions, exactly (reverse lists and scratch are derived).
@@ -50,10 +50,11 @@ class NeighborList {
   std::vector<uint32_t> offset, partner;
   std::vector<Vec3> shear;        // m, tangential spring elongation ξ of the pair (i, j)
   std::vector<Vec3> rolling;      // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
-  std::vector<double> impact;     // m/s, normal impact speed of the contact (< 0: none yet); empty unless wet
+  std::vector<double> impact;     // the contact's damping factor from its impact speed; empty unless wet
   std::vector<uint8_t> touching;  // the pair touched at the last evaluation; histories count only then
   std::vector<Vec3> partner_force, partner_torque;  // on j, from the last force evaluation
   std::vector<Vec3> near_force;  // on j, from the near-pair forces (near_pair.hpp) of the last evaluation
+  std::vector<uint8_t> near;     // the pair was within their reach then (near_force holds its force)
   std::vector<uint32_t> reverse_offset, reverse_slot;
 
  private:

@@ -44,7 +44,11 @@ void main() {
   vec3 o = orthographic ? vec3(v_position.xy, v_centre.z + 2.0 * v_radius) : vec3(0.0);
   vec3 d = orthographic ? vec3(0.0, 0.0, -1.0) : normalize(v_position);
   vec3 oc = o - v_centre;
-  float b = dot(oc, d), h = b * b - (dot(oc, oc) - v_radius * v_radius);
+  // h = r² − (distance from the centre to the ray)², from the ray's perpendicular: b² − |oc|² would cancel
+  // in single precision when the eye is far (|oc|² ~ 0.25 m² against r² ~ 1e-8 m² at 0.5 m).
+  float b = dot(oc, d);
+  vec3 perp = oc - b * d;
+  float h = v_radius * v_radius - dot(perp, perp);
   if (h < 0.0) discard;
   vec3 hit = o + (-b - sqrt(h)) * d;
   vec3 n = (hit - v_centre) / v_radius;

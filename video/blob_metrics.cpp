@@ -37,10 +37,11 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
   }
   m.polarity = polarity;
   cv::Mat mask;
-  if (s.threshold > 0)
-    cv::threshold(signal, mask, s.threshold, 255, cv::THRESH_BINARY);
-  else
-    cv::threshold(signal, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  // A set threshold or Otsu's, plus the reading's offset.
+  double threshold = s.threshold;
+  if (threshold <= 0) threshold = cv::threshold(signal, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  if (s.threshold > 0 || s.threshold_offset != 0)
+    cv::threshold(signal, mask, threshold + s.threshold_offset, 255, cv::THRESH_BINARY);
   if (s.open_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {s.open_px, s.open_px}));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);

@@ -21,6 +21,7 @@ struct ImageScale {
   int roi_x = 0, roi_y = 0, roi_w = 0, roi_h = 0;  // region of interest (0 width: the whole image)
   Polarity polarity = Polarity::detect;
   double threshold = 0;     // grey levels (0: Otsu)
+  double threshold_offset = 0;  // grey levels added to the threshold (set or Otsu's): a biased reading
   int min_fragment_px = 6;  // smaller components are noise
   int open_px = 3;          // side of the opening against sensor noise (0: none; a lone particle narrower
                             // than this is removed with the noise)

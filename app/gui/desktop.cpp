@@ -625,7 +625,11 @@ void Desktop::controls_panel(const Rect& r) {
         if (ImGui::Checkbox(name.c_str(), &on)) attempt([&] { set_key(key, on ? "true" : "false"); });
       } else if (v.find('[') == std::string::npos) {
         double x = std::strtod(v.c_str(), nullptr);
-        if (ImGui::InputDouble(name.c_str(), &x, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue)) attempt([&] { set_key(key, std::to_string(x)); });
+        if (ImGui::InputDouble(name.c_str(), &x, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+          char text[32];
+          std::snprintf(text, sizeof text, "%.17g", x);  // to_string would keep 6 decimals: 2.5e-6 m → 3e-6
+          attempt([&] { set_key(key, text); });
+        }
       } else {
         ImGui::Text("%s = %s", name.c_str(), v.c_str());
       }
@@ -638,8 +642,12 @@ void Desktop::controls_panel(const Rect& r) {
     for (const auto& f : force_model_registry()) switch_of(f.case_key, f.name, f.doc);
     ImGui::Separator();
     ImGui::TextDisabled("effects the paper leaves out (cohesim effects)");
+    bool measurement_heading = false;
     for (const auto& e : effect_registry()) {
-      if (e.measurement) continue;  // they act on the camera, not on a run
+      if (e.measurement && !measurement_heading) {
+        ImGui::TextDisabled("measurement: the camera and the reading (cohesim synth)");
+        measurement_heading = true;
+      }
       ImGui::PushID(e.name.c_str());
       switch_of("effects." + e.name + ".enabled", e.name, e.what);
       ImGui::SameLine();

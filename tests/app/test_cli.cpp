@@ -10,15 +10,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "engine/effect.hpp"
 #include "engine/file_util.hpp"
 #include "video/footage.hpp"
 #include "video/video_file.hpp"
 #include "app/cli_helpers.hpp"
 #include "fixtures/small_blob.hpp"
+#include "fixtures/tiny_liquid.hpp"
 
 namespace fs = std::filesystem;
 
@@ -499,8 +502,52 @@ TEST(Cli, GuiRefusesBadInputBeforeOpeningAWindow) {
 TEST(Cli, EffectsListsTheRegistryWithItsKeys) {
   const Result r = run_cli("effects");
   EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.output.find("rolling_resistance"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("effects.rolling_resistance.enabled, effects.rolling_resistance.strength"), std::string::npos) << r.output;
   const Result keys = run_cli("keys");
-  EXPECT_NE(keys.output.find("effects.rolling_resistance.strength"), std::string::npos);
+  ASSERT_EQ(cohesim::effect_registry().size(), 17u);
+  for (const auto& e : cohesim::effect_registry()) {
+    EXPECT_NE(r.output.find("effects." + e.name + ".enabled, effects." + e.name + ".strength"), std::string::npos) << e.name;
+    EXPECT_NE(keys.output.find("effects." + e.name + ".strength"), std::string::npos) << e.name;
+    for (const auto& o : e.options) {
+      EXPECT_NE(r.output.find("option: effects." + e.name + "." + o.name), std::string::npos) << e.name << "." << o.name;
+      EXPECT_NE(keys.output.find("effects." + e.name + "." + o.name), std::string::npos) << e.name << "." << o.name;
+    }
+  }
+}
+
+TEST(Cli, SynthMakesAnExperimentWhoseEffectsStayOutsideIt) {
+  Scratch s("synth-experiment");
+  const std::string tiny = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.1\nsurface_row = 10\nrelease_time = 0.5\n");
+  const std::string out = (s.dir / "exp").string();
+  const std::string make = "synth " + tiny + " --set 'grid.cells=[10,10,30]' --set run.duration=0.4 --camera " + cam +
+                           " --size 240x640 --quiet --effect added_mass=0.5 --effect time_origin=0.04 --effect camera_scale --out ";
+  const Result r = run_cli(make + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::set<std::string> files;
+  for (const auto& f : fs::directory_iterator(out)) files.insert(f.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"footage.mp4", "footage.mp4.calib.toml", "velocity.csv"}));
+  EXPECT_EQ(cohesim::video::Footage(out + "/footage.mp4").info().frames, 5 + 11);  // 0.2 s lead-in, 0.4 s at 25 fps
+  // The clip claims the camera it was given, with the release where the reading put it (0.2 s + 0.04 s).
+  const std::string calib = cohesim::read_file(out + "/footage.mp4.calib.toml");
+  EXPECT_NE(calib.find("release_time = 0.24"), std::string::npos) << calib;
+  EXPECT_EQ(calib.find("release_time = 0.5"), std::string::npos) << calib;
+  EXPECT_NE(calib.find("mm_per_px = 0.1"), std::string::npos) << calib;
+  const std::string table = cohesim::read_file(out + "/velocity.csv");
+  EXPECT_NE(table.find("# quantity: front_interval\ntime_s,velocity_m_s\n0.2,"), std::string::npos) << table;
+  // The truth is beside the directory, and nothing inside names an effect.
+  const std::string truth = cohesim::read_file(out + ".truth.toml");
+  EXPECT_NE(truth.find("[effect.added_mass]\nstrength = 0.5"), std::string::npos) << truth;
+  EXPECT_NE(truth.find("[effect.camera_scale]\nstrength = 0.02"), std::string::npos) << truth;  // the registry's default
+  for (const char* secret : {"added_mass", "camera_scale", "time_origin", "effect"})
+    EXPECT_EQ((calib + table).find(secret), std::string::npos) << secret;
+  // Bad input: nothing is overwritten.
+  const auto stamp = fs::last_write_time(out + "/footage.mp4");
+  expect_one_line_error(run_cli(make + out), "exists and is not empty");
+  EXPECT_EQ(fs::last_write_time(out + "/footage.mp4"), stamp);
+  expect_one_line_error(run_cli("synth " + tiny + " --effect added_mas --out " + (s.dir / "x").string()), "unknown effect 'added_mas'");
+  expect_one_line_error(run_cli("synth " + tiny + " --effect camera_scale=0.9 --out " + (s.dir / "x").string()),
+                        "effects.camera_scale.strength");
+  expect_one_line_error(run_cli("synth " + tiny + " --effect lubrication=1e-3 --out " + (s.dir / "x").string()),
+                        "effects.lubrication.strength");
+  EXPECT_FALSE(fs::exists(s.dir / "x"));
 }

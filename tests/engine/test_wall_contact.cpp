@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "engine/dem_fixture.hpp"
+#include "engine/case.hpp"
 #include "engine/dem_solver.hpp"
+#include "engine/effect.hpp"
 
 using namespace cohesim;
 using namespace cohesim::test;
@@ -61,4 +63,20 @@ TEST(FloorContact, WithoutRollingResistanceARollingSphereKeepsRolling) {
   DemSolver dem = sphere_on_floor(law(0.5, 1.0), 0.05, 0.05 / kRadius, 2e-6);
   dem.advance(20000);
   EXPECT_NEAR(dem.particles().velocity[0].x, 0.05, 1e-5);
+}
+
+TEST(FloorContact, WallFrictionEffectSetsTheWallsMuOnly) {
+  // effects.wall_friction: μ_w = 0.6 against the walls while the particles keep μ = 0.3 between them.
+  Case c;
+  apply_overrides(c, {{"effects.wall_friction.enabled", "true"}, {"effects.wall_friction.strength", "0.6"}});
+  ContactLaw contact = law(0.5, 0.3);
+  apply_contact_effects(c, contact);
+  EXPECT_DOUBLE_EQ(contact.friction, 0.3);
+  const double dt = 1e-6;
+  DemSolver dem = sphere_on_floor(contact, 0.05, 0.0, dt);
+  dem.advance(500);
+  const double t1 = dem.step() * dt, v1 = dem.particles().velocity[0].x;
+  dem.advance(1500);  // sliding lasts 2v0/(7μ_w g) = 2.4 ms
+  const double t2 = dem.step() * dt, v2 = dem.particles().velocity[0].x;
+  EXPECT_NEAR((v2 - v1) / (t2 - t1), -0.6 * kG, 0.01 * 0.6 * kG);
 }
