@@ -3,6 +3,7 @@
 find_package(OpenMP REQUIRED)
 add_library(cohesim_study STATIC
   calibration.cpp
+  diagnosis.cpp
   ensemble.cpp
   run_metrics.cpp
   velocity_table.cpp

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/errors.hpp"
 
@@ -30,7 +31,7 @@ Moments moments(const std::vector<std::vector<double>>& seeds, size_t m) {
 
 }  // namespace
 
-CalibrationResult calibrate(const CalibrationData& d) {
+Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   const size_t g = d.k.size(), m = d.measured.size();
   if (g < 2) throw InputError("calibration needs at least 2 values of k");
   if (d.runs.size() != g) throw InputError("calibration: runs for " + std::to_string(d.runs.size()) + " of " + std::to_string(g) + " values of k");
@@ -40,31 +41,91 @@ CalibrationResult calibrate(const CalibrationData& d) {
   for (size_t i = 1; i < g; ++i)
     if (!(d.k[i] > d.k[i - 1])) throw InputError("calibration: the values of k must increase");
   std::vector<Moments> mom;
-  size_t seeds = 0;
   for (const auto& at_k : d.runs) {
     if (at_k.empty()) throw InputError("calibration: a value of k without runs");
     for (const auto& r : at_k)
       if (r.size() != m) throw InputError("calibration: a run gives " + std::to_string(r.size()) + " observables, not " + std::to_string(m));
     mom.push_back(moments(at_k, m));
-    seeds = at_k.size();
+    mean_.push_back(mom.back().mean);
+    seeds_ = at_k.size();
   }
   // The seed covariance from a handful of seeds is itself uncertain (2 degrees of freedom for 3 seeds), which
   // would make the likelihood overconfident: it is pooled over each grid point and its neighbours (the
-  // spread changes slowly with k), tripling the degrees of freedom.
-  std::vector<Eigen::MatrixXd> pooled(g);
-  std::vector<double> dof(g);
+  // spread changes slowly with k), tripling the degrees of freedom; and inflated by 1 + 1/n for the
+  // uncertainty of the seed mean.
+  const double inflate = 1.0 + 1.0 / double(std::max<size_t>(seeds_, 1));
   for (size_t i = 0; i < g; ++i) {
     const size_t lo = i ? i - 1 : 0, hi = std::min(g - 1, i + 1);
-    pooled[i] = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
-    for (size_t q = lo; q <= hi; ++q) pooled[i] += mom[q].cov / double(hi - lo + 1);
-    dof[i] = double((hi - lo + 1) * (seeds - 1));
+    Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+    for (size_t q = lo; q <= hi; ++q) pooled += mom[q].cov / double(hi - lo + 1);
+    if (shrinkage > 0) pooled = (1 - shrinkage) * pooled + shrinkage * Eigen::MatrixXd(pooled.diagonal().asDiagonal());
+    pooled_.push_back(inflate * pooled);
+    dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
   }
+  noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+  for (size_t j = 0; j < m; ++j) noise_(Eigen::Index(j), Eigen::Index(j)) = d.noise[j] * d.noise[j];
+}
+
+std::pair<size_t, double> Predictive::locate(double k) const {
+  const size_t i = std::min<size_t>(size_t(std::upper_bound(k_.begin(), k_.end(), k) - k_.begin()), k_.size() - 1);
+  const size_t lo = i ? i - 1 : 0;
+  return {lo, std::clamp((k - k_[lo]) / (k_[lo + 1] - k_[lo]), 0.0, 1.0)};
+}
+
+Eigen::VectorXd Predictive::mean(double k) const {
+  const auto [i, f] = locate(k);
+  return (1 - f) * mean_[i] + f * mean_[i + 1];
+}
+
+Eigen::MatrixXd Predictive::covariance(double k) const {
+  const auto [i, f] = locate(k);
+  return noise_ + (1 - f) * pooled_[i] + f * pooled_[i + 1];
+}
+
+Eigen::VectorXd Predictive::whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+                                     const Eigen::VectorXd& extra) const {
+  Eigen::MatrixXd sigma = covariance(k);
+  if (extra.size()) sigma.diagonal() += extra;
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  return llt.matrixL().solve(y - mean(k) - shift);
+}
+
+double Predictive::dof(double k) const {
+  // With the scatter estimated from nu degrees of freedom the predictive is a multivariate Student t
+  // (heavier tails than the Gaussian it tends to as nu grows). The known measurement noise adds degrees
+  // of freedom as in Welch-Satterthwaite, nu_eff = nu (tr Sigma / tr scatter)^2: without seed scatter the
+  // likelihood is the Gaussian (infinite nu).
+  const auto [i, f] = locate(k);
+  const Eigen::MatrixXd scatter = (1 - f) * pooled_[i] + f * pooled_[i + 1];
+  const double share = scatter.trace() / (noise_.trace() + scatter.trace());
+  if (seeds_ < 2) return std::numeric_limits<double>::infinity();
+  return ((1 - f) * dof_[i] + f * dof_[i + 1]) / std::max(share * share, 1e-12);
+}
+
+double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+                                  const Eigen::VectorXd& extra) const {
+  Eigen::MatrixXd sigma = covariance(k);
+  if (extra.size()) sigma.diagonal() += extra;
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  const Eigen::VectorXd z = llt.matrixL().solve(y - mean(k) - shift);
+  double log_det = 0;
+  for (Eigen::Index j = 0; j < sigma.rows(); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
+  const double nu = dof(k);
+  if (nu < 1e4) return -0.5 * log_det - 0.5 * (nu + double(sigma.rows())) * std::log1p(z.squaredNorm() / nu);
+  return -0.5 * (z.squaredNorm() + log_det);
+}
+
+CalibrationResult calibrate(const CalibrationData& d) {
+  const Predictive predictive(d);
+  const size_t g = d.k.size(), m = d.measured.size();
   const Eigen::Map<const Eigen::VectorXd> y(d.measured.data(), Eigen::Index(m));
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(Eigen::Index(m));
   CalibrationResult r;
   // The correlation method.
   for (size_t i = 0; i < g; ++i) {
-    r.misfit.push_back(std::sqrt((mom[i].mean - y).squaredNorm() / double(m)));
-    r.spread.push_back(std::sqrt(std::max(0.0, mom[i].cov.diagonal().mean())));
+    const Moments mom = moments(d.runs[i], m);
+    r.misfit.push_back(std::sqrt((mom.mean - y).squaredNorm() / double(m)));
+    r.spread.push_back(std::sqrt(std::max(0.0, mom.cov.diagonal().mean())));
   }
   const size_t best = size_t(std::min_element(r.misfit.begin(), r.misfit.end()) - r.misfit.begin());
   r.k_correlation = d.k[best];
@@ -78,31 +139,12 @@ CalibrationResult calibrate(const CalibrationData& d) {
   }
   // The likelihood on a fine grid: 20 points per grid interval.
   const int per = 20;
-  Eigen::MatrixXd noise = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
-  for (size_t j = 0; j < m; ++j) noise(Eigen::Index(j), Eigen::Index(j)) = d.noise[j] * d.noise[j];
-  const double inflate = 1.0 + 1.0 / double(std::max<size_t>(seeds, 1));
   std::vector<double> log_l;
   for (size_t i = 0; i + 1 < g; ++i)
     for (int s = 0; s < per + (i + 2 == g ? 1 : 0); ++s) {
       const double f = double(s) / per;
-      const Eigen::VectorXd mu = (1 - f) * mom[i].mean + f * mom[i + 1].mean;
-      const Eigen::MatrixXd scatter = inflate * ((1 - f) * pooled[i] + f * pooled[i + 1]);
-      const Eigen::MatrixXd sigma = noise + scatter;
-      const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-      const Eigen::VectorXd z = llt.matrixL().solve(y - mu);
-      double log_det = 0;
-      for (Eigen::Index j = 0; j < Eigen::Index(m); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
       r.k_fine.push_back((1 - f) * d.k[i] + f * d.k[i + 1]);
-      // With the scatter estimated from nu degrees of freedom the predictive is a multivariate Student t
-      // (heavier tails than the Gaussian it tends to as nu grows). The known measurement noise adds degrees
-      // of freedom as in Welch-Satterthwaite, nu_eff = nu (tr Sigma / tr scatter)^2: without seed scatter the
-      // likelihood is the Gaussian.
-      const double share = scatter.trace() / sigma.trace();
-      const double nu = ((1 - f) * dof[i] + f * dof[i + 1]) / std::max(share * share, 1e-12);
-      if (seeds > 1 && nu < 1e4)
-        log_l.push_back(-0.5 * log_det - 0.5 * (nu + double(m)) * std::log1p(z.squaredNorm() / nu));
-      else
-        log_l.push_back(-0.5 * (z.squaredNorm() + log_det));
+      log_l.push_back(predictive.log_likelihood(r.k_fine.back(), y, none));
     }
   const double top = *std::max_element(log_l.begin(), log_l.end());
   std::vector<double> cdf(log_l.size(), 0.0);

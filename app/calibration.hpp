@@ -11,6 +11,7 @@
 //    credible interval (its 5% and 95% quantiles).
 #pragma once
 
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,35 @@ struct CalibrationResult {
 
 // InputError when the shapes disagree, the grid has fewer than 2 points or a noise is not positive.
 CalibrationResult calibrate(const CalibrationData& data);
+
+// The likelihood's predictive at any k in the grid's range: the seed mean and the pooled, inflated scatter
+// interpolated linearly between grid points, plus the noise, and the Student t's degrees of freedom.
+class Predictive {
+ public:
+  // `shrinkage` λ ∈ [0, 1] shrinks the seed covariance towards its diagonal, (1 − λ) C + λ diag(C): with
+  // fewer degrees of freedom than observables C is singular and over-trusts the directions it has not seen.
+  explicit Predictive(const CalibrationData& data, double shrinkage = 0.0);  // the checks of calibrate()
+  Eigen::VectorXd mean(double k) const;
+  Eigen::MatrixXd covariance(double k) const;
+  // ln L of y under t(mu(k) + shift, Sigma(k) + diag(extra)), up to a constant; and the whitened residual
+  // L⁻¹(y − mu − shift). `extra` (empty: none) is the variance of the shift, when it is itself estimated.
+  double log_likelihood(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+                        const Eigen::VectorXd& extra = Eigen::VectorXd()) const;
+  Eigen::VectorXd whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+                           const Eigen::VectorXd& extra = Eigen::VectorXd()) const;
+  double dof(double k) const;  // of the Student t at k (Welch–Satterthwaite with the noise)
+  const std::vector<double>& grid() const { return k_; }
+  size_t seeds() const { return seeds_; }
+  const Eigen::VectorXd& seed_mean(size_t grid_index) const { return mean_[grid_index]; }
+
+ private:
+  std::pair<size_t, double> locate(double k) const;  // the grid interval and the fraction in it
+  std::vector<double> k_;
+  std::vector<Eigen::VectorXd> mean_;
+  std::vector<Eigen::MatrixXd> pooled_;
+  std::vector<double> dof_;
+  Eigen::MatrixXd noise_;
+  size_t seeds_ = 0;
+};
 
 }  // namespace cohesim::app

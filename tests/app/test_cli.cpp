@@ -489,6 +489,22 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
   EXPECT_EQ(orange(read_png(s.dir / "c.png")), 0);
 }
 
+TEST(Cli, GuiSwitchesAnEffectAndSavesItInTheCase) {
+  // The models panel's switches are case keys: an effect switched on with its strength restarts the run with
+  // it and is saved with the case.
+  Scratch s("gui-effect");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const fs::path saved = s.dir / "saved.toml";
+  const std::string script = s.write("effect.txt", "open " + c + "\nset effects.release.enabled true\n"
+                                                   "set effects.release.strength 0.03\nstep 1\nsave " + saved.string() + "\n");
+  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
+  const std::string text = cohesim::read_file(saved.string());
+  EXPECT_NE(text.find("\nrelease.enabled = true"), std::string::npos) << text;  // in the [effects] table
+  EXPECT_NE(text.find("\nrelease.strength = 0.03"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nadded_mass.enabled = false"), std::string::npos) << text;
+}
+
 TEST(Cli, GuiRefusesBadInputBeforeOpeningAWindow) {
   Scratch s("gui-bad-script");
   const std::string script = s.write("bad.txt", "step 2\nzoom 3\n");

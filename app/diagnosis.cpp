@@ -1,0 +1,241 @@
+#include "app/diagnosis.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "engine/errors.hpp"
+
+namespace cohesim::app {
+namespace {
+
+// The regularised incomplete beta function I_x(a, b), by its continued fraction (modified Lentz), with the
+// symmetry I_x(a, b) = 1 − I_{1−x}(b, a) where the fraction converges slowly.
+double incomplete_beta(double a, double b, double x) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  if (x > (a + 1) / (a + b + 2)) return 1 - incomplete_beta(b, a, 1 - x);
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x)) / a;
+  const double tiny = 1e-300;
+  double f = 1, c = 1, d = 0;
+  for (int i = 0; i <= 400; ++i) {
+    const int m = i / 2;
+    double num;
+    if (i == 0) num = 1;
+    else if (i % 2 == 0) num = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m));
+    else num = -((a + m) * (a + b + m) * x) / ((a + 2 * m) * (a + 2 * m + 1));
+    d = 1 + num * d;
+    d = std::abs(d) < tiny ? tiny : d;
+    d = 1 / d;
+    c = 1 + num / c;
+    c = std::abs(c) < tiny ? tiny : c;
+    const double cd = c * d;
+    f *= cd;
+    if (std::abs(1 - cd) < 1e-14) break;
+  }
+  return front * (f - 1);
+}
+
+// P(F > x) for F with (d1, d2) degrees of freedom; d2 = ∞ is the chi-square of d1 over d1.
+double f_survival(double x, double d1, double d2) {
+  if (!std::isfinite(d2) || d2 > 1e6) return chi2_survival(x * d1, d1);
+  return incomplete_beta(0.5 * d2, 0.5 * d1, d2 / (d2 + d1 * x));
+}
+
+// P(Σ z_j² > x) for n independent Student t's with ν degrees of freedom each (each observable's variance is
+// estimated on its own): a scaled chi-square c χ²_f with the sum's mean n ν/(ν − 2) and variance
+// n · 2ν²(ν − 1)/((ν − 2)²(ν − 4)) (Satterthwaite). For ν ≤ 4, where that variance is infinite, the
+// multivariate t's F(n, ν), which is heavier-tailed still.
+double t_squares_survival(double x, double n, double nu) {
+  if (!std::isfinite(nu) || nu > 1e6) return chi2_survival(x, n);
+  if (nu <= 4.5) return f_survival(x / n, n, nu);
+  const double mean = n * nu / (nu - 2), var = n * 2 * nu * nu * (nu - 1) / ((nu - 2) * (nu - 2) * (nu - 4));
+  const double c = var / (2 * mean), f = 2 * mean * mean / var;
+  return chi2_survival(x / c, f);
+}
+
+struct Fit {
+  double k = 0, s = 0, log_l = -std::numeric_limits<double>::infinity();
+};
+
+}  // namespace
+
+double chi2_survival(double chi2, double dof) {
+  // Q(dof/2, chi2/2): the series of the lower gamma below a + 1, the continued fraction of the upper above.
+  const double a = 0.5 * dof, x = 0.5 * chi2;
+  if (x <= 0) return 1;
+  const double log_front = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1) {
+    double term = 1 / a, sum = term;
+    for (int n = 1; n < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++n) sum += term *= x / (a + n);
+    return 1 - sum * std::exp(log_front);
+  }
+  const double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    d = std::abs(d) < tiny ? tiny : d;
+    c = b + an / c;
+    c = std::abs(c) < tiny ? tiny : c;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1) < 1e-15) break;
+  }
+  return std::exp(log_front) * h;
+}
+
+std::string time_window(double t) {
+  return t < 0.2 ? "acceleration" : t < 0.5 ? "deceleration" : t < 1.0 ? "quasi-terminal" : "dispersion";
+}
+
+DiagnosisResult diagnose(const DiagnosisData& d) {
+  // The seed covariance from a few seeds pooled over neighbouring k has fewer degrees of freedom than there
+  // are observables: the fit of a strength would trust the directions it has not seen. Its diagonal alone.
+  const Predictive base(d.base, 1.0);
+  const size_t m = d.base.measured.size();
+  if (d.metric.size() != m || d.window.size() != m || d.time.size() != m)
+    throw InputError("diagnosis: names, windows and times must be given for each of the " + std::to_string(m) + " observables");
+  const Eigen::Map<const Eigen::VectorXd> y(d.base.measured.data(), Eigen::Index(m));
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(Eigen::Index(m));
+  const std::vector<double>& grid = base.grid();
+  std::vector<double> k_fine;
+  for (size_t i = 0; i + 1 < grid.size(); ++i)
+    for (int s = 0; s < 20 + (i + 2 == grid.size() ? 1 : 0); ++s) k_fine.push_back(grid[i] + (grid[i + 1] - grid[i]) * s / 20.0);
+
+  // The statistic of a residual: |z|² of the standardised residuals, fitted parameters taken off the count.
+  auto p_value = [&](double k, const Eigen::VectorXd& z, double fitted) {
+    return t_squares_survival(z.squaredNorm(), double(z.size()) - fitted, base.dof(k));
+  };
+
+  // Where: the base's best k, and its residuals.
+  DiagnosisResult r;
+  Fit b;
+  for (double k : k_fine)
+    if (const double l = base.log_likelihood(k, y, none); l > b.log_l) b = {k, 0, l};
+  r.k = b.k;
+  const Eigen::VectorXd z0 = base.whitened(b.k, y, none);
+  r.chi2 = z0.squaredNorm();
+  r.p = p_value(b.k, z0, 1);
+  r.gap = r.p < d.alpha;
+  const Eigen::MatrixXd sigma0 = base.covariance(b.k);
+  const Eigen::VectorXd mu0 = base.mean(b.k);
+  for (size_t j = 0; j < m; ++j) r.residual.push_back((y[Eigen::Index(j)] - mu0[Eigen::Index(j)]) / std::sqrt(sigma0(Eigen::Index(j), Eigen::Index(j))));
+  // Per metric and window: the marginal standardised residuals, each a t(ν) (correlations inside a window
+  // are left out, which makes these summaries, not the verdict's test).
+  std::map<std::pair<std::string, std::string>, std::vector<size_t>> groups;
+  for (size_t j = 0; j < m; ++j) groups[{d.metric[j], d.window[j]}].push_back(j);
+  for (const auto& [key, members] : groups) {
+    WindowGap w{key.first, key.second, int(members.size())};
+    for (size_t j : members) w.chi2 += r.residual[j] * r.residual[j];
+    w.p = t_squares_survival(w.chi2, double(members.size()), base.dof(b.k));
+    w.significant = w.p < d.alpha;
+    r.where.push_back(w);
+  }
+
+  // Which: each candidate's k and strength fitted together.
+  const double aic0 = -2 * b.log_l + 2;
+  std::vector<Eigen::VectorXd> signature;
+  for (const auto& c : d.candidates) {
+    if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
+    if (!(c.strength != 0)) throw InputError("diagnosis: candidate " + c.effect + " has no strength");
+    const auto& paired = d.base.runs[c.grid_index];
+    if (c.runs.empty() || c.runs.size() != paired.size())
+      throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not one per seed of its grid point (" +
+                       std::to_string(paired.size()) + ")");
+    const double n = double(c.runs.size());
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(Eigen::Index(m)), g2 = Eigen::VectorXd::Zero(Eigen::Index(m));
+    for (size_t q = 0; q < c.runs.size(); ++q) {
+      if (c.runs[q].size() != m) throw InputError("diagnosis: a run of " + c.effect + " gives " + std::to_string(c.runs[q].size()) + " observables");
+      const Eigen::VectorXd one = (Eigen::Map<const Eigen::VectorXd>(c.runs[q].data(), Eigen::Index(m)) -
+                                   Eigen::Map<const Eigen::VectorXd>(paired[q].data(), Eigen::Index(m))) / c.strength;
+      g += one / n, g2 += one.cwiseProduct(one) / n;
+    }
+    // The variance of the mean signature per unit strength (zero from a single seed: then trusted as it is).
+    const Eigen::VectorXd var_g = n > 1 ? Eigen::VectorXd((g2 - g.cwiseProduct(g)) * (n / (n - 1)) / n) : Eigen::VectorXd::Zero(Eigen::Index(m));
+    signature.push_back(g);
+    const double top = c.max_strength > 0 ? c.max_strength : 3 * c.strength;
+    const int ns = 120;
+    std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);
+    for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = top * q / ns;
+    Fit best;
+    std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
+    for (size_t i = 0; i < k_fine.size(); ++i)
+      for (int q = 0; q <= ns; ++q) {
+        const double sq = s_grid[size_t(q)];
+        const double l = base.log_likelihood(k_fine[i], y, sq * g, sq * sq * var_g);
+        log_l[i][size_t(q)] = l;
+        if (l > best.log_l) best = {k_fine[i], s_grid[size_t(q)], l};
+      }
+    // The marginal posterior of s (flat priors on k and s), integrated over k by trapezoids.
+    for (size_t i = 0; i < k_fine.size(); ++i) {
+      const double dk = (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
+      for (int q = 0; q <= ns; ++q) s_weight[size_t(q)] += 0.5 * dk * std::exp(log_l[i][size_t(q)] - best.log_l);
+    }
+    std::vector<double> cdf(ns + 1, 0.0);
+    for (int q = 1; q <= ns; ++q) cdf[size_t(q)] = cdf[size_t(q) - 1] + 0.5 * (s_weight[size_t(q) - 1] + s_weight[size_t(q)]);
+    auto quantile = [&](double p) {
+      const double target = p * cdf.back();
+      const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), target) - cdf.begin());
+      if (q == 0) return s_grid.front();
+      const double f = (target - cdf[q - 1]) / std::max(cdf[q] - cdf[q - 1], 1e-300);
+      return s_grid[q - 1] + f * (s_grid[q] - s_grid[q - 1]);
+    };
+    CandidateFit fit;
+    fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
+    fit.low = quantile(0.05), fit.high = quantile(0.95);
+    const Eigen::VectorXd z = base.whitened(best.k, y, best.s * g, best.s * best.s * var_g);
+    fit.chi2 = z.squaredNorm();
+    fit.p = p_value(best.k, z, 2);
+    fit.gap_reduction = r.chi2 > 0 ? 1 - fit.chi2 / r.chi2 : 0;
+    fit.criterion = (-2 * best.log_l + 4) - aic0;
+    fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)), 1);
+    const double bonferroni = d.alpha / double(d.candidates.size());
+    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && fit.low > 0;
+    if (fit.p_improvement < bonferroni) r.gap = true;
+    Eigen::MatrixXd sigma = base.covariance(best.k);
+    sigma.diagonal() += best.s * best.s * var_g;
+    const Eigen::VectorXd mu = base.mean(best.k) + best.s * g;
+    for (size_t j = 0; j < m; ++j) fit.residual.push_back((y[Eigen::Index(j)] - mu[Eigen::Index(j)]) / std::sqrt(sigma(Eigen::Index(j), Eigen::Index(j))));
+    r.which.push_back(fit);
+  }
+
+  // Candidates the data cannot tell apart: whitened signatures, with the direction of k projected out.
+  if (!d.candidates.empty()) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(sigma0);
+    const double dk = 0.01 * (grid.back() - grid.front());
+    const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
+    Eigen::VectorXd wk = llt.matrixL().solve(Eigen::VectorXd((base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo)));
+    if (wk.norm() > 0) wk.normalize();
+    std::vector<Eigen::VectorXd> w;
+    for (const auto& g : signature) {
+      Eigen::VectorXd v = llt.matrixL().solve(g);
+      v -= wk * wk.dot(v);
+      w.push_back(v.norm() > 0 ? Eigen::VectorXd(v.normalized()) : v);
+    }
+    for (size_t a = 0; a < w.size(); ++a)
+      for (size_t c = a + 1; c < w.size(); ++c) {
+        const double cosine = w[a].dot(w[c]);
+        if (std::abs(cosine) <= 0.95) continue;
+        // Where their (standardised) signatures differ most: the measurement that would separate them.
+        Eigen::Index at = 0;
+        const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
+        const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
+        const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
+        diff.cwiseAbs().maxCoeff(&at);
+        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, d.metric[size_t(at)] + " at " + std::to_string(d.time[size_t(at)]) + " s", cosine});
+      }
+  }
+
+  std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
+  if (!r.gap) r.verdict = "no significant gap";
+  else if (!r.which.empty() && r.which.front().explains) r.verdict = r.which.front().effect;
+  else r.verdict = "unexplained";
+  return r;
+}
+
+}  // namespace cohesim::app

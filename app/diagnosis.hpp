@@ -1,0 +1,86 @@
+// The statistics of a gap diagnosis: where a simulation and an experiment disagree beyond the seed scatter
+// and the measurement noise, which candidate effect explains the disagreement, and how far the gap shrinks.
+//
+// The base is a calibration ensemble (calibration.hpp): runs on a grid of k and several seeds, whose seed
+// mean mu(k) and pooled scatter C(k) give the predictive y ~ t(mu(k), Sigma(k)), Sigma = diag(sigma_m^2) +
+// (1 + 1/n) C(k). A candidate effect e adds its signature: runs at one grid point k_e with the effect at a
+// strength s_e, paired seed by seed with the base's runs there (the same packings), give per seed
+// g = (run_e − run_base)/s_e; their mean g_e and its variance V_e/n make the model mu(k) + s g_e with the
+// covariance Sigma(k) + s² diag(V_e/n): linear in the strength, the same at every k (the effect's response
+// is taken not to depend on k over the calibrated range), and no more certain than its runs. Each candidate's k and s are fitted together on a fine grid, so a
+// k that had absorbed part of the gap is given back. Candidates are ranked by the Akaike criterion against
+// the base (AIC = −2 ln L + 2 × parameters, k alone: 1, k and s: 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/calibration.hpp"
+
+namespace cohesim::app {
+
+struct DiagnosisData {
+  CalibrationData base;              // the k grid × seeds × observables, the measurement and its noise
+  std::vector<std::string> metric;   // [observable], e.g. "front_velocity"
+  std::vector<std::string> window;   // [observable], e.g. "acceleration" (time_window() names them)
+  std::vector<double> time;          // [observable], s
+  struct Candidate {
+    std::string effect;
+    double strength = 0;                      // the strength its signature runs used
+    size_t grid_index = 0;                    // the base grid point they were run at
+    std::vector<std::vector<double>> runs;    // [seed][observable], the seeds of base.runs[grid_index], in order
+    double max_strength = 0;                  // the fit's range is [0, max_strength] (0: 3 × strength)
+  };
+  std::vector<Candidate> candidates;
+  double alpha = 0.01;  // the significance level of "a gap"
+};
+
+struct WindowGap {
+  std::string metric, window;
+  int observables = 0;
+  double chi2 = 0, p = 1;  // of the standardised residuals at the base's best k
+  bool significant = false;
+};
+
+struct CandidateFit {
+  std::string effect;
+  double strength = 0, low = 0, high = 0;  // posterior mode and 90% interval of s
+  double k = 0;                            // the refitted k
+  double chi2 = 0, p = 1;                  // of the standardised residuals at (k, s)
+  double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
+  double criterion = 0;                    // AIC − AIC of the base (negative: better)
+  double p_improvement = 1;                // of the likelihood ratio against k alone (chi-square, 1 dof)
+  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), s > 0
+  std::vector<double> residual;            // [observable] standardised, at (k, s)
+};
+
+struct DiagnosisResult {
+  double k = 0;                      // the base's best k
+  double chi2 = 0, p = 1;            // of all observables at it, against m − 1 degrees of freedom
+  // p < alpha, or some candidate improves the fit beyond alpha / (number of candidates): the omnibus test
+  // alone has little power against a gap that lies in a few observables.
+  bool gap = false;
+  std::vector<double> residual;      // [observable] standardised, at k
+  std::vector<WindowGap> where;      // per metric and window
+  std::vector<CandidateFit> which;   // ranked, best criterion first
+  // Pairs of candidates whose whitened signatures are nearly parallel (|cos| > 0.95 after k is projected
+  // out): the data cannot tell them apart; `separating` names the observable where they differ most.
+  struct Alike {
+    std::string a, b, separating;
+    double cosine = 0;
+  };
+  std::vector<Alike> alike;
+  std::string verdict;  // the effect named, "no significant gap", or "unexplained"
+};
+
+// The window of the blob's fall a time belongs to: acceleration (< 0.2 s), deceleration (< 0.5 s),
+// quasi-terminal (< 1 s), dispersion.
+std::string time_window(double t);
+
+// InputError when shapes disagree (calibration.hpp's checks and the candidates').
+DiagnosisResult diagnose(const DiagnosisData& data);
+
+// The upper tail of the chi-square distribution with `dof` degrees of freedom.
+double chi2_survival(double chi2, double dof);
+
+}  // namespace cohesim::app

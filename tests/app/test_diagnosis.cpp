@@ -1,0 +1,165 @@
+// The diagnosis statistics on a world whose answers are known: observables linear in k, seeds that scatter
+// them, and candidate effects with known signatures. An experiment made with one of them is attributed to it
+// with its strength inside the interval and the gap closed; a null experiment has no significant gap; one
+// made with an effect outside the candidates is unexplained; two parallel signatures are flagged as alike.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "app/diagnosis.hpp"
+#include "engine/errors.hpp"
+
+using namespace cohesim::app;
+
+namespace {
+
+constexpr int kObs = 10, kSeeds = 3;
+constexpr double kScatter = 0.004, kNoise = 0.002, kChaos = 0.001;
+
+double time_of(int j) { return 0.1 * (j + 1); }
+// The base model: a front velocity rising to a plateau that grows with k.
+double base_mean(double k, int j) { const double t = time_of(j); return (0.05 + 1e-5 * k) * (1 - std::exp(-t / 0.15)); }
+// Signatures per unit strength: an early bump, a late slope, a constant offset, and one outside the list.
+double shape(int e, int j) {
+  const double t = time_of(j);
+  switch (e) {
+    case 0: return std::exp(-std::pow((t - 0.2) / 0.1, 2));
+    case 1: return t - 0.55;
+    case 2: return 1.0;
+    default: return std::sin(6.0 * t);  // not a candidate
+  }
+}
+
+struct World {
+  std::mt19937_64 rng;
+  std::normal_distribution<double> unit{0.0, 1.0};
+  explicit World(unsigned seed) : rng(seed) {}
+  std::vector<double> run(double k, int effect, double strength) {
+    std::vector<double> v(kObs);
+    for (int j = 0; j < kObs; ++j)
+      v[size_t(j)] = base_mean(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) + kScatter * unit(rng);
+    return v;
+  }
+  DiagnosisData data(const std::vector<double>& measured, std::vector<int> candidates) {
+    DiagnosisData d;
+    d.base.k = {2000, 3000, 4000, 5000, 6000};
+    for (double k : d.base.k) {
+      d.base.runs.emplace_back();
+      for (int s = 0; s < kSeeds; ++s) d.base.runs.back().push_back(run(k, -1, 0));
+    }
+    // Each candidate's runs: the base's packings at k = 4000 with the effect, which changes how a packing
+    // falls a little (kChaos) besides its signature.
+    d.base.measured = measured;
+    d.base.noise.assign(kObs, kNoise);
+    for (int j = 0; j < kObs; ++j) d.metric.push_back("front_velocity"), d.time.push_back(time_of(j)), d.window.push_back(time_window(time_of(j)));
+    for (int e : candidates) {
+      DiagnosisData::Candidate c;
+      c.effect = "effect" + std::to_string(e), c.strength = 1.0, c.grid_index = 2, c.max_strength = 6.0;
+      for (int s = 0; s < kSeeds; ++s) {
+        std::vector<double> v = d.base.runs[2][size_t(s)];
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += 0.01 * shape(e, j) + kChaos * unit(rng);
+        c.runs.push_back(v);
+      }
+      d.candidates.push_back(c);
+    }
+    return d;
+  }
+  std::vector<double> experiment(double k, int effect, double strength) {
+    std::vector<double> v = run(k, effect, strength);
+    for (double& x : v) x += kNoise * unit(rng);
+    return v;
+  }
+};
+
+}  // namespace
+
+TEST(Diagnosis, ChiSquareTailMatchesTables) {
+  EXPECT_NEAR(chi2_survival(3.841459, 1), 0.05, 1e-6);
+  EXPECT_NEAR(chi2_survival(18.307038, 10), 0.05, 1e-6);
+  EXPECT_NEAR(chi2_survival(2.0, 2), std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(chi2_survival(40.0, 10), 1.7e-5, 1e-6);
+}
+
+TEST(Diagnosis, AttributesTheGapToTheEffectThatMadeIt) {
+  int right = 0, covered = 0, trials = 0, gaps = 0;
+  double shrink = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed)
+    for (int truth : {0, 1, 2}) {
+      World w(seed * 7 + unsigned(truth));
+      const double strength = 2.5;  // 0.025 m/s at its peak: 5 times the predictive sd
+      const DiagnosisResult r = diagnose(w.data(w.experiment(4300, truth, strength), {0, 1, 2}));
+      ++trials;
+      gaps += r.gap;
+      right += r.verdict == "effect" + std::to_string(truth);
+      const CandidateFit& top = r.which.front();
+      covered += top.effect == "effect" + std::to_string(truth) && top.low <= strength && strength <= top.high;
+      shrink += top.gap_reduction;
+      if (std::getenv("DBG")) {
+        std::printf("truth %d seed %u: verdict %s p %.3g |", truth, seed, r.verdict.c_str(), r.p);
+        for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] k=%.0f p=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.k, f.p, f.criterion);
+        std::printf("\n");
+      }
+    }
+  EXPECT_GE(gaps, int(0.95 * trials)) << gaps << " of " << trials;
+  EXPECT_GE(right, int(0.9 * trials)) << right << " of " << trials;
+  EXPECT_GE(covered, int(0.8 * trials)) << covered << " of " << trials;  // a 90% interval: 54 ± 2.3 of 60
+  std::printf("%d of %d gaps found, %d attributed right, %d strengths inside their interval, mean gap reduction %.2f\n",
+              gaps, trials, right, covered, shrink / trials);
+  EXPECT_GT(shrink / trials, 0.7);
+}
+
+TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
+  int quiet = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    World w(1000 + seed);
+    quiet += diagnose(w.data(w.experiment(3700, -1, 0), {0, 1, 2})).verdict == "no significant gap";
+  }
+  std::printf("%d of 40 null experiments: no significant gap\n", quiet);
+  EXPECT_GE(quiet, 36);  // at alpha = 0.01 about 0.4 of 40 would be false alarms; allow 4
+}
+
+TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
+  int unexplained = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    World w(500 + seed);
+    const DiagnosisResult r = diagnose(w.data(w.experiment(4000, 3, 2.0), {0, 1, 2}));
+    EXPECT_TRUE(r.gap);
+    unexplained += r.verdict == "unexplained";
+    if (std::getenv("DBG")) {
+      std::printf("out seed %u: verdict %s p %.3g chi2 %.1f |", seed, r.verdict.c_str(), r.p, r.chi2);
+      for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] p=%.3g red=%.2f aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.p, f.gap_reduction, f.criterion);
+      std::printf("\n");
+    }
+  }
+  std::printf("%d of 10 out-of-library experiments: unexplained\n", unexplained);
+  EXPECT_GE(unexplained, 9);
+}
+
+TEST(Diagnosis, ParallelSignaturesAreFlaggedAsAlike) {
+  World w(9);
+  DiagnosisData d = w.data(w.experiment(4000, 1, 1.0), {1, 2});
+  // A third candidate with effect 1's signature at twice the strength per unit.
+  DiagnosisData::Candidate twin = d.candidates[0];
+  twin.effect = "twin";
+  for (auto& run : twin.runs)
+    for (int j = 0; j < kObs; ++j) run[size_t(j)] += 0.01 * shape(1, j);
+  d.candidates.push_back(twin);
+  const DiagnosisResult r = diagnose(d);
+  bool flagged = false;
+  for (const auto& a : r.alike) flagged = flagged || ((a.a == "effect1" && a.b == "twin") || (a.a == "twin" && a.b == "effect1"));
+  EXPECT_TRUE(flagged);
+  for (const auto& a : r.alike) EXPECT_FALSE(a.a == "effect2" || a.b == "effect2") << "a constant offset is not a slope";
+}
+
+TEST(Diagnosis, RefusesInconsistentData) {
+  World w(3);
+  DiagnosisData d = w.data(w.experiment(4000, -1, 0), {0});
+  d.metric.pop_back();
+  EXPECT_THROW(diagnose(d), cohesim::InputError);
+  d = w.data(w.experiment(4000, -1, 0), {0});
+  d.candidates[0].grid_index = 9;
+  EXPECT_THROW(diagnose(d), cohesim::InputError);
+}
