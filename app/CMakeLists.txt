@@ -18,6 +18,7 @@ add_library(cohesim_filming STATIC
   footage_series.cpp
   filmed_run.cpp
   measurement_model.cpp
+  experiment_reading.cpp
   synthetic_experiment.cpp
   view_set.cpp
 )

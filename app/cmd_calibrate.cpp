@@ -21,6 +21,7 @@
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "app/ensemble.hpp"
+#include "app/experiment_reading.hpp"
 #include "app/filmed_run.hpp"
 #include "app/footage_calibration.hpp"
 #include "app/footage_series.hpp"
@@ -47,115 +48,6 @@ struct CalibrateOptions {
   double noise = 0.005;  // m/s, a table's measurement sd
   bool plan = false;
 };
-
-std::vector<double> parse_grid(const std::string& text) {
-  double a = 0, b = 0, c = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &c, &tail) != 3 || !(c > 0) || !(b > a) || a < 0)
-    throw InputError("--k '" + text + "': expected FIRST:LAST:STEP with 0 <= FIRST < LAST and STEP > 0 (J/m^3)");
-  const double n = (b - a) / c;
-  if (std::abs(n - std::round(n)) > 1e-6) throw InputError("--k '" + text + "': (LAST - FIRST) is not a whole number of steps (both ends are included)");
-  std::vector<double> k;
-  for (long i = 0; i <= std::lround(n); ++i) k.push_back(a + double(i) * c);
-  return k;
-}
-
-bool is_clip(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  return ext != ".csv" && ext != ".txt";
-}
-
-// What is measured: named observables at times, with their values and noise, and how to read them off a run.
-struct Experiment {
-  std::string kind;  // "table" or "footage"
-  std::vector<std::string> names, metric;  // per observable: its name, and what it measures ("velocity", "width"...)
-  std::vector<double> time, measured, noise;
-  double last_time = 0;
-  double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
-  std::function<std::vector<double>(const fs::path& run_dir)> read;
-};
-
-Experiment table_experiment(const std::string& path, double noise, const std::string& metrics) {
-  if (!metrics.empty() && metrics != "velocity") throw InputError("--metrics: a velocity table gives 'velocity' only");
-  const VelocityTable t = read_table(path);
-  Experiment e;
-  e.kind = "table";
-  for (size_t i = 0; i < t.time.size(); ++i) {
-    char name[64];
-    std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
-    e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
-  }
-  e.last_time = t.time.back();
-  e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
-  return e;
-}
-
-// The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
-// code (filmed_run.hpp), every 0.1 s from 0.1 s on: the front's depth and the blob's width and height. The
-// runs keep a snapshot every 0.1 s; the clip's values are interpolated to those times between its frames.
-// Noise: 1.5 px for the front, 3 px for the sizes, at the clip's scale.
-Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
-  const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
-  video::FootageInfo info;
-  const BlobSeries clip = measure_footage(path, cal, &info);
-  std::vector<std::string> metrics;
-  std::stringstream list(metrics_list.empty() ? "front_depth,width" : metrics_list);
-  for (std::string m; std::getline(list, m, ',');) {
-    if (m != "front_depth" && m != "width" && m != "height") throw InputError("--metrics: '" + m + "' (footage: front_depth, width, height)");
-    metrics.push_back(m);
-  }
-  auto value = [](const video::BlobMeasurement& b, const std::string& m) {
-    return m == "front_depth" ? b.front_depth_m : m == "width" ? b.width_m : b.height_m;
-  };
-  Experiment e;
-  e.kind = "footage";
-  e.snapshot_every = 0.1;
-  for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + 1e-9; ++step) {
-    const double t = 0.1 * step;
-    const size_t after = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), t) - clip.time.begin());
-    if (after == 0 || after >= clip.time.size() || !clip.blob[after - 1].found || !clip.blob[after].found) continue;
-    const double f = (t - clip.time[after - 1]) / (clip.time[after] - clip.time[after - 1]);
-    for (const auto& m : metrics) {
-      char name[64];
-      std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
-      e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t);
-      e.measured.push_back((1 - f) * value(clip.blob[after - 1], m) + f * value(clip.blob[after], m));
-      e.noise.push_back((m == "front_depth" ? 1.5 : 3.0) * cal.scale.m_per_px);
-    }
-    e.last_time = t;
-  }
-  if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
-  // One camera for every run, made on first use.
-  struct Camera {
-    std::unique_ptr<render::GlContext> context;
-    std::unique_ptr<render::Renderer> renderer;
-    std::unique_ptr<FilmedRun> film;
-  };
-  auto camera = std::make_shared<Camera>();
-  e.read = [metric = e.metric, time = e.time, cal, box, info, camera, value](const fs::path& run) {
-    if (!camera->film) {
-      try {
-        camera->context = render::make_offscreen_context(info.width, info.height);
-      } catch (const render::RenderError& ex) {
-        throw InputError(ex.what());
-      }
-      camera->renderer = std::make_unique<render::Renderer>();
-      camera->film = std::make_unique<FilmedRun>(*camera->context, *camera->renderer, cal, box);
-    }
-    const auto snapshots = read_pvd((run / "particles.pvd").string());
-    std::vector<double> v;
-    double shown = -1;
-    video::BlobMeasurement b;
-    for (size_t j = 0; j < metric.size(); ++j) {
-      const auto& [at, file] = snapshots[nearest_entry(snapshots, time[j])];
-      if (std::abs(at - time[j]) > 1e-6) throw InputError(run.string() + ": no snapshot at t = " + std::to_string(time[j]) + " s");
-      if (at != shown) b = camera->film->measure(camera->film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, at))), shown = at;
-      v.push_back(b.found ? value(b, metric[j]) : std::nan(""));
-    }
-    return v;
-  };
-  return e;
-}
 
 void write_png(const fs::path& file, const render::Image& img) { video::write_png(file.string(), img.width, img.height, img.rgb.data()); }
 

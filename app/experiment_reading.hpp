@@ -1,0 +1,36 @@
+// What an experiment measured and how the same is read off a run: the observables of a velocity table (its
+// quantity at its times) or of a clip (the front's depth and the blob's width and height every 0.1 s, the
+// runs filmed through the clip's camera and measured by the same code). `calibrate` and `diagnose` set runs
+// against experiments through it.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/vec3.hpp"
+
+namespace cohesim::app {
+
+// "FIRST:LAST:STEP" in J/m^3, both ends included (InputError otherwise).
+std::vector<double> parse_grid(const std::string& text);
+// A clip rather than a table (.csv, .txt).
+bool is_clip(const std::string& path);
+
+// What is measured: named observables at times, with their values and noise, and how to read them off a run.
+struct Experiment {
+  std::string kind;  // "table" or "footage"
+  std::vector<std::string> names, metric;  // per observable: its name, and what it measures ("velocity", "width"...)
+  std::vector<double> time, measured, noise;
+  double last_time = 0;
+  double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
+  std::function<std::vector<double>(const std::filesystem::path& run_dir)> read;
+};
+
+Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
+// The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
+// code, every 0.1 s from 0.1 s on (up to `until`). Noise: 1.5 px for the front, 3 px for the sizes.
+Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
+
+}  // namespace cohesim::app
