@@ -90,9 +90,11 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
   const Case c = experiment_case(spec);
   Measurement m = measurement_of(c);
   m.seed = uint64_t(spec.seed);
-  const FootageCalibration claimed = spec.camera.empty() ? FootageCalibration{} : read_calibration(spec.camera);
-  FootageCalibration nominal = claimed;
-  if (spec.camera.empty()) nominal.scale.m_per_px = 4e-4, nominal.scale.surface_row = 20.0;
+  FootageCalibration nominal;  // the camera the experiment claims
+  if (spec.camera.empty())
+    nominal.scale.m_per_px = 4e-4, nominal.scale.surface_row = 20.0;
+  else
+    nominal = read_calibration(spec.camera);
   if (nominal.perspective && m.inverse_distance > 0.0)
     throw InputError("--effect camera_perspective: the camera (" + spec.camera + ") is already a perspective one");
   std::string out = spec.out;

@@ -48,9 +48,7 @@ Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingS
       drag_(std::move(drag)),
       forces_(std::move(forces)),
       void_fraction_(grid, settings.smoothing_length) {
-  // A force that adds mass says so for any particle; probe with a nominal one.
-  for (const auto& f : forces_)
-    if (f->added_mass({1e-4, 1e-9, {}, 0}, ParticleFlow{}, liquid_) > 0.0) adds_mass_ = true;
+  for (const auto& f : forces_) adds_mass_ = adds_mass_ || f->adds_mass();
 }
 
 std::unique_ptr<ForceModel> Coupling::make_particle_forces() { return std::make_unique<LiquidForcesOnParticles>(*this); }

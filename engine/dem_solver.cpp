@@ -103,7 +103,7 @@ void DemSolver::pair_forces(bool update_history) {
   Vec3* shear = neighbors_.shear.data();
   Vec3* rolling = neighbors_.rolling.data();
   uint8_t* touching = neighbors_.touching.data();
-  double* impact = neighbors_.impact.data();
+  double* wet_damping = neighbors_.wet_damping.data();
   Vec3* near_force = neighbors_.near_force.data();
   uint8_t* near_flag = neighbors_.near.data();
   const bool near = law.near_forces();
@@ -160,7 +160,7 @@ void DemSolver::pair_forces(bool update_history) {
       if constexpr (Wet) {
         // A new contact takes the damping of its impact speed now (contact_hertz.hpp) and keeps it.
         if (was[c]) {
-          b.wet_gamma[c] = impact[s];
+          b.wet_gamma[c] = wet_damping[s];
         } else {
           const double r = std::sqrt(b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c]);
           const double vn = (dv.x * b.dx[c] + dv.y * b.dy[c] + dv.z * b.dz[c]) / r;
@@ -183,7 +183,7 @@ void DemSolver::pair_forces(bool update_history) {
       pt[s] = {b.tjx[c], b.tjy[c], b.tjz[c]};
       shear[s] = {b.sx[c], b.sy[c], b.sz[c]};
       if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
-      if constexpr (Wet) impact[s] = b.wet_gamma[c];
+      if constexpr (Wet) wet_damping[s] = b.wet_gamma[c];
     }
     // Near-pair forces (near_pair.hpp) on the pairs within reach: the list holds all pairs closer than
     // skin/2 beyond contact, which the effects' checks keep above the reach.

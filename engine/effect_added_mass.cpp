@@ -21,6 +21,7 @@ class AddedMass final : public FluidForce {
  public:
   AddedMass(double cm, bool zuber) : cm_(cm), zuber_(zuber) {}
   std::string name() const override { return "added_mass"; }
+  bool adds_mass() const override { return true; }
   void begin_step(size_t n, double, double dt) override {
     if (previous_.size() != n) previous_.assign(n, Vec3{}), seen_.assign(n, 0);
     dt_ = dt;

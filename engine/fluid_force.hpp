@@ -54,7 +54,9 @@ class FluidForce {
   virtual Vec3 force(const ParticleState& p, const ParticleFlow& f, const LiquidProperties& l) = 0;
   // Before the step's force() calls: the particle count, the time of the new liquid state and the step.
   virtual void begin_step(size_t /*particles*/, double /*time*/, double /*dt*/) {}
-  // Mass the liquid adds to the particle's translation, kg; the DEM integrates it implicitly.
+  // Mass the liquid adds to the particle's translation, kg; the DEM integrates it implicitly. A force that
+  // adds any says so in adds_mass().
+  virtual bool adds_mass() const { return false; }
   virtual double added_mass(const ParticleState&, const ParticleFlow&, const LiquidProperties&) const { return 0.0; }
   virtual bool needs_vorticity() const { return false; }
   // The memory, for checkpoints.

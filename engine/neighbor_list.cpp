@@ -67,7 +67,7 @@ const std::vector<uint32_t>& NeighborList::spatial_order(const Particles& p) {
   return order_;
 }
 
-void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order, bool with_rolling, bool with_impact) {
+void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order, bool with_rolling, bool with_wet_damping) {
   const auto n = int64_t(p.size());
   const double skin = skin_;
 #pragma omp single
@@ -76,7 +76,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     old_partner_.swap(partner);
     old_shear_.swap(shear);
     old_rolling_.swap(rolling);
-    old_impact_.swap(impact);
+    old_wet_damping_.swap(wet_damping);
     old_touching_.swap(touching);
     count_.assign(size_t(n), 0);
   }
@@ -114,7 +114,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
     partner.resize(slots);
     shear.assign(slots, Vec3{});
     rolling.assign(with_rolling ? slots : 0, Vec3{});
-    impact.assign(with_impact ? slots : 0, -1.0);
+    wet_damping.assign(with_wet_damping ? slots : 0, 0.0);
     touching.assign(slots, 0);
     partner_force.assign(slots, Vec3{});
     partner_torque.assign(slots, Vec3{});
@@ -131,7 +131,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
         touching[slot] = old_touching_[s];
         shear[slot] = old_shear_[s];
         if (!rolling.empty() && !old_rolling_.empty()) rolling[slot] = old_rolling_[s];
-        if (!impact.empty() && !old_impact_.empty()) impact[slot] = old_impact_[s];
+        if (!wet_damping.empty() && !old_wet_damping_.empty()) wet_damping[slot] = old_wet_damping_[s];
         return;
       }
     for (uint32_t s = old_offset_[oj]; s < old_offset_[oj + 1]; ++s)
@@ -139,7 +139,7 @@ void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order,
         touching[slot] = old_touching_[s];
         shear[slot] = -old_shear_[s];
         if (!rolling.empty() && !old_rolling_.empty()) rolling[slot] = -old_rolling_[s];
-        if (!impact.empty() && !old_impact_.empty()) impact[slot] = old_impact_[s];
+        if (!wet_damping.empty() && !old_wet_damping_.empty()) wet_damping[slot] = old_wet_damping_[s];
         return;
       }
   };
@@ -181,11 +181,11 @@ void NeighborList::save(BinaryWriter& out) const {
   out.array(shear);
   out.array(rolling);
   out.array(touching);
-  if (!impact.empty()) out.array(impact);
+  if (!wet_damping.empty()) out.array(wet_damping);
   out.array(reference_position_);
 }
 
-void NeighborList::load(BinaryReader& in, size_t n, bool with_impact) {
+void NeighborList::load(BinaryReader& in, size_t n, bool with_wet_damping) {
   skin_ = in.scalar<double>();
   builds_ = in.scalar<uint64_t>();
   in.array(offset);
@@ -193,12 +193,12 @@ void NeighborList::load(BinaryReader& in, size_t n, bool with_impact) {
   in.array(shear);
   in.array(rolling);
   in.array(touching);
-  impact.clear();
-  if (with_impact) in.array(impact);
+  wet_damping.clear();
+  if (with_wet_damping) in.array(wet_damping);
   in.array(reference_position_);
   if (offset.size() != n + 1 || offset.back() != partner.size() || shear.size() != partner.size() ||
       touching.size() != partner.size() || (!rolling.empty() && rolling.size() != partner.size()) ||
-      (with_impact && impact.size() != partner.size()) ||
+      (with_wet_damping && wet_damping.size() != partner.size()) ||
       reference_position_.size() != n)
     throw InputError("checkpoint: neighbour list does not match the particles");
   for (uint32_t j : partner)

@@ -38,19 +38,19 @@ class NeighborList {
   const std::vector<uint32_t>& spatial_order(const Particles& p);
 
   // Rebuilds the list for particles that were reordered with `order` (new[i] = old[order[i]]) since the
-  // last build, carrying contact histories over. `rolling` keeps a rolling-torque history, `impact` the
+  // last build, carrying contact histories over. `rolling` keeps a rolling-torque history, `wet_damping` the
   // contacts' damping from their impact speeds (wet restitution). Team call.
-  void build(const Particles& p, const std::vector<uint32_t>& order, bool rolling, bool impact = false);
+  void build(const Particles& p, const std::vector<uint32_t>& order, bool rolling, bool wet_damping = false);
 
   // Checkpoints: the list and its reference positions, exactly (reverse lists and scratch are derived).
   void save(class BinaryWriter& out) const;
-  void load(class BinaryReader& in, size_t particle_count, bool impact = false);
+  void load(class BinaryReader& in, size_t particle_count, bool wet_damping = false);
 
   // CSR half list and per-slot data.
   std::vector<uint32_t> offset, partner;
   std::vector<Vec3> shear;        // m, tangential spring elongation ξ of the pair (i, j)
   std::vector<Vec3> rolling;      // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
-  std::vector<double> impact;     // the contact's damping factor from its impact speed; empty unless wet
+  std::vector<double> wet_damping;  // the contact's damping factor from its impact speed; empty unless wet
   std::vector<uint8_t> touching;  // the pair touched at the last evaluation; histories count only then
   std::vector<Vec3> partner_force, partner_torque;  // on j, from the last force evaluation
   std::vector<Vec3> near_force;  // on j, from the near-pair forces (near_pair.hpp) of the last evaluation
@@ -76,7 +76,7 @@ class NeighborList {
   std::vector<Vec3> reference_position_;
   std::vector<uint32_t> old_offset_, old_partner_;  // the previous list, in the previous storage order
   std::vector<Vec3> old_shear_, old_rolling_;
-  std::vector<double> old_impact_;
+  std::vector<double> old_wet_damping_;
   std::vector<uint8_t> old_touching_;
   std::vector<uint32_t> count_;
 };
