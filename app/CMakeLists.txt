@@ -38,6 +38,7 @@ add_executable(cohesim
   cmd_synth.cpp
   cmd_calibrate.cpp
   cmd_effects.cpp
+  cmd_diagnose.cpp
   cmd_gui.cpp
   mpi_world.cpp
   gui/desktop.cpp

@@ -71,24 +71,7 @@ int calibrate_main(const CalibrateOptions& o) {
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
   // The members: every k with every seed, each run to the last measured time plus 0.2 s, keeping what the
   // analysis reads (metrics) and a checkpoint to resume from.
-  std::vector<Member> members;
-  const double duration = e.last_time + 0.2;
-  for (double k : grid)
-    for (int s = 0; s < o.seeds; ++s) {
-      Member m;
-      m.c = base;
-      m.c.cohesion.k = k;
-      m.c.run.seed = o.seed_base + s;
-      m.c.run.duration = duration;
-      m.c.output.snapshot_every = e.snapshot_every > 0 ? e.snapshot_every : duration;
-      m.c.output.slice_every = m.c.output.field_every = duration;
-      m.c.output.checkpoint_every = std::min(m.c.output.checkpoint_every, 0.1);
-      validate_case(m.c);
-      char tag[64];
-      std::snprintf(tag, sizeof tag, "k=%g,seed=%lld", k, static_cast<long long>(m.c.run.seed));
-      m.tag = tag;
-      members.push_back(std::move(m));
-    }
+  std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
   if (o.plan) {  // for an external driver: one run per index
     if (world.rank() != 0) return 0;
     fs::create_directories(out / "members");

@@ -20,5 +20,6 @@ Command add_synth_command(CLI::App& app);
 Command add_gui_command(CLI::App& app);
 Command add_calibrate_command(CLI::App& app);
 Command add_effects_command(CLI::App& app);
+Command add_diagnose_command(CLI::App& app);
 
 }  // namespace cohesim::app

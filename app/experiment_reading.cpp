@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "app/ensemble.hpp"
 #include "app/filmed_run.hpp"
 #include "app/footage_calibration.hpp"
 #include "app/footage_series.hpp"
@@ -50,6 +51,7 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
   }
   e.last_time = t.time.back();
   e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
+  e.read_as = [t](const fs::path& run, const Measurement& m) { return table_reading(read_metrics(run / "metrics.csv"), t, m); };
   return e;
 }
 
@@ -118,6 +120,28 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     return v;
   };
   return e;
+}
+
+std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e) {
+  std::vector<Member> members;
+  const double duration = e.last_time + 0.2;
+  for (double k : grid)
+    for (int s = 0; s < seeds; ++s) {
+      Member m;
+      m.c = base;
+      m.c.cohesion.k = k;
+      m.c.run.seed = seed_base + s;
+      m.c.run.duration = duration;
+      m.c.output.snapshot_every = e.snapshot_every > 0 ? e.snapshot_every : duration;
+      m.c.output.slice_every = m.c.output.field_every = duration;
+      m.c.output.checkpoint_every = std::min(m.c.output.checkpoint_every, 0.1);
+      validate_case(m.c);
+      char tag[64];
+      std::snprintf(tag, sizeof tag, "k=%g,seed=%lld", k, static_cast<long long>(m.c.run.seed));
+      m.tag = tag;
+      members.push_back(std::move(m));
+    }
+  return members;
 }
 
 }  // namespace cohesim::app

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "app/ensemble.hpp"
+#include "engine/case.hpp"
+#include "engine/measurement.hpp"
 #include "engine/vec3.hpp"
 
 namespace cohesim::app {
@@ -26,7 +29,14 @@ struct Experiment {
   double last_time = 0;
   double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
   std::function<std::vector<double>(const std::filesystem::path& run_dir)> read;
+  // The reading as the experiment would have made it with measurement effects (nullptr: not supported for
+  // this kind of experiment).
+  std::function<std::vector<double>(const std::filesystem::path& run_dir, const Measurement&)> read_as;
 };
+
+// The members of a study: the base case at every k of the grid with `seeds` seeds from `seed_base`, run to
+// the experiment's last time plus 0.2 s, keeping what its reading needs and a checkpoint every 0.1 s.
+std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e);
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(cohesim::app::add_synth_command(app));
   add(cohesim::app::add_calibrate_command(app));
   add(cohesim::app::add_effects_command(app));
+  add(cohesim::app::add_diagnose_command(app));
   add(cohesim::app::add_gui_command(app));
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/measurement.hpp"
 
 namespace fs = std::filesystem;
 
@@ -52,6 +53,22 @@ std::vector<double> table_reading(const Metrics& m, const VelocityTable& t) {
     } else {
       v[i] = -m.at(ti, "centroid_vz_m_s");
     }
+  }
+  return v;
+}
+
+std::vector<double> table_reading(const Metrics& m, const VelocityTable& t, const Measurement& e) {
+  std::vector<double> v(t.time.size());
+  const double t0 = e.time_origin;
+  for (size_t i = 0; i < t.time.size(); ++i) {
+    const double ti = t.time[i];
+    if (t.quantity == "centroid") {
+      v[i] = -e.scale * m.at(ti + t0, "centroid_vz_m_s");
+      continue;
+    }
+    const double from = e.velocity_window > 0 ? std::max(0.0, ti - e.velocity_window)
+                        : t.quantity == "front_interval" ? (i ? t.time[i - 1] : 0.0) : 0.0;
+    v[i] = e.scale * (m.at(from + t0, "front_z_m") - m.at(ti + t0, "front_z_m")) / (ti - from);
   }
   return v;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/velocity_table.hpp"
+#include "engine/measurement.hpp"
 
 namespace cohesim::app {
 
@@ -23,5 +24,8 @@ Metrics read_metrics(const std::filesystem::path& file);
 // The run's value of the table's quantity at each of its times (m/s, downward): front_interval, the front's
 // mean speed since the previous row (or the release); front_cumulative, since the release; centroid, u_p.
 std::vector<double> table_reading(const Metrics& m, const VelocityTable& t);
+// The same reading as an experiment with measurement effects made it (engine/measurement.hpp): at nominal
+// time t the state of t + time_origin, lengths times the scale, v over the velocity window when one is set.
+std::vector<double> table_reading(const Metrics& m, const VelocityTable& t, const Measurement& measurement);
 
 }  // namespace cohesim::app

@@ -1,0 +1,207 @@
+// `cohesim diagnose CASE --against TABLE|CLIP [--effects all|LIST]`: where the simulation and the experiment
+// disagree, which effect the paper's model leaves out explains it, and how far the gap shrinks with it
+// (app/diagnosis.hpp has the statistics).
+//
+// The runs: the base case on a grid of k with several seeds (as `calibrate`), then for each physical
+// candidate the same seeds at the grid k nearest the calibrated one with the effect on at its default
+// strength (paired signatures), all through the run cache (app/ensemble.hpp): the signatures depend on the
+// base case only, so every experiment diagnosed against it reuses them. Measurement candidates need no runs:
+// the base runs at that k are read again as the experiment would have read them (app/measurement_model.hpp).
+//
+//   DIR/diagnosis.json  where, which (ranked), how_far, verdict
+//   DIR/report.md       the same for a reader
+#include <omp.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/calibration.hpp"
+#include "app/commands.hpp"
+#include "app/diagnosis.hpp"
+#include "app/ensemble.hpp"
+#include "app/experiment_reading.hpp"
+#include "app/mpi_world.hpp"
+#include "engine/effect.hpp"
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim::app {
+namespace {
+
+struct DiagnoseOptions {
+  std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache;
+  std::vector<std::string> sets;
+  int seeds = 3, seed_base = 1, workers = 0, threads = 0;
+  double noise = 0.005, alpha = 0.01;
+};
+
+void on_signal(int) {
+  request_stop();
+  std::signal(SIGINT, SIG_DFL);
+}
+
+std::vector<const EffectInfo*> candidate_effects(const std::string& list) {
+  std::vector<const EffectInfo*> out;
+  if (list == "all") {
+    for (const auto& e : effect_registry()) out.push_back(&e);
+    return out;
+  }
+  std::stringstream in(list);
+  for (std::string name; std::getline(in, name, ',');) {
+    const EffectInfo* e = find_effect(name);
+    if (!e) throw InputError("--effects: unknown effect '" + name + "' (cohesim effects lists them)");
+    out.push_back(e);
+  }
+  if (out.empty()) throw InputError("--effects: no effect named");
+  return out;
+}
+
+int diagnose_main(const DiagnoseOptions& o) {
+  MpiWorld world;
+  std::vector<CaseOverride> overrides;
+  for (const auto& s : o.sets) overrides.push_back(parse_override(s));
+  const Case base = load_case(o.case_file, overrides);
+  const std::vector<double> grid = parse_grid(o.k_grid);
+  if (o.seeds < 2) throw InputError("--seeds must be >= 2 (the seed scatter is part of the test)");
+  if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
+  const auto candidates = candidate_effects(o.effects);
+  const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
+  const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
+                                          : table_experiment(o.against, o.noise, o.metrics);
+  const fs::path out = o.out.empty() ? fs::path("runs") / ("diagnose-" + base.name) : fs::path(o.out);
+  const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  EnsembleOptions eo;
+  eo.cache = cache, eo.workers = o.workers, eo.threads = o.threads, eo.rank = world.rank(), eo.ranks = world.size();
+  eo.cores = std::max(1, omp_get_num_procs() / world.local_size());
+  auto run_all = [&](const std::vector<Member>& members) {
+    std::string failure;
+    try {
+      run_ensemble(members, eo);
+    } catch (const std::exception& ex) {
+      failure = ex.what();
+    }
+    if (!world.all(failure.empty())) throw InputError(failure.empty() ? "another rank failed (see its message)" : failure);
+  };
+
+  // 1. The base ensemble and its calibrated k.
+  const std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
+  run_all(members);
+  DiagnosisData d;
+  d.alpha = o.alpha;
+  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise;
+  d.base.runs.assign(grid.size(), {});
+  for (size_t i = 0; i < members.size(); ++i) d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
+  const CalibrationResult cal = calibrate(d.base);
+  const size_t at = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - cal.k_best) < std::abs(b - cal.k_best); }) - grid.begin());
+  for (size_t j = 0; j < e.time.size(); ++j) d.metric.push_back(e.metric[j]), d.time.push_back(e.time[j]), d.window.push_back(time_window(e.time[j]));
+
+  // 2. The candidates' signatures at that k, paired with its seeds.
+  std::vector<std::string> skipped;
+  std::vector<Member> signature_runs;
+  std::vector<std::pair<const EffectInfo*, size_t>> physical;  // effect, first member index
+  for (const EffectInfo* eff : candidates) {
+    if (eff->measurement) continue;
+    std::vector<Member> runs;
+    try {
+      for (int s = 0; s < o.seeds; ++s) {
+        Member m = members[at * size_t(o.seeds) + size_t(s)];
+        apply_overrides(m.c, {{"effects." + eff->name + ".enabled", "true"}});
+        validate_case(m.c);
+        m.tag += "," + eff->name;
+        runs.push_back(std::move(m));
+      }
+    } catch (const InputError& ex) {
+      skipped.push_back(eff->name + ": " + ex.what());
+      continue;
+    }
+    physical.push_back({eff, signature_runs.size()});
+    signature_runs.insert(signature_runs.end(), runs.begin(), runs.end());
+  }
+  run_all(signature_runs);
+  if (world.rank() != 0) return 0;
+  for (const auto& [eff, first] : physical) {
+    DiagnosisData::Candidate c;
+    c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
+    for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
+    d.candidates.push_back(c);
+  }
+  for (const EffectInfo* eff : candidates) {
+    if (!eff->measurement) continue;
+    if (!e.read_as || eff->name == "frame_jitter" || ((eff->name == "threshold_bias" || eff->name == "camera_perspective") && e.kind == "table")) {
+      skipped.push_back(eff->name + ": " + (eff->name == "frame_jitter" ? "adds scatter, not a shift of the mean" : "needs the frames, a table has none"));
+      continue;
+    }
+    Case with = base;
+    apply_overrides(with, {{"effects." + eff->name + ".enabled", "true"}});
+    const Measurement m = measurement_of(with);
+    DiagnosisData::Candidate c;
+    c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
+    for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), m));
+    d.candidates.push_back(c);
+  }
+
+  // 3. The diagnosis, its files.
+  const DiagnosisResult r = diagnose(d);
+  nlohmann::json where = nlohmann::json::array(), which = nlohmann::json::array(), how_far = nlohmann::json::array();
+  for (const auto& w : r.where)
+    where.push_back({{"metric", w.metric}, {"window", w.window}, {"observables", w.observables}, {"chi2", w.chi2}, {"p", w.p}, {"significant", w.significant}});
+  for (const auto& f : r.which)
+    which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
+                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains}});
+  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
+  for (size_t j = 0; j < e.names.size(); ++j)
+    how_far.push_back({{"observable", e.names[j]}, {"window", d.window[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
+  nlohmann::json alike = nlohmann::json::array();
+  for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
+  const nlohmann::json j = {{"case", o.case_file}, {"against", o.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
+                            {"alpha", o.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", skipped},
+                            {"verdict", r.verdict}, {"signature_grid_k", grid[at]}, {"seeds", o.seeds}};
+  std::ostringstream md;
+  md << "# Diagnosis of " << o.against << " against " << o.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
+     << "Base fit: k = " << r.k << " J/m^3, chi2 = " << r.chi2 << " over " << e.names.size() << " observables, p = " << r.p << "\n\n"
+     << "## Where\n\n| metric | window | observables | chi2 | p |\n|---|---|---|---|---|\n";
+  for (const auto& w : r.where) md << "| " << w.metric << " | " << w.window << " | " << w.observables << " | " << w.chi2 << " | " << w.p << (w.significant ? " (significant)" : "") << " |\n";
+  md << "\n## Which\n\n| effect | strength | 90% interval | k | gap reduction | AIC vs base | explains |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& f : r.which)
+    md << "| " << f.effect << " | " << f.strength << " | [" << f.low << ", " << f.high << "] | " << f.k << " | " << f.gap_reduction << " | " << f.criterion << " | " << (f.explains ? "yes" : "no") << " |\n";
+  for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << a.cosine << "); " << a.separating << " separates them best.\n";
+  for (const auto& s : skipped) md << "\nnot a candidate here: " << s << "\n";
+  fs::create_directories(out);
+  write_file_atomically((out / "diagnosis.json").string(), j.dump(2) + "\n");
+  write_file_atomically((out / "report.md").string(), md.str());
+  std::printf("verdict: %s (k = %.0f, p = %.3g)%s%s\n%s\n", r.verdict.c_str(), r.k, r.p, best ? "; best candidate " : "",
+              best ? (best->effect + " at " + std::to_string(best->strength)).c_str() : "", out.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_diagnose_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("diagnose", "Where a case and an experiment disagree, which left-out effect explains it, how far the gap shrinks");
+  auto o = std::make_shared<DiagnoseOptions>();
+  sub->add_option("case", o->case_file, "The base case (TOML)")->required();
+  sub->add_option("--against", o->against, "A velocity table (CSV, Table 3's format) or a clip with its calibration")->required();
+  sub->add_option("--effects", o->effects, "Candidates: all, or a comma-separated list (cohesim effects)")->capture_default_str();
+  sub->add_option("--k", o->k_grid, "Grid of k: FIRST:LAST:STEP, J/m^3")->capture_default_str();
+  sub->add_option("--seeds", o->seeds, "Packings per grid point (>= 2)")->capture_default_str();
+  sub->add_option("--noise", o->noise, "A table's measurement sd, m/s")->capture_default_str();
+  sub->add_option("--metrics", o->metrics, "A clip's metrics: front_depth,width,height");
+  sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
+  sub->add_option("--set", o->sets, "Override a key of the base case")->type_name("KEY=VALUE");
+  sub->add_option("--out", o->out, "Output directory (default runs/diagnose-<case>)");
+  sub->add_option("--cache", o->cache, "Run cache (default runs/cache), shared with calibrate");
+  sub->add_option("--workers", o->workers, "Runs at a time (0: one per core)")->capture_default_str();
+  sub->add_option("--threads", o->threads, "Threads per run (0: cores / workers)")->capture_default_str();
+  return [o] { return diagnose_main(*o); };
+}
+
+}  // namespace cohesim::app
