@@ -69,7 +69,7 @@ int calibrate_main(const CalibrateOptions& o) {
                                           : table_experiment(o.against, o.noise, o.metrics);
   const fs::path out = o.out.empty() ? fs::path("runs") / ("calibrate-" + base.name) : fs::path(o.out);
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
-  // The members: every k with every seed, each run to the last measured time plus 0.2 s, keeping what the
+  // The members: every k with every seed, each run to the last measured time plus 0.1 s, keeping what the
   // analysis reads (metrics) and a checkpoint to resume from.
   std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
   if (o.plan) {  // for an external driver: one run per index

@@ -124,7 +124,9 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
 
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e) {
   std::vector<Member> members;
-  const double duration = e.last_time + 0.2;
+  // Past the last measured time by 0.1 s: room for a reading whose time origin is shifted (a diagnosis fits
+  // shifts up to 3 x the time_origin effect's default 0.02 s).
+  const double duration = e.last_time + 0.1;
   for (double k : grid)
     for (int s = 0; s < seeds; ++s) {
       Member m;

@@ -35,7 +35,7 @@ struct Experiment {
 };
 
 // The members of a study: the base case at every k of the grid with `seeds` seeds from `seed_base`, run to
-// the experiment's last time plus 0.2 s, keeping what its reading needs and a checkpoint every 0.1 s.
+// the experiment's last time plus 0.1 s, keeping what its reading needs and a checkpoint every 0.1 s.
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e);
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);

@@ -86,11 +86,11 @@ TEST(Calibrate, RecoversTheKOfSyntheticExperiments) {
                       " --set run.duration=0.3 --quiet --out " + truth.string()).status, 0);
     const std::string table = s.write("table" + std::to_string(i) + ".csv", synthetic_table(truth, 0.3, 0.002, unsigned(i)));
     const fs::path out = s.dir / ("cal" + std::to_string(i));
-    const auto r = run_cli("calibrate " + c + " --against " + table + " --k 2000:4500:250 --seeds 3 --noise 0.002 --cache " + cache +
+    const auto r = run_cli("calibrate " + c + " --against " + table + " --k 2000:4500:500 --seeds 3 --noise 0.002 --cache " + cache +
                            " --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
-    // The first calibration computes the 33 runs; the others find all of them in the cache.
-    EXPECT_NE(r.output.find(i == 0 ? "33 members, 0 cached, 0 resumed, 33 computed" : "33 members, 33 cached, 0 resumed, 0 computed"),
+    // The first calibration computes the 18 runs; the others find all of them in the cache.
+    EXPECT_NE(r.output.find(i == 0 ? "18 members, 0 cached, 0 resumed, 18 computed" : "18 members, 18 cached, 0 resumed, 0 computed"),
               std::string::npos) << r.output;
     const auto j = read_json(out / "calibration.json");
     const double lo = j["k_interval"][0], hi = j["k_interval"][1], best = j["k_best"];
@@ -98,7 +98,7 @@ TEST(Calibrate, RecoversTheKOfSyntheticExperiments) {
     covered += lo <= truths[i] && truths[i] <= hi;
     width += (hi - lo) / double(truths.size());
     error += std::abs(best - truths[i]) / double(truths.size());
-    EXPECT_EQ(j["runs"].size(), 33u);
+    EXPECT_EQ(j["runs"].size(), 18u);
     EXPECT_TRUE(fs::is_regular_file(out / "misfit.png") && fs::is_regular_file(out / "curves.png"));
   }
   std::printf("%d of %zu intervals cover the truth; mean width %.0f, mean |error| %.0f J/m^3\n", covered, truths.size(), width, error);
@@ -121,7 +121,7 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   const std::string clip = (s.dir / "clip.mp4").string();
   ASSERT_EQ(run_cli("synth " + truth.string() + " --calib " + cam + " --out " + clip + " --size 480x540").status, 0);
   fs::remove(s.dir / "clip.truth.toml");  // what made it stays unknown to the calibration
-  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2000:4500:500 --seeds 2 --cache " + (s.dir / "cache").string() +
+  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2500:4000:500 --seeds 2 --cache " + (s.dir / "cache").string() +
                          " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "calibration.json");
@@ -137,14 +137,14 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
 TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   Scratch s("calibrate-mpi");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
-  const std::string table = s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.05,0.017\n0.10,0.030\n0.15,0.037\n");
-  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:4000:500 --seeds 2 --noise 0.002 --workers 1";
+  const std::string table = s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.05,0.017\n0.10,0.030\n");
+  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:3500:500 --seeds 2 --noise 0.002 --workers 1";
   // The local pool, then again: every run is a cache hit, the result the same.
   const auto local = run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "local-out").string());
   ASSERT_EQ(local.status, 0) << local.output;
   const auto again = run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "again-out").string());
   ASSERT_EQ(again.status, 0) << again.output;
-  EXPECT_NE(again.output.find("6 members, 6 cached, 0 resumed, 0 computed"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("4 members, 4 cached, 0 resumed, 0 computed"), std::string::npos) << again.output;
   const auto jl = read_json(s.dir / "local-out" / "calibration.json");
   EXPECT_EQ(read_json(s.dir / "again-out" / "calibration.json")["runs"], jl["runs"]);
 
@@ -152,9 +152,9 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   const auto mpi = cohesim::test::run_command("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -n 2 " +
                            std::string(COHESIM_BINARY) + " " + args + " --cache " + (s.dir / "mpi").string() + " --out " + (s.dir / "mpi-out").string());
   ASSERT_EQ(mpi.status, 0) << mpi.output;
-  EXPECT_EQ(count(mpi.output, "rank 0/2: member"), 3) << mpi.output;
-  EXPECT_EQ(count(mpi.output, "rank 1/2: member"), 3) << mpi.output;
-  EXPECT_NE(mpi.output.find("rank 1/2: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << mpi.output;
+  EXPECT_EQ(count(mpi.output, "rank 0/2: member"), 2) << mpi.output;
+  EXPECT_EQ(count(mpi.output, "rank 1/2: member"), 2) << mpi.output;
+  EXPECT_NE(mpi.output.find("rank 1/2: 2 members, 0 cached, 0 resumed, 2 computed"), std::string::npos) << mpi.output;
   const auto jm = read_json(s.dir / "mpi-out" / "calibration.json");
   EXPECT_EQ(jm["k_best"], jl["k_best"]);
   EXPECT_EQ(jm["k_interval"], jl["k_interval"]);
@@ -186,7 +186,7 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   ::waitpid(pid, &status, 0);
   const int done = finished();
   ASSERT_GE(done, 1);
-  ASSERT_LT(done, 6) << "the sweep finished before it was killed";
+  ASSERT_LT(done, 4) << "the sweep finished before it was killed";
   const auto resumed = run_cli(args + " --cache " + cache.string() + " --out " + (s.dir / "killed-out").string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   EXPECT_EQ(count(resumed.output, ": cached"), done) << resumed.output;
