@@ -71,6 +71,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   const std::vector<double> grid = parse_grid(o.k_grid);
   if (o.seeds < 2) throw InputError("--seeds must be >= 2 (the seed scatter is part of the test)");
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
+  if (!(o.alpha > 0 && o.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
   const auto candidates = candidate_effects(o.effects);
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
   const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
@@ -82,19 +83,22 @@ int diagnose_main(const DiagnoseOptions& o) {
   EnsembleOptions eo;
   eo.cache = cache, eo.workers = o.workers, eo.threads = o.threads, eo.rank = world.rank(), eo.ranks = world.size();
   eo.cores = std::max(1, omp_get_num_procs() / world.local_size());
-  auto run_all = [&](const std::vector<Member>& members) {
+  auto run_all = [&](const char* what, const std::vector<Member>& members) {
     std::string failure;
+    EnsembleReport rep;
     try {
-      run_ensemble(members, eo);
+      rep = run_ensemble(members, eo);
     } catch (const std::exception& ex) {
       failure = ex.what();
     }
     if (!world.all(failure.empty())) throw InputError(failure.empty() ? "another rank failed (see its message)" : failure);
+    std::fprintf(stderr, "rank %d/%d: %s: %zu members, %d cached, %d resumed, %d computed\n", world.rank(), world.size(), what, rep.mine.size(), rep.hits,
+                 rep.resumed, rep.computed);
   };
 
   // 1. The base ensemble and its calibrated k.
   const std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
-  run_all(members);
+  run_all("base", members);
   DiagnosisData d;
   d.alpha = o.alpha;
   d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise;
@@ -126,7 +130,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     physical.push_back({eff, signature_runs.size()});
     signature_runs.insert(signature_runs.end(), runs.begin(), runs.end());
   }
-  run_all(signature_runs);
+  run_all("signatures", signature_runs);
   if (world.rank() != 0) return 0;
   for (const auto& [eff, first] : physical) {
     DiagnosisData::Candidate c;
@@ -145,6 +149,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     const Measurement m = measurement_of(with);
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
+    c.min_strength = eff->two_sided ? -3 * eff->default_strength : 0.0;
     for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), m));
     d.candidates.push_back(c);
   }
@@ -178,8 +183,11 @@ int diagnose_main(const DiagnoseOptions& o) {
   fs::create_directories(out);
   write_file_atomically((out / "diagnosis.json").string(), j.dump(2) + "\n");
   write_file_atomically((out / "report.md").string(), md.str());
-  std::printf("verdict: %s (k = %.0f, p = %.3g)%s%s\n%s\n", r.verdict.c_str(), r.k, r.p, best ? "; best candidate " : "",
-              best ? (best->effect + " at " + std::to_string(best->strength)).c_str() : "", out.string().c_str());
+  std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
+  if (best && r.gap)
+    std::printf("leading candidate: %s, strength %g [%g, %g] %s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
+                find_effect(best->effect)->unit.c_str(), 100 * best->gap_reduction);
+  std::printf("%s\n", out.string().c_str());
   return 0;
 }
 

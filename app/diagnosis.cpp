@@ -158,10 +158,11 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // The variance of the mean signature per unit strength (zero from a single seed: then trusted as it is).
     const Eigen::VectorXd var_g = n > 1 ? Eigen::VectorXd((g2 - g.cwiseProduct(g)) * (n / (n - 1)) / n) : Eigen::VectorXd::Zero(Eigen::Index(m));
     signature.push_back(g);
-    const double top = c.max_strength > 0 ? c.max_strength : 3 * c.strength;
-    const int ns = 120;
+    const double top = c.max_strength > 0 ? c.max_strength : 3 * c.strength, bottom = std::min(0.0, c.min_strength);
+    if (!(top > bottom)) throw InputError("diagnosis: candidate " + c.effect + " has an empty strength range");
+    const int ns = bottom < 0 ? 240 : 120;
     std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);
-    for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = top * q / ns;
+    for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = bottom + (top - bottom) * q / ns;
     Fit best;
     std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
     for (size_t i = 0; i < k_fine.size(); ++i)
@@ -178,16 +179,23 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     }
     std::vector<double> cdf(ns + 1, 0.0);
     for (int q = 1; q <= ns; ++q) cdf[size_t(q)] = cdf[size_t(q) - 1] + 0.5 * (s_weight[size_t(q) - 1] + s_weight[size_t(q)]);
-    auto quantile = [&](double p) {
-      const double target = p * cdf.back();
-      const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), target) - cdf.begin());
+    // The 90% highest-density interval: the narrowest [s_a, s_b] holding 90% of the posterior, so that a mode
+    // at the range's end (no effect) gives an interval from it, not an equal-tailed one that leaves it out.
+    auto s_at = [&](double mass) {
+      const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), mass) - cdf.begin());
       if (q == 0) return s_grid.front();
-      const double f = (target - cdf[q - 1]) / std::max(cdf[q] - cdf[q - 1], 1e-300);
+      if (q > size_t(ns)) return s_grid.back();
+      const double f = (mass - cdf[q - 1]) / std::max(cdf[q] - cdf[q - 1], 1e-300);
       return s_grid[q - 1] + f * (s_grid[q] - s_grid[q - 1]);
     };
     CandidateFit fit;
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
-    fit.low = quantile(0.05), fit.high = quantile(0.95);
+    fit.low = s_grid.front(), fit.high = s_grid.back();
+    for (int q = 0; q <= 400; ++q) {
+      const double from = 0.1 * cdf.back() * q / 400;
+      const double a = s_at(from), b = s_at(from + 0.9 * cdf.back());
+      if (b - a < fit.high - fit.low) fit.low = a, fit.high = b;
+    }
     const Eigen::VectorXd z = base.whitened(best.k, y, best.s * g, best.s * best.s * var_g);
     fit.chi2 = z.squaredNorm();
     fit.p = p_value(best.k, z, 2);
@@ -195,7 +203,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.criterion = (-2 * best.log_l + 4) - aic0;
     fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)), 1);
     const double bonferroni = d.alpha / double(d.candidates.size());
-    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && fit.low > 0;
+    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0);
     if (fit.p_improvement < bonferroni) r.gap = true;
     Eigen::MatrixXd sigma = base.covariance(best.k);
     sigma.diagonal() += best.s * best.s * var_g;

@@ -29,7 +29,8 @@ struct DiagnosisData {
     double strength = 0;                      // the strength its signature runs used
     size_t grid_index = 0;                    // the base grid point they were run at
     std::vector<std::vector<double>> runs;    // [seed][observable], the seeds of base.runs[grid_index], in order
-    double max_strength = 0;                  // the fit's range is [0, max_strength] (0: 3 × strength)
+    double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 3 × strength)
+    double min_strength = 0;                  // < 0 for an effect of either sign
   };
   std::vector<Candidate> candidates;
   double alpha = 0.01;  // the significance level of "a gap"
@@ -44,13 +45,13 @@ struct WindowGap {
 
 struct CandidateFit {
   std::string effect;
-  double strength = 0, low = 0, high = 0;  // posterior mode and 90% interval of s
+  double strength = 0, low = 0, high = 0;  // posterior mode and 90% highest-density interval of s
   double k = 0;                            // the refitted k
   double chi2 = 0, p = 1;                  // of the standardised residuals at (k, s)
   double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
   double p_improvement = 1;                // of the likelihood ratio against k alone (chi-square, 1 dof)
-  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), s > 0
+  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside the interval
   std::vector<double> residual;            // [observable] standardised, at (k, s)
 };
 

@@ -45,6 +45,7 @@ struct EffectInfo {
   std::string unit;  // of the strength
   double default_strength;
   bool measurement;  // acts on the camera and the reading, not on the simulation
+  bool two_sided = false;  // a strength of either sign is physical (an error of the camera or the reading)
   std::vector<EffectOption> options = {};
 
   // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws

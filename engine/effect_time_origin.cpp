@@ -9,6 +9,7 @@ namespace cohesim {
 
 EffectInfo time_origin_effect() {
   EffectInfo e{"time_origin", "offset of the reading's time origin from the true release", "s", 0.02, true};
+  e.two_sided = true;
   e.check = [](const EffectSetting& s, const Case&) {
     if (!(s.strength > -0.5 && s.strength < 0.5)) throw InputError("key 'effects.time_origin.strength' must be in (-0.5, 0.5) s");
   };

@@ -16,49 +16,14 @@
 #include "app/cli_helpers.hpp"
 #include "engine/file_util.hpp"
 #include "fixtures/tiny_liquid.hpp"
+#include "app/synthetic_table.hpp"
 
 namespace fs = std::filesystem;
 using cohesim::test::run_cli;
 using cohesim::test::Scratch;
+using cohesim::test::synthetic_table;
 
 namespace {
-
-// A Table-3-like experiment from a run: the front's mean speed over each 0.05 s up to `last`, plus noise.
-std::string synthetic_table(const fs::path& run, double last, double noise, unsigned seed) {
-  std::istringstream in(cohesim::read_file((run / "metrics.csv").string()));
-  std::string line;
-  std::getline(in, line);
-  size_t front = 0;
-  {
-    std::stringstream h(line);
-    std::string c;
-    for (size_t i = 0; std::getline(h, c, ','); ++i)
-      if (c == "front_z_m") front = i;
-  }
-  std::vector<std::pair<double, double>> rows;  // time, front z
-  while (std::getline(in, line)) {
-    std::stringstream cells(line);
-    std::string c;
-    std::vector<double> v;
-    while (std::getline(cells, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
-    rows.emplace_back(v[0], v[front]);
-  }
-  auto z_at = [&](double t) {
-    for (const auto& [time, z] : rows)
-      if (std::abs(time - t) < 1e-6) return z;
-    ADD_FAILURE() << "no metrics row at " << t;
-    return 0.0;
-  };
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, noise);
-  std::string csv = "# quantity: front_interval\ntime_s,velocity_m_s\n";
-  for (double t = 0.05, prev = 0.0; t <= last + 1e-9; prev = t, t += 0.05) {
-    char row[64];
-    std::snprintf(row, sizeof row, "%.2f,%.6f\n", t, (z_at(prev) - z_at(t)) / (t - prev) + n(rng));
-    csv += row;
-  }
-  return csv;
-}
 
 nlohmann::json read_json(const fs::path& f) { return nlohmann::json::parse(cohesim::read_file(f.string())); }
 

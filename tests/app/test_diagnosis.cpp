@@ -111,6 +111,30 @@ TEST(Diagnosis, AttributesTheGapToTheEffectThatMadeIt) {
   EXPECT_GT(shrink / trials, 0.7);
 }
 
+TEST(Diagnosis, ATwoSidedEffectRecoversANegativeStrength) {
+  // A camera's or a reading's error may have either sign: with the range opened below zero, an experiment
+  // made at strength −2.5 of the early bump is attributed with its strength inside an interval below zero;
+  // the one-sided fit of the same data finds no strength and explains nothing.
+  int right = 0, covered = 0, one_sided = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    World w(500 + seed);
+    DiagnosisData d = w.data(w.experiment(4300, 0, -2.5), {0, 1});
+    DiagnosisData::Candidate& bump = d.candidates[0];
+    bump.min_strength = -6.0;
+    const DiagnosisResult r = diagnose(d);
+    right += r.verdict == "effect0";
+    const CandidateFit& top = r.which.front();
+    covered += top.effect == "effect0" && top.low <= -2.5 && -2.5 <= top.high && top.high < 0;
+    bump.min_strength = 0;
+    const DiagnosisResult r1 = diagnose(d);
+    for (const auto& f : r1.which) one_sided += f.effect == "effect0" && !f.explains && f.low == 0;
+  }
+  std::printf("negative strength: %d of 10 attributed, %d covered; one-sided: %d of 10 at zero\n", right, covered, one_sided);
+  EXPECT_GE(right, 9);
+  EXPECT_GE(covered, 8);
+  EXPECT_GE(one_sided, 9);
+}
+
 TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
   int quiet = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {

@@ -1,0 +1,88 @@
+// `cohesim diagnose` end to end on the tiny liquid case, against velocity tables made from a run at a known k
+// with packings the diagnosis does not use: one read with its time origin 0.04 s late (a measurement effect
+// withheld), one read correctly. The first is attributed to time_origin with 0.04 s inside the interval and
+// the gap closed; the second shows no significant gap, and reuses every run of the first from the cache.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "app/cli_helpers.hpp"
+#include "app/synthetic_table.hpp"
+#include "engine/file_util.hpp"
+#include "fixtures/tiny_liquid.hpp"
+
+namespace fs = std::filesystem;
+using cohesim::test::run_cli;
+using cohesim::test::Scratch;
+using cohesim::test::synthetic_table;
+
+namespace {
+
+nlohmann::json read_json(const fs::path& f) { return nlohmann::json::parse(cohesim::read_file(f.string())); }
+
+}  // namespace
+
+TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
+  Scratch s("diagnose");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const fs::path truth = s.dir / "truth";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " + truth.string()).status, 0);
+  const std::string late = s.write("late.csv", synthetic_table(truth, 0.3, 0.002, 1, 0.04));
+  const std::string right = s.write("right.csv", synthetic_table(truth, 0.3, 0.002, 2));
+  const std::string args = " --effects release,time_origin,camera_scale --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " + (s.dir / "cache").string();
+
+  const auto r = run_cli("diagnose " + c + " --against " + late + args + " --out " + (s.dir / "late").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("base: 9 members, 0 cached, 0 resumed, 9 computed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("signatures: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
+  const auto j = read_json(s.dir / "late" / "diagnosis.json");
+  EXPECT_EQ(j["verdict"], "time_origin");
+  // Where: the early rows (the acceleration) carry the gap.
+  bool early = false;
+  for (const auto& w : j["where"]) early |= w["window"] == "acceleration" && w["significant"].get<bool>();
+  EXPECT_TRUE(early) << j["where"].dump();
+  // Which: ranked by the criterion, each with its strength, interval and gap reduction.
+  ASSERT_EQ(j["which"].size(), 3u);
+  for (size_t i = 1; i < j["which"].size(); ++i) EXPECT_LE(j["which"][i - 1]["criterion"].get<double>(), j["which"][i]["criterion"].get<double>());
+  const auto& top = j["which"][0];
+  EXPECT_EQ(top["effect"], "time_origin");
+  const double lo = top["interval"][0], hi = top["interval"][1];
+  std::printf("time origin 0.04 s: %.4f [%.4f, %.4f] s, gap reduction %.2f, k %.0f\n", top["strength"].get<double>(), lo, hi,
+              top["gap_reduction"].get<double>(), top["k"].get<double>());
+  EXPECT_LE(lo, 0.04);
+  EXPECT_GE(hi, 0.04);
+  EXPECT_GT(top["gap_reduction"].get<double>(), 0.7);
+  // How far: every observable before and after; the residuals shrink.
+  ASSERT_EQ(j["how_far"].size(), 6u);
+  double before = 0, after = 0;
+  for (const auto& h : j["how_far"]) before += std::pow(h["before"].get<double>(), 2), after += std::pow(h["after"].get<double>(), 2);
+  EXPECT_LT(after, 0.3 * before);
+  const std::string report = cohesim::read_file((s.dir / "late" / "report.md").string());
+  EXPECT_NE(report.find("**Verdict: time_origin**"), std::string::npos) << report;
+
+  // The same base, another experiment: every run is a cache hit; read correctly, it shows no gap.
+  const auto q = run_cli("diagnose " + c + " --against " + right + args + " --out " + (s.dir / "right").string());
+  ASSERT_EQ(q.status, 0) << q.output;
+  EXPECT_NE(q.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << q.output;
+  EXPECT_NE(q.output.find("signatures: 3 members, 3 cached, 0 resumed, 0 computed"), std::string::npos) << q.output;
+  EXPECT_EQ(read_json(s.dir / "right" / "diagnosis.json")["verdict"], "no significant gap");
+}
+
+TEST(Diagnose, RefusesBadInput) {
+  Scratch s("diagnose-bad");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.1,0.03\n");
+  auto error = [&](const std::string& a, const std::string& needle) {
+    const auto r = run_cli("diagnose " + c + " --against " + table + " --cache " + (s.dir / "cache").string() + " --out " + (s.dir / "out").string() + " " + a);
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+  };
+  error("--effects release,gravity_waves", "unknown effect 'gravity_waves'");
+  error("--seeds 1", "--seeds must be >= 2");
+  error("--k 2000:8000:700", "not a whole number of steps");
+  error("--noise 0", "--noise must be > 0");
+  error("--alpha 1.5", "--alpha must be in (0, 1)");
+  EXPECT_FALSE(fs::exists(s.dir / "out"));  // refused before anything is written
+  EXPECT_FALSE(fs::exists(s.dir / "cache"));
+}
