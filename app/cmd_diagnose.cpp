@@ -12,6 +12,7 @@
 //   DIR/report.md       the same for a reader
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -39,7 +40,7 @@ struct DiagnoseOptions {
   std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache;
   std::vector<std::string> sets;
   int seeds = 3, seed_base = 1, workers = 0, threads = 0;
-  double noise = 0.005, alpha = 0.01;
+  double noise = 0.005, alpha = 0.01, signature_k = 0;
 };
 
 void on_signal(int) {
@@ -72,6 +73,8 @@ int diagnose_main(const DiagnoseOptions& o) {
   if (o.seeds < 2) throw InputError("--seeds must be >= 2 (the seed scatter is part of the test)");
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
   if (!(o.alpha > 0 && o.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
+  if (o.signature_k > 0 && std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
+    throw InputError("--signature-k must be a point of the k grid");
   const auto candidates = candidate_effects(o.effects);
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
   const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
@@ -105,7 +108,10 @@ int diagnose_main(const DiagnoseOptions& o) {
   d.base.runs.assign(grid.size(), {});
   for (size_t i = 0; i < members.size(); ++i) d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
   const CalibrationResult cal = calibrate(d.base);
-  const size_t at = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - cal.k_best) < std::abs(b - cal.k_best); }) - grid.begin());
+  // The signatures' grid point: the one nearest the calibrated k, or the one asked for, which lets every
+  // experiment diagnosed against this base share the same signature runs.
+  const double k_sig = o.signature_k > 0 ? o.signature_k : cal.k_best;
+  const size_t at = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - k_sig) < std::abs(b - k_sig); }) - grid.begin());
   for (size_t j = 0; j < e.time.size(); ++j) d.metric.push_back(e.metric[j]), d.time.push_back(e.time[j]), d.window.push_back(time_window(e.time[j]));
 
   // 2. The candidates' signatures at that k, paired with its seeds.
@@ -140,8 +146,15 @@ int diagnose_main(const DiagnoseOptions& o) {
   }
   for (const EffectInfo* eff : candidates) {
     if (!eff->measurement) continue;
-    if (!e.read_as || eff->name == "frame_jitter" || ((eff->name == "threshold_bias" || eff->name == "camera_perspective") && e.kind == "table")) {
-      skipped.push_back(eff->name + ": " + (eff->name == "frame_jitter" ? "adds scatter, not a shift of the mean" : "needs the frames, a table has none"));
+    // What a measurement effect cannot be here: jitter only scatters the readings; a table has no frames to
+    // threshold or to see in perspective; a clip's observables are depths and sizes, not a velocity's window.
+    const char* why = !e.read_as ? "this experiment's reading cannot be redone"
+                      : eff->name == "frame_jitter" ? "adds scatter, not a shift of the mean"
+                      : (eff->name == "threshold_bias" || eff->name == "camera_perspective") && e.kind == "table" ? "needs the frames, a table has none"
+                      : eff->name == "velocity_window" && e.kind == "footage" ? "a velocity's reading, the clip's observables are depths and sizes"
+                                                                               : nullptr;
+    if (why) {
+      skipped.push_back(eff->name + ": " + why);
       continue;
     }
     Case with = base;
@@ -149,7 +162,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     const Measurement m = measurement_of(with);
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
-    c.min_strength = eff->two_sided ? -3 * eff->default_strength : 0.0;
+    c.min_strength = eff->two_sided ? -5 * eff->default_strength : 0.0;
     for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), m));
     d.candidates.push_back(c);
   }
@@ -185,8 +198,9 @@ int diagnose_main(const DiagnoseOptions& o) {
   write_file_atomically((out / "report.md").string(), md.str());
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
   if (best && r.gap)
-    std::printf("leading candidate: %s, strength %g [%g, %g] %s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
-                find_effect(best->effect)->unit.c_str(), 100 * best->gap_reduction);
+    std::printf("leading candidate: %s, strength %g [%g, %g]%s%s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
+                find_effect(best->effect)->unit == "-" ? "" : " ", find_effect(best->effect)->unit == "-" ? "" : find_effect(best->effect)->unit.c_str(),
+                100 * best->gap_reduction);
   std::printf("%s\n", out.string().c_str());
   return 0;
 }
@@ -204,6 +218,7 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--noise", o->noise, "A table's measurement sd, m/s")->capture_default_str();
   sub->add_option("--metrics", o->metrics, "A clip's metrics: front_depth,width,height");
   sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
+  sub->add_option("--signature-k", o->signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
   sub->add_option("--set", o->sets, "Override a key of the base case")->type_name("KEY=VALUE");
   sub->add_option("--out", o->out, "Output directory (default runs/diagnose-<case>)");
   sub->add_option("--cache", o->cache, "Run cache (default runs/cache), shared with calibrate");

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -90,7 +91,9 @@ double chi2_survival(double chi2, double dof) {
 }
 
 std::string time_window(double t) {
-  return t < 0.2 ? "acceleration" : t < 0.5 ? "deceleration" : t < 1.0 ? "quasi-terminal" : "dispersion";
+  // Ends included: a reading at 0.2 s (Table 3's first, the mean speed since the release) is the acceleration's.
+  const double e = 1e-9;
+  return t <= 0.2 + e ? "acceleration" : t <= 0.5 + e ? "deceleration" : t <= 1.0 + e ? "quasi-terminal" : "dispersion";
 }
 
 DiagnosisResult diagnose(const DiagnosisData& d) {
@@ -158,7 +161,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // The variance of the mean signature per unit strength (zero from a single seed: then trusted as it is).
     const Eigen::VectorXd var_g = n > 1 ? Eigen::VectorXd((g2 - g.cwiseProduct(g)) * (n / (n - 1)) / n) : Eigen::VectorXd::Zero(Eigen::Index(m));
     signature.push_back(g);
-    const double top = c.max_strength > 0 ? c.max_strength : 3 * c.strength, bottom = std::min(0.0, c.min_strength);
+    const double top = c.max_strength > 0 ? c.max_strength : 5 * c.strength, bottom = std::min(0.0, c.min_strength);
     if (!(top > bottom)) throw InputError("diagnosis: candidate " + c.effect + " has an empty strength range");
     const int ns = bottom < 0 ? 240 : 120;
     std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);
@@ -235,7 +238,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
         const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
         diff.cwiseAbs().maxCoeff(&at);
-        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, d.metric[size_t(at)] + " at " + std::to_string(d.time[size_t(at)]) + " s", cosine});
+        char where[96];
+        std::snprintf(where, sizeof where, "%s at %g s", d.metric[size_t(at)].c_str(), d.time[size_t(at)]);
+        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, where, cosine});
       }
   }
 

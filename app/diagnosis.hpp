@@ -29,7 +29,7 @@ struct DiagnosisData {
     double strength = 0;                      // the strength its signature runs used
     size_t grid_index = 0;                    // the base grid point they were run at
     std::vector<std::vector<double>> runs;    // [seed][observable], the seeds of base.runs[grid_index], in order
-    double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 3 × strength)
+    double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 5 × strength)
     double min_strength = 0;                  // < 0 for an effect of either sign
   };
   std::vector<Candidate> candidates;
@@ -74,8 +74,8 @@ struct DiagnosisResult {
   std::string verdict;  // the effect named, "no significant gap", or "unexplained"
 };
 
-// The window of the blob's fall a time belongs to: acceleration (< 0.2 s), deceleration (< 0.5 s),
-// quasi-terminal (< 1 s), dispersion.
+// The window of the blob's fall a time belongs to: acceleration (up to 0.2 s), deceleration (to 0.5 s),
+// quasi-terminal (to 1 s), dispersion.
 std::string time_window(double t);
 
 // InputError when shapes disagree (calibration.hpp's checks and the candidates').

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "app/filmed_run.hpp"
 #include "app/footage_calibration.hpp"
 #include "app/footage_series.hpp"
+#include "app/measurement_model.hpp"
 #include "app/run_metrics.hpp"
 #include "app/velocity_table.hpp"
 #include "engine/errors.hpp"
@@ -90,42 +92,53 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     e.last_time = t;
   }
   if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
-  // One camera for every run, made on first use.
-  struct Camera {
+  // The runs filmed through the clip's camera, or under measurement effects through the camera that really
+  // filmed and read with the reading's calibration (measurement_model.hpp). At a nominal time t the state is
+  // that of t + time_origin, each metric linear between the snapshots around it (every 0.1 s).
+  e.read_as = [metric = e.metric, time = e.time, cal, box, info, value](const fs::path& run, const Measurement& m) {
     std::unique_ptr<render::GlContext> context;
-    std::unique_ptr<render::Renderer> renderer;
-    std::unique_ptr<FilmedRun> film;
-  };
-  auto camera = std::make_shared<Camera>();
-  e.read = [metric = e.metric, time = e.time, cal, box, info, camera, value](const fs::path& run) {
-    if (!camera->film) {
-      try {
-        camera->context = render::make_offscreen_context(info.width, info.height);
-      } catch (const render::RenderError& ex) {
-        throw InputError(ex.what());
-      }
-      camera->renderer = std::make_unique<render::Renderer>();
-      camera->film = std::make_unique<FilmedRun>(*camera->context, *camera->renderer, cal, box);
+    try {
+      context = render::make_offscreen_context(info.width, info.height);
+    } catch (const render::RenderError& ex) {
+      throw InputError(ex.what());
     }
+    render::Renderer renderer;
+    FilmedRun film(*context, renderer, filming_camera(cal, m), reading_calibration(cal, m), box);
     const auto snapshots = read_pvd((run / "particles.pvd").string());
+    std::map<size_t, video::BlobMeasurement> seen;  // by snapshot
+    auto at_snapshot = [&](size_t i) -> const video::BlobMeasurement& {
+      auto it = seen.find(i);
+      if (it == seen.end())
+        it = seen.emplace(i, film.measure(film.film(render::scene_from_vtu(read_particles_vtu((run / snapshots[i].second).string()), box, snapshots[i].first)))).first;
+      return it->second;
+    };
     std::vector<double> v;
-    double shown = -1;
-    video::BlobMeasurement b;
     for (size_t j = 0; j < metric.size(); ++j) {
-      const auto& [at, file] = snapshots[nearest_entry(snapshots, time[j])];
-      if (std::abs(at - time[j]) > 1e-6) throw InputError(run.string() + ": no snapshot at t = " + std::to_string(time[j]) + " s");
-      if (at != shown) b = camera->film->measure(camera->film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, at))), shown = at;
-      v.push_back(b.found ? value(b, metric[j]) : std::nan(""));
+      const double t = std::max(0.0, time[j] + m.time_origin);  // before the release the blob rests as released
+      size_t a = nearest_entry(snapshots, t);
+      if (snapshots[a].first > t + 1e-9 && a > 0) --a;
+      const bool exact = std::abs(snapshots[a].first - t) < 1e-6;
+      if (!exact && (snapshots[a].first > t || a + 1 >= snapshots.size()))
+        throw InputError(run.string() + ": no snapshots around t = " + std::to_string(t) + " s");
+      const video::BlobMeasurement& lo = at_snapshot(a);
+      if (exact) {
+        v.push_back(lo.found ? value(lo, metric[j]) : std::nan(""));
+        continue;
+      }
+      const video::BlobMeasurement& hi = at_snapshot(a + 1);
+      const double f = (t - snapshots[a].first) / (snapshots[a + 1].first - snapshots[a].first);
+      v.push_back(lo.found && hi.found ? (1 - f) * value(lo, metric[j]) + f * value(hi, metric[j]) : std::nan(""));
     }
     return v;
   };
+  e.read = [read_as = e.read_as](const fs::path& run) { return read_as(run, Measurement{}); };
   return e;
 }
 
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e) {
   std::vector<Member> members;
   // Past the last measured time by 0.1 s: room for a reading whose time origin is shifted (a diagnosis fits
-  // shifts up to 3 x the time_origin effect's default 0.02 s).
+  // shifts up to 5 x the time_origin effect's default 0.02 s).
   const double duration = e.last_time + 0.1;
   for (double k : grid)
     for (int s = 0; s < seeds; ++s) {

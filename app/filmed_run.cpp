@@ -4,11 +4,12 @@
 
 namespace cohesim::app {
 
-FilmedRun::FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& calibration, const Vec3& box)
+FilmedRun::FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& filming, const FootageCalibration& reading,
+                     const Vec3& box)
     : context_(context),
       renderer_(renderer),
-      calibration_(calibration),
-      camera_(footage_camera(placement_of(calibration), box, context.width(), context.height())) {
+      calibration_(reading),
+      camera_(footage_camera(placement_of(filming), box, context.width(), context.height())) {
   look_.tank = false, look_.annotations = false;
   renderer_.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, camera_, look_);
   empty_ = context_.read_frame();

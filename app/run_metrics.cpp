@@ -60,15 +60,16 @@ std::vector<double> table_reading(const Metrics& m, const VelocityTable& t) {
 std::vector<double> table_reading(const Metrics& m, const VelocityTable& t, const Measurement& e) {
   std::vector<double> v(t.time.size());
   const double t0 = e.time_origin;
+  auto state = [&](double time) { return std::max(0.0, time + t0); };  // before the release the blob rests as released
   for (size_t i = 0; i < t.time.size(); ++i) {
     const double ti = t.time[i];
     if (t.quantity == "centroid") {
-      v[i] = -e.scale * m.at(ti + t0, "centroid_vz_m_s");
+      v[i] = -e.scale * m.at(state(ti), "centroid_vz_m_s");
       continue;
     }
     const double from = e.velocity_window > 0 ? std::max(0.0, ti - e.velocity_window)
                         : t.quantity == "front_interval" ? (i ? t.time[i - 1] : 0.0) : 0.0;
-    v[i] = e.scale * (m.at(from + t0, "front_z_m") - m.at(ti + t0, "front_z_m")) / (ti - from);
+    v[i] = e.scale * (m.at(state(from), "front_z_m") - m.at(state(ti), "front_z_m")) / (ti - from);
   }
   return v;
 }

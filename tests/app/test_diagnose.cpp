@@ -69,6 +69,35 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_EQ(read_json(s.dir / "right" / "diagnosis.json")["verdict"], "no significant gap");
 }
 
+TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
+  // A clip made by `cohesim synth` with the camera's true scale 5% above the calibration it claims: the runs
+  // are filmed through the clip's camera and, for the measurement candidates, through the camera each would
+  // imply; the scale is named with 0.05 inside its interval. A clip has no velocity window to fit.
+  Scratch s("diagnose-clip");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\n");
+  const fs::path clip = s.dir / "exp";
+  ASSERT_EQ(run_cli("synth " + c + " --effect camera_scale=0.05 --set 'grid.cells=[10,10,30]' --set run.duration=0.3 --set cohesion.k=3000 --size 480x540 --camera " +
+                    cam + " --quiet --out " + clip.string()).status, 0);
+  fs::remove(s.dir / "exp.truth.toml");  // what made it stays unknown to the diagnosis
+  const auto r = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() + " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 2 --cache " +
+                         (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = read_json(s.dir / "out" / "diagnosis.json");
+  EXPECT_EQ(j["kind"], "footage");
+  EXPECT_EQ(j["how_far"].size(), 4u);  // front depth and width at 0.1 and 0.2 s (0.3 s is the last frame, none after it)
+  EXPECT_EQ(j["verdict"], "camera_scale") << j.dump(1);
+  ASSERT_FALSE(j["which"].empty());
+  const auto& top = j["which"][0];
+  std::printf("camera scale 0.05: %.4f [%.4f, %.4f], gap reduction %.2f\n", top["strength"].get<double>(), top["interval"][0].get<double>(),
+              top["interval"][1].get<double>(), top["gap_reduction"].get<double>());
+  EXPECT_EQ(top["effect"], "camera_scale");
+  EXPECT_LE(top["interval"][0].get<double>(), 0.05);
+  EXPECT_GE(top["interval"][1].get<double>(), 0.05);
+  ASSERT_EQ(j["skipped"].size(), 1u);
+  EXPECT_NE(j["skipped"][0].get<std::string>().find("velocity_window"), std::string::npos);
+}
+
 TEST(Diagnose, RefusesBadInput) {
   Scratch s("diagnose-bad");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);

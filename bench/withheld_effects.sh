@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# The withheld-effect benchmark of `cohesim diagnose` (issue 9). Synthetic experiments are made by
+# `cohesim synth` from the quick preset at k = 8000 J/m^3 with packings the diagnosis never uses (seeds 101 on):
+# single effects at realistic strengths, physical and measurement-side, two-effect mixtures, null experiments
+# (no effect: only other packings and the reading's noise) and experiments whose cause is outside the
+# candidates (the bath 5 C cooler than the case says; particles 1% denser). Each is diagnosed blind: the
+# diagnosis reads only the experiment's velocity.csv and the base case, never the truth file beside it. The
+# diagnoses share one run cache, so the base ensemble and the effect signatures are computed once (by the
+# first) and found by the others. A scoreboard ends it.
+#
+#   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
+#                             [--build DIR]
+#                             [--case FILE --k GRID --signature-k K --k-true K --cells '[X,Y,Z]' --duration T]
+#
+# Defaults: the quick preset, k grid 6000:10000:1000 with 3 seeds, signatures at 8000, experiments on the
+# preset's own 2 mm grid for 1.0 s (Table 3's times, 0.2 ... 1.0 s), out runs/bench-withheld, cache
+# runs/cache (shared with calibrate and the paper's diagnosis). With --ranks N > 1 the diagnoses run under
+# `mpirun -n N`. Already made experiments and finished runs are kept: run it again to resume.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=8000 k_true=8000 cells="" duration=1.0
+while (($#)); do
+  case $1 in
+    --ranks) ranks=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --cache) cache=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
+    --effects) effects=$2; shift 2 ;;
+    --stage) stage=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --case) case_file=$2; shift 2 ;;
+    --k) k_grid=$2; shift 2 ;;
+    --signature-k) k_sig=$2; shift 2 ;;
+    --k-true) k_true=$2; shift 2 ;;
+    --cells) cells=$2; shift 2 ;;
+    --duration) duration=$2; shift 2 ;;
+    *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+done
+cohesim=$build/app/cohesim
+[[ -x $cohesim ]] || { echo "withheld_effects.sh: no $cohesim (run ./setup.sh)" >&2; exit 1; }
+[[ -n $cells ]] || cells=$(sed -n 's/^cells *= *\(\[[^]]*\]\).*/\1/p' "$case_file" | head -1)
+
+# name | kind (effect: in the candidates; null; outside: not a candidate) | what synth is given
+experiments=(
+  "release|effect|--effect release=0.05"
+  "release-strong|effect|--effect release=0.1"
+  "drag-beetstra|effect|--effect drag_closure=1"
+  "added-mass|effect|--effect added_mass=0.5"
+  "lubrication|effect|--effect lubrication=2.5e-5"
+  "rolling|effect|--effect rolling_resistance=0.1"
+  "time-late|effect|--effect time_origin=0.04"
+  "time-early|effect|--effect time_origin=-0.03"
+  "scale-up|effect|--effect camera_scale=0.05"
+  "scale-down|effect|--effect camera_scale=-0.04"
+  "window|effect|--effect velocity_window=0.1"
+  "release+time|effect|--effect release=0.05 --effect time_origin=0.02"
+  "null-1|null|"
+  "null-2|null|"
+  "bath-80C|outside|--set fluid.density=704 --set fluid.viscosity=0.618e-3"
+  "denser|outside|--set particles.density=861.5"
+)
+
+mkdir -p "$out/experiments" "$out/diagnoses"
+selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
+
+if [[ $stage != diagnose ]]; then
+echo "== generating the experiments (cohesim synth, k = $k_true, grid $cells, $duration s)"
+seed=101
+for row in "${experiments[@]}"; do
+  IFS='|' read -r name kind args <<<"$row"
+  s=$seed; seed=$((seed + 1))
+  selected "$name" || continue
+  dir=$out/experiments/$name
+  if [[ -f $dir/velocity.csv ]]; then echo "$name: made"; continue; fi
+  rm -rf "$dir" "$dir.truth.toml"
+  start=$SECONDS
+  # shellcheck disable=SC2086  # the synth arguments are words
+  "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
+    --seed "$s" --quiet --out "$dir" > "$out/experiments/$name.log" 2>&1 ||
+    { echo "withheld_effects.sh: synth $name failed:" >&2; tail -5 "$out/experiments/$name.log" >&2; exit 1; }
+  printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$name.kind"
+  echo "$name: made in $((SECONDS - start)) s (seed $s)"
+done
+fi
+
+[[ $stage == make ]] && exit 0
+echo "== diagnosing them blind ($ranks rank(s), cache $cache)"
+runner=()
+((ranks > 1)) && runner=(mpirun --oversubscribe -n "$ranks")
+diagnosis_start=$SECONDS
+for row in "${experiments[@]}"; do
+  IFS='|' read -r name kind args <<<"$row"
+  selected "$name" || continue
+  start=$SECONDS
+  "${runner[@]}" "$cohesim" diagnose "$case_file" --against "$out/experiments/$name/velocity.csv" --effects "$effects" --k "$k_grid" --seeds 3 \
+    --signature-k "$k_sig" --cache "$cache" --out "$out/diagnoses/$name" > "$out/diagnoses/$name.log" 2>&1 ||
+    { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$out/diagnoses/$name.log" >&2; exit 1; }
+  echo "$name: $(grep -m1 '^verdict' "$out/diagnoses/$name.log") in $((SECONDS - start)) s"
+done
+echo "diagnosis of the suite: $((SECONDS - diagnosis_start)) s"
+
+echo "== scoreboard"
+python3 "$here/bench/withheld_scoreboard.py" "$out" "${experiments[@]}"
