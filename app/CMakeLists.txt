@@ -19,6 +19,7 @@ add_library(cohesim_filming STATIC
   filmed_run.cpp
   measurement_model.cpp
   experiment_reading.cpp
+  diagnosis_report.cpp
   synthetic_experiment.cpp
   view_set.cpp
 )

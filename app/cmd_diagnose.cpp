@@ -8,8 +8,7 @@
 // base case only, so every experiment diagnosed against it reuses them. Measurement candidates need no runs:
 // the base runs at that k are read again as the experiment would have read them (app/measurement_model.hpp).
 //
-//   DIR/diagnosis.json  where, which (ranked), how_far, verdict
-//   DIR/report.md       the same for a reader
+//   DIR/diagnosis.json, DIR/report.md and its plots (app/diagnosis_report.hpp)
 #include <omp.h>
 
 #include <algorithm>
@@ -23,6 +22,7 @@
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
 #include "app/diagnosis.hpp"
+#include "app/diagnosis_report.hpp"
 #include "app/ensemble.hpp"
 #include "app/experiment_reading.hpp"
 #include "app/mpi_world.hpp"
@@ -169,38 +169,15 @@ int diagnose_main(const DiagnoseOptions& o) {
 
   // 3. The diagnosis, its files.
   const DiagnosisResult r = diagnose(d);
-  nlohmann::json where = nlohmann::json::array(), which = nlohmann::json::array(), how_far = nlohmann::json::array();
-  for (const auto& w : r.where)
-    where.push_back({{"metric", w.metric}, {"window", w.window}, {"observables", w.observables}, {"chi2", w.chi2}, {"p", w.p}, {"significant", w.significant}});
-  for (const auto& f : r.which)
-    which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
-                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains}});
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, grid[at], o.seeds});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
-  for (size_t j = 0; j < e.names.size(); ++j)
-    how_far.push_back({{"observable", e.names[j]}, {"window", d.window[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
-  nlohmann::json alike = nlohmann::json::array();
-  for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
-  const nlohmann::json j = {{"case", o.case_file}, {"against", o.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
-                            {"alpha", o.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", skipped},
-                            {"verdict", r.verdict}, {"signature_grid_k", grid[at]}, {"seeds", o.seeds}};
-  std::ostringstream md;
-  md << "# Diagnosis of " << o.against << " against " << o.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
-     << "Base fit: k = " << r.k << " J/m^3, chi2 = " << r.chi2 << " over " << e.names.size() << " observables, p = " << r.p << "\n\n"
-     << "## Where\n\n| metric | window | observables | chi2 | p |\n|---|---|---|---|---|\n";
-  for (const auto& w : r.where) md << "| " << w.metric << " | " << w.window << " | " << w.observables << " | " << w.chi2 << " | " << w.p << (w.significant ? " (significant)" : "") << " |\n";
-  md << "\n## Which\n\n| effect | strength | 90% interval | k | gap reduction | AIC vs base | explains |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& f : r.which)
-    md << "| " << f.effect << " | " << f.strength << " | [" << f.low << ", " << f.high << "] | " << f.k << " | " << f.gap_reduction << " | " << f.criterion << " | " << (f.explains ? "yes" : "no") << " |\n";
-  for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << a.cosine << "); " << a.separating << " separates them best.\n";
-  for (const auto& s : skipped) md << "\nnot a candidate here: " << s << "\n";
-  fs::create_directories(out);
-  write_file_atomically((out / "diagnosis.json").string(), j.dump(2) + "\n");
-  write_file_atomically((out / "report.md").string(), md.str());
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
-  if (best && r.gap)
+  if (best && r.gap) {
+    const std::string& unit = find_effect(best->effect)->unit;
     std::printf("leading candidate: %s, strength %g [%g, %g]%s%s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
-                find_effect(best->effect)->unit == "-" ? "" : " ", find_effect(best->effect)->unit == "-" ? "" : find_effect(best->effect)->unit.c_str(),
+                unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str(),
                 100 * best->gap_reduction);
+  }
   std::printf("%s\n", out.string().c_str());
   return 0;
 }

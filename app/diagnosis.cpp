@@ -127,7 +127,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   r.gap = r.p < d.alpha;
   const Eigen::MatrixXd sigma0 = base.covariance(b.k);
   const Eigen::VectorXd mu0 = base.mean(b.k);
-  for (size_t j = 0; j < m; ++j) r.residual.push_back((y[Eigen::Index(j)] - mu0[Eigen::Index(j)]) / std::sqrt(sigma0(Eigen::Index(j), Eigen::Index(j))));
+  for (size_t j = 0; j < m; ++j) {
+    const double sd = std::sqrt(sigma0(Eigen::Index(j), Eigen::Index(j)));
+    r.mean.push_back(mu0[Eigen::Index(j)]), r.sd.push_back(sd), r.residual.push_back((y[Eigen::Index(j)] - mu0[Eigen::Index(j)]) / sd);
+  }
   // Per metric and window: the marginal standardised residuals, each a t(ν) (correlations inside a window
   // are left out, which makes these summaries, not the verdict's test).
   std::map<std::pair<std::string, std::string>, std::vector<size_t>> groups;
@@ -211,7 +214,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     Eigen::MatrixXd sigma = base.covariance(best.k);
     sigma.diagonal() += best.s * best.s * var_g;
     const Eigen::VectorXd mu = base.mean(best.k) + best.s * g;
-    for (size_t j = 0; j < m; ++j) fit.residual.push_back((y[Eigen::Index(j)] - mu[Eigen::Index(j)]) / std::sqrt(sigma(Eigen::Index(j), Eigen::Index(j))));
+    for (size_t j = 0; j < m; ++j) {
+      const double sd = std::sqrt(sigma(Eigen::Index(j), Eigen::Index(j)));
+      fit.mean.push_back(mu[Eigen::Index(j)]), fit.sd.push_back(sd), fit.residual.push_back((y[Eigen::Index(j)] - mu[Eigen::Index(j)]) / sd);
+    }
     r.which.push_back(fit);
   }
 

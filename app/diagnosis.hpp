@@ -53,6 +53,7 @@ struct CandidateFit {
   double p_improvement = 1;                // of the likelihood ratio against k alone (chi-square, 1 dof)
   bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside the interval
   std::vector<double> residual;            // [observable] standardised, at (k, s)
+  std::vector<double> mean, sd;            // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
 };
 
 struct DiagnosisResult {
@@ -62,6 +63,7 @@ struct DiagnosisResult {
   // alone has little power against a gap that lies in a few observables.
   bool gap = false;
   std::vector<double> residual;      // [observable] standardised, at k
+  std::vector<double> mean, sd;      // [observable] the prediction at k and its sd (seeds and noise)
   std::vector<WindowGap> where;      // per metric and window
   std::vector<CandidateFit> which;   // ranked, best criterion first
   // Pairs of candidates whose whitened signatures are nearly parallel (|cos| > 0.95 after k is projected

@@ -1,0 +1,142 @@
+#include "app/diagnosis_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "render/chart.hpp"
+#include "video/image_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cohesim::app {
+namespace {
+
+const render::Rgb kInk{0.1f, 0.1f, 0.1f}, kBase{0.1f, 0.3f, 0.8f}, kAfter{0.85f, 0.4f, 0.1f}, kBand{0.6f, 0.6f, 0.6f};
+
+std::string number(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4g", v);
+  return s;
+}
+
+// Every observable's standardised residual against its time, before (base) and after (leading candidate).
+render::Chart residual_chart(const DiagnosisReport& in) {
+  const auto& e = in.experiment;
+  const auto& r = in.result;
+  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
+  render::Chart c{"where: standardised residuals (measured - predicted) / sd, before and after " + (best ? best->effect : std::string("a candidate")), "t (s)",
+                  "residual (sd)", {}, {}, 0, 0};
+  const auto [t0, t1] = std::minmax_element(e.time.begin(), e.time.end());
+  c.series.push_back({"+-2 sd", kBand, {*t0, *t1}, {0.0, 0.0}, {-2.0, -2.0}, {2.0, 2.0}, false, 1.0f});
+  std::map<std::string, std::vector<size_t>> by_metric;
+  for (size_t j = 0; j < e.metric.size(); ++j) by_metric[e.metric[j]].push_back(j);
+  // Per metric a shade: blues before, oranges after.
+  const render::Rgb before_shade[] = {kBase, {0.0f, 0.6f, 0.6f}, {0.5f, 0.2f, 0.7f}}, after_shade[] = {kAfter, {0.8f, 0.1f, 0.1f}, {0.75f, 0.6f, 0.0f}};
+  size_t shade = 0;
+  for (const auto& [metric, rows] : by_metric) {
+    render::ChartSeries before{metric + ", k alone", before_shade[shade % 3], {}, {}, {}, {}, true};
+    render::ChartSeries after{metric + (best ? ", with " + best->effect : std::string()), after_shade[shade % 3], {}, {}, {}, {}, true};
+    ++shade;
+    for (size_t j : rows) {
+      before.x.push_back(e.time[j]), before.y.push_back(r.residual[j]);
+      if (best) after.x.push_back(e.time[j]), after.y.push_back(best->residual[j]);
+    }
+    c.series.push_back(before);
+    if (best) c.series.push_back(after);
+  }
+  return c;
+}
+
+// One metric's curves: the measurement, the base prediction and the leading candidate's, with sd bands.
+render::Chart curve_chart(const DiagnosisReport& in, const std::string& metric) {
+  const auto& e = in.experiment;
+  const auto& r = in.result;
+  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
+  render::Chart c{"how far: " + metric + ", measured and predicted", "t (s)", metric == "velocity" ? "velocity (m/s, downward)" : metric + " (m)", {}, {}, 0, 0};
+  render::ChartSeries base{"k = " + number(r.k) + " alone", kBase, {}, {}, {}, {}, false, 2.0f};
+  render::ChartSeries after{best ? best->effect + " " + number(best->strength) + ", k = " + number(best->k) : "", kAfter, {}, {}, {}, {}, false, 2.0f};
+  render::ChartSeries measured{"measured", kInk, {}, {}, {}, {}, true};
+  for (size_t j = 0; j < e.metric.size(); ++j) {
+    if (e.metric[j] != metric) continue;
+    const double t = e.time[j];
+    base.x.push_back(t), base.y.push_back(r.mean[j]), base.lo.push_back(r.mean[j] - r.sd[j]), base.hi.push_back(r.mean[j] + r.sd[j]);
+    if (best) after.x.push_back(t), after.y.push_back(best->mean[j]), after.lo.push_back(best->mean[j] - best->sd[j]), after.hi.push_back(best->mean[j] + best->sd[j]);
+    measured.x.push_back(t), measured.y.push_back(e.measured[j]);
+  }
+  c.series.push_back(base);
+  if (best) c.series.push_back(after);
+  c.series.push_back(measured);
+  return c;
+}
+
+}  // namespace
+
+void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
+  const auto& e = in.experiment;
+  const auto& d = in.data;
+  const auto& r = in.result;
+  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
+
+  // The plots first: nothing is written when they cannot be drawn.
+  std::vector<std::string> metrics;
+  for (const auto& m : e.metric)
+    if (std::find(metrics.begin(), metrics.end(), m) == metrics.end()) metrics.push_back(m);
+  std::vector<std::pair<std::string, render::Image>> plots;
+  try {
+    plots.emplace_back("residuals.png", render::draw_chart(residual_chart(in), 1200, 700));
+    for (const auto& m : metrics) plots.emplace_back("curves-" + m + ".png", render::draw_chart(curve_chart(in, m), 1200, 700));
+  } catch (const render::RenderError& ex) {
+    throw InputError(ex.what());
+  }
+
+  nlohmann::json where = nlohmann::json::array(), which = nlohmann::json::array(), how_far = nlohmann::json::array();
+  for (const auto& w : r.where)
+    where.push_back({{"metric", w.metric}, {"window", w.window}, {"observables", w.observables}, {"chi2", w.chi2}, {"p", w.p}, {"significant", w.significant}});
+  for (const auto& f : r.which)
+    which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
+                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains}});
+  for (size_t j = 0; j < e.names.size(); ++j)
+    how_far.push_back({{"observable", e.names[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]},
+                       {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
+  nlohmann::json alike = nlohmann::json::array();
+  for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
+  const nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
+                            {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped},
+                            {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}};
+
+  std::ostringstream md;
+  md << "# Diagnosis of " << in.against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
+     << "Base fit: k = " << number(r.k) << " J/m^3, chi2 = " << number(r.chi2) << " over " << e.names.size() << " observables, p = " << number(r.p)
+     << " (a gap is p < " << d.alpha << ", or a candidate's improvement beyond " << d.alpha << " / candidates)\n\n"
+     << "## Where\n\n![residuals](residuals.png)\n\n| metric | window | observables | chi2 | p |\n|---|---|---|---|---|\n";
+  for (const auto& w : r.where)
+    md << "| " << w.metric << " | " << w.window << " | " << w.observables << " | " << number(w.chi2) << " | " << number(w.p) << (w.significant ? " (significant)" : "") << " |\n";
+  md << "\n## Which\n\n| effect | strength | 90% interval | k | gap reduction | AIC vs k alone | explains |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& f : r.which)
+    md << "| " << f.effect << " | " << number(f.strength) << " | [" << number(f.low) << ", " << number(f.high) << "] | " << number(f.k) << " | "
+       << number(f.gap_reduction) << " | " << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " |\n";
+  for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
+  for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";
+  md << "\n## How far\n\n";
+  for (const auto& m : metrics) md << "![" << m << "](curves-" << m << ".png)\n\n";
+  md << "| observable | window | measured | k alone | " << (best ? "with " + best->effect : std::string("-")) << " | residual before | after |\n|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < e.names.size(); ++i)
+    md << "| " << e.names[i] << " | " << d.window[i] << " | " << number(e.measured[i]) << " | " << number(r.mean[i]) << " | " << number(best ? best->mean[i] : r.mean[i])
+       << " | " << number(r.residual[i]) << " | " << number(best ? best->residual[i] : r.residual[i]) << " |\n";
+
+  fs::create_directories(out);
+  for (const auto& [name, image] : plots) {  // whole or not at all, as the other files
+    const fs::path part = out / (name + ".part");
+    video::write_png(part.string(), image.width, image.height, image.rgb.data());
+    fs::rename(part, out / name);
+  }
+  write_file_atomically((out / "report.md").string(), md.str());
+  write_file_atomically((out / "diagnosis.json").string(), j.dump(2) + "\n");
+}
+
+}  // namespace cohesim::app

@@ -1,0 +1,31 @@
+// The files of a gap diagnosis (cohesim diagnose): DIR/diagnosis.json (where, which ranked, how_far,
+// alike, skipped, verdict), DIR/report.md for a reader, and its plots: DIR/residuals.png (every observable's
+// standardised residual before and after the leading candidate, against the ±2 band) and
+// DIR/curves-<metric>.png (the measurement, the base prediction at its k, the leading candidate's, each with
+// its sd band).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/diagnosis.hpp"
+#include "app/experiment_reading.hpp"
+
+namespace cohesim::app {
+
+struct DiagnosisReport {
+  std::string case_file, against;
+  const Experiment& experiment;
+  const DiagnosisData& data;
+  const DiagnosisResult& result;
+  std::vector<std::string> skipped;  // "effect: why it is not a candidate here"
+  double signature_k = 0;
+  int seeds = 0;
+};
+
+// The plots are drawn before any file is written (InputError when no off-screen context can be made); each
+// file is written atomically.
+void write_diagnosis_report(const std::filesystem::path& out, const DiagnosisReport& report);
+
+}  // namespace cohesim::app
