@@ -20,6 +20,7 @@ add_library(cohesim_filming STATIC
   measurement_model.cpp
   experiment_reading.cpp
   diagnosis_report.cpp
+  blob_map.cpp
   synthetic_experiment.cpp
   view_set.cpp
 )
@@ -42,6 +43,7 @@ add_executable(cohesim
   cmd_diagnose.cpp
   cmd_gui.cpp
   mpi_world.cpp
+  study_ranks.cpp
   gui/desktop.cpp
   gui/footage_view.cpp
   gui/lessons.cpp

@@ -7,7 +7,6 @@
 //   DIR/runs.csv          one row per run: index, tag, k, seed, hash, its observables
 //   DIR/misfit.png        the misfit against k and the posterior; DIR/curves.png the runs' curves, band, data
 //   DIR/plan.csv          (--plan) the runs to make, one per index, and DIR/members/NNNN.toml their cases
-#include <omp.h>
 
 #include <cmath>
 #include <csignal>
@@ -26,6 +25,7 @@
 #include "app/footage_calibration.hpp"
 #include "app/footage_series.hpp"
 #include "app/mpi_world.hpp"
+#include "app/study_ranks.hpp"
 #include "app/run_metrics.hpp"
 #include "app/velocity_table.hpp"
 #include "engine/errors.hpp"
@@ -90,9 +90,7 @@ int calibrate_main(const CalibrateOptions& o) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  EnsembleOptions eo;
-  eo.cache = cache, eo.workers = o.workers, eo.threads = o.threads, eo.rank = world.rank(), eo.ranks = world.size();
-  eo.cores = std::max(1, omp_get_num_procs() / world.local_size());  // the machine's cores shared by its ranks
+  EnsembleOptions eo = rank_ensemble_options(world, cache, o.workers, o.threads);
   if (o.only >= 0) {
     if (world.rank() != 0) return 0;  // one run: one rank
     if (size_t(o.only) >= members.size()) throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) + " runs");
@@ -102,16 +100,7 @@ int calibrate_main(const CalibrateOptions& o) {
                 member_dir(cache, members[size_t(o.only)]).c_str());
     return 0;
   }
-  std::string failure;
-  EnsembleReport rep;
-  try {
-    rep = run_ensemble(members, eo);
-  } catch (const std::exception& ex) {
-    failure = ex.what();
-  }
-  if (!world.all(failure.empty())) throw InputError(failure.empty() ? "another rank failed (see its message)" : failure);
-  std::fprintf(stderr, "rank %d/%d: %zu members, %d cached, %d resumed, %d computed\n", world.rank(), world.size(), rep.mine.size(), rep.hits,
-               rep.resumed, rep.computed);
+  const EnsembleReport rep = run_on_ranks(world, members, eo);
   const int computed = world.sum(rep.computed + rep.resumed);
   if (world.rank() != 0) return 0;
 

@@ -9,23 +9,25 @@
 // the base runs at that k are read again as the experiment would have read them (app/measurement_model.hpp).
 //
 //   DIR/diagnosis.json, DIR/report.md and its plots (app/diagnosis_report.hpp)
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/calibration.hpp"
 #include "app/commands.hpp"
+#include "app/blob_map.hpp"
 #include "app/diagnosis.hpp"
 #include "app/diagnosis_report.hpp"
 #include "app/ensemble.hpp"
 #include "app/experiment_reading.hpp"
 #include "app/mpi_world.hpp"
+#include "app/study_ranks.hpp"
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
@@ -83,21 +85,8 @@ int diagnose_main(const DiagnoseOptions& o) {
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  EnsembleOptions eo;
-  eo.cache = cache, eo.workers = o.workers, eo.threads = o.threads, eo.rank = world.rank(), eo.ranks = world.size();
-  eo.cores = std::max(1, omp_get_num_procs() / world.local_size());
-  auto run_all = [&](const char* what, const std::vector<Member>& members) {
-    std::string failure;
-    EnsembleReport rep;
-    try {
-      rep = run_ensemble(members, eo);
-    } catch (const std::exception& ex) {
-      failure = ex.what();
-    }
-    if (!world.all(failure.empty())) throw InputError(failure.empty() ? "another rank failed (see its message)" : failure);
-    std::fprintf(stderr, "rank %d/%d: %s: %zu members, %d cached, %d resumed, %d computed\n", world.rank(), world.size(), what, rep.mine.size(), rep.hits,
-                 rep.resumed, rep.computed);
-  };
+  const EnsembleOptions eo = rank_ensemble_options(world, cache, o.workers, o.threads);
+  auto run_all = [&](const char* what, const std::vector<Member>& members) { run_on_ranks(world, members, eo, what); };
 
   // 1. The base ensemble and its calibrated k.
   const std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
@@ -169,7 +158,16 @@ int diagnose_main(const DiagnoseOptions& o) {
 
   // 3. The diagnosis, its files.
   const DiagnosisResult r = diagnose(d);
-  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, grid[at], o.seeds});
+  // For a clip, where the silhouettes differ: the run at the grid k nearest the base's, first seed.
+  std::unique_ptr<BlobMap> map;
+  if (e.kind == "footage") {
+    const size_t near = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - r.k) < std::abs(b - r.k); }) - grid.begin());
+    std::vector<double> times;
+    for (double t : e.time)
+      if (times.empty() || std::abs(times.back() - t) > 1e-9) times.push_back(t);
+    map = std::make_unique<BlobMap>(blob_difference_map(o.against, member_dir(cache, members[near * size_t(o.seeds)]), box, times));
+  }
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, grid[at], o.seeds, map.get()});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
   if (best && r.gap) {

@@ -93,6 +93,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   } catch (const render::RenderError& ex) {
     throw InputError(ex.what());
   }
+  if (in.map) plots.emplace_back("blob_map.png", in.map->image);
 
   nlohmann::json where = nlohmann::json::array(), which = nlohmann::json::array(), how_far = nlohmann::json::array();
   for (const auto& w : r.where)
@@ -105,9 +106,11 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                        {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
-  const nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
+  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
                             {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}};
+  if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
+                                        {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
 
   std::ostringstream md;
   md << "# Diagnosis of " << in.against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
@@ -116,6 +119,16 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
      << "## Where\n\n![residuals](residuals.png)\n\n| metric | window | observables | chi2 | p |\n|---|---|---|---|---|\n";
   for (const auto& w : r.where)
     md << "| " << w.metric << " | " << w.window << " | " << w.observables << " | " << number(w.chi2) << " | " << number(w.p) << (w.significant ? " (significant)" : "") << " |\n";
+  if (in.map) {
+    md << "\nIn the image (the run at k = " << number(r.k) << ", first seed, filmed through the clip's camera): grey where both show the blob, red where "
+          "only the experiment does, blue where only the simulation does.\n\n![blob map](blob_map.png)\n\n| t (s) |";
+    for (double t : in.map->time) md << " " << number(t) << " |";
+    md << "\n|---|";
+    for (size_t i = 0; i < in.map->time.size(); ++i) md << "---|";
+    md << "\n| silhouettes differ (share of pixels) |";
+    for (double m : in.map->mismatch) md << " " << number(m) << " |";
+    md << "\n";
+  }
   md << "\n## Which\n\n| effect | strength | 90% interval | k | gap reduction | AIC vs k alone | explains |\n|---|---|---|---|---|---|---|\n";
   for (const auto& f : r.which)
     md << "| " << f.effect << " | " << number(f.strength) << " | [" << number(f.low) << ", " << number(f.high) << "] | " << number(f.k) << " | "

@@ -2,13 +2,14 @@
 // alike, skipped, verdict), DIR/report.md for a reader, and its plots: DIR/residuals.png (every observable's
 // standardised residual before and after the leading candidate, against the ±2 band) and
 // DIR/curves-<metric>.png (the measurement, the base prediction at its k, the leading candidate's, each with
-// its sd band).
+// its sd band); for a clip, DIR/blob_map.png (app/blob_map.hpp).
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "app/blob_map.hpp"
 #include "app/diagnosis.hpp"
 #include "app/experiment_reading.hpp"
 
@@ -22,6 +23,7 @@ struct DiagnosisReport {
   std::vector<std::string> skipped;  // "effect: why it is not a candidate here"
   double signature_k = 0;
   int seeds = 0;
+  const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)
 };
 
 // The plots are drawn before any file is written (InputError when no off-screen context can be made); each

@@ -28,6 +28,8 @@ class FilmedRun {
   // The clip's metrics of a filmed frame.
   video::BlobMeasurement measure(const render::Image& frame) const;
   const render::Camera& camera() const { return camera_; }
+  // The empty tank filmed the same way: the background the frames are measured against.
+  const render::Image& empty() const { return empty_; }
 
  private:
   render::GlContext& context_;

@@ -47,7 +47,7 @@ target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
 gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 # Across libraries: simulation state → render → image metrics.
-add_executable(pipeline_tests pipeline/test_image_route.cpp pipeline/test_measurement_effects.cpp)
+add_executable(pipeline_tests pipeline/test_image_route.cpp pipeline/test_measurement_effects.cpp pipeline/test_blob_map.cpp)
 target_link_libraries(pipeline_tests PRIVATE cohesim_filming cohesim_render cohesim_video GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)

@@ -94,6 +94,12 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_EQ(top["effect"], "camera_scale");
   EXPECT_LE(top["interval"][0].get<double>(), 0.05);
   EXPECT_GE(top["interval"][1].get<double>(), 0.05);
+  // Where in the image: the silhouettes at 0.1 and 0.2 s; the clip's 5% larger blob shows as a rim.
+  ASSERT_TRUE(j.contains("where_image")) << j.dump(1);
+  EXPECT_EQ(j["where_image"]["time"].size(), 2u);
+  for (const auto& m : j["where_image"]["mismatch"]) EXPECT_TRUE(m.get<double>() > 0.05 && m.get<double>() < 0.6) << m;
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "blob_map.png"));
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "residuals.png") && fs::is_regular_file(s.dir / "out" / "curves-front_depth.png"));
   ASSERT_EQ(j["skipped"].size(), 1u);
   EXPECT_NE(j["skipped"][0].get<std::string>().find("velocity_window"), std::string::npos);
 }

@@ -1,0 +1,29 @@
+// Where the filmed and the simulated blobs differ, in image space: at each time the clip's frame and a run
+// filmed through the clip's camera, each segmented against its own background, overlaid in one tile: grey
+// where both show the blob, red where only the experiment does, blue where only the simulation does. The
+// tiles, cropped to the blobs with a margin, side by side in time order.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/vec3.hpp"
+#include "render/gl_context.hpp"
+
+namespace cohesim::app {
+
+struct BlobMap {
+  render::Image image;
+  std::vector<double> time;      // s after the release, one tile each
+  std::vector<double> mismatch;  // pixels in one blob only over pixels in either (0: the same silhouette)
+};
+
+// `times` must be times of the run's snapshots and inside the clip (InputError otherwise).
+BlobMap blob_difference_map(const std::string& clip, const std::filesystem::path& run, const Vec3& box, const std::vector<double>& times);
+
+// A pixel's membership of a backlit (dark) blob: its grey level is below the background's by more than half
+// the largest such difference in the image (sensor noise stays far below the blob's contrast).
+std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<uint8_t>& background);
+
+}  // namespace cohesim::app
