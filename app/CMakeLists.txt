@@ -45,6 +45,7 @@ add_executable(cohesim
   mpi_world.cpp
   study_ranks.cpp
   gui/desktop.cpp
+  gui/diagnose_panel.cpp
   gui/footage_view.cpp
   gui/lessons.cpp
   gui/live_run.cpp

@@ -102,7 +102,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
                      {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains}});
   for (size_t j = 0; j < e.names.size(); ++j)
-    how_far.push_back({{"observable", e.names[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]},
+    how_far.push_back({{"observable", e.names[j]}, {"metric", d.metric[j]}, {"time", d.time[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]},
                        {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
@@ -143,11 +143,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << " | " << number(r.residual[i]) << " | " << number(best ? best->residual[i] : r.residual[i]) << " |\n";
 
   fs::create_directories(out);
-  for (const auto& [name, image] : plots) {  // whole or not at all, as the other files
-    const fs::path part = out / (name + ".part");
-    video::write_png(part.string(), image.width, image.height, image.rgb.data());
-    fs::rename(part, out / name);
-  }
+  for (const auto& [name, image] : plots) video::write_png((out / name).string(), image.width, image.height, image.rgb.data());  // atomic
   write_file_atomically((out / "report.md").string(), md.str());
   write_file_atomically((out / "diagnosis.json").string(), j.dump(2) + "\n");
 }

@@ -27,4 +27,19 @@ void write_png(const std::string& path, int width, int height, const uint8_t* rg
   }
 }
 
+bool read_png(const std::string& path, int& width, int& height, std::vector<uint8_t>& rgb) {
+  cv::Mat bgr;
+  try {
+    bgr = cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  if (bgr.empty()) return false;
+  cv::Mat out;
+  cv::cvtColor(bgr, out, cv::COLOR_BGR2RGB);
+  width = out.cols, height = out.rows;
+  rgb.assign(out.data, out.data + size_t(width) * size_t(height) * 3);
+  return true;
+}
+
 }  // namespace cohesim::video

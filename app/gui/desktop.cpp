@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,8 @@
 #include "engine/simulation.hpp"
 #include "render/camera.hpp"
 #include "video/image_io.hpp"
+
+namespace fs = std::filesystem;
 
 namespace cohesim::app::gui {
 namespace {
@@ -503,6 +506,37 @@ void Desktop::plots_panel(const Rect& r) {
   ImGui::End();
 }
 
+void Desktop::diagnose_panel(const Rect& r) {
+  ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
+  ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
+  ImGui::Begin("Diagnose", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  try {
+    diagnosis_.draw();
+  } catch (const std::exception& e) {
+    report(e);
+  }
+  ImGui::End();
+}
+
+void Desktop::open_diagnosis(const std::string& file) {
+  diagnosis_.open(file);
+  status_ = diagnosis_.summary(), status_error_ = false;
+}
+
+void Desktop::start_diagnosis(const std::string& out, const std::string& args) {
+  if (!footage_) throw InputError("diagnose: load the experiment's clip first (Controls > Footage)");
+  const std::string case_file = out + ".case.toml";
+  fs::create_directories(fs::absolute(fs::path(case_file)).parent_path());
+  save_case(case_file);
+  diagnosis_.start(case_file, footage_path_, out, args);
+  status_ = "diagnosing " + footage_path_ + " into " + out, status_error_ = false;
+}
+
+void Desktop::wait_for_diagnosis() {
+  diagnosis_.wait();
+  status_ = diagnosis_.summary(), status_error_ = false;
+}
+
 void Desktop::controls_panel(const Rect& r) {
   ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
   ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
@@ -669,6 +703,25 @@ void Desktop::controls_panel(const Rect& r) {
     }
   }
 
+  if (ImGui::CollapsingHeader("Diagnose")) {
+    static char json[512], out[512], args[512];
+    std::snprintf(out, sizeof out, "%s", diagnosis_out_.c_str());
+    if (ImGui::InputText("into", out, sizeof out)) diagnosis_out_ = out;
+    tooltip("the diagnosis's folder: diagnosis.json, report.md and its plots (the case is saved beside it as FOLDER.case.toml)");
+    std::snprintf(args, sizeof args, "%s", diagnosis_args_.c_str());
+    if (ImGui::InputText("options", args, sizeof args)) diagnosis_args_ = args;
+    tooltip("cohesim diagnose's options: --k FIRST:LAST:STEP, --seeds N, --effects all|LIST, --cache DIR, --signature-k K ...");
+    ImGui::BeginDisabled(!footage_ || diagnosis_.running());
+    if (ImGui::Button("Diagnose against the clip")) attempt([&] { start_diagnosis(diagnosis_out_, diagnosis_args_); });
+    ImGui::EndDisabled();
+    tooltip("runs the case on the k grid and the candidate effects' signatures (through the run cache), then where, which and how far");
+    std::snprintf(json, sizeof json, "%s", diagnosis_path_.c_str());
+    if (ImGui::InputText("diagnosis", json, sizeof json)) diagnosis_path_ = json;
+    tooltip("a diagnosis.json written by cohesim diagnose");
+    ImGui::SameLine();
+    if (ImGui::Button("Open")) attempt([&] { open_diagnosis(diagnosis_path_); });
+  }
+
   if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
     static char png[512], mp4[512];
     std::snprintf(png, sizeof png, "%s", frame_path_.c_str());
@@ -695,14 +748,17 @@ void Desktop::frame() {
   const float controls = 380.0f, views_h = std::floor(0.64f * size.y);
   const float main_w = size.x - controls;
   const float footage_w = footage_ ? std::floor(0.3f * main_w) : 0.0f;
+  const float diagnose_w = diagnosis_.empty() ? 0.0f : std::floor(0.45f * main_w);
   panels_ = {{"Controls", {0, 0, controls, size.y}},
              {"Views", {controls, 0, main_w - footage_w, views_h}},
-             {"Plots", {controls, views_h, main_w, size.y - views_h}}};
+             {"Plots", {controls, views_h, main_w - diagnose_w, size.y - views_h}}};
   if (footage_) panels_["Footage"] = {controls + main_w - footage_w, 0, footage_w, views_h};
+  if (diagnose_w > 0) panels_["Diagnose"] = {controls + main_w - diagnose_w, views_h, diagnose_w, size.y - views_h};
   controls_panel(panels_["Controls"]);
   views_panel(panels_["Views"]);
   if (footage_) footage_panel(panels_["Footage"]);
   plots_panel(panels_["Plots"]);
+  if (diagnose_w > 0) diagnose_panel(panels_["Diagnose"]);
   views_dirty_ = false;
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -736,6 +792,14 @@ bool Desktop::run_script(const std::vector<ScriptAction>& actions, const std::st
       const std::string arg = a.args.empty() ? "" : a.args[0];
       if (v == "open") open_case(arg);
       else if (v == "footage") load_footage(arg);
+      else if (v == "diagnosis") open_diagnosis(arg);
+      else if (v == "diagnose") {
+        std::string args;
+        for (size_t i = 1; i < a.args.size(); ++i) args += (i > 1 ? " " : "") + a.args[i];
+        start_diagnosis(arg, args);
+        while (diagnosis_.running()) pump(1);
+        wait_for_diagnosis();
+      }
       else if (v == "k") set_k(0, number(arg, "k"));
       else if (v == "runs") {
         std::vector<double> k;

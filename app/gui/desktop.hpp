@@ -1,7 +1,8 @@
 // The desktop app (`cohesim gui`): the state a user explores and the panels that show it, in one window
 // laid out as
 //   Controls (left)  | Views: one to three runs side by side | Footage (the clip, synchronised by time)
-//                    | Plots: front depth and velocity against time (runs, clip, Table 3)
+//                    | Plots: front depth and velocity against time (runs, clip, Table 3) | Diagnose (once
+//                    |   a diagnosis is shown or running: diagnose_panel.hpp)
 // The runs compute on worker threads (live_run.hpp); every panel action is also a method, so a script
 // (script.hpp) drives the same code a mouse does.
 #pragma once
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/diagnose_panel.hpp"
 #include "app/gui/footage_view.hpp"
 #include "app/gui/live_run.hpp"
 #include "app/gui/script.hpp"
@@ -58,6 +60,11 @@ class Desktop {
   void screenshot(const std::string& png);  // the next frame, as PNG + PNG.panels.json (the panels' places)
   void start_recording(const std::string& mp4);
   void stop_recording();
+  void open_diagnosis(const std::string& diagnosis_json);
+  // Diagnoses the current case (saved as OUT.case.toml) against the loaded footage into OUT, in the
+  // background; `args` are cohesim diagnose's options (--k, --seeds, --effects, --cache, ...).
+  void start_diagnosis(const std::string& out, const std::string& args);
+  void wait_for_diagnosis();
 
  private:
   struct Slot {
@@ -85,6 +92,7 @@ class Desktop {
   void views_panel(const Rect& r);
   void footage_panel(const Rect& r);
   void plots_panel(const Rect& r);
+  void diagnose_panel(const Rect& r);
   void draw_view(Slot& s, int width, int height);
   void readouts(const Slot& s) const;
   void update_footage_image();
@@ -110,6 +118,8 @@ class Desktop {
   bool status_error_ = false;
 
   std::unique_ptr<FootageView> footage_;
+  DiagnosePanel diagnosis_;
+  std::string diagnosis_path_ = "runs/diagnose/diagnosis.json", diagnosis_out_ = "runs/diagnose-gui", diagnosis_args_ = "--k 2000:8000:1000 --seeds 3";
   bool follow_ = true, overlay_ = true;
   double scrub_t_ = 0.0;
   std::unique_ptr<render::RenderTarget> clip_target_;  // the silhouette, at the clip's size

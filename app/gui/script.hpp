@@ -14,6 +14,8 @@
 //   fps N [paused]       draw N frames while the runs compute (or paused), print the frame rate
 //   screenshot FILE      save the window as PNG, and the panels' places as FILE.panels.json
 //   record FILE | stop   a video of the window, one frame per 0.04 s simulated
+//   diagnosis FILE       show a diagnosis.json in the Diagnose panel
+//   diagnose OUT [ARGS]  diagnose the case against the footage into OUT (cohesim diagnose ARGS), waited for
 //   save CASE            write the current case          quit
 #pragma once
 

@@ -505,6 +505,53 @@ TEST(Cli, GuiSwitchesAnEffectAndSavesItInTheCase) {
   EXPECT_NE(text.find("\nadded_mass.enabled = false"), std::string::npos) << text;
 }
 
+TEST(Cli, GuiShowsADiagnosisInItsDiagnosePanel) {
+  // A diagnosis.json (the format cohesim diagnose writes) opened by a script: the Diagnose panel appears
+  // beside the plots and draws its residual map, an observable 3 sd above the prediction as a red cell and
+  // 3 sd below as a blue one; a file that is not a diagnosis is refused with its name; diagnosing without a
+  // clip says to load one.
+  Scratch s("gui-diagnose");
+  const std::string c = s.write("small.toml", kSmallCase);
+  nlohmann::json how = nlohmann::json::array();
+  for (int j = 0; j < 4; ++j)
+    how.push_back({{"observable", "velocity_at_" + std::to_string(j)}, {"metric", "velocity"}, {"time", 0.2 * (j + 1)}, {"window", "acceleration"},
+                   {"measured", 0.05}, {"predicted_before", 0.04}, {"predicted_after", 0.05}, {"before", j % 2 ? -3.5 : 3.5}, {"after", 0.0}});
+  const nlohmann::json d = {{"verdict", "release"}, {"k", 7000.0}, {"p", 1e-6},
+                            {"where", {{{"metric", "velocity"}, {"window", "acceleration"}, {"observables", 4}, {"p", 1e-6}, {"significant", true}}}},
+                            {"which", {{{"effect", "release"}, {"strength", 0.05}, {"interval", {0.03, 0.07}}, {"gap_reduction", 0.9}, {"criterion", -20.0}, {"explains", true}}}},
+                            {"how_far", how}};
+  const std::string json = s.write("diagnosis.json", d.dump());
+  const fs::path shot = s.dir / "d.png";
+  const std::string script = s.write("d.txt", "open " + c + "\ndiagnosis " + json + "\nframes 3\nscreenshot " + shot.string() + "\n");
+  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
+  const auto panels = nlohmann::json::parse(cohesim::read_file(shot.string() + ".panels.json"))["panels"];
+  ASSERT_TRUE(panels.contains("Diagnose")) << panels.dump();
+  EXPECT_EQ(panels["Diagnose"][1], panels["Plots"][1]);  // beside the plots
+  const cohesim::video::Frame f = read_png(shot);
+  const int x0 = panels["Diagnose"][0], y0 = panels["Diagnose"][1], x1 = x0 + int(panels["Diagnose"][2]), y1 = y0 + int(panels["Diagnose"][3]);
+  int red = 0, blue = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const uint8_t* p = &f.rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
+      red += p[0] > 230 && p[1] < 80 && p[2] < 80;
+      blue += p[2] > 230 && p[0] < 80 && p[1] < 130;
+    }
+  EXPECT_GT(red, 100);   // two cells of about 40 x 15 px each
+  EXPECT_GT(blue, 100);
+  const std::string bad = s.write("bad.json", "{\"verdict\": \"x\"}");
+  const std::string bad_script = s.write("bad.txt", "open " + c + "\ndiagnosis " + bad + "\n");
+  const auto refused = cohesim::test::run_command("xvfb-run -a " + std::string(COHESIM_BINARY) + " gui --script " + bad_script);
+  EXPECT_NE(refused.status, 0);
+  EXPECT_NE(refused.output.find("bad.txt:2: " + bad + ": not a diagnosis (no 'where'"), std::string::npos) << refused.output;
+  // Started with a case and no clip (without a case the app loads the sample clip).
+  const std::string no_clip = s.write("noclip.txt", "diagnose " + (s.dir / "out").string() + " --seeds 2\n");
+  const auto r = cohesim::test::run_command("xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --script " + no_clip);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("noclip.txt:1: diagnose: load the experiment's clip first"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(s.dir / "out.case.toml"));
+}
+
 TEST(Cli, GuiRefusesBadInputBeforeOpeningAWindow) {
   Scratch s("gui-bad-script");
   const std::string script = s.write("bad.txt", "step 2\nzoom 3\n");
