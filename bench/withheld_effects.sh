@@ -66,23 +66,23 @@ mkdir -p "$out/experiments" "$out/diagnoses"
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 
 if [[ $stage != diagnose ]]; then
-echo "== generating the experiments (cohesim synth, k = $k_true, grid $cells, $duration s)"
-seed=101
-for row in "${experiments[@]}"; do
-  IFS='|' read -r name kind args <<<"$row"
-  s=$seed; seed=$((seed + 1))
-  selected "$name" || continue
-  dir=$out/experiments/$name
-  if [[ -f $dir/velocity.csv ]]; then echo "$name: made"; continue; fi
-  rm -rf "$dir" "$dir.truth.toml"
-  start=$SECONDS
-  # shellcheck disable=SC2086  # the synth arguments are words
-  "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
-    --seed "$s" --quiet --out "$dir" > "$out/experiments/$name.log" 2>&1 ||
-    { echo "withheld_effects.sh: synth $name failed:" >&2; tail -5 "$out/experiments/$name.log" >&2; exit 1; }
-  printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$name.kind"
-  echo "$name: made in $((SECONDS - start)) s (seed $s)"
-done
+  echo "== generating the experiments (cohesim synth, k = $k_true, grid $cells, $duration s)"
+  seed=101
+  for row in "${experiments[@]}"; do
+    IFS='|' read -r name kind args <<<"$row"
+    s=$seed; seed=$((seed + 1))
+    selected "$name" || continue
+    dir=$out/experiments/$name
+    if [[ -f $dir/velocity.csv ]]; then echo "$name: made"; continue; fi
+    rm -rf "$dir" "$dir.truth.toml"
+    start=$SECONDS
+    # shellcheck disable=SC2086  # the synth arguments are words
+    "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
+      --seed "$s" --quiet --out "$dir" > "$out/experiments/$name.log" 2>&1 ||
+      { echo "withheld_effects.sh: synth $name failed:" >&2; tail -5 "$out/experiments/$name.log" >&2; exit 1; }
+    printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$name.kind"
+    echo "$name: made in $((SECONDS - start)) s (seed $s)"
+  done
 fi
 
 [[ $stage == make ]] && exit 0
