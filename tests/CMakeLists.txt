@@ -60,6 +60,13 @@ target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohes
 add_dependencies(app_tests cohesim)
 gtest_discover_tests(app_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+# Longer validations, run on their own (build/tests/validation_tests), not by ctest.
+add_executable(validation_tests validation/test_calibrate_coverage.cpp)
+target_link_libraries(validation_tests PRIVATE cohesim_engine GTest::gtest_main)
+target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(validation_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>")
+add_dependencies(validation_tests cohesim)
+
 # ParaView's own reader (VTK's XML reader, from python3-vtk9) opens the snapshots.
 # Debian's interpreter, where python3-vtk9 lives (not a python3 earlier on PATH, e.g. pyenv's).
 find_program(PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

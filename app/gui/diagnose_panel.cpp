@@ -1,10 +1,12 @@
 #include "app/gui/diagnose_panel.hpp"
 
 #include <imgui.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -32,6 +34,12 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 }  // namespace
 
 DiagnosePanel::~DiagnosePanel() {
+  // A diagnosis still running is interrupted (SIGTERM: it stops at its runs' next steps, leaving them to
+  // resume from the cache), not waited for.
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (busy_ && child_ > 0) ::kill(child_, SIGTERM);
+  }
   if (worker_.joinable()) worker_.join();
 }
 
@@ -56,10 +64,12 @@ void DiagnosePanel::start(const std::string& case_file, const std::string& again
   if (running()) throw InputError("a diagnosis is already running");
   if (worker_.joinable()) worker_.join();
   const std::string self = fs::read_symlink("/proc/self/exe").string();
-  const std::string command = quote(self) + " diagnose " + quote(case_file) + " --against " + quote(against) + " --out " + quote(out) + " " + args + " 2>&1";
+  // The shell says its pid, then becomes the diagnosis (exec), so that the pid is the child's.
+  const std::string command = "echo cohesim-pid $$; exec " + quote(self) + " diagnose " + quote(case_file) + " --against " + quote(against) + " --out " +
+                              quote(out) + " " + args + " 2>&1";
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    busy_ = true, done_ = false, exit_status_ = 0, last_line_ = "starting cohesim diagnose", result_ = (fs::path(out) / "diagnosis.json").string();
+    busy_ = true, done_ = false, exit_status_ = 0, child_ = 0, last_line_ = "starting cohesim diagnose", result_ = (fs::path(out) / "diagnosis.json").string();
   }
   worker_ = std::thread([this, command] {
     FILE* pipe = ::popen(command.c_str(), "r");
@@ -70,12 +80,13 @@ void DiagnosePanel::start(const std::string& case_file, const std::string& again
         std::string l(line);
         while (!l.empty() && (l.back() == '\n' || l.back() == '\r')) l.pop_back();
         std::lock_guard<std::mutex> lock(mutex_);
-        if (!l.empty()) last_line_ = l;
+        if (child_ == 0 && l.rfind("cohesim-pid ", 0) == 0) child_ = std::atoi(l.c_str() + 12);
+        else if (!l.empty()) last_line_ = l;
       }
       status = ::pclose(pipe);
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    busy_ = false, done_ = true, exit_status_ = status;
+    busy_ = false, done_ = true, exit_status_ = status, child_ = 0;
   });
 }
 

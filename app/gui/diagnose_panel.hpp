@@ -22,7 +22,7 @@ namespace cohesim::app::gui {
 class DiagnosePanel {
  public:
   DiagnosePanel() = default;
-  ~DiagnosePanel();  // waits for a running diagnosis
+  ~DiagnosePanel();  // interrupts a running diagnosis (its finished runs stay in the cache)
   DiagnosePanel(const DiagnosePanel&) = delete;
   DiagnosePanel& operator=(const DiagnosePanel&) = delete;
 
@@ -51,6 +51,7 @@ class DiagnosePanel {
   std::thread worker_;
   bool busy_ = false, done_ = false;
   int exit_status_ = 0;
+  int child_ = 0;  // the running diagnosis's pid (0: not known yet)
   std::string last_line_, result_;
 };
 
