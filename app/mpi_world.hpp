@@ -14,7 +14,7 @@ class MpiWorld {
   int size() const { return size_; }
   // The ranks on this machine (the launcher's local size; 1 without a launcher).
   int local_size() const { return local_size_; }
-  // Whether every rank says ok (a collective: every rank must call it).
+  // Whether every rank says ok (a collective: every rank must call it; a rank waiting for the others sleeps).
   bool all(bool ok) const;
   // The sum over the ranks (a collective).
   int sum(int value) const;
