@@ -136,7 +136,7 @@ int calibrate_main(const CalibrateOptions& o) {
   misfit.markers = {{r.k_low, "5%"}, {r.k_high, "95%"}, {r.k_best, "best", {0.1f, 0.5f, 0.1f}}};
   render::Chart curves{"the runs at every k (grey), the best grid k's seed mean and range (blue), the measurement", "t (s)",
                        e.kind == "table" ? "velocity (m/s, downward)" : "front depth, width (m)", {}, {}, 0, 0};
-  const size_t nearest = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - r.k_best) < std::abs(b - r.k_best); }) - grid.begin());
+  const size_t nearest = nearest_grid_point(grid, r.k_best);
   // The curves of the first metric (a table's velocities; a clip's front depth, say).
   std::vector<size_t> first;
   for (size_t j = 0; j < e.metric.size(); ++j)

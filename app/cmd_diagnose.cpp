@@ -100,7 +100,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   // The signatures' grid point: the one nearest the calibrated k, or the one asked for, which lets every
   // experiment diagnosed against this base share the same signature runs.
   const double k_sig = o.signature_k > 0 ? o.signature_k : cal.k_best;
-  const size_t at = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - k_sig) < std::abs(b - k_sig); }) - grid.begin());
+  const size_t at = nearest_grid_point(grid, k_sig);
   for (size_t j = 0; j < e.time.size(); ++j) d.metric.push_back(e.metric[j]), d.time.push_back(e.time[j]), d.window.push_back(time_window(e.time[j]));
 
   // 2. The candidates' signatures at that k, paired with its seeds.
@@ -161,7 +161,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   // For a clip, where the silhouettes differ: the run at the grid k nearest the base's, first seed.
   std::unique_ptr<BlobMap> map;
   if (e.kind == "footage") {
-    const size_t near = size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - r.k) < std::abs(b - r.k); }) - grid.begin());
+    const size_t near = nearest_grid_point(grid, r.k);
     std::vector<double> times;
     for (double t : e.time)
       if (times.empty() || std::abs(times.back() - t) > 1e-9) times.push_back(t);

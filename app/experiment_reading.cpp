@@ -135,6 +135,10 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   return e;
 }
 
+size_t nearest_grid_point(const std::vector<double>& grid, double k) {
+  return size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - k) < std::abs(b - k); }) - grid.begin());
+}
+
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e) {
   std::vector<Member> members;
   // Past the last measured time by 0.1 s: room for a reading whose time origin is shifted (a diagnosis fits

@@ -18,6 +18,8 @@ namespace cohesim::app {
 
 // "FIRST:LAST:STEP" in J/m^3, both ends included (InputError otherwise).
 std::vector<double> parse_grid(const std::string& text);
+// The index of the grid point nearest k.
+size_t nearest_grid_point(const std::vector<double>& grid, double k);
 // A clip rather than a table (.csv, .txt).
 bool is_clip(const std::string& path);
 

@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+
+#include "engine/file_util.hpp"
 
 namespace cohesim::test {
 
@@ -29,6 +32,9 @@ inline Result run_command(const std::string& command) {
 }
 
 inline Result run_cli(const std::string& args) { return run_command(std::string(COHESIM_BINARY) + " " + args); }
+
+// A JSON file the command wrote (diagnosis.json, calibration.json, ...).
+inline nlohmann::json read_json(const std::filesystem::path& file) { return nlohmann::json::parse(cohesim::read_file(file.string())); }
 
 struct Scratch {
   std::filesystem::path dir;

@@ -19,12 +19,11 @@
 #include "fixtures/tiny_liquid.hpp"
 
 namespace fs = std::filesystem;
+using cohesim::test::read_json;
 using cohesim::test::run_cli;
 using cohesim::test::Scratch;
 
 namespace {
-
-nlohmann::json read_json(const fs::path& f) { return nlohmann::json::parse(cohesim::read_file(f.string())); }
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;

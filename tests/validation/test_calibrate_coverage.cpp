@@ -15,15 +15,10 @@
 #include "fixtures/tiny_liquid.hpp"
 
 namespace fs = std::filesystem;
+using cohesim::test::read_json;
 using cohesim::test::run_cli;
 using cohesim::test::Scratch;
 using cohesim::test::synthetic_table;
-
-namespace {
-
-nlohmann::json read_json(const fs::path& f) { return nlohmann::json::parse(cohesim::read_file(f.string())); }
-
-}  // namespace
 
 TEST(Calibrate, RecoversTheKOfSyntheticExperiments) {
   Scratch s("calibrate-recover");
