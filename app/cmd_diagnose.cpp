@@ -41,7 +41,7 @@ namespace {
 struct DiagnoseOptions {
   std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache;
   std::vector<std::string> sets;
-  int seeds = 3, seed_base = 1, workers = 0, threads = 0;
+  int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: --seeds
   double noise = 0.005, alpha = 0.01, signature_k = 0;
 };
 
@@ -73,6 +73,9 @@ int diagnose_main(const DiagnoseOptions& o) {
   const Case base = load_case(o.case_file, overrides);
   const std::vector<double> grid = parse_grid(o.k_grid);
   if (o.seeds < 2) throw InputError("--seeds must be >= 2 (the seed scatter is part of the test)");
+  const int signature_seeds = o.signature_seeds > 0 ? o.signature_seeds : o.seeds;
+  if (o.signature_seeds < 0 || signature_seeds > o.seeds || signature_seeds < 2)
+    throw InputError("--signature-seeds must be from 2 to --seeds (the signature's own scatter enters the model)");
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
   if (!(o.alpha > 0 && o.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
   if (o.signature_k > 0 && std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
@@ -111,7 +114,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     if (eff->measurement) continue;
     std::vector<Member> runs;
     try {
-      for (int s = 0; s < o.seeds; ++s) {
+      for (int s = 0; s < signature_seeds; ++s) {
         Member m = members[at * size_t(o.seeds) + size_t(s)];
         apply_overrides(m.c, {{"effects." + eff->name + ".enabled", "true"}});
         validate_case(m.c);
@@ -130,7 +133,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   for (const auto& [eff, first] : physical) {
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
-    for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
+    for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
     d.candidates.push_back(c);
   }
   for (const EffectInfo* eff : candidates) {
@@ -167,7 +170,7 @@ int diagnose_main(const DiagnoseOptions& o) {
       if (times.empty() || std::abs(times.back() - t) > 1e-9) times.push_back(t);
     map = std::make_unique<BlobMap>(blob_difference_map(o.against, member_dir(cache, members[near * size_t(o.seeds)]), box, times));
   }
-  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, grid[at], o.seeds, map.get()});
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, grid[at], o.seeds, signature_seeds, map.get()});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
   if (best && r.gap) {
@@ -193,6 +196,7 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--noise", o->noise, "A table's measurement sd, m/s")->capture_default_str();
   sub->add_option("--metrics", o->metrics, "A clip's metrics: front_depth,width,height");
   sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
+  sub->add_option("--signature-seeds", o->signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
   sub->add_option("--signature-k", o->signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
   sub->add_option("--set", o->sets, "Override a key of the base case")->type_name("KEY=VALUE");
   sub->add_option("--out", o->out, "Output directory (default runs/diagnose-<case>)");

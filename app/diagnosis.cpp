@@ -150,9 +150,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
     if (!(c.strength != 0)) throw InputError("diagnosis: candidate " + c.effect + " has no strength");
     const auto& paired = d.base.runs[c.grid_index];
-    if (c.runs.empty() || c.runs.size() != paired.size())
-      throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not one per seed of its grid point (" +
-                       std::to_string(paired.size()) + ")");
+    // Paired with the first seeds of its grid point: a signature may come from fewer packings than the base.
+    if (c.runs.empty() || c.runs.size() > paired.size())
+      throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not 1 to " +
+                       std::to_string(paired.size()) + " (the seeds of its grid point)");
     const double n = double(c.runs.size());
     Eigen::VectorXd g = Eigen::VectorXd::Zero(Eigen::Index(m)), g2 = Eigen::VectorXd::Zero(Eigen::Index(m));
     for (size_t q = 0; q < c.runs.size(); ++q) {

@@ -28,7 +28,7 @@ struct DiagnosisData {
     std::string effect;
     double strength = 0;                      // the strength its signature runs used
     size_t grid_index = 0;                    // the base grid point they were run at
-    std::vector<std::vector<double>> runs;    // [seed][observable], the seeds of base.runs[grid_index], in order
+    std::vector<std::vector<double>> runs;    // [seed][observable], the first seeds of base.runs[grid_index], in order
     double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 5 × strength)
     double min_strength = 0;                  // < 0 for an effect of either sign
   };

@@ -108,7 +108,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
   nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
                             {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped},
-                            {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}};
+                            {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
 

@@ -22,7 +22,7 @@ struct DiagnosisReport {
   const DiagnosisResult& result;
   std::vector<std::string> skipped;  // "effect: why it is not a candidate here"
   double signature_k = 0;
-  int seeds = 0;
+  int seeds = 0, signature_seeds = 0;
   const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)
 };
 

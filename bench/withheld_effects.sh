@@ -10,16 +10,17 @@
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--build DIR]
-#                             [--case FILE --k GRID --signature-k K --k-true K --cells '[X,Y,Z]' --duration T]
+#                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
-# Defaults: the quick preset, k grid 6000:10000:1000 with 3 seeds, signatures at 8000, experiments on the
+# Defaults: the quick preset, k grid 6000:10000:1000 with 3 seeds, signatures at 8000 from the first 2 of
+# them (22 signature runs, not 33: the pairing cancels most of the packing scatter), experiments on the
 # preset's own 2 mm grid for 1.0 s (Table 3's times, 0.2 ... 1.0 s), out runs/bench-withheld, cache
 # runs/cache (shared with calibrate and the paper's diagnosis). With --ranks N > 1 the diagnoses run under
 # `mpirun -n N`. Already made experiments and finished runs are kept: run it again to resume.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=8000 k_true=8000 cells="" duration=1.0
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=8000 sig_seeds=2 k_true=8000 cells="" duration=1.0
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -32,6 +33,7 @@ while (($#)); do
     --case) case_file=$2; shift 2 ;;
     --k) k_grid=$2; shift 2 ;;
     --signature-k) k_sig=$2; shift 2 ;;
+    --signature-seeds) sig_seeds=$2; shift 2 ;;
     --k-true) k_true=$2; shift 2 ;;
     --cells) cells=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
@@ -95,7 +97,7 @@ for row in "${experiments[@]}"; do
   selected "$name" || continue
   start=$SECONDS
   "${runner[@]}" "$cohesim" diagnose "$case_file" --against "$out/experiments/$name/velocity.csv" --effects "$effects" --k "$k_grid" --seeds 3 \
-    --signature-k "$k_sig" --cache "$cache" --out "$out/diagnoses/$name" > "$out/diagnoses/$name.log" 2>&1 ||
+    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$out/diagnoses/$name" > "$out/diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$out/diagnoses/$name.log" >&2; exit 1; }
   echo "$name: $(grep -m1 '^verdict' "$out/diagnoses/$name.log") in $((SECONDS - start)) s"
 done

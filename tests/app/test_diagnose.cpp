@@ -113,6 +113,7 @@ TEST(Diagnose, RefusesBadInput) {
   error("--k 2000:8000:700", "not a whole number of steps");
   error("--noise 0", "--noise must be > 0");
   error("--alpha 1.5", "--alpha must be in (0, 1)");
+  error("--signature-seeds 4", "--signature-seeds must be from 2 to --seeds");
   EXPECT_FALSE(fs::exists(s.dir / "out"));  // refused before anything is written
   EXPECT_FALSE(fs::exists(s.dir / "cache"));
 }

@@ -135,6 +135,26 @@ TEST(Diagnosis, ATwoSidedEffectRecoversANegativeStrength) {
   EXPECT_GE(one_sided, 9);
 }
 
+TEST(Diagnosis, SignaturesFromTwoOfTheBasesPackingsStillAttribute) {
+  // --signature-seeds 2: each signature paired with the base's first two packings only. Its variance then
+  // rests on one degree of freedom; the attribution and the interval must hold up all the same.
+  int right = 0, covered = 0, trials = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed)
+    for (int truth : {0, 1, 2}) {
+      World w(2000 + seed * 7 + unsigned(truth));
+      DiagnosisData d = w.data(w.experiment(4300, truth, 2.5), {0, 1, 2});
+      for (auto& c : d.candidates) c.runs.resize(2);
+      const DiagnosisResult r = diagnose(d);
+      ++trials;
+      right += r.verdict == "effect" + std::to_string(truth);
+      const CandidateFit& top = r.which.front();
+      covered += top.effect == "effect" + std::to_string(truth) && top.low <= 2.5 && 2.5 <= top.high;
+    }
+  std::printf("signatures from 2 packings: %d of %d attributed right, %d covered\n", right, trials, covered);
+  EXPECT_GE(right, int(0.9 * trials));
+  EXPECT_GE(covered, int(0.75 * trials));
+}
+
 TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
   int quiet = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
@@ -185,5 +205,8 @@ TEST(Diagnosis, RefusesInconsistentData) {
   EXPECT_THROW(diagnose(d), cohesim::InputError);
   d = w.data(w.experiment(4000, -1, 0), {0});
   d.candidates[0].grid_index = 9;
+  EXPECT_THROW(diagnose(d), cohesim::InputError);
+  d = w.data(w.experiment(4000, -1, 0), {0});
+  d.candidates[0].runs.push_back(d.candidates[0].runs.front());  // more runs than the base has packings
   EXPECT_THROW(diagnose(d), cohesim::InputError);
 }
