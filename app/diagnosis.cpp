@@ -219,6 +219,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       const double sd = std::sqrt(sigma(Eigen::Index(j), Eigen::Index(j)));
       fit.mean.push_back(mu[Eigen::Index(j)]), fit.sd.push_back(sd), fit.residual.push_back((y[Eigen::Index(j)] - mu[Eigen::Index(j)]) / sd);
     }
+    for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(std::sqrt(var_g[Eigen::Index(j)]));
     r.which.push_back(fit);
   }
 

@@ -54,6 +54,7 @@ struct CandidateFit {
   bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside the interval
   std::vector<double> residual;            // [observable] standardised, at (k, s)
   std::vector<double> mean, sd;            // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
+  std::vector<double> signature, signature_sd;  // [observable] g per unit strength and the sd of its seed mean
 };
 
 struct DiagnosisResult {

@@ -100,9 +100,10 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     where.push_back({{"metric", w.metric}, {"window", w.window}, {"observables", w.observables}, {"chi2", w.chi2}, {"p", w.p}, {"significant", w.significant}});
   for (const auto& f : r.which)
     which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
-                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains}});
+                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains},
+                     {"signature", f.signature}, {"signature_sd", f.signature_sd}});
   for (size_t j = 0; j < e.names.size(); ++j)
-    how_far.push_back({{"observable", e.names[j]}, {"metric", d.metric[j]}, {"time", d.time[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]},
+    how_far.push_back({{"observable", e.names[j]}, {"metric", d.metric[j]}, {"time", d.time[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]}, {"sd_before", r.sd[j]},
                        {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});

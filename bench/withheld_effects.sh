@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The withheld-effect benchmark of `cohesim diagnose` (issue 9). Synthetic experiments are made by
-# `cohesim synth` from the quick preset at k = 8000 J/m^3 with packings the diagnosis never uses (seeds 101 on):
+# `cohesim synth` from the quick preset at k = 9000 J/m^3 with packings the diagnosis never uses (seeds 101 on):
 # single effects at realistic strengths, physical and measurement-side, two-effect mixtures, null experiments
 # (no effect: only other packings and the reading's noise) and experiments whose cause is outside the
 # candidates (the bath 5 C cooler than the case says; particles 1% denser). Each is diagnosed blind: the
@@ -8,11 +8,16 @@
 # diagnoses share one run cache, so the base ensemble and the effect signatures are computed once (by the
 # first) and found by the others. A scoreboard ends it.
 #
+# Why k = 9000: on the quick grid the blob's fate turns between k = 7000 (it breaks up before 1.0 s) and 9000
+# (it stays whole); at 8000 one packing in three is breaking up at 1.0 s. There a small effect can tip the blob
+# over, its response is not the linear signature the diagnosis fits, and the experiments would test that
+# threshold rather than the diagnosis. 9000 is inside the whole-blob regime and inside the k grid.
+#
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
-# Defaults: the quick preset, k grid 6000:10000:1000 with 3 seeds, signatures at 8000 from the first 2 of
+# Defaults: the quick preset, k grid 6000:10000:1000 with 3 seeds, signatures at 9000 from the first 2 of
 # them (22 signature runs, not 33: the pairing cancels most of the packing scatter), experiments on the
 # preset's own 2 mm grid for 1.0 s (Table 3's times, 0.2 ... 1.0 s), out runs/bench-withheld, cache
 # runs/cache (shared with calibrate and the paper's diagnosis). With --ranks N > 1 the diagnoses run under
@@ -20,7 +25,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=8000 sig_seeds=2 k_true=8000 cells="" duration=1.0
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;

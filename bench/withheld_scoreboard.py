@@ -8,20 +8,53 @@ kind: effect (the withheld effects are candidates), null (nothing withheld), out
 candidate). Scored as issue 9 asks:
   effect:  top-1 right (the verdict names a withheld effect), its strength inside the reported interval,
            the gap's shrinkage (1 - chi2 after / chi2 before) of the named effect;
+           and the withheld effect's signal: its signatures (diagnosis.json) at the true strengths, in
+           predictive sd at the base's k, summed in quadrature over the observables. Below the 0.01 gap
+           test's threshold (the chi-square quantile for as many observables) no diagnosis can see it;
   null:    the verdict is "no significant gap";
   outside: the verdict is "unexplained" (a named effect is a false attribution; "no significant gap" is not
            one, but is not the target either).
 """
 import json
+import math
 import os
 import sys
 import tomllib
 
 
+def chi2_quantile(p_upper, dof):
+    """The chi-square value with upper tail p_upper, by bisection on the regularised lower gamma's series."""
+    def lower(x):  # P(dof/2, x/2)
+        a, z = dof / 2, x / 2
+        term = total = 1 / a
+        n = 1
+        while term > 1e-15 * total:
+            term *= z / (a + n)
+            total += term
+            n += 1
+        return total * math.exp(-z + a * math.log(z) - math.lgamma(a))
+    lo, hi = 0.0, 10.0 * dof + 100
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if 1 - lower(mid) > p_upper else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def signal(d, withheld):
+    """The withheld effects' shift of the observables, in predictive sd, in quadrature (None if not candidates)."""
+    fits = {w["effect"]: w for w in d["which"]}
+    if not withheld or any(e not in fits or "signature" not in fits[e] for e in withheld):
+        return None
+    sd = [h["sd_before"] for h in d["how_far"]]
+    shift = [sum(s * fits[e]["signature"][j] for e, s in withheld.items()) for j in range(len(sd))]
+    return math.sqrt(sum((x / s) ** 2 for x, s in zip(shift, sd)))
+
+
 def main():
     out, rows = sys.argv[1], sys.argv[2:]
     lines, score = [], {"effect": [], "null": [], "outside": []}
-    print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
+    print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
+    visible = None
     for row in rows:
         name, kind, _ = row.split("|", 2)
         diag = os.path.join(out, "diagnoses", name, "diagnosis.json")
@@ -34,13 +67,15 @@ def main():
             truth = tomllib.load(f)
         withheld = {e: truth["effect"][e]["strength"] for e in truth.get("effects", [])}
         verdict = d["verdict"]
+        visible = math.sqrt(chi2_quantile(d["alpha"], len(d["how_far"])))
+        sig = signal(d, withheld) if kind == "effect" else None
         fit = next((w for w in d["which"] if w["effect"] == verdict), None)
         strength = f"{fit['strength']:.4g} [{fit['interval'][0]:.4g}, {fit['interval'][1]:.4g}]" if fit else ""
         shrink = fit["gap_reduction"] if fit else None
         if kind == "effect":
             right = verdict in withheld
             inside = right and fit["interval"][0] <= withheld[verdict] <= fit["interval"][1]
-            score["effect"].append((right, inside, shrink if right else None))
+            score["effect"].append((right, inside, shrink if right else None, sig))
             result = ("right" if right else "WRONG") + (", inside" if inside else (", outside the interval" if right else ""))
         elif kind == "null":
             ok = verdict == "no significant gap"
@@ -51,17 +86,25 @@ def main():
             score["outside"].append((verdict == "unexplained", named))
             result = "right" if verdict == "unexplained" else ("FALSE ATTRIBUTION" if named else "missed (no gap)")
         what = ", ".join(f"{e}={s:g}" for e, s in withheld.items()) or ("-" if kind == "null" else "outside: " + row.split("|", 2)[2].replace("--set ", ""))
-        print(f"{name:<16} {kind:<8} {what[:34]:<34} {verdict[:20]:<20} {strength:<30} {'' if shrink is None else f'{shrink:6.2f}':>6}  {result}")
+        print(f"{name:<16} {kind:<8} {what[:34]:<34} {'' if sig is None else f'{sig:6.1f}':>6} {verdict[:20]:<20} {strength:<30} "
+              f"{'' if shrink is None else f'{shrink:6.2f}':>6}  {result}")
 
     e, n, o = score["effect"], score["null"], score["outside"]
     print()
-    if e:
-        right = sum(r for r, _, _ in e)
-        inside = sum(i for _, i, _ in e)
-        shrinks = [s for _, _, s in e if s is not None]
+    def summary(label, rows):
+        if not rows:
+            return
+        right = sum(r for r, _, _, _ in rows)
+        inside = sum(i for _, i, _, _ in rows)
+        shrinks = [s for _, _, s, _ in rows if s is not None]
         mean = sum(shrinks) / len(shrinks) if shrinks else float("nan")
-        print(f"in-library: top-1 {right}/{len(e)} = {right / len(e):.0%} (target >= 90%); strength inside the interval {inside}/{right}; "
+        print(f"{label}: top-1 {right}/{len(rows)} = {right / len(rows):.0%} (target >= 90%); strength inside the interval {inside}/{right}; "
               f"mean gap shrinkage {mean:.0%} (target >= 70%)")
+    summary("in-library", e)
+    if e and visible:
+        seen = [row for row in e if row[3] is not None and row[3] >= visible]
+        print(f"signal: the withheld effect's shift in predictive sd; the gap test at alpha sees {visible:.1f} sd in all")
+        summary(f"in-library with signal >= {visible:.1f} sd ({len(seen)} of {len(e)})", seen)
     if n:
         print(f"null: {sum(n)}/{len(n)} no significant gap (target: all)")
     if o:
