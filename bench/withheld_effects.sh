@@ -13,7 +13,14 @@
 # over, its response is not the linear signature the diagnosis fits, and the experiments would test that
 # threshold rather than the diagnosis. 9000 is inside the whole-blob regime and inside the k grid.
 #
+# The noise the diagnoses assume (--noise, m/s): 0.002 by default, the synthetic camera's reading error. Its
+# front is read on 0.4 mm pixels, about 0.12 mm sd after thresholding; v = s/t over 0.2 s differences two of
+# them (0.0008 m/s), and the silhouette's front is not the particles' front the runs report, which doubles
+# it; velocity.csv rounds to 1 mm/s. Table 3's own reading is taken as 0.005 (calibrate's default): run with
+# --noise 0.005 to score the same experiments at the paper's precision. Diagnoses go to DIR/diagnoses-noise<SD>.
+#
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
+#                             [--noise SD]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -25,7 +32,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -42,6 +49,7 @@ while (($#)); do
     --k-true) k_true=$2; shift 2 ;;
     --cells) cells=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
+    --noise) noise=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -69,7 +77,8 @@ experiments=(
   "denser|outside|--set particles.density=861.5"
 )
 
-mkdir -p "$out/experiments" "$out/diagnoses"
+diagnoses=$out/diagnoses-noise$noise
+mkdir -p "$out/experiments" "$diagnoses"
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 
 if [[ $stage != diagnose ]]; then
@@ -93,7 +102,7 @@ if [[ $stage != diagnose ]]; then
 fi
 
 [[ $stage == make ]] && exit 0
-echo "== diagnosing them blind ($ranks rank(s), cache $cache)"
+echo "== diagnosing them blind ($ranks rank(s), noise $noise m/s, cache $cache)"
 runner=()
 ((ranks > 1)) && runner=(mpirun --oversubscribe -n "$ranks")
 diagnosis_start=$SECONDS
@@ -101,12 +110,12 @@ for row in "${experiments[@]}"; do
   IFS='|' read -r name kind args <<<"$row"
   selected "$name" || continue
   start=$SECONDS
-  "${runner[@]}" "$cohesim" diagnose "$case_file" --against "$out/experiments/$name/velocity.csv" --effects "$effects" --k "$k_grid" --seeds 3 \
-    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$out/diagnoses/$name" > "$out/diagnoses/$name.log" 2>&1 ||
-    { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$out/diagnoses/$name.log" >&2; exit 1; }
-  echo "$name: $(grep -m1 '^verdict' "$out/diagnoses/$name.log") in $((SECONDS - start)) s"
+  "${runner[@]}" "$cohesim" diagnose "$case_file" --against "$out/experiments/$name/velocity.csv" --effects "$effects" --k "$k_grid" --seeds 3 --noise "$noise" \
+    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
+    { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
+  echo "$name: $(grep -m1 '^verdict' "$diagnoses/$name.log") in $((SECONDS - start)) s"
 done
 echo "diagnosis of the suite: $((SECONDS - diagnosis_start)) s"
 
 echo "== scoreboard"
-python3 "$here/bench/withheld_scoreboard.py" "$out" "${experiments[@]}"
+python3 "$here/bench/withheld_scoreboard.py" "$out" "$diagnoses" "${experiments[@]}"

@@ -2,7 +2,9 @@
 """The withheld-effect benchmark's scoreboard: each experiment's truth (DIR.truth.toml, written by
 `cohesim synth`, never read by the diagnosis) against its diagnosis (diagnosis.json).
 
-  withheld_scoreboard.py OUT 'name|kind|synth args' ...
+  withheld_scoreboard.py OUT DIAGNOSES 'name|kind|synth args' ...
+
+OUT/experiments holds the experiments and their truths, DIAGNOSES/<name>/diagnosis.json the diagnoses.
 
 kind: effect (the withheld effects are candidates), null (nothing withheld), outside (the cause is not a
 candidate). Scored as issue 9 asks:
@@ -51,13 +53,13 @@ def signal(d, withheld):
 
 
 def main():
-    out, rows = sys.argv[1], sys.argv[2:]
+    out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
     lines, score = [], {"effect": [], "null": [], "outside": []}
     print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
     visible = None
     for row in rows:
         name, kind, _ = row.split("|", 2)
-        diag = os.path.join(out, "diagnoses", name, "diagnosis.json")
+        diag = os.path.join(diagnoses, name, "diagnosis.json")
         truth_file = os.path.join(out, "experiments", name + ".truth.toml")
         if not os.path.isfile(diag) or not os.path.isfile(truth_file):
             continue
