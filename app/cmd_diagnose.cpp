@@ -132,7 +132,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   if (world.rank() != 0) return 0;
   for (const auto& [eff, first] : physical) {
     DiagnosisData::Candidate c;
-    c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
+    c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at, c.max_strength = eff->max_strength;
     for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
     d.candidates.push_back(c);
   }
@@ -155,6 +155,14 @@ int diagnose_main(const DiagnoseOptions& o) {
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
     c.min_strength = eff->two_sided ? -5 * eff->default_strength : 0.0;
+    c.max_strength = eff->max_strength;
+    // A window of the v = s/t reading longer than the table's shortest interval would reach past the reading
+    // before: the table's spacing bounds it.
+    if (eff->name == "velocity_window") {
+      double step = e.time.front();
+      for (size_t j = 1; j < e.time.size(); ++j) step = std::min(step, e.time[j] - e.time[j - 1]);
+      c.max_strength = std::min(5 * eff->default_strength, step);
+    }
     for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), m));
     d.candidates.push_back(c);
   }

@@ -104,7 +104,10 @@ fi
 [[ $stage == make ]] && exit 0
 echo "== diagnosing them blind ($ranks rank(s), noise $noise m/s, cache $cache)"
 runner=()
-((ranks > 1)) && runner=(mpirun --oversubscribe -n "$ranks")
+if ((ranks > 1)); then
+  runner=(mpirun --oversubscribe -n "$ranks")
+  ((EUID == 0)) && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
+fi
 diagnosis_start=$SECONDS
 for row in "${experiments[@]}"; do
   IFS='|' read -r name kind args <<<"$row"

@@ -13,6 +13,8 @@ candidate). Scored as issue 9 asks:
            and the withheld effect's signal: its signatures (diagnosis.json) at the true strengths, in
            predictive sd at the base's k, summed in quadrature over the observables. Below the 0.01 gap
            test's threshold (the chi-square quantile for as many observables) no diagnosis can see it;
+           a wrong verdict that the diagnosis itself flagged as alike to the withheld effect (it said these
+           data cannot tell them apart) is counted apart, and still as wrong;
   null:    the verdict is "no significant gap";
   outside: the verdict is "unexplained" (a named effect is a false attribution; "no significant gap" is not
            one, but is not the target either).
@@ -57,6 +59,7 @@ def main():
     lines, score = [], {"effect": [], "null": [], "outside": []}
     print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
     visible = None
+    flagged = []
     for row in rows:
         name, kind, _ = row.split("|", 2)
         diag = os.path.join(diagnoses, name, "diagnosis.json")
@@ -78,7 +81,11 @@ def main():
             right = verdict in withheld
             inside = right and fit["interval"][0] <= withheld[verdict] <= fit["interval"][1]
             score["effect"].append((right, inside, shrink if right else None, sig))
+            alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & {verdict} and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
+            flagged.append(not right and alike is not None)
             result = ("right" if right else "WRONG") + (", inside" if inside else (", outside the interval" if right else ""))
+            if not right and alike:
+                result += f" (flagged alike to {alike['b'] if alike['a'] == verdict else alike['a']}, cos {alike['cosine']:.3f})"
         elif kind == "null":
             ok = verdict == "no significant gap"
             score["null"].append(ok)
@@ -103,6 +110,8 @@ def main():
         print(f"{label}: top-1 {right}/{len(rows)} = {right / len(rows):.0%} (target >= 90%); strength inside the interval {inside}/{right}; "
               f"mean gap shrinkage {mean:.0%} (target >= 70%)")
     summary("in-library", e)
+    if e:
+        print(f"wrong verdicts the diagnosis flagged as alike to the withheld effect: {sum(flagged)} of {len(e) - sum(r for r, _, _, _ in e)}")
     if e and visible:
         seen = [row for row in e if row[3] is not None and row[3] >= visible]
         print(f"signal: the withheld effect's shift in predictive sd; the gap test at alpha sees {visible:.1f} sd in all")

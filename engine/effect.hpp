@@ -46,6 +46,9 @@ struct EffectInfo {
   double default_strength;
   bool measurement;  // acts on the camera and the reading, not on the simulation
   bool two_sided = false;  // a strength of either sign is physical (an error of the camera or the reading)
+  // The largest physical strength, where the model has one (a blend weight, a multiplier of a force whose
+  // full value the theory gives); 0: none, and a diagnosis fits up to 5 x the default.
+  double max_strength = 0;
   std::vector<EffectOption> options = {};
 
   // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws

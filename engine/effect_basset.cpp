@@ -70,6 +70,7 @@ class BassetForce final : public FluidForce {
 
 EffectInfo basset_effect() {
   EffectInfo e{"basset", "Basset history force 6 R^2 sqrt(pi rho_f mu) int dw/dtau / sqrt(t - tau), windowed", "", 1.0, false};
+  e.max_strength = 1.0;  // the multiplier of the Basset-Boussinesq-Oseen history force: 1 is its full value
   e.options = {{"window", "s", "history window of the Basset kernel (the tail beyond it is cut)", 0.05}};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 10.0) throw InputError("key 'effects.basset.strength' must be in (0, 10] (a multiplier of Basset's coefficient)");

@@ -40,6 +40,7 @@ std::unique_ptr<FluidForce> make_mei_lift(double multiplier) { return std::make_
 
 EffectInfo lift_effect() {
   EffectInfo e{"lift", "Saffman shear lift with Mei's finite-Re correction, 1.615 d^2 sqrt(rho mu/|w|) f (u_r x w)", "", 1.0, false};
+  e.max_strength = 1.0;  // the multiplier of Saffman-Mei's lift: 1 is its full value
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 10.0) throw InputError("key 'effects.lift.strength' must be in (0, 10] (a multiplier of the lift)");
     if (!c.fluid.enabled) throw InputError("key 'effects.lift.enabled': lift needs the liquid (fluid.enabled = true)");
