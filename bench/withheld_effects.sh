@@ -19,8 +19,12 @@
 # it; velocity.csv rounds to 1 mm/s. Table 3's own reading is taken as 0.005 (calibrate's default): run with
 # --noise 0.005 to score the same experiments at the paper's precision. Diagnoses go to DIR/diagnoses-noise<SD>.
 #
+# --read clip diagnoses each experiment's footage.mp4 instead (its front depth and width every 0.1 s, and the
+# image map), into DIR/diagnoses-clip. The base and signature runs then keep a snapshot every 0.1 s to be
+# filmed, which makes them other runs than the table's: 37 more on a cold cache.
+#
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
-#                             [--noise SD]
+#                             [--noise SD] [--read table|clip]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -32,7 +36,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:10000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -50,6 +54,7 @@ while (($#)); do
     --cells) cells=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
     --noise) noise=$2; shift 2 ;;
+    --read) read=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -77,7 +82,9 @@ experiments=(
   "denser|outside|--set particles.density=861.5"
 )
 
+[[ $read == table || $read == clip ]] || { echo "withheld_effects.sh: --read must be table or clip, not '$read'" >&2; exit 2; }
 diagnoses=$out/diagnoses-noise$noise
+[[ $read == clip ]] && diagnoses=$out/diagnoses-clip
 mkdir -p "$out/experiments" "$diagnoses"
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 
@@ -102,7 +109,7 @@ if [[ $stage != diagnose ]]; then
 fi
 
 [[ $stage == make ]] && exit 0
-echo "== diagnosing them blind ($ranks rank(s), noise $noise m/s, cache $cache)"
+echo "== diagnosing them blind ($ranks rank(s), reading the $read, cache $cache)"
 runner=()
 if ((ranks > 1)); then
   runner=(mpirun --oversubscribe -n "$ranks")
@@ -113,7 +120,9 @@ for row in "${experiments[@]}"; do
   IFS='|' read -r name kind args <<<"$row"
   selected "$name" || continue
   start=$SECONDS
-  "${runner[@]}" "$cohesim" diagnose "$case_file" --against "$out/experiments/$name/velocity.csv" --effects "$effects" --k "$k_grid" --seeds 3 --noise "$noise" \
+  against=(--against "$out/experiments/$name/velocity.csv" --noise "$noise")
+  [[ $read == clip ]] && against=(--against "$out/experiments/$name/footage.mp4")
+  "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" --k "$k_grid" --seeds 3 \
     --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
   echo "$name: $(grep -m1 '^verdict' "$diagnoses/$name.log") in $((SECONDS - start)) s"
