@@ -67,6 +67,9 @@ EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOp
       const Member& m = members[i];
       const std::string dir = member_dir(o.cache, m);
       const CacheState state = cache_state(dir);
+      // A member's directory without its case.toml is one a killed run was still making (the cache names
+      // its directories by hash, so it is ours): start it again rather than refuse to replace it.
+      if (state == CacheState::missing && fs::is_directory(dir) && !fs::exists(fs::path(dir) / "case.toml")) fs::remove_all(dir);
       char head[160];
       std::snprintf(head, sizeof head, "rank %d/%d: member %zu/%zu (%s, %s)", o.rank, o.ranks, i + 1, members.size(), m.tag.c_str(),
                     case_hash(m.c).c_str());

@@ -200,6 +200,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
                      rep.mean_coordination, rep.wall_seconds);
     }
     prepare_directory(dir, options.mode);
+    write_file_atomically((dir / "case.toml").string(), case_to_toml(c));  // a run directory from its first moment
     sim = std::make_unique<Simulation>(c, std::move(initial));
     write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
                        "particles at the release, t = 0");

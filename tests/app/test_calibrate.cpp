@@ -15,6 +15,8 @@
 #include <thread>
 
 #include "app/cli_helpers.hpp"
+#include "app/ensemble.hpp"
+#include "engine/case.hpp"
 #include "engine/file_util.hpp"
 #include "fixtures/tiny_liquid.hpp"
 
@@ -159,4 +161,23 @@ TEST(Calibrate, PlanWritesOneCasePerIndexAndOnlyRunsOne) {
   for (int i = 0; i <= 4; ++i) std::getline(rows, row);  // the header, then indices 0..3
   EXPECT_TRUE(fs::is_regular_file(fs::path(row.substr(row.rfind(',') + 1)) / "metrics.csv")) << row;
   EXPECT_NE(run_cli(args + " --only 6").status, 0);
+}
+
+TEST(Calibrate, AMemberDirectoryAKilledRunLeftHalfMadeIsComputedAgain) {
+  // A run killed while it made its directory (before case.toml) left it behind; the next ensemble computes
+  // the member there instead of refusing to replace "not a run directory". CI once met this in the kill test.
+  namespace fs = std::filesystem;
+  using namespace cohesim::app;
+  Scratch s("ensemble-half-made");
+  const cohesim::Case c = cohesim::load_case(s.write("tiny.toml", cohesim::test::kTinyLiquidToml), {cohesim::parse_override("run.duration=0.02")});
+  const Member m{"half-made", c};
+  const std::string cache = (s.dir / "cache").string();
+  const fs::path dir = member_dir(cache, m);
+  fs::create_directories(dir / "snapshots");
+  cohesim::write_file_atomically((dir / "initial_particles.csv").string(), "x_m,y_m,z_m,radius_m\n");
+  EnsembleOptions o;
+  o.cache = cache, o.workers = 1, o.threads = 1, o.log = [](const std::string&) {};
+  const EnsembleReport r = run_ensemble({m}, o);
+  EXPECT_EQ(r.computed, 1);
+  EXPECT_EQ(cache_state(dir.string()), CacheState::completed);
 }
