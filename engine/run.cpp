@@ -183,6 +183,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       if (old.contains("packing")) packing_json = old["packing"];
     } catch (const std::exception&) {
     }
+    write_file_atomically((dir / "case.toml").string(), case_to_toml(c));  // the new duration and threads
   } else {
     PackingReport rep;
     if (!c.init_from_csv() && options.progress)
@@ -205,7 +206,6 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
                        "particles at the release, t = 0");
   }
-  write_file_atomically((dir / "case.toml").string(), case_to_toml(c));
 
   const int64_t start_step = sim->step();
   // The three series of ParaView files: particles, liquid slices, liquid fields.
