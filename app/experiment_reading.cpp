@@ -51,7 +51,7 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
     std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
     e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
   }
-  e.last_time = t.time.back();
+  e.last_time = e.runs_until = t.time.back();
   e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
   e.read_as = [t](const fs::path& run, const Measurement& m) { return table_reading(read_metrics(run / "metrics.csv"), t, m); };
   return e;
@@ -79,7 +79,8 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   e.snapshot_every = 0.1;
   for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + 1e-9; ++step) {
     const double t = 0.1 * step;
-    const size_t after = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), t) - clip.time.begin());
+    // A frame at t itself counts (to rounding: the frames' times are index / fps − release).
+    const size_t after = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), t - 1e-9) - clip.time.begin());
     if (after == 0 || after >= clip.time.size() || !clip.blob[after - 1].found || !clip.blob[after].found) continue;
     const double f = (t - clip.time[after - 1]) / (clip.time[after] - clip.time[after - 1]);
     for (const auto& m : metrics) {
@@ -92,6 +93,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     e.last_time = t;
   }
   if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
+  e.runs_until = std::max(e.last_time, std::min(until, 0.1 * std::round(clip.time.back() / 0.1)));
   // The runs filmed through the clip's camera, or under measurement effects through the camera that really
   // filmed and read with the reading's calibration (measurement_model.hpp). At a nominal time t the state is
   // that of t + time_origin, each metric linear between the snapshots around it (every 0.1 s).
@@ -143,7 +145,7 @@ std::vector<Member> grid_members(const Case& base, const std::vector<double>& gr
   std::vector<Member> members;
   // Past the last measured time by 0.1 s: room for a reading whose time origin is shifted (a diagnosis fits
   // shifts up to 5 x the time_origin effect's default 0.02 s).
-  const double duration = e.last_time + 0.1;
+  const double duration = std::max(e.last_time, e.runs_until) + 0.1;
   for (double k : grid)
     for (int s = 0; s < seeds; ++s) {
       Member m;

@@ -29,6 +29,10 @@ struct Experiment {
   std::vector<std::string> names, metric;  // per observable: its name, and what it measures ("velocity", "width"...)
   std::vector<double> time, measured, noise;
   double last_time = 0;
+  // The time the runs must reach (then 0.1 s more, the room for a shifted time origin), at least last_time.
+  // A clip's is its end to the nearest 0.1 s, not its last observable: clips of one base whose time origins
+  // differ by under 0.05 s (a late origin ends a clip 0.04 s early) then share every run.
+  double runs_until = 0;
   double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
   std::function<std::vector<double>(const std::filesystem::path& run_dir)> read;
   // The reading as the experiment would have made it with measurement effects (nullptr: not supported for
@@ -37,7 +41,7 @@ struct Experiment {
 };
 
 // The members of a study: the base case at every k of the grid with `seeds` seeds from `seed_base`, run to
-// the experiment's last time plus 0.1 s, keeping what its reading needs and a checkpoint every 0.1 s.
+// the experiment's runs_until plus 0.1 s, keeping what its reading needs and a checkpoint every 0.1 s.
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e);
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);

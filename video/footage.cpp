@@ -7,8 +7,10 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 namespace cohesim::video {
 
@@ -24,6 +26,9 @@ struct Footage::Impl {
   double fps = 0.0;
   bool draining = false, finished = false;
   int64_t skip_until = -1;  // after a seek: drop frames before this index
+  // swscale's SIMD writes whole vectors: rows 3 × width bytes long (width not a multiple of 16 or so) overrun
+  // the row and the last one the buffer. It scales into rows padded to 64 bytes, then copies them out.
+  std::vector<uint8_t> padded;
 
   ~Impl() {
     sws_freeContext(sws);
@@ -97,10 +102,13 @@ bool Footage::next(Frame& out) {
       m.sws = sws_getCachedContext(m.sws, w, h, AVPixelFormat(m.decoded->format), w, h, AV_PIX_FMT_RGB24,
                                    SWS_BILINEAR, nullptr, nullptr, nullptr);
       out.width = w, out.height = h, out.time = m.seconds(pts), out.index = index;
-      out.rgb.resize(size_t(w) * size_t(h) * 3);
-      uint8_t* dst[1] = {out.rgb.data()};
-      const int stride[1] = {3 * w};
+      const size_t row = size_t(w) * 3, padded_row = (row + 63) / 64 * 64;
+      m.padded.resize(padded_row * size_t(h) + 64);
+      uint8_t* dst[1] = {m.padded.data()};
+      const int stride[1] = {int(padded_row)};
       sws_scale(m.sws, m.decoded->data, m.decoded->linesize, 0, h, dst, stride);
+      out.rgb.resize(row * size_t(h));
+      for (int y = 0; y < h; ++y) std::copy_n(m.padded.data() + size_t(y) * padded_row, row, out.rgb.data() + size_t(y) * row);
       return true;
     }
     if (e == AVERROR_EOF) {

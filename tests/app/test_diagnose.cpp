@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_helpers.hpp"
+#include "app/experiment_reading.hpp"
 #include "app/synthetic_table.hpp"
 #include "engine/file_util.hpp"
 #include "fixtures/tiny_liquid.hpp"
+#include "video/video_file.hpp"
 
 namespace fs = std::filesystem;
 using cohesim::test::read_json;
@@ -97,6 +99,38 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "residuals.png") && fs::is_regular_file(s.dir / "out" / "curves-front_depth.png"));
   ASSERT_EQ(j["skipped"].size(), 1u);
   EXPECT_NE(j["skipped"][0].get<std::string>().find("velocity_window"), std::string::npos);
+}
+
+TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
+  // One fall filmed at 25 fps, its release put at 0.20 s into the clip by one reading and at 0.24 s by another
+  // (a time origin one frame late): the late one ends at 0.96 s, its last observable is 0.9 s, not 1.0 s. Both
+  // must still ask for the same runs, so that experiments diagnosed against one base share them.
+  Scratch s("diagnose-shared-runs");
+  const int w = 120, h = 200, frames = 31;  // 360-byte rows: once past swscale's vector writes
+  const double fps = 25;
+  cohesim::video::VideoWriter clip((s.dir / "fall.mp4").string(), w, h, fps);
+  for (int n = 0; n < frames; ++n) {
+    std::vector<uint8_t> rgb(size_t(w * h * 3), 220);  // a backlit tank, the liquid's surface on row 20
+    const double cy = 40 + 4.0 * std::max(0, n - 5);   // a dark disc at rest, then falling 4 px a frame
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if ((x - 60) * (x - 60) + (y - cy) * (y - cy) < 64) std::fill_n(&rgb[size_t((y * w + x) * 3)], 3, uint8_t(30));
+    clip.write(rgb.data());
+  }
+  clip.finish();
+  const cohesim::Case base = cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny");
+  const cohesim::Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
+  auto read = [&](double release) {
+    s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\nrelease_time = " + std::to_string(release) + "\n");
+    return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "", box, 1.5);
+  };
+  const auto on_time = read(0.2), late = read(0.24);
+  EXPECT_NEAR(on_time.last_time, 1.0, 1e-9);  // a frame at 1.0 s itself counts
+  EXPECT_NEAR(late.last_time, 0.9, 1e-9);
+  const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, on_time), b = cohesim::app::grid_members(base, {3000}, 1, 1, late);
+  EXPECT_NEAR(a[0].c.run.duration, 1.1, 1e-9);
+  EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
+  EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
 }
 
 TEST(Diagnose, RefusesBadInput) {

@@ -66,6 +66,25 @@ TEST(Footage, DecodesEveryFrameWithItsTimestampAndSeeksExactly) {
   EXPECT_FALSE(f.seek(30));
 }
 
+TEST(Footage, DecodesFramesWhoseRowsAreNoWholeNumberOfVectors) {
+  // 118 px: 354-byte RGB rows. swscale's vector writes ran past such rows, and past the frame's buffer on the
+  // last one (a heap corruption glibc caught as "malloc(): invalid size" a few frames later).
+  Dir d;
+  const int w = 118, h = 90;
+  VideoWriter v((d.path / "narrow.mp4").string(), w, h, 25.0);
+  for (int i = 0; i < 12; ++i) v.write(pattern(w, h, i).data());
+  v.finish();
+  Footage f((d.path / "narrow.mp4").string());
+  Frame fr;
+  int n = 0;
+  while (f.next(fr)) {
+    ASSERT_EQ(fr.rgb.size(), size_t(w * h * 3));
+    EXPECT_GT(psnr(fr.rgb, pattern(w, h, n)), 35.0) << n;
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+}
+
 TEST(Footage, ReadsMjpegAvi) {
   Dir d;
   const std::string path = (d.path / "clip.avi").string();
