@@ -163,7 +163,29 @@ int diagnose_main(const DiagnoseOptions& o) {
       for (size_t j = 1; j < e.time.size(); ++j) step = std::min(step, e.time[j] - e.time[j - 1]);
       c.max_strength = std::min(5 * eff->default_strength, step);
     }
-    for (int s = 0; s < o.seeds; ++s) c.runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), m));
+    auto read_at = [&](double strength) {
+      Case at_strength = with;
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", strength);
+      apply_overrides(at_strength, {{"effects." + eff->name + ".strength", text}});
+      const Measurement ms = measurement_of(at_strength);
+      std::vector<std::vector<double>> runs;
+      for (int s = 0; s < o.seeds; ++s) runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), ms));
+      return runs;
+    };
+    c.runs = read_at(c.strength);
+    // Re-read at more strengths, out to the range's ends: a reading's response is not linear over the range
+    // (pixels round it; a time shift moves along a curved fall; a window's effect vanishes at the table's
+    // spacing), and these readings cost only the filming.
+    const double top = c.max_strength > 0 ? c.max_strength : 5 * c.strength;
+    std::vector<double> levels;
+    for (double f : {2.5, 5.0}) levels.push_back(std::min(top, f * c.strength));
+    if (c.min_strength < 0)
+      for (double f : {-1.0, -2.5, -5.0}) levels.push_back(std::max(c.min_strength, f * c.strength));
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    for (double level : levels)
+      if (std::abs(level - c.strength) > 1e-9 * c.strength) c.more.push_back({level, read_at(level)});
     d.candidates.push_back(c);
   }
 

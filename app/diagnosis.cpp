@@ -154,16 +154,45 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     if (c.runs.empty() || c.runs.size() > paired.size())
       throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not 1 to " +
                        std::to_string(paired.size()) + " (the seeds of its grid point)");
-    const double n = double(c.runs.size());
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(Eigen::Index(m)), g2 = Eigen::VectorXd::Zero(Eigen::Index(m));
-    for (size_t q = 0; q < c.runs.size(); ++q) {
-      if (c.runs[q].size() != m) throw InputError("diagnosis: a run of " + c.effect + " gives " + std::to_string(c.runs[q].size()) + " observables");
-      const Eigen::VectorXd one = (Eigen::Map<const Eigen::VectorXd>(c.runs[q].data(), Eigen::Index(m)) -
-                                   Eigen::Map<const Eigen::VectorXd>(paired[q].data(), Eigen::Index(m))) / c.strength;
-      g += one / n, g2 += one.cwiseProduct(one) / n;
+    // The mean response and the sd of that mean at each strength read, 0 (the base itself) included.
+    struct Read {
+      double s;
+      Eigen::VectorXd mean, sd;
+    };
+    auto read_at = [&](double strength, const std::vector<std::vector<double>>& runs) {
+      const double n = double(runs.size());
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(Eigen::Index(m)), sum2 = Eigen::VectorXd::Zero(Eigen::Index(m));
+      for (size_t q = 0; q < runs.size(); ++q) {
+        if (runs[q].size() != m) throw InputError("diagnosis: a run of " + c.effect + " gives " + std::to_string(runs[q].size()) + " observables");
+        const Eigen::VectorXd one = Eigen::Map<const Eigen::VectorXd>(runs[q].data(), Eigen::Index(m)) -
+                                    Eigen::Map<const Eigen::VectorXd>(paired[q].data(), Eigen::Index(m));
+        sum += one, sum2 += one.cwiseProduct(one);
+      }
+      const Eigen::VectorXd mean = sum / n;
+      // The variance of the mean response (zero from a single seed: then trusted as it is).
+      const Eigen::VectorXd var = n > 1 ? Eigen::VectorXd(((sum2 / n - mean.cwiseProduct(mean)) * (n / (n - 1)) / n).cwiseMax(0.0))
+                                        : Eigen::VectorXd::Zero(Eigen::Index(m));
+      return Read{strength, mean, var.cwiseSqrt()};
+    };
+    std::vector<Read> reads{{0.0, none, none}, read_at(c.strength, c.runs)};
+    // The signature per unit strength (what the report gives and the alike test compares): at `strength`.
+    const Eigen::VectorXd g = reads[1].mean / c.strength, sd_g = reads[1].sd / std::abs(c.strength);
+    for (const auto& level : c.more) {
+      if (level.runs.size() != c.runs.size() || !(level.strength != 0))
+        throw InputError("diagnosis: candidate " + c.effect + " has a further strength without a strength or with another number of runs");
+      reads.push_back(read_at(level.strength, level.runs));
     }
-    // The variance of the mean signature per unit strength (zero from a single seed: then trusted as it is).
-    const Eigen::VectorXd var_g = n > 1 ? Eigen::VectorXd((g2 - g.cwiseProduct(g)) * (n / (n - 1)) / n) : Eigen::VectorXd::Zero(Eigen::Index(m));
+    std::sort(reads.begin(), reads.end(), [](const Read& a, const Read& b) { return a.s < b.s; });
+    // At strength s: between the two strengths read around it, or along the outermost segment beyond them.
+    auto response = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
+      size_t a = 0;
+      while (a + 2 < reads.size() && s > reads[a + 1].s) ++a;
+      const Read &lo = reads[a], &hi = reads[a + 1];
+      const double f = (s - lo.s) / (hi.s - lo.s);
+      shift = lo.mean + f * (hi.mean - lo.mean);
+      const Eigen::VectorXd sd = (lo.sd + f * (hi.sd - lo.sd)).cwiseAbs();
+      extra = sd.cwiseProduct(sd);
+    };
     signature.push_back(g);
     const double top = c.max_strength > 0 ? c.max_strength : 5 * c.strength, bottom = std::min(0.0, c.min_strength);
     if (!(top > bottom)) throw InputError("diagnosis: candidate " + c.effect + " has an empty strength range");
@@ -172,10 +201,11 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = bottom + (top - bottom) * q / ns;
     Fit best;
     std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
+    Eigen::VectorXd shift, extra;
     for (size_t i = 0; i < k_fine.size(); ++i)
       for (int q = 0; q <= ns; ++q) {
-        const double sq = s_grid[size_t(q)];
-        const double l = base.log_likelihood(k_fine[i], y, sq * g, sq * sq * var_g);
+        response(s_grid[size_t(q)], shift, extra);
+        const double l = base.log_likelihood(k_fine[i], y, shift, extra);
         log_l[i][size_t(q)] = l;
         if (l > best.log_l) best = {k_fine[i], s_grid[size_t(q)], l};
       }
@@ -203,7 +233,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       const double a = s_at(from), b = s_at(from + 0.9 * cdf.back());
       if (b - a < fit.high - fit.low) fit.low = a, fit.high = b;
     }
-    const Eigen::VectorXd z = base.whitened(best.k, y, best.s * g, best.s * best.s * var_g);
+    response(best.s, shift, extra);
+    const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
     fit.chi2 = z.squaredNorm();
     fit.p = p_value(best.k, z, 2);
     fit.gap_reduction = r.chi2 > 0 ? 1 - fit.chi2 / r.chi2 : 0;
@@ -213,13 +244,13 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0);
     if (fit.p_improvement < bonferroni) r.gap = true;
     Eigen::MatrixXd sigma = base.covariance(best.k);
-    sigma.diagonal() += best.s * best.s * var_g;
-    const Eigen::VectorXd mu = base.mean(best.k) + best.s * g;
+    sigma.diagonal() += extra;
+    const Eigen::VectorXd mu = base.mean(best.k) + shift;
     for (size_t j = 0; j < m; ++j) {
       const double sd = std::sqrt(sigma(Eigen::Index(j), Eigen::Index(j)));
       fit.mean.push_back(mu[Eigen::Index(j)]), fit.sd.push_back(sd), fit.residual.push_back((y[Eigen::Index(j)] - mu[Eigen::Index(j)]) / sd);
     }
-    for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(std::sqrt(var_g[Eigen::Index(j)]));
+    for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(sd_g[Eigen::Index(j)]);
     r.which.push_back(fit);
   }
 

@@ -6,7 +6,8 @@
 // (1 + 1/n) C(k). A candidate effect e adds its signature: runs at one grid point k_e with the effect at a
 // strength s_e, paired seed by seed with the base's runs there (the same packings), give per seed
 // g = (run_e − run_base)/s_e; their mean g_e and its variance V_e/n make the model mu(k) + s g_e with the
-// covariance Sigma(k) + s² diag(V_e/n): linear in the strength, the same at every k (the effect's response
+// covariance Sigma(k) + s² diag(V_e/n): linear in the strength (or, read at several strengths, interpolated
+// between them: the mean response and its sd piecewise linear in s), the same at every k (the effect's response
 // is taken not to depend on k over the calibrated range), and no more certain than its runs. Each candidate's k and s are fitted together on a fine grid, so a
 // k that had absorbed part of the gap is given back. Candidates are ranked by the Akaike criterion against
 // the base (AIC = −2 ln L + 2 × parameters, k alone: 1, k and s: 2).
@@ -31,6 +32,15 @@ struct DiagnosisData {
     std::vector<std::vector<double>> runs;    // [seed][observable], the first seeds of base.runs[grid_index], in order
     double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 5 × strength)
     double min_strength = 0;                  // < 0 for an effect of either sign
+    // Further strengths read (a measurement effect re-reads the base runs at no cost but their filming):
+    // the response is then interpolated between the strengths read, 0 and `strength` included, and extended
+    // linearly beyond the outermost, instead of scaled from `strength` alone. A reading rounded to pixels
+    // or a time shift's response is not linear over the range.
+    struct Level {
+      double strength = 0;
+      std::vector<std::vector<double>> runs;  // [seed][observable], paired as `runs`
+    };
+    std::vector<Level> more;
   };
   std::vector<Candidate> candidates;
   double alpha = 0.01;  // the significance level of "a gap"

@@ -60,7 +60,7 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
 // The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
 // code (filmed_run.hpp), every 0.1 s from 0.1 s on: the front's depth and the blob's width and height. The
 // runs keep a snapshot every 0.1 s; the clip's values are interpolated to those times between its frames.
-// Noise: 1.5 px for the front, 3 px for the sizes, at the clip's scale.
+// Noise: each metric's frame-to-frame scatter in the clip (reading_noise).
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
   video::FootageInfo info;
@@ -74,6 +74,15 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   auto value = [](const video::BlobMeasurement& b, const std::string& m) {
     return m == "front_depth" ? b.front_depth_m : m == "width" ? b.width_m : b.height_m;
   };
+  // Each metric's reading noise from the clip's own frames after the release (reading_noise): its scatter
+  // about a locally smooth fall, at least a pixel's rounding.
+  std::map<std::string, double> noise;
+  for (const auto& m : metrics) {
+    std::vector<double> series;
+    for (size_t i = 0; i < clip.time.size(); ++i)
+      if (clip.time[i] > 0) series.push_back(clip.blob[i].found ? value(clip.blob[i], m) : std::nan(""));
+    noise[m] = reading_noise(series, cal.scale.m_per_px);
+  }
   Experiment e;
   e.kind = "footage";
   e.snapshot_every = 0.1;
@@ -88,7 +97,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
       e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t);
       e.measured.push_back((1 - f) * value(clip.blob[after - 1], m) + f * value(clip.blob[after], m));
-      e.noise.push_back((m == "front_depth" ? 1.5 : 3.0) * cal.scale.m_per_px);
+      e.noise.push_back(noise[m]);
     }
     e.last_time = t;
   }

@@ -46,7 +46,8 @@ std::vector<Member> grid_members(const Case& base, const std::vector<double>& gr
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
-// code, every 0.1 s from 0.1 s on (up to `until`). Noise: 1.5 px for the front, 3 px for the sizes.
+// code, every 0.1 s from 0.1 s on (up to `until`). Noise: each metric's scatter from frame to frame in the
+// clip (footage_series.hpp's reading_noise), at least a pixel's rounding.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
 
 }  // namespace cohesim::app

@@ -82,6 +82,17 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
   return s;
 }
 
+double reading_noise(const std::vector<double>& v, double m_per_px) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t i = 0; i + 3 < v.size(); ++i) {
+    const double d3 = v[i + 3] - 3 * v[i + 2] + 3 * v[i + 1] - v[i];
+    if (std::isfinite(d3)) sum += d3 * d3, ++n;
+  }
+  const double rounding = m_per_px / std::sqrt(12.0);
+  return n ? std::max(rounding, std::sqrt(sum / double(n) / 20)) : rounding;
+}
+
 std::string series_csv(const BlobSeries& s) {
   const std::vector<double> interval = s.interval_velocity(), smooth = s.smoothed_velocity();
   std::ostringstream csv;

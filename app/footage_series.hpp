@@ -29,6 +29,11 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
 // next 5 frames (the first frame's time when it never does).
 double detect_release(const std::vector<double>& clip_time, const std::vector<double>& depth, double m_per_px);
 
+// The reading noise of a per-frame series (NaN where no blob): the sd of the white noise that would give its
+// third differences' mean square. Δ³ removes any quadratic trend, and its coefficients 1, −3, 3, −1 give
+// Var Δ³ = 20 σ². Taken over every 4 consecutive finite values; never below a pixel's rounding, m_per_px/√12.
+double reading_noise(const std::vector<double>& values, double m_per_px);
+
 // The metrics CSV of a series (`cohesim measure`'s format).
 std::string series_csv(const BlobSeries& s);
 // The width profiles: one row per frame and image row of the blob, time_s,depth_m,width_m.

@@ -15,7 +15,8 @@ candidate). Scored as issue 9 asks:
            test's threshold (the chi-square quantile for as many observables) no diagnosis can see it;
            a wrong verdict that the diagnosis itself flagged as alike to the withheld effect (it said these
            data cannot tell them apart) is counted apart, and still as wrong;
-  null:    the verdict is "no significant gap";
+  null:    the verdict is "no significant gap"; so too for an effect the reading cannot show (the diagnosis
+           lists it as skipped: a table's velocity window, when the clip is diagnosed);
   outside: the verdict is "unexplained" (a named effect is a false attribution; "no significant gap" is not
            one, but is not the target either).
 """
@@ -56,7 +57,7 @@ def signal(d, withheld):
 
 def main():
     out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
-    lines, score = [], {"effect": [], "null": [], "outside": []}
+    lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": []}
     print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
     visible = None
     flagged = []
@@ -77,7 +78,14 @@ def main():
         fit = next((w for w in d["which"] if w["effect"] == verdict), None)
         strength = f"{fit['strength']:.4g} [{fit['interval'][0]:.4g}, {fit['interval'][1]:.4g}]" if fit else ""
         shrink = fit["gap_reduction"] if fit else None
-        if kind == "effect":
+        # A withheld effect this reading cannot show (the velocity window of a table, read off a clip): the
+        # experiment is a null one for it.
+        unseen = kind == "effect" and all(any(x.startswith(e + ":") for x in d.get("skipped", [])) for e in withheld)
+        if unseen:
+            ok = verdict == "no significant gap"
+            score["unseen"].append(ok)
+            result = ("right" if ok else "FALSE ALARM") + " (the effect is not in this reading)"
+        elif kind == "effect":
             right = verdict in withheld
             inside = right and fit["interval"][0] <= withheld[verdict] <= fit["interval"][1]
             score["effect"].append((right, inside, shrink if right else None, sig))
@@ -118,6 +126,9 @@ def main():
         summary(f"in-library with signal >= {visible:.1f} sd ({len(seen)} of {len(e)})", seen)
     if n:
         print(f"null: {sum(n)}/{len(n)} no significant gap (target: all)")
+    if score["unseen"]:
+        u = score["unseen"]
+        print(f"withheld effects this reading cannot show: {sum(u)}/{len(u)} no significant gap (scored as null)")
     if o:
         print(f"outside the candidates: {sum(u for u, _ in o)}/{len(o)} unexplained, {sum(f for _, f in o)} false attributions (target: all unexplained, none false)")
 
