@@ -177,11 +177,10 @@ int diagnose_main(const DiagnoseOptions& o) {
     // Re-read at more strengths, out to the range's ends: a reading's response is not linear over the range
     // (pixels round it; a time shift moves along a curved fall; a window's effect vanishes at the table's
     // spacing), and these readings cost only the filming.
-    const double top = c.max_strength > 0 ? c.max_strength : 5 * c.strength;
     std::vector<double> levels;
-    for (double f : {2.5, 5.0}) levels.push_back(std::min(top, f * c.strength));
-    if (c.min_strength < 0)
-      for (double f : {-1.0, -2.5, -5.0}) levels.push_back(std::max(c.min_strength, f * c.strength));
+    for (double f : {2.5, 5.0}) levels.push_back(std::min(c.highest(), f * c.strength));
+    if (c.lowest() < 0)
+      for (double f : {-1.0, -2.5, -5.0}) levels.push_back(std::max(c.lowest(), f * c.strength));
     std::sort(levels.begin(), levels.end());
     levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
     for (double level : levels)

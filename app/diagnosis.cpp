@@ -194,7 +194,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       extra = sd.cwiseProduct(sd);
     };
     signature.push_back(g);
-    const double top = c.max_strength > 0 ? c.max_strength : 5 * c.strength, bottom = std::min(0.0, c.min_strength);
+    const double top = c.highest(), bottom = c.lowest();
     if (!(top > bottom)) throw InputError("diagnosis: candidate " + c.effect + " has an empty strength range");
     const int ns = bottom < 0 ? 240 : 120;
     std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);

@@ -41,6 +41,9 @@ struct DiagnosisData {
       std::vector<std::vector<double>> runs;  // [seed][observable], paired as `runs`
     };
     std::vector<Level> more;
+    // The fit's range: [min(0, min_strength), max_strength, or 5 × strength when that is 0].
+    double lowest() const { return min_strength < 0 ? min_strength : 0.0; }
+    double highest() const { return max_strength > 0 ? max_strength : 5 * strength; }
   };
   std::vector<Candidate> candidates;
   double alpha = 0.01;  // the significance level of "a gap"
