@@ -200,7 +200,7 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--noise", o->noise, "A table's measurement sd (m/s)")->capture_default_str();
   sub->add_option("--out", o->out, "Output folder (default runs/calibrate-<case name>)");
   sub->add_option("--cache", o->cache, "Run cache shared by calibrations (default runs/cache)");
-  sub->add_option("--workers", o->workers, "Runs at a time on each rank (default: one per core)");
+  sub->add_option("--workers", o->workers, "Runs at a time on each rank (default: one per core; OMP_NUM_THREADS caps the cores)");
   sub->add_option("--threads", o->threads, "Threads per run (default: the rank's cores / workers)");
   sub->add_option("--set", o->sets, "dotted.key=value on the case, e.g. --set grid.cells=[60,60,200]");
   sub->add_flag("--plan", o->plan, "Only write DIR/plan.csv and the runs' cases (one per index) for an external driver");

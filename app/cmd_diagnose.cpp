@@ -151,7 +151,6 @@ int diagnose_main(const DiagnoseOptions& o) {
     }
     Case with = base;
     apply_overrides(with, {{"effects." + eff->name + ".enabled", "true"}});
-    const Measurement m = measurement_of(with);
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
     c.min_strength = eff->two_sided ? -5 * eff->default_strength : 0.0;
@@ -230,7 +229,7 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--set", o->sets, "Override a key of the base case")->type_name("KEY=VALUE");
   sub->add_option("--out", o->out, "Output directory (default runs/diagnose-<case>)");
   sub->add_option("--cache", o->cache, "Run cache (default runs/cache), shared with calibrate");
-  sub->add_option("--workers", o->workers, "Runs at a time (0: one per core)")->capture_default_str();
+  sub->add_option("--workers", o->workers, "Runs at a time (0: one per core; OMP_NUM_THREADS caps the cores)")->capture_default_str();
   sub->add_option("--threads", o->threads, "Threads per run (0: cores / workers)")->capture_default_str();
   return [o] { return diagnose_main(*o); };
 }

@@ -1,6 +1,5 @@
 #include "app/ensemble.hpp"
 
-#include <omp.h>
 
 #include <atomic>
 #include <chrono>
@@ -10,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "engine/cores.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/run.hpp"
@@ -42,7 +42,7 @@ CacheState cache_state(const std::string& run_dir) {
 EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOptions& o) {
   EnsembleReport report;
   for (size_t i = size_t(o.rank); i < members.size(); i += size_t(std::max(1, o.ranks))) report.mine.push_back(i);
-  const int cores = o.cores > 0 ? o.cores : std::max(1, omp_get_num_procs());
+  const int cores = o.cores > 0 ? o.cores : available_cores();
   const int workers = std::max(1, std::min(o.workers > 0 ? o.workers : cores, int(report.mine.size())));
   const int threads = o.threads > 0 ? o.threads : std::max(1, cores / workers);
   std::mutex mutex;

@@ -1,11 +1,11 @@
 #include "app/study_ranks.hpp"
 
-#include <omp.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <exception>
 
+#include "engine/cores.hpp"
 #include "engine/errors.hpp"
 
 namespace cohesim::app {
@@ -13,7 +13,7 @@ namespace cohesim::app {
 EnsembleOptions rank_ensemble_options(const MpiWorld& world, const std::string& cache, int workers, int threads) {
   EnsembleOptions eo;
   eo.cache = cache, eo.workers = workers, eo.threads = threads, eo.rank = world.rank(), eo.ranks = world.size();
-  eo.cores = std::max(1, omp_get_num_procs() / world.local_size());
+  eo.cores = std::max(1, available_cores() / world.local_size());
   return eo;
 }
 

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "engine/binary_io.hpp"
+#include "engine/cores.hpp"
 #include "engine/contact_batch.hpp"
 #include "engine/near_pair.hpp"
 
@@ -23,7 +24,7 @@ std::pair<size_t, size_t> thread_range(size_t n) {
 // short for a second thread to pay for the barriers. Results do not depend on the choice.
 int resolve_threads(int requested, size_t particles) {
   if (requested > 0) return requested;
-  return int(std::clamp<size_t>(particles / 2000, 1, size_t(std::max(1, omp_get_num_procs()))));
+  return int(std::clamp<size_t>(particles / 2000, 1, size_t(available_cores())));
 }
 
 }  // namespace

@@ -2,9 +2,13 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Packings prepared by tests are cached inside the build tree, never in the user's cache.
-# Tests run two at a time (ctest -j2) on two cores: one OpenMP thread each for the liquid's loops (the DEM
-# solver still runs the thread counts a test asks for).
+# Tests run two at a time (ctest -j2) on two cores, one core each: with OMP_NUM_THREADS=1 the liquid's loops,
+# the DEM and an ensemble's runs take one thread (a test that asks for more threads still gets them).
 set(COHESIM_TEST_ENV "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache;OMP_NUM_THREADS=1")
+# gtest_discover_tests writes its PROPERTIES out as words, so a list value loses its second item
+# (OMP_NUM_THREADS=1 became a property name and was dropped): there each variable is its own property.
+set(COHESIM_GTEST_PROPERTIES ENVIRONMENT "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache"
+                             ENVIRONMENT_MODIFICATION "OMP_NUM_THREADS=set:1")
 
 add_executable(engine_tests
   engine/test_effects.cpp
@@ -24,12 +28,12 @@ add_executable(engine_tests
 )
 target_link_libraries(engine_tests PRIVATE cohesim_engine GTest::gtest_main)
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(engine_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(engine_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests render/test_render.cpp)
 target_link_libraries(render_tests PRIVATE cohesim_render GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(render_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 # The window backend needs a display: its test runs under a virtual X server (xvfb-run).
 add_executable(window_tests render/test_window.cpp)
@@ -44,13 +48,13 @@ target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_im
 target_include_directories(video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_program(FFPROBE ffprobe REQUIRED)
 target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
-gtest_discover_tests(video_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(video_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 # Across libraries: simulation state → render → image metrics.
 add_executable(pipeline_tests pipeline/test_image_route.cpp pipeline/test_measurement_effects.cpp pipeline/test_blob_map.cpp)
 target_link_libraries(pipeline_tests PRIVATE cohesim_filming cohesim_render cohesim_video GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(pipeline_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pipeline_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 add_executable(app_tests app/test_cli.cpp app/test_calibration.cpp app/test_calibrate.cpp app/test_diagnosis.cpp app/test_diagnose.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_filming cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
@@ -58,7 +62,7 @@ target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
                                              COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_tests cohesim)
-gtest_discover_tests(app_tests PROPERTIES ENVIRONMENT "${COHESIM_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(app_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 # Longer validations, run on their own (build/tests/validation_tests), not by ctest.
 add_executable(validation_tests validation/test_calibrate_coverage.cpp)
