@@ -67,10 +67,12 @@ int synth(const SynthOptions& o) {
     writer.write(seen.data());
   }
   writer.finish();
-  // The sidecar: the calibration with the release at the end of the lead-in; the truth, apart.
+  // The sidecar: the calibration, with the lens's blur as the camera's calibration measured it; the truth
+  // (the release among it), apart.
   const fs::path sidecar = fs::path(o.out).replace_extension(".calib.toml");
-  std::string calib_text = read_file(o.calib);
-  write_file_atomically(sidecar.string(), calib_text);
+  std::ostringstream blur;
+  blur << "blur_px = " << o.optics.blur_px << "  # the lens's Gaussian sigma, px\n";
+  write_file_atomically(sidecar.string(), calibration_text_without(read_file(o.calib), "blur_px") + blur.str());
   std::ostringstream truth;
   truth << "# How " << fs::path(o.out).filename().string() << " was made. No analysis reads this file.\n"
         << "run = \"" << o.run_dir << "\"\nrelease_time = " << lead / o.fps << "  # s into the clip\n"

@@ -1,6 +1,7 @@
 #include "app/filmed_run.hpp"
 
 #include "app/view_set.hpp"
+#include "video/optics.hpp"
 
 namespace cohesim::app {
 
@@ -9,10 +10,19 @@ FilmedRun::FilmedRun(render::GlContext& context, render::Renderer& renderer, con
     : context_(context),
       renderer_(renderer),
       calibration_(reading),
+      blur_px_(filming.blur_px),
       camera_(footage_camera(placement_of(filming), box, context.width(), context.height())) {
   look_.tank = false, look_.annotations = false;
   renderer_.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, camera_, look_);
   empty_ = context_.read_frame();
+  blur(empty_);
+}
+
+void FilmedRun::blur(render::Image& frame) const {
+  if (!(blur_px_ > 0)) return;
+  video::OpticalModel lens;  // the lens alone: an even backlight, no sensor noise
+  lens.gradient = 0, lens.vignette = 0, lens.noise = 0, lens.blur_px = blur_px_;
+  video::apply_optics(frame.rgb, frame.width, frame.height, lens, 0);
 }
 
 const render::Image& FilmedRun::film(const render::Scene& scene) {
@@ -23,6 +33,7 @@ const render::Image& FilmedRun::film(const render::Scene& scene) {
   }
   renderer_.draw(scene, camera_, look_);
   frame_ = context_.read_frame();
+  blur(frame_);
   return frame_;
 }
 

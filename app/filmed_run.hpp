@@ -1,6 +1,7 @@
 // A run as the experiment's camera films it: a state drawn through the camera of a clip's calibration
 // (orthographic or perspective), at the clip's size, in the backlit look (dark particles on white, no tank,
-// no captions), and measured by the same blob-metric code as the clip, against the empty tank drawn the
+// no captions), blurred by the lens as the calibration's blur_px says (a blurred edge and a lone particle
+// cross the threshold elsewhere than sharp ones: a pixel of width at 1 px), and measured by the same blob-metric code as the clip, against the empty tank drawn the
 // same way as its background. `compare --footage` and `calibrate --against CLIP` both set runs against clips
 // this way, so that simulation and experiment are read in one metric space.
 #pragma once
@@ -32,9 +33,11 @@ class FilmedRun {
   const render::Image& empty() const { return empty_; }
 
  private:
+  void blur(render::Image& frame) const;
   render::GlContext& context_;
   render::Renderer& renderer_;
   FootageCalibration calibration_;
+  double blur_px_ = 0;  // the filming camera's
   render::Camera camera_;
   render::Style look_;
   render::Image empty_, frame_;

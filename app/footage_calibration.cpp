@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <toml++/toml.h>
 
 #include "engine/errors.hpp"
@@ -19,7 +20,7 @@ FootageCalibration read_calibration(const std::string& path) {
   FootageCalibration c;
   static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time",
                                 "open_px", "min_fragment_px", "scale_points", "scale_distance_mm", "tank_width_px",
-                                "tank_width_mm", "camera", "distance_mm", "focal_length_px"};
+                                "tank_width_mm", "camera", "distance_mm", "focal_length_px", "blur_px"};
   for (const auto& [key, value] : t) {
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) == std::end(known))
       throw InputError(path + ": unknown key '" + std::string(key.str()) + "'");
@@ -86,7 +87,21 @@ FootageCalibration read_calibration(const std::string& path) {
   if (c.background != "median" && c.background != "pre_release" && c.background != "none")
     throw InputError(path + ": 'background' = \"" + c.background + "\" (median, pre_release, none)");
   c.release_time = t["release_time"].value_or(-1.0);
+  c.blur_px = t["blur_px"].value_or(0.0);
+  if (!(c.blur_px >= 0 && c.blur_px <= 20)) throw InputError(path + ": 'blur_px' must be in [0, 20] (a Gaussian sigma, pixels)");
   return c;
+}
+
+std::string calibration_text_without(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    const size_t first = line.find_first_not_of(" \t");
+    if (first != std::string::npos && line.compare(first, key.size(), key) == 0 &&
+        line.find_first_not_of(" \t", first + key.size()) == line.find('=', first)) continue;
+    out += line + "\n";
+  }
+  return out;
 }
 
 std::string sidecar_of(const std::string& footage) {

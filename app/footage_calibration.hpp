@@ -13,6 +13,8 @@
 //   release_time = -1.0       # s into the clip; < 0: detected from the onset of motion
 //   camera = "orthographic"   # or "perspective", with distance_mm (lens to the tank's mid-plane) and
 //                             # focal_length_px; mm_per_px then defaults to distance_mm / focal_length_px
+//   blur_px = 0.0             # the lens's blur, a Gaussian sigma in pixels (its point-spread function, as
+//                             # measured on a target): runs filmed through this camera are blurred as much
 #pragma once
 
 #include <string>
@@ -29,10 +31,13 @@ struct FootageCalibration {
   double distance_m = 0.0, focal_px = 0.0;
   std::string background = "median";
   double release_time = -1.0;
+  double blur_px = 0.0;  // the point-spread function's sigma, pixels
 };
 
 // Reads FILE (InputError naming the key or line when malformed).
 FootageCalibration read_calibration(const std::string& path);
+// A calibration file's text without its KEY lines (a synthetic clip's sidecar states its own).
+std::string calibration_text_without(const std::string& text, const std::string& key);
 // The sidecar calibration of a clip if there is one ("" otherwise).
 std::string sidecar_of(const std::string& footage);
 // The calibration a command uses: FILE (or the sidecar), then the values given on the command line

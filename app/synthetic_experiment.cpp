@@ -37,18 +37,6 @@ std::string number(double v) {  // the shortest text that reads back as v
   return std::string(text, end);
 }
 
-// The calibration file's text without a release_time line (the synth sets its own).
-std::string without_release_time(const std::string& text) {
-  std::istringstream in(text);
-  std::string out, line;
-  while (std::getline(in, line)) {
-    const size_t first = line.find_first_not_of(" \t");
-    if (first != std::string::npos && line.compare(first, 12, "release_time") == 0) continue;
-    out += line + "\n";
-  }
-  return out;
-}
-
 std::vector<double> table_times(double duration) {
   std::vector<double> t;
   for (int k = 1; k <= int(std::floor(duration / 0.2 + 1e-9)); ++k) t.push_back(k / 5.0);  // Table 3's: every 0.2 s
@@ -105,7 +93,8 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
     throw InputError("--out " + out + " exists and is not empty (use --force to replace it)");
 
   // Film the run live, each frame at its true time (jitter), through the true camera.
-  const FootageCalibration camera = filming_camera(nominal, m);
+  FootageCalibration camera = filming_camera(nominal, m);
+  camera.blur_px = 0;  // the optical model below blurs (--blur), whatever the camera file claims
   const Vec3 box{c.domain.size[0], c.domain.size[1], c.domain.size[2]};
   auto context = render::make_offscreen_context(spec.width, spec.height);
   render::Renderer renderer;
@@ -151,12 +140,14 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
     writer.finish();
   }
 
-  // The sidecar: what the experiment claims, with the release where its reading put it (time origin).
+  // The sidecar: what the experiment claims, with the release where its reading put it (time origin), and
+  // the lens's blur as its camera's calibration measured it (the optics are the camera's, not an effect).
   const double release = lead / spec.fps + m.time_origin;
   std::string calib = spec.camera.empty() ? "# The camera of a synthetic experiment: orthographic, the liquid surface on image row 20.\n"
                                             "mm_per_px = 0.4\nsurface_row = 20\n"
-                                          : without_release_time(read_file(spec.camera));
+                                          : calibration_text_without(calibration_text_without(read_file(spec.camera), "release_time"), "blur_px");
   calib += "release_time = " + number(release) + "  # s into the clip\n";
+  calib += "blur_px = " + number(spec.optics.blur_px) + "  # the lens's Gaussian sigma, px\n";
   const fs::path clip = staging / "footage.mp4";
   write_file_atomically((staging / "footage.mp4.calib.toml").string(), calib);
 

@@ -20,6 +20,7 @@
 #include "video/footage.hpp"
 #include "video/video_file.hpp"
 #include "app/cli_helpers.hpp"
+#include "app/footage_calibration.hpp"
 #include "fixtures/small_blob.hpp"
 #include "fixtures/tiny_liquid.hpp"
 
@@ -376,6 +377,7 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
                     "--lead-in 0.01 --out " + synth.string()).status, 0);
   EXPECT_EQ(cohesim::video::Footage(synth.string()).info().frames, 5 + 21);  // 0.01 s of lead-in, 0.04 s of run at 500 fps
   EXPECT_TRUE(fs::is_regular_file(s.dir / "synth" / "exp.calib.toml"));
+  EXPECT_EQ(cohesim::app::read_calibration((s.dir / "synth" / "exp.calib.toml").string()).blur_px, 1.0);  // the lens, --blur's default
   EXPECT_NE(cohesim::read_file((s.dir / "synth" / "exp.truth.toml").string()).find("release_time = 0.01"), std::string::npos);
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"), "give one of");
   expect_one_line_error(run_cli("compare " + run.string() + " --footage " + (s.dir / "nope.mp4").string() + " --calib " +
@@ -596,6 +598,7 @@ TEST(Cli, SynthMakesAnExperimentWhoseEffectsStayOutsideIt) {
   EXPECT_NE(calib.find("release_time = 0.24"), std::string::npos) << calib;
   EXPECT_EQ(calib.find("release_time = 0.5"), std::string::npos) << calib;
   EXPECT_NE(calib.find("mm_per_px = 0.1"), std::string::npos) << calib;
+  EXPECT_NE(calib.find("blur_px = 1 "), std::string::npos) << calib;  // the lens's blur: the camera's, not an effect
   const std::string table = cohesim::read_file(out + "/velocity.csv");
   EXPECT_NE(table.find("# quantity: front_interval\ntime_s,velocity_m_s\n0.2,"), std::string::npos) << table;
   // The truth is beside the directory, and nothing inside names an effect.

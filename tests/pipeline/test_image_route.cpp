@@ -1,14 +1,17 @@
 // The image route against the particles: a blob rendered through a camera set from a footage calibration
-// and measured with the footage's metrics gives the front and width the particle positions give exactly.
+// and measured with the footage's metrics gives the front and width the particle positions give exactly;
+// filmed through the lens blur its calibration states, it reads as a clip that lens blurred.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
+#include "app/filmed_run.hpp"
 #include "render/camera.hpp"
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "video/blob_metrics.hpp"
+#include "video/optics.hpp"
 
 using namespace cohesim;
 
@@ -84,4 +87,45 @@ TEST(ImageRoute, PerspectiveCameraMeasuresOnItsMidPlane) {
   const double depth = scene.box.z - lowest;
   EXPECT_NEAR(m.front_depth_m, depth, px + 0.006 * depth);
   EXPECT_NEAR(m.width_m, right - left, 0.03 * (right - left));
+}
+
+TEST(ImageRoute, ARunFilmedThroughTheLensBlurReadsAsTheClipThatLensBlurred) {
+  // A synthetic clip is a sharp frame blurred by its lens (video/optics.hpp); a run set against it is filmed
+  // through the blur its calibration states (blur_px). At 0.4 mm a pixel a paper particle is 1.3 px across
+  // and a blurred lone one fades under the threshold: read sharp, the same blob measures otherwise.
+  const int w = 240, h = 400;
+  render::Scene scene;
+  scene.box = {0.06, 0.06, 0.2};
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  while (scene.particles.size() < 1500) {
+    const Vec3 d{u(rng), u(rng), u(rng)};
+    if (dot(d, d) > 1.0) continue;
+    scene.particles.position.push_back(Vec3{0.03, 0.03, 0.15} + Vec3{d.x * 0.012, d.y * 0.012, d.z * 0.006});
+    scene.particles.radius.push_back(2.65e-4);
+  }
+  app::FootageCalibration sharp;
+  sharp.scale.m_per_px = 4e-4, sharp.scale.surface_row = 20;
+  app::FootageCalibration lens_blurred = sharp;
+  lens_blurred.blur_px = 1.0;
+  auto ctx = render::make_offscreen_context(w, h);
+  render::Renderer renderer;
+
+  app::FilmedRun plain(*ctx, renderer, sharp, scene.box);
+  render::Image clip = plain.film(scene);
+  const video::BlobMeasurement read_sharp = plain.measure(clip);
+  video::OpticalModel lens;  // the synthetic camera's lens alone
+  lens.gradient = 0, lens.vignette = 0, lens.noise = 0, lens.blur_px = 1.0;
+  video::apply_optics(clip.rgb, w, h, lens, 0);
+  const video::BlobMeasurement from_clip = plain.measure(clip);
+  ASSERT_TRUE(from_clip.found);
+
+  app::FilmedRun through(*ctx, renderer, lens_blurred, scene.box);
+  const video::BlobMeasurement filmed = through.measure(through.film(scene));
+  ASSERT_TRUE(filmed.found);
+  EXPECT_EQ(filmed.front_depth_m, from_clip.front_depth_m);
+  EXPECT_EQ(filmed.width_m, from_clip.width_m);
+  EXPECT_EQ(filmed.area_m2, from_clip.area_m2);
+  std::printf("blob area read sharp %.2f mm^2, through the blur %.2f mm^2\n", read_sharp.area_m2 * 1e6, from_clip.area_m2 * 1e6);
+  EXPECT_GT(std::abs(read_sharp.area_m2 - from_clip.area_m2), 0.01 * from_clip.area_m2);
 }
