@@ -15,22 +15,33 @@
 
 using namespace cohesim;
 
+namespace {
+
+// A blob of 1500 paper particles (0.53 mm), uniform in an ellipsoid of semi-axes `semi` about the point 50 mm
+// under the surface of a 60 × 60 × 200 mm tank.
+render::Scene ellipsoid_blob(std::mt19937_64& rng, const Vec3& semi) {
+  render::Scene scene;
+  scene.box = {0.06, 0.06, 0.2};
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  while (scene.particles.size() < 1500) {
+    const Vec3 d{u(rng), u(rng), u(rng)};
+    if (dot(d, d) > 1.0) continue;
+    scene.particles.position.push_back(Vec3{0.03, 0.03, 0.15} + Vec3{d.x * semi.x, d.y * semi.y, d.z * semi.z});
+    scene.particles.radius.push_back(2.65e-4);
+  }
+  return scene;
+}
+
+}  // namespace
+
 TEST(ImageRoute, RenderedBlobMeasuresAsItsParticles) {
   const int w = 480, h = 1100;
   const double px = 2e-4, surface = 60;  // 0.2 mm a pixel, the surface 60 rows down
   auto ctx = render::make_offscreen_context(w, h);
   render::Renderer renderer;
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (double spread : {1.0, 2.5}) {  // a compact blob and a spread-out one
-    render::Scene scene;
-    scene.box = {0.06, 0.06, 0.2};
-    while (scene.particles.size() < 1500) {
-      const Vec3 d{u(rng), u(rng), u(rng)};
-      if (dot(d, d) > 1.0) continue;
-      scene.particles.position.push_back(Vec3{0.03, 0.03, 0.15} + Vec3{d.x * 0.006 * spread, d.y * 0.006 * spread, d.z * 0.005});
-      scene.particles.radius.push_back(2.65e-4);
-    }
+    const render::Scene scene = ellipsoid_blob(rng, {0.006 * spread, 0.006 * spread, 0.005});
     render::Style style;  // white backlight, dark particles: the shadowgraph look
     style.tank = false, style.annotations = false;
     renderer.draw(scene, render::calibrated_front_camera(scene.box, w, h, px, surface), style);
@@ -58,16 +69,8 @@ TEST(ImageRoute, PerspectiveCameraMeasuresOnItsMidPlane) {
   const double distance = 0.5, focal = 2500, px = distance / focal, surface = 60;
   auto ctx = render::make_offscreen_context(w, h);
   render::Renderer renderer;
-  render::Scene scene;
-  scene.box = {0.06, 0.06, 0.2};
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  while (scene.particles.size() < 1500) {
-    const Vec3 d{u(rng), u(rng), u(rng)};
-    if (dot(d, d) > 1.0) continue;
-    scene.particles.position.push_back(Vec3{0.03, 0.03, 0.15} + Vec3{d.x * 0.006, d.y * 0.003, d.z * 0.005});
-    scene.particles.radius.push_back(2.65e-4);
-  }
+  const render::Scene scene = ellipsoid_blob(rng, {0.006, 0.003, 0.005});
   const render::Camera cam = render::calibrated_perspective_camera(scene.box, w, h, distance, focal, surface);
   // The surface line of the mid-plane lands on its row; the tank's centre line on the middle column.
   EXPECT_NEAR(cam.project({0.03, 0.03, 0.2}).y(), surface, 1e-6);
@@ -94,16 +97,8 @@ TEST(ImageRoute, ARunFilmedThroughTheLensBlurReadsAsTheClipThatLensBlurred) {
   // through the blur its calibration states (blur_px). At 0.4 mm a pixel a paper particle is 1.3 px across
   // and a blurred lone one fades under the threshold: read sharp, the same blob measures otherwise.
   const int w = 240, h = 400;
-  render::Scene scene;
-  scene.box = {0.06, 0.06, 0.2};
   std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  while (scene.particles.size() < 1500) {
-    const Vec3 d{u(rng), u(rng), u(rng)};
-    if (dot(d, d) > 1.0) continue;
-    scene.particles.position.push_back(Vec3{0.03, 0.03, 0.15} + Vec3{d.x * 0.012, d.y * 0.012, d.z * 0.006});
-    scene.particles.radius.push_back(2.65e-4);
-  }
+  const render::Scene scene = ellipsoid_blob(rng, {0.012, 0.012, 0.006});
   app::FootageCalibration sharp;
   sharp.scale.m_per_px = 4e-4, sharp.scale.surface_row = 20;
   app::FootageCalibration lens_blurred = sharp;
