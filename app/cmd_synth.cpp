@@ -70,9 +70,7 @@ int synth(const SynthOptions& o) {
   // The sidecar: the calibration, with the lens's blur as the camera's calibration measured it; the truth
   // (the release among it), apart.
   const fs::path sidecar = fs::path(o.out).replace_extension(".calib.toml");
-  std::ostringstream blur;
-  blur << "blur_px = " << o.optics.blur_px << "  # the lens's Gaussian sigma, px\n";
-  write_file_atomically(sidecar.string(), calibration_text_without(read_file(o.calib), "blur_px") + blur.str());
+  write_file_atomically(sidecar.string(), calibration_text_with(read_file(o.calib), "blur_px", o.optics.blur_px, "the lens's Gaussian sigma, px"));
   std::ostringstream truth;
   truth << "# How " << fs::path(o.out).filename().string() << " was made. No analysis reads this file.\n"
         << "run = \"" << o.run_dir << "\"\nrelease_time = " << lead / o.fps << "  # s into the clip\n"

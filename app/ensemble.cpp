@@ -1,6 +1,5 @@
 #include "app/ensemble.hpp"
 
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>

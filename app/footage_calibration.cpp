@@ -1,6 +1,7 @@
 #include "app/footage_calibration.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -92,7 +93,7 @@ FootageCalibration read_calibration(const std::string& path) {
   return c;
 }
 
-std::string calibration_text_without(const std::string& text, const std::string& key) {
+std::string calibration_text_with(const std::string& text, const std::string& key, double value, const std::string& comment) {
   std::istringstream in(text);
   std::string out, line;
   while (std::getline(in, line)) {
@@ -101,7 +102,9 @@ std::string calibration_text_without(const std::string& text, const std::string&
         line.find_first_not_of(" \t", first + key.size()) == line.find('=', first)) continue;
     out += line + "\n";
   }
-  return out;
+  char number[40];  // the shortest text that reads back as the value
+  const auto end = std::to_chars(number, number + sizeof number, value).ptr;
+  return out + key + " = " + std::string(number, end) + "  # " + comment + "\n";
 }
 
 std::string sidecar_of(const std::string& footage) {

@@ -36,8 +36,9 @@ struct FootageCalibration {
 
 // Reads FILE (InputError naming the key or line when malformed).
 FootageCalibration read_calibration(const std::string& path);
-// A calibration file's text without its KEY lines (a synthetic clip's sidecar states its own).
-std::string calibration_text_without(const std::string& text, const std::string& key);
+// A calibration file's text with KEY set to VALUE: its own KEY lines dropped, `KEY = VALUE  # COMMENT`
+// appended (a synthetic clip's sidecar states its release and its lens's blur).
+std::string calibration_text_with(const std::string& text, const std::string& key, double value, const std::string& comment);
 // The sidecar calibration of a clip if there is one ("" otherwise).
 std::string sidecar_of(const std::string& footage);
 // The calibration a command uses: FILE (or the sidecar), then the values given on the command line

@@ -1,6 +1,5 @@
 #include "app/study_ranks.hpp"
 
-
 #include <algorithm>
 #include <cstdio>
 #include <exception>

@@ -143,11 +143,11 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
   // The sidecar: what the experiment claims, with the release where its reading put it (time origin), and
   // the lens's blur as its camera's calibration measured it (the optics are the camera's, not an effect).
   const double release = lead / spec.fps + m.time_origin;
-  std::string calib = spec.camera.empty() ? "# The camera of a synthetic experiment: orthographic, the liquid surface on image row 20.\n"
-                                            "mm_per_px = 0.4\nsurface_row = 20\n"
-                                          : calibration_text_without(calibration_text_without(read_file(spec.camera), "release_time"), "blur_px");
-  calib += "release_time = " + number(release) + "  # s into the clip\n";
-  calib += "blur_px = " + number(spec.optics.blur_px) + "  # the lens's Gaussian sigma, px\n";
+  const std::string claimed = spec.camera.empty() ? "# The camera of a synthetic experiment: orthographic, the liquid surface on image row 20.\n"
+                                                    "mm_per_px = 0.4\nsurface_row = 20\n"
+                                                  : read_file(spec.camera);
+  const std::string calib = calibration_text_with(calibration_text_with(claimed, "release_time", release, "s into the clip"), "blur_px",
+                                                  spec.optics.blur_px, "the lens's Gaussian sigma, px");
   const fs::path clip = staging / "footage.mp4";
   write_file_atomically((staging / "footage.mp4.calib.toml").string(), calib);
 

@@ -6,8 +6,8 @@
 #include <cstring>
 
 #include "engine/binary_io.hpp"
-#include "engine/cores.hpp"
 #include "engine/contact_batch.hpp"
+#include "engine/cores.hpp"
 #include "engine/near_pair.hpp"
 
 namespace cohesim {

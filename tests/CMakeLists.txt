@@ -4,11 +4,11 @@ include(GoogleTest)
 # Packings prepared by tests are cached inside the build tree, never in the user's cache.
 # Tests run two at a time (ctest -j2) on two cores, one core each: with OMP_NUM_THREADS=1 the liquid's loops,
 # the DEM and an ensemble's runs take one thread (a test that asks for more threads still gets them).
-set(COHESIM_TEST_ENV "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache;OMP_NUM_THREADS=1")
+set(COHESIM_TEST_CACHE "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
+set(COHESIM_TEST_ENV "${COHESIM_TEST_CACHE};OMP_NUM_THREADS=1")
 # gtest_discover_tests writes its PROPERTIES out as words, so a list value loses its second item
 # (OMP_NUM_THREADS=1 became a property name and was dropped): there each variable is its own property.
-set(COHESIM_GTEST_PROPERTIES ENVIRONMENT "COHESIM_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache"
-                             ENVIRONMENT_MODIFICATION "OMP_NUM_THREADS=set:1")
+set(COHESIM_GTEST_PROPERTIES ENVIRONMENT "${COHESIM_TEST_CACHE}" ENVIRONMENT_MODIFICATION "OMP_NUM_THREADS=set:1")
 
 add_executable(engine_tests
   engine/test_effects.cpp
