@@ -60,10 +60,20 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
     for (size_t q = lo; q <= hi; ++q) pooled += mom[q].cov / double(hi - lo + 1);
     if (shrinkage > 0) pooled = (1 - shrinkage) * pooled + shrinkage * Eigen::MatrixXd(pooled.diagonal().asDiagonal());
     pooled_.push_back(inflate * pooled);
+    pooled_diagonal_.push_back(pooled_.back().diagonal());
     dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
   }
   noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
   for (size_t j = 0; j < m; ++j) noise_(Eigen::Index(j), Eigen::Index(j)) = d.noise[j] * d.noise[j];
+  noise_diagonal_ = noise_.diagonal();
+  diagonal_ = shrinkage >= 1;
+}
+
+Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) const {
+  const auto [i, f] = locate(k);
+  Eigen::VectorXd v = noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1];
+  if (extra.size()) v += extra;
+  return v;
 }
 
 std::pair<size_t, double> Predictive::locate(double k) const {
@@ -84,6 +94,7 @@ Eigen::MatrixXd Predictive::covariance(double k) const {
 
 Eigen::VectorXd Predictive::whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
                                      const Eigen::VectorXd& extra) const {
+  if (diagonal_) return (y - mean(k) - shift).cwiseQuotient(variance(k, extra).cwiseSqrt());
   Eigen::MatrixXd sigma = covariance(k);
   if (extra.size()) sigma.diagonal() += extra;
   const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
@@ -96,22 +107,29 @@ double Predictive::dof(double k) const {
   // of freedom as in Welch-Satterthwaite, nu_eff = nu (tr Sigma / tr scatter)^2: without seed scatter the
   // likelihood is the Gaussian (infinite nu).
   const auto [i, f] = locate(k);
-  const Eigen::MatrixXd scatter = (1 - f) * pooled_[i] + f * pooled_[i + 1];
-  const double share = scatter.trace() / (noise_.trace() + scatter.trace());
+  const double scatter = (1 - f) * pooled_diagonal_[i].sum() + f * pooled_diagonal_[i + 1].sum();
+  const double share = scatter / (noise_diagonal_.sum() + scatter);
   if (seeds_ < 2) return std::numeric_limits<double>::infinity();
   return ((1 - f) * dof_[i] + f * dof_[i + 1]) / std::max(share * share, 1e-12);
 }
 
 double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
                                   const Eigen::VectorXd& extra) const {
-  Eigen::MatrixXd sigma = covariance(k);
-  if (extra.size()) sigma.diagonal() += extra;
-  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-  const Eigen::VectorXd z = llt.matrixL().solve(y - mean(k) - shift);
+  Eigen::VectorXd z;
   double log_det = 0;
-  for (Eigen::Index j = 0; j < sigma.rows(); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
+  if (diagonal_) {
+    const Eigen::VectorXd v = variance(k, extra);
+    z = (y - mean(k) - shift).cwiseQuotient(v.cwiseSqrt());
+    log_det = v.array().log().sum();
+  } else {
+    Eigen::MatrixXd sigma = covariance(k);
+    if (extra.size()) sigma.diagonal() += extra;
+    const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+    z = llt.matrixL().solve(y - mean(k) - shift);
+    for (Eigen::Index j = 0; j < sigma.rows(); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
+  }
   const double nu = dof(k);
-  if (nu < 1e4) return -0.5 * log_det - 0.5 * (nu + double(sigma.rows())) * std::log1p(z.squaredNorm() / nu);
+  if (nu < 1e4) return -0.5 * log_det - 0.5 * (nu + double(z.size())) * std::log1p(z.squaredNorm() / nu);
   return -0.5 * (z.squaredNorm() + log_det);
 }
 

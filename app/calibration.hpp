@@ -63,6 +63,11 @@ class Predictive {
   std::vector<Eigen::MatrixXd> pooled_;
   std::vector<double> dof_;
   Eigen::MatrixXd noise_;
+  // With the scatter shrunk to its diagonal (λ = 1) the likelihood needs no factorisation: the variances alone.
+  bool diagonal_ = false;
+  std::vector<Eigen::VectorXd> pooled_diagonal_;
+  Eigen::VectorXd noise_diagonal_;
+  Eigen::VectorXd variance(double k, const Eigen::VectorXd& extra) const;  // diagonal_ only
   size_t seeds_ = 0;
 };
 

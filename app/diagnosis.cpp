@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
+#include <random>
 
 #include "engine/errors.hpp"
 
@@ -60,6 +62,56 @@ double t_squares_survival(double x, double n, double nu) {
 struct Fit {
   double k = 0, s = 0, log_l = -std::numeric_limits<double>::infinity();
 };
+
+// One of the base's packings read as an experiment without any effect, against the base's other packings.
+struct PseudoExperiment {
+  std::shared_ptr<const Predictive> base;
+  Eigen::VectorXd y;
+  double to_full_base = 1;  // sqrt((1 + 1/n)/(1 + 1/(n − 1))): a base of n − 1 seeds scatters more than one of n
+};
+
+// Every seed at every grid point, with the measurement's noise drawn onto it (a fixed stream: the diagnosis
+// stays reproducible). None below 3 seeds.
+std::vector<PseudoExperiment> leave_one_seed_out(const CalibrationData& data) {
+  std::vector<PseudoExperiment> r;
+  size_t n = data.runs.front().size();
+  for (const auto& at : data.runs) n = std::min(n, at.size());
+  if (n < 3) return r;
+  std::mt19937_64 stream(20190611);
+  std::normal_distribution<double> normal;
+  for (size_t left = 0; left < n; ++left) {
+    CalibrationData rest = data;
+    for (auto& at : rest.runs) at.erase(at.begin() + std::ptrdiff_t(left));
+    const auto base = std::make_shared<const Predictive>(rest, 1.0);
+    for (size_t i = 0; i < data.runs.size(); ++i) {
+      const auto& run = data.runs[i][left];
+      Eigen::VectorXd y(Eigen::Index(run.size()));
+      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.noise[j] * normal(stream);
+      r.push_back({base, y, std::sqrt((1 + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)))});
+    }
+  }
+  return r;
+}
+
+// The mode of (k, s) on the grids: every 4th point of each, then every point around the best of those.
+template <class Response>
+Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const std::vector<double>& s_grid,
+                   const Response& response) {
+  Eigen::VectorXd shift, extra;
+  Fit best;
+  size_t bi = 0, bq = 0;
+  auto try_at = [&](size_t i, size_t q) {
+    response(s_grid[q], shift, extra);
+    if (const double l = base.log_likelihood(k_grid[i], y, shift, extra); l > best.log_l) best = {k_grid[i], s_grid[q], l}, bi = i, bq = q;
+  };
+  const size_t step = 4;
+  for (size_t i = 0; i < k_grid.size(); i += step)
+    for (size_t q = 0; q < s_grid.size(); q += step) try_at(i, q);
+  const size_t ci = bi, cq = bq;
+  for (size_t i = ci > step ? ci - step : 0; i <= std::min(k_grid.size() - 1, ci + step); ++i)
+    for (size_t q = cq > step ? cq - step : 0; q <= std::min(s_grid.size() - 1, cq + step); ++q) try_at(i, q);
+  return best;
+}
 
 }  // namespace
 
@@ -145,6 +197,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
 
   // Which: each candidate's k and strength fitted together.
   const double aic0 = -2 * b.log_l + 2;
+  const std::vector<PseudoExperiment> pseudo = leave_one_seed_out(d.base);
   std::vector<Eigen::VectorXd> signature;
   for (const auto& c : d.candidates) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
@@ -199,6 +252,20 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     const int ns = bottom < 0 ? 240 : 120;
     std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);
     for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = bottom + (top - bottom) * q / ns;
+    // The strength's scatter over packings: the mode fitted with each of the base's seeds in turn as the
+    // experiment (no effect in it) and the others as the base, its RMS about the true 0. A one-sided range is
+    // mirrored below 0 for it (the response extended linearly): a mode pinned at 0 would hide the scatter.
+    double jack_sd = 0;
+    if (!pseudo.empty()) {
+      std::vector<double> wide(s_grid);
+      if (bottom == 0)
+        for (int q = 1; q <= ns; ++q) wide.insert(wide.begin(), -s_grid[size_t(q)]);
+      for (const auto& e : pseudo) {
+        const double off = coarse_to_fine(*e.base, e.y, k_fine, wide, response).s;
+        jack_sd += off * off / double(pseudo.size());
+      }
+      jack_sd = std::sqrt(jack_sd) * pseudo.front().to_full_base;
+    }
     Fit best;
     std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
     Eigen::VectorXd shift, extra;
@@ -233,6 +300,15 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       const double a = s_at(from), b = s_at(from + 0.9 * cdf.back());
       if (b - a < fit.high - fit.low) fit.low = a, fit.high = b;
     }
+    // With the observables' correlations left out the posterior is narrower than the packings' scatter of
+    // the mode: each side at least the 90% two-sided normal bound of that scatter (z = 1.645).
+    fit.packing_sd = jack_sd;
+    fit.low = std::max(s_grid.front(), std::min(fit.low, best.s - 1.645 * jack_sd));
+    fit.high = std::min(s_grid.back(), std::max(fit.high, best.s + 1.645 * jack_sd));
+    // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
+    // would need more than the range allows, so it does not explain the gap, it only leans the same way.
+    const double ds = (top - bottom) / ns;
+    fit.at_range_end = best.s >= top - 0.5 * ds || (bottom < 0 && best.s <= bottom + 0.5 * ds);
     response(best.s, shift, extra);
     const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
     fit.chi2 = z.squaredNorm();
@@ -241,7 +317,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.criterion = (-2 * best.log_l + 4) - aic0;
     fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)), 1);
     const double bonferroni = d.alpha / double(d.candidates.size());
-    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0);
+    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0) &&
+                   !fit.at_range_end;
     if (fit.p_improvement < bonferroni) r.gap = true;
     Eigen::MatrixXd sigma = base.covariance(best.k);
     sigma.diagonal() += extra;

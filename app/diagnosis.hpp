@@ -11,6 +11,12 @@
 // is taken not to depend on k over the calibrated range), and no more certain than its runs. Each candidate's k and s are fitted together on a fine grid, so a
 // k that had absorbed part of the gap is given back. Candidates are ranked by the Akaike criterion against
 // the base (AIC = −2 ln L + 2 × parameters, k alone: 1, k and s: 2).
+//
+// The posterior of s treats the observables' seed scatter as independent; a packing that falls faster is
+// faster at every time, so it can be narrower than the strength's true scatter. Each of the base's seeds in
+// turn is therefore read as an experiment without the effect, against the other seeds (a leave-one-out
+// jackknife over packings, every grid point): the RMS of its fitted strength is the packing sd of s, and
+// the reported 90% interval reaches at least 1.645 of it on each side of the mode.
 #pragma once
 
 #include <string>
@@ -64,7 +70,10 @@ struct CandidateFit {
   double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
   double p_improvement = 1;                // of the likelihood ratio against k alone (chi-square, 1 dof)
-  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside the interval
+  double packing_sd = 0;                   // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
+  bool at_range_end = false;               // the mode is pinned at the end of the fit's range
+  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside
+                                           // the interval, not pinned at the range's end
   std::vector<double> residual;            // [observable] standardised, at (k, s)
   std::vector<double> mean, sd;            // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
   std::vector<double> signature, signature_sd;  // [observable] g per unit strength and the sd of its seed mean

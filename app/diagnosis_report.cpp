@@ -101,6 +101,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& f : r.which)
     which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
                      {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains},
+                     {"packing_sd", f.packing_sd}, {"at_range_end", f.at_range_end},
                      {"signature", f.signature}, {"signature_sd", f.signature_sd}});
   for (size_t j = 0; j < e.names.size(); ++j)
     how_far.push_back({{"observable", e.names[j]}, {"metric", d.metric[j]}, {"time", d.time[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]}, {"sd_before", r.sd[j]},

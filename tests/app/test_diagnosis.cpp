@@ -36,11 +36,16 @@ double shape(int e, int j) {
 struct World {
   std::mt19937_64 rng;
   std::normal_distribution<double> unit{0.0, 1.0};
-  explicit World(unsigned seed) : rng(seed) {}
+  // The share of a packing's scatter common to all its observables (0: each observable scatters on its own;
+  // a real packing that falls faster is faster at every time).
+  double common = 0;
+  explicit World(unsigned seed, double common_share = 0) : rng(seed), common(common_share) {}
   std::vector<double> run(double k, int effect, double strength) {
     std::vector<double> v(kObs);
+    const double shared = common > 0 ? unit(rng) : 0.0;  // drawn only when used: the other tests' streams stay as they were
     for (int j = 0; j < kObs; ++j)
-      v[size_t(j)] = base_mean(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) + kScatter * unit(rng);
+      v[size_t(j)] = base_mean(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) +
+                     kScatter * (std::sqrt(common) * shared + std::sqrt(1 - common) * unit(rng));
     return v;
   }
   DiagnosisData data(const std::vector<double>& measured, std::vector<int> candidates) {
@@ -149,9 +154,16 @@ TEST(Diagnosis, SignaturesFromTwoOfTheBasesPackingsStillAttribute) {
       right += r.verdict == "effect" + std::to_string(truth);
       const CandidateFit& top = r.which.front();
       covered += top.effect == "effect" + std::to_string(truth) && top.low <= 2.5 && 2.5 <= top.high;
+      if (std::getenv("DBG")) {
+        std::printf("truth %d seed %u: verdict %s p %.3g |", truth, seed, r.verdict.c_str(), r.p);
+        for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion);
+        std::printf("\n");
+      }
     }
   std::printf("signatures from 2 packings: %d of %d attributed right, %d covered\n", right, trials, covered);
-  EXPECT_GE(right, int(0.9 * trials));
+  // The constant offset's strength scatters by about 0.9 over packings (the next test): 2.5 is 2.8 of that
+  // sd above 0 and clears the interval's 1.645 sd 87% of the time; the other two 99%. About 28 of 30.
+  EXPECT_GE(right, int(0.85 * trials));
   EXPECT_GE(covered, int(0.75 * trials));
 }
 
@@ -209,4 +221,51 @@ TEST(Diagnosis, RefusesInconsistentData) {
   d = w.data(w.experiment(4000, -1, 0), {0});
   d.candidates[0].runs.push_back(d.candidates[0].runs.front());  // more runs than the base has packings
   EXPECT_THROW(diagnose(d), cohesim::InputError);
+}
+
+TEST(Diagnosis, AStrengthsPackingScatterMatchesItsScatterOverExperiments) {
+  // Null experiments (other packings, no effect) in two worlds: observables that scatter on their own, and
+  // packings that shift all observables together (80% of their variance), where the diagonal posterior is
+  // too narrow. In both, the packing sd the diagnosis estimates from its own seeds matches the RMS of the
+  // fitted strength over 120 experiments, and the 90% interval holds the true 0 about 90% of the time.
+  for (double common : {0.0, 0.8}) {
+    std::vector<double> sum2(3, 0.0), packing(3, 0.0);
+    std::vector<int> holds(3, 0);
+    const int trials = 120;
+    for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+      World w(9000 + seed, common);
+      DiagnosisData d = w.data(w.experiment(4300, -1, 0), {0, 1, 2});
+      for (auto& c : d.candidates) c.min_strength = -6.0;  // two-sided: the mode is not pinned at 0
+      for (const auto& f : diagnose(d).which) {
+        const size_t e = size_t(f.effect.back() - '0');
+        sum2[e] += f.strength * f.strength / trials, packing[e] += f.packing_sd / trials;
+        holds[e] += f.low <= 0 && 0 <= f.high;
+      }
+    }
+    for (size_t e = 0; e < 3; ++e) {
+      const double rms = std::sqrt(sum2[e]);
+      std::printf("common share %.1f, effect%zu: RMS of the strength %.3f, packing sd %.3f; the interval holds 0 in %d of %d\n", common, e, rms,
+                  packing[e], holds[e], trials);
+      EXPECT_NEAR(packing[e] / rms, 1.0, 0.25) << "effect" << e << ", common share " << common;
+      EXPECT_GE(holds[e], int(0.82 * trials)) << "effect" << e << ", common share " << common;  // 108 ± 3.3 of 120
+    }
+  }
+}
+
+TEST(Diagnosis, AStrengthPinnedAtItsRangesEndExplainsNothing) {
+  // The gap needs effect 0 at strength 10, its range ends at 6: the fit leans on the range's end and is
+  // not named; with the range opened to 15 it is, strength inside its interval.
+  int pinned = 0, named = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    World w(700 + seed);
+    DiagnosisData d = w.data(w.experiment(4300, 0, 10.0), {0, 1});
+    const DiagnosisResult r = diagnose(d);
+    for (const auto& f : r.which) pinned += f.effect == "effect0" && f.at_range_end && !f.explains;
+    EXPECT_NE(r.verdict, "effect0");
+    d.candidates[0].max_strength = 15;
+    const DiagnosisResult open = diagnose(d);
+    named += open.verdict == "effect0" && open.which.front().low <= 10 && 10 <= open.which.front().high;
+  }
+  EXPECT_GE(pinned, 9);
+  EXPECT_GE(named, 9);
 }
