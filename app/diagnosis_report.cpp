@@ -131,10 +131,12 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     for (double m : in.map->mismatch) md << " " << number(m) << " |";
     md << "\n";
   }
-  md << "\n## Which\n\n| effect | strength | 90% interval | k | gap reduction | AIC vs k alone | explains |\n|---|---|---|---|---|---|---|\n";
+  md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k | gap reduction | AIC vs k alone | explains |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : r.which)
-    md << "| " << f.effect << " | " << number(f.strength) << " | [" << number(f.low) << ", " << number(f.high) << "] | " << number(f.k) << " | "
-       << number(f.gap_reduction) << " | " << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " |\n";
+    md << "| " << f.effect << " | " << number(f.strength) << (f.at_range_end ? " (range's end)" : "") << " | [" << number(f.low) << ", "
+       << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " | " << number(f.gap_reduction) << " | "
+       << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " |\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
   for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";
   md << "\n## How far\n\n";

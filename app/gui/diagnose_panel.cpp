@@ -172,7 +172,9 @@ void DiagnosePanel::draw() {
     for (const auto& f : d_["which"]) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn(), ImGui::TextUnformatted(f.value("effect", "").c_str());
-      ImGui::TableNextColumn(), ImGui::Text("%.3g [%.3g, %.3g]", f.value("strength", 0.0), f["interval"][0].get<double>(), f["interval"][1].get<double>());
+      ImGui::TableNextColumn(), ImGui::Text("%.3g [%.3g, %.3g]%s", f.value("strength", 0.0), f["interval"][0].get<double>(), f["interval"][1].get<double>(),
+                                            f.value("at_range_end", false) ? " (range's end)" : "");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("the strength's scatter over the base's packings: %.3g", f.value("packing_sd", 0.0));
       ImGui::TableNextColumn(), ImGui::Text("%.0f%%", 100 * f.value("gap_reduction", 0.0));
       ImGui::TableNextColumn(), ImGui::Text("%+.1f", f.value("criterion", 0.0));
       ImGui::TableNextColumn(), ImGui::TextUnformatted(f.value("explains", false) ? "yes" : "no");

@@ -50,6 +50,11 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_LE(lo, 0.04);
   EXPECT_GE(hi, 0.04);
   EXPECT_GT(top["gap_reduction"].get<double>(), 0.7);
+  // Three seeds: the strength's scatter over them is measured, and the interval reaches 1.645 of it.
+  const double packing = top["packing_sd"], mode = top["strength"];
+  EXPECT_GT(packing, 0.0);
+  EXPECT_LE(lo, mode - 1.645 * packing + 1e-12);
+  EXPECT_FALSE(top["at_range_end"].get<bool>());
   // How far: every observable before and after; the residuals shrink.
   ASSERT_EQ(j["how_far"].size(), 6u);
   double before = 0, after = 0;
@@ -57,6 +62,7 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_LT(after, 0.3 * before);
   const std::string report = cohesim::read_file((s.dir / "late" / "report.md").string());
   EXPECT_NE(report.find("**Verdict: time_origin**"), std::string::npos) << report;
+  EXPECT_NE(report.find("| packing sd |"), std::string::npos) << report;
 
   // The same base, another experiment: every run is a cache hit; read correctly, it shows no gap.
   const auto q = run_cli("diagnose " + c + " --against " + right + args + " --out " + (s.dir / "right").string());
