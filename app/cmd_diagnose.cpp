@@ -207,6 +207,7 @@ int diagnose_main(const DiagnoseOptions& o) {
                 unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str(),
                 100 * best->gap_reduction);
   }
+  if (r.k_at_grid_end) std::printf("warning: k is at the grid's end (%g to %g J/m^3): the best fit may lie beyond it, widen --k\n", grid.front(), grid.back());
   std::printf("%s\n", out.string().c_str());
   return 0;
 }

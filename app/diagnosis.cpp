@@ -361,6 +361,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   }
 
   std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
+  auto at_end = [&](double k) { return k <= grid.front() || k >= grid.back(); };
+  r.k_at_grid_end = at_end(r.k) || (!r.which.empty() && at_end(r.which.front().k));
   if (!r.gap) r.verdict = "no significant gap";
   else if (!r.which.empty() && r.which.front().explains) r.verdict = r.which.front().effect;
   else r.verdict = "unexplained";

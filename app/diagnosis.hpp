@@ -81,6 +81,9 @@ struct CandidateFit {
 
 struct DiagnosisResult {
   double k = 0;                      // the base's best k
+  // It, or the leading candidate's refitted k, at an end of the grid: the best fit may lie beyond it, and a
+  // strength fitted there may be standing in for k. Widen the grid.
+  bool k_at_grid_end = false;
   double chi2 = 0, p = 1;            // of all observables at it, against m − 1 degrees of freedom
   // p < alpha, or some candidate improves the fit beyond alpha / (number of candidates): the omnibus test
   // alone has little power against a gap that lies in a few observables.

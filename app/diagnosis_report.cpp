@@ -108,7 +108,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                        {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
-  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
+  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
                             {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
@@ -118,6 +118,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   md << "# Diagnosis of " << in.against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
      << "Base fit: k = " << number(r.k) << " J/m^3, chi2 = " << number(r.chi2) << " over " << e.names.size() << " observables, p = " << number(r.p)
      << " (a gap is p < " << d.alpha << ", or a candidate's improvement beyond " << d.alpha << " / candidates)\n\n"
+     << (r.k_at_grid_end ? "k (the base's or the leading candidate's) is at the grid's end: the best fit may lie beyond it, widen --k.\n\n" : "")
      << "## Where\n\n![residuals](residuals.png)\n\n| metric | window | observables | chi2 | p |\n|---|---|---|---|---|\n";
   for (const auto& w : r.where)
     md << "| " << w.metric << " | " << w.window << " | " << w.observables << " | " << number(w.chi2) << " | " << number(w.p) << (w.significant ? " (significant)" : "") << " |\n";

@@ -129,6 +129,7 @@ std::string DiagnosePanel::summary() const {
                   top["interval"][0].get<double>(), top["interval"][1].get<double>());
     out += s;
   }
+  if (d_.value("k_at_grid_end", false)) out += "; k at the grid's end: widen the grid";
   return out;
 }
 

@@ -269,3 +269,15 @@ TEST(Diagnosis, AStrengthPinnedAtItsRangesEndExplainsNothing) {
   EXPECT_GE(pinned, 9);
   EXPECT_GE(named, 9);
 }
+
+TEST(Diagnosis, AnExperimentBeyondTheGridIsFlagged) {
+  // k = 7500 lies beyond the grid's 2000–6000: the fit stops at its end and says so; at 4300 it does not.
+  int beyond = 0, inside = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    World w(800 + seed);
+    beyond += diagnose(w.data(w.experiment(7500, -1, 0), {0, 1, 2})).k_at_grid_end;
+    inside += !diagnose(w.data(w.experiment(4300, -1, 0), {0, 1, 2})).k_at_grid_end;
+  }
+  EXPECT_EQ(beyond, 10);
+  EXPECT_GE(inside, 9);
+}
