@@ -67,16 +67,21 @@ struct Fit {
 struct PseudoExperiment {
   std::shared_ptr<const Predictive> base;
   Eigen::VectorXd y;
+};
+
+struct LeaveOneSeedOut {
+  std::vector<PseudoExperiment> experiments;
   double to_full_base = 1;  // sqrt((1 + 1/n)/(1 + 1/(n − 1))): a base of n − 1 seeds scatters more than one of n
 };
 
 // Every seed at every grid point, with the measurement's noise drawn onto it (a fixed stream: the diagnosis
 // stays reproducible). None below 3 seeds.
-std::vector<PseudoExperiment> leave_one_seed_out(const CalibrationData& data) {
-  std::vector<PseudoExperiment> r;
+LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data) {
+  LeaveOneSeedOut r;
   size_t n = data.runs.front().size();
   for (const auto& at : data.runs) n = std::min(n, at.size());
   if (n < 3) return r;
+  r.to_full_base = std::sqrt((1 + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)));
   std::mt19937_64 stream(20190611);
   std::normal_distribution<double> normal;
   for (size_t left = 0; left < n; ++left) {
@@ -87,7 +92,7 @@ std::vector<PseudoExperiment> leave_one_seed_out(const CalibrationData& data) {
       const auto& run = data.runs[i][left];
       Eigen::VectorXd y(Eigen::Index(run.size()));
       for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.noise[j] * normal(stream);
-      r.push_back({base, y, std::sqrt((1 + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)))});
+      r.experiments.push_back({base, y});
     }
   }
   return r;
@@ -197,7 +202,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
 
   // Which: each candidate's k and strength fitted together.
   const double aic0 = -2 * b.log_l + 2;
-  const std::vector<PseudoExperiment> pseudo = leave_one_seed_out(d.base);
+  const LeaveOneSeedOut pseudo = leave_one_seed_out(d.base);
   std::vector<Eigen::VectorXd> signature;
   for (const auto& c : d.candidates) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
@@ -255,16 +260,17 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // The strength's scatter over packings: the mode fitted with each of the base's seeds in turn as the
     // experiment (no effect in it) and the others as the base, its RMS about the true 0. A one-sided range is
     // mirrored below 0 for it (the response extended linearly): a mode pinned at 0 would hide the scatter.
-    double jack_sd = 0;
-    if (!pseudo.empty()) {
-      std::vector<double> wide(s_grid);
+    double packing_sd = 0;
+    if (!pseudo.experiments.empty()) {
+      std::vector<double> wide;
       if (bottom == 0)
-        for (int q = 1; q <= ns; ++q) wide.insert(wide.begin(), -s_grid[size_t(q)]);
-      for (const auto& e : pseudo) {
+        for (int q = ns; q >= 1; --q) wide.push_back(-s_grid[size_t(q)]);
+      wide.insert(wide.end(), s_grid.begin(), s_grid.end());
+      for (const auto& e : pseudo.experiments) {
         const double off = coarse_to_fine(*e.base, e.y, k_fine, wide, response).s;
-        jack_sd += off * off / double(pseudo.size());
+        packing_sd += off * off / double(pseudo.experiments.size());
       }
-      jack_sd = std::sqrt(jack_sd) * pseudo.front().to_full_base;
+      packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
     }
     Fit best;
     std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
@@ -302,9 +308,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     }
     // With the observables' correlations left out the posterior is narrower than the packings' scatter of
     // the mode: each side at least the 90% two-sided normal bound of that scatter (z = 1.645).
-    fit.packing_sd = jack_sd;
-    fit.low = std::max(s_grid.front(), std::min(fit.low, best.s - 1.645 * jack_sd));
-    fit.high = std::min(s_grid.back(), std::max(fit.high, best.s + 1.645 * jack_sd));
+    fit.packing_sd = packing_sd;
+    fit.low = std::max(s_grid.front(), std::min(fit.low, best.s - 1.645 * packing_sd));
+    fit.high = std::min(s_grid.back(), std::max(fit.high, best.s + 1.645 * packing_sd));
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
     const double ds = (top - bottom) / ns;

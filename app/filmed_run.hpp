@@ -1,8 +1,8 @@
 // A run as the experiment's camera films it: a state drawn through the camera of a clip's calibration
 // (orthographic or perspective), at the clip's size, in the backlit look (dark particles on white, no tank,
 // no captions), blurred by the lens as the calibration's blur_px says (a blurred edge and a lone particle
-// cross the threshold elsewhere than sharp ones: a pixel of width at 1 px), and measured by the same blob-metric code as the clip, against the empty tank drawn the
-// same way as its background. `compare --footage` and `calibrate --against CLIP` both set runs against clips
+// cross the threshold elsewhere than sharp ones: a pixel of width at 1 px), and measured by the same
+// blob-metric code as the clip, against the empty tank drawn the same way as its background. `compare --footage` and `calibrate --against CLIP` both set runs against clips
 // this way, so that simulation and experiment are read in one metric space.
 #pragma once
 

@@ -30,8 +30,8 @@
 #
 # Defaults: the quick preset, k grid 6000:11000:1000 with 3 seeds (the true k, 9000, is not next to the
 # grid's end: on 6000:10000 the nulls' and several fits' k stopped at 10000), signatures at 9000 from the
-# first 2 of them (22 signature runs, not 33: the pairing cancels most of the packing scatter), experiments on the
-# preset's own 2 mm grid for 1.0 s (Table 3's times, 0.2 ... 1.0 s), out runs/bench-withheld, cache
+# first 2 of them (22 signature runs, not 33: the pairing cancels most of the packing scatter), experiments
+# on the preset's own 2 mm grid for 1.0 s (Table 3's times, 0.2 ... 1.0 s), out runs/bench-withheld, cache
 # runs/cache (shared with calibrate and the paper's diagnosis). With --ranks N > 1 the diagnoses run under
 # `mpirun -n N`. Already made experiments and finished runs are kept: run it again to resume.
 set -euo pipefail
