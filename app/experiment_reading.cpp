@@ -57,9 +57,22 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
   return e;
 }
 
+namespace {
+
+// How often the runs keep a snapshot to be filmed for a clip at `fps`: every frame, or every few frames for a
+// fast camera (at most 50 snapshots a second).
+double clip_snapshot_every(double fps) {
+  const double frame = 1.0 / fps;
+  return frame * std::max(1.0, std::ceil(0.02 / frame - 1e-9));
+}
+
+}  // namespace
+
 // The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
-// code (filmed_run.hpp), every 0.1 s from 0.1 s on: the front's depth and the blob's width and height. The
-// runs keep a snapshot every 0.1 s; the clip's values are interpolated to those times between its frames.
+// code (filmed_run.hpp): the front's depth, the blob's width and height at the clip's frame nearest each 0.1 s
+// from 0.1 s on (a tie goes to the earlier frame). The runs keep a snapshot at every frame (clip_snapshot_every),
+// so a clip and a run of the same packing are read at the same instants: the clip is never interpolated
+// between its frames, and a time-origin shift is interpolated over 1/fps, not 0.1 s.
 // Noise: each metric's frame-to-frame scatter in the clip (reading_noise).
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
@@ -85,27 +98,30 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   }
   Experiment e;
   e.kind = "footage";
-  e.snapshot_every = 0.1;
-  for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + 1e-9; ++step) {
-    const double t = 0.1 * step;
-    // A frame at t itself counts (to rounding: the frames' times are index / fps − release).
-    const size_t after = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), t - 1e-9) - clip.time.begin());
-    if (after == 0 || after >= clip.time.size() || !clip.blob[after - 1].found || !clip.blob[after].found) continue;
-    const double f = (t - clip.time[after - 1]) / (clip.time[after] - clip.time[after - 1]);
+  e.snapshot_every = clip_snapshot_every(clip.fps);
+  const double half_frame = 0.5 / clip.fps;
+  double last_frame_time = -1;
+  for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + half_frame + 1e-9; ++step) {
+    // The first frame from half a frame before 0.1 step on is the nearest (a tie goes to the earlier one).
+    const double nominal = 0.1 * step;
+    const size_t i = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), nominal - half_frame - 1e-9) - clip.time.begin());
+    if (i >= clip.time.size() || clip.time[i] > nominal + half_frame + 1e-9 || clip.time[i] > until + 1e-9) continue;
+    if (!clip.blob[i].found || !(clip.time[i] > last_frame_time)) continue;
+    const double t = clip.time[i];
     for (const auto& m : metrics) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
       e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t);
-      e.measured.push_back((1 - f) * value(clip.blob[after - 1], m) + f * value(clip.blob[after], m));
+      e.measured.push_back(value(clip.blob[i], m));
       e.noise.push_back(noise[m]);
     }
-    e.last_time = t;
+    e.last_time = last_frame_time = t;
   }
   if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
   e.runs_until = std::max(e.last_time, std::min(until, 0.1 * std::round(clip.time.back() / 0.1)));
   // The runs filmed through the clip's camera, or under measurement effects through the camera that really
   // filmed and read with the reading's calibration (measurement_model.hpp). At a nominal time t the state is
-  // that of t + time_origin, each metric linear between the snapshots around it (every 0.1 s).
+  // that of t + time_origin, each metric linear between the snapshots around it (a frame apart).
   e.read_as = [metric = e.metric, time = e.time, cal, box, info, value](const fs::path& run, const Measurement& m) {
     std::unique_ptr<render::GlContext> context;
     try {

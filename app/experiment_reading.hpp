@@ -1,7 +1,7 @@
 // What an experiment measured and how the same is read off a run: the observables of a velocity table (its
-// quantity at its times) or of a clip (the front's depth and the blob's width and height every 0.1 s, the
-// runs filmed through the clip's camera and measured by the same code). `calibrate` and `diagnose` set runs
-// against experiments through it.
+// quantity at its times) or of a clip (the front's depth and the blob's width and height at its frames nearest
+// every 0.1 s, the runs filmed through the clip's camera at the same instants and measured by the same code).
+// `calibrate` and `diagnose` set runs against experiments through it.
 #pragma once
 
 #include <filesystem>
@@ -46,7 +46,8 @@ std::vector<Member> grid_members(const Case& base, const std::vector<double>& gr
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
-// code, every 0.1 s from 0.1 s on (up to `until`). Noise: each metric's scatter from frame to frame in the
+// code, at the clip's frame nearest each 0.1 s from 0.1 s on (up to `until`), the runs keeping a snapshot
+// at every frame. Noise: each metric's scatter from frame to frame in the
 // clip (footage_series.hpp's reading_noise), at least a pixel's rounding.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
 

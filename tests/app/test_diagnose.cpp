@@ -88,7 +88,9 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   EXPECT_EQ(j["kind"], "footage");
-  EXPECT_EQ(j["how_far"].size(), 4u);  // front depth and width at 0.1 and 0.2 s (0.3 s is the last frame, none after it)
+  // Front depth and width at the frames nearest 0.1, 0.2 and 0.3 s: 0.08, 0.2 and 0.28 s (25 fps; 0.28 s is
+  // the last frame, and 0.08 and 0.12 s tie for 0.1 s).
+  EXPECT_EQ(j["how_far"].size(), 6u);
   EXPECT_EQ(j["verdict"], "camera_scale") << j.dump(1);
   ASSERT_FALSE(j["which"].empty());
   const auto& top = j["which"][0];
@@ -97,9 +99,9 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_EQ(top["effect"], "camera_scale");
   EXPECT_LE(top["interval"][0].get<double>(), 0.05);
   EXPECT_GE(top["interval"][1].get<double>(), 0.05);
-  // Where in the image: the silhouettes at 0.1 and 0.2 s; the clip's 5% larger blob shows as a rim.
+  // Where in the image: the silhouettes at those times; the clip's 5% larger blob shows as a rim.
   ASSERT_TRUE(j.contains("where_image")) << j.dump(1);
-  EXPECT_EQ(j["where_image"]["time"].size(), 2u);
+  EXPECT_EQ(j["where_image"]["time"].size(), 3u);
   for (const auto& m : j["where_image"]["mismatch"]) EXPECT_TRUE(m.get<double>() > 0.05 && m.get<double>() < 0.6) << m;
   EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "blob_map.png"));
   EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "residuals.png") && fs::is_regular_file(s.dir / "out" / "curves-front_depth.png"));
@@ -109,8 +111,9 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
 
 TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
   // One fall filmed at 25 fps, its release put at 0.20 s into the clip by one reading and at 0.24 s by another
-  // (a time origin one frame late): the late one ends at 0.96 s, its last observable is 0.9 s, not 1.0 s. Both
-  // must still ask for the same runs, so that experiments diagnosed against one base share them.
+  // (a time origin one frame late): the late one ends at 0.96 s, its last observable is its frame nearest
+  // 0.9 s (0.88 s: a tie goes to the earlier frame), not 1.0 s (0.96 s is two half-frames away). Both must
+  // still ask for the same runs, so that experiments diagnosed against one base share them.
   Scratch s("diagnose-shared-runs");
   const int w = 120, h = 200, frames = 31;  // 360-byte rows: once past swscale's vector writes
   const double fps = 25;
@@ -132,9 +135,12 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
   };
   const auto on_time = read(0.2), late = read(0.24);
   EXPECT_NEAR(on_time.last_time, 1.0, 1e-9);  // a frame at 1.0 s itself counts
-  EXPECT_NEAR(late.last_time, 0.9, 1e-9);
+  EXPECT_NEAR(late.last_time, 0.88, 1e-9);
+  EXPECT_NEAR(late.time.front(), 0.08, 1e-9);  // the frames are 0.04 s apart from 0.0 on: 0.08 and 0.12 tie for 0.1
+  EXPECT_NEAR(on_time.time[2], 0.2, 1e-9);     // front depth and width at 0.08, then 0.2 s: a frame itself
   const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, on_time), b = cohesim::app::grid_members(base, {3000}, 1, 1, late);
   EXPECT_NEAR(a[0].c.run.duration, 1.1, 1e-9);
+  EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
   EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
 }
