@@ -19,12 +19,13 @@
 # it; velocity.csv rounds to 1 mm/s. Table 3's own reading is taken as 0.005 (calibrate's default): run with
 # --noise 0.005 to score the same experiments at the paper's precision. Diagnoses go to DIR/diagnoses-noise<SD>.
 #
-# --read clip diagnoses each experiment's footage.mp4 instead (its front depth and width every 0.1 s, and the
-# image map), into DIR/diagnoses-clip. The base and signature runs then keep a snapshot every 0.1 s to be
-# filmed, which makes them other runs than the table's: 37 more on a cold cache.
+# --read clip diagnoses each experiment's footage.mp4 instead (its front depth and width at the frames nearest
+# every 0.1 s, and the image map), into DIR/diagnoses-clip. The base and signature runs then keep a snapshot at
+# every frame (0.04 s) to be filmed, which makes them other runs than the table's: 40 more on a cold cache.
+# --metrics LIST reads other clip metrics (front_depth, width, height), into DIR/diagnoses-clip-LIST.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
-#                             [--noise SD] [--read table|clip]
+#                             [--noise SD] [--read table|clip] [--metrics LIST]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -37,7 +38,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics=""
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -56,6 +57,7 @@ while (($#)); do
     --duration) duration=$2; shift 2 ;;
     --noise) noise=$2; shift 2 ;;
     --read) read=$2; shift 2 ;;
+    --metrics) metrics=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -85,7 +87,8 @@ experiments=(
 
 [[ $read == table || $read == clip ]] || { echo "withheld_effects.sh: --read must be table or clip, not '$read'" >&2; exit 2; }
 diagnoses=$out/diagnoses-noise$noise
-[[ $read == clip ]] && diagnoses=$out/diagnoses-clip
+[[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
+[[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
 mkdir -p "$out/experiments" "$diagnoses"
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 
@@ -122,7 +125,7 @@ for row in "${experiments[@]}"; do
   selected "$name" || continue
   start=$SECONDS
   against=(--against "$out/experiments/$name/velocity.csv" --noise "$noise")
-  [[ $read == clip ]] && against=(--against "$out/experiments/$name/footage.mp4")
+  [[ $read == clip ]] && against=(--against "$out/experiments/$name/footage.mp4" ${metrics:+--metrics "$metrics"})
   "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" --k "$k_grid" --seeds 3 \
     --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
