@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev   # engine, app, tests
   liggghts                                       # the DEM peer in cross-checks and benchmarks
   openmpi-bin libopenmpi-dev                     # mpirun and MPI: calibration ensembles across ranks, LIGGGHTS on 2 ranks
-  python3-vtk9                                   # VTK's own reader opens the .vtu snapshots in a test
+  python3-vtk9 python3-numpy                     # VTK's own reader opens the .vtu snapshots in a test (its numpy_support needs numpy)
   python3-glad libosmesa6-dev libglfw3-dev libstb-dev   # render: GL loader generator, off-screen GL, window, font
   xvfb xauth libgl1-mesa-dri                     # a virtual display (and its software GL) for the window tests
   libimgui-dev                                   # the desktop app (Dear ImGui with its GLFW and OpenGL3 backends)
