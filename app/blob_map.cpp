@@ -77,7 +77,9 @@ BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const 
   const auto snapshots = read_pvd((run / "particles.pvd").string());
   for (double t : times) {
     const auto& [at, file] = snapshots[nearest_entry(snapshots, t)];
-    if (std::abs(at - t) > 1e-6) throw InputError(run.string() + ": no snapshot at t = " + std::to_string(t) + " s");
+    // The snapshot nearest the frame's time: a clip whose release falls between frames is read between the
+    // run's snapshots (every frame from the release on), at most half a frame from one.
+    if (std::abs(at - t) > 0.5 / info.fps + 1e-6) throw InputError(run.string() + ": no snapshot within half a frame of t = " + std::to_string(t) + " s");
     simulated.push_back(blob_mask(film.film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, at)).rgb, film.empty().rgb));
   }
 

@@ -66,6 +66,19 @@ double clip_snapshot_every(double fps) {
   return frame * std::max(1.0, std::ceil(0.02 / frame - 1e-9));
 }
 
+// Whether the clip's background shows the tank empty where the blob rested before the release, so that the
+// blob can be read at the release itself. The median of frames spread over the whole clip does when the blob
+// has left that place (its rear below its resting front, or out of view) in more than half of them; frames
+// before the release hold it at rest, so a pre-release background never does.
+bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::string& background, size_t release_frame) {
+  if (background == "none") return true;
+  if (background == "pre_release" || !clip.blob[release_frame].found) return false;
+  const double resting_front = clip.blob[release_frame].front_depth_m;
+  size_t left = 0;
+  for (const auto& b : clip.blob) left += !b.found || b.rear_depth_m > resting_front;
+  return 2 * left > clip.blob.size() + 2;  // a margin of a frame either side of the median
+}
+
 }  // namespace
 
 // The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
@@ -101,7 +114,12 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   e.snapshot_every = clip_snapshot_every(clip.fps);
   const double half_frame = 0.5 / clip.fps;
   double last_frame_time = -1;
-  for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + half_frame + 1e-9; ++step) {
+  // At the release too (t = 0, the blob as the sampler left it: only the camera and the reading can differ
+  // there), when the background is clear of the resting blob.
+  const size_t release_frame = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), -half_frame) - clip.time.begin());
+  const bool at_release = release_frame < clip.time.size() && std::abs(clip.time[release_frame]) <= half_frame &&
+                          background_clear_of_the_resting_blob(clip, cal.background, release_frame);
+  for (int step = at_release ? 0 : 1; 0.1 * step <= std::min(clip.time.back(), until) + half_frame + 1e-9; ++step) {
     // The first frame from half a frame before 0.1 step on is the nearest (a tie goes to the earlier one).
     const double nominal = 0.1 * step;
     const size_t i = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), nominal - half_frame - 1e-9) - clip.time.begin());
@@ -145,6 +163,12 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       size_t a = nearest_entry(snapshots, t);
       if (snapshots[a].first > t + 1e-9 && a > 0) --a;
       const bool exact = std::abs(snapshots[a].first - t) < 1e-6;
+      // Past the last snapshot by at most one interval (a run to 1.1 s with a snapshot every 0.04 s has its
+      // last at 1.08 s, and a reading at 1.0 s shifted by 0.1 s asks for 1.1 s): extrapolated along the last
+      // two snapshots, where the blob falls at its quasi-terminal speed (the error is a Δt²/2, Δt ≤ 0.02 s).
+      if (!exact && a + 1 >= snapshots.size() && a >= 1 && snapshots[a].first < t &&
+          t - snapshots[a].first <= snapshots[a].first - snapshots[a - 1].first + 1e-9)
+        --a;
       if (!exact && (snapshots[a].first > t || a + 1 >= snapshots.size()))
         throw InputError(run.string() + ": no snapshots around t = " + std::to_string(t) + " s");
       const video::BlobMeasurement& lo = at_snapshot(a);

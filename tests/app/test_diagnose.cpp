@@ -109,40 +109,89 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_NE(j["skipped"][0].get<std::string>().find("velocity_window"), std::string::npos);
 }
 
-TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
-  // One fall filmed at 25 fps, its release put at 0.20 s into the clip by one reading and at 0.24 s by another
-  // (a time origin one frame late): the late one ends at 0.96 s, its last observable is its frame nearest
-  // 0.9 s (0.88 s: a tie goes to the earlier frame), not 1.0 s (0.96 s is two half-frames away). Both must
-  // still ask for the same runs, so that experiments diagnosed against one base share them.
-  Scratch s("diagnose-shared-runs");
-  const int w = 120, h = 200, frames = 31;  // 360-byte rows: once past swscale's vector writes
-  const double fps = 25;
-  cohesim::video::VideoWriter clip((s.dir / "fall.mp4").string(), w, h, fps);
+namespace {
+
+// A backlit tank filmed at 25 fps, the liquid's surface on row 20, 0.4 mm pixels: a dark disc (radius 8 px)
+// centred on row 40 rests for `rest` frames, then falls 4 px a frame; `frames` in all.
+void film_falling_disc(const Scratch& s, int frames, int rest) {
+  const int w = 120, h = 200;  // 360-byte rows: once past swscale's vector writes
+  cohesim::video::VideoWriter clip((s.dir / "fall.mp4").string(), w, h, 25);
   for (int n = 0; n < frames; ++n) {
-    std::vector<uint8_t> rgb(size_t(w * h * 3), 220);  // a backlit tank, the liquid's surface on row 20
-    const double cy = 40 + 4.0 * std::max(0, n - 5);   // a dark disc at rest, then falling 4 px a frame
+    std::vector<uint8_t> rgb(size_t(w * h * 3), 220);
+    const double cy = 40 + 4.0 * std::max(0, n - rest);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         if ((x - 60) * (x - 60) + (y - cy) * (y - cy) < 64) std::fill_n(&rgb[size_t((y * w + x) * 3)], 3, uint8_t(30));
     clip.write(rgb.data());
   }
   clip.finish();
-  const cohesim::Case base = cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny");
-  const cohesim::Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
-  auto read = [&](double release) {
-    s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\nrelease_time = " + std::to_string(release) + "\n");
-    return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "", box, 1.5);
-  };
-  const auto on_time = read(0.2), late = read(0.24);
+}
+
+cohesim::Case tiny_case() { return cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny"); }
+
+cohesim::app::Experiment read_fall(const Scratch& s, double release) {
+  s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\nrelease_time = " + std::to_string(release) + "\n");
+  const cohesim::Case base = tiny_case();
+  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "", {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
+}
+
+// The experiment's reading times, each once (an observable per metric at each).
+std::vector<double> reading_times(const cohesim::app::Experiment& e) {
+  std::vector<double> t;
+  for (double x : e.time)
+    if (t.empty() || x > t.back()) t.push_back(x);
+  return t;
+}
+
+}  // namespace
+
+TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
+  // One fall filmed at 25 fps, its release put at 0.20 s into the clip by one reading and at 0.24 s by another
+  // (a time origin one frame late): the late one ends at 0.96 s, its last observable is its frame nearest
+  // 0.9 s (0.88 s: a tie goes to the earlier frame), not 1.0 s (0.96 s is two half-frames away). Both must
+  // still ask for the same runs, so that experiments diagnosed against one base share them.
+  Scratch s("diagnose-shared-runs");
+  film_falling_disc(s, 31, 5);
+  const auto on_time = read_fall(s, 0.2), late = read_fall(s, 0.24);
   EXPECT_NEAR(on_time.last_time, 1.0, 1e-9);  // a frame at 1.0 s itself counts
   EXPECT_NEAR(late.last_time, 0.88, 1e-9);
-  EXPECT_NEAR(late.time.front(), 0.08, 1e-9);  // the frames are 0.04 s apart from 0.0 on: 0.08 and 0.12 tie for 0.1
-  EXPECT_NEAR(on_time.time[2], 0.2, 1e-9);     // front depth and width at 0.08, then 0.2 s: a frame itself
+  // The frames are 0.04 s apart from the release on: 0.08 and 0.12 s tie for 0.1 s, 0.2 s is a frame.
+  const auto times = reading_times(on_time);
+  ASSERT_GE(times.size(), 3u);
+  EXPECT_NEAR(times[1], 0.08, 1e-9);
+  EXPECT_NEAR(times[2], 0.2, 1e-9);
+  const cohesim::Case base = tiny_case();
   const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, on_time), b = cohesim::app::grid_members(base, {3000}, 1, 1, late);
   EXPECT_NEAR(a[0].c.run.duration, 1.1, 1e-9);
   EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
   EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
+}
+
+TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
+  // The background is the median of frames over the whole clip. A disc that leaves its resting place within
+  // 9 of 31 frames is gone from it: the clip is read at the release too, the disc at rest, and the front
+  // has fallen 2 frames x 4 px = 3.2 mm by the reading at 0.08 s.
+  {
+    Scratch s("diagnose-at-release");
+    film_falling_disc(s, 31, 5);
+    const auto e = read_fall(s, 0.2);
+    ASSERT_EQ(e.names.size() % 2, 0u);
+    EXPECT_NEAR(e.time[0], 0.0, 1e-9);
+    EXPECT_EQ(e.names[0], "front_depth_at_0_s");
+    EXPECT_EQ(e.metric[2], "front_depth");
+    EXPECT_NEAR(e.time[2], 0.08, 1e-9);
+    EXPECT_NEAR(e.measured[2] - e.measured[0], 3.2e-3, 0.2e-3);
+  }
+  // A disc at rest for 20 of 31 frames is in the background: at the release it would not be seen, and the
+  // clip is read from 0.08 s on only.
+  {
+    Scratch s("diagnose-resting-in-background");
+    film_falling_disc(s, 31, 20);
+    const auto e = read_fall(s, 0.8);
+    ASSERT_FALSE(e.time.empty());
+    EXPECT_NEAR(e.time[0], 0.08, 1e-9);
+  }
 }
 
 TEST(Diagnose, RefusesBadInput) {
