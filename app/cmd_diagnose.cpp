@@ -133,6 +133,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   for (const auto& [eff, first] : physical) {
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at, c.max_strength = eff->max_strength;
+    c.top_is_physical = eff->max_strength > 0;
     for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
     d.candidates.push_back(c);
   }

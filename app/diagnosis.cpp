@@ -313,8 +313,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.high = std::min(s_grid.back(), std::max(fit.high, best.s + 1.645 * packing_sd));
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
+    // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).
     const double ds = (top - bottom) / ns;
-    fit.at_range_end = best.s >= top - 0.5 * ds || (bottom < 0 && best.s <= bottom + 0.5 * ds);
+    fit.at_range_end = (!c.top_is_physical && best.s >= top - 0.5 * ds) || (bottom < 0 && best.s <= bottom + 0.5 * ds);
     response(best.s, shift, extra);
     const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
     fit.chi2 = z.squaredNorm();

@@ -38,6 +38,9 @@ struct DiagnosisData {
     std::vector<std::vector<double>> runs;    // [seed][observable], the first seeds of base.runs[grid_index], in order
     double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 5 × strength)
     double min_strength = 0;                  // < 0 for an effect of either sign
+    // max_strength is the effect's largest physical strength (a blend weight's 1, a force's full value): a
+    // mode there is a value the effect can take, not one pinned at the search's limit.
+    bool top_is_physical = false;
     // Further strengths read (a measurement effect re-reads the base runs at no cost but their filming):
     // the response is then interpolated between the strengths read, 0 and `strength` included, and extended
     // linearly beyond the outermost, instead of scaled from `strength` alone. A reading rounded to pixels

@@ -270,6 +270,25 @@ TEST(Diagnosis, AStrengthPinnedAtItsRangesEndExplainsNothing) {
   EXPECT_GE(named, 9);
 }
 
+TEST(Diagnosis, AStrengthAtItsPhysicalEndIsAValueNotAPin) {
+  // A blend weight's 1 is as far as the effect goes (Beetstra's closure alone): a gap made at 6 with the range
+  // ending at 6, its physical end, is named at 6, not set aside as pinned; the same range as a search's limit
+  // pins it.
+  int named = 0, pinned = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    World w(900 + seed);
+    DiagnosisData d = w.data(w.experiment(4300, 0, 6.0), {0, 1});
+    d.candidates[0].max_strength = 6;
+    d.candidates[0].top_is_physical = true;
+    const DiagnosisResult r = diagnose(d);
+    named += r.verdict == "effect0" && !r.which.front().at_range_end && r.which.front().high >= 6 - 1e-9;
+    d.candidates[0].top_is_physical = false;
+    for (const auto& f : diagnose(d).which) pinned += f.effect == "effect0" && f.at_range_end;
+  }
+  EXPECT_GE(named, 8);
+  EXPECT_GE(pinned, 4);  // the fit's mode reaches the top in about half of them (the truth is at the top)
+}
+
 TEST(Diagnosis, AnExperimentBeyondTheGridIsFlagged) {
   // k = 7500 lies beyond the grid's 2000–6000: the fit stops at its end and says so; at 4300 it does not.
   int beyond = 0, inside = 0;
