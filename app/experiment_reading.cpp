@@ -83,7 +83,7 @@ bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::str
 
 // The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
 // code (filmed_run.hpp): the front's depth, the blob's width and height at the clip's frame nearest each 0.1 s
-// from 0.1 s on (a tie goes to the earlier frame). The runs keep a snapshot at every frame (clip_snapshot_every),
+// from 0.1 s on (a tie goes to the earlier frame), and at the release where the background allows. The runs keep a snapshot at every frame (clip_snapshot_every),
 // so a clip and a run of the same packing are read at the same instants: the clip is never interpolated
 // between its frames, and a time-origin shift is interpolated over 1/fps, not 0.1 s.
 // Noise: each metric's frame-to-frame scatter in the clip (reading_noise).
@@ -166,8 +166,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       // Past the last snapshot by at most one interval (a run to 1.1 s with a snapshot every 0.04 s has its
       // last at 1.08 s, and a reading at 1.0 s shifted by 0.1 s asks for 1.1 s): extrapolated along the last
       // two snapshots, where the blob falls at its quasi-terminal speed (the error is a Δt²/2, Δt ≤ 0.02 s).
-      if (!exact && a + 1 >= snapshots.size() && a >= 1 && snapshots[a].first < t &&
-          t - snapshots[a].first <= snapshots[a].first - snapshots[a - 1].first + 1e-9)
+      if (!exact && a + 1 >= snapshots.size() && a >= 1 && t - snapshots[a].first <= snapshots[a].first - snapshots[a - 1].first + 1e-9)
         --a;
       if (!exact && (snapshots[a].first > t || a + 1 >= snapshots.size()))
         throw InputError(run.string() + ": no snapshots around t = " + std::to_string(t) + " s");

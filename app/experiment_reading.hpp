@@ -46,9 +46,9 @@ std::vector<Member> grid_members(const Case& base, const std::vector<double>& gr
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
-// code, at the clip's frame nearest each 0.1 s from 0.1 s on (up to `until`), the runs keeping a snapshot
-// at every frame. Noise: each metric's scatter from frame to frame in the
-// clip (footage_series.hpp's reading_noise), at least a pixel's rounding.
+// code, at the clip's frame nearest each 0.1 s from 0.1 s on (up to `until`) and at the release where the
+// background shows the empty tank there, the runs keeping a snapshot at every frame. Noise: each metric's
+// scatter from frame to frame in the clip (footage_series.hpp's reading_noise), at least a pixel's rounding.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
 
 }  // namespace cohesim::app

@@ -2,8 +2,9 @@
 // (orthographic or perspective), at the clip's size, in the backlit look (dark particles on white, no tank,
 // no captions), blurred by the lens as the calibration's blur_px says (a blurred edge and a lone particle
 // cross the threshold elsewhere than sharp ones: a pixel of width at 1 px), and measured by the same
-// blob-metric code as the clip, against the empty tank drawn the same way as its background. `compare --footage` and `calibrate --against CLIP` both set runs against clips
-// this way, so that simulation and experiment are read in one metric space.
+// blob-metric code as the clip, against the empty tank drawn the same way as its background. `compare
+// --footage` and `calibrate --against CLIP` both set runs against clips this way, so that simulation and
+// experiment are read in one metric space.
 #pragma once
 
 #include "app/footage_calibration.hpp"
