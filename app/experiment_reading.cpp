@@ -67,32 +67,36 @@ double clip_snapshot_every(double fps) {
 }
 
 // Whether the clip's background shows the tank empty where the blob rested before the release, so that the
-// blob can be read at the release itself. The median of frames spread over the whole clip does when the blob
-// has left that place (its rear below its resting front, or out of view) in more than half of them; frames
-// before the release hold it at rest, so a pre-release background never does.
+// blob can be read at the release itself. The per-pixel median does when the blob has left that place (its
+// rear below its resting front, or out of view) in a strict majority of the median's frames: the resting
+// front's row is the one the blob covers longest, and a majority of the tank there puts the median on the
+// tank whatever the polarity. Frames before the release hold it at rest, so a pre-release background never
+// does.
 bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::string& background, size_t release_frame) {
   if (background == "none") return true;
-  if (background == "pre_release" || !clip.blob[release_frame].found) return false;
+  if (background == "pre_release" || !clip.blob[release_frame].found || clip.background_frames.empty()) return false;
   const double resting_front = clip.blob[release_frame].front_depth_m;
-  size_t left = 0;
-  for (const auto& b : clip.blob) left += !b.found || b.rear_depth_m > resting_front;
-  return 2 * left > clip.blob.size() + 2;  // a margin of a frame either side of the median
+  size_t left = 0, taken = 0;
+  for (size_t i : clip.background_frames)
+    if (i < clip.blob.size()) ++taken, left += !clip.blob[i].found || clip.blob[i].rear_depth_m > resting_front;
+  return 2 * left > taken;
 }
 
 }  // namespace
 
 // The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
 // code (filmed_run.hpp): the front's depth, the blob's width and height at the clip's frame nearest each 0.1 s
-// from 0.1 s on (a tie goes to the earlier frame), and at the release where the background allows. The runs keep a snapshot at every frame (clip_snapshot_every),
-// so a clip and a run of the same packing are read at the same instants: the clip is never interpolated
-// between its frames, and a time-origin shift is interpolated over 1/fps, not 0.1 s.
+// from 0.1 s on (a tie goes to the earlier frame), and at the release where the background allows. The runs
+// keep a snapshot at every frame (clip_snapshot_every), so a clip and a run of the same packing are read at the
+// same instants: the clip is never interpolated between its frames, and a time-origin shift is interpolated
+// over 1/fps, not 0.1 s.
 // Noise: each metric's frame-to-frame scatter in the clip (reading_noise).
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
   video::FootageInfo info;
   const BlobSeries clip = measure_footage(path, cal, &info);
   std::vector<std::string> metrics;
-  std::stringstream list(metrics_list.empty() ? "front_depth,width" : metrics_list);
+  std::stringstream list(metrics_list.empty() ? kClipMetrics : metrics_list);
   for (std::string m; std::getline(list, m, ',');) {
     if (m != "front_depth" && m != "width" && m != "height") throw InputError("--metrics: '" + m + "' (footage: front_depth, width, height)");
     metrics.push_back(m);

@@ -8,7 +8,8 @@
 //   polarity = "detect"       # or "dark_on_bright" (a backlit blob), "bright_on_dark"
 //   threshold = 0             # grey levels; 0: Otsu
 //   open_px = 3               # opening against sensor noise (0: none); min_fragment_px = 6
-//   background = "median"     # the clip's temporal median, "pre_release" (frames before t0), or "none"
+//   background = "median"     # the temporal median of the frames from the release on (the resting blob
+//                             # stays put before it), "pre_release" (frames before t0), or "none"
 //                             # (the grey level alone: a clean backlight, or a blob that barely moves)
 //   release_time = -1.0       # s into the clip; < 0: detected from the onset of motion
 //   camera = "orthographic"   # or "perspective", with distance_mm (lens to the tank's mid-plane) and

@@ -10,13 +10,14 @@
 namespace cohesim::app {
 namespace {
 
-// The per-pixel median of `count` frames spread over [first, last] (a background without the moving blob).
-std::vector<uint8_t> median_background(video::Footage& f, int64_t first, int64_t last, int count) {
+// The per-pixel median of `count` frames spread over [first, last] (a background without the moving blob);
+// the frames it took in `taken`.
+std::vector<uint8_t> median_background(video::Footage& f, int64_t first, int64_t last, int count, std::vector<size_t>& taken) {
   std::vector<std::vector<uint8_t>> samples;
   video::Frame fr;
   for (int i = 0; i < count; ++i) {
     const int64_t index = first + (last - first) * i / std::max(1, count - 1);
-    if (f.seek(index) && f.next(fr)) samples.push_back(fr.rgb);
+    if (f.seek(index) && f.next(fr)) samples.push_back(fr.rgb), taken.push_back(size_t(index));
   }
   if (samples.empty()) throw InputError("cannot read frames for the background");
   std::vector<uint8_t> bg(samples[0].size()), column(samples.size());
@@ -42,7 +43,7 @@ double detect_release(const std::vector<double>& t, const std::vector<double>& d
     bool moving = std::isfinite(depth[i]);
     for (size_t j = i + 1; j <= i + 5 && moving; ++j)
       moving = std::isfinite(depth[j]) && depth[j] > depth[i] + step * double(j - i) / 5;
-    if (moving) return t[i > 0 ? i - 1 : 0];
+    if (moving) return t[i];  // the last frame at rest
   }
   return t.empty() ? 0.0 : t.front();
 }
@@ -57,27 +58,47 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
   const auto info = f->info();
   if (info_out) *info_out = info;
   const int64_t frames = std::max<int64_t>(info.frames, 1);
-  const int64_t pre = cal.release_time > 0 ? std::llround(cal.release_time * info.fps) : 0;
-  const std::vector<uint8_t> background =
-      cal.background == "none"                    ? std::vector<uint8_t>()
-      : cal.background == "pre_release" && pre >= 1 ? median_background(*f, 0, pre - 1, int(std::min<int64_t>(pre, 9)))
-                                                    : median_background(*f, 0, frames - 1, 15);
-  f->seek(0);
   BlobSeries s;
   s.fps = info.fps;
   std::vector<double> clip_time;
-  video::Frame fr;
-  try {
-    while (f->next(fr)) {
-      s.blob.push_back(video::measure_blob(fr.rgb.data(), fr.width, fr.height, cal.scale,
-                                           background.empty() ? nullptr : background.data()));
-      clip_time.push_back(fr.time);
+  // Every frame measured against the background of the frames before `release_frame` ("pre_release") or
+  // from it on ("median"): the resting blob is the one thing that stays put, and would be in the median of a
+  // short clip (every frame is taken when there are at most 15).
+  auto measure_all = [&](int64_t release_frame) {
+    s.blob.clear(), s.background_frames.clear(), clip_time.clear();
+    const int64_t first = release_frame < frames - 1 ? release_frame : 0;
+    const std::vector<uint8_t> background =
+        cal.background == "none" ? std::vector<uint8_t>()
+        : cal.background == "pre_release" && release_frame >= 1
+            ? median_background(*f, 0, release_frame - 1, int(std::min<int64_t>(release_frame, 9)), s.background_frames)
+            : median_background(*f, first, frames - 1, int(std::min<int64_t>(frames - first, 15)), s.background_frames);
+    f->seek(0);
+    video::Frame fr;
+    try {
+      while (f->next(fr)) {
+        s.blob.push_back(video::measure_blob(fr.rgb.data(), fr.width, fr.height, cal.scale,
+                                             background.empty() ? nullptr : background.data()));
+        clip_time.push_back(fr.time);
+      }
+    } catch (const video::FootageError& e) {
+      throw InputError(e.what());
     }
-  } catch (const video::FootageError& e) {
-    throw InputError(e.what());
+    if (s.blob.empty()) throw InputError(path + ": no frames");
+  };
+  if (cal.release_time >= 0) {
+    measure_all(cal.release_time > 0 ? std::llround(cal.release_time * info.fps) : 0);
+    s.release = cal.release_time;
+  } else {
+    // A release to be found: found first against every frame's median, then the clip measured again against
+    // the median from it on, and the release found again on that cleaner reading.
+    measure_all(0);
+    for (int pass = 0; pass < 2; ++pass) {
+      s.release = detect_release(clip_time, s.front_depth(), cal.scale.m_per_px);
+      const auto at = std::lower_bound(clip_time.begin(), clip_time.end(), s.release - 0.5 / info.fps);
+      if (pass == 0 && cal.background == "median" && at != clip_time.begin() && at != clip_time.end())
+        measure_all(at - clip_time.begin());
+    }
   }
-  if (s.blob.empty()) throw InputError(path + ": no frames");
-  s.release = cal.release_time >= 0 ? cal.release_time : detect_release(clip_time, s.front_depth(), cal.scale.m_per_px);
   for (double t : clip_time) s.time.push_back(t - s.release);
   return s;
 }

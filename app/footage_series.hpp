@@ -16,6 +16,8 @@ struct BlobSeries {
   std::vector<video::BlobMeasurement> blob;
   double fps = 25.0;
   double release = 0.0;      // s into the clip
+  // The frames (indices into blob) whose per-pixel median is the background; empty when there is none.
+  std::vector<size_t> background_frames;
   // Front depth per frame (NaN where no blob), the paper's s/t over 5 frames and a smoothed velocity.
   std::vector<double> front_depth() const;
   std::vector<double> interval_velocity() const { return video::interval_velocity(front_depth(), fps, 5); }

@@ -38,7 +38,7 @@ int count(const std::string& text, const std::string& what) {
 TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   // A synthetic clip (cohesim synth: backlight, blur, sensor noise) of a run at k = 3200 from a packing the
   // calibration does not use; the runs are filmed through the clip's calibrated camera and measured by the
-  // same code (front depth and width at the frames nearest every 0.1 s).
+  // same code (front depth, width and height at the frames nearest every 0.1 s).
   Scratch s("calibrate-clip");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\n");
@@ -53,7 +53,9 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "calibration.json");
   EXPECT_EQ(j["kind"], "footage");
-  EXPECT_EQ(j["observables"].size(), 8u);  // front depth and width at 0.08, 0.2, 0.28 and 0.4 s
+  // Front depth, width and height at the release (its background, the median from the release on, shows the
+  // empty tank where the blob rested) and at 0.08, 0.2, 0.28 and 0.4 s.
+  EXPECT_EQ(j["observables"].size(), 15u);
   const double lo = j["k_interval"][0], hi = j["k_interval"][1];
   std::printf("clip at k = 3200: k = %.0f [%.0f, %.0f]\n", j["k_best"].get<double>(), lo, hi);
   EXPECT_LE(lo, 3200.0);

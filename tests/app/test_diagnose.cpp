@@ -88,9 +88,9 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   EXPECT_EQ(j["kind"], "footage");
-  // Front depth and width at the frames nearest 0.1, 0.2 and 0.3 s: 0.08, 0.2 and 0.28 s (25 fps; 0.28 s is
-  // the last frame, and 0.08 and 0.12 s tie for 0.1 s).
-  EXPECT_EQ(j["how_far"].size(), 6u);
+  // Front depth, width and height at the frames nearest 0.1, 0.2 and 0.3 s: 0.08, 0.2 and 0.28 s (25 fps;
+  // 0.28 s is the last frame, and 0.08 and 0.12 s tie for 0.1 s).
+  EXPECT_EQ(j["how_far"].size(), 9u);
   EXPECT_EQ(j["verdict"], "camera_scale") << j.dump(1);
   ASSERT_FALSE(j["which"].empty());
   const auto& top = j["which"][0];
@@ -129,8 +129,9 @@ void film_falling_disc(const Scratch& s, int frames, int rest) {
 
 cohesim::Case tiny_case() { return cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny"); }
 
+// The clip read with its release at `release` s into it, or found from the fall when negative.
 cohesim::app::Experiment read_fall(const Scratch& s, double release) {
-  s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\nrelease_time = " + std::to_string(release) + "\n");
+  s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\n" + (release < 0 ? "" : "release_time = " + std::to_string(release) + "\n"));
   const cohesim::Case base = tiny_case();
   return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "", {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
 }
@@ -169,25 +170,50 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
 }
 
 TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
-  // The background is the median of frames over the whole clip. A disc that leaves its resting place within
-  // 9 of 31 frames is gone from it: the clip is read at the release too, the disc at rest, and the front
-  // has fallen 2 frames x 4 px = 3.2 mm by the reading at 0.08 s.
+  // The background is the per-pixel median of the frames from the release on. A disc that leaves its
+  // resting place within 5 of the 26 frames from its release is gone from it: the clip is read at the
+  // release too, the disc at rest, and the front has fallen 2 frames x 4 px = 3.2 mm by the reading at 0.08 s.
   {
     Scratch s("diagnose-at-release");
     film_falling_disc(s, 31, 5);
     const auto e = read_fall(s, 0.2);
-    ASSERT_EQ(e.names.size() % 2, 0u);
+    ASSERT_EQ(e.names.size() % 3, 0u);  // front depth, width and height at each time
     EXPECT_NEAR(e.time[0], 0.0, 1e-9);
     EXPECT_EQ(e.names[0], "front_depth_at_0_s");
-    EXPECT_EQ(e.metric[2], "front_depth");
-    EXPECT_NEAR(e.time[2], 0.08, 1e-9);
-    EXPECT_NEAR(e.measured[2] - e.measured[0], 3.2e-3, 0.2e-3);
+    EXPECT_EQ(e.metric[3], "front_depth");
+    EXPECT_NEAR(e.time[3], 0.08, 1e-9);
+    EXPECT_NEAR(e.measured[3] - e.measured[0], 3.2e-3, 0.2e-3);
   }
-  // A disc at rest for 20 of 31 frames is in the background: at the release it would not be seen, and the
-  // clip is read from 0.08 s on only.
+  // At rest for 20 of 31 frames, then 11 falling: the resting place's deepest row is covered for the first 5
+  // of those, so the median of the 11 shows the tank there (the disc, its rear below that row in 6 of them,
+  // is not in it), and a short clip whose release is known is still read at the release, the disc whole.
+  {
+    Scratch s("diagnose-short-fall");
+    film_falling_disc(s, 31, 20);
+    const auto e = read_fall(s, 0.8);
+    ASSERT_FALSE(e.time.empty());
+    EXPECT_NEAR(e.time[0], 0.0, 1e-9);
+    EXPECT_EQ(e.metric[2], "height");
+    EXPECT_NEAR(e.measured[2], 6.4e-3, 0.8e-3);  // 16 px, blurred by the codec by a pixel or so
+  }
+  // Its release found from the fall instead, the clip measured first against every frame's median (the disc
+  // in it), then against the median from the release found: the same reading at the release, and the release
+  // found at the last frame at rest (the front 2 frames x 4 px lower at 0.08 s, not 1 frame's).
+  {
+    Scratch s("diagnose-release-found");
+    film_falling_disc(s, 31, 20);
+    const auto e = read_fall(s, -1);
+    ASSERT_GE(e.time.size(), 4u);
+    EXPECT_NEAR(e.time[0], 0.0, 1e-9);
+    EXPECT_NEAR(e.measured[2], 6.4e-3, 0.8e-3);
+    EXPECT_NEAR(e.measured[3] - e.measured[0], 3.2e-3, 0.2e-3);
+  }
+  // A clip that ends 3 frames after the release: the disc covers its resting place's deepest row in all 4
+  // frames of the median, it is in the background and would not be seen at the release, and the clip is
+  // read from 0.08 s on only.
   {
     Scratch s("diagnose-resting-in-background");
-    film_falling_disc(s, 31, 20);
+    film_falling_disc(s, 24, 20);
     const auto e = read_fall(s, 0.8);
     ASSERT_FALSE(e.time.empty());
     EXPECT_NEAR(e.time[0], 0.08, 1e-9);
