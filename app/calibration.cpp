@@ -63,10 +63,24 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
     pooled_diagonal_.push_back(pooled_.back().diagonal());
     dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
   }
+  if (!d.shared_noise.empty() && d.shared_noise.size() != m)
+    throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
   noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
-  for (size_t j = 0; j < m; ++j) noise_(Eigen::Index(j), Eigen::Index(j)) = d.noise[j] * d.noise[j];
+  for (size_t j = 0; j < m; ++j) {
+    const auto jj = Eigen::Index(j);
+    noise_(jj, jj) = std::pow(d.own_noise(j), 2);
+    // The shared part: in the scatter already, or the floor where the runs agree closer than it.
+    if (!d.shared_noise.empty())
+      for (auto& p : pooled_) p(jj, jj) = std::max(p(jj, jj), d.shared_noise[j] * d.shared_noise[j]);
+  }
+  for (size_t i = 0; i < g; ++i) pooled_diagonal_[i] = pooled_[i].diagonal();
   noise_diagonal_ = noise_.diagonal();
   diagonal_ = shrinkage >= 1;
+}
+
+double CalibrationData::own_noise(size_t j) const {
+  const double shared = shared_noise.empty() ? 0.0 : std::min(shared_noise[j], noise[j]);
+  return std::sqrt(std::max(0.0, noise[j] * noise[j] - shared * shared));  // >= 0 under a fused multiply-add too
 }
 
 Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) const {

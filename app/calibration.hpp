@@ -21,6 +21,12 @@ struct CalibrationData {
   std::vector<double> k;                               // the grid, increasing (J/m^3)
   std::vector<std::vector<std::vector<double>>> runs;  // [grid point][seed][observable]
   std::vector<double> measured, noise;                 // [observable]; noise: the measurement's sd
+  // [observable], or empty: the part of the noise the runs share, read on the same pixels (a clip's rounding,
+  // which is in the runs' seed scatter too). It is counted once: the predictive's variance is the rest of
+  // the noise plus the larger of it and the scatter. At most the noise.
+  std::vector<double> shared_noise;
+  // The noise the experiment adds to a run read the same way: sqrt(noise^2 - shared_noise^2).
+  double own_noise(size_t j) const;
 };
 
 struct CalibrationResult {

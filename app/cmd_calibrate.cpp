@@ -106,7 +106,7 @@ int calibrate_main(const CalibrateOptions& o) {
 
   // The analysis, on rank 0: every run read back from the cache.
   CalibrationData data;
-  data.k = grid, data.measured = e.measured, data.noise = e.noise;
+  data.k = grid, data.measured = e.measured, data.noise = e.noise, data.shared_noise = e.shared_noise;
   data.runs.assign(grid.size(), {});
   nlohmann::json runs = nlohmann::json::array();
   std::string csv = "index,tag,k_J_m3,seed,hash";

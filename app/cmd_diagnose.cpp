@@ -96,7 +96,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   run_all("base", members);
   DiagnosisData d;
   d.alpha = o.alpha;
-  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise;
+  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise;
   d.base.runs.assign(grid.size(), {});
   for (size_t i = 0; i < members.size(); ++i) d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
   const CalibrationResult cal = calibrate(d.base);

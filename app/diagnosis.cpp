@@ -91,7 +91,7 @@ LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data) {
     for (size_t i = 0; i < data.runs.size(); ++i) {
       const auto& run = data.runs[i][left];
       Eigen::VectorXd y(Eigen::Index(run.size()));
-      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.noise[j] * normal(stream);
+      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.own_noise(j) * normal(stream);
       r.experiments.push_back({base, y});
     }
   }

@@ -28,6 +28,7 @@ struct Experiment {
   std::string kind;  // "table" or "footage"
   std::vector<std::string> names, metric;  // per observable: its name, and what it measures ("velocity", "width"...)
   std::vector<double> time, measured, noise;
+  std::vector<double> shared_noise;  // per observable, or empty: the noise's part the runs share (CalibrationData)
   double last_time = 0;
   // The time the runs must reach (then 0.1 s more, the room for a shifted time origin), at least last_time.
   // A clip's is its end to the nearest 0.1 s, not its last observable: clips of one base whose time origins

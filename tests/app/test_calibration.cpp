@@ -14,6 +14,7 @@
 
 using cohesim::app::calibrate;
 using cohesim::app::CalibrationData;
+using cohesim::app::Predictive;
 
 namespace {
 
@@ -87,6 +88,30 @@ TEST(Calibration, NinetyPercentIntervalsCoverTheTruthNinetyPercentOfTheTime) {
   EXPECT_LE(covered, int(0.96 * trials));
   EXPECT_LT(width, 1.35 * exact);
   EXPECT_GT(width, 0.8 * exact);
+}
+
+TEST(Calibration, ANoiseTheRunsShareIsCountedOnce) {
+  // Two observables, 3 seeds at each of 2 grid points. The first: every run reads the same (the blob at rest,
+  // on the same pixel), so the shared rounding r is the floor of its variance, r^2, not 0. The second: seeds
+  // 0, 0 and 3 r apart, scatter 3 r^2 (sample variance), inflated by 1 + 1/3 for the seed mean: 4 r^2, which
+  // holds the rounding already, plus the clip's own noise, sqrt(noise^2 - r^2).
+  const double r = 0.4e-3 / std::sqrt(12.0);
+  CalibrationData d;
+  d.k = {1000, 2000};
+  d.runs = {{{1e-2, 5e-3}, {1e-2, 5e-3}, {1e-2, 5e-3 + 3 * r}}, {{1e-2, 5e-3}, {1e-2, 5e-3}, {1e-2, 5e-3 + 3 * r}}};
+  d.measured = {1e-2, 5e-3};
+  d.noise = {r, 2 * r};
+  d.shared_noise = {r, r};
+  const Eigen::VectorXd v = Predictive(d, 1.0).covariance(1500).diagonal();
+  EXPECT_NEAR(v[0], r * r, 1e-6 * r * r);
+  EXPECT_NEAR(v[1], 4 * r * r + 3 * r * r, 1e-6 * r * r);
+  EXPECT_NEAR(d.own_noise(1), std::sqrt(3.0) * r, 1e-12);
+  // Without it the rounding is counted twice on the second and is the only variance of the first.
+  d.shared_noise.clear();
+  const Eigen::VectorXd twice = Predictive(d, 1.0).covariance(1500).diagonal();
+  EXPECT_NEAR(twice[1], 4 * r * r + 4 * r * r, 1e-6 * r * r);
+  d.shared_noise = {r};
+  EXPECT_THROW(Predictive(d, 1.0), cohesim::InputError);
 }
 
 TEST(Calibration, RefusesInconsistentData) {
