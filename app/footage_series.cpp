@@ -92,11 +92,11 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
     // A release to be found: found first against every frame's median, then the clip measured again against
     // the median from it on, and the release found again on that cleaner reading.
     measure_all(0);
-    for (int pass = 0; pass < 2; ++pass) {
+    s.release = detect_release(clip_time, s.front_depth(), cal.scale.m_per_px);
+    const auto at = std::lower_bound(clip_time.begin(), clip_time.end(), s.release - 0.5 / info.fps);
+    if (cal.background == "median" && at != clip_time.begin() && at != clip_time.end()) {
+      measure_all(at - clip_time.begin());
       s.release = detect_release(clip_time, s.front_depth(), cal.scale.m_per_px);
-      const auto at = std::lower_bound(clip_time.begin(), clip_time.end(), s.release - 0.5 / info.fps);
-      if (pass == 0 && cal.background == "median" && at != clip_time.begin() && at != clip_time.end())
-        measure_all(at - clip_time.begin());
     }
   }
   for (double t : clip_time) s.time.push_back(t - s.release);
