@@ -53,6 +53,8 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   // would make the likelihood overconfident: it is pooled over each grid point and its neighbours (the
   // spread changes slowly with k), tripling the degrees of freedom; and inflated by 1 + 1/n for the
   // uncertainty of the seed mean.
+  if (!d.shared_noise.empty() && d.shared_noise.size() != m)
+    throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
   const double inflate = 1.0 + 1.0 / double(std::max<size_t>(seeds_, 1));
   for (size_t i = 0; i < g; ++i) {
     const size_t lo = i ? i - 1 : 0, hi = std::min(g - 1, i + 1);
@@ -60,20 +62,16 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
     for (size_t q = lo; q <= hi; ++q) pooled += mom[q].cov / double(hi - lo + 1);
     if (shrinkage > 0) pooled = (1 - shrinkage) * pooled + shrinkage * Eigen::MatrixXd(pooled.diagonal().asDiagonal());
     pooled_.push_back(inflate * pooled);
+    // A noise the runs share is in the scatter already, or its floor where the runs agree closer than it.
+    for (size_t j = 0; j < d.shared_noise.size(); ++j) {
+      double& v = pooled_.back()(Eigen::Index(j), Eigen::Index(j));
+      v = std::max(v, d.shared_noise[j] * d.shared_noise[j]);
+    }
     pooled_diagonal_.push_back(pooled_.back().diagonal());
     dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
   }
-  if (!d.shared_noise.empty() && d.shared_noise.size() != m)
-    throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
   noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
-  for (size_t j = 0; j < m; ++j) {
-    const auto jj = Eigen::Index(j);
-    noise_(jj, jj) = std::pow(d.own_noise(j), 2);
-    // The shared part: in the scatter already, or the floor where the runs agree closer than it.
-    if (!d.shared_noise.empty())
-      for (auto& p : pooled_) p(jj, jj) = std::max(p(jj, jj), d.shared_noise[j] * d.shared_noise[j]);
-  }
-  for (size_t i = 0; i < g; ++i) pooled_diagonal_[i] = pooled_[i].diagonal();
+  for (size_t j = 0; j < m; ++j) noise_(Eigen::Index(j), Eigen::Index(j)) = std::pow(d.own_noise(j), 2);
   noise_diagonal_ = noise_.diagonal();
   diagonal_ = shrinkage >= 1;
 }

@@ -138,7 +138,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       e.noise.push_back(noise[m]);
       // The pixel's rounding, a part of that noise: the runs are filmed on the same pixels, and theirs is in
       // their seed scatter.
-      e.shared_noise.push_back(std::min(noise[m], cal.scale.m_per_px / std::sqrt(12.0)));
+      e.shared_noise.push_back(std::min(noise[m], pixel_rounding(cal.scale.m_per_px)));
     }
     e.last_time = last_frame_time = t;
   }

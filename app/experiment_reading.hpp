@@ -50,9 +50,10 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
 // benchmark's clips it names 8 of 11 effects against 7 without it, the weak release among them (README).
 inline constexpr const char* kClipMetrics = "front_depth,width,height";
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
-// code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up to `until`) and at the release where the
-// background shows the empty tank there, the runs keeping a snapshot at every frame. Noise: each metric's
-// scatter from frame to frame in the clip (footage_series.hpp's reading_noise), at least a pixel's rounding.
+// code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
+// to `until`) and at the release where the background shows the empty tank there, the runs keeping a
+// snapshot at every frame. Noise: each metric's scatter from frame to frame in the clip (footage_series.hpp's
+// reading_noise), at least a pixel's rounding, of which the rounding is shared with the runs.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
 
 }  // namespace cohesim::app

@@ -110,7 +110,7 @@ double reading_noise(const std::vector<double>& v, double m_per_px) {
     const double d3 = v[i + 3] - 3 * v[i + 2] + 3 * v[i + 1] - v[i];
     if (std::isfinite(d3)) sum += d3 * d3, ++n;
   }
-  const double rounding = m_per_px / std::sqrt(12.0);
+  const double rounding = pixel_rounding(m_per_px);
   return n ? std::max(rounding, std::sqrt(sum / double(n) / 20)) : rounding;
 }
 

@@ -2,6 +2,7 @@
 // found: what `cohesim measure` writes and what `cohesim compare --footage` compares with a run.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
 // The release: the frame before the front first moves down by more than 2 px and keeps moving for the
 // next 5 frames (the first frame's time when it never does).
 double detect_release(const std::vector<double>& clip_time, const std::vector<double>& depth, double m_per_px);
+
+// The sd of a reading rounded to whole pixels: a uniform error over one pixel, m_per_px/√12.
+inline double pixel_rounding(double m_per_px) { return m_per_px / std::sqrt(12.0); }
 
 // The reading noise of a per-frame series (NaN where no blob): the sd of the white noise that would give its
 // third differences' mean square. Δ³ removes any quadratic trend, and its coefficients 1, −3, 3, −1 give

@@ -136,6 +136,14 @@ cohesim::app::Experiment read_fall(const Scratch& s, double release) {
   return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "", {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
 }
 
+// A falling disc (film_falling_disc) read with its release at `release` s (read_fall), in a scratch
+// directory of its own.
+cohesim::app::Experiment read_disc(const std::string& name, int frames, int rest, double release) {
+  Scratch s(name);
+  film_falling_disc(s, frames, rest);
+  return read_fall(s, release);
+}
+
 // The experiment's reading times, each once (an observable per metric at each).
 std::vector<double> reading_times(const cohesim::app::Experiment& e) {
   std::vector<double> t;
@@ -174,9 +182,7 @@ TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
   // resting place within 5 of the 26 frames from its release is gone from it: the clip is read at the
   // release too, the disc at rest, and the front has fallen 2 frames x 4 px = 3.2 mm by the reading at 0.08 s.
   {
-    Scratch s("diagnose-at-release");
-    film_falling_disc(s, 31, 5);
-    const auto e = read_fall(s, 0.2);
+    const auto e = read_disc("diagnose-at-release", 31, 5, 0.2);
     ASSERT_EQ(e.names.size() % 3, 0u);  // front depth, width and height at each time
     EXPECT_NEAR(e.time[0], 0.0, 1e-9);
     EXPECT_EQ(e.names[0], "front_depth_at_0_s");
@@ -188,9 +194,7 @@ TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
   // of those, so the median of the 11 shows the tank there (the disc, its rear below that row in 6 of them,
   // is not in it), and a short clip whose release is known is still read at the release, the disc whole.
   {
-    Scratch s("diagnose-short-fall");
-    film_falling_disc(s, 31, 20);
-    const auto e = read_fall(s, 0.8);
+    const auto e = read_disc("diagnose-short-fall", 31, 20, 0.8);
     ASSERT_FALSE(e.time.empty());
     EXPECT_NEAR(e.time[0], 0.0, 1e-9);
     EXPECT_EQ(e.metric[2], "height");
@@ -200,9 +204,7 @@ TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
   // in it), then against the median from the release found: the same reading at the release, and the release
   // found at the last frame at rest (the front 2 frames x 4 px lower at 0.08 s, not 1 frame's).
   {
-    Scratch s("diagnose-release-found");
-    film_falling_disc(s, 31, 20);
-    const auto e = read_fall(s, -1);
+    const auto e = read_disc("diagnose-release-found", 31, 20, -1);
     ASSERT_GE(e.time.size(), 4u);
     EXPECT_NEAR(e.time[0], 0.0, 1e-9);
     EXPECT_NEAR(e.measured[2], 6.4e-3, 0.8e-3);
@@ -212,9 +214,7 @@ TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
   // frames of the median, it is in the background and would not be seen at the release, and the clip is
   // read from 0.08 s on only.
   {
-    Scratch s("diagnose-resting-in-background");
-    film_falling_disc(s, 24, 20);
-    const auto e = read_fall(s, 0.8);
+    const auto e = read_disc("diagnose-resting-in-background", 24, 20, 0.8);
     ASSERT_FALSE(e.time.empty());
     EXPECT_NEAR(e.time[0], 0.08, 1e-9);
   }
