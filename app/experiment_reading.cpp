@@ -170,11 +170,6 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       size_t a = nearest_entry(snapshots, t);
       if (snapshots[a].first > t + 1e-9 && a > 0) --a;
       const bool exact = std::abs(snapshots[a].first - t) < 1e-6;
-      // Past the last snapshot by at most one interval (a run to 1.1 s with a snapshot every 0.04 s has its
-      // last at 1.08 s, and a reading at 1.0 s shifted by 0.1 s asks for 1.1 s): extrapolated along the last
-      // two snapshots, where the blob falls at its quasi-terminal speed (the error is a Δt²/2, Δt ≤ 0.02 s).
-      if (!exact && a + 1 >= snapshots.size() && a >= 1 && t - snapshots[a].first <= snapshots[a].first - snapshots[a - 1].first + 1e-9)
-        --a;
       if (!exact && (snapshots[a].first > t || a + 1 >= snapshots.size()))
         throw InputError(run.string() + ": no snapshots around t = " + std::to_string(t) + " s");
       const video::BlobMeasurement& lo = at_snapshot(a);
@@ -199,8 +194,10 @@ size_t nearest_grid_point(const std::vector<double>& grid, double k) {
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e) {
   std::vector<Member> members;
   // Past the last measured time by 0.1 s: room for a reading whose time origin is shifted (a diagnosis fits
-  // shifts up to 5 x the time_origin effect's default 0.02 s).
-  const double duration = std::max(e.last_time, e.runs_until) + 0.1;
+  // shifts up to 5 x the time_origin effect's default 0.02 s). Kept snapshots end the run on one, so that
+  // the furthest shifted reading lies between two of them (a run to 1.1 s every 0.04 s would end at 1.08 s).
+  double duration = std::max(e.last_time, e.runs_until) + 0.1;
+  if (e.snapshot_every > 0) duration = e.snapshot_every * std::ceil(duration / e.snapshot_every - 1e-9);
   for (double k : grid)
     for (int s = 0; s < seeds; ++s) {
       Member m;

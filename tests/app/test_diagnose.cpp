@@ -171,7 +171,8 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
   EXPECT_NEAR(times[2], 0.2, 1e-9);
   const cohesim::Case base = tiny_case();
   const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, on_time), b = cohesim::app::grid_members(base, {3000}, 1, 1, late);
-  EXPECT_NEAR(a[0].c.run.duration, 1.1, 1e-9);
+  // To 1.0 s + 0.1 s of room for a shifted time origin, ended on a snapshot: 28 frames, 1.12 s.
+  EXPECT_NEAR(a[0].c.run.duration, 1.12, 1e-9);
   EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
   EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
