@@ -11,6 +11,7 @@
 //   DIR/diagnosis.json, DIR/report.md and its plots (app/diagnosis_report.hpp)
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -40,7 +41,7 @@ namespace {
 
 struct DiagnoseOptions {
   std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, candidates;  // --set, --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: --seeds
   double noise = 0.005, alpha = 0.01, signature_k = 0;
 };
@@ -66,6 +67,36 @@ std::vector<const EffectInfo*> candidate_effects(const std::string& list) {
   return out;
 }
 
+// A candidate of the user's own: a change of the case's keys, "NAME:KEY=VALUE[,KEY=VALUE...]" (the bath 5 C
+// cooler: "bath-80C:fluid.density=704,fluid.viscosity=0.618e-3"). Its signature is run as a physical one's,
+// the change applied to the signature's packings; strength 1 is the change as given, and the fit ranges over
+// [-5, 5] (the same step the other way is as likely a cause). k is fitted, and the run's keys pair it with the
+// base, so neither can be changed.
+struct UserCandidate {
+  std::string name;
+  std::vector<CaseOverride> changes;
+};
+
+UserCandidate parse_user_candidate(const std::string& text) {
+  const size_t colon = text.find(':');
+  const std::string where = "--candidate '" + text + "'";
+  if (colon == std::string::npos || colon == 0) throw InputError(where + ": expected NAME:KEY=VALUE[,KEY=VALUE...]");
+  UserCandidate u{text.substr(0, colon), {}};
+  for (char ch : u.name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.')
+      throw InputError(where + ": a name of letters, digits, '-', '_' and '.', not '" + u.name + "'");
+  if (find_effect(u.name)) throw InputError(where + ": '" + u.name + "' is an effect of the library (cohesim effects); name the change otherwise");
+  std::stringstream in(text.substr(colon + 1));
+  for (std::string item; std::getline(in, item, ',');) {
+    CaseOverride c = parse_override(item);
+    if (c.key == "cohesion.k" || c.key.rfind("run.", 0) == 0 || c.key.rfind("output.", 0) == 0 || c.key.rfind("effects.", 0) == 0)
+      throw InputError(where + ": '" + c.key + "' cannot be a candidate's change (k is fitted; run, output and effects keys pair its runs with the base's)");
+    u.changes.push_back(std::move(c));
+  }
+  if (u.changes.empty()) throw InputError(where + ": no KEY=VALUE change");
+  return u;
+}
+
 int diagnose_main(const DiagnoseOptions& o) {
   MpiWorld world;
   std::vector<CaseOverride> overrides;
@@ -81,6 +112,16 @@ int diagnose_main(const DiagnoseOptions& o) {
   if (o.signature_k > 0 && std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
     throw InputError("--signature-k must be a point of the k grid");
   const auto candidates = candidate_effects(o.effects);
+  std::vector<UserCandidate> user;
+  for (const auto& text : o.candidates) {
+    user.push_back(parse_user_candidate(text));
+    for (size_t i = 0; i + 1 < user.size(); ++i)
+      if (user[i].name == user.back().name) throw InputError("--candidate: '" + user.back().name + "' is named twice");
+    Case changed = base;  // a bad key or value fails here, before any run
+    apply_overrides(changed, user.back().changes);
+    validate_case(changed);
+    if (case_hash(changed) == case_hash(base)) throw InputError("--candidate '" + text + "': its changes leave the case as it is");
+  }
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
   const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
                                           : table_experiment(o.against, o.noise, o.metrics);
@@ -128,13 +169,33 @@ int diagnose_main(const DiagnoseOptions& o) {
     physical.push_back({eff, signature_runs.size()});
     signature_runs.insert(signature_runs.end(), runs.begin(), runs.end());
   }
+  std::vector<size_t> user_first;  // per user candidate, its first signature run
+  for (const UserCandidate& u : user) {
+    user_first.push_back(signature_runs.size());
+    for (int s = 0; s < signature_seeds; ++s) {
+      Member m = members[at * size_t(o.seeds) + size_t(s)];
+      apply_overrides(m.c, u.changes);
+      validate_case(m.c);
+      m.tag += ",candidate " + u.name;
+      signature_runs.push_back(std::move(m));
+    }
+  }
   run_all("signatures", signature_runs);
   if (world.rank() != 0) return 0;
+  auto read_signature = [&](DiagnosisData::Candidate& c, size_t first) {
+    for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
+  };
   for (const auto& [eff, first] : physical) {
     DiagnosisData::Candidate c;
     c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at, c.max_strength = eff->max_strength;
     c.top_is_physical = eff->max_strength > 0;
-    for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
+    read_signature(c, first);
+    d.candidates.push_back(c);
+  }
+  for (size_t u = 0; u < user.size(); ++u) {
+    DiagnosisData::Candidate c;
+    c.effect = user[u].name, c.strength = 1, c.grid_index = at, c.min_strength = -5, c.max_strength = 5;
+    read_signature(c, user_first[u]);
     d.candidates.push_back(c);
   }
   for (const EffectInfo* eff : candidates) {
@@ -199,11 +260,14 @@ int diagnose_main(const DiagnoseOptions& o) {
       if (times.empty() || std::abs(times.back() - t) > 1e-9) times.push_back(t);
     map = std::make_unique<BlobMap>(blob_difference_map(o.against, member_dir(cache, members[near * size_t(o.seeds)]), box, times));
   }
-  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, grid[at], o.seeds, signature_seeds, map.get()});
+  std::vector<std::pair<std::string, std::string>> user_listed;
+  for (const auto& text : o.candidates) user_listed.emplace_back(text.substr(0, text.find(':')), text.substr(text.find(':') + 1));
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, grid[at], o.seeds, signature_seeds, map.get()});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
   if (best && r.gap) {
-    const std::string& unit = find_effect(best->effect)->unit;
+    const EffectInfo* info = find_effect(best->effect);
+    const std::string unit = info ? info->unit : "x the change";  // a --candidate's strength is a fraction of its change
     std::printf("leading candidate: %s, strength %g [%g, %g]%s%s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
                 unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str(),
                 100 * best->gap_reduction);
@@ -229,6 +293,8 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--signature-seeds", o->signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
   sub->add_option("--signature-k", o->signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
   sub->add_option("--set", o->sets, "Override a key of the base case")->type_name("KEY=VALUE");
+  sub->add_option("--candidate", o->candidates, "A candidate of your own: a change of the case (strength 1: the change as given)")
+      ->type_name("NAME:KEY=VALUE[,KEY=VALUE]");
   sub->add_option("--out", o->out, "Output directory (default runs/diagnose-<case>)");
   sub->add_option("--cache", o->cache, "Run cache (default runs/cache), shared with calibrate");
   sub->add_option("--workers", o->workers, "Runs at a time (0: one per core; OMP_NUM_THREADS caps the cores)")->capture_default_str();

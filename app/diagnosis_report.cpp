@@ -108,8 +108,10 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                        {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
+  nlohmann::json user = nlohmann::json::array();
+  for (const auto& [name, changes] : in.user_candidates) user.push_back({{"name", name}, {"changes", changes}});
   nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
-                            {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped},
+                            {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped}, {"user_candidates", user},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
@@ -139,6 +141,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " | " << number(f.gap_reduction) << " | "
        << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " |\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
+  for (const auto& [name, changes] : in.user_candidates) md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";
   for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";
   md << "\n## How far\n\n";
   for (const auto& m : metrics) md << "![" << m << "](curves-" << m << ".png)\n\n";

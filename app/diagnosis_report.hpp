@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/blob_map.hpp"
@@ -21,6 +22,8 @@ struct DiagnosisReport {
   const DiagnosisData& data;
   const DiagnosisResult& result;
   std::vector<std::string> skipped;  // "effect: why it is not a candidate here"
+  // The user's own candidates (--candidate): name and the change of the case that is its strength 1.
+  std::vector<std::pair<std::string, std::string>> user_candidates;
   double signature_k = 0;
   int seeds = 0, signature_seeds = 0;
   const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)

@@ -18,7 +18,9 @@ candidate). Scored as issue 9 asks:
   null:    the verdict is "no significant gap"; so too for an effect the reading cannot show (the diagnosis
            lists it as skipped: a table's velocity window, when the clip is diagnosed);
   outside: the verdict is "unexplained" (a named effect is a false attribution; "no significant gap" is not
-           one, but is not the target either).
+           one, but is not the target either). When the experiment's own cause was a candidate (a candidate of
+           the user's own named as the experiment, `withheld_effects.sh --outside-candidates`), its signal is
+           given, and naming it is right.
 """
 import json
 import math
@@ -74,7 +76,9 @@ def main():
         withheld = {e: truth["effect"][e]["strength"] for e in truth.get("effects", [])}
         verdict = d["verdict"]
         visible = math.sqrt(chi2_quantile(d["alpha"], len(d["how_far"])))
-        sig = signal(d, withheld) if kind == "effect" else None
+        # An outside experiment whose cause was given as a candidate of its own name, at strength 1 (the change).
+        own_cause = kind == "outside" and any(w["effect"] == name for w in d["which"])
+        sig = signal(d, withheld) if kind == "effect" else signal(d, {name: 1.0}) if own_cause else None
         fit = next((w for w in d["which"] if w["effect"] == verdict), None)
         strength = f"{fit['strength']:.4g} [{fit['interval'][0]:.4g}, {fit['interval'][1]:.4g}]" if fit else ""
         shrink = fit["gap_reduction"] if fit else None
@@ -98,6 +102,13 @@ def main():
             ok = verdict == "no significant gap"
             score["null"].append(ok)
             result = "right" if ok else "FALSE ALARM"
+        elif own_cause:
+            named = verdict not in ("unexplained", "no significant gap", name)
+            score["own_cause"].append((verdict == name, named))
+            result = "right (its own cause)" if verdict == name else ("FALSE ATTRIBUTION" if named else "missed (" + verdict + ")")
+            alike = next((a for a in d.get("alike", []) if name in (a["a"], a["b"])), None)
+            if alike:
+                result += f" (flagged alike to {alike['b'] if alike['a'] == name else alike['a']}, cos {alike['cosine']:.3f})"
         else:
             named = verdict not in ("unexplained", "no significant gap")
             score["outside"].append((verdict == "unexplained", named))
@@ -131,6 +142,9 @@ def main():
         print(f"withheld effects this reading cannot show: {sum(u)}/{len(u)} no significant gap (scored as null)")
     if o:
         print(f"outside the candidates: {sum(u for u, _ in o)}/{len(o)} unexplained, {sum(f for _, f in o)} false attributions (target: all unexplained, none false)")
+    if score["own_cause"]:
+        c = score["own_cause"]
+        print(f"outside, their causes given as candidates: {sum(r for r, _ in c)}/{len(c)} named their own cause, {sum(f for _, f in c)} another")
 
 
 if __name__ == "__main__":

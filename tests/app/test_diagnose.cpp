@@ -72,6 +72,41 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_EQ(read_json(s.dir / "right" / "diagnosis.json")["verdict"], "no significant gap");
 }
 
+TEST(Diagnose, NamesACandidateOfTheUsersOwn) {
+  // An experiment whose particles are 3% denser than the case says (853 -> 878.6 kg/m^3): a change of the
+  // case, not an effect of the library. Given as a candidate of the user's own, its signature is run from the
+  // same packings and it is named, with its strength 1 (the change as given) inside the interval; the
+  // library's time origin, the candidate a faster fall would otherwise go to, ranks below it.
+  Scratch s("diagnose-user-candidate");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const fs::path truth = s.dir / "truth";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --set particles.density=878.6 --quiet --out " +
+                    truth.string()).status, 0);
+  const std::string table = s.write("denser.csv", synthetic_table(truth, 0.3, 0.002, 1));
+  const auto r = run_cli("diagnose " + c + " --against " + table + " --effects time_origin --candidate denser:particles.density=878.6" +
+                         " --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " + (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("signatures: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
+  const auto j = read_json(s.dir / "out" / "diagnosis.json");
+  ASSERT_EQ(j["which"].size(), 2u);
+  const auto& top = j["which"][0];
+  const auto& second = j["which"][1];
+  std::printf("3%% denser: verdict %s, chi2 %.1f (p %.2g); %s %.3f [%.3f, %.3f], gap reduction %.2f, p after %.2f, AIC %.1f; %s AIC %.1f\n",
+              j["verdict"].get<std::string>().c_str(), j["chi2"].get<double>(), j["p"].get<double>(), top["effect"].get<std::string>().c_str(),
+              top["strength"].get<double>(), top["interval"][0].get<double>(), top["interval"][1].get<double>(), top["gap_reduction"].get<double>(),
+              top["p_after"].get<double>(), top["criterion"].get<double>(), second["effect"].get<std::string>().c_str(), second["criterion"].get<double>());
+  EXPECT_TRUE(j["gap"].get<bool>());
+  EXPECT_EQ(j["verdict"], "denser");
+  EXPECT_EQ(top["effect"], "denser");
+  EXPECT_LE(top["interval"][0].get<double>(), 1.0);
+  EXPECT_GE(top["interval"][1].get<double>(), 1.0);
+  EXPECT_GE(top["p_after"].get<double>(), 0.01);  // what is left is within the noise
+  EXPECT_LT(top["criterion"].get<double>(), second["criterion"].get<double>());
+  ASSERT_EQ(j["user_candidates"].size(), 1u);
+  EXPECT_EQ(j["user_candidates"][0]["changes"], "particles.density=878.6");
+  EXPECT_NE(r.output.find("x the change"), std::string::npos) << r.output;
+}
+
 TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   // A clip made by `cohesim synth` with the camera's true scale 5% above the calibration it claims: the runs
   // are filmed through the clip's camera and, for the measurement candidates, through the camera each would
@@ -236,6 +271,14 @@ TEST(Diagnose, RefusesBadInput) {
   error("--noise 0", "--noise must be > 0");
   error("--alpha 1.5", "--alpha must be in (0, 1)");
   error("--signature-seeds 4", "--signature-seeds must be from 2 to --seeds");
+  error("--candidate particles.density=900", "expected NAME:KEY=VALUE");
+  error("--candidate 'bath 80C:fluid.density=704'", "a name of letters, digits");
+  error("--candidate release:particles.density=900", "'release' is an effect of the library");
+  error("--candidate stiffer:cohesion.k=5000", "'cohesion.k' cannot be a candidate's change");
+  error("--candidate longer:run.duration=2", "'run.duration' cannot be a candidate's change");
+  error("--candidate bath:fluid.colour=blue", "fluid.colour");
+  error("--candidate same:fluid.density=700", "its changes leave the case as it is");
+  error("--candidate a:fluid.density=704 --candidate a:fluid.density=710", "'a' is named twice");
   EXPECT_FALSE(fs::exists(s.dir / "out"));  // refused before anything is written
   EXPECT_FALSE(fs::exists(s.dir / "cache"));
 }
