@@ -23,9 +23,13 @@
 # every 0.1 s, and the image map), into DIR/diagnoses-clip. The base and signature runs then keep a snapshot at
 # every frame (0.04 s) to be filmed, which makes them other runs than the table's: 40 more on a cold cache.
 # --metrics LIST reads other clip metrics (front_depth, width, height), into DIR/diagnoses-clip-LIST.
+# --outside-candidates adds the outside experiments' causes as candidates of the user's own (`diagnose
+# --candidate NAME:KEY=VALUE,...`, each the change its experiment was made with): not a blind diagnosis but
+# the check of whether these observables could tell such a cause from the library's candidates at all. It
+# costs 2 signature runs per cause (the signature seeds), and goes to DIR/diagnoses-...-outside-candidates.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
-#                             [--noise SD] [--read table|clip] [--metrics LIST]
+#                             [--noise SD] [--read table|clip] [--metrics LIST] [--outside-candidates]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -38,7 +42,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics=""
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -58,6 +62,7 @@ while (($#)); do
     --noise) noise=$2; shift 2 ;;
     --read) read=$2; shift 2 ;;
     --metrics) metrics=$2; shift 2 ;;
+    --outside-candidates) outside_candidates=1; shift ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -89,6 +94,16 @@ experiments=(
 diagnoses=$out/diagnoses-noise$noise
 [[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
 [[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
+user_candidates=()
+if ((outside_candidates)); then
+  diagnoses+=-outside-candidates
+  for row in "${experiments[@]}"; do
+    IFS='|' read -r name kind args <<<"$row"
+    [[ $kind == outside ]] || continue
+    changes=${args//--set /}
+    user_candidates+=(--candidate "$name:${changes// /,}")
+  done
+fi
 mkdir -p "$out/experiments" "$diagnoses"
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 
@@ -126,7 +141,7 @@ for row in "${experiments[@]}"; do
   start=$SECONDS
   against=(--against "$out/experiments/$name/velocity.csv" --noise "$noise")
   [[ $read == clip ]] && against=(--against "$out/experiments/$name/footage.mp4" ${metrics:+--metrics "$metrics"})
-  "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" --k "$k_grid" --seeds 3 \
+  "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" "${user_candidates[@]}" --k "$k_grid" --seeds 3 \
     --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
   echo "$name: $(grep -m1 '^verdict' "$diagnoses/$name.log") in $((SECONDS - start)) s"

@@ -27,7 +27,9 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " + truth.string()).status, 0);
   const std::string late = s.write("late.csv", synthetic_table(truth, 0.3, 0.002, 1, 0.04));
   const std::string right = s.write("right.csv", synthetic_table(truth, 0.3, 0.002, 2));
-  const std::string args = " --effects release,time_origin,camera_scale --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " + (s.dir / "cache").string();
+  // The signatures pinned at one grid k (--signature-k): the next experiment's k may be nearer another.
+  const std::string args = " --effects release,time_origin,camera_scale --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " +
+                           (s.dir / "cache").string();
 
   const auto r = run_cli("diagnose " + c + " --against " + late + args + " --out " + (s.dir / "late").string());
   ASSERT_EQ(r.status, 0) << r.output;
@@ -118,7 +120,7 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   ASSERT_EQ(run_cli("synth " + c + " --effect camera_scale=0.05 --set 'grid.cells=[10,10,30]' --set run.duration=0.3 --set cohesion.k=3000 --size 480x540 --camera " +
                     cam + " --quiet --out " + clip.string()).status, 0);
   fs::remove(s.dir / "exp.truth.toml");  // what made it stays unknown to the diagnosis
-  const auto r = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() + " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 2 --cache " +
+  const auto r = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() + " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " +
                          (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
