@@ -9,11 +9,23 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(COHESIM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+# The CPU the Release build targets (-march). x86-64-v3 (AVX2 and FMA) makes the same binary on every machine
+# that has them, and so the same runs. The DEM is chaotic: builds for two CPUs (native Zen 3 and x86-64-v3)
+# part in the last digits at the first output and by 0.1 mm in the tiny case's front at 0.3 s, so that a
+# run cache, the tests' fitted numbers and the README's would hold on one kind of machine only. "native"
+# optimises for this machine alone (on a 2-core AMD EPYC it was no faster: 8.52 s against 8.25 s).
+set(COHESIM_ARCH "x86-64-v3" CACHE STRING "-march of the Release build: x86-64-v3 (the same runs on every such machine), native, or empty (the compiler's default)")
 add_compile_options(-Wall -Wextra -fno-math-errno)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-if(COHESIM_NATIVE)
-  add_compile_options($<$<CONFIG:Release>:-march=native>)
+if(COHESIM_ARCH STREQUAL "x86-64-v3")
+  file(WRITE ${CMAKE_BINARY_DIR}/cpu_check.cpp "int main() { return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }\n")
+  try_run(cohesim_cpu_run cohesim_cpu_compiles ${CMAKE_BINARY_DIR}/cpu_check ${CMAKE_BINARY_DIR}/cpu_check.cpp COMPILE_DEFINITIONS -march=x86-64-v3)
+  if(NOT cohesim_cpu_compiles OR NOT cohesim_cpu_run EQUAL 0)
+    message(FATAL_ERROR "this CPU lacks x86-64-v3 (AVX2, FMA): configure with -DCOHESIM_ARCH=native (its runs will differ from other machines')")
+  endif()
+endif()
+if(COHESIM_ARCH)
+  add_compile_options($<$<CONFIG:Release>:-march=${COHESIM_ARCH}>)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "engine/errors.hpp"
 
@@ -192,7 +193,7 @@ CalibrationResult calibrate(const CalibrationData& d) {
     return r.k_fine[i - 1] + f * (r.k_fine[i] - r.k_fine[i - 1]);
   };
   r.k_best = r.k_fine[size_t(std::max_element(log_l.begin(), log_l.end()) - log_l.begin())];
-  r.k_low = quantile(0.05), r.k_high = quantile(0.95);
+  r.k_low = r.posterior_low = quantile(0.05), r.k_high = r.posterior_high = quantile(0.95);
   double mean = 0, second = 0;
   for (size_t i = 1; i < r.k_fine.size(); ++i) {
     const double w = 0.5 * (r.posterior[i - 1] + r.posterior[i]) * (r.k_fine[i] - r.k_fine[i - 1]);
@@ -200,9 +201,46 @@ CalibrationResult calibrate(const CalibrationData& d) {
     mean += w * k, second += w * k * k;
   }
   r.k_mean = mean, r.k_sd = std::sqrt(std::max(0.0, second - mean * mean));
+  // The packing sd of the mode, and the interval widened to 1.645 of it on each side (within the grid).
+  const LeaveOneSeedOut pseudo = leave_one_seed_out(d, 0.0);
+  if (!pseudo.experiments.empty()) {
+    double sum = 0;
+    for (const auto& e : pseudo.experiments) {
+      size_t best = 0;
+      double top_l = -std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < r.k_fine.size(); ++i)
+        if (const double l = e.base->log_likelihood(r.k_fine[i], e.y, none); l > top_l) top_l = l, best = i;
+      sum += std::pow(r.k_fine[best] - d.k[e.grid_index], 2);
+    }
+    r.k_packing_sd = std::sqrt(sum / double(pseudo.experiments.size())) * pseudo.to_full_base;
+    r.k_low = std::max(d.k.front(), std::min(r.k_low, r.k_best - 1.645 * r.k_packing_sd));
+    r.k_high = std::min(d.k.back(), std::max(r.k_high, r.k_best + 1.645 * r.k_packing_sd));
+  }
   // The posterior has not fallen off at an end of the grid: the grid cuts the interval.
   const double peak = *std::max_element(r.posterior.begin(), r.posterior.end());
   r.at_edge = r.posterior.front() > 0.1 * peak || r.posterior.back() > 0.1 * peak;
+  return r;
+}
+
+LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage) {
+  LeaveOneSeedOut r;
+  size_t n = data.runs.front().size();
+  for (const auto& at : data.runs) n = std::min(n, at.size());
+  if (n < 3) return r;
+  r.to_full_base = std::sqrt((1 + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)));
+  std::mt19937_64 stream(20190611);
+  std::normal_distribution<double> normal;
+  for (size_t left = 0; left < n; ++left) {
+    CalibrationData rest = data;
+    for (auto& at : rest.runs) at.erase(at.begin() + std::ptrdiff_t(left));
+    const auto base = std::make_shared<const Predictive>(rest, shrinkage);
+    for (size_t i = 0; i < data.runs.size(); ++i) {
+      const auto& run = data.runs[i][left];
+      Eigen::VectorXd y(Eigen::Index(run.size()));
+      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.own_noise(j) * normal(stream);
+      r.experiments.push_back({base, y, i});
+    }
+  }
   return r;
 }
 

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,18 @@ struct CalibrationResult {
   std::vector<double> k_fine, posterior;  // the posterior density on a fine grid (1/(J/m^3))
   double k_best = 0, k_low = 0, k_high = 0;  // mode and 90% interval
   double k_mean = 0, k_sd = 0;
+  // The scatter of the mode over packings: each seed in turn read as the experiment, against the other seeds
+  // (leave_one_seed_out). 0 below 3 seeds.
+  double k_packing_sd = 0;
+  double posterior_low = 0, posterior_high = 0;  // the posterior's own 90% interval, before that floor
   bool at_edge = false;  // the interval touches the grid's end: widen the grid
 };
 
 // InputError when the shapes disagree, the grid has fewer than 2 points or a noise is not positive.
+// With 3 seeds or more the interval reaches at least 1.645 packing sd (k_packing_sd) on each side of the
+// mode: the likelihood takes each observable's seed scatter as independent, but a packing that falls faster
+// falls faster at every time, and the posterior alone can be several times narrower than the scatter of k
+// over packings (a clip of k = 3200 gave 3275 [3214, 3341] from 2 seeds).
 CalibrationResult calibrate(const CalibrationData& data);
 
 // The likelihood's predictive at any k in the grid's range: the seed mean and the pooled, inflated scatter
@@ -76,5 +85,21 @@ class Predictive {
   Eigen::VectorXd variance(double k, const Eigen::VectorXd& extra) const;  // diagonal_ only
   size_t seeds_ = 0;
 };
+
+// One of the base's packings read as an experiment, against the base's other packings.
+struct PseudoExperiment {
+  std::shared_ptr<const Predictive> base;
+  Eigen::VectorXd y;
+  size_t grid_index = 0;  // the grid point its run is from
+};
+
+struct LeaveOneSeedOut {
+  std::vector<PseudoExperiment> experiments;
+  double to_full_base = 1;  // sqrt((1 + 1/n)/(1 + 1/(n − 1))): a base of n − 1 seeds scatters more than one of n
+};
+
+// Every seed at every grid point, with the measurement's own noise drawn onto it (a fixed stream: the result
+// stays reproducible), against a Predictive of the other seeds with `shrinkage`. None below 3 seeds.
+LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage);
 
 }  // namespace cohesim::app

@@ -169,8 +169,9 @@ int calibrate_main(const CalibrateOptions& o) {
   nlohmann::json j = {{"case", o.case_file}, {"against", o.against}, {"kind", e.kind},
                       {"k_best", r.k_best}, {"k_interval", {r.k_low, r.k_high}}, {"credible_level", 0.9},
                       {"method", "likelihood: y ~ N(seed mean(k), diag(noise^2) + (1 + 1/n) seed covariance(k)), flat prior on the grid, "
-                                 "linear interpolation in k; best = posterior mode, interval = 5% and 95% quantiles"},
-                      {"k_posterior_mean", r.k_mean}, {"k_posterior_sd", r.k_sd}, {"interval_at_grid_edge", r.at_edge},
+                                 "linear interpolation in k; best = posterior mode, interval = 5% and 95% quantiles, reaching at least 1.645 "
+                                 "packing sd either side of the mode (3 seeds or more)"},
+                      {"k_posterior_mean", r.k_mean}, {"k_posterior_sd", r.k_sd}, {"k_packing_sd", r.k_packing_sd}, {"interval_at_grid_edge", r.at_edge},
                       {"correlation", {{"method", "the paper's: RMS(seed mean - measured) at each grid k, minimum refined by a parabola"},
                                        {"k_best", r.k_correlation}, {"misfit", r.misfit}, {"seed_spread", r.spread}}},
                       {"k_grid", grid}, {"seeds", o.seeds}, {"observables", e.names}, {"measured", e.measured}, {"noise", e.noise},

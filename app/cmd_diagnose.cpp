@@ -86,8 +86,17 @@ UserCandidate parse_user_candidate(const std::string& text) {
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.')
       throw InputError(where + ": a name of letters, digits, '-', '_' and '.', not '" + u.name + "'");
   if (find_effect(u.name)) throw InputError(where + ": '" + u.name + "' is an effect of the library (cohesim effects); name the change otherwise");
-  std::stringstream in(text.substr(colon + 1));
-  for (std::string item; std::getline(in, item, ',');) {
+  // The changes, split at the commas outside brackets (grid.cells=[20,20,60] is one).
+  std::vector<std::string> items(1);
+  int depth = 0;
+  for (char ch : text.substr(colon + 1)) {
+    depth += ch == '[' ? 1 : ch == ']' ? -1 : 0;
+    if (ch == ',' && depth == 0)
+      items.emplace_back();
+    else
+      items.back() += ch;
+  }
+  for (const std::string& item : items) {
     CaseOverride c = parse_override(item);
     if (c.key == "cohesion.k" || c.key.rfind("run.", 0) == 0 || c.key.rfind("output.", 0) == 0 || c.key.rfind("effects.", 0) == 0)
       throw InputError(where + ": '" + c.key + "' cannot be a candidate's change (k is fitted; run, output and effects keys pair its runs with the base's)");

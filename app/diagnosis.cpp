@@ -63,41 +63,6 @@ struct Fit {
   double k = 0, s = 0, log_l = -std::numeric_limits<double>::infinity();
 };
 
-// One of the base's packings read as an experiment without any effect, against the base's other packings.
-struct PseudoExperiment {
-  std::shared_ptr<const Predictive> base;
-  Eigen::VectorXd y;
-};
-
-struct LeaveOneSeedOut {
-  std::vector<PseudoExperiment> experiments;
-  double to_full_base = 1;  // sqrt((1 + 1/n)/(1 + 1/(n − 1))): a base of n − 1 seeds scatters more than one of n
-};
-
-// Every seed at every grid point, with the measurement's noise drawn onto it (a fixed stream: the diagnosis
-// stays reproducible). None below 3 seeds.
-LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data) {
-  LeaveOneSeedOut r;
-  size_t n = data.runs.front().size();
-  for (const auto& at : data.runs) n = std::min(n, at.size());
-  if (n < 3) return r;
-  r.to_full_base = std::sqrt((1 + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)));
-  std::mt19937_64 stream(20190611);
-  std::normal_distribution<double> normal;
-  for (size_t left = 0; left < n; ++left) {
-    CalibrationData rest = data;
-    for (auto& at : rest.runs) at.erase(at.begin() + std::ptrdiff_t(left));
-    const auto base = std::make_shared<const Predictive>(rest, 1.0);
-    for (size_t i = 0; i < data.runs.size(); ++i) {
-      const auto& run = data.runs[i][left];
-      Eigen::VectorXd y(Eigen::Index(run.size()));
-      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.own_noise(j) * normal(stream);
-      r.experiments.push_back({base, y});
-    }
-  }
-  return r;
-}
-
 // The mode of (k, s) on the grids: every 4th point of each, then every point around the best of those.
 template <class Response>
 Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const std::vector<double>& s_grid,
@@ -202,7 +167,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
 
   // Which: each candidate's k and strength fitted together.
   const double aic0 = -2 * b.log_l + 2;
-  const LeaveOneSeedOut pseudo = leave_one_seed_out(d.base);
+  const LeaveOneSeedOut pseudo = leave_one_seed_out(d.base, 1.0);
   std::vector<Eigen::VectorXd> signature;
   for (const auto& c : d.candidates) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");

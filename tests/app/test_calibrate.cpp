@@ -48,7 +48,7 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   const std::string clip = (s.dir / "clip.mp4").string();
   ASSERT_EQ(run_cli("synth " + truth.string() + " --calib " + cam + " --out " + clip + " --size 480x540").status, 0);
   fs::remove(s.dir / "clip.truth.toml");  // what made it stays unknown to the calibration
-  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2500:4000:500 --seeds 2 --cache " + (s.dir / "cache").string() +
+  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2500:4000:500 --seeds 3 --cache " + (s.dir / "cache").string() +
                          " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "calibration.json");
@@ -57,7 +57,12 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   // empty tank where the blob rested) and at 0.08, 0.2, 0.28 and 0.4 s.
   EXPECT_EQ(j["observables"].size(), 15u);
   const double lo = j["k_interval"][0], hi = j["k_interval"][1];
-  std::printf("clip at k = 3200: k = %.0f [%.0f, %.0f]\n", j["k_best"].get<double>(), lo, hi);
+  const double best = j["k_best"], packing = j["k_packing_sd"];
+  std::printf("clip at k = 3200: k = %.0f [%.0f, %.0f], packing sd %.0f\n", best, lo, hi, packing);
+  // Three packings a grid point: the interval reaches 1.645 packing sd either side of the mode.
+  EXPECT_GT(packing, 0.0);
+  EXPECT_LE(lo, std::max(2500.0, best - 1.645 * packing) + 1e-6);
+  EXPECT_GE(hi, std::min(4000.0, best + 1.645 * packing) - 1e-6);
   EXPECT_LE(lo, 3200.0);
   EXPECT_GE(hi, 3200.0);
   EXPECT_LT(hi - lo, 2000.0);

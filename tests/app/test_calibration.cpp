@@ -19,8 +19,9 @@ using cohesim::app::Predictive;
 namespace {
 
 // Observables linear in k, y_j = a_j + b_j k, on a grid of k; `seeds` runs per k with seed-to-seed noise tau
-// (drawn), the experiment at k_true with its own seed noise and measurement noise sigma.
-CalibrationData linear_experiment(double k_true, double sigma, double tau, int seeds, std::mt19937& rng) {
+// (drawn), the experiment at k_true with its own seed noise and measurement noise sigma. `common`: a packing's
+// shift of every observable together, common u_p (a packing that falls faster is faster at every time).
+CalibrationData linear_experiment(double k_true, double sigma, double tau, int seeds, std::mt19937& rng, double common = 0) {
   const std::vector<double> a = {0.01, 0.02, 0.015, 0.03}, b = {1e-5, 2e-5, 3e-5, 4e-5};
   std::normal_distribution<double> unit(0.0, 1.0);
   CalibrationData d;
@@ -29,13 +30,15 @@ CalibrationData linear_experiment(double k_true, double sigma, double tau, int s
     std::vector<std::vector<double>> at_k;
     for (int s = 0; s < seeds; ++s) {
       std::vector<double> y;
-      for (size_t j = 0; j < a.size(); ++j) y.push_back(a[j] + b[j] * k + tau * unit(rng));
+      const double packing = common * unit(rng);
+      for (size_t j = 0; j < a.size(); ++j) y.push_back(a[j] + b[j] * k + packing + tau * unit(rng));
       at_k.push_back(y);
     }
     d.runs.push_back(at_k);
   }
+  const double packing = common * unit(rng);
   for (size_t j = 0; j < a.size(); ++j) {
-    d.measured.push_back(a[j] + b[j] * k_true + tau * unit(rng) + sigma * unit(rng));
+    d.measured.push_back(a[j] + b[j] * k_true + packing + tau * unit(rng) + sigma * unit(rng));
     d.noise.push_back(sigma);
   }
   return d;
@@ -88,6 +91,31 @@ TEST(Calibration, NinetyPercentIntervalsCoverTheTruthNinetyPercentOfTheTime) {
   EXPECT_LE(covered, int(0.96 * trials));
   EXPECT_LT(width, 1.35 * exact);
   EXPECT_GT(width, 0.8 * exact);
+}
+
+TEST(Calibration, ThePackingSdIsTheScatterOfKOverPackings) {
+  // Packings that shift all 4 observables together (sd 0.03, against 0.005 of their own and 0.005 of noise),
+  // from 3 seeds a grid point: over 200 experiments the packing sd of k matches the RMS of the fitted k about
+  // the truth within 25%, and the 90% interval, which reaches 1.645 of it, covers the truth 85-97% of the time.
+  std::mt19937 rng(std::getenv("COHESIM_TEST_SEED") ? unsigned(std::atoi(std::getenv("COHESIM_TEST_SEED"))) : 5u);
+  std::uniform_real_distribution<double> truth(3000.0, 7000.0);
+  const int trials = 200;
+  int covered = 0, covered_by_posterior = 0;
+  double off2 = 0, packing_sd = 0;
+  for (int i = 0; i < trials; ++i) {
+    const double k = truth(rng);
+    const auto r = calibrate(linear_experiment(k, 0.005, 0.005, 3, rng, 0.03));
+    off2 += std::pow(r.k_best - k, 2) / trials;
+    packing_sd += r.k_packing_sd / trials;
+    covered += r.k_low <= k && k <= r.k_high;
+    covered_by_posterior += r.posterior_low <= k && k <= r.posterior_high;
+  }
+  std::printf("packing sd %.0f J/m^3 against an RMS error of %.0f; coverage %.3f (the posterior alone %.3f)\n", packing_sd, std::sqrt(off2),
+              double(covered) / trials, double(covered_by_posterior) / trials);
+  EXPECT_NEAR(packing_sd, std::sqrt(off2), 0.25 * std::sqrt(off2));
+  EXPECT_GE(covered, int(0.85 * trials));
+  EXPECT_LE(covered, int(0.97 * trials));
+  EXPECT_GE(covered, covered_by_posterior);
 }
 
 TEST(Calibration, ANoiseTheRunsShareIsCountedOnce) {

@@ -281,6 +281,8 @@ TEST(Diagnose, RefusesBadInput) {
   error("--candidate bath:fluid.colour=blue", "fluid.colour");
   error("--candidate same:fluid.density=700", "its changes leave the case as it is");
   error("--candidate a:fluid.density=704 --candidate a:fluid.density=710", "'a' is named twice");
+  error("--candidate 'coarse:grid.cells=[10,10,30],fluid.colour=blue'", "fluid.colour");  // the cells parse as one change
+  error("--candidate 'coarse:grid.cells=[10,10,30]'", "its changes leave the case as it is");
   EXPECT_FALSE(fs::exists(s.dir / "out"));  // refused before anything is written
   EXPECT_FALSE(fs::exists(s.dir / "cache"));
 }
