@@ -75,13 +75,14 @@ std::vector<const EffectInfo*> candidate_effects(const std::string& list) {
 struct UserCandidate {
   std::string name;
   std::vector<CaseOverride> changes;
+  std::string written;  // the changes as given, for the report
 };
 
 UserCandidate parse_user_candidate(const std::string& text) {
   const size_t colon = text.find(':');
   const std::string where = "--candidate '" + text + "'";
   if (colon == std::string::npos || colon == 0) throw InputError(where + ": expected NAME:KEY=VALUE[,KEY=VALUE...]");
-  UserCandidate u{text.substr(0, colon), {}};
+  UserCandidate u{text.substr(0, colon), {}, text.substr(colon + 1)};
   for (char ch : u.name)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.')
       throw InputError(where + ": a name of letters, digits, '-', '_' and '.', not '" + u.name + "'");
@@ -89,7 +90,7 @@ UserCandidate parse_user_candidate(const std::string& text) {
   // The changes, split at the commas outside brackets (grid.cells=[20,20,60] is one).
   std::vector<std::string> items(1);
   int depth = 0;
-  for (char ch : text.substr(colon + 1)) {
+  for (char ch : u.written) {
     depth += ch == '[' ? 1 : ch == ']' ? -1 : 0;
     if (ch == ',' && depth == 0)
       items.emplace_back();
@@ -160,17 +161,23 @@ int diagnose_main(const DiagnoseOptions& o) {
   std::vector<std::string> skipped;
   std::vector<Member> signature_runs;
   std::vector<std::pair<const EffectInfo*, size_t>> physical;  // effect, first member index
+  // The signature's packings, the first of the base's at that grid point, with `changes` applied.
+  auto paired_runs = [&](const std::vector<CaseOverride>& changes, const std::string& tag) {
+    std::vector<Member> runs;
+    for (int s = 0; s < signature_seeds; ++s) {
+      Member m = members[at * size_t(o.seeds) + size_t(s)];
+      apply_overrides(m.c, changes);
+      validate_case(m.c);
+      m.tag += "," + tag;
+      runs.push_back(std::move(m));
+    }
+    return runs;
+  };
   for (const EffectInfo* eff : candidates) {
     if (eff->measurement) continue;
     std::vector<Member> runs;
     try {
-      for (int s = 0; s < signature_seeds; ++s) {
-        Member m = members[at * size_t(o.seeds) + size_t(s)];
-        apply_overrides(m.c, {{"effects." + eff->name + ".enabled", "true"}});
-        validate_case(m.c);
-        m.tag += "," + eff->name;
-        runs.push_back(std::move(m));
-      }
+      runs = paired_runs({{"effects." + eff->name + ".enabled", "true"}}, eff->name);
     } catch (const InputError& ex) {
       skipped.push_back(eff->name + ": " + ex.what());
       continue;
@@ -181,13 +188,8 @@ int diagnose_main(const DiagnoseOptions& o) {
   std::vector<size_t> user_first;  // per user candidate, its first signature run
   for (const UserCandidate& u : user) {
     user_first.push_back(signature_runs.size());
-    for (int s = 0; s < signature_seeds; ++s) {
-      Member m = members[at * size_t(o.seeds) + size_t(s)];
-      apply_overrides(m.c, u.changes);
-      validate_case(m.c);
-      m.tag += ",candidate " + u.name;
-      signature_runs.push_back(std::move(m));
-    }
+    const std::vector<Member> runs = paired_runs(u.changes, "candidate " + u.name);
+    signature_runs.insert(signature_runs.end(), runs.begin(), runs.end());
   }
   run_all("signatures", signature_runs);
   if (world.rank() != 0) return 0;
@@ -270,7 +272,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     map = std::make_unique<BlobMap>(blob_difference_map(o.against, member_dir(cache, members[near * size_t(o.seeds)]), box, times));
   }
   std::vector<std::pair<std::string, std::string>> user_listed;
-  for (const auto& text : o.candidates) user_listed.emplace_back(text.substr(0, text.find(':')), text.substr(text.find(':') + 1));
+  for (const UserCandidate& u : user) user_listed.emplace_back(u.name, u.written);
   write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, grid[at], o.seeds, signature_seeds, map.get()});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
