@@ -303,6 +303,46 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     r.which.push_back(fit);
   }
 
+  // Each candidate's detectable strength. For a signature linear in s (g per unit strength, sd_g the sd of its
+  // seed mean) the fitted mode scatters about s by sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
+  // s, its component along k's own direction removed since k is refitted (the Fisher information of s with k
+  // profiled out), or by the packing sd when that is larger. The effect is named when the likelihood-ratio test
+  // passes, |ŝ| > z_c sigma_s (z_c² the χ²₁ quantile at alpha/candidates), and its interval clears 0, |ŝ| > 1.645
+  // packing sd; with probability 0.8 when s is a further z = 0.8416 of that scatter beyond the larger bound.
+  if (!d.candidates.empty()) {
+    const double tail = d.alpha / double(d.candidates.size());
+    double lo = 0, hi = 100;  // chi2_survival(c, 1) = tail, by bisection
+    for (int i = 0; i < 200; ++i) (chi2_survival(0.5 * (lo + hi), 1) > tail ? lo : hi) = 0.5 * (lo + hi);
+    const double z_c = std::sqrt(0.5 * (lo + hi)), z_power = 0.8416;
+    const double dk = 0.01 * (grid.back() - grid.front());
+    const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
+    const Eigen::VectorXd dmu = (base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo);
+    for (size_t e = 0; e < r.which.size(); ++e) {
+      CandidateFit& fit = r.which[e];
+      const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), Eigen::Index(m));
+      double s = 0;
+      for (int it = 0; it < 50; ++it) {  // the signature's own variance grows with s: a fixed point
+        Eigen::MatrixXd sigma = sigma0;
+        sigma.diagonal() += (s * sd_g).cwiseAbs2();
+        const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+        Eigen::VectorXd wk = llt.matrixL().solve(dmu);
+        if (wk.norm() > 0) wk.normalize();
+        Eigen::VectorXd w = llt.matrixL().solve(signature[e]);
+        w -= wk * wk.dot(w);
+        if (!(w.norm() > 0)) {
+          s = std::numeric_limits<double>::infinity();
+          break;
+        }
+        const double sigma_s = 1 / w.norm();
+        const double next = std::max(z_c * sigma_s, 1.645 * fit.packing_sd) + z_power * std::max(sigma_s, fit.packing_sd);
+        const bool settled = std::abs(next - s) <= 1e-6 * next;
+        s = next;
+        if (settled) break;
+      }
+      fit.detectable = s;
+    }
+  }
+
   // Candidates the data cannot tell apart: whitened signatures, with the direction of k projected out.
   if (!d.candidates.empty()) {
     const Eigen::LLT<Eigen::MatrixXd> llt(sigma0);

@@ -74,6 +74,10 @@ struct CandidateFit {
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
   double p_improvement = 1;                // of the likelihood ratio against k alone (chi-square, 1 dof)
   double packing_sd = 0;                   // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
+  // The smallest |strength| these data would name with 80% probability (the improvement test and the interval
+  // clear of 0, with k refitted); infinite when k alone absorbs the signature. An effect weaker than this is
+  // not excluded by "no significant gap": these data cannot decide it.
+  double detectable = 0;
   bool at_range_end = false;               // the mode is pinned at the end of the fit's range
   bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside
                                            // the interval, not pinned at the range's end

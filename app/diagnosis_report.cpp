@@ -1,6 +1,7 @@
 #include "app/diagnosis_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -102,6 +103,8 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
                      {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains},
                      {"packing_sd", f.packing_sd}, {"at_range_end", f.at_range_end},
+                     // null: k alone absorbs the signature, no strength is detectable
+                     {"detectable", std::isfinite(f.detectable) ? nlohmann::json(f.detectable) : nlohmann::json()},
                      {"signature", f.signature}, {"signature_sd", f.signature_sd}});
   for (size_t j = 0; j < e.names.size(); ++j)
     how_far.push_back({{"observable", e.names[j]}, {"metric", d.metric[j]}, {"time", d.time[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]}, {"sd_before", r.sd[j]},
@@ -134,12 +137,14 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     for (double m : in.map->mismatch) md << " " << number(m) << " |";
     md << "\n";
   }
-  md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k | gap reduction | AIC vs k alone | explains |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k | gap reduction | AIC vs k alone | explains | detectable from |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : r.which)
     md << "| " << f.effect << " | " << number(f.strength) << (f.at_range_end ? " (range's end)" : "") << " | [" << number(f.low) << ", "
        << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " | " << number(f.gap_reduction) << " | "
-       << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " |\n";
+       << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
+  md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided effect); below it, "
+        "no significant gap does not mean the effect is absent.\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
   for (const auto& [name, changes] : in.user_candidates) md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";
   for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";

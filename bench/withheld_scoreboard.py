@@ -13,6 +13,8 @@ candidate). Scored as issue 9 asks:
            and the withheld effect's signal: its signatures (diagnosis.json) at the true strengths, in
            predictive sd at the base's k, summed in quadrature over the observables. Below the 0.01 gap
            test's threshold (the chi-square quantile for as many observables) no diagnosis can see it;
+           and whether the diagnosis itself says it could see the effect: the true strength at or above the
+           candidate's detectable strength (80% power; blind, it uses no truth);
            a wrong verdict that the diagnosis itself flagged as alike to the withheld effect (it said these
            data cannot tell them apart) is counted apart, and still as wrong;
   null:    the verdict is "no significant gap"; so too for an effect the reading cannot show (the diagnosis
@@ -57,12 +59,29 @@ def signal(d, withheld):
     return math.sqrt(sum((x / s) ** 2 for x, s in zip(shift, sd)))
 
 
+def fits_by(d, effect):
+    """A candidate's detectable strength as text ("never" when k absorbs it)."""
+    t = next(w for w in d["which"] if w["effect"] == effect).get("detectable")
+    return "never" if t is None else f"{t:.3g}"
+
+
+def detectable(d, withheld):
+    """The diagnosis's own word on whether it could see the withheld effects (blind: from its candidates'
+    detectable strengths, 80% power, in diagnosis.json): the true |strength| of at least one reaches it.
+    None when the diagnosis gives none (an older one) or the effects are not candidates."""
+    fits = {w["effect"]: w for w in d["which"]}
+    known = [(fits[e]["detectable"], s) for e, s in withheld.items() if e in fits and "detectable" in fits[e]]
+    if not known:
+        return None
+    return any(t is not None and abs(s) >= t for t, s in known)
+
+
 def main():
     out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
-    lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": []}
+    lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": [], "own_cause": []}
     print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
     visible = None
-    flagged = []
+    flagged, seeable = [], []
     for row in rows:
         name, kind, _ = row.split("|", 2)
         diag = os.path.join(diagnoses, name, "diagnosis.json")
@@ -93,11 +112,15 @@ def main():
             right = verdict in withheld
             inside = right and fit["interval"][0] <= withheld[verdict] <= fit["interval"][1]
             score["effect"].append((right, inside, shrink if right else None, sig))
+            seeable.append(detectable(d, withheld))
             alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & {verdict} and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
             flagged.append(not right and alike is not None)
             result = ("right" if right else "WRONG") + (", inside" if inside else (", outside the interval" if right else ""))
             if not right and alike:
                 result += f" (flagged alike to {alike['b'] if alike['a'] == verdict else alike['a']}, cos {alike['cosine']:.3f})"
+            if seeable[-1] is not None:
+                froms = ", ".join(f"{e} from {fits_by(d, e)}" for e in withheld if e in {w['effect'] for w in d['which']})
+                result += f"; {'detectable' if seeable[-1] else 'below detection'} ({froms})"
         elif kind == "null":
             ok = verdict == "no significant gap"
             score["null"].append(ok)
@@ -135,6 +158,9 @@ def main():
         seen = [row for row in e if row[3] is not None and row[3] >= visible]
         print(f"signal: the withheld effect's shift in predictive sd; the gap test at alpha sees {visible:.1f} sd in all")
         summary(f"in-library with signal >= {visible:.1f} sd ({len(seen)} of {len(e)})", seen)
+    if e and any(x is not None for x in seeable):
+        seen = [row for row, x in zip(e, seeable) if x]
+        summary(f"in-library at or above the diagnosis's own detectable strength ({len(seen)} of {len(e)})", seen)
     if n:
         print(f"null: {sum(n)}/{len(n)} no significant gap (target: all)")
     if score["unseen"]:

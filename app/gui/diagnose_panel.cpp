@@ -167,8 +167,8 @@ void DiagnosePanel::draw() {
     }
   }
   if (ImGui::CollapsingHeader("Which: the candidates, ranked", ImGuiTreeNodeFlags_DefaultOpen) &&
-      ImGui::BeginTable("which", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp)) {
-    for (const char* h : {"effect", "strength [90%]", "gap reduction", "AIC vs k alone", "explains"}) ImGui::TableSetupColumn(h);
+      ImGui::BeginTable("which", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp)) {
+    for (const char* h : {"effect", "strength [90%]", "gap reduction", "AIC vs k alone", "explains", "detectable from"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const auto& f : d_["which"]) {
       ImGui::TableNextRow();
@@ -179,6 +179,10 @@ void DiagnosePanel::draw() {
       ImGui::TableNextColumn(), ImGui::Text("%.0f%%", 100 * f.value("gap_reduction", 0.0));
       ImGui::TableNextColumn(), ImGui::Text("%+.1f", f.value("criterion", 0.0));
       ImGui::TableNextColumn(), ImGui::TextUnformatted(f.value("explains", false) ? "yes" : "no");
+      ImGui::TableNextColumn();
+      if (f.contains("detectable") && f["detectable"].is_number()) ImGui::Text("%.3g", f["detectable"].get<double>());
+      else ImGui::TextUnformatted(f.contains("detectable") ? "never" : "-");  // null: k absorbs it; absent: an older diagnosis
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("the strength these data would name with 80%% probability; weaker, \"no gap\" does not rule it out");
     }
     ImGui::EndTable();
   }

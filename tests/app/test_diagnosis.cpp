@@ -4,9 +4,11 @@
 // made with an effect outside the candidates is unexplained; two parallel signatures are flagged as alike.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <random>
 
 #include "app/diagnosis.hpp"
@@ -165,6 +167,49 @@ TEST(Diagnosis, SignaturesFromTwoOfTheBasesPackingsStillAttribute) {
   // sd above 0 and clears the interval's 1.645 sd 87% of the time; the other two 99%. About 28 of 30.
   EXPECT_GE(right, int(0.85 * trials));
   EXPECT_GE(covered, int(0.75 * trials));
+}
+
+TEST(Diagnosis, AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive) {
+  // The detectable strength is a power calculation: an experiment made at it is named with probability 0.8,
+  // one at half of it rarely, one at twice it nearly always. Each world's detectable strength is read off the
+  // diagnosis of its null experiment, and the same world (the same packings and noise) is then made again with
+  // the effect at 0.5, 1 and 2 times it. The constant offset (effect 2) lies closest to k's own direction, so it
+  // needs the most strength.
+  const int trials = 60;
+  std::map<int, double> detectable;
+  for (int truth : {0, 1, 2}) {
+    std::map<double, int> named;
+    for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+      const unsigned world = 3000 + seed * 7 + unsigned(truth);
+      World null_world(world);
+      const DiagnosisResult null_r = diagnose(null_world.data(null_world.experiment(4300, -1, 0), {0, 1, 2}));
+      const auto it = std::find_if(null_r.which.begin(), null_r.which.end(), [&](const CandidateFit& f) { return f.effect == "effect" + std::to_string(truth); });
+      ASSERT_NE(it, null_r.which.end());
+      ASSERT_TRUE(std::isfinite(it->detectable) && it->detectable > 0) << it->detectable;
+      detectable[truth] += it->detectable / trials;
+      for (double times : {0.5, 1.0, 2.0}) {
+        World w(world);  // the same draws: the experiment's strength only scales its signature
+        DiagnosisData d = w.data(w.experiment(4300, truth, times * it->detectable), {0, 1, 2});
+        for (auto& c : d.candidates) c.max_strength = 20;  // twice the detectable strength is not pinned at the range's end
+        const DiagnosisResult r = diagnose(d);
+        named[times] += r.verdict == "effect" + std::to_string(truth);
+        if (std::getenv("DBG") && r.verdict != "effect" + std::to_string(truth)) {
+          std::printf("truth %d x%.1f s=%.2f: %s p %.3g k %.0f |", truth, times, times * it->detectable, r.verdict.c_str(), r.p, r.k);
+          for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f end=%d;", f.effect.c_str(), f.strength, f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion, int(f.at_range_end));
+          std::printf("\n");
+        }
+      }
+    }
+    std::printf("effect%d: detectable from %.2f on average; named at 0.5, 1, 2 times it: %d, %d, %d of %d\n", truth, detectable[truth], named[0.5],
+                named[1.0], named[2.0], trials);
+    // 0.8 of 60 is 48 ± 3.1 (binomial sd); the bounds leave room for the approximations (a normal mode, the
+    // packing sd's own scatter, the ranking against the other candidates).
+    EXPECT_GE(named[1.0], int(0.62 * trials));
+    EXPECT_LE(named[1.0], int(0.95 * trials));
+    EXPECT_LE(named[0.5], int(0.35 * trials));
+    EXPECT_GE(named[2.0], int(0.93 * trials));
+  }
+  EXPECT_GT(detectable[2], std::max(detectable[0], detectable[1]));
 }
 
 TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
