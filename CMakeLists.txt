@@ -27,6 +27,19 @@ endif()
 if(COHESIM_ARCH)
   add_compile_options($<$<CONFIG:Release>:-march=${COHESIM_ARCH}>)
 endif()
+# What the packing and run caches name besides the case: another build's packings and runs are other draws
+# of it. The Release x86-64-v3 build is the reference and adds nothing to the keys; "native" is resolved to the
+# CPU the compiler chose (on stop 21's AMD EPYC, znver3), since two machines' native builds differ too.
+set(cohesim_target "${COHESIM_ARCH}")
+if(COHESIM_ARCH STREQUAL "native")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target OUTPUT_VARIABLE cohesim_q ERROR_QUIET)
+  string(REGEX MATCH "-march=[ \t]+([A-Za-z0-9_.-]+)" cohesim_m "${cohesim_q}")
+  set(cohesim_target "native-${CMAKE_MATCH_1}")
+elseif(NOT COHESIM_ARCH)
+  set(cohesim_target "default")
+endif()
+set(COHESIM_BUILD_TARGET "${CMAKE_BUILD_TYPE}/${cohesim_target}")
+message(STATUS "cohesim build target (named by the caches unless Release/x86-64-v3): ${COHESIM_BUILD_TARGET}")
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)

@@ -13,6 +13,7 @@
 #include "engine/file_util.hpp"
 #include "engine/run.hpp"
 #include "engine/text_hash.hpp"
+#include "engine/version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,7 +23,7 @@ std::string case_hash(const Case& c_in) {
   Case c = c_in;
   c.name = "member";
   c.run.threads = 0;
-  return text_hash(case_to_toml(c));
+  return text_hash(case_to_toml(c) + build_key_suffix());  // another build's run is another draw of the case
 }
 
 std::string member_dir(const std::string& cache, const Member& m) { return (fs::path(cache) / case_hash(m.c)).string(); }

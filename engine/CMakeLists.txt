@@ -51,4 +51,4 @@ target_include_directories(cohesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohesim_engine
   PUBLIC OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-target_compile_definitions(cohesim_engine PUBLIC COHESIM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(cohesim_engine PUBLIC COHESIM_VERSION="${PROJECT_VERSION}" COHESIM_BUILD_TARGET="${COHESIM_BUILD_TARGET}")

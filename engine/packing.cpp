@@ -15,6 +15,7 @@
 #include "engine/material.hpp"
 #include "engine/particle_csv.hpp"
 #include "engine/text_hash.hpp"
+#include "engine/version.hpp"
 
 namespace cohesim {
 namespace {
@@ -221,6 +222,7 @@ std::string packing_cache_key(const BlobSpec& s) {
     << " poisson=" << s.poisson << " seed=" << s.seed;
   if (s.diameter_spread > 0.0 || s.density_spread > 0.0)
     k << " spread=" << s.diameter_spread << "," << s.density_spread;  // monodisperse keys stay as they were
+  k << build_key_suffix();
   return k.str();
 }
 
