@@ -283,6 +283,22 @@ int diagnose_main(const DiagnoseOptions& o) {
                 unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str(),
                 100 * best->gap_reduction);
   }
+  if (!r.gap && !r.which.empty()) {
+    // "No gap" rules out only what these data could have seen.
+    std::string list;
+    for (const auto& f : r.which) {
+      const EffectInfo* info = find_effect(f.effect);
+      const std::string unit = info ? info->unit : "x the change";
+      char one[200];
+      if (std::isfinite(f.detectable))
+        std::snprintf(one, sizeof one, "%s%s %.3g%s%s", list.empty() ? "" : ", ", f.effect.c_str(), f.detectable,
+                      unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str());
+      else
+        std::snprintf(one, sizeof one, "%s%s never (k absorbs it)", list.empty() ? "" : ", ", f.effect.c_str());
+      list += one;
+    }
+    std::printf("not ruled out below the strengths these data would detect (80%% of the time): %s\n", list.c_str());
+  }
   if (r.k_at_grid_end) std::printf("warning: k is at the grid's end (%g to %g J/m^3): the best fit may lie beyond it, widen --k\n", grid.front(), grid.back());
   std::printf("%s\n", out.string().c_str());
   return 0;
