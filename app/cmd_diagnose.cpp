@@ -315,7 +315,7 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--k", o->k_grid, "Grid of k: FIRST:LAST:STEP, J/m^3")->capture_default_str();
   sub->add_option("--seeds", o->seeds, "Packings per grid point (>= 2)")->capture_default_str();
   sub->add_option("--noise", o->noise, "A table's measurement sd, m/s")->capture_default_str();
-  sub->add_option("--metrics", o->metrics, "A clip's metrics, from front_depth,width,height (all three by default)");
+  sub->add_option("--metrics", o->metrics, "A clip's metrics, from front_depth,rear_depth,centroid_depth,width,height,area,fragments (front_depth,width,height by default)");
   sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
   sub->add_option("--signature-seeds", o->signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
   sub->add_option("--signature-k", o->signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");

@@ -98,20 +98,29 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   std::vector<std::string> metrics;
   std::stringstream list(metrics_list.empty() ? kClipMetrics : metrics_list);
   for (std::string m; std::getline(list, m, ',');) {
-    if (m != "front_depth" && m != "width" && m != "height") throw InputError("--metrics: '" + m + "' (footage: front_depth, width, height)");
+    if (std::find(kClipMetricNames.begin(), kClipMetricNames.end(), m) == kClipMetricNames.end())
+      throw InputError("--metrics: '" + m + "' (footage: front_depth, rear_depth, centroid_depth, width, height, area, fragments)");
     metrics.push_back(m);
   }
   auto value = [](const video::BlobMeasurement& b, const std::string& m) {
-    return m == "front_depth" ? b.front_depth_m : m == "width" ? b.width_m : b.height_m;
+    return m == "front_depth" ? b.front_depth_m : m == "rear_depth" ? b.rear_depth_m : m == "centroid_depth" ? b.centroid_depth_m
+         : m == "width" ? b.width_m : m == "height" ? b.height_m : m == "area" ? b.area_m2 : double(b.fragments);
   };
   // Each metric's reading noise from the clip's own frames after the release (reading_noise): its scatter
-  // about a locally smooth fall, at least a pixel's rounding.
-  std::map<std::string, double> noise;
+  // about a locally smooth fall, at least its rounding to pixels (metric_rounding, for the blob's median area
+  // after the release).
+  std::vector<double> areas;
+  for (size_t i = 0; i < clip.time.size(); ++i)
+    if (clip.time[i] > 0 && clip.blob[i].found) areas.push_back(clip.blob[i].area_m2);
+  std::nth_element(areas.begin(), areas.begin() + std::ptrdiff_t(areas.size() / 2), areas.end());
+  const double area = areas.empty() ? 0.0 : areas[areas.size() / 2];
+  std::map<std::string, double> noise, rounding;
   for (const auto& m : metrics) {
     std::vector<double> series;
     for (size_t i = 0; i < clip.time.size(); ++i)
       if (clip.time[i] > 0) series.push_back(clip.blob[i].found ? value(clip.blob[i], m) : std::nan(""));
-    noise[m] = reading_noise(series, cal.scale.m_per_px);
+    rounding[m] = metric_rounding(m, cal.scale.m_per_px, area);
+    noise[m] = reading_noise(series, rounding[m]);
   }
   Experiment e;
   e.kind = "footage";
@@ -138,7 +147,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       e.noise.push_back(noise[m]);
       // The pixel's rounding, a part of that noise: the runs are filmed on the same pixels, and theirs is in
       // their seed scatter.
-      e.shared_noise.push_back(std::min(noise[m], pixel_rounding(cal.scale.m_per_px)));
+      e.shared_noise.push_back(std::min(noise[m], rounding[m]));
     }
     e.last_time = last_frame_time = t;
   }

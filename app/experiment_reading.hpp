@@ -4,6 +4,9 @@
 // `calibrate` and `diagnose` set runs against experiments through it.
 #pragma once
 
+#include <array>
+#include <string_view>
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -49,11 +52,14 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
 // A clip's metrics when none are asked for: the blob's height beside its front and width. On the withheld-effect
 // benchmark's clips it names 8 of 11 effects against 7 without it, the weak release among them (README).
 inline constexpr const char* kClipMetrics = "front_depth,width,height";
+// Every metric a clip can be read for (`--metrics`): the blob's front, rear and centroid depth below the
+// surface (m), its width and height (m), its area in the image (m²) and the number of its fragments.
+inline constexpr std::array<std::string_view, 7> kClipMetricNames{"front_depth", "rear_depth", "centroid_depth", "width", "height", "area", "fragments"};
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
 // code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
 // to `until`) and at the release where the background shows the empty tank there, the runs keeping a
 // snapshot at every frame. Noise: each metric's scatter from frame to frame in the clip (footage_series.hpp's
-// reading_noise), at least a pixel's rounding, of which the rounding is shared with the runs.
+// reading_noise), at least its rounding to pixels (metric_rounding), which is shared with the runs.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
 
 }  // namespace cohesim::app

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -103,15 +104,23 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
   return s;
 }
 
-double reading_noise(const std::vector<double>& v, double m_per_px) {
+double metric_rounding(const std::string& metric, double px, double area_m2) {
+  if (metric == "front_depth" || metric == "rear_depth" || metric == "width" || metric == "height") return pixel_rounding(px);
+  const double radius = std::sqrt(std::max(area_m2, px * px) / std::numbers::pi);  // at least a pixel
+  if (metric == "centroid_depth") return pixel_rounding(px) * std::sqrt(px / (std::numbers::pi * radius));
+  if (metric == "area") return pixel_rounding(px) * px * std::sqrt(2 * std::numbers::pi * radius / px);
+  if (metric == "fragments") return 1 / std::sqrt(12.0);
+  throw InputError("no clip metric '" + metric + "'");
+}
+
+double reading_noise(const std::vector<double>& v, double floor) {
   double sum = 0;
   size_t n = 0;
   for (size_t i = 0; i + 3 < v.size(); ++i) {
     const double d3 = v[i + 3] - 3 * v[i + 2] + 3 * v[i + 1] - v[i];
     if (std::isfinite(d3)) sum += d3 * d3, ++n;
   }
-  const double rounding = pixel_rounding(m_per_px);
-  return n ? std::max(rounding, std::sqrt(sum / double(n) / 20)) : rounding;
+  return n ? std::max(floor, std::sqrt(sum / double(n) / 20)) : floor;
 }
 
 std::string series_csv(const BlobSeries& s) {

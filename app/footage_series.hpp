@@ -35,10 +35,21 @@ double detect_release(const std::vector<double>& clip_time, const std::vector<do
 // The sd of a reading rounded to whole pixels: a uniform error over one pixel, m_per_px/√12.
 inline double pixel_rounding(double m_per_px) { return m_per_px / std::sqrt(12.0); }
 
+// The rounding of a clip metric read off a blob of area `area_m2` in whole pixels (the noise's floor):
+//  - an edge's row or column (front_depth, rear_depth, width, height): pixel_rounding;
+//  - the centroid's depth, an average over the blob: each of its P boundary pixels is counted whole or not,
+//    an area error of variance px⁴/12 at a lever z_i − z_c from the centroid, so Var z_c = Σ (z_i − z_c)²
+//    px⁴/12 / A²; for a disc of radius R (P = 2πR/px, mean (z_i − z_c)² = R²/2) that is px³/(12πR), i.e.
+//    pixel_rounding · √(px / (πR)) with R = √(A/π): a fifth of a pixel's rounding for a 16-px disc;
+//  - the area: Var A = P px⁴/12, i.e. pixel_rounding · px · √(2πR/px);
+//  - fragments, a count: 1/√12.
+// InputError for another metric.
+double metric_rounding(const std::string& metric, double m_per_px, double area_m2);
+
 // The reading noise of a per-frame series (NaN where no blob): the sd of the white noise that would give its
 // third differences' mean square. Δ³ removes any quadratic trend, and its coefficients 1, −3, 3, −1 give
-// Var Δ³ = 20 σ². Taken over every 4 consecutive finite values; never below a pixel's rounding, m_per_px/√12.
-double reading_noise(const std::vector<double>& values, double m_per_px);
+// Var Δ³ = 20 σ². Taken over every 4 consecutive finite values; never below `floor` (metric_rounding).
+double reading_noise(const std::vector<double>& values, double floor);
 
 // The metrics CSV of a series (`cohesim measure`'s format).
 std::string series_csv(const BlobSeries& s);

@@ -5,11 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "app/cli_helpers.hpp"
 #include "app/experiment_reading.hpp"
+#include "app/footage_series.hpp"
 #include "app/synthetic_table.hpp"
+#include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "fixtures/tiny_liquid.hpp"
 #include "video/video_file.hpp"
@@ -166,11 +170,12 @@ void film_falling_disc(const Scratch& s, int frames, int rest) {
 
 cohesim::Case tiny_case() { return cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny"); }
 
-// The clip read with its release at `release` s into it, or found from the fall when negative.
-cohesim::app::Experiment read_fall(const Scratch& s, double release) {
+// The clip read with its release at `release` s into it, or found from the fall when negative, for `metrics`
+// (empty: the default ones).
+cohesim::app::Experiment read_fall(const Scratch& s, double release, const std::string& metrics = "") {
   s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\n" + (release < 0 ? "" : "release_time = " + std::to_string(release) + "\n"));
   const cohesim::Case base = tiny_case();
-  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "", {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
+  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), metrics, {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
 }
 
 // A falling disc (film_falling_disc) read with its release at `release` s (read_fall), in a scratch
@@ -213,6 +218,42 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
   EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
   EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
+}
+
+TEST(Diagnose, AClipIsReadForItsCentroidAreaAndFragmentsEachWithItsOwnRounding) {
+  // The falling disc (radius 8 px of 0.4 mm) read for its front, centroid and rear depth, area and fragments.
+  // The centroid lies a radius, 3.2 mm, above the front and the rear as far above it; the area is π 8² px²
+  // = 32 mm²; the disc is one fragment. The centroid, an average over the disc, is read far finer than an
+  // edge: its rounding is a fifth of a pixel's (metric_rounding), and so is its noise here, where the disc
+  // falls exactly 4 px a frame.
+  Scratch s("diagnose-more-metrics");
+  film_falling_disc(s, 31, 5);
+  const auto e = read_fall(s, 0.2, "front_depth,centroid_depth,rear_depth,area,fragments");
+  ASSERT_EQ(e.names.size() % 5, 0u);
+  ASSERT_GE(e.names.size(), 15u);
+  std::map<std::string, double> noise;
+  for (size_t i = 0; i + 4 < e.names.size(); i += 5) {
+    ASSERT_EQ(e.metric[i + 1], "centroid_depth");
+    const double front = e.measured[i], centroid = e.measured[i + 1], rear = e.measured[i + 2], area = e.measured[i + 3];
+    EXPECT_NEAR(front - centroid, 3.2e-3, 0.4e-3) << e.names[i];
+    EXPECT_NEAR(centroid - rear, 3.2e-3, 0.4e-3) << e.names[i];
+    EXPECT_NEAR(area, 32.2e-6, 0.15 * 32.2e-6) << e.names[i];
+    EXPECT_EQ(e.measured[i + 4], 1.0) << e.names[i];
+    for (size_t q = 0; q < 5; ++q) noise[e.metric[i + q]] = e.noise[i + q];
+  }
+  std::printf("noise: front %.3g mm, centroid %.3g mm, rear %.3g mm, area %.3g mm^2, fragments %.3g; area at 0 s %.3g mm^2\n", 1e3 * noise["front_depth"],
+              1e3 * noise["centroid_depth"], 1e3 * noise["rear_depth"], 1e6 * noise["area"], noise["fragments"], 1e6 * e.measured[3]);
+  EXPECT_NEAR(e.measured[6] - e.measured[1], 3.2e-3, 0.2e-3);  // the centroid falls 2 frames x 4 px by 0.08 s, as the front
+  const double edge = cohesim::app::pixel_rounding(0.4e-3);
+  EXPECT_GE(noise["front_depth"], edge);
+  EXPECT_LT(noise["centroid_depth"], 0.5 * edge) << noise["centroid_depth"];
+  EXPECT_NEAR(cohesim::app::metric_rounding("centroid_depth", 0.4e-3, 32.2e-6), edge / std::sqrt(8 * std::numbers::pi), 0.02 * edge);
+  try {
+    read_fall(s, 0.2, "front_depth,speed");
+    ADD_FAILURE() << "an unknown metric was read";
+  } catch (const cohesim::InputError& ex) {
+    EXPECT_NE(std::string(ex.what()).find("--metrics: 'speed'"), std::string::npos) << ex.what();
+  }
 }
 
 TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
