@@ -222,6 +222,21 @@ TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
   EXPECT_GE(quiet, 36);  // at alpha = 0.01 about 0.4 of 40 would be false alarms; allow 4
 }
 
+TEST(Diagnosis, NullExperimentsStayQuietWhenAPackingShiftsEveryObservable) {
+  // A packing that falls faster does so at every time: 80% of the seed scatter common to all observables.
+  // The likelihood takes them as independent, so a packing's shift looks like more evidence than it is.
+  int quiet = 0, named = 0;
+  const int trials = 100;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(6000 + seed, 0.8);
+    const DiagnosisResult r = diagnose(w.data(w.experiment(3700, -1, 0), {0, 1, 2}));
+    quiet += r.verdict == "no significant gap";
+    named += r.verdict != "no significant gap" && r.verdict != "unexplained";
+  }
+  std::printf("%d of %d null experiments with a common packing shift: no significant gap; %d named an effect\n", quiet, trials, named);
+  EXPECT_GE(quiet, int(0.9 * trials));
+}
+
 TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
   int unexplained = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
