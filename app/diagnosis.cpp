@@ -303,6 +303,12 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     r.which.push_back(fit);
   }
 
+  // k's own direction in the observables at the base's k (a central difference over 1% of the grid): the
+  // detectable strengths and the alike test both take it out, since k is refitted with every candidate.
+  const double dk = 0.01 * (grid.back() - grid.front());
+  const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
+  const Eigen::VectorXd dmu = (base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo);
+
   // Each candidate's detectable strength. For a signature linear in s (g per unit strength, sd_g the sd of its
   // seed mean) the fitted mode scatters about s by sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
   // s, its component along k's own direction removed since k is refitted (the Fisher information of s with k
@@ -314,9 +320,6 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     double lo = 0, hi = 100;  // chi2_survival(c, 1) = tail, by bisection
     for (int i = 0; i < 200; ++i) (chi2_survival(0.5 * (lo + hi), 1) > tail ? lo : hi) = 0.5 * (lo + hi);
     const double z_c = std::sqrt(0.5 * (lo + hi)), z_power = 0.8416;
-    const double dk = 0.01 * (grid.back() - grid.front());
-    const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
-    const Eigen::VectorXd dmu = (base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo);
     for (size_t e = 0; e < r.which.size(); ++e) {
       CandidateFit& fit = r.which[e];
       const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), Eigen::Index(m));
@@ -346,9 +349,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   // Candidates the data cannot tell apart: whitened signatures, with the direction of k projected out.
   if (!d.candidates.empty()) {
     const Eigen::LLT<Eigen::MatrixXd> llt(sigma0);
-    const double dk = 0.01 * (grid.back() - grid.front());
-    const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
-    Eigen::VectorXd wk = llt.matrixL().solve(Eigen::VectorXd((base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo)));
+    Eigen::VectorXd wk = llt.matrixL().solve(dmu);
     if (wk.norm() > 0) wk.normalize();
     std::vector<Eigen::VectorXd> w;
     for (const auto& g : signature) {
