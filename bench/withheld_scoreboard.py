@@ -59,7 +59,7 @@ def signal(d, withheld):
     return math.sqrt(sum((x / s) ** 2 for x, s in zip(shift, sd)))
 
 
-def fits_by(d, effect):
+def detectable_text(d, effect):
     """A candidate's detectable strength as text ("never" when k absorbs it)."""
     t = next(w for w in d["which"] if w["effect"] == effect).get("detectable")
     return "never" if t is None else f"{t:.3g}"
@@ -119,7 +119,7 @@ def main():
             if not right and alike:
                 result += f" (flagged alike to {alike['b'] if alike['a'] == verdict else alike['a']}, cos {alike['cosine']:.3f})"
             if seeable[-1] is not None:
-                froms = ", ".join(f"{e} from {fits_by(d, e)}" for e in withheld if e in {w['effect'] for w in d['which']})
+                froms = ", ".join(f"{e} from {detectable_text(d, e)}" for e in withheld if e in {w['effect'] for w in d['which']})
                 result += f"; {'detectable' if seeable[-1] else 'below detection'} ({froms})"
         elif kind == "null":
             ok = verdict == "no significant gap"
