@@ -197,7 +197,7 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--k", o->k_grid, "FIRST:LAST:STEP, both ends included (J/m^3)")->capture_default_str();
   sub->add_option("--seeds", o->seeds, "Runs per k, each from its own random packing")->capture_default_str();
   sub->add_option("--seed-base", o->seed_base, "The first seed (the others follow)")->capture_default_str();
-  sub->add_option("--metrics", o->metrics, "Observables: a table's 'velocity'; a clip's from front_depth,rear_depth,centroid_depth,width,height,area,fragments (front_depth,width,height by default)");
+  sub->add_option("--metrics", o->metrics, "Observables: a table's 'velocity'; a clip's from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
   sub->add_option("--noise", o->noise, "A table's measurement sd (m/s)")->capture_default_str();
   sub->add_option("--out", o->out, "Output folder (default runs/calibrate-<case name>)");
   sub->add_option("--cache", o->cache, "Run cache shared by calibrations (default runs/cache)");

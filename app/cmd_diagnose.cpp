@@ -78,6 +78,14 @@ struct UserCandidate {
   std::string written;  // the changes as given, for the report
 };
 
+// A candidate's strength unit as printed after a value: " s", or nothing for a dimensionless one; a
+// --candidate's strength is a fraction of its change.
+std::string unit_suffix(const std::string& effect) {
+  const EffectInfo* info = find_effect(effect);
+  const std::string unit = info ? info->unit : "x the change";
+  return unit.empty() || unit == "-" ? std::string() : " " + unit;
+}
+
 UserCandidate parse_user_candidate(const std::string& text) {
   const size_t colon = text.find(':');
   const std::string where = "--candidate '" + text + "'";
@@ -276,23 +284,16 @@ int diagnose_main(const DiagnoseOptions& o) {
   write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, grid[at], o.seeds, signature_seeds, map.get()});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
   std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
-  if (best && r.gap) {
-    const EffectInfo* info = find_effect(best->effect);
-    const std::string unit = info ? info->unit : "x the change";  // a --candidate's strength is a fraction of its change
-    std::printf("leading candidate: %s, strength %g [%g, %g]%s%s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
-                unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str(),
-                100 * best->gap_reduction);
-  }
+  if (best && r.gap)
+    std::printf("leading candidate: %s, strength %g [%g, %g]%s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
+                unit_suffix(best->effect).c_str(), 100 * best->gap_reduction);
   if (!r.gap && !r.which.empty()) {
     // "No gap" rules out only what these data could have seen.
     std::string list;
     for (const auto& f : r.which) {
-      const EffectInfo* info = find_effect(f.effect);
-      const std::string unit = info ? info->unit : "x the change";
       char one[200];
       if (std::isfinite(f.detectable))
-        std::snprintf(one, sizeof one, "%s%s %.3g%s%s", list.empty() ? "" : ", ", f.effect.c_str(), f.detectable,
-                      unit.empty() || unit == "-" ? "" : " ", unit.empty() || unit == "-" ? "" : unit.c_str());
+        std::snprintf(one, sizeof one, "%s%s %.3g%s", list.empty() ? "" : ", ", f.effect.c_str(), f.detectable, unit_suffix(f.effect).c_str());
       else
         std::snprintf(one, sizeof one, "%s%s never (k absorbs it)", list.empty() ? "" : ", ", f.effect.c_str());
       list += one;
@@ -315,7 +316,7 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--k", o->k_grid, "Grid of k: FIRST:LAST:STEP, J/m^3")->capture_default_str();
   sub->add_option("--seeds", o->seeds, "Packings per grid point (>= 2)")->capture_default_str();
   sub->add_option("--noise", o->noise, "A table's measurement sd, m/s")->capture_default_str();
-  sub->add_option("--metrics", o->metrics, "A clip's metrics, from front_depth,rear_depth,centroid_depth,width,height,area,fragments (front_depth,width,height by default)");
+  sub->add_option("--metrics", o->metrics, "A clip's metrics, from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
   sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
   sub->add_option("--signature-seeds", o->signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
   sub->add_option("--signature-k", o->signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");

@@ -36,6 +36,12 @@ std::vector<double> parse_grid(const std::string& text) {
   return k;
 }
 
+std::string clip_metric_list(const std::string& separator) {
+  std::string list;
+  for (const auto m : kClipMetricNames) list += (list.empty() ? "" : separator) + std::string(m);
+  return list;
+}
+
 bool is_clip(const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
   return ext != ".csv" && ext != ".txt";
@@ -99,7 +105,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   std::stringstream list(metrics_list.empty() ? kClipMetrics : metrics_list);
   for (std::string m; std::getline(list, m, ',');) {
     if (std::find(kClipMetricNames.begin(), kClipMetricNames.end(), m) == kClipMetricNames.end())
-      throw InputError("--metrics: '" + m + "' (footage: front_depth, rear_depth, centroid_depth, width, height, area, fragments)");
+      throw InputError("--metrics: '" + m + "' (footage: " + clip_metric_list(", ") + ")");
     metrics.push_back(m);
   }
   auto value = [](const video::BlobMeasurement& b, const std::string& m) {

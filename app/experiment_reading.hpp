@@ -55,6 +55,8 @@ inline constexpr const char* kClipMetrics = "front_depth,width,height";
 // Every metric a clip can be read for (`--metrics`): the blob's front, rear and centroid depth below the
 // surface (m), its width and height (m), its area in the image (m²) and the number of its fragments.
 inline constexpr std::array<std::string_view, 7> kClipMetricNames{"front_depth", "rear_depth", "centroid_depth", "width", "height", "area", "fragments"};
+// kClipMetricNames joined by `separator`, for help texts and errors.
+std::string clip_metric_list(const std::string& separator = ",");
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
 // code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
 // to `until`) and at the release where the background shows the empty tank there, the runs keeping a
