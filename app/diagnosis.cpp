@@ -132,16 +132,47 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   for (size_t i = 0; i + 1 < grid.size(); ++i)
     for (int s = 0; s < 20 + (i + 2 == grid.size() ? 1 : 0); ++s) k_fine.push_back(grid[i] + (grid[i + 1] - grid[i]) * s / 20.0);
 
-  // The statistic of a residual: |z|² of the standardised residuals, fitted parameters taken off the count.
+  // The best k alone for y under a predictive: the fit every test is measured from.
+  auto fit_k = [&](const Predictive& p, const Eigen::VectorXd& at) {
+    Fit f;
+    for (double k : k_fine)
+      if (const double l = p.log_likelihood(k, at, none); l > f.log_l) f = {k, 0, l};
+    return f;
+  };
+
+  // The chi-square's calibration. The likelihood takes each observable's scatter as independent; observables
+  // that follow one another (a clip's front, centroid and area all follow the same packing's fall) make a null
+  // experiment's chi-square larger than its nominal distribution, an observable read r times over r times as
+  // large. Each of the base's packings read as an experiment (leave_one_seed_out) is such a null: the median
+  // of its chi-square at its own best k over the nominal median is the scale every chi-square here is read at
+  // (at least 1: the nominal test is never made more liberal). The median, so that one packing that fell
+  // oddly does not decide it.
+  const LeaveOneSeedOut pseudo = leave_one_seed_out(d.base, 1.0);
+  std::vector<double> ratios;
+  for (const auto& e : pseudo.experiments) {
+    const Fit f = fit_k(*e.base, e.y);
+    const double dof = double(m) - 1, nu = e.base->dof(f.k);
+    double lo = 0, hi = 1;  // the nominal median, by bisection
+    while (t_squares_survival(hi, dof, nu) > 0.5) hi *= 2;
+    for (int i = 0; i < 100; ++i) (t_squares_survival(0.5 * (lo + hi), dof, nu) > 0.5 ? lo : hi) = 0.5 * (lo + hi);
+    ratios.push_back(e.base->whitened(f.k, e.y, none).squaredNorm() / (0.5 * (lo + hi)));
+  }
+  double chi2_scale = 1;
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    const size_t n = ratios.size();
+    chi2_scale = std::max(1.0, n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]));
+  }
+  // The statistic of a residual: |z|² of the standardised residuals over that scale, fitted parameters taken
+  // off the count.
   auto p_value = [&](double k, const Eigen::VectorXd& z, double fitted) {
-    return t_squares_survival(z.squaredNorm(), double(z.size()) - fitted, base.dof(k));
+    return t_squares_survival(z.squaredNorm() / chi2_scale, double(z.size()) - fitted, base.dof(k));
   };
 
   // Where: the base's best k, and its residuals.
   DiagnosisResult r;
-  Fit b;
-  for (double k : k_fine)
-    if (const double l = base.log_likelihood(k, y, none); l > b.log_l) b = {k, 0, l};
+  r.chi2_scale = chi2_scale;
+  const Fit b = fit_k(base, y);
   r.k = b.k;
   const Eigen::VectorXd z0 = base.whitened(b.k, y, none);
   r.chi2 = z0.squaredNorm();
@@ -160,14 +191,13 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   for (const auto& [key, members] : groups) {
     WindowGap w{key.first, key.second, int(members.size())};
     for (size_t j : members) w.chi2 += r.residual[j] * r.residual[j];
-    w.p = t_squares_survival(w.chi2, double(members.size()), base.dof(b.k));
+    w.p = t_squares_survival(w.chi2 / chi2_scale, double(members.size()), base.dof(b.k));
     w.significant = w.p < d.alpha;
     r.where.push_back(w);
   }
 
   // Which: each candidate's k and strength fitted together.
   const double aic0 = -2 * b.log_l + 2;
-  const LeaveOneSeedOut pseudo = leave_one_seed_out(d.base, 1.0);
   std::vector<Eigen::VectorXd> signature;
   for (const auto& c : d.candidates) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
@@ -232,8 +262,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         for (int q = ns; q >= 1; --q) wide.push_back(-s_grid[size_t(q)]);
       wide.insert(wide.end(), s_grid.begin(), s_grid.end());
       for (const auto& e : pseudo.experiments) {
-        const double off = coarse_to_fine(*e.base, e.y, k_fine, wide, response).s;
-        packing_sd += off * off / double(pseudo.experiments.size());
+        const Fit f = coarse_to_fine(*e.base, e.y, k_fine, wide, response);
+        packing_sd += f.s * f.s / double(pseudo.experiments.size());
       }
       packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
     }
@@ -287,7 +317,13 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.p = p_value(best.k, z, 2);
     fit.gap_reduction = r.chi2 > 0 ? 1 - fit.chi2 / r.chi2 : 0;
     fit.criterion = (-2 * best.log_l + 4) - aic0;
-    fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)), 1);
+    // Against k alone, two tests that must both pass (the larger p): the likelihood ratio, χ²₁ read at the
+    // chi-square's scale, and the strength against its scatter over the packings, (ŝ / packing sd)², χ²₁ too.
+    // The ratio is the more powerful when the observables scatter on their own, but counts observables that
+    // follow one another as independent evidence, and by more than the chi-square's scale (a null read three
+    // times over gave ratios of 20 to 70); the packings' scatter of the strength is measured, not modelled.
+    fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)) / chi2_scale, 1);
+    if (packing_sd > 0) fit.p_improvement = std::max(fit.p_improvement, chi2_survival(std::pow(best.s / packing_sd, 2), 1));
     const double bonferroni = d.alpha / double(d.candidates.size());
     fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0) &&
                    !fit.at_range_end;
@@ -312,9 +348,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   // Each candidate's detectable strength. For a signature linear in s (g per unit strength, sd_g the sd of its
   // seed mean) the fitted mode scatters about s by sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
   // s, its component along k's own direction removed since k is refitted (the Fisher information of s with k
-  // profiled out), or by the packing sd when that is larger. The effect is named when the likelihood-ratio test
-  // passes, |ŝ| > z_c sigma_s (z_c² the χ²₁ quantile at alpha/candidates), and its interval clears 0, |ŝ| > 1.645
-  // packing sd; with probability 0.8 when s is a further z = 0.8416 of that scatter beyond the larger bound.
+  // profiled out) and widened by the chi-square's scale, or by the packing sd when that is larger. The effect
+  // is named when both improvement tests pass, |ŝ| > z_c sigma_s and |ŝ| > z_c packing sd (z_c² the χ²₁
+  // quantile at alpha/candidates), which also clears its interval of 0 (1.645 packing sd); with probability 0.8
+  // when s is a further z = 0.8416 of the larger scatter beyond.
   if (!d.candidates.empty()) {
     const double tail = d.alpha / double(d.candidates.size());
     double lo = 0, hi = 100;  // chi2_survival(c, 1) = tail, by bisection
@@ -336,8 +373,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
           s = std::numeric_limits<double>::infinity();
           break;
         }
-        const double sigma_s = 1 / w.norm();
-        const double next = std::max(z_c * sigma_s, 1.645 * fit.packing_sd) + z_power * std::max(sigma_s, fit.packing_sd);
+        const double sigma_s = std::sqrt(r.chi2_scale) / w.norm();
+        const double next = (z_c + z_power) * std::max(sigma_s, fit.packing_sd);
         const bool settled = std::abs(next - s) <= 1e-6 * next;
         s = next;
         if (settled) break;

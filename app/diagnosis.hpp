@@ -72,7 +72,8 @@ struct CandidateFit {
   double chi2 = 0, p = 1;                  // of the standardised residuals at (k, s)
   double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
-  double p_improvement = 1;                // of the likelihood ratio against k alone (chi-square, 1 dof)
+  double p_improvement = 1;                // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
+                                           // and (strength / packing sd)²'s (χ²₁)
   double packing_sd = 0;                   // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
   // The smallest |strength| these data would name with 80% probability (the improvement test and the interval
   // clear of 0, with k refitted); infinite when k alone absorbs the signature. An effect weaker than this is
@@ -91,7 +92,11 @@ struct DiagnosisResult {
   // It, or the leading candidate's refitted k, at an end of the grid: the best fit may lie beyond it, and a
   // strength fitted there may be standing in for k. Widen the grid.
   bool k_at_grid_end = false;
-  double chi2 = 0, p = 1;            // of all observables at it, against m − 1 degrees of freedom
+  double chi2 = 0, p = 1;            // of all observables at it, against m − 1 degrees of freedom, read at chi2_scale
+  // A null chi-square's scale over its nominal distribution: the median over the base's packings read as
+  // experiments (at least 1; 1 below 3 seeds). Observables that follow one another raise it: three readings of
+  // one observable, 3. Every chi-square and p here is read at it.
+  double chi2_scale = 1;
   // p < alpha, or some candidate improves the fit beyond alpha / (number of candidates): the omnibus test
   // alone has little power against a gap that lies in a few observables.
   bool gap = false;

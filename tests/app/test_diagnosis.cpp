@@ -81,6 +81,23 @@ struct World {
   }
 };
 
+// The same data with every observable read `times` over (as a clip's front, centroid and area all follow the
+// same packing's fall): each run's copies identical, the experiment's copies each with their own reading noise.
+// An observable read three times over is not three times the evidence.
+DiagnosisData read_over(DiagnosisData d, int times, World& w) {
+  auto widen = [&](auto& v) {
+    const auto one = v;
+    for (int c = 1; c < times; ++c) v.insert(v.end(), one.begin(), one.end());
+  };
+  for (auto& at : d.base.runs)
+    for (auto& run : at) widen(run);
+  for (auto& c : d.candidates)
+    for (auto& run : c.runs) widen(run);
+  widen(d.base.measured), widen(d.base.noise), widen(d.metric), widen(d.window), widen(d.time);
+  for (double& x : d.base.measured) x += kNoise * w.unit(w.rng);
+  return d;
+}
+
 }  // namespace
 
 TEST(Diagnosis, ChiSquareTailMatchesTables) {
@@ -96,7 +113,9 @@ TEST(Diagnosis, AttributesTheGapToTheEffectThatMadeIt) {
   for (unsigned seed = 1; seed <= 20; ++seed)
     for (int truth : {0, 1, 2}) {
       World w(seed * 7 + unsigned(truth));
-      const double strength = 2.5;  // 0.025 m/s at its peak: 5 times the predictive sd
+      // 0.04 m/s at its peak, 8 times the predictive sd; above each effect's detectable strength (about 2.0,
+      // 2.4 and 3.6: AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive), the constant offset's by least.
+      const double strength = 4.0;
       const DiagnosisResult r = diagnose(w.data(w.experiment(4300, truth, strength), {0, 1, 2}));
       ++trials;
       gaps += r.gap;
@@ -149,13 +168,13 @@ TEST(Diagnosis, SignaturesFromTwoOfTheBasesPackingsStillAttribute) {
   for (unsigned seed = 1; seed <= 10; ++seed)
     for (int truth : {0, 1, 2}) {
       World w(2000 + seed * 7 + unsigned(truth));
-      DiagnosisData d = w.data(w.experiment(4300, truth, 2.5), {0, 1, 2});
+      DiagnosisData d = w.data(w.experiment(4300, truth, 4.0), {0, 1, 2});
       for (auto& c : d.candidates) c.runs.resize(2);
       const DiagnosisResult r = diagnose(d);
       ++trials;
       right += r.verdict == "effect" + std::to_string(truth);
       const CandidateFit& top = r.which.front();
-      covered += top.effect == "effect" + std::to_string(truth) && top.low <= 2.5 && 2.5 <= top.high;
+      covered += top.effect == "effect" + std::to_string(truth) && top.low <= 4.0 && 4.0 <= top.high;
       if (std::getenv("DBG")) {
         std::printf("truth %d seed %u: verdict %s p %.3g |", truth, seed, r.verdict.c_str(), r.p);
         for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion);
@@ -163,8 +182,8 @@ TEST(Diagnosis, SignaturesFromTwoOfTheBasesPackingsStillAttribute) {
       }
     }
   std::printf("signatures from 2 packings: %d of %d attributed right, %d covered\n", right, trials, covered);
-  // The constant offset's strength scatters by about 0.9 over packings (the next test): 2.5 is 2.8 of that
-  // sd above 0 and clears the interval's 1.645 sd 87% of the time; the other two 99%. About 28 of 30.
+  // The constant offset's strength scatters by about 0.9 over packings (AStrengthsPackingScatter...): 4 is 4.4
+  // of that sd above 0 and clears the improvement test's 2.9 sd 93% of the time; the other two nearly always.
   EXPECT_GE(right, int(0.85 * trials));
   EXPECT_GE(covered, int(0.75 * trials));
 }
@@ -235,6 +254,39 @@ TEST(Diagnosis, NullExperimentsStayQuietWhenAPackingShiftsEveryObservable) {
   }
   std::printf("%d of %d null experiments with a common packing shift: no significant gap; %d named an effect\n", quiet, trials, named);
   EXPECT_GE(quiet, int(0.9 * trials));
+}
+
+TEST(Diagnosis, AnObservableReadThreeTimesOverIsNotThreeTimesTheEvidence) {
+  // Every observable read three times, as the front, the centroid and the area of a clip all follow the same
+  // packing: the likelihood takes the copies as independent and a null experiment's chi-square and
+  // likelihood ratio come out three times too large. The gap tests are calibrated on the base's own packings
+  // read as experiments, which are read three times over too: null experiments stay quiet, and an effect at
+  // 4 (above each one's detectable strength) is still named.
+  int quiet = 0, named_null = 0, right = 0, effects = 0;
+  const int trials = 60;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(11000 + seed);
+    const DiagnosisData d = read_over(w.data(w.run(3700, -1, 0), {0, 1, 2}), 3, w);
+    const DiagnosisResult r = diagnose(d);
+    quiet += r.verdict == "no significant gap";
+    named_null += r.verdict != "no significant gap" && r.verdict != "unexplained";
+    if (std::getenv("DBG") && r.verdict != "no significant gap") {
+      std::printf("null %u: %s p %.3g |", seed, r.verdict.c_str(), r.p);
+      for (const auto& f : r.which) std::printf(" %s s=%.2f j=%.2f pi=%.3g;", f.effect.c_str(), f.strength, f.packing_sd, f.p_improvement);
+      std::printf("\n");
+    }
+  }
+  for (unsigned seed = 1; seed <= 10; ++seed)
+    for (int truth : {0, 1, 2}) {
+      World w(12000 + seed * 7 + unsigned(truth));
+      const DiagnosisResult r = diagnose(read_over(w.data(w.run(4300, truth, 4.0), {0, 1, 2}), 3, w));
+      ++effects;
+      right += r.verdict == "effect" + std::to_string(truth);
+    }
+  std::printf("read three times over: %d of %d null experiments quiet (%d named an effect); %d of %d effects at 4 named right\n", quiet, trials,
+              named_null, right, effects);
+  EXPECT_GE(quiet, int(0.9 * trials));
+  EXPECT_GE(right, int(0.8 * effects));
 }
 
 TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
