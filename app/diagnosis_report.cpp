@@ -113,7 +113,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
   nlohmann::json user = nlohmann::json::array();
   for (const auto& [name, changes] : in.user_candidates) user.push_back({{"name", name}, {"changes", changes}});
-  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"p", r.p}, {"gap", r.gap},
+  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
                             {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped}, {"user_candidates", user},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
@@ -122,6 +122,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   std::ostringstream md;
   md << "# Diagnosis of " << in.against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
      << "Base fit: k = " << number(r.k) << " J/m^3, chi2 = " << number(r.chi2) << " over " << e.names.size() << " observables, p = " << number(r.p)
+     << ", every chi-square read at " << number(r.chi2_scale) << " times its nominal scale (as the base's own packings scatter, read as experiments)"
      << " (a gap is p < " << d.alpha << ", or a candidate's improvement beyond " << d.alpha << " / candidates)\n\n"
      << (r.k_at_grid_end ? "k (the base's or the leading candidate's) is at the grid's end: the best fit may lie beyond it, widen --k.\n\n" : "")
      << "## Where\n\n![residuals](residuals.png)\n\n| metric | window | observables | chi2 | p |\n|---|---|---|---|---|\n";
