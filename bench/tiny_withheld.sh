@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# A withheld-effect check of `cohesim diagnose` on the tiny liquid case (tests/fixtures/tiny_liquid.hpp: 700
+# particles, 10 x 10 x 30 cells, 0.4 s): cheap enough for any machine (about 40 minutes cold on 2 cores; a run
+# is 15 s), where the quick-preset benchmark (withheld_effects.sh) takes hours. It does not replace that one:
+# the tiny blob falls 0.4 s, 10 frames, and its effects are not the paper's. It checks the statistics on the
+# real engine, camera and reading:
+#   - 20 null clips at k = 3000 from packings the diagnosis never uses (seeds 81-100): each should give
+#     `no significant gap`;
+#   - 10 clips each of 4 effects near their detectable strengths on these clips (the release 0.006 m/s, the
+#     camera scale +1%, Beetstra's drag closure 0.25, the reading's time origin 0.004 s late): how often each
+#     is named, and what else is.
+# Each clip is diagnosed blind with 7 candidates (lubrication, camera_scale, drag_closure, added_mass,
+# rolling_resistance, release, time_origin), k on 2500:3500:500 with 3 seeds, signatures at 3000, twice: with
+# the default metrics and with the centroid depth and the area too. Clips, runs (one cache) and diagnoses are
+# kept in DIR: run it again to resume, or with another --build to score the same clips with another build.
+#
+#   bench/tiny_withheld.sh [--out DIR] [--build DIR] [--tag NAME]
+#
+# Defaults: out runs/bench-tiny, build build/, tag "current". Diagnoses go to DIR/diagnoses/TAG-CLIP-METRICS.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+out=$here/runs/bench-tiny build=$here/build tag=current
+while (($#)); do
+  case $1 in
+    --out) out=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --tag) tag=$2; shift 2 ;;
+    *) echo "error: unknown option $1 (see the header of $0)" >&2; exit 2 ;;
+  esac
+done
+cohesim=$build/app/cohesim
+[[ -x $cohesim ]] || { echo "error: $cohesim not built; run ./setup.sh first" >&2; exit 2; }
+mkdir -p "$out/clips" "$out/diagnoses"
+cd "$out"
+# The tiny liquid case of the tests, and a camera of 0.05 mm pixels.
+cat > tiny.toml <<'EOF'
+name = "tiny"
+domain.size = [0.02, 0.02, 0.06]
+grid.cells = [10, 10, 30]
+particles.count = 700
+particles.blob_diameter = 0.005
+particles.blob_height = 0.005
+particles.blob_top_depth = 0.003
+output.snapshot_every = 0.1
+output.slice_every = 0.1
+output.field_every = 1.0
+EOF
+printf 'mm_per_px = 0.05\nsurface_row = 20\n' > cam.calib.toml
+candidates=lubrication,camera_scale,drag_closure,added_mass,rolling_resistance,release,time_origin
+clip() {  # clip NAME SEED [--effect ...]
+  local name=$1 seed=$2
+  shift 2
+  if [[ ! -f clips/$name/footage.mp4 ]]; then
+    "$cohesim" synth tiny.toml --set 'grid.cells=[10,10,30]' --set run.duration=0.4 --set cohesion.k=3000 --size 480x540 \
+      --camera cam.calib.toml --seed "$seed" "$@" --quiet --force --out "clips/$name" > "clips/$name.log" 2>&1 ||
+      { echo "error: making $name failed (clips/$name.log)" >&2; exit 1; }
+  fi
+  for metrics in default more; do
+    local d=diagnoses/$tag-$name-$metrics extra=()
+    [[ $metrics == more ]] && extra=(--metrics front_depth,width,height,centroid_depth,area)
+    [[ -f $d/diagnosis.json ]] && continue
+    "$cohesim" diagnose tiny.toml --against "clips/$name/footage.mp4" --effects $candidates --k 2500:3500:500 --seeds 3 \
+      --signature-k 3000 --cache cache "${extra[@]}" --out "$d" > "$d.log" 2>&1 || { echo "error: diagnosing $name failed ($d.log)" >&2; exit 1; }
+    echo "$name $metrics: $(grep '^verdict:' "$d.log")"
+  done
+}
+for s in $(seq 81 100); do clip "null$s" "$s"; done
+for s in $(seq 121 130); do clip "release$s" "$s" --effect release=0.006; done
+for s in $(seq 131 140); do clip "scale$s" "$s" --effect camera_scale=0.01; done
+for s in $(seq 141 150); do clip "drag$s" "$s" --effect drag_closure=0.25; done
+for s in $(seq 151 160); do clip "time$s" "$s" --effect time_origin=0.004; done
+
+# The tally: per group and metric set, the verdicts' counts, and each group's mean detectable strength of its
+# own effect (from its clips' diagnoses).
+python3 - "$tag" <<'EOF'
+import collections, glob, json, os, sys
+tag = sys.argv[1]
+truth = {"null": "no significant gap", "release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
+own = {"release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
+print(f"\ntiny-case withheld-effect check ({tag}):")
+print(f"{'clips':<8} {'metrics':<8} {'right':>6} {'quiet':>6} {'unexpl.':>8}  other names; mean detectable of the effect")
+for group in truth:
+    for metrics in ("default", "more"):
+        counts, names, detectable = collections.Counter(), collections.Counter(), []
+        for f in sorted(glob.glob(f"diagnoses/{tag}-{group}[0-9]*-{metrics}/diagnosis.json")):
+            d = json.load(open(f))
+            v = d["verdict"]
+            counts["right" if v == truth[group] else "quiet" if v == "no significant gap" else "unexplained" if v == "unexplained" else "other"] += 1
+            if v not in (truth[group], "no significant gap", "unexplained"):
+                names[v] += 1
+            for w in d["which"]:
+                if w["effect"] == own.get(group) and w.get("detectable") is not None:
+                    detectable.append(w["detectable"])
+        n = sum(counts.values())
+        if not n:
+            continue
+        det = f"; {sum(detectable) / len(detectable):.3g}" if detectable else ""
+        print(f"{group:<8} {metrics:<8} {counts['right']:>3}/{n:<2} {counts['quiet']:>6} {counts['unexplained']:>8}  "
+              f"{', '.join(f'{k} {c}' for k, c in names.most_common()) or '-'}{det}")
+EOF
