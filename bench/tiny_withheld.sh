@@ -32,19 +32,10 @@ cohesim=$build/app/cohesim
 [[ -x $cohesim ]] || { echo "error: $cohesim not built; run ./setup.sh first" >&2; exit 2; }
 mkdir -p "$out/clips" "$out/diagnoses"
 cd "$out"
-# The tiny liquid case of the tests, and a camera of 0.05 mm pixels.
-cat > tiny.toml <<'EOF'
-name = "tiny"
-domain.size = [0.02, 0.02, 0.06]
-grid.cells = [10, 10, 30]
-particles.count = 700
-particles.blob_diameter = 0.005
-particles.blob_height = 0.005
-particles.blob_top_depth = 0.003
-output.snapshot_every = 0.1
-output.slice_every = 0.1
-output.field_every = 1.0
-EOF
+# The tiny liquid case of the tests (the TOML of tests/fixtures/tiny_liquid.hpp, read from it), and a camera of
+# 0.05 mm pixels.
+sed -n '/kTinyLiquidToml = R"(/,/^)";/p' "$here/tests/fixtures/tiny_liquid.hpp" | sed '1d;$d' > tiny.toml
+grep -q '^name = "tiny"' tiny.toml || { echo "error: no tiny case in tests/fixtures/tiny_liquid.hpp" >&2; exit 1; }
 printf 'mm_per_px = 0.05\nsurface_row = 20\n' > cam.calib.toml
 candidates=lubrication,camera_scale,drag_closure,added_mass,rolling_resistance,release,time_origin
 clip() {  # clip NAME SEED [--effect ...]
