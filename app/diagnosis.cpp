@@ -59,6 +59,16 @@ double t_squares_survival(double x, double n, double nu) {
   return chi2_survival(x / c, f);
 }
 
+// The x at which a decreasing survival function falls to `tail`: its upper bound doubled until it is past it,
+// then bisection.
+template <class Survival>
+double upper_quantile(const Survival& survival, double tail) {
+  double lo = 0, hi = 1;
+  while (survival(hi) > tail) hi *= 2;
+  for (int i = 0; i < 100; ++i) (survival(0.5 * (lo + hi)) > tail ? lo : hi) = 0.5 * (lo + hi);
+  return 0.5 * (lo + hi);
+}
+
 struct Fit {
   double k = 0, s = 0, log_l = -std::numeric_limits<double>::infinity();
 };
@@ -152,10 +162,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   for (const auto& e : pseudo.experiments) {
     const Fit f = fit_k(*e.base, e.y);
     const double dof = double(m) - 1, nu = e.base->dof(f.k);
-    double lo = 0, hi = 1;  // the nominal median, by bisection
-    while (t_squares_survival(hi, dof, nu) > 0.5) hi *= 2;
-    for (int i = 0; i < 100; ++i) (t_squares_survival(0.5 * (lo + hi), dof, nu) > 0.5 ? lo : hi) = 0.5 * (lo + hi);
-    ratios.push_back(e.base->whitened(f.k, e.y, none).squaredNorm() / (0.5 * (lo + hi)));
+    const double median = upper_quantile([&](double x) { return t_squares_survival(x, dof, nu); }, 0.5);
+    ratios.push_back(e.base->whitened(f.k, e.y, none).squaredNorm() / median);
   }
   double chi2_scale = 1;
   if (!ratios.empty()) {
@@ -262,8 +270,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         for (int q = ns; q >= 1; --q) wide.push_back(-s_grid[size_t(q)]);
       wide.insert(wide.end(), s_grid.begin(), s_grid.end());
       for (const auto& e : pseudo.experiments) {
-        const Fit f = coarse_to_fine(*e.base, e.y, k_fine, wide, response);
-        packing_sd += f.s * f.s / double(pseudo.experiments.size());
+        const double off = coarse_to_fine(*e.base, e.y, k_fine, wide, response).s;
+        packing_sd += off * off / double(pseudo.experiments.size());
       }
       packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
     }
@@ -354,9 +362,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   // when s is a further z = 0.8416 of the larger scatter beyond.
   if (!d.candidates.empty()) {
     const double tail = d.alpha / double(d.candidates.size());
-    double lo = 0, hi = 100;  // chi2_survival(c, 1) = tail, by bisection
-    for (int i = 0; i < 200; ++i) (chi2_survival(0.5 * (lo + hi), 1) > tail ? lo : hi) = 0.5 * (lo + hi);
-    const double z_c = std::sqrt(0.5 * (lo + hi)), z_power = 0.8416;
+    const double z_c = std::sqrt(upper_quantile([](double x) { return chi2_survival(x, 1); }, tail)), z_power = 0.8416;
     for (size_t e = 0; e < r.which.size(); ++e) {
       CandidateFit& fit = r.which[e];
       const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), Eigen::Index(m));
@@ -373,7 +379,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
           s = std::numeric_limits<double>::infinity();
           break;
         }
-        const double sigma_s = std::sqrt(r.chi2_scale) / w.norm();
+        const double sigma_s = std::sqrt(chi2_scale) / w.norm();
         const double next = (z_c + z_power) * std::max(sigma_s, fit.packing_sd);
         const bool settled = std::abs(next - s) <= 1e-6 * next;
         s = next;
