@@ -30,6 +30,30 @@ Moments moments(const std::vector<std::vector<double>>& seeds, size_t m) {
   return r;
 }
 
+// The seed covariance with each observable's variance replaced by its mean over the observable and its
+// neighbours in time within its metric (the one before and the one after: the mean of a variance that changes
+// linearly in time is its value at the middle). The correlations are kept: the rows and columns are scaled by
+// the ratio of the sds. A variance of 0 has no correlations to keep and takes the mean alone.
+Eigen::MatrixXd pooled_in_time(const Eigen::MatrixXd& c, const std::vector<std::string>& series) {
+  const Eigen::Index m = c.rows();
+  Eigen::VectorXd v(m), scale = Eigen::VectorXd::Ones(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    double sum = c(j, j);
+    int count = 1;
+    for (int dir : {-1, 1})
+      for (Eigen::Index q = j + dir; q >= 0 && q < m; q += dir)
+        if (series[size_t(q)] == series[size_t(j)]) {
+          sum += c(q, q), ++count;
+          break;
+        }
+    v[j] = sum / count;
+    if (c(j, j) > 0) scale[j] = std::sqrt(v[j] / c(j, j));
+  }
+  Eigen::MatrixXd r = scale.asDiagonal() * c * scale.asDiagonal();
+  for (Eigen::Index j = 0; j < m; ++j) r(j, j) = v[j];
+  return r;
+}
+
 }  // namespace
 
 Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
@@ -54,6 +78,8 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   // would make the likelihood overconfident: it is pooled over each grid point and its neighbours (the
   // spread changes slowly with k), tripling the degrees of freedom; and inflated by 1 + 1/n for the
   // uncertainty of the seed mean.
+  if (!d.series.empty() && d.series.size() != m)
+    throw InputError("calibration: " + std::to_string(d.series.size()) + " metric names for " + std::to_string(m) + " observables");
   if (!d.shared_noise.empty() && d.shared_noise.size() != m)
     throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
   const double inflate = 1.0 + 1.0 / double(std::max<size_t>(seeds_, 1));
@@ -61,6 +87,7 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
     const size_t lo = i ? i - 1 : 0, hi = std::min(g - 1, i + 1);
     Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
     for (size_t q = lo; q <= hi; ++q) pooled += mom[q].cov / double(hi - lo + 1);
+    if (!d.series.empty()) pooled = pooled_in_time(pooled, d.series);
     if (shrinkage > 0) pooled = (1 - shrinkage) * pooled + shrinkage * Eigen::MatrixXd(pooled.diagonal().asDiagonal());
     pooled_.push_back(inflate * pooled);
     // A noise the runs share is in the scatter already, or its floor where the runs agree closer than it.
@@ -146,8 +173,8 @@ double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eige
   return -0.5 * (z.squaredNorm() + log_det);
 }
 
-CalibrationResult calibrate(const CalibrationData& d) {
-  const Predictive predictive(d);
+CalibrationResult calibrate(const CalibrationData& d, double shrinkage) {
+  const Predictive predictive(d, shrinkage);
   const size_t g = d.k.size(), m = d.measured.size();
   const Eigen::Map<const Eigen::VectorXd> y(d.measured.data(), Eigen::Index(m));
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(Eigen::Index(m));
@@ -202,7 +229,7 @@ CalibrationResult calibrate(const CalibrationData& d) {
   }
   r.k_mean = mean, r.k_sd = std::sqrt(std::max(0.0, second - mean * mean));
   // The packing sd of the mode, and the interval widened to 1.645 of it on each side (within the grid).
-  const LeaveOneSeedOut pseudo = leave_one_seed_out(d, 0.0);
+  const LeaveOneSeedOut pseudo = leave_one_seed_out(d, shrinkage);
   if (!pseudo.experiments.empty()) {
     double sum = 0;
     for (const auto& e : pseudo.experiments) {

@@ -26,6 +26,10 @@ struct CalibrationData {
   // which is in the runs' seed scatter too). It is counted once: the predictive's variance is the rest of
   // the noise plus the larger of it and the scatter. At most the noise.
   std::vector<double> shared_noise;
+  // [observable], or empty: the metric each observable reads, one metric's observables in increasing time. The
+  // seed scatter is then pooled over each observable and its neighbours in time within its metric, as it is
+  // over neighbouring k: three seeds read on whole pixels agree by chance at one time and not at the next.
+  std::vector<std::string> series;
   // The noise the experiment adds to a run read the same way: sqrt(noise^2 - shared_noise^2).
   double own_noise(size_t j) const;
 };
@@ -49,7 +53,11 @@ struct CalibrationResult {
 // mode: the likelihood takes each observable's seed scatter as independent, but a packing that falls faster
 // falls faster at every time, and the posterior alone can be several times narrower than the scatter of k
 // over packings (a clip of k = 3200 gave 3275 [3214, 3341] from 2 seeds).
-CalibrationResult calibrate(const CalibrationData& data);
+// `shrinkage` as the Predictive's: 1 (the seed covariance's diagonal alone) for a clip's readings, which
+// outnumber the degrees of freedom of a few seeds (15-33 of them against 6): with the clip's own reading noise,
+// as small as it is, the full covariance over-trusts the directions it has not seen, and the fits of 3 of 6
+// tiny null clips ran to the grid's end (README).
+CalibrationResult calibrate(const CalibrationData& data, double shrinkage = 0.0);
 
 // The likelihood's predictive at any k in the grid's range: the seed mean and the pooled, inflated scatter
 // interpolated linearly between grid points, plus the noise, and the Student t's degrees of freedom.

@@ -106,7 +106,7 @@ int calibrate_main(const CalibrateOptions& o) {
 
   // The analysis, on rank 0: every run read back from the cache.
   CalibrationData data;
-  data.k = grid, data.measured = e.measured, data.noise = e.noise, data.shared_noise = e.shared_noise;
+  data.k = grid, data.measured = e.measured, data.noise = e.noise, data.shared_noise = e.shared_noise, data.series = e.series;
   data.runs.assign(grid.size(), {});
   nlohmann::json runs = nlohmann::json::array();
   std::string csv = "index,tag,k_J_m3,seed,hash";
@@ -123,7 +123,7 @@ int calibrate_main(const CalibrateOptions& o) {
     for (double x : v) row << "," << x;
     csv += row.str() + "\n";
   }
-  const CalibrationResult r = calibrate(data);
+  const CalibrationResult r = calibrate(data, e.kind == "footage" ? 1.0 : 0.0);
 
   // The plots, then every file.
   render::Chart misfit{"misfit against k: RMS(seed mean - measured), and the posterior", "k (J/m^3)", "RMS misfit", {}, {}, 0, 0};

@@ -96,7 +96,7 @@ bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::str
 // keep a snapshot at every frame (clip_snapshot_every), so a clip and a run of the same packing are read at the
 // same instants: the clip is never interpolated between its frames, and a time-origin shift is interpolated
 // over 1/fps, not 0.1 s.
-// Noise: each metric's frame-to-frame scatter in the clip (reading_noise).
+// Noise: each metric's frame-to-frame scatter in the clip at rest before the release (reading_noise).
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
   video::FootageInfo info;
@@ -112,9 +112,11 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     return m == "front_depth" ? b.front_depth_m : m == "rear_depth" ? b.rear_depth_m : m == "centroid_depth" ? b.centroid_depth_m
          : m == "width" ? b.width_m : m == "height" ? b.height_m : m == "area" ? b.area_m2 : double(b.fragments);
   };
-  // Each metric's reading noise from the clip's own frames after the release (reading_noise): its scatter
-  // about a locally smooth fall, at least its rounding to pixels (metric_rounding, for the blob's median area
-  // after the release).
+  // Each metric's reading noise from the clip's own frames (reading_noise), at least its rounding to pixels
+  // (metric_rounding, for the blob's median area after the release): from the blob at rest before the release
+  // when the clip holds 4 such frames or more, else from its fall. The third differences of the fall hold the
+  // blob's own motion too (a run filmed without sensor noise reads the same front noise as with it), and that
+  // motion is the packing's, in the runs' seed scatter already.
   std::vector<double> areas;
   for (size_t i = 0; i < clip.time.size(); ++i)
     if (clip.time[i] > 0 && clip.blob[i].found) areas.push_back(clip.blob[i].area_m2);
@@ -122,11 +124,11 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   const double area = areas.empty() ? 0.0 : areas[areas.size() / 2];
   std::map<std::string, double> noise, rounding;
   for (const auto& m : metrics) {
-    std::vector<double> series;
+    std::vector<double> resting, falling;
     for (size_t i = 0; i < clip.time.size(); ++i)
-      if (clip.time[i] > 0) series.push_back(clip.blob[i].found ? value(clip.blob[i], m) : std::nan(""));
+      (clip.time[i] > 0 ? falling : resting).push_back(clip.blob[i].found ? value(clip.blob[i], m) : std::nan(""));
     rounding[m] = metric_rounding(m, cal.scale.m_per_px, area);
-    noise[m] = reading_noise(series, rounding[m]);
+    noise[m] = reading_noise(resting.size() >= 4 ? resting : falling, rounding[m]);
   }
   Experiment e;
   e.kind = "footage";
@@ -148,7 +150,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     for (const auto& m : metrics) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
-      e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t);
+      e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t), e.series.push_back(m);
       e.measured.push_back(value(clip.blob[i], m));
       e.noise.push_back(noise[m]);
       // The pixel's rounding, a part of that noise: the runs are filmed on the same pixels, and theirs is in

@@ -142,6 +142,38 @@ TEST(Calibration, ANoiseTheRunsShareIsCountedOnce) {
   EXPECT_THROW(Predictive(d, 1.0), cohesim::InputError);
 }
 
+TEST(Calibration, TheSeedScatterIsPooledOverEachMetricsNeighbouringTimes) {
+  // A front and a width read at 3 times, interleaved as a clip's readings are; 3 seeds (the same at both grid
+  // points). In units of r^2 the seeds' sample variances are, front: 3, 0 (all three on one pixel), 9; width:
+  // 0, 3, 0. Each pooled with its neighbours in time of its own metric: front 1.5, 4, 4.5; width 1.5, 1, 1.5;
+  // times 1 + 1/3 for the seed mean, plus the noise r^2.
+  const double r = 1e-4;
+  const std::vector<std::vector<double>> seeds = {{0, 1, 5, 0, 0, 0}, {0, 1, 5, 0, 3, 0}, {3, 1, 5, 3, 6, 0}};
+  CalibrationData d;
+  d.k = {1000, 2000};
+  for (int g = 0; g < 2; ++g) {
+    d.runs.emplace_back();
+    for (const auto& s : seeds) {
+      d.runs.back().emplace_back();
+      for (double x : s) d.runs.back().back().push_back(x * r);
+    }
+  }
+  d.measured.assign(6, 0.0);
+  d.noise.assign(6, r);
+  d.series = {"front_depth", "width", "front_depth", "width", "front_depth", "width"};
+  const Eigen::MatrixXd c = Predictive(d, 0.0).covariance(1500) / (r * r);
+  const double expected[6] = {1.5, 1.5, 4, 1, 4.5, 1.5};
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(c(j, j), 1 + 4.0 / 3 * expected[j], 1e-9) << j;
+  // The correlations are kept: the fronts at the first and last times covary by 4.5 over sds sqrt(3) and 3,
+  // rescaled to sds sqrt(1.5) and sqrt(4.5): 2.25, times 4/3.
+  EXPECT_NEAR(c(0, 4), 3.0, 1e-9);
+  // Without the metrics every observable keeps its own variance (the one on a pixel: the noise alone).
+  d.series.clear();
+  EXPECT_NEAR(Predictive(d, 0.0).covariance(1500)(2, 2) / (r * r), 1.0, 1e-9);
+  d.series = {"front_depth"};
+  EXPECT_THROW(Predictive(d, 1.0), cohesim::InputError);
+}
+
 TEST(Calibration, RefusesInconsistentData) {
   std::mt19937 rng(3);
   CalibrationData d = linear_experiment(5000.0, 0.01, 0.0, 2, rng);
