@@ -56,23 +56,25 @@ clip() {  # clip NAME SEED [--effect ...]
   done
 }
 for s in $(seq 81 100); do clip "null$s" "$s"; done
-for s in $(seq 121 130); do clip "release$s" "$s" --effect release=0.006; done
-for s in $(seq 131 140); do clip "scale$s" "$s" --effect camera_scale=0.01; done
-for s in $(seq 141 150); do clip "drag$s" "$s" --effect drag_closure=0.25; done
-for s in $(seq 151 160); do clip "time$s" "$s" --effect time_origin=0.004; done
+release=0.006 scale=0.01 drag=0.25 time=0.004  # the strengths withheld, near the clips' detectable ones
+for s in $(seq 121 130); do clip "release$s" "$s" --effect release=$release; done
+for s in $(seq 131 140); do clip "scale$s" "$s" --effect camera_scale=$scale; done
+for s in $(seq 141 150); do clip "drag$s" "$s" --effect drag_closure=$drag; done
+for s in $(seq 151 160); do clip "time$s" "$s" --effect time_origin=$time; done
 
 # The tally: per group and metric set, the verdicts' counts, and each group's mean detectable strength of its
-# own effect (from its clips' diagnoses).
-python3 - "$tag" <<'EOF'
+# own effect (from its clips' diagnoses), and how many of the right names' intervals hold the strength withheld.
+python3 - "$tag" $release $scale $drag $time <<'EOF'
 import collections, glob, json, os, sys
 tag = sys.argv[1]
 truth = {"null": "no significant gap", "release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
+strength = dict(zip(("release", "scale", "drag", "time"), map(float, sys.argv[2:6])))  # what each group's clips were made with
 own = {"release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
 print(f"\ntiny-case withheld-effect check ({tag}):")
-print(f"{'clips':<8} {'metrics':<8} {'right':>6} {'quiet':>6} {'unexpl.':>8}  other names; mean detectable of the effect")
+print(f"{'clips':<8} {'metrics':<8} {'right':>6} {'covered':>8} {'quiet':>6} {'unexpl.':>8}  other names; mean detectable of the effect")
 for group in truth:
     for metrics in ("default", "more"):
-        counts, names, detectable = collections.Counter(), collections.Counter(), []
+        counts, names, detectable, covered = collections.Counter(), collections.Counter(), [], 0
         for f in sorted(glob.glob(f"diagnoses/{tag}-{group}[0-9]*-{metrics}/diagnosis.json")):
             d = json.load(open(f))
             v = d["verdict"]
@@ -82,10 +84,13 @@ for group in truth:
             for w in d["which"]:
                 if w["effect"] == own.get(group) and w.get("detectable") is not None:
                     detectable.append(w["detectable"])
+                if w["effect"] == own.get(group) and v == own[group]:  # named right: its interval holds the truth?
+                    covered += w["interval"][0] <= strength[group] <= w["interval"][1]
         n = sum(counts.values())
         if not n:
             continue
         det = f"; {sum(detectable) / len(detectable):.3g}" if detectable else ""
-        print(f"{group:<8} {metrics:<8} {counts['right']:>3}/{n:<2} {counts['quiet']:>6} {counts['unexplained']:>8}  "
+        cov = f"{covered}/{counts['right']}" if group in own else ""
+        print(f"{group:<8} {metrics:<8} {counts['right']:>3}/{n:<2} {cov:>8} {counts['quiet']:>6} {counts['unexplained']:>8}  "
               f"{', '.join(f'{k} {c}' for k, c in names.most_common()) or '-'}{det}")
 EOF
