@@ -53,10 +53,10 @@ struct CalibrationResult {
 // mode: the likelihood takes each observable's seed scatter as independent, but a packing that falls faster
 // falls faster at every time, and the posterior alone can be several times narrower than the scatter of k
 // over packings (a clip of k = 3200 gave 3275 [3214, 3341] from 2 seeds).
-// `shrinkage` as the Predictive's: 1 (the seed covariance's diagonal alone) for a clip's readings, which
-// outnumber the degrees of freedom of a few seeds (15-33 of them against 6): with the clip's own reading noise,
-// as small as it is, the full covariance over-trusts the directions it has not seen, and the fits of 3 of 6
-// tiny null clips ran to the grid's end (README).
+// `shrinkage` as the Predictive's. A clip's readings outnumber the degrees of freedom of a few seeds (15-33 of
+// them against 6; Experiment::calibration_shrinkage): with the clip's own reading noise, as small as it is, the
+// full covariance over-trusts the directions it has not seen, and the fits of 3 of 6 tiny null clips ran to
+// the grid's end (README). Its diagonal alone (1) does not.
 CalibrationResult calibrate(const CalibrationData& data, double shrinkage = 0.0);
 
 // The likelihood's predictive at any k in the grid's range: the seed mean and the pooled, inflated scatter

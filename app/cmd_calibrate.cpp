@@ -123,7 +123,7 @@ int calibrate_main(const CalibrateOptions& o) {
     for (double x : v) row << "," << x;
     csv += row.str() + "\n";
   }
-  const CalibrationResult r = calibrate(data, e.kind == "footage" ? 1.0 : 0.0);
+  const CalibrationResult r = calibrate(data, e.calibration_shrinkage);
 
   // The plots, then every file.
   render::Chart misfit{"misfit against k: RMS(seed mean - measured), and the posterior", "k (J/m^3)", "RMS misfit", {}, {}, 0, 0};

@@ -158,7 +158,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise, d.base.series = e.series;
   d.base.runs.assign(grid.size(), {});
   for (size_t i = 0; i < members.size(); ++i) d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
-  const CalibrationResult cal = calibrate(d.base, e.kind == "footage" ? 1.0 : 0.0);
+  const CalibrationResult cal = calibrate(d.base, e.calibration_shrinkage);
   // The signatures' grid point: the one nearest the calibrated k, or the one asked for, which lets every
   // experiment diagnosed against this base share the same signature runs.
   const double k_sig = o.signature_k > 0 ? o.signature_k : cal.k_best;

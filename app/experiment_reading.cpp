@@ -132,6 +132,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   }
   Experiment e;
   e.kind = "footage";
+  e.calibration_shrinkage = 1;
   e.snapshot_every = clip_snapshot_every(clip.fps);
   const double half_frame = 0.5 / clip.fps;
   double last_frame_time = -1;

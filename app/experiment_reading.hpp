@@ -35,6 +35,9 @@ struct Experiment {
   // Per observable, or empty: the run of observables its seed scatter is pooled over in time
   // (CalibrationData::series): a clip's metric. A table's few velocities are not pooled.
   std::vector<std::string> series;
+  // The shrinkage of the seed covariance its calibration takes (`calibrate`): 1, the diagonal alone, for a clip,
+  // whose 15-33 readings outnumber the degrees of freedom of a few seeds; 0 for a table's few velocities.
+  double calibration_shrinkage = 0;
   double last_time = 0;
   // The time the runs must reach (then 0.1 s more, the room for a shifted time origin), at least last_time.
   // A clip's is its end to the nearest 0.1 s, not its last observable: clips of one base whose time origins
@@ -64,7 +67,8 @@ std::string clip_metric_list(const std::string& separator = ",");
 // code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
 // to `until`) and at the release where the background shows the empty tank there, the runs keeping a
 // snapshot at every frame. Noise: each metric's scatter from frame to frame in the clip, at rest before the
-// release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least its rounding to pixels (metric_rounding), which is shared with the runs.
+// release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least its rounding to pixels
+// (metric_rounding), which is shared with the runs.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
 
 }  // namespace cohesim::app

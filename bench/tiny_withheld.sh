@@ -68,8 +68,8 @@ python3 - "$tag" $release $scale $drag $time <<'EOF'
 import collections, glob, json, os, sys
 tag = sys.argv[1]
 truth = {"null": "no significant gap", "release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
-strength = dict(zip(("release", "scale", "drag", "time"), map(float, sys.argv[2:6])))  # what each group's clips were made with
-own = {"release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
+own = {group: effect for group, effect in truth.items() if group != "null"}
+strength = dict(zip(own, map(float, sys.argv[2:6])))  # what each group's clips were made with
 print(f"\ntiny-case withheld-effect check ({tag}):")
 print(f"{'clips':<8} {'metrics':<8} {'right':>6} {'covered':>8} {'quiet':>6} {'unexpl.':>8}  other names; mean detectable of the effect")
 for group in truth:
