@@ -19,6 +19,7 @@ add_library(cohesim_filming STATIC
   filmed_run.cpp
   measurement_model.cpp
   experiment_reading.cpp
+  snapshot_readings.cpp
   diagnosis_report.cpp
   blob_map.cpp
   synthetic_experiment.cpp

@@ -12,6 +12,7 @@
 #include "app/footage_calibration.hpp"
 #include "app/footage_series.hpp"
 #include "app/measurement_model.hpp"
+#include "app/snapshot_readings.hpp"
 #include "app/run_metrics.hpp"
 #include "app/velocity_table.hpp"
 #include "engine/errors.hpp"
@@ -166,21 +167,28 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   // filmed and read with the reading's calibration (measurement_model.hpp). At a nominal time t the state is
   // that of t + time_origin, each metric linear between the snapshots around it (a frame apart).
   e.read_as = [metric = e.metric, time = e.time, cal, box, info, value](const fs::path& run, const Measurement& m) {
+    const FootageCalibration filming = filming_camera(cal, m), reading = reading_calibration(cal, m);
+    // Each snapshot filmed once per camera and reading, kept beside the run (snapshot_readings.hpp); the GL
+    // context is made only when one has not been.
+    SnapshotReadings kept(run, filming_key(filming, reading, info.width, info.height, box));
     std::unique_ptr<render::GlContext> context;
-    try {
-      context = render::make_offscreen_context(info.width, info.height);
-    } catch (const render::RenderError& ex) {
-      throw InputError(ex.what());
-    }
-    render::Renderer renderer;
-    FilmedRun film(*context, renderer, filming_camera(cal, m), reading_calibration(cal, m), box);
+    std::unique_ptr<render::Renderer> renderer;
+    std::unique_ptr<FilmedRun> film;
     const auto snapshots = read_pvd((run / "particles.pvd").string());
-    std::map<size_t, video::BlobMeasurement> seen;  // by snapshot
     auto at_snapshot = [&](size_t i) -> const video::BlobMeasurement& {
-      auto it = seen.find(i);
-      if (it == seen.end())
-        it = seen.emplace(i, film.measure(film.film(render::scene_from_vtu(read_particles_vtu((run / snapshots[i].second).string()), box, snapshots[i].first)))).first;
-      return it->second;
+      const auto& [when, file] = snapshots[i];
+      if (const video::BlobMeasurement* b = kept.find(i, file, when)) return *b;
+      if (!film) {
+        try {
+          context = render::make_offscreen_context(info.width, info.height);
+        } catch (const render::RenderError& ex) {
+          throw InputError(ex.what());
+        }
+        renderer = std::make_unique<render::Renderer>();
+        film = std::make_unique<FilmedRun>(*context, *renderer, filming, reading, box);
+      }
+      kept.add(i, file, when, film->measure(film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, when))));
+      return *kept.find(i, file, when);
     };
     std::vector<double> v;
     for (size_t j = 0; j < metric.size(); ++j) {
@@ -199,6 +207,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
       const double f = (t - snapshots[a].first) / (snapshots[a + 1].first - snapshots[a].first);
       v.push_back(lo.found && hi.found ? (1 - f) * value(lo, metric[j]) + f * value(hi, metric[j]) : std::nan(""));
     }
+    kept.save();
     return v;
   };
   e.read = [read_as = e.read_as](const fs::path& run) { return read_as(run, Measurement{}); };

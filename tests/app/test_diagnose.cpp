@@ -8,10 +8,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "app/cli_helpers.hpp"
 #include "app/experiment_reading.hpp"
 #include "app/footage_series.hpp"
+#include "app/snapshot_readings.hpp"
 #include "app/synthetic_table.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
@@ -148,6 +150,48 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "residuals.png") && fs::is_regular_file(s.dir / "out" / "curves-front_depth.png"));
   ASSERT_EQ(j["skipped"].size(), 1u);
   EXPECT_NE(j["skipped"][0].get<std::string>().find("velocity_window"), std::string::npos);
+
+  // Every run's snapshots were filmed once per camera and reading and kept beside it (snapshot_readings.hpp):
+  // the base's 9 runs through the clip's camera, and the 3 at the signature's k through the camera of each of
+  // the scale's 6 strengths too. A time origin's re-readings film through the clip's camera: no more files.
+  std::vector<fs::path> kept;
+  for (const auto& run : fs::directory_iterator(s.dir / "cache"))
+    if (fs::is_directory(run.path() / "readings"))
+      for (const auto& f : fs::directory_iterator(run.path() / "readings")) kept.push_back(f.path());
+  EXPECT_EQ(kept.size(), 9u + 3u * 6u);
+  // The same diagnosis again films nothing and gives the same answer, number for number.
+  const auto again = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
+                             " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " + (s.dir / "cache").string() +
+                             " --out " + (s.dir / "again").string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  const auto j2 = read_json(s.dir / "again" / "diagnosis.json");
+  for (const char* key : {"k", "chi2", "chi2_scale", "which", "how_far", "where", "verdict"}) EXPECT_EQ(j[key], j2[key]) << key;
+  // And it is the kept readings that are read: a run whose kept fronts are moved 1 mm down reads 1 mm deeper.
+  const cohesim::Case base = cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny");
+  const auto e = cohesim::app::footage_experiment((clip / "footage.mp4").string(), "", {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
+  const fs::path run = kept.front().parent_path().parent_path();
+  const std::vector<double> before = e.read(run);
+  for (const auto& f : fs::directory_iterator(run / "readings")) {
+    std::stringstream in(cohesim::read_file(f.path().string())), out;
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {  // index,file,time,found,front_depth_m,...
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+      ASSERT_GE(cells.size(), 5u) << line;
+      char deeper[32];
+      std::snprintf(deeper, sizeof deeper, "%.17g", std::stod(cells[4]) + 1e-3);
+      cells[4] = deeper;
+      for (size_t q = 0; q < cells.size(); ++q) out << (q ? "," : "") << cells[q];
+      out << "\n";
+    }
+    cohesim::write_file_atomically(f.path().string(), out.str());
+  }
+  const std::vector<double> moved = e.read(run);
+  ASSERT_EQ(moved.size(), before.size());
+  for (size_t q = 0; q < moved.size(); ++q) EXPECT_NEAR(moved[q] - before[q], e.metric[q] == "front_depth" ? 1e-3 : 0.0, 1e-6) << e.names[q];
 }
 
 namespace {
@@ -326,4 +370,64 @@ TEST(Diagnose, RefusesBadInput) {
   error("--candidate 'coarse:grid.cells=[10,10,30]'", "its changes leave the case as it is");
   EXPECT_FALSE(fs::exists(s.dir / "out"));  // refused before anything is written
   EXPECT_FALSE(fs::exists(s.dir / "cache"));
+}
+
+TEST(Diagnose, KeptReadingsAreFoundOnlyForTheirSnapshotAndTheirCamera) {
+  using cohesim::app::FootageCalibration;
+  using cohesim::app::SnapshotReadings;
+  Scratch s("diagnose-kept-readings");
+  FootageCalibration cam;
+  cam.scale.m_per_px = 5e-5, cam.scale.surface_row = 20;
+  FootageCalibration wider = cam, biased = cam;
+  wider.scale.m_per_px *= 1.05;
+  biased.scale.threshold_offset = 3;
+  const cohesim::Vec3 box{0.024, 0.024, 0.072};
+  const std::string key = cohesim::app::filming_key(cam, cam, 480, 540, box);
+  ASSERT_FALSE(key.empty());
+  EXPECT_EQ(key, cohesim::app::filming_key(cam, cam, 480, 540, box));
+  for (const auto& other : {cohesim::app::filming_key(wider, cam, 480, 540, box), cohesim::app::filming_key(cam, biased, 480, 540, box),
+                            cohesim::app::filming_key(cam, cam, 480, 520, box), cohesim::app::filming_key(cam, cam, 480, 540, {0.024, 0.024, 0.06})})
+    EXPECT_NE(other, key);
+  cohesim::video::BlobMeasurement b;
+  b.found = true, b.front_depth_m = 0.1 / 3, b.rear_depth_m = 1e-3 / 7, b.centroid_depth_m = 2.0 / 3e3, b.width_m = 5e-3, b.height_m = 0.7e-3;
+  b.area_m2 = 2.4e-5 / 3, b.fragments = 2, b.width_profile_m = {1e-3, 2e-3};
+  {
+    SnapshotReadings kept(s.dir, key);
+    EXPECT_EQ(kept.find(3, "snapshots/p_3.vtu", 0.12), nullptr);
+    kept.add(3, "snapshots/p_3.vtu", 0.12, b);
+    kept.add(4, "snapshots/p_4.vtu", 0.16, cohesim::video::BlobMeasurement{});
+    kept.save();
+  }
+  const fs::path file = s.dir / "readings" / (key + ".csv");
+  ASSERT_TRUE(fs::is_regular_file(file));
+  {
+    const SnapshotReadings kept(s.dir, key);
+    const auto* r = kept.find(3, "snapshots/p_3.vtu", 0.12);
+    ASSERT_NE(r, nullptr);
+    EXPECT_TRUE(r->found);
+    EXPECT_EQ(r->front_depth_m, b.front_depth_m);  // exactly: 17 digits
+    EXPECT_EQ(r->rear_depth_m, b.rear_depth_m);
+    EXPECT_EQ(r->centroid_depth_m, b.centroid_depth_m);
+    EXPECT_EQ(r->area_m2, b.area_m2);
+    EXPECT_EQ(r->fragments, 2);
+    EXPECT_TRUE(r->width_profile_m.empty());  // only the scalars are kept
+    ASSERT_NE(kept.find(4, "snapshots/p_4.vtu", 0.16), nullptr);
+    EXPECT_FALSE(kept.find(4, "snapshots/p_4.vtu", 0.16)->found);
+    // Another file or time at that index (a run made again) is filmed again.
+    EXPECT_EQ(kept.find(3, "snapshots/p_3b.vtu", 0.12), nullptr);
+    EXPECT_EQ(kept.find(3, "snapshots/p_3.vtu", 0.08), nullptr);
+    EXPECT_EQ(SnapshotReadings(s.dir, cohesim::app::filming_key(wider, cam, 480, 540, box)).find(3, "snapshots/p_3.vtu", 0.12), nullptr);
+  }
+  // A damaged line is filmed again; the others are kept.
+  std::string text = cohesim::read_file(file.string());
+  text.replace(text.rfind("\n4,"), std::string::npos, "\n4,snapshots/p_4.vtu,0.16,1,oops\n");
+  cohesim::write_file_atomically(file.string(), text);
+  {
+    const SnapshotReadings kept(s.dir, key);
+    EXPECT_NE(kept.find(3, "snapshots/p_3.vtu", 0.12), nullptr);
+    EXPECT_EQ(kept.find(4, "snapshots/p_4.vtu", 0.16), nullptr);
+  }
+  // A file of another layout is not read at all.
+  cohesim::write_file_atomically(file.string(), "index,file,time,found\n3,snapshots/p_3.vtu,0.12,1\n");
+  EXPECT_EQ(SnapshotReadings(s.dir, key).find(3, "snapshots/p_3.vtu", 0.12), nullptr);
 }
