@@ -15,6 +15,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -40,7 +41,7 @@ namespace cohesim::app {
 namespace {
 
 struct DiagnoseOptions {
-  std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache;
+  std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache, signature_strengths = "1";
   std::vector<std::string> sets, candidates;  // --set, --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: --seeds
   double noise = 0.005, alpha = 0.01, signature_k = 0;
@@ -125,6 +126,22 @@ int diagnose_main(const DiagnoseOptions& o) {
   const int signature_seeds = o.signature_seeds > 0 ? o.signature_seeds : o.seeds;
   if (o.signature_seeds < 0 || signature_seeds > o.seeds || signature_seeds < 2)
     throw InputError("--signature-seeds must be from 2 to --seeds (the signature's own scatter enters the model)");
+  // The strengths a physical signature is run at, as fractions of the effect's default: the response is
+  // interpolated between them (DiagnosisData::Candidate::more) instead of scaled from the default alone.
+  std::vector<double> fractions;
+  {
+    std::stringstream in(o.signature_strengths);
+    for (std::string item; std::getline(in, item, ',');) {
+      char* end = nullptr;
+      const double f = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !(f > 0) || !(f <= 5))
+        throw InputError("--signature-strengths '" + o.signature_strengths + "': fractions of each effect's default strength, in (0, 5], not '" + item + "'");
+      fractions.push_back(f);
+    }
+    std::sort(fractions.begin(), fractions.end());
+    fractions.erase(std::unique(fractions.begin(), fractions.end()), fractions.end());
+    if (fractions.empty()) throw InputError("--signature-strengths: no strength given");
+  }
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
   if (!(o.alpha > 0 && o.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
   if (o.signature_k > 0 && std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
@@ -181,11 +198,34 @@ int diagnose_main(const DiagnoseOptions& o) {
     }
     return runs;
   };
+  // Per physical candidate, the strengths its signature is run at: the default's fractions, within its
+  // physical top; the default itself with the effect's own key untouched, so that its runs are those of a
+  // diagnosis without --signature-strengths.
+  auto strengths_of = [&](const EffectInfo& eff) {
+    std::vector<double> s;
+    for (double f : fractions) {
+      const double at = eff.max_strength > 0 ? std::min(eff.max_strength, f * eff.default_strength) : f * eff.default_strength;
+      if (s.empty() || std::abs(at - s.back()) > 1e-9 * std::abs(at)) s.push_back(at);
+    }
+    return s;
+  };
   for (const EffectInfo* eff : candidates) {
     if (eff->measurement) continue;
     std::vector<Member> runs;
     try {
-      runs = paired_runs({{"effects." + eff->name + ".enabled", "true"}}, eff->name);
+      for (double at : strengths_of(*eff)) {
+        std::vector<CaseOverride> changes{{"effects." + eff->name + ".enabled", "true"}};
+        std::string tag = eff->name;
+        if (std::abs(at - eff->default_strength) > 1e-9 * std::abs(eff->default_strength)) {
+          char text[32], shown[32];
+          std::snprintf(text, sizeof text, "%.17g", at);
+          std::snprintf(shown, sizeof shown, "%g", at);
+          changes.push_back({"effects." + eff->name + ".strength", text});
+          tag += std::string("@") + shown;
+        }
+        const std::vector<Member> level = paired_runs(changes, tag);
+        runs.insert(runs.end(), level.begin(), level.end());
+      }
     } catch (const InputError& ex) {
       skipped.push_back(eff->name + ": " + ex.what());
       continue;
@@ -206,9 +246,22 @@ int diagnose_main(const DiagnoseOptions& o) {
   };
   for (const auto& [eff, first] : physical) {
     DiagnosisData::Candidate c;
-    c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at, c.max_strength = eff->max_strength;
+    c.effect = eff->name, c.grid_index = at, c.max_strength = eff->max_strength;
     c.top_is_physical = eff->max_strength > 0;
-    read_signature(c, first);
+    c.scalar_response = true;
+    // The level nearest the default is the candidate's own (its signature per unit strength is reported and
+    // compared); the others are further strengths read.
+    const std::vector<double> levels = strengths_of(*eff);
+    size_t own = 0;
+    for (size_t q = 1; q < levels.size(); ++q)
+      if (std::abs(levels[q] - eff->default_strength) < std::abs(levels[own] - eff->default_strength)) own = q;
+    for (size_t q = 0; q < levels.size(); ++q) {
+      DiagnosisData::Candidate::Level level{levels[q], {}};
+      for (int s = 0; s < signature_seeds; ++s)
+        level.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + q * size_t(signature_seeds) + size_t(s)]))));
+      if (q == own) c.strength = level.strength, c.runs = std::move(level.runs);
+      else c.more.push_back(std::move(level));
+    }
     d.candidates.push_back(c);
   }
   for (size_t u = 0; u < user.size(); ++u) {
@@ -319,6 +372,8 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--metrics", o->metrics, "A clip's metrics, from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
   sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
   sub->add_option("--signature-seeds", o->signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
+  sub->add_option("--signature-strengths", o->signature_strengths,
+                  "Strengths each physical signature is run at, as fractions of the effect's default (default 1; e.g. 0.25,1: twice the runs)");
   sub->add_option("--signature-k", o->signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
   sub->add_option("--set", o->sets, "Override a key of the base case")->type_name("KEY=VALUE");
   sub->add_option("--candidate", o->candidates, "A candidate of your own: a change of the case (strength 1: the change as given)")

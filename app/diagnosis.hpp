@@ -50,6 +50,12 @@ struct DiagnosisData {
       std::vector<std::vector<double>> runs;  // [seed][observable], paired as `runs`
     };
     std::vector<Level> more;
+    // A physical effect's further strengths give only the size of its response, not its pattern: the response
+    // at s is the pattern read at `strength` times a scalar h(s), piecewise linear through h(0) = 0,
+    // h(strength) = 1 and each further strength's projection on that pattern (whitened by the predictive sd).
+    // A weaker strength's own pattern is mostly its packings' scatter (the pairs' difference does not shrink
+    // with the effect), read as one number over all observables it is not.
+    bool scalar_response = false;
     // The fit's range: [min(0, min_strength), max_strength, or 5 × strength when that is 0].
     double lowest() const { return min_strength < 0 ? min_strength : 0.0; }
     double highest() const { return max_strength > 0 ? max_strength : 5 * strength; }

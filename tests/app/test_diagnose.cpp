@@ -358,6 +358,9 @@ TEST(Diagnose, RefusesBadInput) {
   error("--noise 0", "--noise must be > 0");
   error("--alpha 1.5", "--alpha must be in (0, 1)");
   error("--signature-seeds 4", "--signature-seeds must be from 2 to --seeds");
+  error("--signature-strengths 0.5,0", "in (0, 5], not '0'");
+  error("--signature-strengths 0.5,x", "not 'x'");
+  error("--signature-strengths 6", "not '6'");
   error("--candidate particles.density=900", "expected NAME:KEY=VALUE");
   error("--candidate 'bath 80C:fluid.density=704'", "a name of letters, digits");
   error("--candidate release:particles.density=900", "'release' is an effect of the library");

@@ -412,3 +412,45 @@ TEST(Diagnosis, AnExperimentBeyondTheGridIsFlagged) {
   EXPECT_EQ(beyond, 10);
   EXPECT_GE(inside, 9);
 }
+
+TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
+  // An effect whose response grows as the root of its strength, 0.06 sqrt(s / 9) times the early bump: its
+  // signature read at 9 alone scales the experiment's response at 4 (0.04) to 6. Read at 4 as well, as a size
+  // on the pattern read at 9 (scalar_response), the strength is 4 again.
+  auto amplitude = [](double s) { return 0.06 * std::sqrt(s / 9); };
+  double mean_one = 0, mean_two = 0;
+  int covered_two = 0;
+  const int trials = 20;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(1300 + seed);
+    std::vector<double> y = w.run(4300, -1, 0);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(4) * shape(0, j) + kNoise * w.unit(w.rng);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    DiagnosisData::Candidate& c = d.candidates[0];
+    auto runs_at = [&](double s) {
+      std::vector<std::vector<double>> runs;
+      for (int q = 0; q < kSeeds; ++q) {
+        std::vector<double> v = d.base.runs[2][size_t(q)];
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += amplitude(s) * shape(0, j) + kChaos * w.unit(w.rng);
+        runs.push_back(v);
+      }
+      return runs;
+    };
+    c.strength = 9, c.runs = runs_at(9), c.max_strength = 20;
+    auto fit_of = [](const DiagnosisResult& r) {
+      for (const auto& f : r.which)
+        if (f.effect == "effect0") return f;
+      return CandidateFit{};
+    };
+    mean_one += fit_of(diagnose(d)).strength / trials;
+    c.more.push_back({4, runs_at(4)});
+    c.scalar_response = true;
+    const CandidateFit two = fit_of(diagnose(d));
+    mean_two += two.strength / trials;
+    covered_two += two.low <= 4 && 4 <= two.high;
+  }
+  std::printf("strength 4 read from 9 alone: %.2f on average; from 9 and 4: %.2f, %d of %d intervals holding 4\n", mean_one, mean_two, covered_two, trials);
+  EXPECT_GT(mean_one, 5.0);
+  EXPECT_NEAR(mean_two, 4.0, 0.5);
+  EXPECT_GE(covered_two, 15);
+}
