@@ -168,9 +168,7 @@ double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eige
     z = llt.matrixL().solve(y - mean(k) - shift);
     for (Eigen::Index j = 0; j < sigma.rows(); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
   }
-  const double nu = dof(k);
-  if (nu < 1e4) return -0.5 * log_det - 0.5 * (nu + double(z.size())) * std::log1p(z.squaredNorm() / nu);
-  return -0.5 * (z.squaredNorm() + log_det);
+  return student_log_density(log_det, z.squaredNorm(), dof(k), double(z.size()));
 }
 
 CalibrationResult calibrate(const CalibrationData& d, double shrinkage) {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,6 +76,9 @@ class Predictive {
   Eigen::VectorXd whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
                            const Eigen::VectorXd& extra = Eigen::VectorXd()) const;
   double dof(double k) const;  // of the Student t at k (Welch–Satterthwaite with the noise)
+  // The variances at k without a factorisation: with the scatter shrunk to its diagonal (shrinkage 1) only.
+  bool diagonal() const { return diagonal_; }
+  Eigen::VectorXd variance(double k) const { return variance(k, Eigen::VectorXd()); }
   const std::vector<double>& grid() const { return k_; }
   size_t seeds() const { return seeds_; }
   const Eigen::VectorXd& seed_mean(size_t grid_index) const { return mean_[grid_index]; }
@@ -93,6 +97,13 @@ class Predictive {
   Eigen::VectorXd variance(double k, const Eigen::VectorXd& extra) const;  // diagonal_ only
   size_t seeds_ = 0;
 };
+
+// ln of the multivariate Student t density, up to a constant, from ln det Σ, the squared whitened residual z²,
+// ν degrees of freedom and m observables: −½ ln det Σ − ½ (ν + m) ln(1 + z²/ν); the Gaussian's beyond ν = 10⁴.
+inline double student_log_density(double log_det, double z2, double nu, double m) {
+  if (nu < 1e4) return -0.5 * log_det - 0.5 * (nu + m) * std::log1p(z2 / nu);
+  return -0.5 * (z2 + log_det);
+}
 
 // One of the base's packings read as an experiment, against the base's other packings.
 struct PseudoExperiment {

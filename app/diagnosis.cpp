@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <tuple>
 
 #include "engine/errors.hpp"
 
@@ -91,6 +92,205 @@ Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::
   for (size_t i = ci > step ? ci - step : 0; i <= std::min(k_grid.size() - 1, ci + step); ++i)
     for (size_t q = cq > step ? cq - step : 0; q <= std::min(s_grid.size() - 1, cq + step); ++q) try_at(i, q);
   return best;
+}
+
+// A candidate's mean response and the sd of that mean at one strength read (0: the base itself).
+struct Read {
+  double s = 0;
+  Eigen::VectorXd mean, sd;
+};
+
+// The response at strength s: between the two strengths read around it, or along the outermost segment
+// beyond them; `extra` the variance of that shift.
+void response_at(const std::vector<Read>& reads, double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
+  size_t a = 0;
+  while (a + 2 < reads.size() && s > reads[a + 1].s) ++a;
+  const Read &lo = reads[a], &hi = reads[a + 1];
+  const double f = (s - lo.s) / (hi.s - lo.s);
+  shift = lo.mean + f * (hi.mean - lo.mean);
+  const Eigen::VectorXd sd = (lo.sd + f * (hi.sd - lo.sd)).cwiseAbs();
+  extra = sd.cwiseProduct(sd);
+}
+
+// The 90% highest-density interval of a posterior tabulated on a uniform `grid` (weights unnormalised): the
+// narrowest [a, b] holding 90% of it, so that a mode at the range's end (no effect) gives an interval from it,
+// not an equal-tailed one that leaves it out.
+std::pair<double, double> highest_density_90(const std::vector<double>& grid, const std::vector<double>& weight) {
+  const size_t n = grid.size();
+  std::vector<double> cdf(n, 0.0);
+  for (size_t q = 1; q < n; ++q) cdf[q] = cdf[q - 1] + 0.5 * (weight[q - 1] + weight[q]);
+  auto s_at = [&](double mass) {
+    const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), mass) - cdf.begin());
+    if (q == 0) return grid.front();
+    if (q >= n) return grid.back();
+    const double f = (mass - cdf[q - 1]) / std::max(cdf[q] - cdf[q - 1], 1e-300);
+    return grid[q - 1] + f * (grid[q] - grid[q - 1]);
+  };
+  std::pair<double, double> best{grid.front(), grid.back()};
+  for (int q = 0; q <= 400; ++q) {
+    const double from = 0.1 * cdf.back() * q / 400;
+    const double a = s_at(from), b = s_at(from + 0.9 * cdf.back());
+    if (b - a < best.second - best.first) best = {a, b};
+  }
+  return best;
+}
+
+// A candidate's response tabulated on its strength grid.
+struct Tabulated {
+  std::vector<double> s;
+  std::vector<Eigen::VectorXd> shift, extra;
+};
+
+Tabulated tabulate(const std::vector<Read>& reads, const std::vector<double>& s_grid) {
+  Tabulated t{s_grid, {}, {}};
+  for (double s : s_grid) {
+    Eigen::VectorXd shift, extra;
+    response_at(reads, s, shift, extra);
+    t.shift.push_back(shift), t.extra.push_back(extra);
+  }
+  return t;
+}
+
+struct PairMode {
+  double k = 0;
+  size_t a = 0, b = 0;  // indices into the two tables
+  double log_l = -std::numeric_limits<double>::infinity();
+};
+
+// The likelihood of two responses added, at one k of a diagonal predictive, for any pair of strengths: the
+// residual and the variances at k computed once, nothing allocated per pair (a grid search's inner loop).
+class PairLikelihood {
+ public:
+  PairLikelihood(const Predictive& base, const Eigen::VectorXd& y, double k) : residual_(y - base.mean(k)), variance_(base.variance(k)), nu_(base.dof(k)) {
+    if (!base.diagonal()) throw std::logic_error("diagnosis: a mixture's fit needs the diagonal predictive");
+  }
+  double operator()(const Tabulated& ta, size_t a, const Tabulated& tb, size_t b) const {
+    const double *sa = ta.shift[a].data(), *sb = tb.shift[b].data(), *ea = ta.extra[a].data(), *eb = tb.extra[b].data();
+    double z2 = 0, log_det = 0;
+    for (Eigen::Index j = 0; j < residual_.size(); ++j) {
+      const double v = variance_[j] + ea[j] + eb[j], r = residual_[j] - sa[j] - sb[j];
+      z2 += r * r / v, log_det += std::log(v);
+    }
+    return student_log_density(log_det, z2, nu_, double(residual_.size()));
+  }
+
+ private:
+  Eigen::VectorXd residual_, variance_;
+  double nu_;
+};
+
+// The mode of (k, s_a, s_b), the two responses added: every `step`-th point of each grid, then every point
+// around the best of those.
+PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const Tabulated& ta, const Tabulated& tb,
+                   size_t step = 4) {
+  PairMode best;
+  size_t bi = 0;
+  auto scan = [&](size_t i0, size_t i1, size_t a0, size_t a1, size_t b0, size_t b1, size_t by) {
+    for (size_t i = i0; i <= i1; i += by) {
+      const PairLikelihood at(base, y, k_grid[i]);
+      for (size_t a = a0; a <= a1; a += by)
+        for (size_t b = b0; b <= b1; b += by)
+          if (const double l = at(ta, a, tb, b); l > best.log_l) best = {k_grid[i], a, b, l}, bi = i;
+    }
+  };
+  scan(0, k_grid.size() - 1, 0, ta.s.size() - 1, 0, tb.s.size() - 1, step);
+  auto from = [&](size_t c) { return c > step ? c - step : 0; };
+  const size_t ci = bi, ca = best.a, cb = best.b;
+  scan(from(ci), std::min(k_grid.size() - 1, ci + step), from(ca), std::min(ta.s.size() - 1, ca + step), from(cb), std::min(tb.s.size() - 1, cb + step), 1);
+  return best;
+}
+
+// Two effects at once: every pair of candidates, (k, s_a, s_b) fitted together, the two responses added (their
+// variances too). The best pair is kept when it passes the screen: the likelihood ratio against the better of
+// its two alone below alpha / (pairs tried) at the chi-square's scale, and its criterion 2 below the leading
+// single candidate's; then its strengths' marginal posteriors, their packing sds and the tests a single
+// candidate's naming passes. `a` is the one of the two that fits better alone.
+template <class PValue>
+std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_fine,
+                                      const LeaveOneSeedOut& pseudo, double chi2_scale, const DiagnosisResult& r,
+                                      const std::vector<std::vector<Read>>& responses, const std::vector<std::vector<double>>& s_grids, double aic0,
+                                      const PValue& p_value) {
+  const size_t n = d.candidates.size();
+  std::vector<const CandidateFit*> alone(n);
+  for (const CandidateFit& f : r.which)
+    for (size_t e = 0; e < n; ++e)
+      if (d.candidates[e].effect == f.effect) alone[e] = &f;
+  std::vector<Tabulated> table;
+  for (size_t e = 0; e < n; ++e) table.push_back(tabulate(responses[e], s_grids[e]));
+  PairMode best;
+  size_t ia = 0, ib = 0;
+  for (size_t e = 0; e < n; ++e)
+    for (size_t f = e + 1; f < n; ++f) {
+      // `a` the better alone (the lower criterion), as the tables are indexed
+      const bool swap = alone[f]->criterion < alone[e]->criterion;
+      const size_t a = swap ? f : e, b = swap ? e : f;
+      const PairMode m = pair_mode(base, y, k_fine, table[a], table[b]);
+      if (m.log_l > best.log_l) best = m, ia = a, ib = b;
+    }
+  const double alone_log_l = -0.5 * (alone[ia]->criterion + aic0 - 4);  // from its criterion, (−2 ln L + 4) − aic0
+  const double p_ratio = chi2_survival(std::max(0.0, 2 * (best.log_l - alone_log_l)) / chi2_scale, 1);
+  const double bonferroni = d.alpha / (0.5 * double(n) * double(n - 1));
+  const double criterion = (-2 * best.log_l + 6) - aic0;
+  if (!(p_ratio < bonferroni && criterion < r.which.front().criterion - 2)) return std::nullopt;
+
+  const Tabulated &ta = table[ia], &tb = table[ib];
+  MixtureFit mix;
+  mix.a = d.candidates[ia].effect, mix.b = d.candidates[ib].effect, mix.k = best.k, mix.criterion = criterion, mix.p_improvement = p_ratio;
+  mix.strength_a = ta.s[best.a], mix.strength_b = tb.s[best.b];
+  // The marginal posteriors of s_a and s_b (flat priors), on every other point of each grid.
+  std::vector<double> grid_a, grid_b;
+  for (size_t q = 0; q < ta.s.size(); q += 2) grid_a.push_back(ta.s[q]);
+  for (size_t q = 0; q < tb.s.size(); q += 2) grid_b.push_back(tb.s[q]);
+  std::vector<double> weight_a(grid_a.size(), 0.0), weight_b(grid_b.size(), 0.0);
+  for (size_t i = 0; i < k_fine.size(); i += 2) {
+    const PairLikelihood at(base, y, k_fine[i]);
+    for (size_t qa = 0; qa < grid_a.size(); ++qa)
+      for (size_t qb = 0; qb < grid_b.size(); ++qb) {
+        const double w = std::exp(at(ta, 2 * qa, tb, 2 * qb) - best.log_l);
+        weight_a[qa] += w, weight_b[qb] += w;
+      }
+  }
+  std::tie(mix.low_a, mix.high_a) = highest_density_90(grid_a, weight_a);
+  std::tie(mix.low_b, mix.high_b) = highest_density_90(grid_b, weight_b);
+  // Each strength's scatter over the packings, as a single candidate's: each of the base's seeds read as an
+  // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
+  auto mirrored = [](const std::vector<double>& g) {
+    std::vector<double> wide;
+    if (g.front() == 0)
+      for (size_t q = g.size() - 1; q >= 1; --q) wide.push_back(-g[q]);
+    wide.insert(wide.end(), g.begin(), g.end());
+    return wide;
+  };
+  if (!pseudo.experiments.empty()) {
+    const Tabulated wa = tabulate(responses[ia], mirrored(s_grids[ia])), wb = tabulate(responses[ib], mirrored(s_grids[ib]));
+    for (const auto& e : pseudo.experiments) {
+      const PairMode m = pair_mode(*e.base, e.y, k_fine, wa, wb, 8);
+      mix.packing_sd_a += std::pow(wa.s[m.a], 2) / double(pseudo.experiments.size());
+      mix.packing_sd_b += std::pow(wb.s[m.b], 2) / double(pseudo.experiments.size());
+    }
+    mix.packing_sd_a = std::sqrt(mix.packing_sd_a) * pseudo.to_full_base;
+    mix.packing_sd_b = std::sqrt(mix.packing_sd_b) * pseudo.to_full_base;
+  }
+  mix.low_a = std::max(ta.s.front(), std::min(mix.low_a, mix.strength_a - 1.645 * mix.packing_sd_a));
+  mix.high_a = std::min(ta.s.back(), std::max(mix.high_a, mix.strength_a + 1.645 * mix.packing_sd_a));
+  mix.low_b = std::max(tb.s.front(), std::min(mix.low_b, mix.strength_b - 1.645 * mix.packing_sd_b));
+  mix.high_b = std::min(tb.s.back(), std::max(mix.high_b, mix.strength_b + 1.645 * mix.packing_sd_b));
+  auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, size_t q) {
+    return (!c.top_is_physical && q + 1 == t.s.size()) || (t.s.front() < 0 && q == 0);
+  };
+  mix.at_range_end = pinned(d.candidates[ia], ta, best.a) || pinned(d.candidates[ib], tb, best.b);
+  if (mix.packing_sd_a > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_a / mix.packing_sd_a, 2), 1));
+  if (mix.packing_sd_b > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_b / mix.packing_sd_b, 2), 1));
+  const Eigen::VectorXd shift = ta.shift[best.a] + tb.shift[best.b], extra = ta.extra[best.a] + tb.extra[best.b];
+  const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
+  mix.chi2 = z.squaredNorm();
+  mix.p = p_value(best.k, z, 3);
+  mix.gap_reduction = r.chi2 > 0 ? 1 - mix.chi2 / r.chi2 : 0;
+  mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
+                 !mix.at_range_end;
+  const Eigen::VectorXd mu = base.mean(best.k) + shift, sd = (base.variance(best.k) + extra).cwiseSqrt();
+  for (Eigen::Index j = 0; j < mu.size(); ++j) mix.mean.push_back(mu[j]), mix.sd.push_back(sd[j]), mix.residual.push_back((y[j] - mu[j]) / sd[j]);
+  return mix;
 }
 
 }  // namespace
@@ -207,6 +407,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   // Which: each candidate's k and strength fitted together.
   const double aic0 = -2 * b.log_l + 2;
   std::vector<Eigen::VectorXd> signature;
+  std::vector<std::vector<Read>> responses;  // [candidate] as given
+  std::vector<std::vector<double>> s_grids;  // [candidate] its fit's strengths
   for (const auto& c : d.candidates) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
     if (!(c.strength != 0)) throw InputError("diagnosis: candidate " + c.effect + " has no strength");
@@ -216,10 +418,6 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not 1 to " +
                        std::to_string(paired.size()) + " (the seeds of its grid point)");
     // The mean response and the sd of that mean at each strength read, 0 (the base itself) included.
-    struct Read {
-      double s;
-      Eigen::VectorXd mean, sd;
-    };
     auto read_at = [&](double strength, const std::vector<std::vector<double>>& runs) {
       const double n = double(runs.size());
       Eigen::VectorXd sum = Eigen::VectorXd::Zero(Eigen::Index(m)), sum2 = Eigen::VectorXd::Zero(Eigen::Index(m));
@@ -254,22 +452,15 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       }
     }
     std::sort(reads.begin(), reads.end(), [](const Read& a, const Read& b) { return a.s < b.s; });
-    // At strength s: between the two strengths read around it, or along the outermost segment beyond them.
-    auto response = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
-      size_t a = 0;
-      while (a + 2 < reads.size() && s > reads[a + 1].s) ++a;
-      const Read &lo = reads[a], &hi = reads[a + 1];
-      const double f = (s - lo.s) / (hi.s - lo.s);
-      shift = lo.mean + f * (hi.mean - lo.mean);
-      const Eigen::VectorXd sd = (lo.sd + f * (hi.sd - lo.sd)).cwiseAbs();
-      extra = sd.cwiseProduct(sd);
-    };
+    auto response = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) { response_at(reads, s, shift, extra); };
     signature.push_back(g);
+    responses.push_back(reads);
     const double top = c.highest(), bottom = c.lowest();
     if (!(top > bottom)) throw InputError("diagnosis: candidate " + c.effect + " has an empty strength range");
     const int ns = bottom < 0 ? 240 : 120;
     std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);
     for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = bottom + (top - bottom) * q / ns;
+    s_grids.push_back(s_grid);
     // The strength's scatter over packings: the mode fitted with each of the base's seeds in turn as the
     // experiment (no effect in it) and the others as the base, its RMS about the true 0. A one-sided range is
     // mirrored below 0 for it (the response extended linearly): a mode pinned at 0 would hide the scatter.
@@ -300,25 +491,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       const double dk = (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
       for (int q = 0; q <= ns; ++q) s_weight[size_t(q)] += 0.5 * dk * std::exp(log_l[i][size_t(q)] - best.log_l);
     }
-    std::vector<double> cdf(ns + 1, 0.0);
-    for (int q = 1; q <= ns; ++q) cdf[size_t(q)] = cdf[size_t(q) - 1] + 0.5 * (s_weight[size_t(q) - 1] + s_weight[size_t(q)]);
-    // The 90% highest-density interval: the narrowest [s_a, s_b] holding 90% of the posterior, so that a mode
-    // at the range's end (no effect) gives an interval from it, not an equal-tailed one that leaves it out.
-    auto s_at = [&](double mass) {
-      const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), mass) - cdf.begin());
-      if (q == 0) return s_grid.front();
-      if (q > size_t(ns)) return s_grid.back();
-      const double f = (mass - cdf[q - 1]) / std::max(cdf[q] - cdf[q - 1], 1e-300);
-      return s_grid[q - 1] + f * (s_grid[q] - s_grid[q - 1]);
-    };
     CandidateFit fit;
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
-    fit.low = s_grid.front(), fit.high = s_grid.back();
-    for (int q = 0; q <= 400; ++q) {
-      const double from = 0.1 * cdf.back() * q / 400;
-      const double a = s_at(from), b = s_at(from + 0.9 * cdf.back());
-      if (b - a < fit.high - fit.low) fit.low = a, fit.high = b;
-    }
+    std::tie(fit.low, fit.high) = highest_density_90(s_grid, s_weight);
     // With the observables' correlations left out the posterior is narrower than the packings' scatter of
     // the mode: each side at least the 90% two-sided normal bound of that scatter (z = 1.645).
     fit.packing_sd = packing_sd;
@@ -427,9 +602,12 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   }
 
   std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
+  if (r.gap && r.which.size() >= 2) r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, s_grids, aic0, p_value);
+
   auto at_end = [&](double k) { return k <= grid.front() || k >= grid.back(); };
   r.k_at_grid_end = at_end(r.k) || (!r.which.empty() && at_end(r.which.front().k));
   if (!r.gap) r.verdict = "no significant gap";
+  else if (r.mixture && r.mixture->explains) r.verdict = r.mixture->a + " + " + r.mixture->b;
   else if (!r.which.empty() && r.which.front().explains) r.verdict = r.which.front().effect;
   else r.verdict = "unexplained";
   return r;

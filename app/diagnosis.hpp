@@ -19,6 +19,7 @@
 // the reported 90% interval reaches at least 1.645 of it on each side of the mode.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,24 @@ struct CandidateFit {
   std::vector<double> signature, signature_sd;  // [observable] g per unit strength and the sd of its seed mean
 };
 
+// Two candidates at once, k and both strengths fitted together: an experiment with two effects in it, which
+// neither alone explains. Every pair is fitted; the best is kept when it passes the likelihood-ratio screen
+// against the better of its two alone.
+struct MixtureFit {
+  std::string a, b;  // a: the one that fits better alone
+  double strength_a = 0, low_a = 0, high_a = 0, packing_sd_a = 0;
+  double strength_b = 0, low_b = 0, high_b = 0, packing_sd_b = 0;
+  double k = 0, chi2 = 0, p = 1, gap_reduction = 0;
+  double criterion = 0;       // AIC − AIC of the base (k and two strengths: 3 parameters)
+  double p_improvement = 1;   // against `a` alone: the largest p of the likelihood ratio's (χ²₁ at chi2_scale)
+                              // and each strength's against its packing sd
+  bool at_range_end = false;  // either strength pinned at its range's end
+  // Improves on `a` alone beyond alpha / (pairs tried), leaves no gap, ΔAIC 2 below the best single candidate's,
+  // both intervals clear of 0, neither pinned.
+  bool explains = false;
+  std::vector<double> residual, mean, sd;  // [observable] at (k, s_a, s_b)
+};
+
 struct DiagnosisResult {
   double k = 0;                      // the base's best k
   // It, or the leading candidate's refitted k, at an end of the grid: the best fit may lie beyond it, and a
@@ -117,7 +136,8 @@ struct DiagnosisResult {
     double cosine = 0;
   };
   std::vector<Alike> alike;
-  std::string verdict;  // the effect named, "no significant gap", or "unexplained"
+  std::optional<MixtureFit> mixture;  // a pair that passed the screen (there is a gap, two candidates or more)
+  std::string verdict;  // the effect named, "A + B" for a mixture that explains, "no significant gap", or "unexplained"
 };
 
 // The window of the blob's fall a time belongs to: acceleration (up to 0.2 s), deceleration (to 0.5 s),

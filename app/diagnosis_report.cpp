@@ -25,12 +25,28 @@ std::string number(double v) {
   return s;
 }
 
-// Every observable's standardised residual against its time, before (base) and after (leading candidate).
+// "After": the fit of the mixture when the verdict names one, else the leading candidate's (none: no candidate).
+struct After {
+  std::string name, label;  // "release + time_origin"; with strengths and k, for a legend
+  const std::vector<double>*mean = nullptr, *sd = nullptr, *residual = nullptr;
+};
+
+After after_of(const DiagnosisResult& r) {
+  if (r.mixture && r.mixture->explains && r.verdict == r.mixture->a + " + " + r.mixture->b) {
+    const MixtureFit& x = *r.mixture;
+    return {x.a + " + " + x.b, x.a + " " + number(x.strength_a) + " + " + x.b + " " + number(x.strength_b) + ", k = " + number(x.k), &x.mean, &x.sd, &x.residual};
+  }
+  if (r.which.empty()) return {};
+  const CandidateFit& f = r.which.front();
+  return {f.effect, f.effect + " " + number(f.strength) + ", k = " + number(f.k), &f.mean, &f.sd, &f.residual};
+}
+
+// Every observable's standardised residual against its time, before (base) and after (after_of).
 render::Chart residual_chart(const DiagnosisReport& in) {
   const auto& e = in.experiment;
   const auto& r = in.result;
-  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
-  render::Chart c{"where: standardised residuals (measured - predicted) / sd, before and after " + (best ? best->effect : std::string("a candidate")), "t (s)",
+  const After best = after_of(r);
+  render::Chart c{"where: standardised residuals (measured - predicted) / sd, before and after " + (best.mean ? best.name : std::string("a candidate")), "t (s)",
                   "residual (sd)", {}, {}, 0, 0};
   const auto [t0, t1] = std::minmax_element(e.time.begin(), e.time.end());
   c.series.push_back({"+-2 sd", kBand, {*t0, *t1}, {0.0, 0.0}, {-2.0, -2.0}, {2.0, 2.0}, false, 1.0f});
@@ -41,36 +57,39 @@ render::Chart residual_chart(const DiagnosisReport& in) {
   size_t shade = 0;
   for (const auto& [metric, rows] : by_metric) {
     render::ChartSeries before{metric + ", k alone", before_shade[shade % 3], {}, {}, {}, {}, true};
-    render::ChartSeries after{metric + (best ? ", with " + best->effect : std::string()), after_shade[shade % 3], {}, {}, {}, {}, true};
+    render::ChartSeries after{metric + (best.mean ? ", with " + best.name : std::string()), after_shade[shade % 3], {}, {}, {}, {}, true};
     ++shade;
     for (size_t j : rows) {
       before.x.push_back(e.time[j]), before.y.push_back(r.residual[j]);
-      if (best) after.x.push_back(e.time[j]), after.y.push_back(best->residual[j]);
+      if (best.mean) after.x.push_back(e.time[j]), after.y.push_back((*best.residual)[j]);
     }
     c.series.push_back(before);
-    if (best) c.series.push_back(after);
+    if (best.mean) c.series.push_back(after);
   }
   return c;
 }
 
-// One metric's curves: the measurement, the base prediction and the leading candidate's, with sd bands.
+// One metric's curves: the measurement, the base prediction and the one after (after_of), with sd bands.
 render::Chart curve_chart(const DiagnosisReport& in, const std::string& metric) {
   const auto& e = in.experiment;
   const auto& r = in.result;
-  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
+  const After best = after_of(r);
   render::Chart c{"how far: " + metric + ", measured and predicted", "t (s)", metric == "velocity" ? "velocity (m/s, downward)" : metric + " (m)", {}, {}, 0, 0};
   render::ChartSeries base{"k = " + number(r.k) + " alone", kBase, {}, {}, {}, {}, false, 2.0f};
-  render::ChartSeries after{best ? best->effect + " " + number(best->strength) + ", k = " + number(best->k) : "", kAfter, {}, {}, {}, {}, false, 2.0f};
+  render::ChartSeries after{best.label, kAfter, {}, {}, {}, {}, false, 2.0f};
   render::ChartSeries measured{"measured", kInk, {}, {}, {}, {}, true};
   for (size_t j = 0; j < e.metric.size(); ++j) {
     if (e.metric[j] != metric) continue;
     const double t = e.time[j];
     base.x.push_back(t), base.y.push_back(r.mean[j]), base.lo.push_back(r.mean[j] - r.sd[j]), base.hi.push_back(r.mean[j] + r.sd[j]);
-    if (best) after.x.push_back(t), after.y.push_back(best->mean[j]), after.lo.push_back(best->mean[j] - best->sd[j]), after.hi.push_back(best->mean[j] + best->sd[j]);
+    if (best.mean) {
+      const double mu = (*best.mean)[j], sd = (*best.sd)[j];
+      after.x.push_back(t), after.y.push_back(mu), after.lo.push_back(mu - sd), after.hi.push_back(mu + sd);
+    }
     measured.x.push_back(t), measured.y.push_back(e.measured[j]);
   }
   c.series.push_back(base);
-  if (best) c.series.push_back(after);
+  if (best.mean) c.series.push_back(after);
   c.series.push_back(measured);
   return c;
 }
@@ -81,7 +100,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   const auto& e = in.experiment;
   const auto& d = in.data;
   const auto& r = in.result;
-  const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
+  const After after = after_of(r);
 
   // The plots first: nothing is written when they cannot be drawn.
   std::vector<std::string> metrics;
@@ -108,7 +127,8 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                      {"signature", f.signature}, {"signature_sd", f.signature_sd}});
   for (size_t j = 0; j < e.names.size(); ++j)
     how_far.push_back({{"observable", e.names[j]}, {"metric", d.metric[j]}, {"time", d.time[j]}, {"window", d.window[j]}, {"measured", e.measured[j]}, {"predicted_before", r.mean[j]}, {"sd_before", r.sd[j]},
-                       {"predicted_after", best ? best->mean[j] : r.mean[j]}, {"before", r.residual[j]}, {"after", best ? best->residual[j] : r.residual[j]}});
+                       {"predicted_after", after.mean ? (*after.mean)[j] : r.mean[j]}, {"before", r.residual[j]},
+                       {"after", after.residual ? (*after.residual)[j] : r.residual[j]}});
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
   nlohmann::json user = nlohmann::json::array();
@@ -116,6 +136,11 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
                             {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped}, {"user_candidates", user},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
+  j["mixture"] = nullptr;
+  if (const auto& x = r.mixture)
+    j["mixture"] = {{"effects", {x->a, x->b}}, {"strength", {x->strength_a, x->strength_b}}, {"interval", {{x->low_a, x->high_a}, {x->low_b, x->high_b}}},
+                    {"packing_sd", {x->packing_sd_a, x->packing_sd_b}}, {"k", x->k}, {"gap_reduction", x->gap_reduction}, {"criterion", x->criterion},
+                    {"p_improvement", x->p_improvement}, {"p_after", x->p}, {"at_range_end", x->at_range_end}, {"explains", x->explains}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
 
@@ -146,15 +171,23 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided effect); below it, "
         "no significant gap does not mean the effect is absent.\n";
+  if (const auto& x = r.mixture)
+    md << "\nTwo at once, the best pair (k = " << number(x->k) << "): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", "
+       << number(x->high_a) << "] and " << x->b << " " << number(x->strength_b) << " [" << number(x->low_b) << ", " << number(x->high_b)
+       << "], gap reduction " << number(x->gap_reduction) << ", AIC vs k alone " << number(x->criterion) << ", p against " << x->a << " alone "
+       << number(x->p_improvement) << (x->explains ? ": it explains the gap" : ": it does not explain the gap") << (x->at_range_end ? " (a strength at its range's end)" : "")
+       << ".\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
   for (const auto& [name, changes] : in.user_candidates) md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";
   for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";
   md << "\n## How far\n\n";
   for (const auto& m : metrics) md << "![" << m << "](curves-" << m << ".png)\n\n";
-  md << "| observable | window | measured | k alone | " << (best ? "with " + best->effect : std::string("-")) << " | residual before | after |\n|---|---|---|---|---|---|---|\n";
+  md << "| observable | window | measured | k alone | " << (after.mean ? "with " + after.name : std::string("-")) << " | residual before | after |\n"
+     << "|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < e.names.size(); ++i)
-    md << "| " << e.names[i] << " | " << d.window[i] << " | " << number(e.measured[i]) << " | " << number(r.mean[i]) << " | " << number(best ? best->mean[i] : r.mean[i])
-       << " | " << number(r.residual[i]) << " | " << number(best ? best->residual[i] : r.residual[i]) << " |\n";
+    md << "| " << e.names[i] << " | " << d.window[i] << " | " << number(e.measured[i]) << " | " << number(r.mean[i]) << " | "
+       << number(after.mean ? (*after.mean)[i] : r.mean[i]) << " | " << number(r.residual[i]) << " | "
+       << number(after.residual ? (*after.residual)[i] : r.residual[i]) << " |\n";
 
   fs::create_directories(out);
   for (const auto& [name, image] : plots) video::write_png((out / name).string(), image.width, image.height, image.rgb.data());  // atomic

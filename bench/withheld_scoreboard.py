@@ -8,7 +8,8 @@ OUT/experiments holds the experiments and their truths, DIAGNOSES/<name>/diagnos
 
 kind: effect (the withheld effects are candidates), null (nothing withheld), outside (the cause is not a
 candidate). Scored as issue 9 asks:
-  effect:  top-1 right (the verdict names a withheld effect), its strength inside the reported interval,
+  effect:  top-1 right (the verdict names withheld effects only: one of a mixture's two, or both, "a + b"),
+           each named strength inside its reported interval,
            the gap's shrinkage (1 - chi2 after / chi2 before) of the named effect;
            and the withheld effect's signal: its signatures (diagnosis.json) at the true strengths, in
            predictive sd at the base's k, summed in quadrature over the observables. Below the 0.01 gap
@@ -98,9 +99,20 @@ def main():
         # An outside experiment whose cause was given as a candidate of its own name, at strength 1 (the change).
         own_cause = kind == "outside" and any(w["effect"] == name for w in d["which"])
         sig = signal(d, withheld) if kind == "effect" else signal(d, {name: 1.0}) if own_cause else None
-        fit = next((w for w in d["which"] if w["effect"] == verdict), None)
-        strength = f"{fit['strength']:.4g} [{fit['interval'][0]:.4g}, {fit['interval'][1]:.4g}]" if fit else ""
-        shrink = fit["gap_reduction"] if fit else None
+        # The effects named: one, or two for a mixture ("a + b", diagnosis.json's `mixture`), each with its
+        # strength and interval.
+        named_fits = {}
+        mix = d.get("mixture")
+        if mix and verdict == " + ".join(mix["effects"]):
+            for q, e in enumerate(mix["effects"]):
+                named_fits[e] = (mix["strength"][q], mix["interval"][q])
+            shrink = mix["gap_reduction"]
+        else:
+            fit = next((w for w in d["which"] if w["effect"] == verdict), None)
+            if fit:
+                named_fits[verdict] = (fit["strength"], fit["interval"])
+            shrink = fit["gap_reduction"] if fit else None
+        strength = " + ".join(f"{s:.4g} [{i[0]:.4g}, {i[1]:.4g}]" for s, i in named_fits.values())
         # A withheld effect this reading cannot show (the velocity window of a table, read off a clip): the
         # experiment is a null one for it.
         unseen = kind == "effect" and all(any(x.startswith(e + ":") for x in d.get("skipped", [])) for e in withheld)
@@ -109,15 +121,18 @@ def main():
             score["unseen"].append(ok)
             result = ("right" if ok else "FALSE ALARM") + " (the effect is not in this reading)"
         elif kind == "effect":
-            right = verdict in withheld
-            inside = right and fit["interval"][0] <= withheld[verdict] <= fit["interval"][1]
+            # Right: every effect named was withheld (one of a mixture's two counts; a second effect named beside
+            # a single one withheld does not); inside: each named strength inside its interval.
+            right = bool(named_fits) and all(e in withheld for e in named_fits)
+            inside = right and all(i[0] <= withheld[e] <= i[1] for e, (_, i) in named_fits.items())
             score["effect"].append((right, inside, shrink if right else None, sig))
             seeable.append(detectable(d, withheld))
-            alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & {verdict} and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
+            alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & set(named_fits) and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
             flagged.append(not right and alike is not None)
-            result = ("right" if right else "WRONG") + (", inside" if inside else (", outside the interval" if right else ""))
+            both = len(withheld) > 1 and right and set(named_fits) == set(withheld)
+            result = ("right" if right else "WRONG") + (" (both)" if both else "") + (", inside" if inside else (", outside the interval" if right else ""))
             if not right and alike:
-                result += f" (flagged alike to {alike['b'] if alike['a'] == verdict else alike['a']}, cos {alike['cosine']:.3f})"
+                result += f" (flagged alike: {alike['a']} and {alike['b']}, cos {alike['cosine']:.3f})"
             if seeable[-1] is not None:
                 froms = ", ".join(f"{e} from {detectable_text(d, e)}" for e in withheld if e in {w['effect'] for w in d['which']})
                 result += f"; {'detectable' if seeable[-1] else 'below detection'} ({froms})"

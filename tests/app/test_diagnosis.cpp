@@ -454,3 +454,41 @@ TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
   EXPECT_NEAR(mean_two, 4.0, 0.5);
   EXPECT_GE(covered_two, 15);
 }
+
+TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
+  // An experiment with the early bump and the late slope both at 5 (their ranges opened to 10): each alone
+  // leaves the other's part of the gap; fitted together they close it, both strengths inside their intervals.
+  // (The single-effect experiments of AttributesTheGapToTheEffectThatMadeIt are named alone: 60 of 60.)
+  int gaps = 0, named = 0, covered = 0;
+  double shrink = 0;
+  const int trials = 20;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(1500 + seed);
+    std::vector<double> y = w.experiment(4300, 0, 5.0);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5.0 * 0.01 * shape(1, j);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    for (auto& c : d.candidates) c.max_strength = 10;
+    const DiagnosisResult r = diagnose(d);
+    gaps += r.gap;
+    if (std::getenv("DBG")) {
+      std::printf("seed %u: verdict %s gap %d |", seed, r.verdict.c_str(), int(r.gap));
+      for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] p=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.p, f.criterion);
+      if (r.mixture)
+        std::printf(" pair %s %.2f [%.2f,%.2f] %s %.2f [%.2f,%.2f] p=%.3g p_improvement=%.3g aic=%.1f", r.mixture->a.c_str(), r.mixture->strength_a,
+                    r.mixture->low_a, r.mixture->high_a, r.mixture->b.c_str(), r.mixture->strength_b, r.mixture->low_b, r.mixture->high_b, r.mixture->p,
+                    r.mixture->p_improvement, r.mixture->criterion);
+      std::printf("\n");
+    }
+    if (!r.mixture) continue;
+    const MixtureFit& m = *r.mixture;
+    const bool pair = (m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0");
+    named += pair && r.verdict == m.a + " + " + m.b;
+    covered += pair && m.low_a <= 5 && 5 <= m.high_a && m.low_b <= 5 && 5 <= m.high_b;
+    shrink += m.gap_reduction / trials;
+  }
+  std::printf("two effects at 5: %d gaps found of %d, the pair named in %d, both strengths covered in %d, mean gap reduction %.2f\n", gaps, trials, named,
+              covered, shrink);
+  EXPECT_GE(named, 16);
+  EXPECT_GE(covered, 13);  // 90% intervals, both: 16 of 20 expected
+  EXPECT_GT(shrink, 0.7);
+}
