@@ -129,6 +129,14 @@ std::string DiagnosePanel::summary() const {
                   top["interval"][0].get<double>(), top["interval"][1].get<double>());
     out += s;
   }
+  if (const auto it = d_.find("mixture"); it != d_.end() && it->is_object()) {  // two effects at once
+    const auto& m = *it;
+    std::snprintf(s, sizeof s, "; two at once: %s %.3g [%.3g, %.3g] + %s %.3g [%.3g, %.3g]%s", m["effects"][0].get<std::string>().c_str(),
+                  m["strength"][0].get<double>(), m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(), m["effects"][1].get<std::string>().c_str(),
+                  m["strength"][1].get<double>(), m["interval"][1][0].get<double>(), m["interval"][1][1].get<double>(),
+                  m.value("explains", false) ? "" : " (does not explain the gap)");
+    out += s;
+  }
   if (d_.value("k_at_grid_end", false)) out += "; k at the grid's end: widen the grid";
   return out;
 }
