@@ -8,7 +8,9 @@
 #     `no significant gap`;
 #   - 10 clips each of 4 effects near their detectable strengths on these clips (the release 0.006 m/s, the
 #     camera scale +1%, Beetstra's drag closure 0.25, the reading's time origin 0.004 s late): how often each
-#     is named, and what else is.
+#     is named, and what else is;
+#   - 10 clips with two at once (seeds 161-170): the release 0.012 m/s and the time origin 0.008 s late, how
+#     often both are named.
 # Each clip is diagnosed blind with 7 candidates (lubrication, camera_scale, drag_closure, added_mass,
 # rolling_resistance, release, time_origin), k on 2500:3500:500 with 3 seeds, signatures at 3000, twice: with
 # the default metrics and with the centroid depth and the area too. Clips, runs (one cache) and diagnoses are
@@ -65,10 +67,13 @@ for s in $(seq 121 130); do clip "release$s" "$s" --effect release=$release; don
 for s in $(seq 131 140); do clip "scale$s" "$s" --effect camera_scale=$scale; done
 for s in $(seq 141 150); do clip "drag$s" "$s" --effect drag_closure=$drag; done
 for s in $(seq 151 160); do clip "time$s" "$s" --effect time_origin=$time; done
+# Two at once (stop 25): the release and the time origin together, each at twice the strength above.
+both_release=0.012 both_time=0.008
+for s in $(seq 161 170); do clip "both$s" "$s" --effect release=$both_release --effect time_origin=$both_time; done
 
 # The tally: per group and metric set, the verdicts' counts, and each group's mean detectable strength of its
 # own effect (from its clips' diagnoses), and how many of the right names' intervals hold the strength withheld.
-python3 - "$tag" $release $scale $drag $time <<'EOF'
+python3 - "$tag" $release $scale $drag $time $both_release $both_time <<'EOF'
 import collections, glob, json, os, sys
 tag = sys.argv[1]
 truth = {"null": "no significant gap", "release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
@@ -97,4 +102,23 @@ for group in truth:
         cov = f"{covered}/{counts['right']}" if group in own else ""
         print(f"{group:<8} {metrics:<8} {counts['right']:>3}/{n:<2} {cov:>8} {counts['quiet']:>6} {counts['unexplained']:>8}  "
               f"{', '.join(f'{k} {c}' for k, c in names.most_common()) or '-'}{det}")
+# Two at once: right when both are named (diagnosis.json's mixture, either order), covered when both intervals
+# hold their strengths; one of the two alone is listed with the other names.
+pair = {"release": float(sys.argv[6]), "time_origin": float(sys.argv[7])}
+for metrics in ("default", "more"):
+    counts, names, covered = collections.Counter(), collections.Counter(), 0
+    for f in sorted(glob.glob(f"diagnoses/{tag}-both[0-9]*-{metrics}/diagnosis.json")):
+        d = json.load(open(f))
+        v, m = d["verdict"], d.get("mixture")
+        both = m is not None and v == " + ".join(m["effects"]) and set(m["effects"]) == set(pair)
+        counts["right" if both else "quiet" if v == "no significant gap" else "unexplained" if v == "unexplained" else "other"] += 1
+        if both:
+            covered += all(i[0] <= pair[e] <= i[1] for e, i in zip(m["effects"], m["interval"]))
+        elif v not in ("no significant gap", "unexplained"):
+            names[v] += 1
+    n = sum(counts.values())
+    if n:
+        cov = f"{covered}/{counts['right']}"
+        print(f"{'both':<8} {metrics:<8} {counts['right']:>3}/{n:<2} {cov:>8} {counts['quiet']:>6} {counts['unexplained']:>8}  "
+              f"{', '.join(f'{k} {c}' for k, c in names.most_common()) or '-'}")
 EOF
