@@ -10,7 +10,9 @@
 #     camera scale +1%, Beetstra's drag closure 0.25, the reading's time origin 0.004 s late): how often each
 #     is named, and what else is;
 #   - 10 clips with two at once (seeds 161-170): the release 0.012 m/s and the time origin 0.008 s late, how
-#     often both are named.
+#     often both are named;
+#   - 10 clips each of two causes outside the candidates (seeds 171-190): the bath 5 C cooler, the particles 1%
+#     denser; each should give `unexplained`, and a name is a false attribution.
 # Each clip is diagnosed blind with 7 candidates (lubrication, camera_scale, drag_closure, added_mass,
 # rolling_resistance, release, time_origin), k on 2500:3500:500 with 3 seeds, signatures at 3000, twice: with
 # the default metrics and with the centroid depth and the area too. Clips, runs (one cache) and diagnoses are
@@ -70,14 +72,19 @@ for s in $(seq 151 160); do clip "time$s" "$s" --effect time_origin=$time; done
 # Two at once (stop 25): the release and the time origin together, each at twice the strength above.
 both_release=0.012 both_time=0.008
 for s in $(seq 161 170); do clip "both$s" "$s" --effect release=$both_release --effect time_origin=$both_time; done
+# Causes outside the candidates (stop 25), as the quick benchmark's: the bath 5 C cooler than the case says
+# (dodecane at 80 C), and the particles 1% denser. Right is `unexplained`.
+for s in $(seq 171 180); do clip "bath$s" "$s" --set fluid.density=704 --set fluid.viscosity=0.618e-3; done
+for s in $(seq 181 190); do clip "denser$s" "$s" --set particles.density=861.5; done
 
 # The tally: per group and metric set, the verdicts' counts, and each group's mean detectable strength of its
 # own effect (from its clips' diagnoses), and how many of the right names' intervals hold the strength withheld.
 python3 - "$tag" $release $scale $drag $time $both_release $both_time <<'EOF'
 import collections, glob, json, os, sys
 tag = sys.argv[1]
-truth = {"null": "no significant gap", "release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin"}
-own = {group: effect for group, effect in truth.items() if group != "null"}
+truth = {"null": "no significant gap", "release": "release", "scale": "camera_scale", "drag": "drag_closure", "time": "time_origin",
+         "bath": "unexplained", "denser": "unexplained"}
+own = {group: truth[group] for group in ("release", "scale", "drag", "time")}
 strength = dict(zip(own, map(float, sys.argv[2:6])))  # what each group's clips were made with
 print(f"\ntiny-case withheld-effect check ({tag}):")
 print(f"{'clips':<8} {'metrics':<8} {'right':>6} {'covered':>8} {'quiet':>6} {'unexpl.':>8}  other names; mean detectable of the effect")
