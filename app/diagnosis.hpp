@@ -17,6 +17,9 @@
 // turn is therefore read as an experiment without the effect, against the other seeds (a leave-one-out
 // jackknife over packings, every grid point): the RMS of its fitted strength is the packing sd of s, and
 // the reported 90% interval reaches at least 1.645 of it on each side of the mode.
+//
+// Two effects at once (MixtureFit): every pair of candidates, their responses added, fitted with k; the best
+// pair is named when it improves on the better of its two alone as a single candidate must on k alone.
 #pragma once
 
 #include <optional>
