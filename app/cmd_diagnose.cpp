@@ -126,8 +126,8 @@ int diagnose_main(const DiagnoseOptions& o) {
   const int signature_seeds = o.signature_seeds > 0 ? o.signature_seeds : o.seeds;
   if (o.signature_seeds < 0 || signature_seeds > o.seeds || signature_seeds < 2)
     throw InputError("--signature-seeds must be from 2 to --seeds (the signature's own scatter enters the model)");
-  // The strengths a physical signature is run at, as fractions of the effect's default: the response is
-  // interpolated between them (DiagnosisData::Candidate::more) instead of scaled from the default alone.
+  // The strengths a physical signature is run at, as fractions of the effect's default: the response's size
+  // is read at each (DiagnosisData::Candidate::more, scalar_response) instead of scaled from one alone.
   std::vector<double> fractions;
   {
     std::stringstream in(o.signature_strengths);
