@@ -441,11 +441,11 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         throw InputError("diagnosis: candidate " + c.effect + " has a further strength without a strength or with another number of runs");
       reads.push_back(read_at(level.strength, level.runs));
     }
-    if (c.scalar_response) {
-      // Each further strength's response as h times the pattern at `strength`: h its whitened projection.
-      const Eigen::VectorXd w = sigma0.diagonal().cwiseInverse();
-      const double norm = reads[1].mean.dot(w.cwiseProduct(reads[1].mean));
-      if (!(norm > 0)) throw InputError("diagnosis: candidate " + c.effect + " has no response at its strength");
+    // Each further strength's response as h times the pattern at `strength`: h its whitened projection. An
+    // effect with no response there (a wall friction the blob never reaches) has no pattern to scale: its
+    // further strengths are left as read.
+    const Eigen::VectorXd w = sigma0.diagonal().cwiseInverse();
+    if (const double norm = reads[1].mean.dot(w.cwiseProduct(reads[1].mean)); c.scalar_response && norm > 0) {
       for (size_t q = 2; q < reads.size(); ++q) {
         const double h = reads[q].mean.dot(w.cwiseProduct(reads[1].mean)) / norm;
         reads[q].mean = h * reads[1].mean, reads[q].sd = std::abs(h) * reads[1].sd;

@@ -492,3 +492,25 @@ TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
   EXPECT_GE(covered, 13);  // 90% intervals, both: 16 of 20 expected
   EXPECT_GT(shrink, 0.7);
 }
+
+TEST(Diagnosis, AnEffectWithNoResponseIsRankedNotRefused) {
+  // A physical candidate whose runs are the base's own (a wall friction the blob never reaches), read at one
+  // strength and at two: the diagnosis goes on, names the effect that made the gap, and says the silent one
+  // can never be detected.
+  World w(1700);
+  DiagnosisData d = w.data(w.experiment(4300, 0, 4.0), {0, 1});
+  DiagnosisData::Candidate silent;
+  silent.effect = "silent", silent.strength = 1, silent.grid_index = 2, silent.max_strength = 6, silent.scalar_response = true;
+  silent.runs = d.base.runs[2];
+  d.candidates.push_back(silent);
+  for (int levels : {1, 2}) {
+    if (levels == 2) d.candidates.back().more.push_back({0.5, d.base.runs[2]});
+    const DiagnosisResult r = diagnose(d);
+    EXPECT_EQ(r.verdict, "effect0") << levels;
+    for (const auto& f : r.which)
+      if (f.effect == "silent") {
+        EXPECT_FALSE(f.explains);
+        EXPECT_FALSE(std::isfinite(f.detectable)) << f.detectable;
+      }
+  }
+}
