@@ -151,6 +151,35 @@ Tabulated tabulate(const std::vector<Read>& reads, const std::vector<double>& s_
   return t;
 }
 
+// A one-sided strength grid [0, top] extended by its mirror image below 0 (a two-sided one as it is): the
+// packing scatter of a strength is fitted there, so that a mode pinned at 0 does not hide it.
+std::vector<double> mirrored_below_zero(const std::vector<double>& grid) {
+  std::vector<double> wide;
+  if (grid.front() == 0)
+    for (size_t q = grid.size() - 1; q >= 1; --q) wide.push_back(-grid[q]);
+  wide.insert(wide.end(), grid.begin(), grid.end());
+  return wide;
+}
+
+// With the observables' correlations left out the posterior is narrower than the packings' scatter of the
+// mode: each side of the interval reaches at least the 90% two-sided normal bound of that scatter (z = 1.645),
+// within the grid.
+std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, double packing_sd, const std::vector<double>& grid) {
+  return {std::max(grid.front(), std::min(interval.first, mode - 1.645 * packing_sd)),
+          std::min(grid.back(), std::max(interval.second, mode + 1.645 * packing_sd))};
+}
+
+// The prediction at k with a shift of variance `extra`: per observable its mean, sd and y's standardised
+// residual.
+void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift, const Eigen::VectorXd& extra,
+             std::vector<double>& mean, std::vector<double>& sd, std::vector<double>& residual) {
+  const Eigen::VectorXd mu = base.mean(k) + shift, v = base.covariance(k).diagonal() + extra;
+  for (Eigen::Index j = 0; j < mu.size(); ++j) {
+    const double s = std::sqrt(v[j]);
+    mean.push_back(mu[j]), sd.push_back(s), residual.push_back((y[j] - mu[j]) / s);
+  }
+}
+
 struct PairMode {
   double k = 0;
   size_t a = 0, b = 0;  // indices into the two tables
@@ -250,19 +279,11 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
         weight_a[qa] += w, weight_b[qb] += w;
       }
   }
-  std::tie(mix.low_a, mix.high_a) = highest_density_90(grid_a, weight_a);
-  std::tie(mix.low_b, mix.high_b) = highest_density_90(grid_b, weight_b);
+
   // Each strength's scatter over the packings, as a single candidate's: each of the base's seeds read as an
   // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
-  auto mirrored = [](const std::vector<double>& g) {
-    std::vector<double> wide;
-    if (g.front() == 0)
-      for (size_t q = g.size() - 1; q >= 1; --q) wide.push_back(-g[q]);
-    wide.insert(wide.end(), g.begin(), g.end());
-    return wide;
-  };
   if (!pseudo.experiments.empty()) {
-    const Tabulated wa = tabulate(responses[ia], mirrored(s_grids[ia])), wb = tabulate(responses[ib], mirrored(s_grids[ib]));
+    const Tabulated wa = tabulate(responses[ia], mirrored_below_zero(s_grids[ia])), wb = tabulate(responses[ib], mirrored_below_zero(s_grids[ib]));
     for (const auto& e : pseudo.experiments) {
       const PairMode m = pair_mode(*e.base, e.y, k_fine, wa, wb, 8);
       mix.packing_sd_a += std::pow(wa.s[m.a], 2) / double(pseudo.experiments.size());
@@ -271,10 +292,8 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     mix.packing_sd_a = std::sqrt(mix.packing_sd_a) * pseudo.to_full_base;
     mix.packing_sd_b = std::sqrt(mix.packing_sd_b) * pseudo.to_full_base;
   }
-  mix.low_a = std::max(ta.s.front(), std::min(mix.low_a, mix.strength_a - 1.645 * mix.packing_sd_a));
-  mix.high_a = std::min(ta.s.back(), std::max(mix.high_a, mix.strength_a + 1.645 * mix.packing_sd_a));
-  mix.low_b = std::max(tb.s.front(), std::min(mix.low_b, mix.strength_b - 1.645 * mix.packing_sd_b));
-  mix.high_b = std::min(tb.s.back(), std::max(mix.high_b, mix.strength_b + 1.645 * mix.packing_sd_b));
+  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(highest_density_90(grid_a, weight_a), mix.strength_a, mix.packing_sd_a, ta.s);
+  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(highest_density_90(grid_b, weight_b), mix.strength_b, mix.packing_sd_b, tb.s);
   auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, size_t q) {
     return (!c.top_is_physical && q + 1 == t.s.size()) || (t.s.front() < 0 && q == 0);
   };
@@ -288,8 +307,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   mix.gap_reduction = r.chi2 > 0 ? 1 - mix.chi2 / r.chi2 : 0;
   mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
                  !mix.at_range_end;
-  const Eigen::VectorXd mu = base.mean(best.k) + shift, sd = (base.variance(best.k) + extra).cwiseSqrt();
-  for (Eigen::Index j = 0; j < mu.size(); ++j) mix.mean.push_back(mu[j]), mix.sd.push_back(sd[j]), mix.residual.push_back((y[j] - mu[j]) / sd[j]);
+  predict(base, best.k, y, shift, extra, mix.mean, mix.sd, mix.residual);
   return mix;
 }
 
@@ -466,10 +484,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // mirrored below 0 for it (the response extended linearly): a mode pinned at 0 would hide the scatter.
     double packing_sd = 0;
     if (!pseudo.experiments.empty()) {
-      std::vector<double> wide;
-      if (bottom == 0)
-        for (int q = ns; q >= 1; --q) wide.push_back(-s_grid[size_t(q)]);
-      wide.insert(wide.end(), s_grid.begin(), s_grid.end());
+      const std::vector<double> wide = mirrored_below_zero(s_grid);
       for (const auto& e : pseudo.experiments) {
         const double off = coarse_to_fine(*e.base, e.y, k_fine, wide, response).s;
         packing_sd += off * off / double(pseudo.experiments.size());
@@ -493,12 +508,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     }
     CandidateFit fit;
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
-    std::tie(fit.low, fit.high) = highest_density_90(s_grid, s_weight);
-    // With the observables' correlations left out the posterior is narrower than the packings' scatter of
-    // the mode: each side at least the 90% two-sided normal bound of that scatter (z = 1.645).
     fit.packing_sd = packing_sd;
-    fit.low = std::max(s_grid.front(), std::min(fit.low, best.s - 1.645 * packing_sd));
-    fit.high = std::min(s_grid.back(), std::max(fit.high, best.s + 1.645 * packing_sd));
+    std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, packing_sd, s_grid);
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
     // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).
@@ -521,13 +532,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0) &&
                    !fit.at_range_end;
     if (fit.p_improvement < bonferroni) r.gap = true;
-    Eigen::MatrixXd sigma = base.covariance(best.k);
-    sigma.diagonal() += extra;
-    const Eigen::VectorXd mu = base.mean(best.k) + shift;
-    for (size_t j = 0; j < m; ++j) {
-      const double sd = std::sqrt(sigma(Eigen::Index(j), Eigen::Index(j)));
-      fit.mean.push_back(mu[Eigen::Index(j)]), fit.sd.push_back(sd), fit.residual.push_back((y[Eigen::Index(j)] - mu[Eigen::Index(j)]) / sd);
-    }
+    predict(base, best.k, y, shift, extra, fit.mean, fit.sd, fit.residual);
     for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(sd_g[Eigen::Index(j)]);
     r.which.push_back(fit);
   }

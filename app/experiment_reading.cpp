@@ -187,8 +187,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
         renderer = std::make_unique<render::Renderer>();
         film = std::make_unique<FilmedRun>(*context, *renderer, filming, reading, box);
       }
-      kept.add(i, file, when, film->measure(film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, when))));
-      return *kept.find(i, file, when);
+      return kept.add(i, file, when, film->measure(film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, when))));
     };
     std::vector<double> v;
     for (size_t j = 0; j < metric.size(); ++j) {

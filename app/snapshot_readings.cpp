@@ -86,11 +86,11 @@ const video::BlobMeasurement* SnapshotReadings::find(size_t index, const std::st
   return &it->second.blob;
 }
 
-void SnapshotReadings::add(size_t index, const std::string& file, double time, const video::BlobMeasurement& b) {
-  Entry e{file, time, b};
+const video::BlobMeasurement& SnapshotReadings::add(size_t index, const std::string& file, double time, const video::BlobMeasurement& b) {
+  Entry& e = entries_[index] = Entry{file, time, b};
   e.blob.width_profile_m.clear();
-  entries_[index] = std::move(e);
   added_ = true;
+  return e.blob;
 }
 
 void SnapshotReadings::save() const {

@@ -31,7 +31,8 @@ class SnapshotReadings {
   SnapshotReadings(const std::filesystem::path& run, const std::string& key);
   // The measurement of snapshot `index` (file `file` at time `time`), or null when none is kept.
   const video::BlobMeasurement* find(size_t index, const std::string& file, double time) const;
-  void add(size_t index, const std::string& file, double time, const video::BlobMeasurement& b);
+  // Keeps a measurement (its scalars) and returns it as kept.
+  const video::BlobMeasurement& add(size_t index, const std::string& file, double time, const video::BlobMeasurement& b);
   // Writes the file again when something was added: a new file renamed over the old, so that a reading
   // interrupted or run beside another leaves a whole file (the last writer's).
   void save() const;
