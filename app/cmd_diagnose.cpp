@@ -116,6 +116,46 @@ UserCandidate parse_user_candidate(const std::string& text) {
   return u;
 }
 
+// The rounds of running a physical signature again near its fit: the second catches a fit that moved on.
+constexpr int kReadAgainRounds = 2;
+
+// Per physical candidate (`physical`, the first of data.candidates), the strength to run its signature at
+// again, or 0: the leading candidate's, and a screened pair's two, when the fitted strength lies beyond
+// 1.25 times every strength read; rounded to a quarter of the effect's default strength, within its
+// physical top. Empty when there is none.
+std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical) {
+  std::vector<double> strengths(physical.size(), 0.0);
+  if (!r.gap) return {};
+  std::vector<std::pair<std::string, double>> fits;
+  if (!r.which.empty()) fits.emplace_back(r.which.front().effect, r.which.front().strength);
+  if (r.mixture) fits.emplace_back(r.mixture->a, r.mixture->strength_a), fits.emplace_back(r.mixture->b, r.mixture->strength_b);
+  bool any = false;
+  for (size_t q = 0; q < physical.size(); ++q) {
+    const DiagnosisData::Candidate& c = d.candidates[q];
+    double read = c.strength;
+    for (const auto& level : c.more) read = std::max(read, level.strength);
+    const double quarter = 0.25 * physical[q]->default_strength;
+    for (const auto& [effect, s] : fits) {
+      if (effect != c.effect || !(s > 1.25 * read)) continue;
+      const double n = std::min(std::round(s / quarter), std::floor(c.highest() / quarter + 1e-9));
+      if (n * quarter > read * (1 + 1e-9)) strengths[q] = n * quarter, any = true;
+    }
+  }
+  return any ? strengths : std::vector<double>();
+}
+
+// Rank 0's strengths to read again (strengths_to_read_again), told to every rank: a collective, each strength
+// sent as its number of quarters of the default. Empty: no round follows.
+std::vector<double> shared_with_ranks(const MpiWorld& world, const std::vector<double>& mine, const std::vector<const EffectInfo*>& physical) {
+  if (!world.sum(world.rank() == 0 && !mine.empty() ? 1 : 0)) return {};
+  std::vector<double> strengths;
+  for (size_t q = 0; q < physical.size(); ++q) {
+    const double quarter = 0.25 * physical[q]->default_strength;
+    strengths.push_back(world.sum(world.rank() == 0 ? int(std::lround(mine[q] / quarter)) : 0) * quarter);
+  }
+  return strengths;
+}
+
 int diagnose_main(const DiagnoseOptions& o) {
   MpiWorld world;
   std::vector<CaseOverride> overrides;
@@ -209,21 +249,25 @@ int diagnose_main(const DiagnoseOptions& o) {
     }
     return s;
   };
+  // A physical signature's runs at one strength; the default's with the effect's own key untouched.
+  auto level_runs = [&](const EffectInfo& eff, double strength) {
+    std::vector<CaseOverride> changes{{"effects." + eff.name + ".enabled", "true"}};
+    std::string tag = eff.name;
+    if (std::abs(strength - eff.default_strength) > 1e-9 * std::abs(eff.default_strength)) {
+      char text[32], shown[32];
+      std::snprintf(text, sizeof text, "%.17g", strength);
+      std::snprintf(shown, sizeof shown, "%g", strength);
+      changes.push_back({"effects." + eff.name + ".strength", text});
+      tag += std::string("@") + shown;
+    }
+    return paired_runs(changes, tag);
+  };
   for (const EffectInfo* eff : candidates) {
     if (eff->measurement) continue;
     std::vector<Member> runs;
     try {
       for (double at : strengths_of(*eff)) {
-        std::vector<CaseOverride> changes{{"effects." + eff->name + ".enabled", "true"}};
-        std::string tag = eff->name;
-        if (std::abs(at - eff->default_strength) > 1e-9 * std::abs(eff->default_strength)) {
-          char text[32], shown[32];
-          std::snprintf(text, sizeof text, "%.17g", at);
-          std::snprintf(shown, sizeof shown, "%g", at);
-          changes.push_back({"effects." + eff->name + ".strength", text});
-          tag += std::string("@") + shown;
-        }
-        const std::vector<Member> level = paired_runs(changes, tag);
+        const std::vector<Member> level = level_runs(*eff, at);
         runs.insert(runs.end(), level.begin(), level.end());
       }
     } catch (const InputError& ex) {
@@ -240,89 +284,149 @@ int diagnose_main(const DiagnoseOptions& o) {
     signature_runs.insert(signature_runs.end(), runs.begin(), runs.end());
   }
   run_all("signatures", signature_runs);
-  if (world.rank() != 0) return 0;
-  auto read_signature = [&](DiagnosisData::Candidate& c, size_t first) {
-    for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
+  // Rank 0 reads the runs and diagnoses; every rank runs the signatures it reads again (3. below), the others
+  // told which. Should rank 0 fail before it has told them, it tells them no round follows.
+  std::vector<const EffectInfo*> physical_effects;
+  for (const auto& p : physical) physical_effects.push_back(p.first);
+  auto runs_again = [&](const std::vector<double>& strengths) {
+    std::vector<Member> runs;
+    for (size_t q = 0; q < strengths.size(); ++q)
+      if (strengths[q] > 0) {
+        const std::vector<Member> level = level_runs(*physical_effects[q], strengths[q]);
+        runs.insert(runs.end(), level.begin(), level.end());
+      }
+    return runs;
   };
-  for (const auto& [eff, first] : physical) {
-    DiagnosisData::Candidate c;
-    c.effect = eff->name, c.grid_index = at, c.max_strength = eff->max_strength;
-    c.top_is_physical = eff->max_strength > 0;
-    c.scalar_response = true;
-    // The level nearest the default is the candidate's own (its signature per unit strength is reported and
-    // compared); the others are further strengths read.
-    const std::vector<double> levels = strengths_of(*eff);
-    size_t own = 0;
-    for (size_t q = 1; q < levels.size(); ++q)
-      if (std::abs(levels[q] - eff->default_strength) < std::abs(levels[own] - eff->default_strength)) own = q;
-    for (size_t q = 0; q < levels.size(); ++q) {
-      DiagnosisData::Candidate::Level level{levels[q], {}};
-      for (int s = 0; s < signature_seeds; ++s)
-        level.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + q * size_t(signature_seeds) + size_t(s)]))));
-      if (q == own) c.strength = level.strength, c.runs = std::move(level.runs);
-      else c.more.push_back(std::move(level));
+  if (world.rank() != 0) {
+    for (int round = 0; round < kReadAgainRounds; ++round) {
+      const std::vector<double> again = shared_with_ranks(world, {}, physical_effects);
+      if (again.empty()) break;
+      run_all("signatures read again", runs_again(again));
     }
-    d.candidates.push_back(c);
+    return 0;
   }
-  for (size_t u = 0; u < user.size(); ++u) {
-    DiagnosisData::Candidate c;
-    c.effect = user[u].name, c.strength = 1, c.grid_index = at, c.min_strength = -5, c.max_strength = 5;
-    read_signature(c, user_first[u]);
-    d.candidates.push_back(c);
-  }
-  for (const EffectInfo* eff : candidates) {
-    if (!eff->measurement) continue;
-    // What a measurement effect cannot be here: jitter only scatters the readings; a table has no frames to
-    // threshold or to see in perspective; a clip's observables are depths and sizes, not a velocity's window.
-    const char* why = !e.read_as ? "this experiment's reading cannot be redone"
-                      : eff->name == "frame_jitter" ? "adds scatter, not a shift of the mean"
-                      : (eff->name == "threshold_bias" || eff->name == "camera_perspective") && e.kind == "table" ? "needs the frames, a table has none"
-                      : eff->name == "velocity_window" && e.kind == "footage" ? "a velocity's reading, the clip's observables are depths and sizes"
-                                                                               : nullptr;
-    if (why) {
-      skipped.push_back(eff->name + ": " + why);
-      continue;
+  auto telling_the_others_on_failure = [&](const auto& step) {
+    try {
+      step();
+    } catch (...) {
+      shared_with_ranks(world, {}, physical_effects);
+      throw;
     }
-    Case with = base;
-    apply_overrides(with, {{"effects." + eff->name + ".enabled", "true"}});
-    DiagnosisData::Candidate c;
-    c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
-    c.min_strength = eff->two_sided ? -5 * eff->default_strength : 0.0;
-    c.max_strength = eff->max_strength;
-    // A window of the v = s/t reading longer than the table's shortest interval would reach past the reading
-    // before: the table's spacing bounds it.
-    if (eff->name == "velocity_window") {
-      double step = e.time.front();
-      for (size_t j = 1; j < e.time.size(); ++j) step = std::min(step, e.time[j] - e.time[j - 1]);
-      c.max_strength = std::min(5 * eff->default_strength, step);
-    }
-    auto read_at = [&](double strength) {
-      Case at_strength = with;
-      char text[32];
-      std::snprintf(text, sizeof text, "%.17g", strength);
-      apply_overrides(at_strength, {{"effects." + eff->name + ".strength", text}});
-      const Measurement ms = measurement_of(at_strength);
-      std::vector<std::vector<double>> runs;
-      for (int s = 0; s < o.seeds; ++s) runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), ms));
-      return runs;
+  };
+  DiagnosisResult r;
+  telling_the_others_on_failure([&] {
+    auto read_signature = [&](DiagnosisData::Candidate& c, size_t first) {
+      for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
     };
-    c.runs = read_at(c.strength);
-    // Re-read at more strengths, out to the range's ends: a reading's response is not linear over the range
-    // (pixels round it; a time shift moves along a curved fall; a window's effect vanishes at the table's
-    // spacing), and these readings cost only the filming.
-    std::vector<double> levels;
-    for (double f : {2.5, 5.0}) levels.push_back(std::min(c.highest(), f * c.strength));
-    if (c.lowest() < 0)
-      for (double f : {-1.0, -2.5, -5.0}) levels.push_back(std::max(c.lowest(), f * c.strength));
-    std::sort(levels.begin(), levels.end());
-    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-    for (double level : levels)
-      if (std::abs(level - c.strength) > 1e-9 * c.strength) c.more.push_back({level, read_at(level)});
-    d.candidates.push_back(c);
+    for (const auto& [eff, first] : physical) {
+      DiagnosisData::Candidate c;
+      c.effect = eff->name, c.grid_index = at, c.max_strength = eff->max_strength;
+      c.top_is_physical = eff->max_strength > 0;
+      c.scalar_response = true;
+      // The level nearest the default is the candidate's own (its signature per unit strength is reported and
+      // compared); the others are further strengths read.
+      const std::vector<double> levels = strengths_of(*eff);
+      size_t own = 0;
+      for (size_t q = 1; q < levels.size(); ++q)
+        if (std::abs(levels[q] - eff->default_strength) < std::abs(levels[own] - eff->default_strength)) own = q;
+      for (size_t q = 0; q < levels.size(); ++q) {
+        DiagnosisData::Candidate::Level level{levels[q], {}};
+        for (int s = 0; s < signature_seeds; ++s)
+          level.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + q * size_t(signature_seeds) + size_t(s)]))));
+        if (q == own) c.strength = level.strength, c.runs = std::move(level.runs);
+        else c.more.push_back(std::move(level));
+      }
+      d.candidates.push_back(c);
+    }
+    for (size_t u = 0; u < user.size(); ++u) {
+      DiagnosisData::Candidate c;
+      c.effect = user[u].name, c.strength = 1, c.grid_index = at, c.min_strength = -5, c.max_strength = 5;
+      read_signature(c, user_first[u]);
+      d.candidates.push_back(c);
+    }
+    for (const EffectInfo* eff : candidates) {
+      if (!eff->measurement) continue;
+      // What a measurement effect cannot be here: jitter only scatters the readings; a table has no frames to
+      // threshold or to see in perspective; a clip's observables are depths and sizes, not a velocity's window.
+      const char* why = !e.read_as ? "this experiment's reading cannot be redone"
+                        : eff->name == "frame_jitter" ? "adds scatter, not a shift of the mean"
+                        : (eff->name == "threshold_bias" || eff->name == "camera_perspective") && e.kind == "table" ? "needs the frames, a table has none"
+                        : eff->name == "velocity_window" && e.kind == "footage" ? "a velocity's reading, the clip's observables are depths and sizes"
+                                                                                 : nullptr;
+      if (why) {
+        skipped.push_back(eff->name + ": " + why);
+        continue;
+      }
+      Case with = base;
+      apply_overrides(with, {{"effects." + eff->name + ".enabled", "true"}});
+      DiagnosisData::Candidate c;
+      c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
+      c.min_strength = eff->two_sided ? -5 * eff->default_strength : 0.0;
+      c.max_strength = eff->max_strength;
+      // A window of the v = s/t reading longer than the table's shortest interval would reach past the reading
+      // before: the table's spacing bounds it.
+      if (eff->name == "velocity_window") {
+        double step = e.time.front();
+        for (size_t j = 1; j < e.time.size(); ++j) step = std::min(step, e.time[j] - e.time[j - 1]);
+        c.max_strength = std::min(5 * eff->default_strength, step);
+      }
+      auto read_at = [&](double strength) {
+        Case at_strength = with;
+        char text[32];
+        std::snprintf(text, sizeof text, "%.17g", strength);
+        apply_overrides(at_strength, {{"effects." + eff->name + ".strength", text}});
+        const Measurement ms = measurement_of(at_strength);
+        std::vector<std::vector<double>> runs;
+        for (int s = 0; s < o.seeds; ++s) runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), ms));
+        return runs;
+      };
+      c.runs = read_at(c.strength);
+      // Re-read at more strengths, out to the range's ends: a reading's response is not linear over the range
+      // (pixels round it; a time shift moves along a curved fall; a window's effect vanishes at the table's
+      // spacing), and these readings cost only the filming.
+      std::vector<double> levels;
+      for (double f : {2.5, 5.0}) levels.push_back(std::min(c.highest(), f * c.strength));
+      if (c.lowest() < 0)
+        for (double f : {-1.0, -2.5, -5.0}) levels.push_back(std::max(c.lowest(), f * c.strength));
+      std::sort(levels.begin(), levels.end());
+      levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+      for (double level : levels)
+        if (std::abs(level - c.strength) > 1e-9 * c.strength) c.more.push_back({level, read_at(level)});
+      d.candidates.push_back(c);
+    }
+
+    // 3. The diagnosis. A physical candidate whose fit lies beyond every strength its signature was run at
+    // (the response extended linearly past its last read) is run again near its fit, and the diagnosis made
+    // again with that strength read too: a release twice its default's moves the blob less than twice as far.
+    r = diagnose(d);
+  });
+  std::vector<std::string> read_again_at;
+  for (int round = 0; round < kReadAgainRounds; ++round) {
+    const std::vector<double> again = shared_with_ranks(world, strengths_to_read_again(r, d, physical_effects), physical_effects);
+    if (again.empty()) break;
+    const std::vector<Member> runs = runs_again(again);
+    run_all("signatures read again", runs);
+    auto read_them = [&] {
+      size_t next = 0;
+      for (size_t q = 0; q < again.size(); ++q) {
+        if (!(again[q] > 0)) continue;
+        DiagnosisData::Candidate& c = d.candidates[q];
+        const CandidateFit& was = *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
+        char line[200];
+        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g, beyond the strengths read", c.effect.c_str(), again[q],
+                      unit_suffix(c.effect).c_str(), was.strength);
+        read_again_at.push_back(line);
+        DiagnosisData::Candidate::Level level{again[q], {}};
+        for (int s = 0; s < signature_seeds; ++s) level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
+        c.more.push_back(std::move(level));
+      }
+      r = diagnose(d);
+    };
+    if (round + 1 < kReadAgainRounds) telling_the_others_on_failure(read_them);
+    else read_them();  // the others have left: no round follows
   }
 
-  // 3. The diagnosis, its files.
-  const DiagnosisResult r = diagnose(d);
+  // 4. Its files.
   // For a clip, where the silhouettes differ: the run at the grid k nearest the base's, first seed.
   std::unique_ptr<BlobMap> map;
   if (e.kind == "footage") {
@@ -334,9 +438,9 @@ int diagnose_main(const DiagnoseOptions& o) {
   }
   std::vector<std::pair<std::string, std::string>> user_listed;
   for (const UserCandidate& u : user) user_listed.emplace_back(u.name, u.written);
-  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, grid[at], o.seeds, signature_seeds, map.get()});
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, read_again_at, grid[at], o.seeds, signature_seeds, map.get()});
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
-  std::printf("verdict: %s (k = %.0f J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.p, e.names.size());
+  std::printf("verdict: %s (k = %.0f [%.0f, %.0f] J/m^3, p = %.3g over %zu observables)\n", r.verdict.c_str(), r.k, r.k_low, r.k_high, r.p, e.names.size());
   if (best && r.gap)
     std::printf("leading candidate: %s, strength %g [%g, %g]%s, gap reduced by %.0f%%\n", best->effect.c_str(), best->strength, best->low, best->high,
                 unit_suffix(best->effect).c_str(), 100 * best->gap_reduction);

@@ -112,13 +112,14 @@ void response_at(const std::vector<Read>& reads, double s, Eigen::VectorXd& shif
   extra = sd.cwiseProduct(sd);
 }
 
-// The 90% highest-density interval of a posterior tabulated on a uniform `grid` (weights unnormalised): the
-// narrowest [a, b] holding 90% of it, so that a mode at the range's end (no effect) gives an interval from it,
-// not an equal-tailed one that leaves it out.
+// The 90% highest-density interval of a posterior density tabulated on an increasing `grid` (weights
+// unnormalised; a k grid's fine points are closer in some of its intervals than in others): the narrowest
+// [a, b] holding 90% of it, so that a mode at the range's end (no effect) gives an interval from it, not an
+// equal-tailed one that leaves it out.
 std::pair<double, double> highest_density_90(const std::vector<double>& grid, const std::vector<double>& weight) {
   const size_t n = grid.size();
   std::vector<double> cdf(n, 0.0);
-  for (size_t q = 1; q < n; ++q) cdf[q] = cdf[q - 1] + 0.5 * (weight[q - 1] + weight[q]);
+  for (size_t q = 1; q < n; ++q) cdf[q] = cdf[q - 1] + 0.5 * (weight[q - 1] + weight[q]) * (grid[q] - grid[q - 1]);
   auto s_at = [&](double mass) {
     const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), mass) - cdf.begin());
     if (q == 0) return grid.front();
@@ -270,13 +271,15 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   std::vector<double> grid_a, grid_b;
   for (size_t q = 0; q < ta.s.size(); q += 2) grid_a.push_back(ta.s[q]);
   for (size_t q = 0; q < tb.s.size(); q += 2) grid_b.push_back(tb.s[q]);
-  std::vector<double> weight_a(grid_a.size(), 0.0), weight_b(grid_b.size(), 0.0);
+  // k's too, on every other point of its grid.
+  std::vector<double> weight_a(grid_a.size(), 0.0), weight_b(grid_b.size(), 0.0), grid_k, weight_k;
   for (size_t i = 0; i < k_fine.size(); i += 2) {
     const PairLikelihood at(base, y, k_fine[i]);
+    grid_k.push_back(k_fine[i]), weight_k.push_back(0);
     for (size_t qa = 0; qa < grid_a.size(); ++qa)
       for (size_t qb = 0; qb < grid_b.size(); ++qb) {
         const double w = std::exp(at(ta, 2 * qa, tb, 2 * qb) - best.log_l);
-        weight_a[qa] += w, weight_b[qb] += w;
+        weight_a[qa] += w, weight_b[qb] += w, weight_k.back() += w;
       }
   }
 
@@ -288,10 +291,13 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
       const PairMode m = pair_mode(*e.base, e.y, k_fine, wa, wb, 8);
       mix.packing_sd_a += std::pow(wa.s[m.a], 2) / double(pseudo.experiments.size());
       mix.packing_sd_b += std::pow(wb.s[m.b], 2) / double(pseudo.experiments.size());
+      mix.k_packing_sd += std::pow(m.k - base.grid()[e.grid_index], 2) / double(pseudo.experiments.size());
     }
     mix.packing_sd_a = std::sqrt(mix.packing_sd_a) * pseudo.to_full_base;
     mix.packing_sd_b = std::sqrt(mix.packing_sd_b) * pseudo.to_full_base;
+    mix.k_packing_sd = std::sqrt(mix.k_packing_sd) * pseudo.to_full_base;
   }
+  std::tie(mix.k_low, mix.k_high) = floored_at_packing_sd(highest_density_90(grid_k, weight_k), mix.k, mix.k_packing_sd, k_fine);
   std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(highest_density_90(grid_a, weight_a), mix.strength_a, mix.packing_sd_a, ta.s);
   std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(highest_density_90(grid_b, weight_b), mix.strength_b, mix.packing_sd_b, tb.s);
   auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, size_t q) {
@@ -400,6 +406,11 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   r.chi2_scale = chi2_scale;
   const Fit b = fit_k(base, y);
   r.k = b.k;
+  // k's interval, as calibrate gives it (the same likelihood on the same fine grid, floored at k's packing sd).
+  {
+    const CalibrationResult cal = calibrate(d.base, 1.0);
+    r.k_low = std::min(cal.k_low, r.k), r.k_high = std::max(cal.k_high, r.k), r.k_packing_sd = cal.k_packing_sd;
+  }
   const Eigen::VectorXd z0 = base.whitened(b.k, y, none);
   r.chi2 = z0.squaredNorm();
   r.p = p_value(b.k, z0, 1);
@@ -459,12 +470,14 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         throw InputError("diagnosis: candidate " + c.effect + " has a further strength without a strength or with another number of runs");
       reads.push_back(read_at(level.strength, level.runs));
     }
-    // Each further strength's response as h times the pattern at `strength`: h its whitened projection. An
+    // Each weaker strength's response as h times the pattern at `strength`: h its whitened projection. An
     // effect with no response there (a wall friction the blob never reaches) has no pattern to scale: its
-    // further strengths are left as read.
+    // further strengths are left as read. A stronger one's pattern stands out of its packings' scatter more
+    // than the default's: it is read as it is.
     const Eigen::VectorXd w = sigma0.diagonal().cwiseInverse();
     if (const double norm = reads[1].mean.dot(w.cwiseProduct(reads[1].mean)); c.scalar_response && norm > 0) {
       for (size_t q = 2; q < reads.size(); ++q) {
+        if (std::abs(reads[q].s) > std::abs(c.strength)) continue;
         const double h = reads[q].mean.dot(w.cwiseProduct(reads[1].mean)) / norm;
         reads[q].mean = h * reads[1].mean, reads[q].sd = std::abs(h) * reads[1].sd;
       }
@@ -482,14 +495,17 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // The strength's scatter over packings: the mode fitted with each of the base's seeds in turn as the
     // experiment (no effect in it) and the others as the base, its RMS about the true 0. A one-sided range is
     // mirrored below 0 for it (the response extended linearly): a mode pinned at 0 would hide the scatter.
-    double packing_sd = 0;
+    // k's scatter the same way, about the grid point each packing was run at.
+    double packing_sd = 0, k_packing_sd = 0;
     if (!pseudo.experiments.empty()) {
       const std::vector<double> wide = mirrored_below_zero(s_grid);
       for (const auto& e : pseudo.experiments) {
-        const double off = coarse_to_fine(*e.base, e.y, k_fine, wide, response).s;
-        packing_sd += off * off / double(pseudo.experiments.size());
+        const Fit off = coarse_to_fine(*e.base, e.y, k_fine, wide, response);
+        packing_sd += off.s * off.s / double(pseudo.experiments.size());
+        k_packing_sd += std::pow(off.k - grid[e.grid_index], 2) / double(pseudo.experiments.size());
       }
       packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
+      k_packing_sd = std::sqrt(k_packing_sd) * pseudo.to_full_base;
     }
     Fit best;
     std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
@@ -501,15 +517,21 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         log_l[i][size_t(q)] = l;
         if (l > best.log_l) best = {k_fine[i], s_grid[size_t(q)], l};
       }
-    // The marginal posterior of s (flat priors on k and s), integrated over k by trapezoids.
+    // The marginal posteriors of s and of k (flat priors on both), each integrated over the other by
+    // trapezoids (the s grid is uniform).
+    std::vector<double> k_weight(k_fine.size(), 0.0);
     for (size_t i = 0; i < k_fine.size(); ++i) {
       const double dk = (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
-      for (int q = 0; q <= ns; ++q) s_weight[size_t(q)] += 0.5 * dk * std::exp(log_l[i][size_t(q)] - best.log_l);
+      for (int q = 0; q <= ns; ++q) {
+        const double w = std::exp(log_l[i][size_t(q)] - best.log_l);
+        s_weight[size_t(q)] += 0.5 * dk * w, k_weight[i] += (q == 0 || q == ns ? 0.5 : 1.0) * w;
+      }
     }
     CandidateFit fit;
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
-    fit.packing_sd = packing_sd;
+    fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
     std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, packing_sd, s_grid);
+    std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
     // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).

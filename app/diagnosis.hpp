@@ -54,11 +54,11 @@ struct DiagnosisData {
       std::vector<std::vector<double>> runs;  // [seed][observable], paired as `runs`
     };
     std::vector<Level> more;
-    // A physical effect's further strengths give only the size of its response, not its pattern: the response
+    // A physical effect's weaker strengths give only the size of its response, not its pattern: the response
     // at s is the pattern read at `strength` times a scalar h(s), piecewise linear through h(0) = 0,
-    // h(strength) = 1 and each further strength's projection on that pattern (whitened by the predictive sd).
+    // h(strength) = 1 and each weaker strength's projection on that pattern (whitened by the predictive sd).
     // A weaker strength's own pattern is mostly its packings' scatter (the pairs' difference does not shrink
-    // with the effect), read as one number over all observables it is not.
+    // with the effect), read as one number over all observables it is not. A stronger one is read as it is.
     bool scalar_response = false;
     // The fit's range: [min(0, min_strength), max_strength, or 5 × strength when that is 0].
     double lowest() const { return min_strength < 0 ? min_strength : 0.0; }
@@ -79,6 +79,8 @@ struct CandidateFit {
   std::string effect;
   double strength = 0, low = 0, high = 0;  // posterior mode and 90% highest-density interval of s
   double k = 0;                            // the refitted k
+  double k_low = 0, k_high = 0;            // its 90% interval (marginal over s), floored at k_packing_sd as s's is
+  double k_packing_sd = 0;                 // the scatter of the refitted k over the base's packings
   double chi2 = 0, p = 1;                  // of the standardised residuals at (k, s)
   double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
@@ -105,6 +107,7 @@ struct MixtureFit {
   double strength_a = 0, low_a = 0, high_a = 0, packing_sd_a = 0;
   double strength_b = 0, low_b = 0, high_b = 0, packing_sd_b = 0;
   double k = 0, chi2 = 0, p = 1, gap_reduction = 0;
+  double k_low = 0, k_high = 0, k_packing_sd = 0;  // k's 90% interval (marginal over both strengths) and packing sd
   double criterion = 0;       // AIC − AIC of the base (k and two strengths: 3 parameters)
   double p_improvement = 1;   // against `a` alone: the largest p of the likelihood ratio's (χ²₁ at chi2_scale)
                               // and each strength's against its packing sd
@@ -117,6 +120,8 @@ struct MixtureFit {
 
 struct DiagnosisResult {
   double k = 0;                      // the base's best k
+  // Its 90% interval and its scatter over the base's packings, as calibrate() gives them.
+  double k_low = 0, k_high = 0, k_packing_sd = 0;
   // It, or the leading candidate's refitted k, at an end of the grid: the best fit may lie beyond it, and a
   // strength fitted there may be standing in for k. Widen the grid.
   bool k_at_grid_end = false;

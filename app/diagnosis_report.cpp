@@ -119,7 +119,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& w : r.where)
     where.push_back({{"metric", w.metric}, {"window", w.window}, {"observables", w.observables}, {"chi2", w.chi2}, {"p", w.p}, {"significant", w.significant}});
   for (const auto& f : r.which)
-    which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"gap_reduction", f.gap_reduction},
+    which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"k_interval", {f.k_low, f.k_high}}, {"gap_reduction", f.gap_reduction},
                      {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains},
                      {"packing_sd", f.packing_sd}, {"at_range_end", f.at_range_end},
                      // null: k alone absorbs the signature, no strength is detectable
@@ -133,20 +133,21 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
   nlohmann::json user = nlohmann::json::array();
   for (const auto& [name, changes] : in.user_candidates) user.push_back({{"name", name}, {"changes", changes}});
-  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
-                            {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped}, {"user_candidates", user},
+  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_interval", {r.k_low, r.k_high}}, {"k_packing_sd", r.k_packing_sd}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
+                            {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped}, {"user_candidates", user}, {"read_again", in.read_again},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
   j["mixture"] = nullptr;
   if (const auto& x = r.mixture)
     j["mixture"] = {{"effects", {x->a, x->b}}, {"strength", {x->strength_a, x->strength_b}}, {"interval", {{x->low_a, x->high_a}, {x->low_b, x->high_b}}},
-                    {"packing_sd", {x->packing_sd_a, x->packing_sd_b}}, {"k", x->k}, {"gap_reduction", x->gap_reduction}, {"criterion", x->criterion},
+                    {"packing_sd", {x->packing_sd_a, x->packing_sd_b}}, {"k", x->k}, {"k_interval", {x->k_low, x->k_high}}, {"gap_reduction", x->gap_reduction}, {"criterion", x->criterion},
                     {"p_improvement", x->p_improvement}, {"p_after", x->p}, {"at_range_end", x->at_range_end}, {"explains", x->explains}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
 
   std::ostringstream md;
   md << "# Diagnosis of " << in.against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
-     << "Base fit: k = " << number(r.k) << " J/m^3, chi2 = " << number(r.chi2) << " over " << e.names.size() << " observables, p = " << number(r.p)
+     << "Base fit: k = " << number(r.k) << " J/m^3 (90% interval [" << number(r.k_low) << ", " << number(r.k_high) << "], packing sd "
+     << number(r.k_packing_sd) << "), chi2 = " << number(r.chi2) << " over " << e.names.size() << " observables, p = " << number(r.p)
      << ", every chi-square read at " << number(r.chi2_scale) << " times its nominal scale (as the base's own packings scatter, read as experiments)"
      << " (a gap is p < " << d.alpha << ", or a candidate's improvement beyond " << d.alpha << " / candidates)\n\n"
      << (r.k_at_grid_end ? "k (the base's or the leading candidate's) is at the grid's end: the best fit may lie beyond it, widen --k.\n\n" : "")
@@ -163,22 +164,23 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     for (double m : in.map->mismatch) md << " " << number(m) << " |";
     md << "\n";
   }
-  md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k | gap reduction | AIC vs k alone | explains | detectable from |\n"
+  md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k [90% interval] | gap reduction | AIC vs k alone | explains | detectable from |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : r.which)
     md << "| " << f.effect << " | " << number(f.strength) << (f.at_range_end ? " (range's end)" : "") << " | [" << number(f.low) << ", "
-       << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " | " << number(f.gap_reduction) << " | "
+       << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " [" << number(f.k_low) << ", " << number(f.k_high) << "] | " << number(f.gap_reduction) << " | "
        << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided effect); below it, "
         "no significant gap does not mean the effect is absent.\n";
   if (const auto& x = r.mixture)
-    md << "\nTwo at once, the best pair (k = " << number(x->k) << "): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", "
+    md << "\nTwo at once, the best pair (k = " << number(x->k) << " [" << number(x->k_low) << ", " << number(x->k_high) << "]): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", "
        << number(x->high_a) << "] and " << x->b << " " << number(x->strength_b) << " [" << number(x->low_b) << ", " << number(x->high_b)
        << "], gap reduction " << number(x->gap_reduction) << ", AIC vs k alone " << number(x->criterion) << ", p against " << x->a << " alone "
        << number(x->p_improvement) << (x->explains ? ": it explains the gap" : ": it does not explain the gap") << (x->at_range_end ? " (a strength at its range's end)" : "")
        << ".\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
   for (const auto& [name, changes] : in.user_candidates) md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";
+  for (const auto& s : in.read_again) md << "\n" << s << " (the diagnosis above reads it there too).\n";
   for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";
   md << "\n## How far\n\n";
   for (const auto& m : metrics) md << "![" << m << "](curves-" << m << ".png)\n\n";

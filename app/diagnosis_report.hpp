@@ -24,6 +24,8 @@ struct DiagnosisReport {
   std::vector<std::string> skipped;  // "effect: why it is not a candidate here"
   // The user's own candidates (--candidate): name and the change of the case that is its strength 1.
   std::vector<std::pair<std::string, std::string>> user_candidates;
+  // Physical signatures run again near their fit, which lay beyond the strengths read: "effect run again at ...".
+  std::vector<std::string> read_again;
   double signature_k = 0;
   int seeds = 0, signature_seeds = 0;
   const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)

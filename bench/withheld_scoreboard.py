@@ -9,6 +9,8 @@ OUT/experiments holds the experiments and their truths, DIAGNOSES/<name>/diagnos
 kind: effect (the withheld effects are candidates), null (nothing withheld), outside (the cause is not a
 candidate). Scored as issue 9 asks:
   effect:  top-1 right (the verdict names withheld effects only: one of a mixture's two, or both, "a + b"),
+           and apart from it the ranking's first (the candidate with the best criterion is a withheld one,
+           whether or not the verdict names it: the ranking is right where the verdict withholds its word),
            each named strength inside its reported interval,
            the gap's shrinkage (1 - chi2 after / chi2 before) of the named effect;
            and the withheld effect's signal: its signatures (diagnosis.json) at the true strengths, in
@@ -18,6 +20,8 @@ candidate). Scored as issue 9 asks:
            candidate's detectable strength (80% power; blind, it uses no truth);
            a wrong verdict that the diagnosis itself flagged as alike to the withheld effect (it said these
            data cannot tell them apart) is counted apart, and still as wrong;
+  every kind: k, the true k inside the 90% interval reported beside the verdict (the named effect's refitted
+           k, the pair's, or the base's when none is named);
   null:    the verdict is "no significant gap"; so too for an effect the reading cannot show (the diagnosis
            lists it as skipped: a table's velocity window, when the clip is diagnosed);
   outside: the verdict is "unexplained" (a named effect is a false attribution; "no significant gap" is not
@@ -77,10 +81,24 @@ def detectable(d, withheld):
     return any(t is not None and abs(s) >= t for t, s in known)
 
 
+def k_true(truth):
+    """The k the experiment was made with: its resolved case's cohesion energy density."""
+    return tomllib.loads(truth["run"]["case"])["cohesion"]["k"]
+
+
+def k_reported(d, verdict):
+    """The k beside the verdict and its 90% interval (None in a diagnosis without intervals)."""
+    mix = d.get("mixture")
+    fit = mix if mix and verdict == " + ".join(mix["effects"]) else next((w for w in d["which"] if w["effect"] == verdict), d)
+    return fit["k"], fit.get("k_interval")
+
+
 def main():
     out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
     lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": [], "own_cause": []}
-    print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6}  result")
+    ranked, k_inside = [], []
+    print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6} "
+          f"{'k [interval]':<24} {'ranked 1st':<20} result")
     visible = None
     flagged, seeable = [], []
     for row in rows:
@@ -113,6 +131,11 @@ def main():
                 named_fits[verdict] = (fit["strength"], fit["interval"])
             shrink = fit["gap_reduction"] if fit else None
         strength = " + ".join(f"{s:.4g} [{i[0]:.4g}, {i[1]:.4g}]" for s, i in named_fits.values())
+        k_fit, k_interval = k_reported(d, verdict)
+        k_text = f"{k_fit:.0f}" + (f" [{k_interval[0]:.0f}, {k_interval[1]:.0f}]" if k_interval else "")
+        if k_interval:
+            k_inside.append(k_interval[0] <= k_true(truth) <= k_interval[1])
+        first = d["which"][0]["effect"] if d["which"] else "-"
         # A withheld effect this reading cannot show (the velocity window of a table, read off a clip): the
         # experiment is a null one for it.
         unseen = kind == "effect" and all(any(x.startswith(e + ":") for x in d.get("skipped", [])) for e in withheld)
@@ -126,6 +149,7 @@ def main():
             right = bool(named_fits) and all(e in withheld for e in named_fits)
             inside = right and all(i[0] <= withheld[e] <= i[1] for e, (_, i) in named_fits.items())
             score["effect"].append((right, inside, shrink if right else None, sig))
+            ranked.append((first in withheld, d["gap"]))
             seeable.append(detectable(d, withheld))
             alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & set(named_fits) and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
             flagged.append(not right and alike is not None)
@@ -153,7 +177,7 @@ def main():
             result = "right" if verdict == "unexplained" else ("FALSE ATTRIBUTION" if named else "missed (no gap)")
         what = ", ".join(f"{e}={s:g}" for e, s in withheld.items()) or ("-" if kind == "null" else "outside: " + row.split("|", 2)[2].replace("--set ", ""))
         print(f"{name:<16} {kind:<8} {what[:34]:<34} {'' if sig is None else f'{sig:6.1f}':>6} {verdict[:20]:<20} {strength:<30} "
-              f"{'' if shrink is None else f'{shrink:6.2f}':>6}  {result}")
+              f"{'' if shrink is None else f'{shrink:6.2f}':>6} {k_text:<24} {first[:20]:<20} {result}")
 
     e, n, o = score["effect"], score["null"], score["outside"]
     print()
@@ -176,6 +200,9 @@ def main():
     if e and any(x is not None for x in seeable):
         seen = [row for row, x in zip(e, seeable) if x]
         summary(f"in-library at or above the diagnosis's own detectable strength ({len(seen)} of {len(e)})", seen)
+    if ranked:
+        print(f"in-library, the ranking's first candidate a withheld effect: {sum(r for r, _ in ranked)}/{len(ranked)} "
+              f"({sum(r for r, g in ranked if g)} of them with a gap found), against {sum(r for r, _, _, _ in e)} named by the verdict")
     if n:
         print(f"null: {sum(n)}/{len(n)} no significant gap (target: all)")
     if score["unseen"]:
@@ -183,6 +210,8 @@ def main():
         print(f"withheld effects this reading cannot show: {sum(u)}/{len(u)} no significant gap (scored as null)")
     if o:
         print(f"outside the candidates: {sum(u for u, _ in o)}/{len(o)} unexplained, {sum(f for _, f in o)} false attributions (target: all unexplained, none false)")
+    if k_inside:
+        print(f"k: the true k inside the interval beside the verdict in {sum(k_inside)} of {len(k_inside)} experiments")
     if score["own_cause"]:
         c = score["own_cause"]
         print(f"outside, their causes given as candidates: {sum(r for r, _ in c)}/{len(c)} named their own cause, {sum(f for _, f in c)} another")

@@ -80,6 +80,35 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_EQ(read_json(s.dir / "right" / "diagnosis.json")["verdict"], "no significant gap");
 }
 
+TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
+  // An experiment released three times as hard as the release's default (0.15 m/s against 0.05): its
+  // signature, run at 0.05, is extended linearly past it, and the fit lies beyond 1.25 times 0.05. The
+  // diagnosis runs the release again near its fit (a multiple of a quarter of 0.05), reads it there too and
+  // fits again: 0.133 at first here, 0.154 [0.127, 0.179] read again at 0.1375.
+  Scratch s("diagnose-read-again");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const fs::path truth = s.dir / "truth";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --set effects.release.enabled=true " +
+                    "--set effects.release.strength=0.15 --quiet --out " + truth.string()).status, 0);
+  const std::string table = s.write("strong.csv", synthetic_table(truth, 0.3, 0.002, 1));
+  const std::string args = " --effects release,time_origin --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " + (s.dir / "cache").string();
+  const auto r = run_cli("diagnose " + c + " --against " + table + args + " --out " + (s.dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("signatures read again: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
+  const auto j = read_json(s.dir / "out" / "diagnosis.json");
+  ASSERT_GE(j["read_again"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["read_again"][0].get<std::string>().rfind("release run again at ", 0), 0u) << j["read_again"].dump();
+  const auto& top = j["which"][0];
+  std::printf("release 0.15 m/s: verdict %s, %s; release %.4f [%.4f, %.4f], gap reduction %.2f\n", j["verdict"].get<std::string>().c_str(),
+              j["read_again"].dump().c_str(), top["strength"].get<double>(), top["interval"][0].get<double>(), top["interval"][1].get<double>(),
+              top["gap_reduction"].get<double>());
+  EXPECT_EQ(j["verdict"], "release");
+  EXPECT_LE(top["interval"][0].get<double>(), 0.15);
+  EXPECT_GE(top["interval"][1].get<double>(), 0.15);
+  const std::string report = cohesim::read_file((s.dir / "out" / "report.md").string());
+  EXPECT_NE(report.find("release run again at"), std::string::npos) << report;
+}
+
 TEST(Diagnose, NamesACandidateOfTheUsersOwn) {
   // An experiment whose particles are 3% denser than the case says (853 -> 878.6 kg/m^3): a change of the
   // case, not an effect of the library. Given as a candidate of the user's own, its signature is run from the

@@ -364,6 +364,42 @@ TEST(Diagnosis, AStrengthsPackingScatterMatchesItsScatterOverExperiments) {
   }
 }
 
+TEST(Diagnosis, KsIntervalHoldsTheTrueKWithAndWithoutAnEffect) {
+  // k = 4300 between grid points, in the two worlds above. A null experiment's base fit, and the fit of an
+  // experiment's own effect (the early bump at 4, which k alone partly absorbs: it misses by twice as much),
+  // give k with an interval that holds 4300 about 90% of the time; the packing sd of k matches the RMS of its
+  // error.
+  const double k_true = 4300;
+  for (double common : {0.0, 0.8}) {
+    int base_holds = 0, refit_holds = 0;
+    double base_err2 = 0, base_packing = 0, refit_err2 = 0, refit_packing = 0, alone_err = 0;
+    const int trials = 80;
+    for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+      World w(12000 + seed, common);
+      const DiagnosisResult null = diagnose(w.data(w.experiment(k_true, -1, 0), {0, 1, 2}));
+      EXPECT_LE(null.k_low, null.k);
+      EXPECT_GE(null.k_high, null.k);
+      base_holds += null.k_low <= k_true && k_true <= null.k_high;
+      base_err2 += std::pow(null.k - k_true, 2) / trials, base_packing += null.k_packing_sd / trials;
+      const DiagnosisResult with = diagnose(w.data(w.experiment(k_true, 0, 4.0), {0, 1, 2}));
+      const CandidateFit& own = *std::find_if(with.which.begin(), with.which.end(), [](const CandidateFit& f) { return f.effect == "effect0"; });
+      EXPECT_LE(own.k_low, own.k);
+      EXPECT_GE(own.k_high, own.k);
+      refit_holds += own.k_low <= k_true && k_true <= own.k_high;
+      refit_err2 += std::pow(own.k - k_true, 2) / trials, refit_packing += own.k_packing_sd / trials;
+      alone_err += std::abs(with.k - k_true) / trials;
+    }
+    std::printf("common share %.1f: null experiments' k: RMS error %.0f, packing sd %.0f, interval holds %g in %d of %d; with the bump, "
+                "k refitted with it: RMS error %.0f, packing sd %.0f, holds it in %d; k alone misses by %.0f on average\n",
+                common, std::sqrt(base_err2), base_packing, k_true, base_holds, trials, std::sqrt(refit_err2), refit_packing, refit_holds, alone_err);
+    EXPECT_GE(base_holds, int(0.82 * trials)) << "common share " << common;  // 72 ± 2.7 of 80
+    EXPECT_GE(refit_holds, int(0.82 * trials)) << "common share " << common;
+    EXPECT_NEAR(base_packing / std::sqrt(base_err2), 1.0, 0.3) << "common share " << common;
+    EXPECT_NEAR(refit_packing / std::sqrt(refit_err2), 1.0, 0.3) << "common share " << common;
+    EXPECT_GT(alone_err, 1.5 * std::sqrt(refit_err2)) << "k alone absorbs the bump: the refit is what gives k back";
+  }
+}
+
 TEST(Diagnosis, AStrengthPinnedAtItsRangesEndExplainsNothing) {
   // The gap needs effect 0 at strength 10, its range ends at 6: the fit leans on the range's end and is
   // not named; with the range opened to 15 it is, strength inside its interval.
@@ -452,6 +488,48 @@ TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
   std::printf("strength 4 read from 9 alone: %.2f on average; from 9 and 4: %.2f, %d of %d intervals holding 4\n", mean_one, mean_two, covered_two, trials);
   EXPECT_GT(mean_one, 5.0);
   EXPECT_NEAR(mean_two, 4.0, 0.5);
+  EXPECT_GE(covered_two, 15);
+}
+
+TEST(Diagnosis, AStrongerStrengthReadAgainIsReadAsItIs) {
+  // The root response again, its signature read at 4 and the experiment made at 12: extended linearly
+  // beyond 4, the response at 12 (sqrt 3 times the one at 4) is reached at 4 sqrt 3, about 7. Read at 12
+  // too (cohesim diagnose runs a signature again near a fit that lay beyond the strengths read), the
+  // strength is 12 again.
+  auto amplitude = [](double s) { return 0.02 * std::sqrt(s / 4); };
+  double mean_one = 0, mean_two = 0;
+  int covered_two = 0;
+  const int trials = 20;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(1500 + seed);
+    std::vector<double> y = w.run(4300, -1, 0);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(12) * shape(0, j) + kNoise * w.unit(w.rng);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    DiagnosisData::Candidate& c = d.candidates[0];
+    auto runs_at = [&](double s) {
+      std::vector<std::vector<double>> runs;
+      for (int q = 0; q < kSeeds; ++q) {
+        std::vector<double> v = d.base.runs[2][size_t(q)];
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += amplitude(s) * shape(0, j) + kChaos * w.unit(w.rng);
+        runs.push_back(v);
+      }
+      return runs;
+    };
+    c.strength = 4, c.runs = runs_at(4), c.max_strength = 20, c.scalar_response = true;
+    auto fit_of = [](const DiagnosisResult& r) {
+      for (const auto& f : r.which)
+        if (f.effect == "effect0") return f;
+      return CandidateFit{};
+    };
+    mean_one += fit_of(diagnose(d)).strength / trials;
+    c.more.push_back({12, runs_at(12)});
+    const CandidateFit two = fit_of(diagnose(d));
+    mean_two += two.strength / trials;
+    covered_two += two.low <= 12 && 12 <= two.high;
+  }
+  std::printf("strength 12 read from 4 alone: %.2f on average; from 4 and 12: %.2f, %d of %d intervals holding 12\n", mean_one, mean_two, covered_two, trials);
+  EXPECT_LT(mean_one, 9.0);
+  EXPECT_NEAR(mean_two, 12.0, 1.0);
   EXPECT_GE(covered_two, 15);
 }
 
