@@ -122,8 +122,11 @@ constexpr int kReadAgainRounds = 2;
 // Per physical candidate (`physical`, the first of data.candidates), the strength to run its signature at
 // again, or 0: the leading candidate's, and a screened pair's two, when the fitted strength lies beyond
 // 1.25 times every strength read; rounded to a quarter of the effect's default strength, within its
-// physical top. Empty when there is none.
-std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical) {
+// physical top and below what the case accepts (`runnable`: a lubrication's range ends at half the neighbour
+// skin). Empty when there is none.
+template <class Runnable>
+std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
+                                            const Runnable& runnable) {
   std::vector<double> strengths(physical.size(), 0.0);
   if (!r.gap) return {};
   std::vector<std::pair<std::string, double>> fits;
@@ -137,8 +140,11 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
     const double quarter = 0.25 * physical[q]->default_strength;
     for (const auto& [effect, s] : fits) {
       if (effect != c.effect || !(s > 1.25 * read)) continue;
-      const double n = std::min(std::round(s / quarter), std::floor(c.highest() / quarter + 1e-9));
-      if (n * quarter > read * (1 + 1e-9)) strengths[q] = n * quarter, any = true;
+      for (double n = std::min(std::round(s / quarter), std::floor(c.highest() / quarter + 1e-9)); n * quarter > read * (1 + 1e-9); --n)
+        if (runnable(*physical[q], n * quarter)) {
+          strengths[q] = n * quarter, any = true;
+          break;
+        }
     }
   }
   return any ? strengths : std::vector<double>();
@@ -402,7 +408,15 @@ int diagnose_main(const DiagnoseOptions& o) {
   });
   std::vector<std::string> read_again_at;
   for (int round = 0; round < kReadAgainRounds; ++round) {
-    const std::vector<double> again = shared_with_ranks(world, strengths_to_read_again(r, d, physical_effects), physical_effects);
+    auto runnable = [&](const EffectInfo& eff, double strength) {
+      try {
+        level_runs(eff, strength);
+        return true;
+      } catch (const InputError&) {
+        return false;
+      }
+    };
+    const std::vector<double> again = shared_with_ranks(world, strengths_to_read_again(r, d, physical_effects, runnable), physical_effects);
     if (again.empty()) break;
     const std::vector<Member> runs = runs_again(again);
     run_all("signatures read again", runs);
