@@ -449,18 +449,24 @@ TEST(Diagnosis, AnExperimentBeyondTheGridIsFlagged) {
   EXPECT_GE(inside, 9);
 }
 
-TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
-  // An effect whose response grows as the root of its strength, 0.06 sqrt(s / 9) times the early bump: its
-  // signature read at 9 alone scales the experiment's response at 4 (0.04) to 6. Read at 4 as well, as a size
-  // on the pattern read at 9 (scalar_response), the strength is 4 again.
-  auto amplitude = [](double s) { return 0.06 * std::sqrt(s / 9); };
-  double mean_one = 0, mean_two = 0;
-  int covered_two = 0;
+namespace {
+
+// An effect whose response grows as the root of its strength, amplitude(s) = a sqrt(s / s0) times the early
+// bump, in 20 experiments made at `truth`: its signature read at `first` alone (the candidate's own strength),
+// then at `second` as well (scalar_response: a weaker strength read as a size). The mean fitted strength of
+// each, and how often the second's interval holds the truth.
+struct RootResponseFits {
+  double one = 0, two = 0;
+  int covered = 0;
+};
+RootResponseFits fit_a_root_response(double a, double s0, double truth, double first, double second, unsigned seed0) {
+  auto amplitude = [&](double s) { return a * std::sqrt(s / s0); };
+  RootResponseFits out;
   const int trials = 20;
   for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
-    World w(1300 + seed);
+    World w(seed0 + seed);
     std::vector<double> y = w.run(4300, -1, 0);
-    for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(4) * shape(0, j) + kNoise * w.unit(w.rng);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(truth) * shape(0, j) + kNoise * w.unit(w.rng);
     DiagnosisData d = w.data(y, {0, 1, 2});
     DiagnosisData::Candidate& c = d.candidates[0];
     auto runs_at = [&](double s) {
@@ -472,65 +478,42 @@ TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
       }
       return runs;
     };
-    c.strength = 9, c.runs = runs_at(9), c.max_strength = 20;
+    c.strength = first, c.runs = runs_at(first), c.max_strength = 20, c.scalar_response = true;
     auto fit_of = [](const DiagnosisResult& r) {
       for (const auto& f : r.which)
         if (f.effect == "effect0") return f;
       return CandidateFit{};
     };
-    mean_one += fit_of(diagnose(d)).strength / trials;
-    c.more.push_back({4, runs_at(4)});
-    c.scalar_response = true;
+    out.one += fit_of(diagnose(d)).strength / trials;
+    c.more.push_back({second, runs_at(second)});
     const CandidateFit two = fit_of(diagnose(d));
-    mean_two += two.strength / trials;
-    covered_two += two.low <= 4 && 4 <= two.high;
+    out.two += two.strength / trials;
+    out.covered += two.low <= truth && truth <= two.high;
   }
-  std::printf("strength 4 read from 9 alone: %.2f on average; from 9 and 4: %.2f, %d of %d intervals holding 4\n", mean_one, mean_two, covered_two, trials);
-  EXPECT_GT(mean_one, 5.0);
-  EXPECT_NEAR(mean_two, 4.0, 0.5);
-  EXPECT_GE(covered_two, 15);
+  return out;
+}
+
+}  // namespace
+
+TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
+  // 0.06 sqrt(s / 9): its signature read at 9 alone scales the experiment's response at 4 (0.04) to 6. Read
+  // at 4 as well, as a size on the pattern read at 9 (scalar_response), the strength is 4 again.
+  const RootResponseFits f = fit_a_root_response(0.06, 9, 4, 9, 4, 1300);
+  std::printf("strength 4 read from 9 alone: %.2f on average; from 9 and 4: %.2f, %d of 20 intervals holding 4\n", f.one, f.two, f.covered);
+  EXPECT_GT(f.one, 5.0);
+  EXPECT_NEAR(f.two, 4.0, 0.5);
+  EXPECT_GE(f.covered, 15);
 }
 
 TEST(Diagnosis, AStrongerStrengthReadAgainIsReadAsItIs) {
-  // The root response again, its signature read at 4 and the experiment made at 12: extended linearly
-  // beyond 4, the response at 12 (sqrt 3 times the one at 4) is reached at 4 sqrt 3, about 7. Read at 12
-  // too (cohesim diagnose runs a signature again near a fit that lay beyond the strengths read), the
-  // strength is 12 again.
-  auto amplitude = [](double s) { return 0.02 * std::sqrt(s / 4); };
-  double mean_one = 0, mean_two = 0;
-  int covered_two = 0;
-  const int trials = 20;
-  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
-    World w(1500 + seed);
-    std::vector<double> y = w.run(4300, -1, 0);
-    for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(12) * shape(0, j) + kNoise * w.unit(w.rng);
-    DiagnosisData d = w.data(y, {0, 1, 2});
-    DiagnosisData::Candidate& c = d.candidates[0];
-    auto runs_at = [&](double s) {
-      std::vector<std::vector<double>> runs;
-      for (int q = 0; q < kSeeds; ++q) {
-        std::vector<double> v = d.base.runs[2][size_t(q)];
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += amplitude(s) * shape(0, j) + kChaos * w.unit(w.rng);
-        runs.push_back(v);
-      }
-      return runs;
-    };
-    c.strength = 4, c.runs = runs_at(4), c.max_strength = 20, c.scalar_response = true;
-    auto fit_of = [](const DiagnosisResult& r) {
-      for (const auto& f : r.which)
-        if (f.effect == "effect0") return f;
-      return CandidateFit{};
-    };
-    mean_one += fit_of(diagnose(d)).strength / trials;
-    c.more.push_back({12, runs_at(12)});
-    const CandidateFit two = fit_of(diagnose(d));
-    mean_two += two.strength / trials;
-    covered_two += two.low <= 12 && 12 <= two.high;
-  }
-  std::printf("strength 12 read from 4 alone: %.2f on average; from 4 and 12: %.2f, %d of %d intervals holding 12\n", mean_one, mean_two, covered_two, trials);
-  EXPECT_LT(mean_one, 9.0);
-  EXPECT_NEAR(mean_two, 12.0, 1.0);
-  EXPECT_GE(covered_two, 15);
+  // 0.02 sqrt(s / 4), its signature read at 4 and the experiment made at 12: extended linearly beyond 4, the
+  // response at 12 (sqrt 3 times the one at 4) is reached at 4 sqrt 3, about 7. Read at 12 too (cohesim
+  // diagnose runs a signature again near a fit that lay beyond the strengths read), the strength is 12 again.
+  const RootResponseFits f = fit_a_root_response(0.02, 4, 12, 4, 12, 1500);
+  std::printf("strength 12 read from 4 alone: %.2f on average; from 4 and 12: %.2f, %d of 20 intervals holding 12\n", f.one, f.two, f.covered);
+  EXPECT_LT(f.one, 9.0);
+  EXPECT_NEAR(f.two, 12.0, 1.0);
+  EXPECT_GE(f.covered, 15);
 }
 
 TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
