@@ -505,7 +505,7 @@ TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
   EXPECT_GE(f.covered, 15);
 }
 
-TEST(Diagnosis, AStrongerStrengthReadAgainIsReadAsItIs) {
+TEST(Diagnosis, AFitBeyondTheStrengthsReadIsRightOnceReadThere) {
   // 0.02 sqrt(s / 4), its signature read at 4 and the experiment made at 12: extended linearly beyond 4, the
   // response at 12 (sqrt 3 times the one at 4) is reached at 4 sqrt 3, about 7. Read at 12 too (cohesim
   // diagnose runs a signature again near a fit that lay beyond the strengths read), the strength is 12 again.
