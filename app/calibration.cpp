@@ -263,7 +263,7 @@ LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage
       const auto& run = data.runs[i][left];
       Eigen::VectorXd y(Eigen::Index(run.size()));
       for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.own_noise(j) * normal(stream);
-      r.experiments.push_back({base, y, i});
+      r.experiments.push_back({base, y, i, left});
     }
   }
   return r;

@@ -110,6 +110,7 @@ struct PseudoExperiment {
   std::shared_ptr<const Predictive> base;
   Eigen::VectorXd y;
   size_t grid_index = 0;  // the grid point its run is from
+  size_t seed = 0;        // the seed left out (its index at every grid point)
 };
 
 struct LeaveOneSeedOut {

@@ -446,12 +446,15 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     if (c.runs.empty() || c.runs.size() > paired.size())
       throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not 1 to " +
                        std::to_string(paired.size()) + " (the seeds of its grid point)");
-    // The mean response and the sd of that mean at each strength read, 0 (the base itself) included.
-    auto read_at = [&](double strength, const std::vector<std::vector<double>>& runs) {
-      const double n = double(runs.size());
+    // The mean response and the sd of that mean at each strength read, 0 (the base itself) included; the seed
+    // `left` out of it (none: SIZE_MAX).
+    constexpr size_t none_left = std::numeric_limits<size_t>::max();
+    auto read_at = [&](double strength, const std::vector<std::vector<double>>& runs, size_t left) {
+      const double n = double(runs.size() - (left < runs.size() ? 1 : 0));
       Eigen::VectorXd sum = Eigen::VectorXd::Zero(Eigen::Index(m)), sum2 = Eigen::VectorXd::Zero(Eigen::Index(m));
       for (size_t q = 0; q < runs.size(); ++q) {
         if (runs[q].size() != m) throw InputError("diagnosis: a run of " + c.effect + " gives " + std::to_string(runs[q].size()) + " observables");
+        if (q == left) continue;
         const Eigen::VectorXd one = Eigen::Map<const Eigen::VectorXd>(runs[q].data(), Eigen::Index(m)) -
                                     Eigen::Map<const Eigen::VectorXd>(paired[q].data(), Eigen::Index(m));
         sum += one, sum2 += one.cwiseProduct(one);
@@ -462,27 +465,32 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
                                         : Eigen::VectorXd::Zero(Eigen::Index(m));
       return Read{strength, mean, var.cwiseSqrt()};
     };
-    std::vector<Read> reads{{0.0, none, none}, read_at(c.strength, c.runs)};
-    // The signature per unit strength (what the report gives and the alike test compares): at `strength`.
-    const Eigen::VectorXd g = reads[1].mean / c.strength, sd_g = reads[1].sd / std::abs(c.strength);
-    for (const auto& level : c.more) {
+    for (const auto& level : c.more)
       if (level.runs.size() != c.runs.size() || !(level.strength != 0))
         throw InputError("diagnosis: candidate " + c.effect + " has a further strength without a strength or with another number of runs");
-      reads.push_back(read_at(level.strength, level.runs));
-    }
-    // Each weaker strength's response as h times the pattern at `strength`: h its whitened projection. An
-    // effect with no response there (a wall friction the blob never reaches) has no pattern to scale: its
-    // further strengths are left as read. A stronger one's pattern stands out of its packings' scatter more
-    // than the default's: it is read as it is.
-    const Eigen::VectorXd w = sigma0.diagonal().cwiseInverse();
-    if (const double norm = reads[1].mean.dot(w.cwiseProduct(reads[1].mean)); c.scalar_response && norm > 0) {
-      for (size_t q = 2; q < reads.size(); ++q) {
-        if (std::abs(reads[q].s) > std::abs(c.strength)) continue;
-        const double h = reads[q].mean.dot(w.cwiseProduct(reads[1].mean)) / norm;
-        reads[q].mean = h * reads[1].mean, reads[q].sd = std::abs(h) * reads[1].sd;
+    // Every strength read, in increasing strength: the response the fit interpolates.
+    auto reads_without = [&](size_t left) {
+      std::vector<Read> reads{{0.0, none, none}, read_at(c.strength, c.runs, left)};
+      for (const auto& level : c.more) reads.push_back(read_at(level.strength, level.runs, left));
+      // Each weaker strength's response as h times the pattern at `strength`: h its whitened projection. An
+      // effect with no response there (a wall friction the blob never reaches) has no pattern to scale: its
+      // further strengths are left as read. A stronger one's pattern stands out of its packings' scatter more
+      // than the default's: it is read as it is.
+      const Eigen::VectorXd w = sigma0.diagonal().cwiseInverse();
+      if (const double norm = reads[1].mean.dot(w.cwiseProduct(reads[1].mean)); c.scalar_response && norm > 0) {
+        for (size_t q = 2; q < reads.size(); ++q) {
+          if (std::abs(reads[q].s) > std::abs(c.strength)) continue;
+          const double h = reads[q].mean.dot(w.cwiseProduct(reads[1].mean)) / norm;
+          reads[q].mean = h * reads[1].mean, reads[q].sd = std::abs(h) * reads[1].sd;
+        }
       }
-    }
-    std::sort(reads.begin(), reads.end(), [](const Read& a, const Read& b) { return a.s < b.s; });
+      std::sort(reads.begin(), reads.end(), [](const Read& a, const Read& b) { return a.s < b.s; });
+      return reads;
+    };
+    const std::vector<Read> reads = reads_without(none_left);
+    // The signature per unit strength (what the report gives and the alike test compares): at `strength`.
+    const Read& own = *std::find_if(reads.begin(), reads.end(), [&](const Read& r) { return r.s == c.strength; });
+    const Eigen::VectorXd g = own.mean / c.strength, sd_g = own.sd / std::abs(c.strength);
     auto response = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) { response_at(reads, s, shift, extra); };
     signature.push_back(g);
     responses.push_back(reads);
@@ -507,6 +515,41 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
       k_packing_sd = std::sqrt(k_packing_sd) * pseudo.to_full_base;
     }
+    // And at each strength read: each seed's run with the effect read as an experiment (its pseudo-experiment
+    // at the candidate's grid point plus that seed's response there), against the other seeds' base and the
+    // other seeds' response; the RMS of the fitted strength about the one read. A strong effect moves each
+    // packing by its own amount, which the scatter under no effect does not hold.
+    std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}};  // (strength, packing sd there)
+    if (!pseudo.experiments.empty() && c.runs.size() >= 2) {
+      std::vector<std::vector<Read>> without;
+      for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
+      std::vector<std::pair<double, const std::vector<std::vector<double>>*>> levels{{c.strength, &c.runs}};
+      for (const auto& level : c.more) levels.emplace_back(level.strength, &level.runs);
+      for (const auto& [at, runs] : levels) {
+        double sum2 = 0;
+        int n = 0;
+        for (const auto& e : pseudo.experiments) {
+          if (e.grid_index != c.grid_index || e.seed >= c.runs.size()) continue;
+          const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>((*runs)[e.seed].data(), Eigen::Index(m)) -
+                                       Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), Eigen::Index(m));
+          auto its = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) { response_at(without[e.seed], s, shift, extra); };
+          sum2 += std::pow(coarse_to_fine(*e.base, with, k_fine, s_grid, its).s - at, 2), ++n;
+        }
+        if (n) sd_at.emplace_back(at, std::sqrt(sum2 / n) * pseudo.to_full_base);
+      }
+      std::sort(sd_at.begin(), sd_at.end());
+    }
+    // The packing sd at s: linear between the strengths read, held beyond the outermost (a fit far beyond it
+    // is run again there: cohesim diagnose); never below the scatter under no effect.
+    auto packing_sd_at = [&](double s) {
+      double out = s <= sd_at.front().first ? sd_at.front().second : sd_at.back().second;
+      for (size_t q = 1; q < sd_at.size(); ++q)
+        if (s > sd_at[q - 1].first && s <= sd_at[q].first) {
+          const double f = (s - sd_at[q - 1].first) / (sd_at[q].first - sd_at[q - 1].first);
+          out = sd_at[q - 1].second + f * (sd_at[q].second - sd_at[q - 1].second);
+        }
+      return std::max(packing_sd, out);
+    };
     Fit best;
     std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
     Eigen::VectorXd shift, extra;
@@ -530,7 +573,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     CandidateFit fit;
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
     fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
-    std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, packing_sd, s_grid);
+    fit.interval_sd = packing_sd_at(best.s);
+    std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, fit.interval_sd, s_grid);
     std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.

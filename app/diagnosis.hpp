@@ -87,6 +87,9 @@ struct CandidateFit {
   double p_improvement = 1;                // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
                                            // and (strength / packing sd)²'s (χ²₁)
   double packing_sd = 0;                   // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
+  // The scatter at the mode, which the interval reaches 1.645 of: the packing sd measured at the strengths
+  // read too (each seed's run with the effect as an experiment), interpolated; at least packing_sd.
+  double interval_sd = 0;
   // The smallest |strength| these data would name with 80% probability (the improvement test and the interval
   // clear of 0, with k refitted); infinite when k alone absorbs the signature. An effect weaker than this is
   // not excluded by "no significant gap": these data cannot decide it.

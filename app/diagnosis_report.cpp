@@ -121,7 +121,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& f : r.which)
     which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"k_interval", {f.k_low, f.k_high}}, {"gap_reduction", f.gap_reduction},
                      {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains},
-                     {"packing_sd", f.packing_sd}, {"at_range_end", f.at_range_end},
+                     {"packing_sd", f.packing_sd}, {"interval_sd", f.interval_sd}, {"at_range_end", f.at_range_end},
                      // null: k alone absorbs the signature, no strength is detectable
                      {"detectable", std::isfinite(f.detectable) ? nlohmann::json(f.detectable) : nlohmann::json()},
                      {"signature", f.signature}, {"signature_sd", f.signature_sd}});

@@ -400,6 +400,47 @@ TEST(Diagnosis, KsIntervalHoldsTheTrueKWithAndWithoutAnEffect) {
   }
 }
 
+TEST(Diagnosis, AStrongEffectsIntervalHoldsEachPackingsOwnResponse) {
+  // Each packing responds to the effect by its own amount: the early bump times (1 + 0.3 z), z one normal
+  // draw per packing, in the signature's runs and in the experiment (at 4) alike. The fitted strength then
+  // scatters by about 4 x 0.3 over experiments (RMS 1.34), more than twice its scatter under no effect (0.54).
+  // Floored at that alone, the interval held 4 in 31 of 60. With its floor measured at the strengths read too
+  // (each seed's run with the effect read as an experiment), it holds 4 in 47: the scatter there is estimated
+  // from the signature's 3 packings, so below the nominal 54.
+  int holds = 0;
+  double widths = 0, at_strength = 0, null_sd = 0, err2 = 0;
+  const int trials = 60;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(15000 + seed);
+    auto packing_response = [&] { return 0.01 * (1 + 0.3 * w.unit(w.rng)); };
+    std::vector<double> y = w.run(4300, -1, 0);
+    const double mine = packing_response();
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += 4 * mine * shape(0, j) + kNoise * w.unit(w.rng);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    // Its signature read at 1 and, as cohesim diagnose does near a fit beyond it, at 4: each packing's own
+    // factor in both.
+    DiagnosisData::Candidate& c = d.candidates[0];
+    c.more.push_back({4, c.runs});
+    for (size_t q = 0; q < c.runs.size(); ++q) {
+      const double theirs = packing_response();
+      for (int j = 0; j < kObs; ++j) {
+        c.runs[q][size_t(j)] = d.base.runs[2][q][size_t(j)] + theirs * shape(0, j) + kChaos * w.unit(w.rng);
+        c.more[0].runs[q][size_t(j)] = d.base.runs[2][q][size_t(j)] + 4 * theirs * shape(0, j) + kChaos * w.unit(w.rng);
+      }
+    }
+    const DiagnosisResult r = diagnose(d);
+    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+    EXPECT_GE(f.interval_sd, f.packing_sd);
+    holds += f.low <= 4 && 4 <= f.high;
+    widths += (f.high - f.low) / trials, at_strength += f.interval_sd / trials, null_sd += f.packing_sd / trials;
+    err2 += std::pow(f.strength - 4, 2) / trials;
+  }
+  std::printf("each packing its own response: the interval holds 4 in %d of %d (mean width %.2f); the strength's RMS error %.2f, "
+              "its packing sd at the strength %.2f, under no effect %.2f\n", holds, trials, widths, std::sqrt(err2), at_strength, null_sd);
+  EXPECT_GE(holds, 44);
+  EXPECT_GT(at_strength, 1.5 * null_sd);
+}
+
 TEST(Diagnosis, AStrengthPinnedAtItsRangesEndExplainsNothing) {
   // The gap needs effect 0 at strength 10, its range ends at 6: the fit leans on the range's end and is
   // not named; with the range opened to 15 it is, strength inside its interval.
