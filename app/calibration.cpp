@@ -171,7 +171,9 @@ double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eige
   return student_log_density(log_det, z.squaredNorm(), dof(k), double(z.size()));
 }
 
-CalibrationResult calibrate(const CalibrationData& d, double shrinkage) {
+CalibrationResult calibrate(const CalibrationData& d, double shrinkage) { return calibrate(d, shrinkage, leave_one_seed_out(d, shrinkage)); }
+
+CalibrationResult calibrate(const CalibrationData& d, double shrinkage, const LeaveOneSeedOut& pseudo) {
   const Predictive predictive(d, shrinkage);
   const size_t g = d.k.size(), m = d.measured.size();
   const Eigen::Map<const Eigen::VectorXd> y(d.measured.data(), Eigen::Index(m));
@@ -227,7 +229,6 @@ CalibrationResult calibrate(const CalibrationData& d, double shrinkage) {
   }
   r.k_mean = mean, r.k_sd = std::sqrt(std::max(0.0, second - mean * mean));
   // The packing sd of the mode, and the interval widened to 1.645 of it on each side (within the grid).
-  const LeaveOneSeedOut pseudo = leave_one_seed_out(d, shrinkage);
   if (!pseudo.experiments.empty()) {
     double sum = 0;
     for (const auto& e : pseudo.experiments) {

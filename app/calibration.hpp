@@ -122,4 +122,8 @@ struct LeaveOneSeedOut {
 // stays reproducible), against a Predictive of the other seeds with `shrinkage`. None below 3 seeds.
 LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage);
 
+// calibrate() with the base's packings read as experiments already made (leave_one_seed_out of the same data
+// and shrinkage), for a caller that uses them too.
+CalibrationResult calibrate(const CalibrationData& data, double shrinkage, const LeaveOneSeedOut& pseudo);
+
 }  // namespace cohesim::app

@@ -119,6 +119,10 @@ UserCandidate parse_user_candidate(const std::string& text) {
 // The rounds of running a physical signature again near its fit: the second catches a fit that moved on.
 constexpr int kReadAgainRounds = 2;
 
+// The step a strength run again is rounded to: a quarter of the effect's default (so that its runs are
+// shared by every experiment whose fit rounds the same way).
+double read_again_step(const EffectInfo& e) { return 0.25 * e.default_strength; }
+
 // Per physical candidate (`physical`, the first of data.candidates), the strength to run its signature at
 // again, or 0: the leading candidate's, and a screened pair's two, when the fitted strength lies beyond
 // 1.25 times every strength read; rounded to a quarter of the effect's default strength, within its
@@ -127,8 +131,8 @@ constexpr int kReadAgainRounds = 2;
 template <class Runnable>
 std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
                                             const Runnable& runnable) {
-  std::vector<double> strengths(physical.size(), 0.0);
   if (!r.gap) return {};
+  std::vector<double> strengths(physical.size(), 0.0);
   std::vector<std::pair<std::string, double>> fits;
   if (!r.which.empty()) fits.emplace_back(r.which.front().effect, r.which.front().strength);
   if (r.mixture) fits.emplace_back(r.mixture->a, r.mixture->strength_a), fits.emplace_back(r.mixture->b, r.mixture->strength_b);
@@ -137,7 +141,7 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
     const DiagnosisData::Candidate& c = d.candidates[q];
     double read = c.strength;
     for (const auto& level : c.more) read = std::max(read, level.strength);
-    const double quarter = 0.25 * physical[q]->default_strength;
+    const double quarter = read_again_step(*physical[q]);
     for (const auto& [effect, s] : fits) {
       if (effect != c.effect || !(s > 1.25 * read)) continue;
       for (double n = std::min(std::round(s / quarter), std::floor(c.highest() / quarter + 1e-9)); n * quarter > read * (1 + 1e-9); --n)
@@ -156,8 +160,8 @@ std::vector<double> shared_with_ranks(const MpiWorld& world, const std::vector<d
   if (!world.sum(world.rank() == 0 && !mine.empty() ? 1 : 0)) return {};
   std::vector<double> strengths;
   for (size_t q = 0; q < physical.size(); ++q) {
-    const double quarter = 0.25 * physical[q]->default_strength;
-    strengths.push_back(world.sum(world.rank() == 0 ? int(std::lround(mine[q] / quarter)) : 0) * quarter);
+    const double step = read_again_step(*physical[q]);
+    strengths.push_back(world.sum(world.rank() == 0 ? int(std::lround(mine[q] / step)) : 0) * step);
   }
   return strengths;
 }
@@ -401,21 +405,22 @@ int diagnose_main(const DiagnoseOptions& o) {
       d.candidates.push_back(c);
     }
 
-    // 3. The diagnosis. A physical candidate whose fit lies beyond every strength its signature was run at
-    // (the response extended linearly past its last read) is run again near its fit, and the diagnosis made
-    // again with that strength read too: a release twice its default's moves the blob less than twice as far.
+    // 3. The diagnosis.
     r = diagnose(d);
   });
+  // A physical candidate whose fit lies beyond every strength its signature was run at (the response extended
+  // linearly past its last read) is run again near its fit, and the diagnosis made again with that strength
+  // read too: a release twice its default's moves the blob less than twice as far.
+  auto runnable = [&](const EffectInfo& eff, double strength) {
+    try {
+      level_runs(eff, strength);
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
+  };
   std::vector<std::string> read_again_at;
   for (int round = 0; round < kReadAgainRounds; ++round) {
-    auto runnable = [&](const EffectInfo& eff, double strength) {
-      try {
-        level_runs(eff, strength);
-        return true;
-      } catch (const InputError&) {
-        return false;
-      }
-    };
     const std::vector<double> again = shared_with_ranks(world, strengths_to_read_again(r, d, physical_effects, runnable), physical_effects);
     if (again.empty()) break;
     const std::vector<Member> runs = runs_again(again);

@@ -408,7 +408,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   r.k = b.k;
   // k's interval, as calibrate gives it (the same likelihood on the same fine grid, floored at k's packing sd).
   {
-    const CalibrationResult cal = calibrate(d.base, 1.0);
+    const CalibrationResult cal = calibrate(d.base, 1.0, pseudo);
     r.k_low = std::min(cal.k_low, r.k), r.k_high = std::max(cal.k_high, r.k), r.k_packing_sd = cal.k_packing_sd;
   }
   const Eigen::VectorXd z0 = base.whitened(b.k, y, none);
