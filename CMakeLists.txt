@@ -15,7 +15,10 @@ endif()
 # run cache, the tests' fitted numbers and the README's would hold on one kind of machine only. "native"
 # optimises for this machine alone (on a 2-core AMD EPYC it was no faster: 8.52 s against 8.25 s).
 set(COHESIM_ARCH "x86-64-v3" CACHE STRING "-march of the Release build: x86-64-v3 (the same runs on every such machine), native, or empty (the compiler's default)")
-add_compile_options(-Wall -Wextra -fno-math-errno)
+# -fno-math-errno and -fno-trapping-math change no result: they let the compiler compute a square root or a
+# division that a branch may not need, so that the contact loop (contact_batch.hpp) is vectorised. Without
+# the second, GCC 12 turned its selects back into branches and left it scalar (1.36x slower DEM, stop 27).
+add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(COHESIM_ARCH STREQUAL "x86-64-v3")
   file(WRITE ${CMAKE_BINARY_DIR}/cpu_check.cpp "int main() { return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }\n")

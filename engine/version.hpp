@@ -8,10 +8,17 @@ inline constexpr const char* kCohesimVersion = COHESIM_VERSION;
 // makes other packings and runs of the same case.
 inline constexpr const char* kBuildTarget = COHESIM_BUILD_TARGET;
 
-// What a cache key adds for this build: nothing for the reference build (Release, x86-64-v3), whose keys stay
-// as they were; " build=<target>" for any other, so that its packings and runs never pass for the reference's.
+// The revision of the engine's arithmetic, raised whenever a change makes a case compute other bits on the same
+// build target, so that no cache passes an older binary's packings and runs for this one's. 2: the contact
+// loop vectorised (stop 27): the same case, thread-count independent still, ends in other last bits.
+inline constexpr int kArithmeticRevision = 2;
+
+// What a cache key adds for this build: the arithmetic's revision, and " build=<target>" for any build but the
+// reference (Release, x86-64-v3), so that its packings and runs never pass for the reference's.
 inline std::string build_key_suffix() {
   const std::string target = kBuildTarget;
-  return target == "Release/x86-64-v3" ? std::string() : " build=" + target;
+  std::string suffix = " arithmetic=" + std::to_string(kArithmeticRevision);
+  if (target != "Release/x86-64-v3") suffix += " build=" + target;
+  return suffix;
 }
 }  // namespace cohesim
