@@ -76,13 +76,14 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   }
   // The seed covariance from a handful of seeds is itself uncertain (2 degrees of freedom for 3 seeds), which
   // would make the likelihood overconfident: it is pooled over each grid point and its neighbours (the
-  // spread changes slowly with k), tripling the degrees of freedom; and inflated by 1 + 1/n for the
-  // uncertainty of the seed mean.
+  // spread changes slowly with k), tripling the degrees of freedom; and scaled by 1/m + 1/n: the scatter of
+  // the mean of the experiment's m drops, and the uncertainty of the seed mean.
   if (!d.series.empty() && d.series.size() != m)
     throw InputError("calibration: " + std::to_string(d.series.size()) + " metric names for " + std::to_string(m) + " observables");
   if (!d.shared_noise.empty() && d.shared_noise.size() != m)
     throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
-  const double inflate = 1.0 + 1.0 / double(std::max<size_t>(seeds_, 1));
+  if (d.drops < 1) throw InputError("calibration: an experiment of " + std::to_string(d.drops) + " drops");
+  const double inflate = 1.0 / double(d.drops) + 1.0 / double(std::max<size_t>(seeds_, 1));
   for (size_t i = 0; i < g; ++i) {
     const size_t lo = i ? i - 1 : 0, hi = std::min(g - 1, i + 1);
     Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
@@ -253,17 +254,23 @@ LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage
   size_t n = data.runs.front().size();
   for (const auto& at : data.runs) n = std::min(n, at.size());
   if (n < 3) return r;
-  r.to_full_base = std::sqrt((1 + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)));
+  r.to_full_base = std::sqrt((1.0 / double(data.drops) + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)));
   std::mt19937_64 stream(20190611);
   std::normal_distribution<double> normal;
+  // One drop's data: its noise sqrt(m) times the mean's.
+  CalibrationData one = data;
+  one.drops = 1;
+  const double per_drop = std::sqrt(double(data.drops));
+  for (double& s : one.noise) s *= per_drop;
+  for (double& s : one.shared_noise) s *= per_drop;
   for (size_t left = 0; left < n; ++left) {
-    CalibrationData rest = data;
+    CalibrationData rest = one;
     for (auto& at : rest.runs) at.erase(at.begin() + std::ptrdiff_t(left));
     const auto base = std::make_shared<const Predictive>(rest, shrinkage);
     for (size_t i = 0; i < data.runs.size(); ++i) {
       const auto& run = data.runs[i][left];
       Eigen::VectorXd y(Eigen::Index(run.size()));
-      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + data.own_noise(j) * normal(stream);
+      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + one.own_noise(j) * normal(stream);
       r.experiments.push_back({base, y, i, left});
     }
   }

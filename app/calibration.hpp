@@ -31,6 +31,10 @@ struct CalibrationData {
   // seed scatter is then pooled over each observable and its neighbours in time within its metric, as it is
   // over neighbouring k: three seeds read on whole pixels agree by chance at one time and not at the next.
   std::vector<std::string> series;
+  // The drops the measurement averages: m repeated drops of one case, each its own packing, `measured` their
+  // mean and `noise` its sd (one drop's over sqrt(m)). The experiment's packing scatter is then C/m, and the
+  // predictive's Sigma = diag(sigma_m^2) + (1/m + 1/n) C(k).
+  int drops = 1;
   // The noise the experiment adds to a run read the same way: sqrt(noise^2 - shared_noise^2).
   double own_noise(size_t j) const;
 };
@@ -115,11 +119,13 @@ struct PseudoExperiment {
 
 struct LeaveOneSeedOut {
   std::vector<PseudoExperiment> experiments;
-  double to_full_base = 1;  // sqrt((1 + 1/n)/(1 + 1/(n − 1))): a base of n − 1 seeds scatters more than one of n
+  // sqrt((1/m + 1/n)/(1 + 1/(n − 1))), m the data's drops: a pseudo-experiment is one drop against n − 1
+  // seeds; the experiment is m drops against n. A fit's scatter over them times this is the experiment's.
+  double to_full_base = 1;
 };
 
-// Every seed at every grid point, with the measurement's own noise drawn onto it (a fixed stream: the result
-// stays reproducible), against a Predictive of the other seeds with `shrinkage`. None below 3 seeds.
+// Every seed at every grid point, with one drop's own noise drawn onto it (a fixed stream: the result stays
+// reproducible), against a Predictive of the other seeds with `shrinkage` (one drop each). None below 3 seeds.
 LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage);
 
 // calibrate() with the base's packings read as experiments already made (leave_one_seed_out of the same data

@@ -1,6 +1,7 @@
-// `cohesim diagnose CASE --against TABLE|CLIP [--effects all|LIST]`: where the simulation and the experiment
-// disagree, which effect the paper's model leaves out explains it, and how far the gap shrinks with it
-// (app/diagnosis.hpp has the statistics).
+// `cohesim diagnose CASE --against TABLE|CLIP [--against ...] [--effects all|LIST]`: where the simulation and
+// the experiment disagree, which effect the paper's model leaves out explains it, and how far the gap shrinks
+// with it (app/diagnosis.hpp has the statistics). Repeated drops of the case (--against given again) are
+// diagnosed as their mean, whose packing scatter is the drops' over their number (repeated_drops).
 //
 // The runs: the base case on a grid of k with several seeds (as `calibrate`), then for each physical
 // candidate the same seeds at the grid k nearest the calibrated one with the effect on at its default
@@ -41,8 +42,8 @@ namespace cohesim::app {
 namespace {
 
 struct DiagnoseOptions {
-  std::string case_file, against, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache, signature_strengths = "1";
-  std::vector<std::string> sets, candidates;  // --set, --candidate
+  std::string case_file, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache, signature_strengths = "1";
+  std::vector<std::string> against, sets, candidates;  // --against (one per drop), --set, --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: --seeds
   double noise = 0.005, alpha = 0.01, signature_k = 0;
 };
@@ -208,8 +209,10 @@ int diagnose_main(const DiagnoseOptions& o) {
     if (case_hash(changed) == case_hash(base)) throw InputError("--candidate '" + text + "': its changes leave the case as it is");
   }
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
-  const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
-                                          : table_experiment(o.against, o.noise, o.metrics);
+  std::vector<Experiment> drops;
+  for (const std::string& path : o.against)
+    drops.push_back(is_clip(path) ? footage_experiment(path, o.metrics, box, base.run.duration) : table_experiment(path, o.noise, o.metrics));
+  const Experiment e = repeated_drops(std::move(drops), o.against);
   const fs::path out = o.out.empty() ? fs::path("runs") / ("diagnose-" + base.name) : fs::path(o.out);
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
   std::signal(SIGINT, on_signal);
@@ -222,7 +225,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   run_all("base", members);
   DiagnosisData d;
   d.alpha = o.alpha;
-  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise, d.base.series = e.series;
+  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise, d.base.series = e.series, d.base.drops = e.drops;
   d.base.runs.assign(grid.size(), {});
   for (size_t i = 0; i < members.size(); ++i) d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
   const CalibrationResult cal = calibrate(d.base, e.calibration_shrinkage);
@@ -453,7 +456,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     std::vector<double> times;
     for (double t : e.time)
       if (times.empty() || std::abs(times.back() - t) > 1e-9) times.push_back(t);
-    map = std::make_unique<BlobMap>(blob_difference_map(o.against, member_dir(cache, members[near * size_t(o.seeds)]), box, times));
+    map = std::make_unique<BlobMap>(blob_difference_map(o.against.front(), member_dir(cache, members[near * size_t(o.seeds)]), box, times));
   }
   std::vector<std::pair<std::string, std::string>> user_listed;
   for (const UserCandidate& u : user) user_listed.emplace_back(u.name, u.written);
@@ -487,7 +490,11 @@ Command add_diagnose_command(CLI::App& app) {
   auto* sub = app.add_subcommand("diagnose", "Where a case and an experiment disagree, which left-out effect explains it, how far the gap shrinks");
   auto o = std::make_shared<DiagnoseOptions>();
   sub->add_option("case", o->case_file, "The base case (TOML)")->required();
-  sub->add_option("--against", o->against, "A velocity table (CSV, Table 3's format) or a clip with its calibration")->required();
+  sub->add_option("--against", o->against,
+                  "A velocity table (CSV, Table 3's format) or a clip with its calibration; again for each repeated drop of the case")
+      ->required()
+      ->expected(1)
+      ->take_all();
   sub->add_option("--effects", o->effects, "Candidates: all, or a comma-separated list (cohesim effects)")->capture_default_str();
   sub->add_option("--k", o->k_grid, "Grid of k: FIRST:LAST:STEP, J/m^3")->capture_default_str();
   sub->add_option("--seeds", o->seeds, "Packings per grid point (>= 2)")->capture_default_str();

@@ -133,7 +133,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& a : r.alike) alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"separated_by", a.separating}});
   nlohmann::json user = nlohmann::json::array();
   for (const auto& [name, changes] : in.user_candidates) user.push_back({{"name", name}, {"changes", changes}});
-  nlohmann::json j = {{"case", in.case_file}, {"against", in.against}, {"kind", e.kind}, {"k", r.k}, {"k_interval", {r.k_low, r.k_high}}, {"k_packing_sd", r.k_packing_sd}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
+  nlohmann::json j = {{"case", in.case_file}, {"against", in.against.size() == 1 ? nlohmann::json(in.against.front()) : nlohmann::json(in.against)}, {"drops", e.drops}, {"kind", e.kind}, {"k", r.k}, {"k_interval", {r.k_low, r.k_high}}, {"k_packing_sd", r.k_packing_sd}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
                             {"alpha", d.alpha}, {"where", where}, {"which", which}, {"how_far", how_far}, {"alike", alike}, {"skipped", in.skipped}, {"user_candidates", user}, {"read_again", in.read_again},
                             {"verdict", r.verdict}, {"signature_grid_k", in.signature_k}, {"seeds", in.seeds}, {"signature_seeds", in.signature_seeds}};
   j["mixture"] = nullptr;
@@ -145,7 +145,10 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
 
   std::ostringstream md;
-  md << "# Diagnosis of " << in.against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
+  std::string against = in.against.front();
+  for (size_t q = 1; q < in.against.size(); ++q) against += ", " + in.against[q];
+  if (in.against.size() > 1) against = std::to_string(in.against.size()) + " drops (" + against + ", diagnosed as their mean)";
+  md << "# Diagnosis of " << against << " against " << in.case_file << "\n\n**Verdict: " << r.verdict << "**\n\n"
      << "Base fit: k = " << number(r.k) << " J/m^3 (90% interval [" << number(r.k_low) << ", " << number(r.k_high) << "], packing sd "
      << number(r.k_packing_sd) << "), chi2 = " << number(r.chi2) << " over " << e.names.size() << " observables, p = " << number(r.p)
      << ", every chi-square read at " << number(r.chi2_scale) << " times its nominal scale (as the base's own packings scatter, read as experiments)"

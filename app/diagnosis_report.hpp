@@ -17,7 +17,8 @@
 namespace cohesim::app {
 
 struct DiagnosisReport {
-  std::string case_file, against;
+  std::string case_file;
+  std::vector<std::string> against;  // the experiment, or each of its repeated drops
   const Experiment& experiment;
   const DiagnosisData& data;
   const DiagnosisResult& result;

@@ -98,6 +98,60 @@ bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::str
 // same instants: the clip is never interpolated between its frames, and a time-origin shift is interpolated
 // over 1/fps, not 0.1 s.
 // Noise: each metric's frame-to-frame scatter in the clip at rest before the release (reading_noise).
+Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::string>& paths) {
+  if (drops.empty()) throw InputError("no experiment to diagnose");
+  if (drops.size() == 1) return std::move(drops.front());
+  const Experiment& first = drops.front();
+  const size_t n = first.names.size(), m = drops.size();
+  for (size_t q = 1; q < m; ++q) {
+    const Experiment& e = drops[q];
+    if (e.kind != first.kind) throw InputError(paths[q] + ": a " + e.kind + ", where " + paths[0] + " is a " + first.kind + " (repeated drops are read alike)");
+    if (e.metric != first.metric)
+      throw InputError(paths[q] + ": " + std::to_string(e.names.size()) + " observables that are not the " + std::to_string(n) + " of " + paths[0] +
+                       " (repeated drops are read at the same metrics and times)");
+  }
+  Experiment mean = first;
+  mean.drops = int(m);
+  for (size_t j = 0; j < n; ++j) {
+    double value = 0, time = 0, noise2 = 0, shared2 = 0;
+    for (const Experiment& e : drops) {
+      value += e.measured[j], time += e.time[j], noise2 += e.noise[j] * e.noise[j];
+      if (!e.shared_noise.empty()) shared2 += e.shared_noise[j] * e.shared_noise[j];
+    }
+    // The mean of m independent readings: its sd sqrt(sum sd^2) / m.
+    mean.measured[j] = value / double(m), mean.time[j] = time / double(m);
+    mean.noise[j] = std::sqrt(noise2) / double(m);
+    if (!mean.shared_noise.empty()) mean.shared_noise[j] = std::sqrt(shared2) / double(m);
+  }
+  for (const Experiment& e : drops) {
+    mean.last_time = std::max(mean.last_time, e.last_time), mean.runs_until = std::max(mean.runs_until, e.runs_until);
+    if (e.snapshot_every > 0) mean.snapshot_every = mean.snapshot_every > 0 ? std::min(mean.snapshot_every, e.snapshot_every) : e.snapshot_every;
+  }
+  // A run as each drop reads it, averaged.
+  auto mean_of = [n](const auto& readings) {
+    std::vector<double> sum(n, 0.0);
+    for (const std::vector<double>& one : readings)
+      for (size_t j = 0; j < n; ++j) sum[j] += one[j] / double(readings.size());
+    return sum;
+  };
+  std::vector<std::function<std::vector<double>(const fs::path&)>> reads;
+  std::vector<std::function<std::vector<double>(const fs::path&, const Measurement&)>> reads_as;
+  for (const Experiment& e : drops) reads.push_back(e.read), reads_as.push_back(e.read_as);
+  mean.read = [reads, mean_of](const fs::path& run) {
+    std::vector<std::vector<double>> each;
+    for (const auto& read : reads) each.push_back(read(run));
+    return mean_of(each);
+  };
+  mean.read_as = nullptr;
+  if (std::all_of(reads_as.begin(), reads_as.end(), [](const auto& f) { return bool(f); }))
+    mean.read_as = [reads_as, mean_of](const fs::path& run, const Measurement& how) {
+      std::vector<std::vector<double>> each;
+      for (const auto& read : reads_as) each.push_back(read(run, how));
+      return mean_of(each);
+    };
+  return mean;
+}
+
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
   video::FootageInfo info;

@@ -44,6 +44,7 @@ struct Experiment {
   // differ by under 0.05 s (a late origin ends a clip 0.04 s early) then share every run.
   double runs_until = 0;
   double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
+  int drops = 1;               // the repeated drops of one case it is the mean of (repeated_drops)
   std::function<std::vector<double>(const std::filesystem::path& run_dir)> read;
   // The reading as the experiment would have made it with measurement effects (nullptr: not supported for
   // this kind of experiment).
@@ -55,6 +56,12 @@ struct Experiment {
 std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e);
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
+// Repeated drops of one case, each read as it was measured (its own camera, frame times and noise): their
+// mean, one observable per observable of each, its noise sqrt(sum of the drops' noise^2) / m, and a run read
+// as each drop reads it and averaged, so that a drop whose frames fall half a frame off another's is
+// predicted at its own times. The observables are named and timed as the first drop's, their times the
+// drops' mean. InputError when the drops' kinds or observables' metrics differ.
+Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::string>& paths);
 // A clip's metrics when none are asked for: the blob's height beside its front and width. On the withheld-effect
 // benchmark's clips it names 8 of 11 effects against 7 without it, the weak release among them (README).
 inline constexpr const char* kClipMetrics = "front_depth,width,height";

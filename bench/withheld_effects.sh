@@ -23,13 +23,17 @@
 # every 0.1 s, and the image map), into DIR/diagnoses-clip. The base and signature runs then keep a snapshot at
 # every frame (0.04 s) to be filmed, which makes them other runs than the table's: 40 more on a cold cache.
 # --metrics LIST reads other clip metrics (front_depth, width, height), into DIR/diagnoses-clip-LIST.
+# --drops N (default 1) makes each experiment N repeated drops, each its own packing (drop q > 1 in
+# experiments/NAME.drop<q>, its seed 100 (q - 1) above the first's), all with the same effect, and diagnoses
+# them together (`diagnose --against` each): their mean's packing scatter is one drop's over sqrt(N). Into
+# DIR/diagnoses-...-drops<N>. Each further drop costs one more synth run per experiment.
 # --outside-candidates adds the outside experiments' causes as candidates of the user's own (`diagnose
 # --candidate NAME:KEY=VALUE,...`, each the change its experiment was made with): not a blind diagnosis but
 # the check of whether these observables could tell such a cause from the library's candidates at all. It
 # costs 2 signature runs per cause (the signature seeds), and goes to DIR/diagnoses-...-outside-candidates.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
-#                             [--noise SD] [--read table|clip] [--metrics LIST] [--outside-candidates]
+#                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -42,7 +46,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -63,6 +67,7 @@ while (($#)); do
     --read) read=$2; shift 2 ;;
     --metrics) metrics=$2; shift 2 ;;
     --outside-candidates) outside_candidates=1; shift ;;
+    --drops) drops=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -94,6 +99,8 @@ experiments=(
 diagnoses=$out/diagnoses-noise$noise
 [[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
 [[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
+[[ $drops =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --drops must be a whole number >= 1, not '$drops'" >&2; exit 2; }
+((drops > 1)) && diagnoses+=-drops$drops
 user_candidates=()
 if ((outside_candidates)); then
   diagnoses+=-outside-candidates
@@ -114,16 +121,20 @@ if [[ $stage != diagnose ]]; then
     IFS='|' read -r name kind args <<<"$row"
     s=$seed; seed=$((seed + 1))
     selected "$name" || continue
-    dir=$out/experiments/$name
-    if [[ -f $dir/velocity.csv ]]; then echo "$name: made"; continue; fi
-    rm -rf "$dir" "$dir.truth.toml"
-    start=$SECONDS
-    # shellcheck disable=SC2086  # the synth arguments are words
-    "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
-      --seed "$s" --quiet --out "$dir" > "$out/experiments/$name.log" 2>&1 ||
-      { echo "withheld_effects.sh: synth $name failed:" >&2; tail -5 "$out/experiments/$name.log" >&2; exit 1; }
-    printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$name.kind"
-    echo "$name: made in $((SECONDS - start)) s (seed $s)"
+    for ((q = 1; q <= drops; q++)); do
+      drop=$name
+      ((q > 1)) && drop=$name.drop$q
+      dir=$out/experiments/$drop
+      if [[ -f $dir/velocity.csv ]]; then echo "$drop: made"; continue; fi
+      rm -rf "$dir" "$dir.truth.toml"
+      start=$SECONDS
+      # shellcheck disable=SC2086  # the synth arguments are words
+      "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
+        --seed "$((s + 100 * (q - 1)))" --quiet --out "$dir" > "$out/experiments/$drop.log" 2>&1 ||
+        { echo "withheld_effects.sh: synth $drop failed:" >&2; tail -5 "$out/experiments/$drop.log" >&2; exit 1; }
+      printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$drop.kind"
+      echo "$drop: made in $((SECONDS - start)) s (seed $((s + 100 * (q - 1))))"
+    done
   done
 fi
 
@@ -139,8 +150,13 @@ for row in "${experiments[@]}"; do
   IFS='|' read -r name kind args <<<"$row"
   selected "$name" || continue
   start=$SECONDS
-  against=(--against "$out/experiments/$name/velocity.csv" --noise "$noise")
-  [[ $read == clip ]] && against=(--against "$out/experiments/$name/footage.mp4" ${metrics:+--metrics "$metrics"})
+  against=()
+  for ((q = 1; q <= drops; q++)); do
+    dir=$out/experiments/$name
+    ((q > 1)) && dir=$out/experiments/$name.drop$q
+    [[ $read == clip ]] && against+=(--against "$dir/footage.mp4") || against+=(--against "$dir/velocity.csv")
+  done
+  [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"}) || against+=(--noise "$noise")
   "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" "${user_candidates[@]}" --k "$k_grid" --seeds 3 \
     --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }

@@ -78,6 +78,27 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_NE(q.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << q.output;
   EXPECT_NE(q.output.find("signatures: 3 members, 3 cached, 0 resumed, 0 computed"), std::string::npos) << q.output;
   EXPECT_EQ(read_json(s.dir / "right" / "diagnosis.json")["verdict"], "no significant gap");
+
+  // Two drops, the late one and another packing's read late too: diagnosed as their mean from the same runs.
+  // Their strength's packing sd is one drop's times sqrt((1/2 + 1/3) / (1 + 1/3)) = 0.79 (3 seeds): the
+  // same packings read as one-drop experiments, the scatter of two drops' mean against three seeds'.
+  const fs::path other = s.dir / "other";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=102 --set run.duration=0.4 --quiet --out " + other.string()).status, 0);
+  const std::string late2 = s.write("late2.csv", synthetic_table(other, 0.3, 0.002, 3, 0.04));
+  const auto t = run_cli("diagnose " + c + " --against " + late + " --against " + late2 + args + " --out " + (s.dir / "two").string());
+  ASSERT_EQ(t.status, 0) << t.output;
+  EXPECT_NE(t.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << t.output;
+  const auto two = read_json(s.dir / "two" / "diagnosis.json");
+  EXPECT_EQ(two["drops"], 2);
+  ASSERT_EQ(two["against"].size(), 2u);
+  EXPECT_EQ(two["verdict"], "time_origin");
+  const auto& both = two["which"][0];
+  std::printf("two drops: time origin %.4f [%.4f, %.4f] s, packing sd %.4f (one drop's %.4f)\n", both["strength"].get<double>(),
+              both["interval"][0].get<double>(), both["interval"][1].get<double>(), both["packing_sd"].get<double>(), packing);
+  EXPECT_NEAR(both["packing_sd"].get<double>() / packing, std::sqrt((1.0 / 2 + 1.0 / 3) / (1 + 1.0 / 3)), 0.02);
+  EXPECT_LE(both["interval"][0].get<double>(), 0.04);
+  EXPECT_GE(both["interval"][1].get<double>(), 0.04);
+  EXPECT_NE(cohesim::read_file((s.dir / "two" / "report.md").string()).find("2 drops ("), std::string::npos);
 }
 
 TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
@@ -382,6 +403,7 @@ TEST(Diagnose, RefusesBadInput) {
     EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
   };
   error("--effects release,gravity_waves", "unknown effect 'gravity_waves'");
+  error("--against " + s.write("t2.csv", "time_s,velocity_m_s\n0.1,0.03\n0.2,0.05\n"), "observables that are not the 1 of");
   error("--seeds 1", "--seeds must be >= 2");
   error("--k 2000:8000:700", "not a whole number of steps");
   error("--noise 0", "--noise must be > 0");

@@ -231,6 +231,66 @@ TEST(Diagnosis, AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive) {
   EXPECT_GT(detectable[2], std::max(detectable[0], detectable[1]));
 }
 
+TEST(Diagnosis, RepeatedDropsNameAnEffectOneDropCannot) {
+  // Four drops of one case, each its own packing read with its own noise, averaged: the experiment's packing
+  // scatter and noise shrink by 2, the base's seed mean (3 seeds) does not, so the strength the data name with
+  // probability 0.8 falls to sqrt((1/4 + 1/3) / (1 + 1/3)) = 0.66 of one drop's. An early bump at four drops'
+  // detectable strength is named from four drops about 2 times in 3, and half as often from one; four null drops
+  // stay quiet; the packing sd the diagnosis gives four drops matches the RMS of their fitted strength, and the
+  // interval holds the truth.
+  const int trials = 60, drops = 4;
+  int named_one = 0, named_four = 0, quiet_four = 0, holds_four = 0;
+  double ratio = 0, sum2 = 0, packing = 0;
+  auto averaged = [&](World& w, int effect, double s) {
+    std::vector<double> mean(kObs, 0.0);
+    for (int q = 0; q < drops; ++q) {
+      const std::vector<double> one = w.experiment(4300, effect, s);
+      for (int j = 0; j < kObs; ++j) mean[size_t(j)] += one[size_t(j)] / drops;
+    }
+    return mean;
+  };
+  auto of_four = [&](DiagnosisData d) {
+    d.base.drops = drops;
+    for (double& x : d.base.noise) x /= std::sqrt(double(drops));
+    return d;
+  };
+  auto bump = [](const DiagnosisResult& r) { return *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& f) { return f.effect == "effect0"; }); };
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    const unsigned world = 4100 + seed * 11;
+    World null_one(world);
+    const double detectable_one = bump(diagnose(null_one.data(null_one.experiment(4300, -1, 0), {0, 1, 2}))).detectable;
+    World null_four(world);
+    const DiagnosisResult quiet = diagnose(of_four(null_four.data(averaged(null_four, -1, 0), {0, 1, 2})));
+    quiet_four += quiet.verdict == "no significant gap";
+    const double s = bump(quiet).detectable;
+    ratio += s / detectable_one / trials;
+    World one(world + 1), four(world + 1);
+    named_one += diagnose(one.data(one.experiment(4300, 0, s), {0, 1, 2})).verdict == "effect0";
+    const DiagnosisResult r = diagnose(of_four(four.data(averaged(four, 0, s), {0, 1, 2})));
+    named_four += r.verdict == "effect0";
+    const CandidateFit f = bump(r);
+    if (std::getenv("DBG") && r.verdict != "effect0") {
+      std::printf("s=%.2f: %s p %.3g k %.0f scale %.2f |", s, r.verdict.c_str(), r.p, r.k, r.chi2_scale);
+      for (const auto& c : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f p=%.3g pi=%.3g aic=%.1f;", c.effect.c_str(), c.strength, c.low, c.high, c.packing_sd, c.p, c.p_improvement, c.criterion);
+      std::printf("\n");
+    }
+    holds_four += f.low <= s && s <= f.high;
+    sum2 += (f.strength - s) * (f.strength - s) / trials, packing += f.packing_sd / trials;
+  }
+  std::printf("%d drops' detectable strength %.3f of one drop's; at it, named from %d drops %d of %d, from one drop %d; %d of %d null %d-drop "
+              "experiments quiet; RMS error %.3f, packing sd %.3f, the interval holds the truth in %d\n",
+              drops, ratio, drops, named_four, trials, named_one, quiet_four, trials, drops, std::sqrt(sum2), packing, holds_four);
+  EXPECT_NEAR(ratio, std::sqrt((1.0 / drops + 1.0 / kSeeds) / (1 + 1.0 / kSeeds)), 0.06);
+  // Nominally 0.8 of 60 (48 ± 3.1). Four drops' packing sd, scaled from one-drop pseudo-experiments, runs about
+  // 7% above their RMS error, which the naming test divides by: about 2 in 3 are named (37 of 60 measured).
+  EXPECT_GE(named_four, int(0.55 * trials));
+  EXPECT_LE(named_four, int(0.95 * trials));
+  EXPECT_LE(named_one, named_four - 10);
+  EXPECT_GE(quiet_four, int(0.9 * trials));
+  EXPECT_NEAR(packing / std::sqrt(sum2), 1.0, 0.3);
+  EXPECT_GE(holds_four, int(0.82 * trials));
+}
+
 TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
   int quiet = 0;
   for (unsigned seed = 1; seed <= 40; ++seed) {
