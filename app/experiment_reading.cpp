@@ -91,13 +91,6 @@ bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::str
 
 }  // namespace
 
-// The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
-// code (filmed_run.hpp): the front's depth, the blob's width and height at the clip's frame nearest each 0.1 s
-// from 0.1 s on (a tie goes to the earlier frame), and at the release where the background allows. The runs
-// keep a snapshot at every frame (clip_snapshot_every), so a clip and a run of the same packing are read at the
-// same instants: the clip is never interpolated between its frames, and a time-origin shift is interpolated
-// over 1/fps, not 0.1 s.
-// Noise: each metric's frame-to-frame scatter in the clip at rest before the release (reading_noise).
 Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::string>& paths) {
   if (drops.empty()) throw InputError("no experiment to diagnose");
   if (drops.size() == 1) return std::move(drops.front());
@@ -152,6 +145,13 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
   return mean;
 }
 
+// The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
+// code (filmed_run.hpp): the front's depth, the blob's width and height at the clip's frame nearest each 0.1 s
+// from 0.1 s on (a tie goes to the earlier frame), and at the release where the background allows. The runs
+// keep a snapshot at every frame (clip_snapshot_every), so a clip and a run of the same packing are read at the
+// same instants: the clip is never interpolated between its frames, and a time-origin shift is interpolated
+// over 1/fps, not 0.1 s.
+// Noise: each metric's frame-to-frame scatter in the clip at rest before the release (reading_noise).
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
   video::FootageInfo info;

@@ -59,8 +59,8 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
 // Repeated drops of one case, each read as it was measured (its own camera, frame times and noise): their
 // mean, one observable per observable of each, its noise sqrt(sum of the drops' noise^2) / m, and a run read
 // as each drop reads it and averaged, so that a drop whose frames fall half a frame off another's is
-// predicted at its own times. The observables are named and timed as the first drop's, their times the
-// drops' mean. InputError when the drops' kinds or observables' metrics differ.
+// predicted at its own times. The observables are named as the first drop's, at the drops' mean times.
+// InputError when the drops' kinds or observables' metrics differ.
 Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::string>& paths);
 // A clip's metrics when none are asked for: the blob's height beside its front and width. On the withheld-effect
 // benchmark's clips it names 8 of 11 effects against 7 without it, the weak release among them (README).

@@ -113,6 +113,7 @@ if ((outside_candidates)); then
 fi
 mkdir -p "$out/experiments" "$diagnoses"
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
+drop_name() { if (($2 > 1)); then echo "$1.drop$2"; else echo "$1"; fi; }  # experiment NAME's drop Q
 
 if [[ $stage != diagnose ]]; then
   echo "== generating the experiments (cohesim synth, k = $k_true, grid $cells, $duration s)"
@@ -122,8 +123,7 @@ if [[ $stage != diagnose ]]; then
     s=$seed; seed=$((seed + 1))
     selected "$name" || continue
     for ((q = 1; q <= drops; q++)); do
-      drop=$name
-      ((q > 1)) && drop=$name.drop$q
+      drop=$(drop_name "$name" $q)
       dir=$out/experiments/$drop
       if [[ -f $dir/velocity.csv ]]; then echo "$drop: made"; continue; fi
       rm -rf "$dir" "$dir.truth.toml"
@@ -152,8 +152,7 @@ for row in "${experiments[@]}"; do
   start=$SECONDS
   against=()
   for ((q = 1; q <= drops; q++)); do
-    dir=$out/experiments/$name
-    ((q > 1)) && dir=$out/experiments/$name.drop$q
+    dir=$out/experiments/$(drop_name "$name" $q)
     [[ $read == clip ]] && against+=(--against "$dir/footage.mp4") || against+=(--against "$dir/velocity.csv")
   done
   [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"}) || against+=(--noise "$noise")
