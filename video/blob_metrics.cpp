@@ -39,9 +39,16 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
   cv::Mat mask;
   // A set threshold or Otsu's, plus the reading's offset.
   double threshold = s.threshold;
-  if (threshold <= 0) threshold = cv::threshold(signal, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  if (s.threshold > 0 || s.threshold_offset != 0)
-    cv::threshold(signal, mask, threshold + s.threshold_offset, 255, cv::THRESH_BINARY);
+  if (threshold <= 0) {
+    // Otsu's split, moved to half-way between its two classes' mean levels (one step of Ridler and Calvard's
+    // iteration): Otsu's criterion is flat across the gap between well-separated classes, and the level
+    // half-way between the blob's and the background's is where a blurred edge lies (its 50% point).
+    const double otsu = cv::threshold(signal, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    const double n_above = cv::countNonZero(mask), n = double(signal.total());
+    const double sum_above = cv::sum(signal & mask)[0], sum_all = cv::sum(signal)[0];
+    threshold = n_above > 0 && n_above < n ? 0.5 * (sum_above / n_above + (sum_all - sum_above) / (n - n_above)) : otsu;
+  }
+  cv::threshold(signal, mask, threshold + s.threshold_offset, 255, cv::THRESH_BINARY);
   if (s.open_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {s.open_px, s.open_px}));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
@@ -54,6 +61,7 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
   double sx = 0, sy = 0;
   long area = 0;
   std::vector<int> row_lo(size_t(roi.height), std::numeric_limits<int>::max()), row_hi(size_t(roi.height), -1);
+  std::vector<int> column_lo(size_t(roi.width), std::numeric_limits<int>::max()), column_hi(size_t(roi.width), -1);
   std::vector<long> column(size_t(roi.width), 0);
   for (int y = 0; y < roi.height; ++y) {
     const int* l = labels.ptr<int>(y);
@@ -62,16 +70,38 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
       x_min = std::min(x_min, x), x_max = std::max(x_max, x), y_min = std::min(y_min, y), y_max = std::max(y_max, y);
       sx += x + 0.5, sy += y + 0.5, ++area, ++column[size_t(x)];
       row_lo[size_t(y)] = std::min(row_lo[size_t(y)], x), row_hi[size_t(y)] = std::max(row_hi[size_t(y)], x);
+      column_lo[size_t(x)] = std::min(column_lo[size_t(x)], y), column_hi[size_t(x)] = y;
     }
   }
+  // The outer edges to a fraction of a pixel: where the signal crosses the threshold between the outermost blob
+  // pixel's centre and its outer neighbour's, linearly interpolated (a lens-blurred edge falls smoothly across a
+  // pixel or two, so the crossing moves with the edge, where the last pixel above the threshold jumps a whole
+  // pixel). A sharp edge (signal S inside, 0 outside, threshold S/2) crosses half-way: the pixel's outer side,
+  // as before. Each extent is the outermost crossing over the rows or columns.
+  const double cut = threshold + s.threshold_offset;
+  auto beyond = [&](int x, int y, int dx, int dy) {  // the crossing's distance past the centre of blob pixel (x, y)
+    const int nx = x + dx, ny = y + dy;
+    if (nx < 0 || ny < 0 || nx >= roi.width || ny >= roi.height) return 0.5;
+    const double in = signal.at<uint8_t>(y, x), out = signal.at<uint8_t>(ny, nx);
+    return in > out ? std::clamp((in - cut) / (in - out), 0.0, 1.0) : 1.0;  // a neighbour as strong: its far side
+  };
+  double front = -1e300, rear = 1e300, left = 1e300, right = -1e300;
+  for (int x = 0; x < roi.width; ++x)
+    if (column_hi[size_t(x)] >= 0)
+      front = std::max(front, column_hi[size_t(x)] + 0.5 + beyond(x, column_hi[size_t(x)], 0, 1)),
+      rear = std::min(rear, column_lo[size_t(x)] + 0.5 - beyond(x, column_lo[size_t(x)], 0, -1));
+  for (int y = 0; y < roi.height; ++y)
+    if (row_hi[size_t(y)] >= 0)
+      right = std::max(right, row_hi[size_t(y)] + 0.5 + beyond(row_hi[size_t(y)], y, 1, 0)),
+      left = std::min(left, row_lo[size_t(y)] + 0.5 - beyond(row_lo[size_t(y)], y, -1, 0));
   const double k = s.m_per_px, ox = roi.x, oy = roi.y;
   m.found = true;
-  m.front_depth_m = (oy + y_max + 1 - s.surface_row) * k;  // the bottom edge of the lowest blob pixel
-  m.rear_depth_m = (oy + y_min - s.surface_row) * k;
+  m.front_depth_m = (oy + front - s.surface_row) * k;
+  m.rear_depth_m = (oy + rear - s.surface_row) * k;
   m.centroid_depth_m = (oy + sy / double(area) - s.surface_row) * k;
   m.centroid_x_m = (ox + sx / double(area)) * k;
-  m.width_m = (x_max - x_min + 1) * k;
-  m.height_m = (y_max - y_min + 1) * k;
+  m.width_m = (right - left) * k;
+  m.height_m = (front - rear) * k;
   m.area_m2 = double(area) * k * k;
   // 5–95% extent of the blob's pixels along x.
   long seen = 0;

@@ -5,7 +5,8 @@
 // Segmentation: the grey level's difference from a background image when there is one (frames before the
 // release, or the clip's median), else the grey level itself; a threshold by Otsu's method (or a set one);
 // polarity picked so that the blob is the minority of the region; an opening against sensor noise;
-// connected components of at least `min_fragment_px` pixels are the blob and its fragments.
+// connected components of at least `min_fragment_px` pixels are the blob and its fragments. The outer edges
+// (front, rear, width, height) are read to a fraction of a pixel, where the signal crosses the threshold.
 #pragma once
 
 #include <cstdint>

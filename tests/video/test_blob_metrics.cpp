@@ -1,5 +1,5 @@
-// Blob metrics on synthetic images of known blobs: exact to a pixel; a blob moving at a known speed gives
-// that speed, read as the paper reads it.
+// Blob metrics on synthetic images of known blobs: exact to a pixel, and to a tenth of one where the lens
+// blurs the edge; a blob moving at a known speed gives that speed, read as the paper reads it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +20,19 @@ struct Picture {
       for (int x = 0; x < w; ++x)
         if ((x + 0.5 - cx) * (x + 0.5 - cx) + (y + 0.5 - cy) * (y + 0.5 - cy) < r * r)
           for (int c = 0; c < 3; ++c) rgb[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] = grey;
+  }
+  // A disc as a lens images it: each pixel the mean of 8 × 8 samples (the fraction of it the disc covers).
+  void smooth_disc(double cx, double cy, double r, uint8_t grey) {
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        int in = 0;
+        for (int a = 0; a < 8; ++a)
+          for (int b = 0; b < 8; ++b) in += std::hypot(x + (a + 0.5) / 8 - cx, y + (b + 0.5) / 8 - cy) < r;
+        for (int c = 0; c < 3; ++c) {
+          uint8_t& v = rgb[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)];
+          v = uint8_t(std::lround(v + (grey - v) * in / 64.0));
+        }
+      }
   }
   void noise(double sigma, uint64_t seed) {
     std::mt19937_64 rng(seed);
@@ -102,4 +115,28 @@ TEST(BlobMetrics, ABlobMovingAtAKnownSpeedGivesThatSpeed) {
   EXPECT_TRUE(std::isnan(iv[4]));
   for (int f = 5; f < 20; ++f) EXPECT_NEAR(iv[size_t(f)], v, 1e-4 * fps / 5 + 1e-9) << f;  // ±1 px over 5 frames
   for (int f = 3; f < 17; ++f) EXPECT_NEAR(sv[size_t(f)], v, 2e-3) << f;
+}
+
+TEST(BlobMetrics, ABlurredEdgeIsReadToATenthOfAPixel) {
+  // A disc stepped down and right by 0.1 px (and grown by 0.037 px) through a whole pixel: its edges follow it
+  // to about a tenth of a pixel, where the last pixel above the threshold steps a whole one at a time (errors up
+  // to half a pixel on an edge, a pixel on an extent). What is left is the edge's shape: the crossing is
+  // interpolated linearly between pixel centres, and an edge smoothed over one pixel only (the sampled disc's)
+  // is not linear across them (the lens's wider blur is closer to it).
+  ImageScale s;
+  s.m_per_px = 1e-4, s.surface_row = 0;
+  double worst_front = 0, worst_width = 0, worst_rear = 0;
+  for (int q = 0; q < 10; ++q) {
+    const double cy = 100.0 + 0.1 * q, cx = 100.0 + 0.1 * q, r = 30.25 + 0.037 * q;
+    Picture p(200, 200, 220);
+    p.smooth_disc(cx, cy, r, 40);
+    const BlobMeasurement m = measure_blob(p.rgb.data(), p.w, p.h, s);
+    ASSERT_TRUE(m.found);
+    worst_front = std::max(worst_front, std::abs(m.front_depth_m / s.m_per_px - (cy + r)));
+    worst_rear = std::max(worst_rear, std::abs(m.rear_depth_m / s.m_per_px - (cy - r)));
+    worst_width = std::max({worst_width, std::abs(m.width_m / s.m_per_px - 2 * r), std::abs(m.height_m / s.m_per_px - 2 * r)});
+  }
+  EXPECT_LT(worst_front, 0.15);
+  EXPECT_LT(worst_rear, 0.15);
+  EXPECT_LT(worst_width, 0.25);
 }
