@@ -397,10 +397,15 @@ int diagnose_main(const DiagnoseOptions& o) {
       // Re-read at more strengths, out to the range's ends: a reading's response is not linear over the range
       // (pixels round it; a time shift moves along a curved fall; a window's effect vanishes at the table's
       // spacing), and these readings cost only the filming.
+      // Every half of the default out to 3 of it, then 4 and 5: a time shift's response is curved by the
+      // acceleration (v Δt + a Δt²/2), and read only at 1, 2.5 and 5 its linear interpolation was off by up to
+      // a quarter of a pixel, more than sub-pixel edges scatter.
       std::vector<double> levels;
-      for (double f : {2.5, 5.0}) levels.push_back(std::min(c.highest(), f * c.strength));
-      if (c.lowest() < 0)
-        for (double f : {-1.0, -2.5, -5.0}) levels.push_back(std::max(c.lowest(), f * c.strength));
+      for (double f : {0.5, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0}) {
+        levels.push_back(std::min(c.highest(), f * c.strength));
+        if (c.lowest() < 0) levels.push_back(std::max(c.lowest(), -f * c.strength));
+      }
+      if (c.lowest() < 0) levels.push_back(std::max(c.lowest(), -c.strength));
       std::sort(levels.begin(), levels.end());
       levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
       for (double level : levels)

@@ -203,12 +203,13 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
 
   // Every run's snapshots were filmed once per camera and reading and kept beside it (snapshot_readings.hpp):
   // the base's 9 runs through the clip's camera, and the 3 at the signature's k through the camera of each of
-  // the scale's 6 strengths too. A time origin's re-readings film through the clip's camera: no more files.
+  // the scale's 16 strengths too (±0.5, 1, 1.5, 2, 2.5, 3, 4 and 5 times its default). A time origin's
+  // re-readings film through the clip's camera: no more files.
   std::vector<fs::path> kept;
   for (const auto& run : fs::directory_iterator(s.dir / "cache"))
     if (fs::is_directory(run.path() / "readings"))
       for (const auto& f : fs::directory_iterator(run.path() / "readings")) kept.push_back(f.path());
-  EXPECT_EQ(kept.size(), 9u + 3u * 6u);
+  EXPECT_EQ(kept.size(), 9u + 3u * 16u);
   // The same diagnosis again films nothing and gives the same answer, number for number.
   const auto again = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
                              " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " + (s.dir / "cache").string() +
