@@ -394,18 +394,16 @@ int diagnose_main(const DiagnoseOptions& o) {
         return runs;
       };
       c.runs = read_at(c.strength);
-      // Re-read at more strengths, out to the range's ends: a reading's response is not linear over the range
-      // (pixels round it; a time shift moves along a curved fall; a window's effect vanishes at the table's
+      // Re-read at more strengths, out to the range's ends, and of either sign where the range has both: every
+      // half of the default out to 3 of it, then 4 and 5. A reading's response is not linear over the range (a
+      // time shift moves along a fall curved by the blob's acceleration, v Δt + a Δt²/2, which read only at 1,
+      // 2.5 and 5 was interpolated up to a quarter of a pixel off; a window's effect vanishes at the table's
       // spacing), and these readings cost only the filming.
-      // Every half of the default out to 3 of it, then 4 and 5: a time shift's response is curved by the
-      // acceleration (v Δt + a Δt²/2), and read only at 1, 2.5 and 5 its linear interpolation was off by up to
-      // a quarter of a pixel, more than sub-pixel edges scatter.
       std::vector<double> levels;
-      for (double f : {0.5, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0}) {
-        levels.push_back(std::min(c.highest(), f * c.strength));
+      for (double f : {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0}) {
+        levels.push_back(std::min(c.highest(), f * c.strength));  // 1.0: the default itself, read already
         if (c.lowest() < 0) levels.push_back(std::max(c.lowest(), -f * c.strength));
       }
-      if (c.lowest() < 0) levels.push_back(std::max(c.lowest(), -c.strength));
       std::sort(levels.begin(), levels.end());
       levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
       for (double level : levels)
