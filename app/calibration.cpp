@@ -92,11 +92,14 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
     if (shrinkage > 0) pooled = (1 - shrinkage) * pooled + shrinkage * Eigen::MatrixXd(pooled.diagonal().asDiagonal());
     pooled_.push_back(inflate * pooled);
     // A noise the runs share is in the scatter already, or its floor where the runs agree closer than it.
+    Eigen::VectorXd estimated = pooled_.back().diagonal();  // 0 where the floor, a known variance, stands instead
     for (size_t j = 0; j < d.shared_noise.size(); ++j) {
       double& v = pooled_.back()(Eigen::Index(j), Eigen::Index(j));
-      v = std::max(v, d.shared_noise[j] * d.shared_noise[j]);
+      const double floor = d.shared_noise[j] * d.shared_noise[j];
+      if (v <= floor) v = floor, estimated[Eigen::Index(j)] = 0;
     }
     pooled_diagonal_.push_back(pooled_.back().diagonal());
+    estimated_diagonal_.push_back(estimated);
     dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
   }
   noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
@@ -152,6 +155,19 @@ double Predictive::dof(double k) const {
   const double share = scatter / (noise_diagonal_.sum() + scatter);
   if (seeds_ < 2) return std::numeric_limits<double>::infinity();
   return ((1 - f) * dof_[i] + f * dof_[i + 1]) / std::max(share * share, 1e-12);
+}
+
+double Predictive::dof(double k, const std::vector<Eigen::Index>& subset) const {
+  // Welch-Satterthwaite over the subset's variances alone, a variance at its shared noise's floor known as
+  // the measurement noise is: nu_eff = nu (sum Sigma_jj / sum estimated_jj)^2.
+  const auto [i, f] = locate(k);
+  double total = 0, estimated = 0;
+  for (Eigen::Index j : subset) {
+    total += noise_diagonal_[j] + (1 - f) * pooled_diagonal_[i][j] + f * pooled_diagonal_[i + 1][j];
+    estimated += (1 - f) * estimated_diagonal_[i][j] + f * estimated_diagonal_[i + 1][j];
+  }
+  if (seeds_ < 2 || !(estimated > 0)) return std::numeric_limits<double>::infinity();
+  return ((1 - f) * dof_[i] + f * dof_[i + 1]) * std::pow(total / estimated, 2);
 }
 
 double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,

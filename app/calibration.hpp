@@ -80,6 +80,9 @@ class Predictive {
   Eigen::VectorXd whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
                            const Eigen::VectorXd& extra = Eigen::VectorXd()) const;
   double dof(double k) const;  // of the Student t at k (Welch–Satterthwaite with the noise)
+  // Of a subset of the observables alone: infinite where every variance in it is a known one (the noise, or
+  // a shared noise's floor standing for a scatter the runs did not reach).
+  double dof(double k, const std::vector<Eigen::Index>& subset) const;
   // The variances at k without a factorisation: with the scatter shrunk to its diagonal (shrinkage 1) only.
   bool diagonal() const { return diagonal_; }
   Eigen::VectorXd variance(double k) const { return variance(k, Eigen::VectorXd()); }
@@ -97,6 +100,7 @@ class Predictive {
   // With the scatter shrunk to its diagonal (λ = 1) the likelihood needs no factorisation: the variances alone.
   bool diagonal_ = false;
   std::vector<Eigen::VectorXd> pooled_diagonal_;
+  std::vector<Eigen::VectorXd> estimated_diagonal_;  // pooled_diagonal_ where estimated from the seeds, 0 at a floor
   Eigen::VectorXd noise_diagonal_;
   Eigen::VectorXd variance(double k, const Eigen::VectorXd& extra) const;  // diagonal_ only
   size_t seeds_ = 0;

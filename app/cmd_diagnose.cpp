@@ -326,6 +326,14 @@ int diagnose_main(const DiagnoseOptions& o) {
       throw;
     }
   };
+  // How the experiment's reading would have read a run with a measurement effect at `strength`.
+  auto measurement_at = [&](const EffectInfo& eff, double strength) {
+    Case with = base;
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", strength);
+    apply_overrides(with, {{"effects." + eff.name + ".enabled", "true"}, {"effects." + eff.name + ".strength", text}});
+    return measurement_of(with);
+  };
   DiagnosisResult r;
   telling_the_others_on_failure([&] {
     auto read_signature = [&](DiagnosisData::Candidate& c, size_t first) {
@@ -370,8 +378,6 @@ int diagnose_main(const DiagnoseOptions& o) {
         skipped.push_back(eff->name + ": " + why);
         continue;
       }
-      Case with = base;
-      apply_overrides(with, {{"effects." + eff->name + ".enabled", "true"}});
       DiagnosisData::Candidate c;
       c.effect = eff->name, c.strength = eff->default_strength, c.grid_index = at;
       c.min_strength = eff->two_sided ? -5 * eff->default_strength : 0.0;
@@ -384,11 +390,7 @@ int diagnose_main(const DiagnoseOptions& o) {
         c.max_strength = std::min(5 * eff->default_strength, step);
       }
       auto read_at = [&](double strength) {
-        Case at_strength = with;
-        char text[32];
-        std::snprintf(text, sizeof text, "%.17g", strength);
-        apply_overrides(at_strength, {{"effects." + eff->name + ".strength", text}});
-        const Measurement ms = measurement_of(at_strength);
+        const Measurement ms = measurement_at(*eff, strength);
         std::vector<std::vector<double>> runs;
         for (int s = 0; s < o.seeds; ++s) runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), ms));
         return runs;
@@ -449,6 +451,39 @@ int diagnose_main(const DiagnoseOptions& o) {
     };
     if (round + 1 < kReadAgainRounds) telling_the_others_on_failure(read_them);
     else read_them();  // the others have left: no round follows
+  }
+
+  // A mixture of a physical and a measurement candidate: the measurement read on the physical's signature runs
+  // at every strength each was read at (only filming), and the diagnosis made again with the two's cross term
+  // (DiagnosisData::Joint). Again should the pair named then be another such pair.
+  for (int round = 0; round < 2 && r.mixture && !r.mixture->joint; ++round) {
+    auto index_of = [&](const std::string& effect) {
+      return size_t(std::find_if(d.candidates.begin(), d.candidates.end(), [&](const auto& c) { return c.effect == effect; }) - d.candidates.begin());
+    };
+    const size_t ia = index_of(r.mixture->a), ib = index_of(r.mixture->b);
+    const EffectInfo *ea = find_effect(r.mixture->a), *eb = find_effect(r.mixture->b);
+    if (!ea || !eb || ea->measurement == eb->measurement) break;  // a candidate of the user's own, or two of one kind
+    const size_t p = ea->measurement ? ib : ia, q = ea->measurement ? ia : ib;
+    const EffectInfo &phys = *physical_effects[p], &meas = ea->measurement ? *ea : *eb;
+    auto strengths_read = [](const DiagnosisData::Candidate& c) {
+      std::vector<double> s{c.strength};
+      for (const auto& level : c.more) s.push_back(level.strength);
+      return s;
+    };
+    size_t readings = 0;
+    for (double sp : strengths_read(d.candidates[p])) {
+      const std::vector<Member> runs = level_runs(phys, sp);
+      DiagnosisData::Joint joint{p, q, sp, {}};
+      for (double sm : strengths_read(d.candidates[q])) {
+        const Measurement ms = measurement_at(meas, sm);
+        DiagnosisData::Candidate::Level level{sm, {}};
+        for (int s = 0; s < signature_seeds; ++s, ++readings) level.runs.push_back(e.read_as(fs::path(member_dir(cache, runs[size_t(s)])), ms));
+        joint.levels.push_back(std::move(level));
+      }
+      d.joints.push_back(std::move(joint));
+    }
+    read_again_at.push_back(meas.name + " read on " + phys.name + "'s runs (" + std::to_string(readings) + " readings): the pair fitted with its cross term");
+    r = diagnose(d);
   }
 
   // 4. Its files.

@@ -181,6 +181,86 @@ void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const E
   }
 }
 
+// The cross term of a physical and a measurement candidate read together (DiagnosisData::Joint), on a pair's
+// two grids: tabulated over the measurement's grid at each physical strength read (0 first, where it is 0),
+// and linear in the physical strength between them, extended along the outermost segment beyond.
+struct Cross {
+  bool physical_is_a = true;
+  std::vector<Tabulated> at;  // [physical strength read] over the measurement's grid
+  std::vector<size_t> lo;     // [physical grid point] the segment of `at` it lies on
+  std::vector<double> f;      // [physical grid point] the fraction along it
+  // The pair's point (a, b), as the tables are indexed: the segment's two ends and their weights.
+  void weights(size_t a, size_t b, const double*& shift_lo, const double*& shift_hi, const double*& extra_lo, const double*& extra_hi, double& w_lo,
+               double& w_hi) const {
+    const size_t p = physical_is_a ? a : b, q = physical_is_a ? b : a;
+    shift_lo = at[lo[p]].shift[q].data(), shift_hi = at[lo[p] + 1].shift[q].data();
+    extra_lo = at[lo[p]].extra[q].data(), extra_hi = at[lo[p] + 1].extra[q].data();
+    w_hi = f[p], w_lo = 1 - f[p];
+  }
+  void add(size_t a, size_t b, Eigen::VectorXd& shift, Eigen::VectorXd& extra) const {
+    const double *sl, *sh, *el, *eh;
+    double wl, wh;
+    weights(a, b, sl, sh, el, eh, wl, wh);
+    for (Eigen::Index j = 0; j < shift.size(); ++j) shift[j] += wl * sl[j] + wh * sh[j], extra[j] += wl * wl * el[j] + wh * wh * eh[j];
+  }
+};
+
+// The cross term of candidates `a` and `b` on their grids, when one was read on the other's runs; none
+// otherwise. Per seed, (both) − (physical alone) − (measurement alone − base): what the two read together add
+// to the sum of the two read apart; its mean over the seeds read and the sd of that mean.
+std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a, const std::vector<double>& grid_b) {
+  std::vector<const DiagnosisData::Joint*> joints;
+  for (const auto& j : d.joints)
+    if ((j.physical == a && j.measurement == b) || (j.physical == b && j.measurement == a)) joints.push_back(&j);
+  if (joints.empty()) return std::nullopt;
+  Cross x;
+  x.physical_is_a = joints.front()->physical == a;
+  const DiagnosisData::Candidate &phys = d.candidates[joints.front()->physical], &meas = d.candidates[joints.front()->measurement];
+  const std::vector<double>& grid_p = x.physical_is_a ? grid_a : grid_b;
+  const std::vector<double>& grid_m = x.physical_is_a ? grid_b : grid_a;
+  const auto& paired = d.base.runs[phys.grid_index];
+  auto runs_of = [](const DiagnosisData::Candidate& c, double s) -> const std::vector<std::vector<double>>& {
+    if (c.strength == s) return c.runs;
+    for (const auto& level : c.more)
+      if (level.strength == s) return level.runs;
+    throw InputError("diagnosis: a joint reading of " + c.effect + " at a strength it was not read at");
+  };
+  const Eigen::Index m = Eigen::Index(d.base.measured.size());
+  auto row = [&](const std::vector<double>& v) {
+    if (Eigen::Index(v.size()) != m) throw InputError("diagnosis: a joint reading gives " + std::to_string(v.size()) + " observables");
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), m);
+  };
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
+  std::vector<std::pair<double, Tabulated>> levels{{0.0, tabulate({{0.0, zero, zero}, {1.0, zero, zero}}, grid_m)}};
+  for (const DiagnosisData::Joint* j : joints) {
+    const auto& alone = runs_of(phys, j->physical_strength);
+    std::vector<Read> reads{{0.0, zero, zero}};
+    for (const auto& level : j->levels) {
+      const auto& measured = runs_of(meas, level.strength);
+      const size_t n = level.runs.size();
+      if (n < 1 || n > alone.size() || n > measured.size()) throw InputError("diagnosis: a joint reading of " + meas.effect + " has another number of runs");
+      Eigen::VectorXd sum = zero, sum2 = zero;
+      for (size_t q = 0; q < n; ++q) {
+        const Eigen::VectorXd one = row(level.runs[q]) - row(alone[q]) - row(measured[q]) + row(paired[q]);
+        sum += one, sum2 += one.cwiseProduct(one);
+      }
+      const Eigen::VectorXd mean = sum / double(n);
+      const Eigen::VectorXd var = n > 1 ? Eigen::VectorXd(((sum2 / double(n) - mean.cwiseProduct(mean)) / double(n - 1)).cwiseMax(0.0)) : zero;
+      reads.push_back({level.strength, mean, var.cwiseSqrt()});
+    }
+    std::sort(reads.begin(), reads.end(), [](const Read& p, const Read& q) { return p.s < q.s; });
+    levels.emplace_back(j->physical_strength, tabulate(reads, grid_m));
+  }
+  std::sort(levels.begin(), levels.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  for (auto& level : levels) x.at.push_back(std::move(level.second));
+  for (double s : grid_p) {
+    size_t k = 0;
+    while (k + 2 < levels.size() && s > levels[k + 1].first) ++k;
+    x.lo.push_back(k), x.f.push_back((s - levels[k].first) / (levels[k + 1].first - levels[k].first));
+  }
+  return x;
+}
+
 struct PairMode {
   double k = 0;
   size_t a = 0, b = 0;  // indices into the two tables
@@ -194,12 +274,22 @@ class PairLikelihood {
   PairLikelihood(const Predictive& base, const Eigen::VectorXd& y, double k) : residual_(y - base.mean(k)), variance_(base.variance(k)), nu_(base.dof(k)) {
     if (!base.diagonal()) throw std::logic_error("diagnosis: a mixture's fit needs the diagonal predictive");
   }
-  double operator()(const Tabulated& ta, size_t a, const Tabulated& tb, size_t b) const {
+  double operator()(const Tabulated& ta, size_t a, const Tabulated& tb, size_t b, const Cross* cross = nullptr) const {
     const double *sa = ta.shift[a].data(), *sb = tb.shift[b].data(), *ea = ta.extra[a].data(), *eb = tb.extra[b].data();
     double z2 = 0, log_det = 0;
-    for (Eigen::Index j = 0; j < residual_.size(); ++j) {
-      const double v = variance_[j] + ea[j] + eb[j], r = residual_[j] - sa[j] - sb[j];
-      z2 += r * r / v, log_det += std::log(v);
+    if (cross) {
+      const double *sl, *sh, *el, *eh;
+      double wl, wh;
+      cross->weights(a, b, sl, sh, el, eh, wl, wh);
+      for (Eigen::Index j = 0; j < residual_.size(); ++j) {
+        const double v = variance_[j] + ea[j] + eb[j] + wl * wl * el[j] + wh * wh * eh[j], r = residual_[j] - sa[j] - sb[j] - wl * sl[j] - wh * sh[j];
+        z2 += r * r / v, log_det += std::log(v);
+      }
+    } else {
+      for (Eigen::Index j = 0; j < residual_.size(); ++j) {
+        const double v = variance_[j] + ea[j] + eb[j], r = residual_[j] - sa[j] - sb[j];
+        z2 += r * r / v, log_det += std::log(v);
+      }
     }
     return student_log_density(log_det, z2, nu_, double(residual_.size()));
   }
@@ -212,7 +302,7 @@ class PairLikelihood {
 // The mode of (k, s_a, s_b), the two responses added: every `step`-th point of each grid, then every point
 // around the best of those.
 PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const Tabulated& ta, const Tabulated& tb,
-                   size_t step = 4) {
+                   const Cross* cross, size_t step = 4) {
   PairMode best;
   size_t bi = 0;
   auto scan = [&](size_t i0, size_t i1, size_t a0, size_t a1, size_t b0, size_t b1, size_t by) {
@@ -220,7 +310,7 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
       const PairLikelihood at(base, y, k_grid[i]);
       for (size_t a = a0; a <= a1; a += by)
         for (size_t b = b0; b <= b1; b += by)
-          if (const double l = at(ta, a, tb, b); l > best.log_l) best = {k_grid[i], a, b, l}, bi = i;
+          if (const double l = at(ta, a, tb, b, cross); l > best.log_l) best = {k_grid[i], a, b, l}, bi = i;
     }
   };
   scan(0, k_grid.size() - 1, 0, ta.s.size() - 1, 0, tb.s.size() - 1, step);
@@ -235,11 +325,11 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
 // its two alone below alpha / (pairs tried) at the chi-square's scale, and its criterion 2 below the leading
 // single candidate's; then its strengths' marginal posteriors, their packing sds and the tests a single
 // candidate's naming passes. `a` is the one of the two that fits better alone.
-template <class PValue>
+template <class PValue, class PRelease>
 std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_fine,
                                       const LeaveOneSeedOut& pseudo, double chi2_scale, const DiagnosisResult& r,
                                       const std::vector<std::vector<Read>>& responses, const std::vector<std::vector<double>>& s_grids, double aic0,
-                                      const PValue& p_value) {
+                                      const PValue& p_value, const PRelease& p_release_frame) {
   const size_t n = d.candidates.size();
   std::vector<const CandidateFit*> alone(n);
   for (const CandidateFit& f : r.which)
@@ -254,7 +344,8 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
       // `a` the better alone (the lower criterion), as the tables are indexed
       const bool swap = alone[f]->criterion < alone[e]->criterion;
       const size_t a = swap ? f : e, b = swap ? e : f;
-      const PairMode m = pair_mode(base, y, k_fine, table[a], table[b]);
+      const std::optional<Cross> cross = cross_term(d, a, b, table[a].s, table[b].s);
+      const PairMode m = pair_mode(base, y, k_fine, table[a], table[b], cross ? &*cross : nullptr);
       if (m.log_l > best.log_l) best = m, ia = a, ib = b;
     }
   const double alone_log_l = -0.5 * (alone[ia]->criterion + aic0 - 4);  // from its criterion, (−2 ln L + 4) − aic0
@@ -264,7 +355,10 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   if (!(p_ratio < bonferroni && criterion < r.which.front().criterion - 2)) return std::nullopt;
 
   const Tabulated &ta = table[ia], &tb = table[ib];
+  const std::optional<Cross> cross = cross_term(d, ia, ib, ta.s, tb.s);
+  const Cross* x = cross ? &*cross : nullptr;
   MixtureFit mix;
+  mix.joint = x != nullptr;
   mix.a = d.candidates[ia].effect, mix.b = d.candidates[ib].effect, mix.k = best.k, mix.criterion = criterion, mix.p_improvement = p_ratio;
   mix.strength_a = ta.s[best.a], mix.strength_b = tb.s[best.b];
   // The marginal posteriors of s_a and s_b (flat priors), on every other point of each grid.
@@ -278,7 +372,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     grid_k.push_back(k_fine[i]), weight_k.push_back(0);
     for (size_t qa = 0; qa < grid_a.size(); ++qa)
       for (size_t qb = 0; qb < grid_b.size(); ++qb) {
-        const double w = std::exp(at(ta, 2 * qa, tb, 2 * qb) - best.log_l);
+        const double w = std::exp(at(ta, 2 * qa, tb, 2 * qb, x) - best.log_l);
         weight_a[qa] += w, weight_b[qb] += w, weight_k.back() += w;
       }
   }
@@ -287,8 +381,9 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
   if (!pseudo.experiments.empty()) {
     const Tabulated wa = tabulate(responses[ia], mirrored_below_zero(s_grids[ia])), wb = tabulate(responses[ib], mirrored_below_zero(s_grids[ib]));
+    const std::optional<Cross> wide = cross_term(d, ia, ib, wa.s, wb.s);
     for (const auto& e : pseudo.experiments) {
-      const PairMode m = pair_mode(*e.base, e.y, k_fine, wa, wb, 8);
+      const PairMode m = pair_mode(*e.base, e.y, k_fine, wa, wb, wide ? &*wide : nullptr, 8);
       mix.packing_sd_a += std::pow(wa.s[m.a], 2) / double(pseudo.experiments.size());
       mix.packing_sd_b += std::pow(wb.s[m.b], 2) / double(pseudo.experiments.size());
       mix.k_packing_sd += std::pow(m.k - base.grid()[e.grid_index], 2) / double(pseudo.experiments.size());
@@ -306,13 +401,15 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   mix.at_range_end = pinned(d.candidates[ia], ta, best.a) || pinned(d.candidates[ib], tb, best.b);
   if (mix.packing_sd_a > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_a / mix.packing_sd_a, 2), 1));
   if (mix.packing_sd_b > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_b / mix.packing_sd_b, 2), 1));
-  const Eigen::VectorXd shift = ta.shift[best.a] + tb.shift[best.b], extra = ta.extra[best.a] + tb.extra[best.b];
+  Eigen::VectorXd shift = ta.shift[best.a] + tb.shift[best.b], extra = ta.extra[best.a] + tb.extra[best.b];
+  if (x) x->add(best.a, best.b, shift, extra);
   const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
   mix.chi2 = z.squaredNorm();
   mix.p = p_value(best.k, z, 3);
+  mix.p_release_frame = p_release_frame(best.k, z);
   mix.gap_reduction = r.chi2 > 0 ? 1 - mix.chi2 / r.chi2 : 0;
   mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
-                 !mix.at_range_end;
+                 !mix.at_range_end && mix.gap_reduction > 0 && mix.p_release_frame >= d.alpha;
   predict(base, best.k, y, shift, extra, mix.mean, mix.sd, mix.residual);
   return mix;
 }
@@ -399,6 +496,19 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   // off the count.
   auto p_value = [&](double k, const Eigen::VectorXd& z, double fitted) {
     return t_squares_survival(z.squaredNorm() / chi2_scale, double(z.size()) - fitted, base.dof(k));
+  };
+  // The release frame's (the observables at t = 0, a clip's first): nothing in the fluid has acted on the
+  // blob yet, so only the reading can move it there, and a fit that moves it where the experiment shows it
+  // unmoved is contradicted by the one frame that tells the reading from the physics. 1 when there is none (a
+  // table's first velocity is a mean over the first interval).
+  std::vector<Eigen::Index> release_frame;
+  for (size_t j = 0; j < m; ++j)
+    if (std::abs(d.time[j]) < 1e-9) release_frame.push_back(Eigen::Index(j));
+  auto p_release_frame = [&](double k, const Eigen::VectorXd& z) {
+    if (release_frame.empty()) return 1.0;
+    double chi2 = 0;
+    for (Eigen::Index j : release_frame) chi2 += z[j] * z[j];
+    return t_squares_survival(chi2 / chi2_scale, double(release_frame.size()), base.dof(k, release_frame));
   };
 
   // Where: the base's best k, and its residuals.
@@ -585,6 +695,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
     fit.chi2 = z.squaredNorm();
     fit.p = p_value(best.k, z, 2);
+    fit.p_release_frame = p_release_frame(best.k, z);
     fit.gap_reduction = r.chi2 > 0 ? 1 - fit.chi2 / r.chi2 : 0;
     fit.criterion = (-2 * best.log_l + 4) - aic0;
     // Against k alone, two tests that must both pass (the larger p): the likelihood ratio, χ²₁ read at the
@@ -595,8 +706,11 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)) / chi2_scale, 1);
     if (packing_sd > 0) fit.p_improvement = std::max(fit.p_improvement, chi2_survival(std::pow(best.s / packing_sd, 2), 1));
     const double bonferroni = d.alpha / double(d.candidates.size());
+    // Named only when it shrinks the gap itself: a likelihood raised by a k whose seeds scatter less (the
+    // predictive's variances), the residuals' chi-square no smaller, explains nothing; and when it leaves the
+    // release frame as the experiment shows it.
     fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0) &&
-                   !fit.at_range_end;
+                   !fit.at_range_end && fit.gap_reduction > 0 && fit.p_release_frame >= d.alpha;
     if (fit.p_improvement < bonferroni) r.gap = true;
     predict(base, best.k, y, shift, extra, fit.mean, fit.sd, fit.residual);
     for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(sd_g[Eigen::Index(j)]);
@@ -673,7 +787,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   }
 
   std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
-  if (r.gap && r.which.size() >= 2) r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, s_grids, aic0, p_value);
+  if (r.gap && r.which.size() >= 2) r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, s_grids, aic0, p_value, p_release_frame);
 
   auto at_end = [&](double k) { return k <= grid.front() || k >= grid.back(); };
   r.k_at_grid_end = at_end(r.k) || (!r.which.empty() && at_end(r.which.front().k));

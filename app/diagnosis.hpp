@@ -18,8 +18,9 @@
 // jackknife over packings, every grid point): the RMS of its fitted strength is the packing sd of s, and
 // the reported 90% interval reaches at least 1.645 of it on each side of the mode.
 //
-// Two effects at once (MixtureFit): every pair of candidates, their responses added, fitted with k; the best
-// pair is named when it improves on the better of its two alone as a single candidate must on k alone.
+// Two effects at once (MixtureFit): every pair of candidates, their responses added (and their cross term
+// where the two were read together, DiagnosisData::Joint), fitted with k; the best pair is named when it
+// improves on the better of its two alone as a single candidate must on k alone.
 #pragma once
 
 #include <optional>
@@ -65,6 +66,16 @@ struct DiagnosisData {
     double highest() const { return max_strength > 0 ? max_strength : 5 * strength; }
   };
   std::vector<Candidate> candidates;
+  // A measurement candidate read on a physical one's signature runs: the two effects at once, whose response
+  // is not the sum of the two read apart (a time origin read on a released blob shifts each depth by the
+  // release's speed times the shift too, which on the base's blob, at rest at the start, it does not). A
+  // mixture of the two is fitted with their cross term, read here.
+  struct Joint {
+    size_t physical = 0, measurement = 0;    // indices into candidates
+    double physical_strength = 0;            // one of the physical candidate's strengths read: the runs read again
+    std::vector<Candidate::Level> levels;    // at each of the measurement's strengths read, [seed][observable] paired as its runs
+  };
+  std::vector<Joint> joints;
   double alpha = 0.01;  // the significance level of "a gap"
 };
 
@@ -82,6 +93,9 @@ struct CandidateFit {
   double k_low = 0, k_high = 0;            // its 90% interval (marginal over s), floored at k_packing_sd as s's is
   double k_packing_sd = 0;                 // the scatter of the refitted k over the base's packings
   double chi2 = 0, p = 1;                  // of the standardised residuals at (k, s)
+  // Of the release frame's alone (the observables at t = 0: only the reading moves the blob there); 1 when
+  // the experiment has none.
+  double p_release_frame = 1;
   double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
   double p_improvement = 1;                // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
@@ -95,8 +109,9 @@ struct CandidateFit {
   // not excluded by "no significant gap": these data cannot decide it.
   double detectable = 0;
   bool at_range_end = false;               // the mode is pinned at the end of the fit's range
-  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha), 0 outside
-                                           // the interval, not pinned at the range's end
+  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha) and none in
+                                           // the release frame, shrinks the chi-square, 0 outside the interval, not
+                                           // pinned at the range's end
   std::vector<double> residual;            // [observable] standardised, at (k, s)
   std::vector<double> mean, sd;            // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
   std::vector<double> signature, signature_sd;  // [observable] g per unit strength and the sd of its seed mean
@@ -110,13 +125,15 @@ struct MixtureFit {
   double strength_a = 0, low_a = 0, high_a = 0, packing_sd_a = 0;
   double strength_b = 0, low_b = 0, high_b = 0, packing_sd_b = 0;
   double k = 0, chi2 = 0, p = 1, gap_reduction = 0;
+  double p_release_frame = 1;  // as a single candidate's
   double k_low = 0, k_high = 0, k_packing_sd = 0;  // k's 90% interval (marginal over both strengths) and packing sd
   double criterion = 0;       // AIC − AIC of the base (k and two strengths: 3 parameters)
   double p_improvement = 1;   // against `a` alone: the largest p of the likelihood ratio's (χ²₁ at chi2_scale)
                               // and each strength's against its packing sd
   bool at_range_end = false;  // either strength pinned at its range's end
-  // Improves on `a` alone beyond alpha / (pairs tried), leaves no gap, ΔAIC 2 below the best single candidate's,
-  // both intervals clear of 0, neither pinned.
+  bool joint = false;         // fitted with the two's cross term (DiagnosisData::Joint), not their responses added alone
+  // Improves on `a` alone beyond alpha / (pairs tried), leaves no gap (nor in the release frame), shrinks the
+  // chi-square, ΔAIC 2 below the best single candidate's, both intervals clear of 0, neither pinned.
   bool explains = false;
   std::vector<double> residual, mean, sd;  // [observable] at (k, s_a, s_b)
 };

@@ -120,7 +120,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     where.push_back({{"metric", w.metric}, {"window", w.window}, {"observables", w.observables}, {"chi2", w.chi2}, {"p", w.p}, {"significant", w.significant}});
   for (const auto& f : r.which)
     which.push_back({{"effect", f.effect}, {"strength", f.strength}, {"interval", {f.low, f.high}}, {"k", f.k}, {"k_interval", {f.k_low, f.k_high}}, {"gap_reduction", f.gap_reduction},
-                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"explains", f.explains},
+                     {"criterion", f.criterion}, {"p_improvement", f.p_improvement}, {"p_after", f.p}, {"p_release_frame", f.p_release_frame}, {"explains", f.explains},
                      {"packing_sd", f.packing_sd}, {"interval_sd", f.interval_sd}, {"at_range_end", f.at_range_end},
                      // null: k alone absorbs the signature, no strength is detectable
                      {"detectable", std::isfinite(f.detectable) ? nlohmann::json(f.detectable) : nlohmann::json()},
@@ -140,7 +140,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   if (const auto& x = r.mixture)
     j["mixture"] = {{"effects", {x->a, x->b}}, {"strength", {x->strength_a, x->strength_b}}, {"interval", {{x->low_a, x->high_a}, {x->low_b, x->high_b}}},
                     {"packing_sd", {x->packing_sd_a, x->packing_sd_b}}, {"k", x->k}, {"k_interval", {x->k_low, x->k_high}}, {"gap_reduction", x->gap_reduction}, {"criterion", x->criterion},
-                    {"p_improvement", x->p_improvement}, {"p_after", x->p}, {"at_range_end", x->at_range_end}, {"explains", x->explains}};
+                    {"p_improvement", x->p_improvement}, {"p_after", x->p}, {"p_release_frame", x->p_release_frame}, {"at_range_end", x->at_range_end}, {"joint", x->joint}, {"explains", x->explains}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};
 
@@ -167,19 +167,27 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     for (double m : in.map->mismatch) md << " " << number(m) << " |";
     md << "\n";
   }
+  // Why a fit that improves on k alone explains nothing, where the reason is the release frame or the chi-square.
+  auto explains = [&](bool yes, double p_release_frame, double gap_reduction) -> std::string {
+    if (yes) return "yes";
+    if (p_release_frame < d.alpha) return "no: it moves the release frame (p " + number(p_release_frame) + ")";
+    if (gap_reduction <= 0) return "no: the gap does not shrink";
+    return "no";
+  };
   md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k [90% interval] | gap reduction | AIC vs k alone | explains | detectable from |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : r.which)
     md << "| " << f.effect << " | " << number(f.strength) << (f.at_range_end ? " (range's end)" : "") << " | [" << number(f.low) << ", "
        << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " [" << number(f.k_low) << ", " << number(f.k_high) << "] | " << number(f.gap_reduction) << " | "
-       << number(f.criterion) << " | " << (f.explains ? "yes" : "no") << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
+       << number(f.criterion) << " | " << explains(f.explains, f.p_release_frame, f.gap_reduction) << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided effect); below it, "
         "no significant gap does not mean the effect is absent.\n";
   if (const auto& x = r.mixture)
     md << "\nTwo at once, the best pair (k = " << number(x->k) << " [" << number(x->k_low) << ", " << number(x->k_high) << "]): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", "
        << number(x->high_a) << "] and " << x->b << " " << number(x->strength_b) << " [" << number(x->low_b) << ", " << number(x->high_b)
-       << "], gap reduction " << number(x->gap_reduction) << ", AIC vs k alone " << number(x->criterion) << ", p against " << x->a << " alone "
-       << number(x->p_improvement) << (x->explains ? ": it explains the gap" : ": it does not explain the gap") << (x->at_range_end ? " (a strength at its range's end)" : "")
+       << "]" << (x->joint ? " (read together: their cross term fitted too)" : "") << ", gap reduction " << number(x->gap_reduction) << ", AIC vs k alone " << number(x->criterion) << ", p against " << x->a << " alone "
+       << number(x->p_improvement) << ": " << (x->explains ? std::string("it explains the gap") : "it does not explain the gap (" + explains(false, x->p_release_frame, x->gap_reduction) + ")")
+       << (x->at_range_end ? " (a strength at its range's end)" : "")
        << ".\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
   for (const auto& [name, changes] : in.user_candidates) md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";

@@ -134,6 +134,13 @@ TEST(Calibration, ANoiseTheRunsShareIsCountedOnce) {
   EXPECT_NEAR(v[0], r * r, 1e-6 * r * r);
   EXPECT_NEAR(v[1], 4 * r * r + 3 * r * r, 1e-6 * r * r);
   EXPECT_NEAR(d.own_noise(1), std::sqrt(3.0) * r, 1e-12);
+  // The Student t's degrees of freedom over a subset (Welch-Satterthwaite, 2 grid points x 2 from the seeds):
+  // the first's variance is the floor, known, none estimated (infinite); the second's 7 r^2, 4 r^2 of it
+  // estimated, 4 (7/4)^2; both, 8 r^2 and 4 r^2, 4 x 2^2.
+  const Predictive p(d, 1.0);
+  EXPECT_TRUE(std::isinf(p.dof(1500, std::vector<Eigen::Index>{0})));
+  EXPECT_NEAR(p.dof(1500, std::vector<Eigen::Index>{1}), 4 * std::pow(7.0 / 4.0, 2), 1e-9);
+  EXPECT_NEAR(p.dof(1500, std::vector<Eigen::Index>{0, 1}), 16, 1e-9);
   // Without it the rounding is counted twice on the second and is the only variance of the first.
   d.shared_noise.clear();
   const Eigen::VectorXd twice = Predictive(d, 1.0).covariance(1500).diagonal();

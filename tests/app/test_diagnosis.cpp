@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <random>
 
@@ -366,6 +367,67 @@ TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
   EXPECT_GE(unexplained, 9);
 }
 
+// A clip's depths: 3 metrics in the release frame (t = 0) and 27 later ones, each scattering on its own,
+// falling faster with k. A reading's error (a scale) moves every one, the release frame's too, by 1 + 2t per
+// unit; a physical effect (a bump at 0.3 s) leaves the release frame where it was.
+DiagnosisData clip_like(std::mt19937_64& rng, double reading, bool reading_in_release_frame, bool frame_read_as_release) {
+  constexpr int m = 30;
+  constexpr double scatter = 0.004, noise = 0.002;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  auto t_of = [](int j) { return j < 3 ? 0.0 : 0.1 + 0.9 * (j - 3) / 26.0; };
+  auto depth = [&](double k, int j) { return 0.015 + (0.01 + 2e-6 * k) * t_of(j); };
+  auto scale = [&](int j) { return 0.01 * (1 + 2 * t_of(j)); };
+  auto bump = [&](int j) { return 0.01 * std::exp(-std::pow((t_of(j) - 0.3) / 0.1, 2)); };
+  DiagnosisData d;
+  d.base.k = {2000, 3000, 4000, 5000, 6000};
+  for (double k : d.base.k) {
+    d.base.runs.emplace_back();
+    for (int q = 0; q < 3; ++q) {
+      std::vector<double> v(m);
+      for (int j = 0; j < m; ++j) v[size_t(j)] = depth(k, j) + scatter * unit(rng);
+      d.base.runs.back().push_back(v);
+    }
+  }
+  d.base.noise.assign(m, noise);
+  for (int j = 0; j < m; ++j) {
+    const double t = frame_read_as_release || j >= 3 ? t_of(j) : 0.05;
+    d.metric.push_back("front_depth"), d.time.push_back(t), d.window.push_back(time_window(t));
+    d.base.measured.push_back(depth(4000, j) + scatter * unit(rng) + noise * unit(rng) + (j >= 3 || reading_in_release_frame ? reading * scale(j) : 0.0));
+  }
+  for (const auto& [name, g] : {std::pair{std::string("scale"), std::function<double(int)>(scale)}, std::pair{std::string("bump"), std::function<double(int)>(bump)}}) {
+    DiagnosisData::Candidate c;
+    c.effect = name, c.strength = 1, c.grid_index = 2, c.max_strength = 10;
+    for (const auto& run : d.base.runs[2]) {
+      std::vector<double> v = run;
+      for (int j = 0; j < m; ++j) v[size_t(j)] += g(j);
+      c.runs.push_back(v);
+    }
+    d.candidates.push_back(c);
+  }
+  return d;
+}
+
+TEST(Diagnosis, AFitThatMovesTheReleaseFrameIsNotNamed) {
+  // An experiment whose later frames moved as the reading's scale error moves them, its release frame not: a
+  // physical cause outside the list that follows the scale once the blob falls. The scale fits it within the
+  // noise overall, the 3 release-frame observables it misses being a tenth of them: named when they are read
+  // as any others, not once they are read as the release frame. The scale error itself is named either way.
+  const double s = 1.6;  // the release frame's 3 observables missed by 2 sd or so each
+  int named[2][2] = {{0, 0}, {0, 0}};  // [read as the release frame][the scale in it too]
+  for (unsigned seed = 1; seed <= 20; ++seed)
+    for (int frame = 0; frame < 2; ++frame)
+      for (int in_frame = 0; in_frame < 2; ++in_frame) {
+        std::mt19937_64 rng(5500 + seed);
+        const DiagnosisResult r = diagnose(clip_like(rng, s, in_frame, frame));
+        named[frame][in_frame] += r.verdict == "scale";
+      }
+  std::printf("the scale at %.1f but not in the release frame: named in %d of 20, %d with it read as the release frame; in it too: %d and %d\n", s,
+              named[0][0], named[1][0], named[0][1], named[1][1]);
+  EXPECT_GE(named[0][0], 12);
+  EXPECT_LE(named[1][0], 3);
+  EXPECT_GE(named[1][1], 18);
+}
+
 TEST(Diagnosis, ParallelSignaturesAreFlaggedAsAlike) {
   World w(9);
   DiagnosisData d = w.data(w.experiment(4000, 1, 1.0), {1, 2});
@@ -653,6 +715,58 @@ TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
   EXPECT_GE(named, 16);
   EXPECT_GE(covered, 13);  // 90% intervals, both: 16 of 20 expected
   EXPECT_GT(shrink, 0.7);
+}
+
+TEST(Diagnosis, TwoEffectsThatActTogetherAreFittedWithTheirCrossTerm) {
+  // The early bump (physical) and the late slope (a reading of it) at 5 each, and what the two do together
+  // that neither does alone: 0.002 s_bump s_slope sin(6t) (a time origin read on a released blob shifts each
+  // depth by the release speed times the shift too). Their responses added, the pair is fitted off its
+  // truth; read together (DiagnosisData::Joint: the slope read on the bump's runs at 1 and 5), the cross term
+  // is fitted too and both strengths are covered.
+  const int trials = 20;
+  int named[2] = {0, 0}, covered[2] = {0, 0};
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(1700 + seed);
+    auto cross = [](double sp, double sm, int j) { return 0.002 * sp * sm * shape(3, j); };
+    std::vector<double> y = w.experiment(4300, 0, 5.0);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5.0 * 0.01 * shape(1, j) + cross(5, 5, j);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    for (auto& c : d.candidates) c.max_strength = 10;
+    DiagnosisData::Candidate &bump = d.candidates[0], &slope = d.candidates[1];
+    auto with = [&](const std::vector<std::vector<double>>& runs, double sp, double sm, bool chaos) {
+      std::vector<std::vector<double>> out = runs;
+      for (auto& v : out)
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j) + cross(sp, sm, j) + (chaos ? kChaos * w.unit(w.rng) : 0.0);
+      return out;
+    };
+    const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
+    std::vector<std::vector<double>> bump5 = paired;
+    for (auto& v : bump5)
+      for (int j = 0; j < kObs; ++j) v[size_t(j)] += 5 * 0.01 * shape(0, j) + kChaos * w.unit(w.rng);
+    bump.more.push_back({5.0, bump5});
+    slope.runs = with(paired, 0, 1, false);  // a reading: the base's runs read again
+    for (double sm : {2.5, 5.0, 7.5, 10.0}) slope.more.push_back({sm, with(paired, 0, sm, false)});
+    for (int joint = 0; joint < 2; ++joint) {
+      if (joint)
+        for (const auto& [sp, runs] : {std::pair{1.0, &bump.runs}, std::pair{5.0, &bump5}}) {
+          DiagnosisData::Joint j{0, 1, sp, {{1.0, with(*runs, sp, 1, false)}}};
+          for (const auto& level : slope.more) j.levels.push_back({level.strength, with(*runs, sp, level.strength, false)});
+          d.joints.push_back(j);
+        }
+      const DiagnosisResult r = diagnose(d);
+      if (!r.mixture) continue;
+      const MixtureFit& m = *r.mixture;
+      const bool pair = (m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0");
+      named[joint] += pair && r.verdict == m.a + " + " + m.b;
+      covered[joint] += pair && m.low_a <= 5 && 5 <= m.high_a && m.low_b <= 5 && 5 <= m.high_b;
+      EXPECT_EQ(m.joint, bool(joint));
+    }
+  }
+  std::printf("two effects acting together at 5: added, the pair named in %d and both covered in %d of %d; with the cross term read, %d and %d\n",
+              named[0], covered[0], trials, named[1], covered[1]);
+  EXPECT_GE(named[1], 16);
+  EXPECT_GE(covered[1], 13);  // 90% intervals, both: 16 of 20 expected
+  EXPECT_LE(covered[0], covered[1] - 5);
 }
 
 TEST(Diagnosis, AnEffectWithNoResponseIsRankedNotRefused) {
