@@ -126,25 +126,34 @@ double read_again_step(const EffectInfo& e) { return 0.25 * e.default_strength; 
 
 // Per physical candidate (`physical`, the first of data.candidates), the strength to run its signature at
 // again, or 0: the leading candidate's, and a screened pair's two, when the fitted strength lies beyond
-// 1.25 times every strength read; rounded to a quarter of the effect's default strength, within its
-// physical top and below what the case accepts (`runnable`: a lubrication's range ends at half the neighbour
-// skin). Empty when there is none.
+// 1.25 times every strength read (then at the fit), or its interval does (then at the interval's top: the
+// interval rests on the response extended linearly past its last read, and a response that saturates, as
+// rolling resistance's does once it holds the contacts from rolling, would put the fit at the strongest read
+// whatever the truth beyond it); rounded to a quarter of the effect's default strength, within its physical
+// top and below what the case accepts (`runnable`: a lubrication's range ends at half the neighbour skin).
+// Empty when there is none.
 template <class Runnable>
 std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
                                             const Runnable& runnable) {
   if (!r.gap) return {};
   std::vector<double> strengths(physical.size(), 0.0);
-  std::vector<std::pair<std::string, double>> fits;
-  if (!r.which.empty()) fits.emplace_back(r.which.front().effect, r.which.front().strength);
-  if (r.mixture) fits.emplace_back(r.mixture->a, r.mixture->strength_a), fits.emplace_back(r.mixture->b, r.mixture->strength_b);
+  struct Fitted {
+    std::string effect;
+    double strength, top;  // the mode and its interval's top
+  };
+  std::vector<Fitted> fits;
+  if (!r.which.empty()) fits.push_back({r.which.front().effect, r.which.front().strength, r.which.front().high});
+  if (r.mixture)
+    fits.push_back({r.mixture->a, r.mixture->strength_a, r.mixture->high_a}), fits.push_back({r.mixture->b, r.mixture->strength_b, r.mixture->high_b});
   bool any = false;
   for (size_t q = 0; q < physical.size(); ++q) {
     const DiagnosisData::Candidate& c = d.candidates[q];
     double read = c.strength;
     for (const auto& level : c.more) read = std::max(read, level.strength);
     const double quarter = read_again_step(*physical[q]);
-    for (const auto& [effect, s] : fits) {
-      if (effect != c.effect || !(s > 1.25 * read)) continue;
+    for (const auto& f : fits) {
+      if (f.effect != c.effect || !(f.top > 1.25 * read)) continue;
+      const double s = f.strength > 1.25 * read ? f.strength : f.top;
       for (double n = std::min(std::round(s / quarter), std::floor(c.highest() / quarter + 1e-9)); n * quarter > read * (1 + 1e-9); --n)
         if (runnable(*physical[q], n * quarter)) {
           strengths[q] = n * quarter, any = true;
@@ -440,8 +449,8 @@ int diagnose_main(const DiagnoseOptions& o) {
         DiagnosisData::Candidate& c = d.candidates[q];
         const CandidateFit& was = *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
         char line[200];
-        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g, beyond the strengths read", c.effect.c_str(), again[q],
-                      unit_suffix(c.effect).c_str(), was.strength);
+        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], beyond the strengths read", c.effect.c_str(), again[q],
+                      unit_suffix(c.effect).c_str(), was.strength, was.low, was.high);
         read_again_at.push_back(line);
         DiagnosisData::Candidate::Level level{again[q], {}};
         for (int s = 0; s < signature_seeds; ++s) level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));

@@ -170,6 +170,21 @@ std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interv
           std::min(grid.back(), std::max(interval.second, mode + 1.645 * packing_sd))};
 }
 
+// The same where the packing scatter changes with the strength (`sd_at(s)`): the floor holds every s whose own
+// scatter reaches the mode, |mode − s| ≤ 1.645 sd(s) (the 90% confidence set of that test, inverted), on a
+// grid ten times the fit's. A response that flattens is told apart from its flat part less well than from
+// below it: the floor reaches further up than down. With sd constant, mode ± 1.645 sd.
+template <class SdAt>
+std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, const SdAt& sd_at, const std::vector<double>& grid) {
+  double low = mode, high = mode;
+  const int n = 10 * int(grid.size() - 1);
+  for (int q = 0; q <= n; ++q) {
+    const double s = grid.front() + (grid.back() - grid.front()) * q / n;
+    if (std::abs(mode - s) <= 1.645 * sd_at(s)) low = std::min(low, s), high = std::max(high, s);
+  }
+  return {std::max(grid.front(), std::min(interval.first, low)), std::min(grid.back(), std::max(interval.second, high))};
+}
+
 // The prediction at k with a shift of variance `extra`: per observable its mean, sd and y's standardised
 // residual.
 void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift, const Eigen::VectorXd& extra,
@@ -614,12 +629,31 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // experiment (no effect in it) and the others as the base, its RMS about the true 0. A one-sided range is
     // mirrored below 0 for it (the response extended linearly): a mode pinned at 0 would hide the scatter.
     // k's scatter the same way, about the grid point each packing was run at.
+    // A strength is measured there by the size of its response, as the strength that would give it were the
+    // response as steep as over its first segment (`equivalent`): where the response flattens (rolling
+    // resistance once it holds the contacts from rolling), a packing that pushes the fit onto the flat part
+    // moves the fitted strength far and the prediction hardly at all, and the RMS of strengths would count
+    // the first. The same as the strength where the response is linear.
+    const Eigen::VectorXd weight = sigma0.diagonal().cwiseInverse();
+    auto size_at = [&](double at) {
+      Eigen::VectorXd shift, extra;
+      response(at, shift, extra);
+      return std::sqrt(shift.dot(weight.cwiseProduct(shift)));
+    };
+    auto equivalent = [&](double at) {
+      double first = 0;  // the strength read nearest 0 on at's side (a one-sided range's below 0: its mirror)
+      for (const Read& read : reads)
+        if (read.s != 0 && (read.s > 0) == (at > 0 || c.lowest() >= 0) && (first == 0 || std::abs(read.s) < std::abs(first))) first = read.s;
+      const double unit = first != 0 ? size_at(first) / std::abs(first) : 0;
+      if (!(unit > 0) || std::abs(at) <= std::abs(first)) return at;
+      return std::copysign(size_at(at) / unit, at);
+    };
     double packing_sd = 0, k_packing_sd = 0;
     if (!pseudo.experiments.empty()) {
       const std::vector<double> wide = mirrored_below_zero(s_grid);
       for (const auto& e : pseudo.experiments) {
         const Fit off = coarse_to_fine(*e.base, e.y, k_fine, wide, response);
-        packing_sd += off.s * off.s / double(pseudo.experiments.size());
+        packing_sd += std::pow(equivalent(off.s), 2) / double(pseudo.experiments.size());
         k_packing_sd += std::pow(off.k - grid[e.grid_index], 2) / double(pseudo.experiments.size());
       }
       packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
@@ -684,7 +718,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
     fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
     fit.interval_sd = packing_sd_at(best.s);
-    std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, fit.interval_sd, s_grid);
+    std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, packing_sd_at, s_grid);
     std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
@@ -704,7 +738,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // follow one another as independent evidence, and by more than the chi-square's scale (a null read three
     // times over gave ratios of 20 to 70); the packings' scatter of the strength is measured, not modelled.
     fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)) / chi2_scale, 1);
-    if (packing_sd > 0) fit.p_improvement = std::max(fit.p_improvement, chi2_survival(std::pow(best.s / packing_sd, 2), 1));
+    if (packing_sd > 0) fit.p_improvement = std::max(fit.p_improvement, chi2_survival(std::pow(equivalent(best.s) / packing_sd, 2), 1));
     const double bonferroni = d.alpha / double(d.candidates.size());
     // Named only when it shrinks the gap itself: a likelihood raised by a k whose seeds scatter less (the
     // predictive's variances), the residuals' chi-square no smaller, explains nothing; and when it leaves the

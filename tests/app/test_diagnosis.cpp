@@ -679,6 +679,43 @@ TEST(Diagnosis, AFitBeyondTheStrengthsReadIsRightOnceReadThere) {
   EXPECT_GE(f.covered, 15);
 }
 
+TEST(Diagnosis, AResponseThatSaturatesBoundsItsStrengthFromBelow) {
+  // The early bump's size 0.03 min(s, 4) / 4: flat beyond 4 (rolling resistance once it holds the contacts
+  // from rolling), read at 4, 6 and 8, the experiment made at 8. Every strength from about 4 up fits it alike:
+  // the interval holds 8 and 0 lies outside it, the effect named. The packings' scatter of a flat response
+  // is its size's (a packing pushing the fit onto the flat part moves it far and the prediction hardly at
+  // all), and the interval reaches further up than down.
+  const int trials = 20;
+  int named = 0, covered = 0;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(1900 + seed);
+    auto amplitude = [](double s) { return 0.03 * std::min(s, 4.0) / 4.0; };
+    std::vector<double> y = w.run(4300, -1, 0);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(8) * shape(0, j) + kNoise * w.unit(w.rng);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    DiagnosisData::Candidate& c = d.candidates[0];
+    auto runs_at = [&](double s) {
+      std::vector<std::vector<double>> runs;
+      for (int q = 0; q < kSeeds; ++q) {
+        std::vector<double> v = d.base.runs[2][size_t(q)];
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += amplitude(s) * shape(0, j) + kChaos * w.unit(w.rng);
+        runs.push_back(v);
+      }
+      return runs;
+    };
+    c.strength = 4, c.runs = runs_at(4), c.max_strength = 20, c.scalar_response = true;
+    for (double s : {6.0, 8.0}) c.more.push_back({s, runs_at(s)});
+    const DiagnosisResult r = diagnose(d);
+    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& x) { return x.effect == "effect0"; });
+    if (std::getenv("DBG")) std::printf("seed %u: %s; effect0 %.2f [%.2f, %.2f] packing sd %.2f\n", seed, r.verdict.c_str(), f.strength, f.low, f.high, f.packing_sd);
+    named += r.verdict == "effect0";
+    covered += f.low <= 8 && 8 <= f.high && f.low > 0;
+  }
+  std::printf("a response flat beyond 4, made at 8: named in %d of %d, the interval holding 8 and not 0 in %d\n", named, trials, covered);
+  EXPECT_GE(named, 16);
+  EXPECT_GE(covered, 16);
+}
+
 TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
   // An experiment with the early bump and the late slope both at 5 (their ranges opened to 10): each alone
   // leaves the other's part of the gap; fitted together they close it, both strengths inside their intervals.
