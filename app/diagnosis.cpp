@@ -314,8 +314,8 @@ class PairLikelihood {
   double nu_;
 };
 
-// The mode of (k, s_a, s_b), the two responses added: every `step`-th point of each grid, then every point
-// around the best of those.
+// The mode of (k, s_a, s_b), the two responses added (and their cross term where they were read together):
+// every `step`-th point of each grid, then every point around the best of those.
 PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const Tabulated& ta, const Tabulated& tb,
                    const Cross* cross, size_t step = 4) {
   PairMode best;
@@ -336,7 +336,7 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
 }
 
 // Two effects at once: every pair of candidates, (k, s_a, s_b) fitted together, the two responses added (their
-// variances too). The best pair is kept when it passes the screen: the likelihood ratio against the better of
+// variances too, and their cross term where the two were read together: cross_term). The best pair is kept when it passes the screen: the likelihood ratio against the better of
 // its two alone below alpha / (pairs tried) at the chi-square's scale, and its criterion 2 below the leading
 // single candidate's; then its strengths' marginal posteriors, their packing sds and the tests a single
 // candidate's naming passes. `a` is the one of the two that fits better alone.

@@ -618,6 +618,18 @@ namespace {
 // bump, in 20 experiments made at `truth`: its signature read at `first` alone (the candidate's own strength),
 // then at `second` as well (scalar_response: a weaker strength read as a size). The mean fitted strength of
 // each, and how often the second's interval holds the truth.
+// The base's runs at the candidates' grid point with the early bump at `size` (and the little chaos an effect
+// adds to how a packing falls): a physical signature read at some strength.
+std::vector<std::vector<double>> bump_runs(World& w, const DiagnosisData& d, double size) {
+  std::vector<std::vector<double>> runs;
+  for (int q = 0; q < kSeeds; ++q) {
+    std::vector<double> v = d.base.runs[2][size_t(q)];
+    for (int j = 0; j < kObs; ++j) v[size_t(j)] += size * shape(0, j) + kChaos * w.unit(w.rng);
+    runs.push_back(v);
+  }
+  return runs;
+}
+
 struct RootResponseFits {
   double one = 0, two = 0;
   int covered = 0;
@@ -632,15 +644,7 @@ RootResponseFits fit_a_root_response(double a, double s0, double truth, double f
     for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(truth) * shape(0, j) + kNoise * w.unit(w.rng);
     DiagnosisData d = w.data(y, {0, 1, 2});
     DiagnosisData::Candidate& c = d.candidates[0];
-    auto runs_at = [&](double s) {
-      std::vector<std::vector<double>> runs;
-      for (int q = 0; q < kSeeds; ++q) {
-        std::vector<double> v = d.base.runs[2][size_t(q)];
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += amplitude(s) * shape(0, j) + kChaos * w.unit(w.rng);
-        runs.push_back(v);
-      }
-      return runs;
-    };
+    auto runs_at = [&](double s) { return bump_runs(w, d, amplitude(s)); };
     c.strength = first, c.runs = runs_at(first), c.max_strength = 20, c.scalar_response = true;
     auto fit_of = [](const DiagnosisResult& r) {
       for (const auto& f : r.which)
@@ -694,15 +698,7 @@ TEST(Diagnosis, AResponseThatSaturatesBoundsItsStrengthFromBelow) {
     for (int j = 0; j < kObs; ++j) y[size_t(j)] += amplitude(8) * shape(0, j) + kNoise * w.unit(w.rng);
     DiagnosisData d = w.data(y, {0, 1, 2});
     DiagnosisData::Candidate& c = d.candidates[0];
-    auto runs_at = [&](double s) {
-      std::vector<std::vector<double>> runs;
-      for (int q = 0; q < kSeeds; ++q) {
-        std::vector<double> v = d.base.runs[2][size_t(q)];
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += amplitude(s) * shape(0, j) + kChaos * w.unit(w.rng);
-        runs.push_back(v);
-      }
-      return runs;
-    };
+    auto runs_at = [&](double s) { return bump_runs(w, d, amplitude(s)); };
     c.strength = 4, c.runs = runs_at(4), c.max_strength = 20, c.scalar_response = true;
     for (double s : {6.0, 8.0}) c.more.push_back({s, runs_at(s)});
     const DiagnosisResult r = diagnose(d);
