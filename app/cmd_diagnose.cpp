@@ -148,8 +148,8 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
   bool any = false;
   for (size_t q = 0; q < physical.size(); ++q) {
     const DiagnosisData::Candidate& c = d.candidates[q];
-    double read = c.strength;
-    for (const auto& level : c.more) read = std::max(read, level.strength);
+    const std::vector<double> strengths_read = c.strengths_read();
+    const double read = *std::max_element(strengths_read.begin(), strengths_read.end());
     const double quarter = read_again_step(*physical[q]);
     for (const auto& f : fits) {
       if (f.effect != c.effect || !(f.top > 1.25 * read)) continue;
@@ -474,16 +474,11 @@ int diagnose_main(const DiagnoseOptions& o) {
     if (!ea || !eb || ea->measurement == eb->measurement) break;  // a candidate of the user's own, or two of one kind
     const size_t p = ea->measurement ? ib : ia, q = ea->measurement ? ia : ib;
     const EffectInfo &phys = *physical_effects[p], &meas = ea->measurement ? *ea : *eb;
-    auto strengths_read = [](const DiagnosisData::Candidate& c) {
-      std::vector<double> s{c.strength};
-      for (const auto& level : c.more) s.push_back(level.strength);
-      return s;
-    };
     size_t readings = 0;
-    for (double sp : strengths_read(d.candidates[p])) {
+    for (double sp : d.candidates[p].strengths_read()) {
       const std::vector<Member> runs = level_runs(phys, sp);
       DiagnosisData::Joint joint{p, q, sp, {}};
-      for (double sm : strengths_read(d.candidates[q])) {
+      for (double sm : d.candidates[q].strengths_read()) {
         const Measurement ms = measurement_at(meas, sm);
         DiagnosisData::Candidate::Level level{sm, {}};
         for (int s = 0; s < signature_seeds; ++s, ++readings) level.runs.push_back(e.read_as(fs::path(member_dir(cache, runs[size_t(s)])), ms));

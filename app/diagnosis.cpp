@@ -196,6 +196,18 @@ void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const E
   }
 }
 
+// Why a fit that improves (`improves`) explains nothing, where one of the last two tests decides it: the
+// release frame's, or the chi-square's; empty otherwise.
+std::string not_named_because(bool improves, double p_release_frame, double gap_reduction, double alpha) {
+  if (!improves) return "";
+  if (p_release_frame < alpha) {
+    char p[32];
+    std::snprintf(p, sizeof p, "%.4g", p_release_frame);
+    return std::string("it moves the release frame (p ") + p + ")";
+  }
+  return gap_reduction <= 0 ? "the gap does not shrink" : "";
+}
+
 // The cross term of a physical and a measurement candidate read together (DiagnosisData::Joint), on a pair's
 // two grids: tabulated over the measurement's grid at each physical strength read (0 first, where it is 0),
 // and linear in the physical strength between them, extended along the outermost segment beyond.
@@ -234,12 +246,6 @@ std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, cons
   const std::vector<double>& grid_p = x.physical_is_a ? grid_a : grid_b;
   const std::vector<double>& grid_m = x.physical_is_a ? grid_b : grid_a;
   const auto& paired = d.base.runs[phys.grid_index];
-  auto runs_of = [](const DiagnosisData::Candidate& c, double s) -> const std::vector<std::vector<double>>& {
-    if (c.strength == s) return c.runs;
-    for (const auto& level : c.more)
-      if (level.strength == s) return level.runs;
-    throw InputError("diagnosis: a joint reading of " + c.effect + " at a strength it was not read at");
-  };
   const Eigen::Index m = Eigen::Index(d.base.measured.size());
   auto row = [&](const std::vector<double>& v) {
     if (Eigen::Index(v.size()) != m) throw InputError("diagnosis: a joint reading gives " + std::to_string(v.size()) + " observables");
@@ -248,10 +254,10 @@ std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, cons
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
   std::vector<std::pair<double, Tabulated>> levels{{0.0, tabulate({{0.0, zero, zero}, {1.0, zero, zero}}, grid_m)}};
   for (const DiagnosisData::Joint* j : joints) {
-    const auto& alone = runs_of(phys, j->physical_strength);
+    const auto& alone = phys.runs_at(j->physical_strength);
     std::vector<Read> reads{{0.0, zero, zero}};
     for (const auto& level : j->levels) {
-      const auto& measured = runs_of(meas, level.strength);
+      const auto& measured = meas.runs_at(level.strength);
       const size_t n = level.runs.size();
       if (n < 1 || n > alone.size() || n > measured.size()) throw InputError("diagnosis: a joint reading of " + meas.effect + " has another number of runs");
       Eigen::VectorXd sum = zero, sum2 = zero;
@@ -425,6 +431,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   mix.gap_reduction = r.chi2 > 0 ? 1 - mix.chi2 / r.chi2 : 0;
   mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
                  !mix.at_range_end && mix.gap_reduction > 0 && mix.p_release_frame >= d.alpha;
+  if (!mix.explains) mix.not_named_because = not_named_because(true, mix.p_release_frame, mix.gap_reduction, d.alpha);
   predict(base, best.k, y, shift, extra, mix.mean, mix.sd, mix.residual);
   return mix;
 }
@@ -456,6 +463,19 @@ double chi2_survival(double chi2, double dof) {
     if (std::abs(del - 1) < 1e-15) break;
   }
   return std::exp(log_front) * h;
+}
+
+std::vector<double> DiagnosisData::Candidate::strengths_read() const {
+  std::vector<double> s{strength};
+  for (const auto& level : more) s.push_back(level.strength);
+  return s;
+}
+
+const std::vector<std::vector<double>>& DiagnosisData::Candidate::runs_at(double s) const {
+  if (strength == s) return runs;
+  for (const auto& level : more)
+    if (level.strength == s) return level.runs;
+  throw InputError("diagnosis: candidate " + effect + " was not read at strength " + std::to_string(s));
 }
 
 std::string time_window(double t) {
@@ -667,14 +687,13 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     if (!pseudo.experiments.empty() && c.runs.size() >= 2) {
       std::vector<std::vector<Read>> without;
       for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
-      std::vector<std::pair<double, const std::vector<std::vector<double>>*>> levels{{c.strength, &c.runs}};
-      for (const auto& level : c.more) levels.emplace_back(level.strength, &level.runs);
-      for (const auto& [at, runs] : levels) {
+      for (double at : c.strengths_read()) {
+        const auto& runs = c.runs_at(at);
         double sum2 = 0;
         int n = 0;
         for (const auto& e : pseudo.experiments) {
           if (e.grid_index != c.grid_index || e.seed >= c.runs.size()) continue;
-          const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>((*runs)[e.seed].data(), Eigen::Index(m)) -
+          const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(runs[e.seed].data(), Eigen::Index(m)) -
                                        Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), Eigen::Index(m));
           auto its = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) { response_at(without[e.seed], s, shift, extra); };
           sum2 += std::pow(coarse_to_fine(*e.base, with, k_fine, s_grid, its).s - at, 2), ++n;
@@ -745,6 +764,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // release frame as the experiment shows it.
     fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0) &&
                    !fit.at_range_end && fit.gap_reduction > 0 && fit.p_release_frame >= d.alpha;
+    if (!fit.explains) fit.not_named_because = not_named_because(fit.p_improvement < bonferroni, fit.p_release_frame, fit.gap_reduction, d.alpha);
     if (fit.p_improvement < bonferroni) r.gap = true;
     predict(base, best.k, y, shift, extra, fit.mean, fit.sd, fit.residual);
     for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(sd_g[Eigen::Index(j)]);

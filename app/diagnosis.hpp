@@ -64,6 +64,10 @@ struct DiagnosisData {
     // The fit's range: [min(0, min_strength), max_strength, or 5 × strength when that is 0].
     double lowest() const { return min_strength < 0 ? min_strength : 0.0; }
     double highest() const { return max_strength > 0 ? max_strength : 5 * strength; }
+    // Every strength read, `strength` first and then `more`'s; the runs read at one of them (InputError at
+    // another).
+    std::vector<double> strengths_read() const;
+    const std::vector<std::vector<double>>& runs_at(double s) const;
   };
   std::vector<Candidate> candidates;
   // A measurement candidate read on a physical one's signature runs: the two effects at once, whose response
@@ -112,6 +116,9 @@ struct CandidateFit {
   bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha) and none in
                                            // the release frame, shrinks the chi-square, 0 outside the interval, not
                                            // pinned at the range's end
+  // Why a fit that improves explains nothing, where the release frame or the chi-square decides it
+  // ("it moves the release frame (p 0.0023)", "the gap does not shrink"); empty otherwise.
+  std::string not_named_because;
   std::vector<double> residual;            // [observable] standardised, at (k, s)
   std::vector<double> mean, sd;            // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
   std::vector<double> signature, signature_sd;  // [observable] g per unit strength and the sd of its seed mean
@@ -135,6 +142,7 @@ struct MixtureFit {
   // Improves on `a` alone beyond alpha / (pairs tried), leaves no gap (nor in the release frame), shrinks the
   // chi-square, ΔAIC 2 below the best single candidate's, both intervals clear of 0, neither pinned.
   bool explains = false;
+  std::string not_named_because;  // as a single candidate's
   std::vector<double> residual, mean, sd;  // [observable] at (k, s_a, s_b)
 };
 

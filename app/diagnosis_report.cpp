@@ -167,28 +167,20 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
     for (double m : in.map->mismatch) md << " " << number(m) << " |";
     md << "\n";
   }
-  // Why a fit that improves on k alone (p_improvement below `tail`) explains nothing, where the reason is the
-  // release frame or the chi-square.
-  auto explains = [&](bool yes, double p_improvement, double tail, double p_release_frame, double gap_reduction) -> std::string {
-    if (yes) return "yes";
-    if (!(p_improvement < tail)) return "no";
-    if (p_release_frame < d.alpha) return "no: it moves the release frame (p " + number(p_release_frame) + ")";
-    if (gap_reduction <= 0) return "no: the gap does not shrink";
-    return "no";
-  };
+  auto explains = [](bool yes, const std::string& because) -> std::string { return yes ? "yes" : because.empty() ? "no" : "no: " + because; };
   md << "\n## Which\n\n| effect | strength | 90% interval | packing sd | k [90% interval] | gap reduction | AIC vs k alone | explains | detectable from |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : r.which)
     md << "| " << f.effect << " | " << number(f.strength) << (f.at_range_end ? " (range's end)" : "") << " | [" << number(f.low) << ", "
        << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " [" << number(f.k_low) << ", " << number(f.k_high) << "] | " << number(f.gap_reduction) << " | "
-       << number(f.criterion) << " | " << explains(f.explains, f.p_improvement, d.alpha / double(std::max<size_t>(1, d.candidates.size())), f.p_release_frame, f.gap_reduction) << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
+       << number(f.criterion) << " | " << explains(f.explains, f.not_named_because) << " | " << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided effect); below it, "
         "no significant gap does not mean the effect is absent.\n";
   if (const auto& x = r.mixture)
     md << "\nTwo at once, the best pair (k = " << number(x->k) << " [" << number(x->k_low) << ", " << number(x->k_high) << "]): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", "
        << number(x->high_a) << "] and " << x->b << " " << number(x->strength_b) << " [" << number(x->low_b) << ", " << number(x->high_b)
        << "]" << (x->joint ? " (read together: their cross term fitted too)" : "") << ", gap reduction " << number(x->gap_reduction) << ", AIC vs k alone " << number(x->criterion) << ", p against " << x->a << " alone "
-       << number(x->p_improvement) << ": " << (x->explains ? std::string("it explains the gap") : "it does not explain the gap (" + explains(false, 0, 1, x->p_release_frame, x->gap_reduction) + ")")
+       << number(x->p_improvement) << ": " << (x->explains ? std::string("it explains the gap") : "it does not explain the gap (" + explains(false, x->not_named_because) + ")")
        << (x->at_range_end ? " (a strength at its range's end)" : "")
        << ".\n";
   for (const auto& a : r.alike) md << "\n" << a.a << " and " << a.b << " look alike (cos " << number(a.cosine) << "); " << a.separating << " separates them best.\n";
