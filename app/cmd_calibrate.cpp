@@ -46,6 +46,7 @@ struct CalibrateOptions {
   std::vector<std::string> sets;
   int seeds = 3, seed_base = 1, workers = 0, threads = 0, only = -1;
   double noise = 0.005;  // m/s, a table's measurement sd
+  double every_frame_until = 0;  // s: a clip read at every frame up to it
   bool plan = false;
 };
 
@@ -65,8 +66,7 @@ int calibrate_main(const CalibrateOptions& o) {
   if (o.seeds < 1) throw InputError("--seeds must be >= 1");
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
-  const Experiment e = is_clip(o.against) ? footage_experiment(o.against, o.metrics, box, base.run.duration)
-                                          : table_experiment(o.against, o.noise, o.metrics);
+  const Experiment e = read_experiment(o.against, o.metrics, box, base.run.duration, o.noise, o.every_frame_until);
   const fs::path out = o.out.empty() ? fs::path("runs") / ("calibrate-" + base.name) : fs::path(o.out);
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
   // The members: every k with every seed, each run to the last measured time plus 0.1 s, keeping what the
@@ -199,6 +199,7 @@ Command add_calibrate_command(CLI::App& app) {
   sub->add_option("--seed-base", o->seed_base, "The first seed (the others follow)")->capture_default_str();
   sub->add_option("--metrics", o->metrics, "Observables: a table's 'velocity'; a clip's from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
   sub->add_option("--noise", o->noise, "A table's measurement sd (m/s)")->capture_default_str();
+  sub->add_option("--every-frame-until", o->every_frame_until, kEveryFrameHelp)->capture_default_str();
   sub->add_option("--out", o->out, "Output folder (default runs/calibrate-<case name>)");
   sub->add_option("--cache", o->cache, "Run cache shared by calibrations (default runs/cache)");
   sub->add_option("--workers", o->workers, "Runs at a time on each rank (default: one per core; OMP_NUM_THREADS caps the cores)");

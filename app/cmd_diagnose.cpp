@@ -45,7 +45,7 @@ struct DiagnoseOptions {
   std::string case_file, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache, signature_strengths = "1";
   std::vector<std::string> against, sets, candidates;  // --against (one per drop), --set, --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: --seeds
-  double noise = 0.005, alpha = 0.01, signature_k = 0;
+  double noise = 0.005, alpha = 0.01, signature_k = 0, every_frame_until = 0;
 };
 
 void on_signal(int) {
@@ -219,8 +219,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   }
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
   std::vector<Experiment> drops;
-  for (const std::string& path : o.against)
-    drops.push_back(is_clip(path) ? footage_experiment(path, o.metrics, box, base.run.duration) : table_experiment(path, o.noise, o.metrics));
+  for (const std::string& path : o.against) drops.push_back(read_experiment(path, o.metrics, box, base.run.duration, o.noise, o.every_frame_until));
   const Experiment e = repeated_drops(std::move(drops), o.against);
   const fs::path out = o.out.empty() ? fs::path("runs") / ("diagnose-" + base.name) : fs::path(o.out);
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
@@ -542,6 +541,7 @@ Command add_diagnose_command(CLI::App& app) {
   sub->add_option("--seeds", o->seeds, "Packings per grid point (>= 2)")->capture_default_str();
   sub->add_option("--noise", o->noise, "A table's measurement sd, m/s")->capture_default_str();
   sub->add_option("--metrics", o->metrics, "A clip's metrics, from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
+  sub->add_option("--every-frame-until", o->every_frame_until, kEveryFrameHelp)->capture_default_str();
   sub->add_option("--alpha", o->alpha, "Significance level of a gap")->capture_default_str();
   sub->add_option("--signature-seeds", o->signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
   sub->add_option("--signature-strengths", o->signature_strengths,

@@ -814,6 +814,11 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   }
 
   // Candidates the data cannot tell apart: whitened signatures, with the direction of k projected out.
+  auto observable_name = [&](size_t j) {
+    char where[96];
+    std::snprintf(where, sizeof where, "%s at %g s", d.metric[j].c_str(), d.time[j]);
+    return std::string(where);
+  };
   if (!d.candidates.empty()) {
     const Eigen::LLT<Eigen::MatrixXd> llt(sigma0);
     Eigen::VectorXd wk = llt.matrixL().solve(dmu);
@@ -834,9 +839,23 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
         const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
         diff.cwiseAbs().maxCoeff(&at);
-        char where[96];
-        std::snprintf(where, sizeof where, "%s at %g s", d.metric[size_t(at)].c_str(), d.time[size_t(at)]);
-        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, where, cosine});
+        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, observable_name(size_t(at)), cosine,
+                           std::abs(r.which[a].criterion - r.which[c].criterion), false});
+      }
+    // Two that both explain the gap, their criteria less than 2 apart, are as good an answer as each other
+    // (Burnham & Anderson 2002, sec. 2.6: a model within 2 of the best's AIC has substantial support), whatever
+    // their signatures' angle: a response curved in s, or each fit's k, can make unlike signatures fit alike.
+    // They are separated where their fitted predictions differ most against the sd of that difference.
+    for (size_t a = 0; a < w.size(); ++a)
+      for (size_t c = a + 1; c < w.size(); ++c) {
+        const CandidateFit &fa = r.which[a], &fc = r.which[c];
+        if (!fa.explains || !fc.explains || !(std::abs(fa.criterion - fc.criterion) < 2)) continue;
+        if (std::any_of(r.alike.begin(), r.alike.end(), [&](const DiagnosisResult::Alike& x) { return x.a == fa.effect && x.b == fc.effect; })) continue;
+        size_t at = 0;
+        double most = -1;
+        for (size_t j = 0; j < m; ++j)
+          if (const double z = std::abs(fa.mean[j] - fc.mean[j]) / std::hypot(fa.sd[j], fc.sd[j]); z > most) most = z, at = j;
+        r.alike.push_back({fa.effect, fc.effect, observable_name(at), w[a].dot(w[c]), std::abs(fa.criterion - fc.criterion), true});
       }
   }
 

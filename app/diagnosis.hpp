@@ -165,11 +165,14 @@ struct DiagnosisResult {
   std::vector<double> mean, sd;      // [observable] the prediction at k and its sd (seeds and noise)
   std::vector<WindowGap> where;      // per metric and window
   std::vector<CandidateFit> which;   // ranked, best criterion first
-  // Pairs of candidates whose whitened signatures are nearly parallel (|cos| > 0.95 after k is projected
-  // out): the data cannot tell them apart; `separating` names the observable where they differ most.
+  // Pairs of candidates the data cannot tell apart: whitened signatures nearly parallel (|cos| > 0.95 after k
+  // is projected out; `by_fits` false), or both explaining the gap with criteria less than 2 apart (`by_fits`
+  // true). `separating` names the observable where they differ most: their signatures, or their fits.
   struct Alike {
     std::string a, b, separating;
-    double cosine = 0;
+    double cosine = 0;           // of their whitened signatures, k projected out
+    double delta_criterion = 0;  // |criterion(a) − criterion(b)|
+    bool by_fits = false;
   };
   std::vector<Alike> alike;
   std::optional<MixtureFit> mixture;  // a pair that passed the screen (there is a gap, two candidates or more)

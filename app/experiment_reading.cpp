@@ -152,7 +152,8 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
 // same instants: the clip is never interpolated between its frames, and a time-origin shift is interpolated
 // over 1/fps, not 0.1 s.
 // Noise: each metric's frame-to-frame scatter in the clip at rest before the release (reading_noise).
-Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until) {
+Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until,
+                              double every_frame_until) {
   const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
   video::FootageInfo info;
   const BlobSeries clip = measure_footage(path, cal, &info);
@@ -196,11 +197,19 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   const size_t release_frame = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), -half_frame) - clip.time.begin());
   const bool at_release = release_frame < clip.time.size() && std::abs(clip.time[release_frame]) <= half_frame &&
                           background_clear_of_the_resting_blob(clip, cal.background, release_frame);
-  for (int step = at_release ? 0 : 1; 0.1 * step <= std::min(clip.time.back(), until) + half_frame + 1e-9; ++step) {
-    // The first frame from half a frame before 0.1 step on is the nearest (a tie goes to the earlier one).
+  // The frames read, in time: the release's, every frame up to every_frame_until, then the first frame from
+  // half a frame before each 0.1 s on (the nearest; a tie goes to the earlier one).
+  std::vector<size_t> frames;
+  if (at_release) frames.push_back(release_frame);
+  for (size_t i = release_frame; i < clip.time.size() && clip.time[i] <= std::min(every_frame_until, until) + 1e-9; ++i)
+    if (clip.time[i] > half_frame) frames.push_back(i);
+  for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + half_frame + 1e-9; ++step) {
     const double nominal = 0.1 * step;
     const size_t i = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), nominal - half_frame - 1e-9) - clip.time.begin());
     if (i >= clip.time.size() || clip.time[i] > nominal + half_frame + 1e-9 || clip.time[i] > until + 1e-9) continue;
+    frames.push_back(i);
+  }
+  for (size_t i : frames) {
     if (!clip.blob[i].found || !(clip.time[i] > last_frame_time)) continue;
     const double t = clip.time[i];
     for (const auto& m : metrics) {
@@ -265,6 +274,16 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   };
   e.read = [read_as = e.read_as](const fs::path& run) { return read_as(run, Measurement{}); };
   return e;
+}
+
+Experiment read_experiment(const std::string& path, const std::string& metrics, const Vec3& box, double until, double noise,
+                           double every_frame_until) {
+  if (!(every_frame_until >= 0)) throw InputError("--every-frame-until must be >= 0 (s)");
+  if (!is_clip(path)) {
+    if (every_frame_until > 0) throw InputError("--every-frame-until: " + path + " is a table, not a clip");
+    return table_experiment(path, noise, metrics);
+  }
+  return footage_experiment(path, metrics, box, until, every_frame_until);
 }
 
 size_t nearest_grid_point(const std::vector<double>& grid, double k) {

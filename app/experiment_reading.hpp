@@ -65,6 +65,8 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
 // A clip's metrics when none are asked for: the blob's height beside its front and width. On the withheld-effect
 // benchmark's clips it names 8 of 11 effects against 7 without it, the weak release among them (README).
 inline constexpr const char* kClipMetrics = "front_depth,width,height";
+// The help of calibrate's and diagnose's --every-frame-until (read_experiment).
+inline constexpr const char* kEveryFrameHelp = "A clip read at every frame up to this time (s; e.g. 0.2, the acceleration window), every 0.1 s after";
 // Every metric a clip can be read for (`--metrics`): the blob's front, rear and centroid depth below the
 // surface (m), its width and height (m), its area in the image (m²) and the number of its fragments.
 inline constexpr std::array<std::string_view, 7> kClipMetricNames{"front_depth", "rear_depth", "centroid_depth", "width", "height", "area", "fragments"};
@@ -72,10 +74,16 @@ inline constexpr std::array<std::string_view, 7> kClipMetricNames{"front_depth",
 std::string clip_metric_list(const std::string& separator = ",");
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
 // code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
-// to `until`) and at the release where the background shows the empty tank there, the runs keeping a
-// snapshot at every frame. Noise: each metric's scatter from frame to frame in the clip, at rest before the
+// to `until`), at every frame up to `every_frame_until` (0: none; the acceleration window's 0.2 s reads 5
+// frames at 25 fps where the 0.1-s steps read 2) and at the release where the background shows the empty tank
+// there, the runs keeping a snapshot at every frame. Noise: each metric's scatter from frame to frame in the clip, at rest before the
 // release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least its rounding to pixels
 // (metric_rounding), which is shared with the runs.
-Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until);
+Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until,
+                              double every_frame_until = 0);
+// The experiment at `path` as calibrate and diagnose read it: a clip (footage_experiment) or a velocity table
+// (table_experiment, `noise` its sd). InputError when `every_frame_until` is negative, or above 0 for a table.
+Experiment read_experiment(const std::string& path, const std::string& metrics, const Vec3& box, double until, double noise,
+                           double every_frame_until);
 
 }  // namespace cohesim::app

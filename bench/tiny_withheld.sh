@@ -18,20 +18,22 @@
 # the default metrics and with the centroid depth and the area too. Clips, runs (one cache) and diagnoses are
 # kept in DIR: run it again to resume, or with another --build to score the same clips with another build.
 #
-#   bench/tiny_withheld.sh [--out DIR] [--build DIR] [--tag NAME] [--signature-strengths LIST]
+#   bench/tiny_withheld.sh [--out DIR] [--build DIR] [--tag NAME] [--signature-strengths LIST] [--every-frame-until T]
 #
 # Defaults: out runs/bench-tiny, build build/, tag "current". Diagnoses go to DIR/diagnoses/TAG-CLIP-METRICS.
 # --signature-strengths is passed to every diagnosis (physical signatures run at those fractions of each
-# effect's default strength: 15 more runs per fraction).
+# effect's default strength: 15 more runs per fraction). --every-frame-until is passed to every diagnosis (the
+# clip read at every frame up to T s, not only at each 0.1 s: only filming, no runs).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-out=$here/runs/bench-tiny build=$here/build tag=current strengths=""
+out=$here/runs/bench-tiny build=$here/build tag=current strengths="" every_frame=""
 while (($#)); do
   case $1 in
     --out) out=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --tag) tag=$2; shift 2 ;;
     --signature-strengths) strengths=$2; shift 2 ;;
+    --every-frame-until) every_frame=$2; shift 2 ;;
     *) echo "error: unknown option $1 (see the header of $0)" >&2; exit 2 ;;
   esac
 done
@@ -57,6 +59,7 @@ clip() {  # clip NAME SEED [--effect ...]
     local d=diagnoses/$tag-$name-$metrics extra=()
     [[ $metrics == more ]] && extra=(--metrics front_depth,width,height,centroid_depth,area)
     [[ -n $strengths ]] && extra+=(--signature-strengths "$strengths")
+    [[ -n $every_frame ]] && extra+=(--every-frame-until "$every_frame")
     [[ -f $d/diagnosis.json ]] && continue
     "$cohesim" diagnose tiny.toml --against "clips/$name/footage.mp4" --effects $candidates --k 2500:3500:500 --seeds 3 \
       --signature-k 3000 --cache cache "${extra[@]}" --out "$d" > "$d.log" 2>&1 || { echo "error: diagnosing $name failed ($d.log)" >&2; exit 1; }

@@ -33,7 +33,7 @@
 # costs 2 signature runs per cause (the signature seeds), and goes to DIR/diagnoses-...-outside-candidates.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
-#                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates]
+#                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates] [--ship]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -46,7 +46,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -68,6 +68,7 @@ while (($#)); do
     --metrics) metrics=$2; shift 2 ;;
     --outside-candidates) outside_candidates=1; shift ;;
     --drops) drops=$2; shift 2 ;;
+    --ship) ship=1; shift ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -112,6 +113,15 @@ if ((outside_candidates)); then
   done
 fi
 mkdir -p "$out/experiments" "$diagnoses"
+# The benchmark's own experiments, shipped in assets/experiments/withheld (each one's footage.mp4, its
+# .calib.toml, velocity.csv and NAME.truth.toml, 60-70 kB): taken instead of made again when this run's
+# settings are those they were made with (made-with.txt: the case file's hash, k, cells, duration), so that a
+# fresh clone starts at the diagnoses (16 synth runs are 45 minutes on 2 cores). --ship copies the made ones
+# there, with their settings.
+shipped=$here/assets/experiments/withheld
+settings="case $(sha256sum < "$case_file" | cut -c1-16) k $k_true cells $cells duration $duration"
+use_shipped=0
+[[ -f $shipped/made-with.txt && $(cat "$shipped/made-with.txt") == "$settings" ]] && use_shipped=1
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 drop_name() { if (($2 > 1)); then echo "$1.drop$2"; else echo "$1"; fi; }  # experiment NAME's drop Q
 
@@ -127,6 +137,12 @@ if [[ $stage != diagnose ]]; then
       dir=$out/experiments/$drop
       if [[ -f $dir/velocity.csv ]]; then echo "$drop: made"; continue; fi
       rm -rf "$dir" "$dir.truth.toml"
+      if ((use_shipped)) && [[ -f $shipped/$drop/velocity.csv && -f $shipped/$drop.truth.toml ]]; then
+        cp -r "$shipped/$drop" "$dir" && cp "$shipped/$drop.truth.toml" "$dir.truth.toml"
+        printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$drop.kind"
+        echo "$drop: shipped ($shipped)"
+        continue
+      fi
       start=$SECONDS
       # shellcheck disable=SC2086  # the synth arguments are words
       "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
@@ -138,6 +154,21 @@ if [[ $stage != diagnose ]]; then
   done
 fi
 
+if ((ship)); then
+  mkdir -p "$shipped"
+  for row in "${experiments[@]}"; do
+    IFS='|' read -r name kind args <<<"$row"
+    selected "$name" || continue
+    for ((q = 1; q <= drops; q++)); do
+      drop=$(drop_name "$name" $q)
+      mkdir -p "$shipped/$drop"
+      cp "$out/experiments/$drop"/{footage.mp4,footage.mp4.calib.toml,velocity.csv} "$shipped/$drop/"
+      cp "$out/experiments/$drop.truth.toml" "$shipped/$drop.truth.toml"
+    done
+  done
+  echo "$settings" > "$shipped/made-with.txt"
+  echo "== shipped the experiments made into $shipped ($(du -sh "$shipped" | cut -f1))"
+fi
 [[ $stage == make ]] && exit 0
 echo "== diagnosing them blind ($ranks rank(s), reading the $read, cache $cache)"
 runner=()

@@ -143,6 +143,8 @@ TEST(Calibrate, RefusesBadInput) {
   error("--seeds 0", "--seeds must be >= 1");
   error("--noise 0", "--noise must be > 0");
   error("--metrics width", "a velocity table gives 'velocity' only");
+  error("--every-frame-until -1", "--every-frame-until must be >= 0");
+  error("--every-frame-until 0.2", "t.csv is a table, not a clip");
   const auto missing = run_cli("calibrate " + c + " --against " + (s.dir / "none.csv").string());
   EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
 }

@@ -266,11 +266,12 @@ void film_falling_disc(const Scratch& s, int frames, int rest) {
 cohesim::Case tiny_case() { return cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny"); }
 
 // The clip read with its release at `release` s into it, or found from the fall when negative, for `metrics`
-// (empty: the default ones).
-cohesim::app::Experiment read_fall(const Scratch& s, double release, const std::string& metrics = "") {
+// (empty: the default ones), at every frame up to `every_frame_until`.
+cohesim::app::Experiment read_fall(const Scratch& s, double release, const std::string& metrics = "", double every_frame_until = 0) {
   s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\n" + (release < 0 ? "" : "release_time = " + std::to_string(release) + "\n"));
   const cohesim::Case base = tiny_case();
-  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), metrics, {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
+  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), metrics, {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5,
+                                          every_frame_until);
 }
 
 // A falling disc (film_falling_disc) read with its release at `release` s (read_fall), in a scratch
@@ -313,6 +314,29 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
   EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
   EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
+}
+
+TEST(Diagnose, AClipIsReadAtEveryFrameThroughTheAccelerationWindowWhenAsked) {
+  // The falling disc read at every frame up to 0.2 s: the release, the 5 frames 0.04 s apart to 0.2 s (the
+  // 0.1-s steps read 2 of them), then the frames nearest 0.3, 0.4, ... s as before; the front 4 px = 1.6 mm
+  // lower at each early frame than at the one before. The runs' snapshots are the clip's frames either way.
+  Scratch s("diagnose-every-frame");
+  film_falling_disc(s, 31, 5);
+  const auto every = read_fall(s, 0.2, "", 0.2), steps = read_fall(s, 0.2);
+  const auto t = reading_times(every), t0 = reading_times(steps);
+  const std::vector<double> early{0, 0.04, 0.08, 0.12, 0.16, 0.2};
+  ASSERT_EQ(t.size(), t0.size() + 3);
+  for (size_t q = 0; q < early.size(); ++q) EXPECT_NEAR(t[q], early[q], 1e-9) << q;
+  for (size_t q = early.size(); q < t.size(); ++q) EXPECT_EQ(t[q], t0[q - 3]) << q;  // 0.28, 0.4, ... as before
+  for (size_t q = 1; q < early.size(); ++q) {
+    ASSERT_EQ(every.metric[3 * q], "front_depth");
+    EXPECT_NEAR(every.measured[3 * q] - every.measured[3 * (q - 1)], 1.6e-3, 0.2e-3) << every.names[3 * q];
+  }
+  EXPECT_EQ(every.names[3], "front_depth_at_0.04_s");
+  EXPECT_EQ(every.noise[3], steps.noise[3]);  // the noise is read at rest, whichever frames are read
+  const cohesim::Case base = tiny_case();
+  const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, every), b = cohesim::app::grid_members(base, {3000}, 1, 1, steps);
+  EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());  // the same runs
 }
 
 TEST(Diagnose, AClipIsReadForItsCentroidAreaAndFragmentsEachWithItsOwnRounding) {
@@ -413,6 +437,8 @@ TEST(Diagnose, RefusesBadInput) {
   error("--signature-strengths 0.5,0", "in (0, 5], not '0'");
   error("--signature-strengths 0.5,x", "not 'x'");
   error("--signature-strengths 6", "not '6'");
+  error("--every-frame-until -0.1", "--every-frame-until must be >= 0");
+  error("--every-frame-until 0.2", "t.csv is a table, not a clip");
   error("--candidate particles.density=900", "expected NAME:KEY=VALUE");
   error("--candidate 'bath 80C:fluid.density=704'", "a name of letters, digits");
   error("--candidate release:particles.density=900", "'release' is an effect of the library");

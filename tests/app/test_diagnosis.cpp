@@ -444,6 +444,54 @@ TEST(Diagnosis, ParallelSignaturesAreFlaggedAsAlike) {
   for (const auto& a : r.alike) EXPECT_FALSE(a.a == "effect2" || a.b == "effect2") << "a constant offset is not a slope";
 }
 
+TEST(Diagnosis, TwoFitsAsGoodAreFlaggedWithWhereTheyDiffer) {
+  // The early bump withheld at 3, the candidates the bump, the late slope and a cousin: a bump as wide,
+  // `shift` s later (cos 0.90-0.95 after k is projected out, below the signatures' 0.95). Where both explain
+  // the gap with criteria less than 2 apart, the data cannot say which: the pair must be flagged, and the
+  // observable said to separate them must be on the bumps' flanks (0.1-0.3 s), where they differ, not where
+  // both are flat. Nothing else is flagged by its fit; a bump and a slope never are.
+  const double shift = 0.04;
+  int ties = 0, flagged = 0, wrong = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    World w(1000 + seed);
+    DiagnosisData d = w.data(w.experiment(4300, 0, 3.0), {0, 1});
+    DiagnosisData::Candidate cousin = d.candidates[0];
+    cousin.effect = "cousin";
+    for (auto& run : cousin.runs)
+      for (int j = 0; j < kObs; ++j) run[size_t(j)] += 0.01 * (std::exp(-std::pow((time_of(j) - 0.2 - shift) / 0.1, 2)) - shape(0, j));
+    d.candidates.push_back(cousin);
+    const DiagnosisResult r = diagnose(d);
+    auto fit = [&](const std::string& e) { return *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == e; }); };
+    const CandidateFit a = fit("effect0"), c = fit("cousin");
+    const bool tie = a.explains && c.explains && std::abs(a.criterion - c.criterion) < 2;
+    bool by_fits = false;
+    for (const auto& x : r.alike) {
+      if (!x.by_fits) continue;
+      ASSERT_TRUE((x.a == "effect0" && x.b == "cousin") || (x.a == "cousin" && x.b == "effect0")) << seed << ": " << x.a << ", " << x.b;
+      by_fits = true;
+      EXPECT_NEAR(x.delta_criterion, std::abs(a.criterion - c.criterion), 1e-9);
+      EXPECT_LE(std::abs(x.cosine), 0.95);
+      const double t = std::stod(x.separating.substr(x.separating.find(" at ") + 4));
+      EXPECT_TRUE(t >= 0.1 - 1e-9 && t <= 0.3 + 1e-9) << seed << ": " << x.separating;
+    }
+    const bool by_signature = std::any_of(r.alike.begin(), r.alike.end(), [](const auto& x) { return !x.by_fits; });
+    if (!by_signature) {  // a pair flagged by its signatures is not listed twice
+      EXPECT_EQ(by_fits, tie) << seed;
+    }
+    ties += tie, flagged += by_fits, wrong += r.verdict == "cousin";
+    if (std::getenv("DBG"))
+      std::printf("seed %u: %s, effect0 %.1f (%d), cousin %.1f (%d)%s\n", seed, r.verdict.c_str(), a.criterion, int(a.explains), c.criterion,
+                  int(c.explains), by_fits ? ", flagged" : by_signature ? ", alike by signature" : "");
+  }
+  std::printf("the two bumps' fits within 2 of each other in %d of 40, flagged in %d; the cousin named %d times\n", ties, flagged, wrong);
+  EXPECT_GE(flagged, 3) << "the bumps were always told apart: the test shows nothing";
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    World w(2000 + seed);
+    const DiagnosisResult r = diagnose(w.data(w.experiment(4300, 0, 3.0), {0, 1}));
+    for (const auto& x : r.alike) EXPECT_FALSE(x.by_fits) << seed << ": " << x.a << " and " << x.b;
+  }
+}
+
 TEST(Diagnosis, RefusesInconsistentData) {
   World w(3);
   DiagnosisData d = w.data(w.experiment(4000, -1, 0), {0});
