@@ -76,9 +76,9 @@ std::string clip_metric_list(const std::string& separator = ",");
 // code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
 // to `until`), at every frame up to `every_frame_until` (0: none; the acceleration window's 0.2 s reads 5
 // frames at 25 fps where the 0.1-s steps read 2) and at the release where the background shows the empty tank
-// there, the runs keeping a snapshot at every frame. Noise: each metric's scatter from frame to frame in the clip, at rest before the
-// release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least its rounding to pixels
-// (metric_rounding), which is shared with the runs.
+// there, the runs keeping a snapshot at every frame. Noise: each metric's scatter from frame to frame in the
+// clip, at rest before the release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least
+// its rounding to pixels (metric_rounding), which is shared with the runs.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until,
                               double every_frame_until = 0);
 // The experiment at `path` as calibrate and diagnose read it: a clip (footage_experiment) or a velocity table
