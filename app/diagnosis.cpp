@@ -849,13 +849,14 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     for (size_t a = 0; a < w.size(); ++a)
       for (size_t c = a + 1; c < w.size(); ++c) {
         const CandidateFit &fa = r.which[a], &fc = r.which[c];
+        const double cosine = w[a].dot(w[c]);
+        if (std::abs(cosine) > 0.95) continue;  // flagged by their signatures above
         if (!fa.explains || !fc.explains || !(std::abs(fa.criterion - fc.criterion) < 2)) continue;
-        if (std::any_of(r.alike.begin(), r.alike.end(), [&](const DiagnosisResult::Alike& x) { return x.a == fa.effect && x.b == fc.effect; })) continue;
         size_t at = 0;
         double most = -1;
         for (size_t j = 0; j < m; ++j)
           if (const double z = std::abs(fa.mean[j] - fc.mean[j]) / std::hypot(fa.sd[j], fc.sd[j]); z > most) most = z, at = j;
-        r.alike.push_back({fa.effect, fc.effect, observable_name(at), w[a].dot(w[c]), std::abs(fa.criterion - fc.criterion), true});
+        r.alike.push_back({fa.effect, fc.effect, observable_name(at), cosine, std::abs(fa.criterion - fc.criterion), true});
       }
   }
 
