@@ -31,9 +31,12 @@
 # --candidate NAME:KEY=VALUE,...`, each the change its experiment was made with): not a blind diagnosis but
 # the check of whether these observables could tell such a cause from the library's candidates at all. It
 # costs 2 signature runs per cause (the signature seeds), and goes to DIR/diagnoses-...-outside-candidates.
+# --every-frame-until T (with --read clip) reads each clip at every frame up to T s, then every 0.1 s
+# (`diagnose --every-frame-until`): the same runs, only more of their frames filmed. Into DIR/diagnoses-...-frames<T>.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates] [--ship]
+#                             [--every-frame-until T]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -46,7 +49,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0 every_frame=""
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -69,6 +72,7 @@ while (($#)); do
     --outside-candidates) outside_candidates=1; shift ;;
     --drops) drops=$2; shift 2 ;;
     --ship) ship=1; shift ;;
+    --every-frame-until) every_frame=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -102,6 +106,8 @@ diagnoses=$out/diagnoses-noise$noise
 [[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
 [[ $drops =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --drops must be a whole number >= 1, not '$drops'" >&2; exit 2; }
 ((drops > 1)) && diagnoses+=-drops$drops
+[[ -z $every_frame || $read == clip ]] || { echo "withheld_effects.sh: --every-frame-until is for --read clip (a table has no frames)" >&2; exit 2; }
+[[ -n $every_frame ]] && diagnoses+=-frames$every_frame
 user_candidates=()
 if ((outside_candidates)); then
   diagnoses+=-outside-candidates
@@ -186,7 +192,7 @@ for row in "${experiments[@]}"; do
     dir=$out/experiments/$(drop_name "$name" $q)
     [[ $read == clip ]] && against+=(--against "$dir/footage.mp4") || against+=(--against "$dir/velocity.csv")
   done
-  [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"}) || against+=(--noise "$noise")
+  [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"} ${every_frame:+--every-frame-until "$every_frame"}) || against+=(--noise "$noise")
   "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" "${user_candidates[@]}" --k "$k_grid" --seeds 3 \
     --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
