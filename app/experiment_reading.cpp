@@ -48,6 +48,21 @@ bool is_clip(const std::string& path) {
   return ext != ".csv" && ext != ".txt";
 }
 
+namespace {
+
+// How often the runs keep a snapshot to be filmed for a clip at `fps`: every frame, or every few frames for a
+// fast camera (at most 50 snapshots a second).
+double clip_snapshot_every(double fps) {
+  const double frame = 1.0 / fps;
+  return frame * std::max(1.0, std::ceil(0.02 / frame - 1e-9));
+}
+
+// The frame rate a velocity table's runs keep snapshots at: the paper's camera, 25 fps (Table 3 was read off
+// its film, v = s/t over 0.2 s).
+constexpr double kTableFilmFps = 25.0;
+
+}  // namespace
+
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics) {
   if (!metrics.empty() && metrics != "velocity") throw InputError("--metrics: a velocity table gives 'velocity' only");
   const VelocityTable t = read_table(path);
@@ -59,19 +74,17 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
     e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
   }
   e.last_time = e.runs_until = t.time.back();
+  // A table reads only metrics.csv, but its runs keep a snapshot at every frame of the film it was read from,
+  // as a clip's do: a table and a clip of the same fall then ask for the same runs, and one ensemble and its
+  // signatures serve both readings through the run cache (Table 3 and the benchmark's clips share theirs).
+  // The snapshots cost disk only (35 MB a quick-preset run), not time.
+  e.snapshot_every = clip_snapshot_every(kTableFilmFps);
   e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
   e.read_as = [t](const fs::path& run, const Measurement& m) { return table_reading(read_metrics(run / "metrics.csv"), t, m); };
   return e;
 }
 
 namespace {
-
-// How often the runs keep a snapshot to be filmed for a clip at `fps`: every frame, or every few frames for a
-// fast camera (at most 50 snapshots a second).
-double clip_snapshot_every(double fps) {
-  const double frame = 1.0 / fps;
-  return frame * std::max(1.0, std::ceil(0.02 / frame - 1e-9));
-}
 
 // Whether the clip's background shows the tank empty where the blob rested before the release, so that the
 // blob can be read at the release itself. The per-pixel median does when the blob has left that place (its

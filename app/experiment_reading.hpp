@@ -43,7 +43,7 @@ struct Experiment {
   // A clip's is its end to the nearest 0.1 s, not its last observable: clips of one base whose time origins
   // differ by under 0.05 s (a late origin ends a clip 0.04 s early) then share every run.
   double runs_until = 0;
-  double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's reading)
+  double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's frames; a table's film)
   int drops = 1;               // the repeated drops of one case it is the mean of (repeated_drops)
   std::function<std::vector<double>(const std::filesystem::path& run_dir)> read;
   // The reading as the experiment would have made it with measurement effects (nullptr: not supported for

@@ -292,7 +292,7 @@ std::vector<double> reading_times(const cohesim::app::Experiment& e) {
 
 }  // namespace
 
-TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
+TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameAndATableOfTheSameFallShareTheirRuns) {
   // One fall filmed at 25 fps, its release put at 0.20 s into the clip by one reading and at 0.24 s by another
   // (a time origin one frame late): the late one ends at 0.96 s, its last observable is its frame nearest
   // 0.9 s (0.88 s: a tie goes to the earlier frame), not 1.0 s (0.96 s is two half-frames away). Both must
@@ -314,6 +314,14 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameShareTheirRuns) {
   EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
   EXPECT_EQ(a[0].c.run.duration, b[0].c.run.duration);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());
+  // A velocity table read off a 25-fps film at Table 3's times asks for the same runs too, so that the paper's
+  // table and a clip of the same fall share one ensemble: it reads metrics.csv, but its runs keep the frames.
+  const auto table = cohesim::app::table_experiment(
+      s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.095\n0.4,0.080\n0.6,0.085\n0.8,0.080\n1.0,0.080\n"), 0.005, "");
+  const auto t = cohesim::app::grid_members(base, {3000}, 1, 1, table);
+  EXPECT_EQ(t[0].c.run.duration, a[0].c.run.duration);
+  EXPECT_EQ(t[0].c.output.snapshot_every, a[0].c.output.snapshot_every);
+  EXPECT_TRUE(cohesim::differing_keys(a[0].c, t[0].c).empty());
 }
 
 TEST(Diagnose, AClipIsReadAtEveryFrameThroughTheAccelerationWindowWhenAsked) {
