@@ -61,31 +61,6 @@ double clip_snapshot_every(double fps) {
 // its film, v = s/t over 0.2 s).
 constexpr double kTableFilmFps = 25.0;
 
-}  // namespace
-
-Experiment table_experiment(const std::string& path, double noise, const std::string& metrics) {
-  if (!metrics.empty() && metrics != "velocity") throw InputError("--metrics: a velocity table gives 'velocity' only");
-  const VelocityTable t = read_table(path);
-  Experiment e;
-  e.kind = "table";
-  for (size_t i = 0; i < t.time.size(); ++i) {
-    char name[64];
-    std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
-    e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
-  }
-  e.last_time = e.runs_until = t.time.back();
-  // A table reads only metrics.csv, but its runs keep a snapshot at every frame of the film it was read from,
-  // as a clip's do: a table and a clip of the same fall then ask for the same runs, and one ensemble and its
-  // signatures serve both readings through the run cache (Table 3 and the benchmark's clips share theirs).
-  // The snapshots cost disk only (35 MB a quick-preset run), not time.
-  e.snapshot_every = clip_snapshot_every(kTableFilmFps);
-  e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
-  e.read_as = [t](const fs::path& run, const Measurement& m) { return table_reading(read_metrics(run / "metrics.csv"), t, m); };
-  return e;
-}
-
-namespace {
-
 // Whether the clip's background shows the tank empty where the blob rested before the release, so that the
 // blob can be read at the release itself. The per-pixel median does when the blob has left that place (its
 // rear below its resting front, or out of view) in a strict majority of the median's frames: the resting
@@ -103,6 +78,27 @@ bool background_clear_of_the_resting_blob(const BlobSeries& clip, const std::str
 }
 
 }  // namespace
+
+Experiment table_experiment(const std::string& path, double noise, const std::string& metrics) {
+  if (!metrics.empty() && metrics != "velocity") throw InputError("--metrics: a velocity table gives 'velocity' only");
+  const VelocityTable t = read_table(path);
+  Experiment e;
+  e.kind = "table";
+  for (size_t i = 0; i < t.time.size(); ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
+    e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
+  }
+  e.last_time = e.runs_until = t.time.back();
+  // A table reads only metrics.csv, but its runs keep a snapshot at every frame of the film it was read from,
+  // as a clip's do: a table and a clip of the same fall then ask for the same runs, and one ensemble and its
+  // signatures serve both readings through the run cache (Table 3 and the benchmark's clips share theirs).
+  // The snapshots cost disk: 35 MB a quick-preset run.
+  e.snapshot_every = clip_snapshot_every(kTableFilmFps);
+  e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
+  e.read_as = [t](const fs::path& run, const Measurement& m) { return table_reading(read_metrics(run / "metrics.csv"), t, m); };
+  return e;
+}
 
 Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::string>& paths) {
   if (drops.empty()) throw InputError("no experiment to diagnose");
