@@ -20,9 +20,10 @@
 # --noise 0.005 to score the same experiments at the paper's precision. Diagnoses go to DIR/diagnoses-noise<SD>.
 #
 # --read clip diagnoses each experiment's footage.mp4 instead (its front depth and width at the frames nearest
-# every 0.1 s, and the image map), into DIR/diagnoses-clip. The base and signature runs then keep a snapshot at
-# every frame (0.04 s) to be filmed, which makes them other runs than the table's: 40 more on a cold cache.
-# --metrics LIST reads other clip metrics (front_depth, width, height), into DIR/diagnoses-clip-LIST.
+# every 0.1 s, and the image map), into DIR/diagnoses-clip. The base and signature runs keep a snapshot at
+# every frame (0.04 s) to be filmed; a table's runs keep them too, so both readings share one cache's runs.
+# --metrics LIST reads other clip metrics (front_depth, width, height, centroid_depth, area, ...), into
+# DIR/diagnoses-clip-LIST.
 # --drops N (default 1) makes each experiment N repeated drops, each its own packing (drop q > 1 in
 # experiments/NAME.drop<q>, its seed 100 (q - 1) above the first's), all with the same effect, and diagnoses
 # them together (`diagnose --against` each): their mean's packing scatter is one drop's over sqrt(N). Into
