@@ -733,16 +733,41 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         s_weight[size_t(q)] += 0.5 * dk * w, k_weight[i] += (q == 0 || q == ns ? 0.5 : 1.0) * w;
       }
     }
+    // A posterior only a few grid steps wide is as coarse as the grid: its mode and its interval's ends land
+    // on grid points (a time origin's grid steps 0.00083 s over its ±0.1 s, its interval ±0.0008 s). There s
+    // is read again, 40 times finer, over the interval and its width again on each side: a normal's 90%
+    // interval so widened is ±4.9 sd, which holds all of it but 1e-6.
+    const double ds = (top - bottom) / ns;
+    std::pair<double, double> s_interval = highest_density_90(s_grid, s_weight);
+    if (const double width = s_interval.second - s_interval.first; width < 20 * ds) {
+      const double from = std::max(bottom, s_interval.first - width - 2 * ds), to = std::min(top, s_interval.second + width + 2 * ds);
+      const int nf = int(std::ceil(40 * (to - from) / ds));
+      std::vector<double> fine(size_t(nf) + 1), fine_weight(size_t(nf) + 1, 0.0);
+      std::vector<std::vector<double>> fine_log_l(k_fine.size(), std::vector<double>(size_t(nf) + 1));
+      for (int q = 0; q <= nf; ++q) fine[size_t(q)] = from + (to - from) * q / nf;
+      for (int q = 0; q <= nf; ++q) {
+        response(fine[size_t(q)], shift, extra);
+        for (size_t i = 0; i < k_fine.size(); ++i) {
+          const double l = base.log_likelihood(k_fine[i], y, shift, extra);
+          fine_log_l[i][size_t(q)] = l;
+          if (l > best.log_l) best = {k_fine[i], fine[size_t(q)], l};
+        }
+      }
+      for (size_t i = 0; i < k_fine.size(); ++i) {
+        const double dk = (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
+        for (int q = 0; q <= nf; ++q) fine_weight[size_t(q)] += 0.5 * dk * std::exp(fine_log_l[i][size_t(q)] - best.log_l);
+      }
+      s_interval = highest_density_90(fine, fine_weight);
+    }
     CandidateFit fit;
     fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
     fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
     fit.interval_sd = packing_sd_at(best.s);
-    std::tie(fit.low, fit.high) = floored_at_packing_sd(highest_density_90(s_grid, s_weight), best.s, packing_sd_at, s_grid);
+    std::tie(fit.low, fit.high) = floored_at_packing_sd(s_interval, best.s, packing_sd_at, s_grid);
     std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
     // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).
-    const double ds = (top - bottom) / ns;
     fit.at_range_end = (!c.top_is_physical && best.s >= top - 0.5 * ds) || (bottom < 0 && best.s <= bottom + 0.5 * ds);
     response(best.s, shift, extra);
     const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);

@@ -413,19 +413,22 @@ TEST(Diagnosis, AFitThatMovesTheReleaseFrameIsNotNamed) {
   // noise overall, the 3 release-frame observables it misses being a tenth of them: named when they are read
   // as any others, not once they are read as the release frame. The scale error itself is named either way.
   const double s = 1.6;  // the release frame's 3 observables missed by 2 sd or so each
+  // 100 experiments: the release frame's test at alpha = 0.01 over 3 observables missed by 2 sd each lets
+  // about one in six through, which 20 experiments count as 2 to 4.
+  const int trials = 100;
   int named[2][2] = {{0, 0}, {0, 0}};  // [read as the release frame][the scale in it too]
-  for (unsigned seed = 1; seed <= 20; ++seed)
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed)
     for (int frame = 0; frame < 2; ++frame)
       for (int in_frame = 0; in_frame < 2; ++in_frame) {
         std::mt19937_64 rng(5500 + seed);
         const DiagnosisResult r = diagnose(clip_like(rng, s, in_frame, frame));
         named[frame][in_frame] += r.verdict == "scale";
       }
-  std::printf("the scale at %.1f but not in the release frame: named in %d of 20, %d with it read as the release frame; in it too: %d and %d\n", s,
-              named[0][0], named[1][0], named[0][1], named[1][1]);
-  EXPECT_GE(named[0][0], 12);
-  EXPECT_LE(named[1][0], 3);
-  EXPECT_GE(named[1][1], 18);
+  std::printf("the scale at %.1f but not in the release frame: named in %d of %d, %d with it read as the release frame; in it too: %d and %d\n", s,
+              named[0][0], trials, named[1][0], named[0][1], named[1][1]);
+  EXPECT_GE(named[0][0], 60);
+  EXPECT_LE(named[1][0], 30);
+  EXPECT_GE(named[1][1], 90);
 }
 
 TEST(Diagnosis, ParallelSignaturesAreFlaggedAsAlike) {
@@ -870,4 +873,29 @@ TEST(Diagnosis, AnEffectWithNoResponseIsRankedNotRefused) {
         EXPECT_FALSE(std::isfinite(f.detectable)) << f.detectable;
       }
   }
+}
+
+TEST(Diagnosis, ANarrowPosteriorsStrengthAndIntervalAreNotTheStrengthGrids) {
+  // A strength range wide against what the data resolve: the early bump over ±1000, its grid stepping 8.3,
+  // while ten observables fix its strength to about 0.6. Experiments at 4, halfway between the grid points 0
+  // and 8.3: read on the grid alone, the mode lands on one of them, 4 off, and the interval spans about a
+  // step each side of it. Read again finer around the mode, the strength's error is its scatter and the 90%
+  // interval about ±1.645 of it (plus the packing floor), holding 4 in about nine experiments of ten.
+  int holds = 0;
+  double err2 = 0, width = 0;
+  const int trials = 20;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(31000 + seed);
+    DiagnosisData d = w.data(w.experiment(4300, 0, 4), {0, 1});
+    d.candidates[0].min_strength = -1000, d.candidates[0].max_strength = 1000;
+    const DiagnosisResult r = diagnose(d);
+    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+    holds += f.low <= 4 && 4 <= f.high;
+    err2 += std::pow(f.strength - 4, 2) / trials, width += (f.high - f.low) / trials;
+  }
+  std::printf("a narrow posterior on a coarse grid (steps 8.3): the interval holds 4 in %d of %d, %.2f wide on average; the strength's RMS error %.2f\n",
+              holds, trials, width, std::sqrt(err2));
+  EXPECT_GE(holds, 15);
+  EXPECT_LT(std::sqrt(err2), 1.0);
+  EXPECT_LT(width, 4.0);
 }
