@@ -714,25 +714,30 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       return std::max(packing_sd, out);
     };
     Fit best;
-    std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(ns + 1));
     Eigen::VectorXd shift, extra;
-    for (size_t i = 0; i < k_fine.size(); ++i)
-      for (int q = 0; q <= ns; ++q) {
-        response(s_grid[size_t(q)], shift, extra);
-        const double l = base.log_likelihood(k_fine[i], y, shift, extra);
-        log_l[i][size_t(q)] = l;
-        if (l > best.log_l) best = {k_fine[i], s_grid[size_t(q)], l};
+    // The log-likelihood at every (k, s) of a strength grid, the response read once per s; the mode in `best`.
+    auto log_likelihoods = [&](const std::vector<double>& grid) {
+      std::vector<std::vector<double>> log_l(k_fine.size(), std::vector<double>(grid.size()));
+      for (size_t q = 0; q < grid.size(); ++q) {
+        response(grid[q], shift, extra);
+        for (size_t i = 0; i < k_fine.size(); ++i) {
+          const double l = log_l[i][q] = base.log_likelihood(k_fine[i], y, shift, extra);
+          if (l > best.log_l) best = {k_fine[i], grid[q], l};
+        }
       }
+      return log_l;
+    };
+    // k's trapezoid weight at k_fine[i], twice over (its grid is not uniform).
+    auto dk = [&](size_t i) { return (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0); };
+    const std::vector<std::vector<double>> log_l = log_likelihoods(s_grid);
     // The marginal posteriors of s and of k (flat priors on both), each integrated over the other by
     // trapezoids (the s grid is uniform).
     std::vector<double> k_weight(k_fine.size(), 0.0);
-    for (size_t i = 0; i < k_fine.size(); ++i) {
-      const double dk = (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
+    for (size_t i = 0; i < k_fine.size(); ++i)
       for (int q = 0; q <= ns; ++q) {
         const double w = std::exp(log_l[i][size_t(q)] - best.log_l);
-        s_weight[size_t(q)] += 0.5 * dk * w, k_weight[i] += (q == 0 || q == ns ? 0.5 : 1.0) * w;
+        s_weight[size_t(q)] += 0.5 * dk(i) * w, k_weight[i] += (q == 0 || q == ns ? 0.5 : 1.0) * w;
       }
-    }
     // A posterior only a few grid steps wide is as coarse as the grid: its mode and its interval's ends land
     // on grid points (a time origin's grid steps 0.00083 s over its ±0.1 s, its interval ±0.0008 s). There s
     // is read again, 40 times finer, over the interval and its width again on each side: a normal's 90%
@@ -743,20 +748,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       const double from = std::max(bottom, s_interval.first - width - 2 * ds), to = std::min(top, s_interval.second + width + 2 * ds);
       const int nf = int(std::ceil(40 * (to - from) / ds));
       std::vector<double> fine(size_t(nf) + 1), fine_weight(size_t(nf) + 1, 0.0);
-      std::vector<std::vector<double>> fine_log_l(k_fine.size(), std::vector<double>(size_t(nf) + 1));
       for (int q = 0; q <= nf; ++q) fine[size_t(q)] = from + (to - from) * q / nf;
-      for (int q = 0; q <= nf; ++q) {
-        response(fine[size_t(q)], shift, extra);
-        for (size_t i = 0; i < k_fine.size(); ++i) {
-          const double l = base.log_likelihood(k_fine[i], y, shift, extra);
-          fine_log_l[i][size_t(q)] = l;
-          if (l > best.log_l) best = {k_fine[i], fine[size_t(q)], l};
-        }
-      }
-      for (size_t i = 0; i < k_fine.size(); ++i) {
-        const double dk = (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
-        for (int q = 0; q <= nf; ++q) fine_weight[size_t(q)] += 0.5 * dk * std::exp(fine_log_l[i][size_t(q)] - best.log_l);
-      }
+      const std::vector<std::vector<double>> fine_log_l = log_likelihoods(fine);
+      for (size_t i = 0; i < k_fine.size(); ++i)
+        for (int q = 0; q <= nf; ++q) fine_weight[size_t(q)] += 0.5 * dk(i) * std::exp(fine_log_l[i][size_t(q)] - best.log_l);
       s_interval = highest_density_90(fine, fine_weight);
     }
     CandidateFit fit;
