@@ -381,22 +381,76 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   MixtureFit mix;
   mix.joint = x != nullptr;
   mix.a = d.candidates[ia].effect, mix.b = d.candidates[ib].effect, mix.k = best.k, mix.criterion = criterion, mix.p_improvement = p_ratio;
-  mix.strength_a = ta.s[best.a], mix.strength_b = tb.s[best.b];
-  // The marginal posteriors of s_a and s_b (flat priors), on every other point of each grid.
-  std::vector<double> grid_a, grid_b;
-  for (size_t q = 0; q < ta.s.size(); q += 2) grid_a.push_back(ta.s[q]);
-  for (size_t q = 0; q < tb.s.size(); q += 2) grid_b.push_back(tb.s[q]);
-  // k's too, on every other point of its grid.
-  std::vector<double> weight_a(grid_a.size(), 0.0), weight_b(grid_b.size(), 0.0), grid_k, weight_k;
-  for (size_t i = 0; i < k_fine.size(); i += 2) {
-    const PairLikelihood at(base, y, k_fine[i]);
-    grid_k.push_back(k_fine[i]), weight_k.push_back(0);
-    for (size_t qa = 0; qa < grid_a.size(); ++qa)
-      for (size_t qb = 0; qb < grid_b.size(); ++qb) {
-        const double w = std::exp(at(ta, 2 * qa, tb, 2 * qb, x) - best.log_l);
-        weight_a[qa] += w, weight_b[qb] += w, weight_k.back() += w;
-      }
+  // The marginal posteriors of s_a and s_b (flat priors) and of k, on every `step_a`-th point of a's table,
+  // every `step_b`-th of b's and every other point of k's grid; the most likely point met kept as the mode.
+  struct Marginals {
+    std::vector<double> a, b, k, weight_a, weight_b, weight_k;
+  };
+  double mode_k = best.k, mode_a = ta.s[best.a], mode_b = tb.s[best.b], mode_log_l = best.log_l;
+  auto marginals = [&](const Tabulated& at_a, size_t step_a, const Tabulated& at_b, size_t step_b, const Cross* cx) {
+    Marginals g;
+    for (size_t q = 0; q < at_a.s.size(); q += step_a) g.a.push_back(at_a.s[q]);
+    for (size_t q = 0; q < at_b.s.size(); q += step_b) g.b.push_back(at_b.s[q]);
+    g.weight_a.assign(g.a.size(), 0.0), g.weight_b.assign(g.b.size(), 0.0);
+    for (size_t i = 0; i < k_fine.size(); i += 2) {
+      const PairLikelihood at(base, y, k_fine[i]);
+      g.k.push_back(k_fine[i]), g.weight_k.push_back(0);
+      for (size_t qa = 0; qa < g.a.size(); ++qa)
+        for (size_t qb = 0; qb < g.b.size(); ++qb) {
+          const double l = at(at_a, step_a * qa, at_b, step_b * qb, cx);
+          if (l > mode_log_l) mode_k = k_fine[i], mode_a = g.a[qa], mode_b = g.b[qb], mode_log_l = l;
+          const double w = std::exp(l - best.log_l);
+          g.weight_a[qa] += w, g.weight_b[qb] += w, g.weight_k.back() += w;
+        }
+    }
+    return g;
+  };
+  const Marginals coarse = marginals(ta, 2, tb, 2, x);
+  // A strength's marginal narrower than 20 of its points is as coarse as they are: it is read again over its
+  // interval and its width again on each side (a normal's ±4.9 sd), on 80 steps, the two together when both
+  // are so narrow (each integrated over the other), else the other on every other point of its table.
+  std::pair<double, double> interval_a = highest_density_90(coarse.a, coarse.weight_a), interval_b = highest_density_90(coarse.b, coarse.weight_b);
+  auto finer = [&](const Tabulated& t, const std::vector<double>& every_other, const std::vector<double>& weight, const std::vector<Read>& reads, bool& narrow) {
+    const std::pair<double, double> hd = highest_density_90(every_other, weight);
+    const double step = every_other.size() > 1 ? every_other[1] - every_other[0] : 0, width = hd.second - hd.first;
+    narrow = step > 0 && width < 20 * step;
+    if (!narrow) return tabulate(reads, every_other);
+    const double from = std::max(t.s.front(), hd.first - width - 2 * step), to = std::min(t.s.back(), hd.second + width + 2 * step);
+    std::vector<double> fine(81);
+    for (int q = 0; q <= 80; ++q) fine[size_t(q)] = from + (to - from) * q / 80;
+    return tabulate(reads, fine);
+  };
+  bool narrow_a = false, narrow_b = false;
+  const Tabulated fa = finer(ta, coarse.a, coarse.weight_a, responses[ia], narrow_a), fb = finer(tb, coarse.b, coarse.weight_b, responses[ib], narrow_b);
+  if (narrow_a || narrow_b) {
+    const std::optional<Cross> xf = x ? cross_term(d, ia, ib, fa.s, fb.s) : std::nullopt;
+    const Marginals g = marginals(fa, 1, fb, 1, xf ? &*xf : nullptr);
+    if (narrow_a) interval_a = highest_density_90(g.a, g.weight_a);
+    if (narrow_b) interval_b = highest_density_90(g.b, g.weight_b);
   }
+  // The mode polished: both strengths within a step of their tables' points about it, 10 times finer, and k
+  // within two of its grid's points.
+  {
+    auto around = [](const Tabulated& t, double at) {
+      const double ds = t.s[1] - t.s[0];
+      std::vector<double> near;
+      for (int q = -10; q <= 10; ++q)
+        if (const double s = at + ds * q / 10; s >= t.s.front() && s <= t.s.back()) near.push_back(s);
+      return near;
+    };
+    const Tabulated na = tabulate(responses[ia], around(ta, mode_a)), nb = tabulate(responses[ib], around(tb, mode_b));
+    const std::optional<Cross> nx = x ? cross_term(d, ia, ib, na.s, nb.s) : std::nullopt;
+    const size_t i0 = size_t(std::lower_bound(k_fine.begin(), k_fine.end(), mode_k) - k_fine.begin());
+    for (size_t i = i0 > 2 ? i0 - 2 : 0; i < std::min(k_fine.size(), i0 + 3); ++i) {
+      const PairLikelihood at(base, y, k_fine[i]);
+      for (size_t qa = 0; qa < na.s.size(); ++qa)
+        for (size_t qb = 0; qb < nb.s.size(); ++qb)
+          if (const double l = at(na, qa, nb, qb, nx ? &*nx : nullptr); l > mode_log_l) mode_k = k_fine[i], mode_a = na.s[qa], mode_b = nb.s[qb], mode_log_l = l;
+    }
+  }
+  mix.k = mode_k, mix.strength_a = mode_a, mix.strength_b = mode_b;
+  mix.criterion = (-2 * mode_log_l + 6) - aic0;
+  mix.p_improvement = chi2_survival(std::max(0.0, 2 * (mode_log_l - alone_log_l)) / chi2_scale, 1);
 
   // Each strength's scatter over the packings, as a single candidate's: each of the base's seeds read as an
   // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
@@ -413,26 +467,31 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     mix.packing_sd_b = std::sqrt(mix.packing_sd_b) * pseudo.to_full_base;
     mix.k_packing_sd = std::sqrt(mix.k_packing_sd) * pseudo.to_full_base;
   }
-  std::tie(mix.k_low, mix.k_high) = floored_at_packing_sd(highest_density_90(grid_k, weight_k), mix.k, mix.k_packing_sd, k_fine);
-  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(highest_density_90(grid_a, weight_a), mix.strength_a, mix.packing_sd_a, ta.s);
-  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(highest_density_90(grid_b, weight_b), mix.strength_b, mix.packing_sd_b, tb.s);
-  auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, size_t q) {
-    return (!c.top_is_physical && q + 1 == t.s.size()) || (t.s.front() < 0 && q == 0);
+  std::tie(mix.k_low, mix.k_high) = floored_at_packing_sd(highest_density_90(coarse.k, coarse.weight_k), mix.k, mix.k_packing_sd, k_fine);
+  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(interval_a, mix.strength_a, mix.packing_sd_a, ta.s);
+  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(interval_b, mix.strength_b, mix.packing_sd_b, tb.s);
+  // Pinned as a single candidate's mode is: within half a step of its table's top (not a physical end) or of
+  // the bottom of a two-sided range.
+  auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, double s) {
+    const double half = 0.5 * (t.s[1] - t.s[0]);
+    return (!c.top_is_physical && s >= t.s.back() - half) || (t.s.front() < 0 && s <= t.s.front() + half);
   };
-  mix.at_range_end = pinned(d.candidates[ia], ta, best.a) || pinned(d.candidates[ib], tb, best.b);
+  mix.at_range_end = pinned(d.candidates[ia], ta, mix.strength_a) || pinned(d.candidates[ib], tb, mix.strength_b);
   if (mix.packing_sd_a > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_a / mix.packing_sd_a, 2), 1));
   if (mix.packing_sd_b > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_b / mix.packing_sd_b, 2), 1));
-  Eigen::VectorXd shift = ta.shift[best.a] + tb.shift[best.b], extra = ta.extra[best.a] + tb.extra[best.b];
-  if (x) x->add(best.a, best.b, shift, extra);
-  const Eigen::VectorXd z = base.whitened(best.k, y, shift, extra);
+  // The prediction at the mode, the two responses (and their cross term) read at its strengths.
+  const Tabulated at_a = tabulate(responses[ia], {mix.strength_a}), at_b = tabulate(responses[ib], {mix.strength_b});
+  Eigen::VectorXd shift = at_a.shift[0] + at_b.shift[0], extra = at_a.extra[0] + at_b.extra[0];
+  if (x) cross_term(d, ia, ib, at_a.s, at_b.s)->add(0, 0, shift, extra);
+  const Eigen::VectorXd z = base.whitened(mix.k, y, shift, extra);
   mix.chi2 = z.squaredNorm();
-  mix.p = p_value(best.k, z, 3);
-  mix.p_release_frame = p_release_frame(best.k, z);
+  mix.p = p_value(mix.k, z, 3);
+  mix.p_release_frame = p_release_frame(mix.k, z);
   mix.gap_reduction = r.chi2 > 0 ? 1 - mix.chi2 / r.chi2 : 0;
   mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
                  !mix.at_range_end && mix.gap_reduction > 0 && mix.p_release_frame >= d.alpha;
   if (!mix.explains) mix.not_named_because = not_named_because(true, mix.p_release_frame, mix.gap_reduction, d.alpha);
-  predict(base, best.k, y, shift, extra, mix.mean, mix.sd, mix.residual);
+  predict(base, mix.k, y, shift, extra, mix.mean, mix.sd, mix.residual);
   return mix;
 }
 

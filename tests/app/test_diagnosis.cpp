@@ -853,6 +853,41 @@ TEST(Diagnosis, TwoEffectsThatActTogetherAreFittedWithTheirCrossTerm) {
   EXPECT_LE(covered[0], covered[1] - 5);
 }
 
+TEST(Diagnosis, APairsNarrowPosteriorsAreNotTheirStrengthGrids) {
+  // ANarrowPosteriorsStrengthAndIntervalAreNotTheStrengthGrids for a pair: the early bump and the late slope
+  // at 6.25 each on ranges of ±300, whose tables step 2.5 (6.25 halfway between two points) and whose
+  // marginals are read on every other point (5), while the data fix each strength to about 1. Read on those
+  // points alone (the build before) each mode landed on a table point, the strengths' RMS error 1.33, and
+  // each interval spanned two marginal steps, 9.3 wide, holding the truth in 31 of 31 named. Read again
+  // finer: RMS error 0.86, 3.5 wide, both holding it in 28 of 32 (90% intervals, both: 0.81 expected).
+  const double truth = 6.25, range = 300;
+  const int trials = 40;
+  int named = 0, holds = 0;
+  double err2 = 0, width = 0;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(32000 + seed);
+    std::vector<double> y = w.experiment(4300, 0, truth);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += truth * 0.01 * shape(1, j);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    for (auto& c : d.candidates) c.min_strength = -range, c.max_strength = range;
+    const DiagnosisResult r = diagnose(d);
+    if (!r.mixture) continue;
+    const MixtureFit& m = *r.mixture;
+    if (!((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0")) || r.verdict != m.a + " + " + m.b) continue;
+    ++named;
+    holds += m.low_a <= truth && truth <= m.high_a && m.low_b <= truth && truth <= m.high_b;
+    err2 += (std::pow(m.strength_a - truth, 2) + std::pow(m.strength_b - truth, 2)) / 2;
+    width += (m.high_a - m.low_a + m.high_b - m.low_b) / 2;
+  }
+  ASSERT_GT(named, 0);
+  std::printf("a pair's narrow posteriors on coarse grids: named in %d of %d, both intervals holding the truth in %d, %.2f wide on average; the strengths' RMS error %.2f\n",
+              named, trials, holds, width / named, std::sqrt(err2 / named));
+  EXPECT_GE(named, 26);
+  EXPECT_GE(holds, 0.7 * named);
+  EXPECT_LT(std::sqrt(err2 / named), 1.1);
+  EXPECT_LT(width / named, 5.0);
+}
+
 TEST(Diagnosis, AnEffectWithNoResponseIsRankedNotRefused) {
   // A physical candidate whose runs are the base's own (a wall friction the blob never reaches), read at one
   // strength and at two: the diagnosis goes on, names the effect that made the gap, and says the silent one
