@@ -14,8 +14,9 @@
 #   - 10 clips each of two causes outside the candidates (seeds 171-190): the bath 5 C cooler, the particles 1%
 #     denser; each should give `unexplained`, and a name is a false attribution.
 # Each clip is diagnosed blind with 7 candidates (lubrication, camera_scale, drag_closure, added_mass,
-# rolling_resistance, release, time_origin), k on 2500:3500:500 with 3 seeds, signatures at 3000, twice: with
-# the default metrics and with the centroid depth and the area too. Clips, runs (one cache) and diagnoses are
+# rolling_resistance, release, time_origin), k on 2500:3500:500 with 3 seeds, signatures at 3000, three times:
+# with the default metrics (front depth, width, height), with the centroid depth too ("centroid"), and with
+# the centroid depth and the area too ("more"). Clips, runs (one cache) and diagnoses are
 # kept in DIR: run it again to resume, or with another --build to score the same clips with another build.
 #
 #   bench/tiny_withheld.sh [--out DIR] [--build DIR] [--tag NAME] [--signature-strengths LIST] [--every-frame-until T]
@@ -55,8 +56,9 @@ clip() {  # clip NAME SEED [--effect ...]
       --camera cam.calib.toml --seed "$seed" "$@" --quiet --force --out "clips/$name" > "clips/$name.log" 2>&1 ||
       { echo "error: making $name failed (clips/$name.log)" >&2; exit 1; }
   fi
-  for metrics in default more; do
+  for metrics in default centroid more; do
     local d=diagnoses/$tag-$name-$metrics extra=()
+    [[ $metrics == centroid ]] && extra=(--metrics front_depth,width,height,centroid_depth)
     [[ $metrics == more ]] && extra=(--metrics front_depth,width,height,centroid_depth,area)
     [[ -n $strengths ]] && extra+=(--signature-strengths "$strengths")
     [[ -n $every_frame ]] && extra+=(--every-frame-until "$every_frame")
@@ -92,7 +94,7 @@ strength = dict(zip(own, map(float, sys.argv[2:6])))  # what each group's clips 
 print(f"\ntiny-case withheld-effect check ({tag}):")
 print(f"{'clips':<8} {'metrics':<8} {'right':>6} {'covered':>8} {'quiet':>6} {'unexpl.':>8}  other names; mean detectable of the effect")
 for group in truth:
-    for metrics in ("default", "more"):
+    for metrics in ("default", "centroid", "more"):
         counts, names, detectable, covered = collections.Counter(), collections.Counter(), [], 0
         for f in sorted(glob.glob(f"diagnoses/{tag}-{group}[0-9]*-{metrics}/diagnosis.json")):
             d = json.load(open(f))
@@ -115,7 +117,7 @@ for group in truth:
 # Two at once: right when both are named (diagnosis.json's mixture, either order), covered when both intervals
 # hold their strengths; one of the two alone is listed with the other names.
 pair = {"release": float(sys.argv[6]), "time_origin": float(sys.argv[7])}
-for metrics in ("default", "more"):
+for metrics in ("default", "centroid", "more"):
     counts, names, covered = collections.Counter(), collections.Counter(), 0
     for f in sorted(glob.glob(f"diagnoses/{tag}-both[0-9]*-{metrics}/diagnosis.json")):
         d = json.load(open(f))

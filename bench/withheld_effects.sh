@@ -24,6 +24,8 @@
 # every frame (0.04 s) to be filmed; a table's runs keep them too, so both readings share one cache's runs.
 # --metrics LIST reads other clip metrics (front_depth, width, height, centroid_depth, area, ...), into
 # DIR/diagnoses-clip-LIST.
+# With --drops 3, `--metrics front_depth,width,height,centroid_depth` is the reading that meets every
+# target of issue 9 (README, stop 33).
 # --drops N (default 1) makes each experiment N repeated drops, each its own packing (drop q > 1 in
 # experiments/NAME.drop<q>, its seed 100 (q - 1) above the first's), all with the same effect, and diagnoses
 # them together (`diagnose --against` each): their mean's packing scatter is one drop's over sqrt(N). Into
@@ -32,12 +34,14 @@
 # --candidate NAME:KEY=VALUE,...`, each the change its experiment was made with): not a blind diagnosis but
 # the check of whether these observables could tell such a cause from the library's candidates at all. It
 # costs 2 signature runs per cause (the signature seeds), and goes to DIR/diagnoses-...-outside-candidates.
+# --first-seed N (default 101) draws the suite again from other packings: experiment i's first drop is seed
+# N + i - 1, its drop q that plus 100 (q - 1). Use a fresh --out: the shipped experiments are seeds 101 on.
 # --every-frame-until T (with --read clip) reads each clip at every frame up to T s, then every 0.1 s
 # (`diagnose --every-frame-until`): the same runs, only more of their frames filmed. Into DIR/diagnoses-...-frames<T>.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates] [--ship]
-#                             [--every-frame-until T]
+#                             [--every-frame-until T] [--first-seed N]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -50,7 +54,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
-case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0 every_frame=""
+case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0 every_frame="" first_seed=101
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -64,6 +68,7 @@ while (($#)); do
     --k) k_grid=$2; shift 2 ;;
     --signature-k) k_sig=$2; shift 2 ;;
     --signature-seeds) sig_seeds=$2; shift 2 ;;
+    --first-seed) first_seed=$2; shift 2 ;;
     --k-true) k_true=$2; shift 2 ;;
     --cells) cells=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
@@ -106,6 +111,7 @@ diagnoses=$out/diagnoses-noise$noise
 [[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
 [[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
 [[ $drops =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --drops must be a whole number >= 1, not '$drops'" >&2; exit 2; }
+[[ $first_seed =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --first-seed must be a whole number >= 1, not '$first_seed'" >&2; exit 2; }
 ((drops > 1)) && diagnoses+=-drops$drops
 [[ -z $every_frame || $read == clip ]] || { echo "withheld_effects.sh: --every-frame-until is for --read clip (a table has no frames)" >&2; exit 2; }
 [[ -n $every_frame ]] && diagnoses+=-frames$every_frame
@@ -127,6 +133,8 @@ mkdir -p "$out/experiments" "$diagnoses"
 # there, with their settings.
 shipped=$here/assets/experiments/withheld
 settings="case $(sha256sum < "$case_file" | cut -c1-16) k $k_true cells $cells duration $duration"
+# Another draw of the suite (--first-seed other than 101) is never the shipped one.
+((first_seed == 101)) || settings+=" first-seed $first_seed"
 use_shipped=0
 [[ -f $shipped/made-with.txt && $(cat "$shipped/made-with.txt") == "$settings" ]] && use_shipped=1
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
@@ -134,7 +142,7 @@ drop_name() { if (($2 > 1)); then echo "$1.drop$2"; else echo "$1"; fi; }  # exp
 
 if [[ $stage != diagnose ]]; then
   echo "== generating the experiments (cohesim synth, k = $k_true, grid $cells, $duration s)"
-  seed=101
+  seed=$first_seed
   for row in "${experiments[@]}"; do
     IFS='|' read -r name kind args <<<"$row"
     s=$seed; seed=$((seed + 1))
