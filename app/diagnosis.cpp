@@ -136,6 +136,23 @@ std::pair<double, double> highest_density_90(const std::vector<double>& grid, co
   return best;
 }
 
+// A 90% interval narrower than 20 steps of the grid it was read on is as coarse as that grid: its mode and
+// its ends land on grid points. The window to read it again over: the interval widened by its width on each
+// side (a normal's 90% interval so widened is ±4.9 sd, which holds all of it but 1e-6) and 2 steps more,
+// within [bottom, top]; none when the interval is wide enough.
+std::optional<std::pair<double, double>> read_again_window(std::pair<double, double> interval, double step, double bottom, double top) {
+  const double width = interval.second - interval.first;
+  if (!(step > 0) || width >= 20 * step) return std::nullopt;
+  return std::pair{std::max(bottom, interval.first - width - 2 * step), std::min(top, interval.second + width + 2 * step)};
+}
+
+// n + 1 points evenly from `from` to `to`.
+std::vector<double> uniform_grid(double from, double to, int n) {
+  std::vector<double> grid(size_t(n) + 1);
+  for (int q = 0; q <= n; ++q) grid[size_t(q)] = from + (to - from) * q / n;
+  return grid;
+}
+
 // A candidate's response tabulated on its strength grid.
 struct Tabulated {
   std::vector<double> s;
@@ -406,22 +423,18 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     return g;
   };
   const Marginals coarse = marginals(ta, 2, tb, 2, x);
-  // A strength's marginal narrower than 20 of its points is as coarse as they are: it is read again over its
-  // interval and its width again on each side (a normal's ±4.9 sd), on 80 steps, the two together when both
-  // are so narrow (each integrated over the other), else the other on every other point of its table.
+  // A strength's marginal narrower than 20 of its points (read_again_window) is read again over the window on
+  // 80 steps, the two together when both are so narrow (each integrated over the other), else the other on
+  // every other point of its table.
   std::pair<double, double> interval_a = highest_density_90(coarse.a, coarse.weight_a), interval_b = highest_density_90(coarse.b, coarse.weight_b);
-  auto finer = [&](const Tabulated& t, const std::vector<double>& every_other, const std::vector<double>& weight, const std::vector<Read>& reads, bool& narrow) {
-    const std::pair<double, double> hd = highest_density_90(every_other, weight);
-    const double step = every_other.size() > 1 ? every_other[1] - every_other[0] : 0, width = hd.second - hd.first;
-    narrow = step > 0 && width < 20 * step;
-    if (!narrow) return tabulate(reads, every_other);
-    const double from = std::max(t.s.front(), hd.first - width - 2 * step), to = std::min(t.s.back(), hd.second + width + 2 * step);
-    std::vector<double> fine(81);
-    for (int q = 0; q <= 80; ++q) fine[size_t(q)] = from + (to - from) * q / 80;
-    return tabulate(reads, fine);
+  auto finer = [&](const Tabulated& t, const std::vector<double>& every_other, std::pair<double, double> interval, const std::vector<Read>& reads, bool& narrow) {
+    const double step = every_other.size() > 1 ? every_other[1] - every_other[0] : 0;
+    const auto window = read_again_window(interval, step, t.s.front(), t.s.back());
+    narrow = window.has_value();
+    return tabulate(reads, narrow ? uniform_grid(window->first, window->second, 80) : every_other);
   };
   bool narrow_a = false, narrow_b = false;
-  const Tabulated fa = finer(ta, coarse.a, coarse.weight_a, responses[ia], narrow_a), fb = finer(tb, coarse.b, coarse.weight_b, responses[ib], narrow_b);
+  const Tabulated fa = finer(ta, coarse.a, interval_a, responses[ia], narrow_a), fb = finer(tb, coarse.b, interval_b, responses[ib], narrow_b);
   if (narrow_a || narrow_b) {
     const std::optional<Cross> xf = x ? cross_term(d, ia, ib, fa.s, fb.s) : std::nullopt;
     const Marginals g = marginals(fa, 1, fb, 1, xf ? &*xf : nullptr);
@@ -701,8 +714,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     const double top = c.highest(), bottom = c.lowest();
     if (!(top > bottom)) throw InputError("diagnosis: candidate " + c.effect + " has an empty strength range");
     const int ns = bottom < 0 ? 240 : 120;
-    std::vector<double> s_grid(ns + 1), s_weight(ns + 1, 0.0);
-    for (int q = 0; q <= ns; ++q) s_grid[size_t(q)] = bottom + (top - bottom) * q / ns;
+    const std::vector<double> s_grid = uniform_grid(bottom, top, ns);
+    std::vector<double> s_weight(ns + 1, 0.0);
     s_grids.push_back(s_grid);
     // The strength's scatter over packings: the mode fitted with each of the base's seeds in turn as the
     // experiment (no effect in it) and the others as the base, its RMS about the true 0. A one-sided range is
@@ -797,17 +810,14 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         const double w = std::exp(log_l[i][size_t(q)] - best.log_l);
         s_weight[size_t(q)] += 0.5 * dk(i) * w, k_weight[i] += (q == 0 || q == ns ? 0.5 : 1.0) * w;
       }
-    // A posterior only a few grid steps wide is as coarse as the grid: its mode and its interval's ends land
-    // on grid points (a time origin's grid steps 0.00083 s over its ±0.1 s, its interval ±0.0008 s). There s
-    // is read again, 40 times finer, over the interval and its width again on each side: a normal's 90%
-    // interval so widened is ±4.9 sd, which holds all of it but 1e-6.
+    // A posterior only a few grid steps wide (read_again_window: a time origin's grid steps 0.00083 s over its
+    // ±0.1 s, its interval ±0.0008 s) is read again there, 40 times finer.
     const double ds = (top - bottom) / ns;
     std::pair<double, double> s_interval = highest_density_90(s_grid, s_weight);
-    if (const double width = s_interval.second - s_interval.first; width < 20 * ds) {
-      const double from = std::max(bottom, s_interval.first - width - 2 * ds), to = std::min(top, s_interval.second + width + 2 * ds);
-      const int nf = int(std::ceil(40 * (to - from) / ds));
-      std::vector<double> fine(size_t(nf) + 1), fine_weight(size_t(nf) + 1, 0.0);
-      for (int q = 0; q <= nf; ++q) fine[size_t(q)] = from + (to - from) * q / nf;
+    if (const auto window = read_again_window(s_interval, ds, bottom, top)) {
+      const int nf = int(std::ceil(40 * (window->second - window->first) / ds));
+      const std::vector<double> fine = uniform_grid(window->first, window->second, nf);
+      std::vector<double> fine_weight(fine.size(), 0.0);
       const std::vector<std::vector<double>> fine_log_l = log_likelihoods(fine);
       for (size_t i = 0; i < k_fine.size(); ++i)
         for (int q = 0; q <= nf; ++q) fine_weight[size_t(q)] += 0.5 * dk(i) * std::exp(fine_log_l[i][size_t(q)] - best.log_l);
