@@ -213,6 +213,24 @@ void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const E
   }
 }
 
+// How far a fit at (k, shift, extra) shrinks the base's gap at k0: its residuals' chi-square against the
+// base's, both read under the same variances, the base's at k0 and the fit's at k (with its response's own
+// variance) in turn, the mean of the two reductions. Each model's residuals read under its own variances would
+// compare them in different units: a base whose k sits where the packings scatter most (the blob beginning to
+// break up) has a small chi-square for its large variances, not for small residuals, and a fit at a k where
+// they scatter less would seem to widen the gap it closes. A fit that raises the likelihood only through a k
+// whose seeds scatter less, its residuals no smaller, shrinks nothing under either.
+double gap_reduction(const Predictive& base, const Eigen::VectorXd& y, double k0, double k, const Eigen::VectorXd& shift, const Eigen::VectorXd& extra) {
+  const Eigen::VectorXd mu0 = base.mean(k0), mu = base.mean(k);
+  // whitened(k, y, shift) reads y − mu(k) − shift: the other model's residual is a shift between the means.
+  const double base_under_base = base.whitened(k0, y, Eigen::VectorXd::Zero(y.size())).squaredNorm();
+  const double fit_under_base = base.whitened(k0, y, mu + shift - mu0).squaredNorm();
+  const double base_under_fit = base.whitened(k, y, mu0 - mu, extra).squaredNorm();
+  const double fit_under_fit = base.whitened(k, y, shift, extra).squaredNorm();
+  if (!(base_under_base > 0 && base_under_fit > 0)) return 0;
+  return 1 - 0.5 * (fit_under_base / base_under_base + fit_under_fit / base_under_fit);
+}
+
 // Why a fit that improves (`improves`) explains nothing, where one of the last two tests decides it: the
 // release frame's, or the chi-square's; empty otherwise.
 std::string not_named_because(bool improves, double p_release_frame, double gap_reduction, double alpha) {
@@ -500,7 +518,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   mix.chi2 = z.squaredNorm();
   mix.p = p_value(mix.k, z, 3);
   mix.p_release_frame = p_release_frame(mix.k, z);
-  mix.gap_reduction = r.chi2 > 0 ? 1 - mix.chi2 / r.chi2 : 0;
+  mix.gap_reduction = gap_reduction(base, y, r.k, mix.k, shift, extra);
   mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
                  !mix.at_range_end && mix.gap_reduction > 0 && mix.p_release_frame >= d.alpha;
   if (!mix.explains) mix.not_named_because = not_named_because(true, mix.p_release_frame, mix.gap_reduction, d.alpha);
@@ -838,7 +856,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.chi2 = z.squaredNorm();
     fit.p = p_value(best.k, z, 2);
     fit.p_release_frame = p_release_frame(best.k, z);
-    fit.gap_reduction = r.chi2 > 0 ? 1 - fit.chi2 / r.chi2 : 0;
+    fit.gap_reduction = gap_reduction(base, y, b.k, best.k, shift, extra);
     fit.criterion = (-2 * best.log_l + 4) - aic0;
     // Against k alone, two tests that must both pass (the larger p): the likelihood ratio, χ²₁ read at the
     // chi-square's scale, and the strength against its scatter over the packings, (ŝ / packing sd)², χ²₁ too.

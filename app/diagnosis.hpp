@@ -100,7 +100,8 @@ struct CandidateFit {
   // Of the release frame's alone (the observables at t = 0: only the reading moves the blob there); 1 when
   // the experiment has none.
   double p_release_frame = 1;
-  double gap_reduction = 0;                // 1 − chi2 / chi2 of the base
+  double gap_reduction = 0;                // 1 − chi2 / chi2 of the base, both read under the same variances: the
+                                           // base's and the fit's in turn, the mean of the two (diagnosis.cpp)
   double criterion = 0;                    // AIC − AIC of the base (negative: better)
   double p_improvement = 1;                // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
                                            // and (strength / packing sd)²'s (χ²₁)

@@ -32,6 +32,7 @@ double shape(int e, int j) {
     case 0: return std::exp(-std::pow((t - 0.2) / 0.1, 2));
     case 1: return t - 0.55;
     case 2: return 1.0;
+    case 4: return -(t / 0.15) * std::exp(1 - t / 0.15);  // a slower acceleration (added mass's), -1 at 0.15 s
     default: return std::sin(6.0 * t);  // not a candidate
   }
 }
@@ -42,13 +43,15 @@ struct World {
   // The share of a packing's scatter common to all its observables (0: each observable scatters on its own;
   // a real packing that falls faster is faster at every time).
   double common = 0;
+  // The packings' scatter at k over kScatter (1: the same everywhere; more where a blob begins to break up).
+  std::function<double(double)> scatter_at = [](double) { return 1.0; };
   explicit World(unsigned seed, double common_share = 0) : rng(seed), common(common_share) {}
   std::vector<double> run(double k, int effect, double strength) {
     std::vector<double> v(kObs);
     const double shared = common > 0 ? unit(rng) : 0.0;  // drawn only when used: the other tests' streams stay as they were
     for (int j = 0; j < kObs; ++j)
       v[size_t(j)] = base_mean(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) +
-                     kScatter * (std::sqrt(common) * shared + std::sqrt(1 - common) * unit(rng));
+                     kScatter * scatter_at(k) * (std::sqrt(common) * shared + std::sqrt(1 - common) * unit(rng));
     return v;
   }
   DiagnosisData data(const std::vector<double>& measured, std::vector<int> candidates) {
@@ -348,6 +351,28 @@ TEST(Diagnosis, AnObservableReadThreeTimesOverIsNotThreeTimesTheEvidence) {
               named_null, right, effects);
   EXPECT_GE(quiet, int(0.9 * trials));
   EXPECT_GE(right, int(0.8 * effects));
+}
+
+TEST(Diagnosis, AGapIsReadInTheSameUnitsBeforeAndAfter) {
+  // Packings that scatter 8 times more below k = 3000 (a blob beginning to break up), an experiment at 4300
+  // with a slower acceleration: fitted without it, k falls to where the scatter hides the gap, and its
+  // chi-square is small for its large variances. The effect's fit, back at 4300 where they are small, has
+  // residuals far smaller; read each under its own variances, its chi-square came out the larger in 5 of these
+  // 20 (a mean reduction of 0.17), and the effect "did not shrink the gap" it closes.
+  int shrinks = 0;
+  double shrink = 0;
+  const int trials = 20;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(900 + seed);
+    w.scatter_at = [](double k) { return 1 + 7 * std::clamp((4000 - k) / 1000, 0.0, 1.0); };
+    const DiagnosisResult r = diagnose(w.data(w.experiment(4300, 4, 4.0), {0, 1, 4}));
+    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& x) { return x.effect == "effect4"; });
+    if (std::getenv("DBG")) std::printf("seed %u: %s, base k %.0f, effect4 %.2f at k %.0f, gap reduction %.2f\n", seed, r.verdict.c_str(), r.k, f.strength, f.k, f.gap_reduction);
+    shrinks += f.gap_reduction > 0, shrink += f.gap_reduction / trials;
+  }
+  std::printf("a base k where the packings scatter most: the effect's fit shrinks the gap in %d of %d, by %.2f on average\n", shrinks, trials, shrink);
+  EXPECT_EQ(shrinks, trials);
+  EXPECT_GT(shrink, 0.7);
 }
 
 TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
@@ -790,12 +815,14 @@ TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
     if (!r.mixture) continue;
     const MixtureFit& m = *r.mixture;
     const bool pair = (m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0");
-    named += pair && r.verdict == m.a + " + " + m.b;
+    const bool right = pair && r.verdict == m.a + " + " + m.b;
+    named += right;
     covered += pair && m.low_a <= 5 && 5 <= m.high_a && m.low_b <= 5 && 5 <= m.high_b;
-    shrink += m.gap_reduction / trials;
+    if (right) shrink += m.gap_reduction;  // the scoreboard's: the named pair's
   }
-  std::printf("two effects at 5: %d gaps found of %d, the pair named in %d, both strengths covered in %d, mean gap reduction %.2f\n", gaps, trials, named,
-              covered, shrink);
+  shrink /= std::max(1, named);
+  std::printf("two effects at 5: %d gaps found of %d, the pair named in %d, both strengths covered in %d, the named pair's mean gap reduction %.2f\n", gaps,
+              trials, named, covered, shrink);
   EXPECT_GE(named, 16);
   EXPECT_GE(covered, 13);  // 90% intervals, both: 16 of 20 expected
   EXPECT_GT(shrink, 0.7);
