@@ -12,7 +12,8 @@ candidate). Scored as issue 9 asks:
            and apart from it the ranking's first (the candidate with the best criterion is a withheld one,
            whether or not the verdict names it: the ranking is right where the verdict withholds its word),
            each named strength inside its reported interval,
-           the gap's shrinkage (1 - chi2 after / chi2 before) of the named effect;
+           the gap's shrinkage of the named effect (its gap_reduction: 1 - chi2 after / chi2 before, both
+           read under the same variances);
            and the withheld effect's signal: its signatures (diagnosis.json) at the true strengths, in
            predictive sd at the base's k, summed in quadrature over the observables. Below the 0.01 gap
            test's threshold (the chi-square quantile for as many observables) no diagnosis can see it;
