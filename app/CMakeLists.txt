@@ -5,6 +5,7 @@ add_library(cohesim_study STATIC
   calibration.cpp
   diagnosis.cpp
   ensemble.cpp
+  read_again.cpp
   run_metrics.cpp
   velocity_table.cpp
 )

@@ -30,6 +30,7 @@
 #include "app/ensemble.hpp"
 #include "app/experiment_reading.hpp"
 #include "app/mpi_world.hpp"
+#include "app/read_again.hpp"
 #include "app/study_ranks.hpp"
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
@@ -119,50 +120,6 @@ UserCandidate parse_user_candidate(const std::string& text) {
 
 // The rounds of running a physical signature again near its fit: the second catches a fit that moved on.
 constexpr int kReadAgainRounds = 2;
-
-// The step a strength run again is rounded to: a quarter of the effect's default (so that its runs are
-// shared by every experiment whose fit rounds the same way).
-double read_again_step(const EffectInfo& e) { return 0.25 * e.default_strength; }
-
-// Per physical candidate (`physical`, the first of data.candidates), the strength to run its signature at
-// again, or 0: the leading candidate's, and a screened pair's two, when the fitted strength lies beyond
-// 1.25 times every strength read (then at the fit), or its interval does (then at the interval's top: the
-// interval rests on the response extended linearly past its last read, and a response that saturates, as
-// rolling resistance's does once it holds the contacts from rolling, would put the fit at the strongest read
-// whatever the truth beyond it); rounded to a quarter of the effect's default strength, within its physical
-// top and below what the case accepts (`runnable`: a lubrication's range ends at half the neighbour skin).
-// Empty when there is none.
-template <class Runnable>
-std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
-                                            const Runnable& runnable) {
-  if (!r.gap) return {};
-  std::vector<double> strengths(physical.size(), 0.0);
-  struct Fitted {
-    std::string effect;
-    double strength, top;  // the mode and its interval's top
-  };
-  std::vector<Fitted> fits;
-  if (!r.which.empty()) fits.push_back({r.which.front().effect, r.which.front().strength, r.which.front().high});
-  if (r.mixture)
-    fits.push_back({r.mixture->a, r.mixture->strength_a, r.mixture->high_a}), fits.push_back({r.mixture->b, r.mixture->strength_b, r.mixture->high_b});
-  bool any = false;
-  for (size_t q = 0; q < physical.size(); ++q) {
-    const DiagnosisData::Candidate& c = d.candidates[q];
-    const std::vector<double> strengths_read = c.strengths_read();
-    const double read = *std::max_element(strengths_read.begin(), strengths_read.end());
-    const double quarter = read_again_step(*physical[q]);
-    for (const auto& f : fits) {
-      if (f.effect != c.effect || !(f.top > 1.25 * read)) continue;
-      const double s = f.strength > 1.25 * read ? f.strength : f.top;
-      for (double n = std::min(std::round(s / quarter), std::floor(c.highest() / quarter + 1e-9)); n * quarter > read * (1 + 1e-9); --n)
-        if (runnable(*physical[q], n * quarter)) {
-          strengths[q] = n * quarter, any = true;
-          break;
-        }
-    }
-  }
-  return any ? strengths : std::vector<double>();
-}
 
 // Rank 0's strengths to read again (strengths_to_read_again), told to every rank: a collective, each strength
 // sent as its number of quarters of the default. Empty: no round follows.

@@ -269,8 +269,11 @@ struct Cross {
 
 // The cross term of candidates `a` and `b` on their grids, when one was read on the other's runs; none
 // otherwise. Per seed, (both) − (physical alone) − (measurement alone − base): what the two read together add
-// to the sum of the two read apart; its mean over the seeds read and the sd of that mean.
-std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a, const std::vector<double>& grid_b) {
+// to the sum of the two read apart; its mean over the seeds read (but the seed `left`, if any) and the sd of
+// that mean.
+constexpr size_t kNoSeedLeft = std::numeric_limits<size_t>::max();
+std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a, const std::vector<double>& grid_b,
+                                size_t left = kNoSeedLeft) {
   std::vector<const DiagnosisData::Joint*> joints;
   for (const auto& j : d.joints)
     if ((j.physical == a && j.measurement == b) || (j.physical == b && j.measurement == a)) joints.push_back(&j);
@@ -293,10 +296,11 @@ std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, cons
     std::vector<Read> reads{{0.0, zero, zero}};
     for (const auto& level : j->levels) {
       const auto& measured = meas.runs_at(level.strength);
-      const size_t n = level.runs.size();
-      if (n < 1 || n > alone.size() || n > measured.size()) throw InputError("diagnosis: a joint reading of " + meas.effect + " has another number of runs");
+      const size_t runs = level.runs.size(), n = runs - (left < runs ? 1 : 0);
+      if (n < 1 || runs > alone.size() || runs > measured.size()) throw InputError("diagnosis: a joint reading of " + meas.effect + " has another number of runs");
       Eigen::VectorXd sum = zero, sum2 = zero;
-      for (size_t q = 0; q < n; ++q) {
+      for (size_t q = 0; q < runs; ++q) {
+        if (q == left) continue;
         const Eigen::VectorXd one = row(level.runs[q]) - row(alone[q]) - row(measured[q]) + row(paired[q]);
         sum += one, sum2 += one.cwiseProduct(one);
       }
@@ -384,7 +388,8 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
 template <class PValue, class PRelease>
 std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_fine,
                                       const LeaveOneSeedOut& pseudo, double chi2_scale, const DiagnosisResult& r,
-                                      const std::vector<std::vector<Read>>& responses, const std::vector<std::vector<double>>& s_grids, double aic0,
+                                      const std::vector<std::vector<Read>>& responses, const std::vector<std::vector<std::vector<Read>>>& responses_without,
+                                      const std::vector<std::vector<double>>& s_grids, double aic0,
                                       const PValue& p_value, const PRelease& p_release_frame) {
   const size_t n = d.candidates.size();
   std::vector<const CandidateFit*> alone(n);
@@ -498,9 +503,45 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     mix.packing_sd_b = std::sqrt(mix.packing_sd_b) * pseudo.to_full_base;
     mix.k_packing_sd = std::sqrt(mix.k_packing_sd) * pseudo.to_full_base;
   }
+  // And where the two were read together, as a single candidate's at its strengths read: each seed's run with
+  // both effects read as an experiment (its pseudo-experiment plus that seed's response) against the other
+  // seeds' base, responses and cross term; the RMS of the two fitted strengths about the ones read. At the
+  // joint reading nearest the mode; never below the scatter under no effect.
+  mix.interval_sd_a = mix.packing_sd_a, mix.interval_sd_b = mix.packing_sd_b;
+  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty()) {
+    const size_t phys = x->physical_is_a ? ia : ib;
+    const double mode_p = x->physical_is_a ? mix.strength_a : mix.strength_b, mode_m = x->physical_is_a ? mix.strength_b : mix.strength_a;
+    const DiagnosisData::Joint* joint = nullptr;
+    for (const auto& j : d.joints)
+      if (j.physical == phys && (j.measurement == ia || j.measurement == ib) &&
+          (!joint || std::abs(j.physical_strength - mode_p) < std::abs(joint->physical_strength - mode_p)))
+        joint = &j;
+    const DiagnosisData::Candidate::Level* level = nullptr;
+    for (const auto& l : joint->levels)
+      if (!level || std::abs(l.strength - mode_m) < std::abs(level->strength - mode_m)) level = &l;
+    const double read_a = x->physical_is_a ? joint->physical_strength : level->strength, read_b = x->physical_is_a ? level->strength : joint->physical_strength;
+    const auto& paired = d.base.runs[d.candidates[phys].grid_index];
+    const Eigen::Index m = Eigen::Index(y.size());
+    double sum2_a = 0, sum2_b = 0;
+    int read = 0;
+    for (const auto& e : pseudo.experiments) {
+      if (e.grid_index != d.candidates[phys].grid_index || e.seed >= level->runs.size() || e.seed >= responses_without[ia].size() ||
+          e.seed >= responses_without[ib].size())
+        continue;
+      const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(level->runs[e.seed].data(), m) - Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), m);
+      const Tabulated wa = tabulate(responses_without[ia][e.seed], ta.s), wb = tabulate(responses_without[ib][e.seed], tb.s);
+      const std::optional<Cross> its = cross_term(d, ia, ib, ta.s, tb.s, e.seed);
+      const PairMode fit = pair_mode(*e.base, with, k_fine, wa, wb, its ? &*its : nullptr);
+      sum2_a += std::pow(wa.s[fit.a] - read_a, 2), sum2_b += std::pow(wb.s[fit.b] - read_b, 2), ++read;
+    }
+    if (read) {
+      mix.interval_sd_a = std::max(mix.packing_sd_a, std::sqrt(sum2_a / read) * pseudo.to_full_base);
+      mix.interval_sd_b = std::max(mix.packing_sd_b, std::sqrt(sum2_b / read) * pseudo.to_full_base);
+    }
+  }
   std::tie(mix.k_low, mix.k_high) = floored_at_packing_sd(highest_density_90(coarse.k, coarse.weight_k), mix.k, mix.k_packing_sd, k_fine);
-  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(interval_a, mix.strength_a, mix.packing_sd_a, ta.s);
-  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(interval_b, mix.strength_b, mix.packing_sd_b, tb.s);
+  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(interval_a, mix.strength_a, mix.interval_sd_a, ta.s);
+  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(interval_b, mix.strength_b, mix.interval_sd_b, tb.s);
   // Pinned as a single candidate's mode is: within half a step of its table's top (not a physical end) or of
   // the bottom of a two-sided range.
   auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, double s) {
@@ -672,6 +713,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   const double aic0 = -2 * b.log_l + 2;
   std::vector<Eigen::VectorXd> signature;
   std::vector<std::vector<Read>> responses;  // [candidate] as given
+  std::vector<std::vector<std::vector<Read>>> responses_without;  // [candidate][seed] the response without that seed's runs
   std::vector<std::vector<double>> s_grids;  // [candidate] its fit's strengths
   for (const auto& c : d.candidates) {
     if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
@@ -682,8 +724,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not 1 to " +
                        std::to_string(paired.size()) + " (the seeds of its grid point)");
     // The mean response and the sd of that mean at each strength read, 0 (the base itself) included; the seed
-    // `left` out of it (none: SIZE_MAX).
-    constexpr size_t none_left = std::numeric_limits<size_t>::max();
+    // `left` out of it (none: kNoSeedLeft).
     auto read_at = [&](double strength, const std::vector<std::vector<double>>& runs, size_t left) {
       const double n = double(runs.size() - (left < runs.size() ? 1 : 0));
       Eigen::VectorXd sum = Eigen::VectorXd::Zero(Eigen::Index(m)), sum2 = Eigen::VectorXd::Zero(Eigen::Index(m));
@@ -722,7 +763,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       std::sort(reads.begin(), reads.end(), [](const Read& a, const Read& b) { return a.s < b.s; });
       return reads;
     };
-    const std::vector<Read> reads = reads_without(none_left);
+    const std::vector<Read> reads = reads_without(kNoSeedLeft);
     // The signature per unit strength (what the report gives and the alike test compares): at `strength`.
     const Read& own = *std::find_if(reads.begin(), reads.end(), [&](const Read& r) { return r.s == c.strength; });
     const Eigen::VectorXd g = own.mean / c.strength, sd_g = own.sd / std::abs(c.strength);
@@ -774,8 +815,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // other seeds' response; the RMS of the fitted strength about the one read. A strong effect moves each
     // packing by its own amount, which the scatter under no effect does not hold.
     std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}};  // (strength, packing sd there)
+    std::vector<std::vector<Read>>& without = responses_without.emplace_back();  // [seed left out]
     if (!pseudo.experiments.empty() && c.runs.size() >= 2) {
-      std::vector<std::vector<Read>> without;
       for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
       for (double at : c.strengths_read()) {
         const auto& runs = c.runs_at(at);
@@ -968,7 +1009,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   }
 
   std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
-  if (r.gap && r.which.size() >= 2) r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, s_grids, aic0, p_value, p_release_frame);
+  if (r.gap && r.which.size() >= 2) r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, responses_without, s_grids, aic0, p_value, p_release_frame);
 
   auto at_end = [&](double k) { return k <= grid.front() || k >= grid.back(); };
   r.k_at_grid_end = at_end(r.k) || (!r.which.empty() && at_end(r.which.front().k));

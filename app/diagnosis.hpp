@@ -132,6 +132,9 @@ struct MixtureFit {
   std::string a, b;  // a: the one that fits better alone
   double strength_a = 0, low_a = 0, high_a = 0, packing_sd_a = 0;
   double strength_b = 0, low_b = 0, high_b = 0, packing_sd_b = 0;
+  // The packing sds the intervals are floored at: the scatter under no effect, or where the two were read
+  // together (a joint pair) each seed's run with both read as an experiment, if larger (CandidateFit's).
+  double interval_sd_a = 0, interval_sd_b = 0;
   double k = 0, chi2 = 0, p = 1, gap_reduction = 0;
   double p_release_frame = 1;  // as a single candidate's
   double k_low = 0, k_high = 0, k_packing_sd = 0;  // k's 90% interval (marginal over both strengths) and packing sd

@@ -141,7 +141,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   j["mixture"] = nullptr;
   if (const auto& x = r.mixture)
     j["mixture"] = {{"effects", {x->a, x->b}}, {"strength", {x->strength_a, x->strength_b}}, {"interval", {{x->low_a, x->high_a}, {x->low_b, x->high_b}}},
-                    {"packing_sd", {x->packing_sd_a, x->packing_sd_b}}, {"k", x->k}, {"k_interval", {x->k_low, x->k_high}}, {"gap_reduction", x->gap_reduction}, {"criterion", x->criterion},
+                    {"packing_sd", {x->packing_sd_a, x->packing_sd_b}}, {"interval_sd", {x->interval_sd_a, x->interval_sd_b}}, {"k", x->k}, {"k_interval", {x->k_low, x->k_high}}, {"gap_reduction", x->gap_reduction}, {"criterion", x->criterion},
                     {"p_improvement", x->p_improvement}, {"p_after", x->p}, {"p_release_frame", x->p_release_frame}, {"at_range_end", x->at_range_end}, {"joint", x->joint}, {"explains", x->explains}};
   if (in.map) j["where_image"] = {{"file", "blob_map.png"}, {"time", in.map->time}, {"mismatch", in.map->mismatch},
                                         {"legend", "grey: both; red: the experiment only; blue: the simulation only"}};

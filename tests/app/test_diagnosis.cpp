@@ -13,9 +13,11 @@
 #include <random>
 
 #include "app/diagnosis.hpp"
+#include "app/read_again.hpp"
 #include "engine/errors.hpp"
 
 using namespace cohesim::app;
+using cohesim::EffectInfo;
 
 namespace {
 
@@ -788,6 +790,34 @@ TEST(Diagnosis, AResponseThatSaturatesBoundsItsStrengthFromBelow) {
   EXPECT_GE(covered, 16);
 }
 
+TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitOrIntervalPassesTheStrengthsRead) {
+  // Rolling resistance's default is 0.05 (a step of 0.0125): its signature read there alone.
+  const EffectInfo info{"rolling_resistance", "", "", 0.05, false};
+  DiagnosisData d;
+  DiagnosisData::Candidate c;
+  c.effect = "rolling_resistance", c.strength = 0.05;
+  d.candidates.push_back(c);
+  auto again = [&](double strength, double top, bool gap = true, std::function<bool(const EffectInfo&, double)> runnable = nullptr) {
+    DiagnosisResult r;
+    r.gap = gap;
+    CandidateFit f;
+    f.effect = "rolling_resistance", f.strength = strength, f.low = 0.5 * strength, f.high = top;
+    r.which.push_back(f);
+    const std::vector<double> s = strengths_to_read_again(r, d, {&info}, runnable ? runnable : [](const EffectInfo&, double) { return true; });
+    return s.empty() ? 0.0 : s[0];
+  };
+  EXPECT_NEAR(again(0.0328, 0.07), 0.075, 1e-12);  // the interval past 1.25 times the strongest read: at its top, rounded
+  EXPECT_EQ(again(0.0328, 0.0533), 0.0);           // within 1.25 times it
+  EXPECT_NEAR(again(0.09, 0.1), 0.0875, 1e-12);    // the fit past it: at the fit, rounded
+  EXPECT_NEAR(again(0.4, 0.5), 0.25, 1e-12);       // held at the fit's range, 5 times the default
+  EXPECT_EQ(again(0.09, 0.1, false), 0.0);         // no gap, nothing to fit
+  // What the case cannot run is stepped down from, never to a strength read.
+  EXPECT_NEAR(again(0.09, 0.1, true, [](const EffectInfo&, double s) { return s < 0.08; }), 0.075, 1e-12);
+  EXPECT_EQ(again(0.0328, 0.07, true, [](const EffectInfo&, double s) { return s < 0.06; }), 0.0);
+  d.candidates[0].more.push_back({0.075, {}});
+  EXPECT_EQ(again(0.0328, 0.07), 0.0);  // read there already
+}
+
 TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
   // An experiment with the early bump and the late slope both at 5 (their ranges opened to 10): each alone
   // leaves the other's part of the gap; fitted together they close it, both strengths inside their intervals.
@@ -960,4 +990,63 @@ TEST(Diagnosis, ANarrowPosteriorsStrengthAndIntervalAreNotTheStrengthGrids) {
   EXPECT_GE(holds, 15);
   EXPECT_LT(std::sqrt(err2), 1.0);
   EXPECT_LT(width, 4.0);
+}
+
+TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
+  // AStrongEffectsIntervalHoldsEachPackingsOwnResponse for a pair read together: the early bump (physical)
+  // at 5 with each packing's own factor (1 + 0.3 z) on it, in the signature's runs and in the experiment alike,
+  // and the late slope (a reading of it) at 5. The bump's strength then scatters by about 5 x 0.3 over
+  // experiments, more than twice its scatter under no effect. Floored at that alone, both intervals held the
+  // truth in 23 of the 36 named; with their floors measured where the two were read together too (each seed's
+  // run with both read as an experiment), in 30 (90% intervals, both: 29 expected).
+  const int trials = 40;
+  int named = 0, holds = 0;
+  double at_strength = 0, null_sd = 0;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(41000 + seed);
+    auto packing_response = [&] { return 0.01 * (1 + 0.3 * w.unit(w.rng)); };
+    std::vector<double> y = w.run(4300, -1, 0);
+    const double mine = packing_response();
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5 * mine * shape(0, j) + 5 * 0.01 * shape(1, j) + kNoise * w.unit(w.rng);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    for (auto& c : d.candidates) c.max_strength = 10;
+    DiagnosisData::Candidate &bump = d.candidates[0], &slope = d.candidates[1];
+    const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
+    std::vector<std::vector<double>> bump5 = paired;
+    for (size_t q = 0; q < paired.size(); ++q) {
+      const double theirs = packing_response();
+      for (int j = 0; j < kObs; ++j) {
+        bump.runs[q][size_t(j)] = paired[q][size_t(j)] + theirs * shape(0, j) + kChaos * w.unit(w.rng);
+        bump5[q][size_t(j)] = paired[q][size_t(j)] + 5 * theirs * shape(0, j) + kChaos * w.unit(w.rng);
+      }
+    }
+    bump.more.push_back({5.0, bump5});
+    auto read_with_slope = [](std::vector<std::vector<double>> runs, double sm) {
+      for (auto& v : runs)
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j);
+      return runs;
+    };
+    slope.runs = read_with_slope(paired, 1);  // a reading: the base's runs read again
+    for (double sm : {2.5, 5.0, 7.5, 10.0}) slope.more.push_back({sm, read_with_slope(paired, sm)});
+    for (const auto& [sp, runs] : {std::pair{1.0, &bump.runs}, std::pair{5.0, &bump5}}) {
+      DiagnosisData::Joint j{0, 1, sp, {{1.0, read_with_slope(*runs, 1)}}};
+      for (const auto& level : slope.more) j.levels.push_back({level.strength, read_with_slope(*runs, level.strength)});
+      d.joints.push_back(j);
+    }
+    const DiagnosisResult r = diagnose(d);
+    if (!r.mixture) continue;
+    const MixtureFit& m = *r.mixture;
+    if (!(m.a == "effect0" && m.b == "effect1") && !(m.a == "effect1" && m.b == "effect0")) continue;
+    ++named;
+    EXPECT_GE(m.interval_sd_a, m.packing_sd_a);
+    EXPECT_GE(m.interval_sd_b, m.packing_sd_b);
+    holds += m.low_a <= 5 && 5 <= m.high_a && m.low_b <= 5 && 5 <= m.high_b;
+    const bool bump_is_a = m.a == "effect0";
+    at_strength += (bump_is_a ? m.interval_sd_a : m.interval_sd_b) / trials, null_sd += (bump_is_a ? m.packing_sd_a : m.packing_sd_b) / trials;
+  }
+  std::printf("a pair, each packing its own response: named in %d of %d, both intervals holding 5 in %d; the bump's packing sd at the strengths "
+              "read %.2f, under no effect %.2f\n", named, trials, holds, at_strength, null_sd);
+  EXPECT_GE(named, 32);
+  EXPECT_GE(holds, 0.75 * named);
+  EXPECT_GT(at_strength, 1.5 * null_sd);
 }
