@@ -508,7 +508,14 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   // seeds' base, responses and cross term; the RMS of the two fitted strengths about the ones read. At the
   // joint reading nearest the mode; never below the scatter under no effect.
   mix.interval_sd_a = mix.packing_sd_a, mix.interval_sd_b = mix.packing_sd_b;
-  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty()) {
+  auto read_by_two_seeds = [&] {  // every reading of the two together, so that one is left when a seed is
+    for (const auto& j : d.joints)
+      if ((j.physical == ia && j.measurement == ib) || (j.physical == ib && j.measurement == ia))
+        for (const auto& level : j.levels)
+          if (level.runs.size() < 2) return false;
+    return true;
+  };
+  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty() && read_by_two_seeds()) {
     const size_t phys = x->physical_is_a ? ia : ib;
     const double mode_p = x->physical_is_a ? mix.strength_a : mix.strength_b, mode_m = x->physical_is_a ? mix.strength_b : mix.strength_a;
     const DiagnosisData::Joint* joint = nullptr;

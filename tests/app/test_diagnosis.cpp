@@ -1050,3 +1050,34 @@ TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
   EXPECT_GE(holds, 0.75 * named);
   EXPECT_GT(at_strength, 1.5 * null_sd);
 }
+
+TEST(Diagnosis, APairReadTogetherOnOneSeedKeepsItsFloorUnderNoEffect) {
+  // The two read together on the first seed's runs alone: no seed can be left out of that reading, so the
+  // floor is the scatter under no effect, and the pair is fitted as before.
+  int named = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    World w(42000 + seed);
+    std::vector<double> y = w.experiment(4300, 0, 5.0);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5.0 * 0.01 * shape(1, j);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    for (auto& c : d.candidates) c.max_strength = 10;
+    DiagnosisData::Candidate &bump = d.candidates[0], &slope = d.candidates[1];
+    auto read_with_slope = [](std::vector<std::vector<double>> runs, double sm) {
+      for (auto& v : runs)
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j);
+      return runs;
+    };
+    const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
+    slope.runs = read_with_slope(paired, 1);
+    for (double sm : {2.5, 5.0, 7.5, 10.0}) slope.more.push_back({sm, read_with_slope(paired, sm)});
+    DiagnosisData::Joint j{0, 1, 1.0, {{1.0, read_with_slope({bump.runs[0]}, 1)}}};
+    for (const auto& level : slope.more) j.levels.push_back({level.strength, read_with_slope({bump.runs[0]}, level.strength)});
+    d.joints.push_back(j);
+    const DiagnosisResult r = diagnose(d);
+    if (!r.mixture || !r.mixture->joint) continue;
+    ++named;
+    EXPECT_EQ(r.mixture->interval_sd_a, r.mixture->packing_sd_a);
+    EXPECT_EQ(r.mixture->interval_sd_b, r.mixture->packing_sd_b);
+  }
+  EXPECT_GE(named, 3);
+}
