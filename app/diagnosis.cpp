@@ -272,11 +272,18 @@ struct Cross {
 // to the sum of the two read apart; its mean over the seeds read (but the seed `left`, if any) and the sd of
 // that mean.
 constexpr size_t kNoSeedLeft = std::numeric_limits<size_t>::max();
-std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a, const std::vector<double>& grid_b,
-                                size_t left = kNoSeedLeft) {
+
+// The readings of candidates `a` and `b` together (DiagnosisData::Joint), either way round.
+std::vector<const DiagnosisData::Joint*> joints_of(const DiagnosisData& d, size_t a, size_t b) {
   std::vector<const DiagnosisData::Joint*> joints;
   for (const auto& j : d.joints)
     if ((j.physical == a && j.measurement == b) || (j.physical == b && j.measurement == a)) joints.push_back(&j);
+  return joints;
+}
+
+std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a, const std::vector<double>& grid_b,
+                                size_t left = kNoSeedLeft) {
+  const std::vector<const DiagnosisData::Joint*> joints = joints_of(d, a, b);
   if (joints.empty()) return std::nullopt;
   Cross x;
   x.physical_is_a = joints.front()->physical == a;
@@ -508,21 +515,17 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   // seeds' base, responses and cross term; the RMS of the two fitted strengths about the ones read. At the
   // joint reading nearest the mode; never below the scatter under no effect.
   mix.interval_sd_a = mix.packing_sd_a, mix.interval_sd_b = mix.packing_sd_b;
-  auto read_by_two_seeds = [&] {  // every reading of the two together, so that one is left when a seed is
-    for (const auto& j : d.joints)
-      if ((j.physical == ia && j.measurement == ib) || (j.physical == ib && j.measurement == ia))
-        for (const auto& level : j.levels)
-          if (level.runs.size() < 2) return false;
-    return true;
-  };
-  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty() && read_by_two_seeds()) {
+  const std::vector<const DiagnosisData::Joint*> joints = joints_of(d, ia, ib);
+  // Every reading of the two together by two seeds or more, so that one is left when a seed is.
+  const bool read_by_two_seeds = std::all_of(joints.begin(), joints.end(), [](const DiagnosisData::Joint* j) {
+    return std::all_of(j->levels.begin(), j->levels.end(), [](const auto& level) { return level.runs.size() >= 2; });
+  });
+  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty() && read_by_two_seeds) {
     const size_t phys = x->physical_is_a ? ia : ib;
     const double mode_p = x->physical_is_a ? mix.strength_a : mix.strength_b, mode_m = x->physical_is_a ? mix.strength_b : mix.strength_a;
-    const DiagnosisData::Joint* joint = nullptr;
-    for (const auto& j : d.joints)
-      if (j.physical == phys && (j.measurement == ia || j.measurement == ib) &&
-          (!joint || std::abs(j.physical_strength - mode_p) < std::abs(joint->physical_strength - mode_p)))
-        joint = &j;
+    const DiagnosisData::Joint* joint = joints.front();
+    for (const DiagnosisData::Joint* j : joints)
+      if (std::abs(j->physical_strength - mode_p) < std::abs(joint->physical_strength - mode_p)) joint = j;
     const DiagnosisData::Candidate::Level* level = nullptr;
     for (const auto& l : joint->levels)
       if (!level || std::abs(l.strength - mode_m) < std::abs(level->strength - mode_m)) level = &l;

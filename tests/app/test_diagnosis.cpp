@@ -708,6 +708,27 @@ std::vector<std::vector<double>> bump_runs(World& w, const DiagnosisData& d, dou
   return runs;
 }
 
+// The late slope (candidate 1) as a reading: `sm` times its shape added to each run.
+std::vector<std::vector<double>> read_with_slope(std::vector<std::vector<double>> runs, double sm) {
+  for (auto& v : runs)
+    for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j);
+  return runs;
+}
+
+// Candidate 1 made the late slope's reading of the base's runs at 1 and at 2.5 ... 10, and that reading done
+// on the bump's runs at each of `bump_reads` (its strength and runs) too: DiagnosisData::Joint.
+void read_the_slope_on_the_bump(DiagnosisData& d, const std::vector<std::pair<double, std::vector<std::vector<double>>>>& bump_reads) {
+  DiagnosisData::Candidate& slope = d.candidates[1];
+  const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
+  slope.runs = read_with_slope(paired, 1);  // a reading: the base's runs read again
+  for (double sm : {2.5, 5.0, 7.5, 10.0}) slope.more.push_back({sm, read_with_slope(paired, sm)});
+  for (const auto& [sp, runs] : bump_reads) {
+    DiagnosisData::Joint j{0, 1, sp, {{1.0, read_with_slope(runs, 1)}}};
+    for (const auto& level : slope.more) j.levels.push_back({level.strength, read_with_slope(runs, level.strength)});
+    d.joints.push_back(j);
+  }
+}
+
 struct RootResponseFits {
   double one = 0, two = 0;
   int covered = 0;
@@ -1010,7 +1031,7 @@ TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
     for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5 * mine * shape(0, j) + 5 * 0.01 * shape(1, j) + kNoise * w.unit(w.rng);
     DiagnosisData d = w.data(y, {0, 1, 2});
     for (auto& c : d.candidates) c.max_strength = 10;
-    DiagnosisData::Candidate &bump = d.candidates[0], &slope = d.candidates[1];
+    DiagnosisData::Candidate& bump = d.candidates[0];
     const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
     std::vector<std::vector<double>> bump5 = paired;
     for (size_t q = 0; q < paired.size(); ++q) {
@@ -1021,18 +1042,7 @@ TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
       }
     }
     bump.more.push_back({5.0, bump5});
-    auto read_with_slope = [](std::vector<std::vector<double>> runs, double sm) {
-      for (auto& v : runs)
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j);
-      return runs;
-    };
-    slope.runs = read_with_slope(paired, 1);  // a reading: the base's runs read again
-    for (double sm : {2.5, 5.0, 7.5, 10.0}) slope.more.push_back({sm, read_with_slope(paired, sm)});
-    for (const auto& [sp, runs] : {std::pair{1.0, &bump.runs}, std::pair{5.0, &bump5}}) {
-      DiagnosisData::Joint j{0, 1, sp, {{1.0, read_with_slope(*runs, 1)}}};
-      for (const auto& level : slope.more) j.levels.push_back({level.strength, read_with_slope(*runs, level.strength)});
-      d.joints.push_back(j);
-    }
+    read_the_slope_on_the_bump(d, {{1.0, bump.runs}, {5.0, bump5}});
     const DiagnosisResult r = diagnose(d);
     if (!r.mixture) continue;
     const MixtureFit& m = *r.mixture;
@@ -1061,18 +1071,7 @@ TEST(Diagnosis, APairReadTogetherOnOneSeedKeepsItsFloorUnderNoEffect) {
     for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5.0 * 0.01 * shape(1, j);
     DiagnosisData d = w.data(y, {0, 1, 2});
     for (auto& c : d.candidates) c.max_strength = 10;
-    DiagnosisData::Candidate &bump = d.candidates[0], &slope = d.candidates[1];
-    auto read_with_slope = [](std::vector<std::vector<double>> runs, double sm) {
-      for (auto& v : runs)
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j);
-      return runs;
-    };
-    const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
-    slope.runs = read_with_slope(paired, 1);
-    for (double sm : {2.5, 5.0, 7.5, 10.0}) slope.more.push_back({sm, read_with_slope(paired, sm)});
-    DiagnosisData::Joint j{0, 1, 1.0, {{1.0, read_with_slope({bump.runs[0]}, 1)}}};
-    for (const auto& level : slope.more) j.levels.push_back({level.strength, read_with_slope({bump.runs[0]}, level.strength)});
-    d.joints.push_back(j);
+    read_the_slope_on_the_bump(d, {{1.0, {d.candidates[0].runs[0]}}});
     const DiagnosisResult r = diagnose(d);
     if (!r.mixture || !r.mixture->joint) continue;
     ++named;
