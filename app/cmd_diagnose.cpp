@@ -121,16 +121,26 @@ UserCandidate parse_user_candidate(const std::string& text) {
 // The rounds of running a physical signature again near its fit: the second catches a fit that moved on.
 constexpr int kReadAgainRounds = 2;
 
-// Rank 0's strengths to read again (strengths_to_read_again), told to every rank: a collective, each strength
-// sent as its number of quarters of the default. Empty: no round follows.
-std::vector<double> shared_with_ranks(const MpiWorld& world, const std::vector<double>& mine, const std::vector<const EffectInfo*>& physical) {
-  if (!world.sum(world.rank() == 0 && !mine.empty() ? 1 : 0)) return {};
-  std::vector<double> strengths;
-  for (size_t q = 0; q < physical.size(); ++q) {
+// What rank 0 asks every rank to run next: per physical candidate, a strength to run its signature again at
+// (0: none), or whether to run it on the base's packings it has not been run on. Nothing asked: no step follows.
+struct Asked {
+  std::vector<double> again;
+  std::vector<bool> more_packings;
+  bool empty() const { return again.empty() && more_packings.empty(); }
+};
+
+// Rank 0's `mine`, told to every rank (a collective): its kind first, then per physical candidate a strength
+// as its number of quarters of the default (read_again_step), or 1 for more packings.
+Asked told_to_ranks(const MpiWorld& world, const Asked& mine, const std::vector<const EffectInfo*>& physical) {
+  const bool root = world.rank() == 0;
+  const int kind = world.sum(root ? (!mine.again.empty() ? 1 : !mine.more_packings.empty() ? 2 : 0) : 0);
+  Asked told;
+  for (size_t q = 0; kind != 0 && q < physical.size(); ++q) {
     const double step = read_again_step(*physical[q]);
-    strengths.push_back(world.sum(world.rank() == 0 ? int(std::lround(mine[q] / step)) : 0) * step);
+    if (kind == 1) told.again.push_back(world.sum(root ? int(std::lround(mine.again[q] / step)) : 0) * step);
+    else told.more_packings.push_back(world.sum(root && mine.more_packings[q] ? 1 : 0) != 0);
   }
-  return strengths;
+  return told;
 }
 
 int diagnose_main(const DiagnoseOptions& o) {
@@ -204,10 +214,11 @@ int diagnose_main(const DiagnoseOptions& o) {
   std::vector<std::string> skipped;
   std::vector<Member> signature_runs;
   std::vector<std::pair<const EffectInfo*, size_t>> physical;  // effect, first member index
-  // The signature's packings, the first of the base's at that grid point, with `changes` applied.
-  auto paired_runs = [&](const std::vector<CaseOverride>& changes, const std::string& tag) {
+  // The signature's packings, the base's at that grid point (the first `signature_seeds`, or from `first` to
+  // `last`), with `changes` applied.
+  auto paired_runs = [&](const std::vector<CaseOverride>& changes, const std::string& tag, int first = 0, int last = 0) {
     std::vector<Member> runs;
-    for (int s = 0; s < signature_seeds; ++s) {
+    for (int s = first; s < (last > 0 ? last : signature_seeds); ++s) {
       Member m = members[at * size_t(o.seeds) + size_t(s)];
       apply_overrides(m.c, changes);
       validate_case(m.c);
@@ -228,7 +239,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     return s;
   };
   // A physical signature's runs at one strength; the default's with the effect's own key untouched.
-  auto level_runs = [&](const EffectInfo& eff, double strength) {
+  auto level_runs = [&](const EffectInfo& eff, double strength, int first = 0, int last = 0) {
     std::vector<CaseOverride> changes{{"effects." + eff.name + ".enabled", "true"}};
     std::string tag = eff.name;
     if (std::abs(strength - eff.default_strength) > 1e-9 * std::abs(eff.default_strength)) {
@@ -238,7 +249,7 @@ int diagnose_main(const DiagnoseOptions& o) {
       changes.push_back({"effects." + eff.name + ".strength", text});
       tag += std::string("@") + shown;
     }
-    return paired_runs(changes, tag);
+    return paired_runs(changes, tag, first, last);
   };
   for (const EffectInfo* eff : candidates) {
     if (eff->measurement) continue;
@@ -262,32 +273,40 @@ int diagnose_main(const DiagnoseOptions& o) {
     signature_runs.insert(signature_runs.end(), runs.begin(), runs.end());
   }
   run_all("signatures", signature_runs);
-  // Rank 0 reads the runs and diagnoses; every rank runs the signatures it reads again (3. below), the others
-  // told which. Should rank 0 fail before it has told them, it tells them no round follows.
+  // Rank 0 reads the runs and diagnoses; every rank runs what it asks for next (3. below), told to them all
+  // (told_to_ranks), until it asks for nothing. Should rank 0 fail before, it asks for nothing.
   std::vector<const EffectInfo*> physical_effects;
-  for (const auto& p : physical) physical_effects.push_back(p.first);
-  auto runs_again = [&](const std::vector<double>& strengths) {
+  std::vector<std::vector<double>> strengths_run;  // per physical candidate, every strength its signature was run at
+  for (const auto& p : physical) physical_effects.push_back(p.first), strengths_run.push_back(strengths_of(*p.first));
+  auto runs_asked = [&](const Asked& asked) {
     std::vector<Member> runs;
-    for (size_t q = 0; q < strengths.size(); ++q)
-      if (strengths[q] > 0) {
-        const std::vector<Member> level = level_runs(*physical_effects[q], strengths[q]);
+    for (size_t q = 0; q < asked.again.size(); ++q)
+      if (asked.again[q] > 0) {
+        const std::vector<Member> level = level_runs(*physical_effects[q], asked.again[q]);
         runs.insert(runs.end(), level.begin(), level.end());
+        strengths_run[q].push_back(asked.again[q]);
       }
+    for (size_t q = 0; q < asked.more_packings.size(); ++q)
+      if (asked.more_packings[q])
+        for (double at : strengths_run[q]) {
+          const std::vector<Member> level = level_runs(*physical_effects[q], at, signature_seeds, o.seeds);
+          runs.insert(runs.end(), level.begin(), level.end());
+        }
     return runs;
   };
   if (world.rank() != 0) {
-    for (int round = 0; round < kReadAgainRounds; ++round) {
-      const std::vector<double> again = shared_with_ranks(world, {}, physical_effects);
-      if (again.empty()) break;
-      run_all("signatures read again", runs_again(again));
+    for (;;) {
+      const Asked asked = told_to_ranks(world, {}, physical_effects);
+      if (asked.empty()) return 0;
+      run_all(asked.again.empty() ? "signatures on more packings" : "signatures read again", runs_asked(asked));
     }
-    return 0;
   }
+  bool others_left = false;
   auto telling_the_others_on_failure = [&](const auto& step) {
     try {
       step();
     } catch (...) {
-      shared_with_ranks(world, {}, physical_effects);
+      if (!others_left) told_to_ranks(world, {}, physical_effects);
       throw;
     }
   };
@@ -393,58 +412,96 @@ int diagnose_main(const DiagnoseOptions& o) {
     }
   };
   std::vector<std::string> read_again_at;
-  for (int round = 0; round < kReadAgainRounds; ++round) {
-    const std::vector<double> again = shared_with_ranks(world, strengths_to_read_again(r, d, physical_effects, runnable), physical_effects);
-    if (again.empty()) break;
-    const std::vector<Member> runs = runs_again(again);
-    run_all("signatures read again", runs);
-    auto read_them = [&] {
+  // The runs asked for, run on every rank; rank 0 reads them back in the order runs_asked gives them.
+  auto run_asked = [&](const Asked& asked) {
+    const std::vector<Member> runs = runs_asked(asked);
+    told_to_ranks(world, asked, physical_effects);
+    run_all(asked.again.empty() ? "signatures on more packings" : "signatures read again", runs);
+    return runs;
+  };
+  auto index_of = [&](const std::string& effect) {
+    return size_t(std::find_if(d.candidates.begin(), d.candidates.end(), [&](const auto& c) { return c.effect == effect; }) - d.candidates.begin());
+  };
+  // A mixture of a physical and a measurement candidate: the measurement read on the physical's signature runs
+  // at every strength each was read at (only filming), and the diagnosis made again with the two's cross term
+  // (DiagnosisData::Joint). Again should the pair named then be another such pair.
+  auto read_the_pair_together = [&] {
+    for (int round = 0; round < 2 && r.mixture && !r.mixture->joint; ++round) {
+      const size_t ia = index_of(r.mixture->a), ib = index_of(r.mixture->b);
+      const EffectInfo *ea = find_effect(r.mixture->a), *eb = find_effect(r.mixture->b);
+      if (!ea || !eb || ea->measurement == eb->measurement) break;  // a candidate of the user's own, or two of one kind
+      const size_t p = ea->measurement ? ib : ia, q = ea->measurement ? ia : ib;
+      const EffectInfo &phys = *physical_effects[p], &meas = ea->measurement ? *ea : *eb;
+      const int packings = int(d.candidates[p].runs.size());
+      size_t readings = 0;
+      for (double sp : d.candidates[p].strengths_read()) {
+        const std::vector<Member> runs = level_runs(phys, sp, 0, packings);
+        DiagnosisData::Joint joint{p, q, sp, {}};
+        for (double sm : d.candidates[q].strengths_read()) {
+          const Measurement ms = measurement_at(meas, sm);
+          DiagnosisData::Candidate::Level level{sm, {}};
+          for (const Member& m : runs) level.runs.push_back(e.read_as(fs::path(member_dir(cache, m)), ms)), ++readings;
+          joint.levels.push_back(std::move(level));
+        }
+        d.joints.push_back(std::move(joint));
+      }
+      read_again_at.push_back(meas.name + " read on " + phys.name + "'s runs (" + std::to_string(readings) + " readings): the pair fitted with its cross term");
+      r = diagnose(d);
+    }
+  };
+  telling_the_others_on_failure([&] {
+    for (int round = 0; round < kReadAgainRounds; ++round) {
+      Asked asked;
+      asked.again = strengths_to_read_again(r, d, physical_effects, runnable);
+      if (asked.empty()) break;
+      const std::vector<Member> runs = run_asked(asked);
       size_t next = 0;
-      for (size_t q = 0; q < again.size(); ++q) {
-        if (!(again[q] > 0)) continue;
+      for (size_t q = 0; q < asked.again.size(); ++q) {
+        if (!(asked.again[q] > 0)) continue;
         DiagnosisData::Candidate& c = d.candidates[q];
         const CandidateFit& was = *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
         char line[200];
-        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], beyond the strengths read", c.effect.c_str(), again[q],
+        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], beyond the strengths read", c.effect.c_str(), asked.again[q],
                       unit_suffix(c.effect).c_str(), was.strength, was.low, was.high);
         read_again_at.push_back(line);
-        DiagnosisData::Candidate::Level level{again[q], {}};
+        DiagnosisData::Candidate::Level level{asked.again[q], {}};
         for (int s = 0; s < signature_seeds; ++s) level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
         c.more.push_back(std::move(level));
       }
       r = diagnose(d);
-    };
-    if (round + 1 < kReadAgainRounds) telling_the_others_on_failure(read_them);
-    else read_them();  // the others have left: no round follows
-  }
-
-  // A mixture of a physical and a measurement candidate: the measurement read on the physical's signature runs
-  // at every strength each was read at (only filming), and the diagnosis made again with the two's cross term
-  // (DiagnosisData::Joint). Again should the pair named then be another such pair.
-  for (int round = 0; round < 2 && r.mixture && !r.mixture->joint; ++round) {
-    auto index_of = [&](const std::string& effect) {
-      return size_t(std::find_if(d.candidates.begin(), d.candidates.end(), [&](const auto& c) { return c.effect == effect; }) - d.candidates.begin());
-    };
-    const size_t ia = index_of(r.mixture->a), ib = index_of(r.mixture->b);
-    const EffectInfo *ea = find_effect(r.mixture->a), *eb = find_effect(r.mixture->b);
-    if (!ea || !eb || ea->measurement == eb->measurement) break;  // a candidate of the user's own, or two of one kind
-    const size_t p = ea->measurement ? ib : ia, q = ea->measurement ? ia : ib;
-    const EffectInfo &phys = *physical_effects[p], &meas = ea->measurement ? *ea : *eb;
-    size_t readings = 0;
-    for (double sp : d.candidates[p].strengths_read()) {
-      const std::vector<Member> runs = level_runs(phys, sp);
-      DiagnosisData::Joint joint{p, q, sp, {}};
-      for (double sm : d.candidates[q].strengths_read()) {
-        const Measurement ms = measurement_at(meas, sm);
-        DiagnosisData::Candidate::Level level{sm, {}};
-        for (int s = 0; s < signature_seeds; ++s, ++readings) level.runs.push_back(e.read_as(fs::path(member_dir(cache, runs[size_t(s)])), ms));
-        joint.levels.push_back(std::move(level));
-      }
-      d.joints.push_back(std::move(joint));
     }
-    read_again_at.push_back(meas.name + " read on " + phys.name + "'s runs (" + std::to_string(readings) + " readings): the pair fitted with its cross term");
+    read_the_pair_together();
+    // The pair named, its physical members run on the rest of the base's packings at every strength they were
+    // read at (physical_to_run_on_more_packings), their joint readings read on those too; and diagnosed again.
+    Asked asked;
+    asked.more_packings = physical_to_run_on_more_packings(r, d, physical_effects.size(), size_t(o.seeds));
+    if (asked.empty()) return;
+    const std::vector<Member> runs = run_asked(asked);
+    size_t next = 0;
+    for (size_t q = 0; q < asked.more_packings.size(); ++q) {
+      if (!asked.more_packings[q]) continue;
+      DiagnosisData::Candidate& c = d.candidates[q];
+      for (double at : strengths_run[q]) {
+        auto& level = c.runs_at(at);
+        for (int s = signature_seeds; s < o.seeds; ++s) {
+          const fs::path dir = member_dir(cache, runs[next++]);
+          level.push_back(e.read(dir));
+          for (DiagnosisData::Joint& joint : d.joints) {
+            if (joint.physical != q || joint.physical_strength != at) continue;
+            const EffectInfo& meas = *find_effect(d.candidates[joint.measurement].effect);
+            for (auto& reading : joint.levels) reading.runs.push_back(e.read_as(dir, measurement_at(meas, reading.strength)));
+          }
+        }
+      }
+      read_again_at.push_back(c.effect + " run on " + std::to_string(o.seeds - signature_seeds) + " more packing" + (o.seeds - signature_seeds > 1 ? "s" : "") + " at " +
+                              std::to_string(strengths_run[q].size()) + " strength" + (strengths_run[q].size() > 1 ? "s" : "") +
+                              ": a member of the pair named, fixed only by what differs between its two signatures");
+    }
     r = diagnose(d);
-  }
+    read_the_pair_together();
+  });
+  others_left = true;
+  told_to_ranks(world, {}, physical_effects);
 
   // 4. Its files.
   // For a clip, where the silhouettes differ: the run at the grid k nearest the base's, first seed.

@@ -9,6 +9,7 @@
 #include <memory>
 #include <random>
 #include <tuple>
+#include <utility>
 
 #include "engine/errors.hpp"
 
@@ -617,6 +618,10 @@ const std::vector<std::vector<double>>& DiagnosisData::Candidate::runs_at(double
   for (const auto& level : more)
     if (level.strength == s) return level.runs;
   throw InputError("diagnosis: candidate " + effect + " was not read at strength " + std::to_string(s));
+}
+
+std::vector<std::vector<double>>& DiagnosisData::Candidate::runs_at(double s) {
+  return const_cast<std::vector<std::vector<double>>&>(std::as_const(*this).runs_at(s));
 }
 
 std::string time_window(double t) {

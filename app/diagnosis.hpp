@@ -68,6 +68,7 @@ struct DiagnosisData {
     // another).
     std::vector<double> strengths_read() const;
     const std::vector<std::vector<double>>& runs_at(double s) const;
+    std::vector<std::vector<double>>& runs_at(double s);
   };
   std::vector<Candidate> candidates;
   // A measurement candidate read on a physical one's signature runs: the two effects at once, whose response

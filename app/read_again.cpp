@@ -39,4 +39,15 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
   return any ? strengths : std::vector<double>();
 }
 
+std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical, size_t packings) {
+  if (!r.gap || !r.mixture || !r.mixture->explains) return {};
+  std::vector<bool> more(physical, false);
+  bool any = false;
+  for (size_t q = 0; q < physical; ++q) {
+    const DiagnosisData::Candidate& c = d.candidates[q];
+    if ((c.effect == r.mixture->a || c.effect == r.mixture->b) && c.runs.size() < packings) more[q] = any = true;
+  }
+  return any ? more : std::vector<bool>();
+}
+
 }  // namespace cohesim::app

@@ -1,6 +1,7 @@
-// Which physical signatures `cohesim diagnose` runs again, and at what strength: a physical candidate's
-// response is measured where its signature was run and extended linearly beyond the strongest, so a fit (or
-// the interval about it) that reaches past that rests on an extrapolation until the signature is run there.
+// Which physical signatures `cohesim diagnose` runs again, at what strength or on which packings: a physical
+// candidate's response is measured where its signature was run and extended linearly beyond the strongest, so
+// a fit (or the interval about it) that reaches past that rests on an extrapolation until the signature is run
+// there; and a pair's two strengths rest on the packings their signatures were run on.
 #pragma once
 
 #include <functional>
@@ -26,5 +27,13 @@ double read_again_step(const EffectInfo& e);
 // candidate and a pair ask for the same effect.
 std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
                                             const std::function<bool(const EffectInfo&, double)>& runnable);
+
+// Per physical candidate (the first `physical` of data.candidates), whether to run its signature on the base's
+// packings it was not run on, up to `packings`, at every strength it was read at: a physical member of the
+// pair named. A pair is fixed along its two signatures only by what differs between them, and where these
+// are nearly parallel (a release and a late time origin: cosine −0.996) that difference is what a packing
+// moves most: read on two packings, the pair fell short of the truth on both draws of the withheld-effect
+// benchmark, and read on three it held it on both. Empty when there is none.
+std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical, size_t packings);
 
 }  // namespace cohesim::app

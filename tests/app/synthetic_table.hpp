@@ -1,6 +1,7 @@
 // A Table-3-like experiment made from a run: the front's mean speed over each 0.05 s up to `last`, read as
 // the paper read its film, plus Gaussian noise; `time_origin` reads the state of t + time_origin at each
-// nominal time t (a release picked late on the film). The run's metrics are interpolated linearly in time.
+// nominal time t (a release picked late on the film; picked early, the blob at rest before it). The run's
+// metrics are interpolated linearly in time.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -36,6 +37,7 @@ inline std::string synthetic_table(const std::filesystem::path& run, double last
     time.push_back(v[0]), z.push_back(v[front]);
   }
   auto z_at = [&](double t) {
+    if (t < time.front()) return z.front();  // at rest before the release: a time origin early reads it there
     for (size_t i = 0; i + 1 < time.size(); ++i)
       if (time[i] - 1e-9 <= t && t <= time[i + 1] + 1e-9) return z[i] + (z[i + 1] - z[i]) * (t - time[i]) / (time[i + 1] - time[i]);
     ADD_FAILURE() << "the run has no metrics at " << t << " s";

@@ -105,7 +105,7 @@ TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
   // An experiment released three times as hard as the release's default (0.15 m/s against 0.05): its
   // signature, run at 0.05, is extended linearly past it, and the fit lies beyond 1.25 times 0.05. The
   // diagnosis runs the release again near its fit (a multiple of a quarter of 0.05), reads it there too and
-  // fits again: 0.133 at first here, 0.154 [0.127, 0.179] read again at 0.1375.
+  // fits again: 0.127 at first here, run again at 0.125, then 0.158, run again at 0.1625: 0.156 [0.127, 0.184].
   Scratch s("diagnose-read-again");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const fs::path truth = s.dir / "truth";
@@ -128,6 +128,58 @@ TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
   EXPECT_GE(top["interval"][1].get<double>(), 0.15);
   const std::string report = cohesim::read_file((s.dir / "out" / "report.md").string());
   EXPECT_NE(report.find("release run again at"), std::string::npos) << report;
+}
+
+TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
+  // An experiment released at twice the default (0.1 m/s) and read with its time origin 0.03 s early: the
+  // release moves the table as a lower k does and the early origin as a higher one, so k takes up neither
+  // and the pair is named. Its signatures run on 2 of the base's 3 packings (--signature-seeds 2), the
+  // release, a member of it, is run on the third at every strength it was read at (its default and two
+  // runs again) and the time origin read on those runs too: the diagnosis made again with 3 packings of it.
+  Scratch s("diagnose-more-packings");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const fs::path truth = s.dir / "truth";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.5 --set effects.release.enabled=true " +
+                    "--set effects.release.strength=0.1 --quiet --out " + truth.string()).status, 0);
+  const std::string table = s.write("pair.csv", synthetic_table(truth, 0.45, 0.002, 1, -0.03));
+  const std::string args = " --against " + table + " --effects release,time_origin --k 2000:4000:1000 --seeds 3 --signature-seeds 2 --signature-k 3000 " +
+                           "--noise 0.002 --cache ";
+  const std::string local = "diagnose " + c + args + (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
+  const auto r = run_cli(local);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("signatures on more packings: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
+  const auto j = read_json(s.dir / "out" / "diagnosis.json");
+  ASSERT_EQ(j["verdict"], "release + time_origin") << j.dump();
+  const auto& m = j["mixture"];
+  std::printf("release 0.1 m/s, time origin -0.03 s: %s %.4f [%.4f, %.4f], %s %.4f [%.4f, %.4f]; %s\n", m["effects"][0].get<std::string>().c_str(),
+              m["strength"][0].get<double>(), m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(),
+              m["effects"][1].get<std::string>().c_str(), m["strength"][1].get<double>(), m["interval"][1][0].get<double>(),
+              m["interval"][1][1].get<double>(), j["read_again"].dump().c_str());
+  EXPECT_TRUE(m["joint"].get<bool>());
+  const size_t rel = m["effects"][0] == "release" ? 0 : 1;
+  EXPECT_LE(m["interval"][rel][0].get<double>(), 0.1);
+  EXPECT_GE(m["interval"][rel][1].get<double>(), 0.1);
+  EXPECT_LE(m["interval"][1 - rel][0].get<double>(), -0.03);
+  EXPECT_GE(m["interval"][1 - rel][1].get<double>(), -0.03);
+  const std::string last = j["read_again"].back();
+  EXPECT_EQ(last.rfind("release run on 1 more packing at 3 strengths", 0), 0u) << j["read_again"].dump();
+
+  // Two MPI ranks, the third packing's runs taken from the cache: both ranks run them, and the diagnosis
+  // is the same to the last digit.
+  const fs::path copy = s.dir / "mpi-cache";
+  fs::copy(s.dir / "cache", copy, fs::copy_options::recursive);
+  for (size_t at = r.output.find("seed=3,release"); at != std::string::npos; at = r.output.find("seed=3,release", at + 1)) {
+    const size_t from = r.output.find(", ", at) + 2, to = r.output.find(')', from);
+    fs::remove_all(copy / r.output.substr(from, to - from));
+  }
+  const auto mpi = cohesim::test::run_command("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -n 2 " +
+                                              std::string(COHESIM_BINARY) + " diagnose " + c + args + copy.string() + " --workers 1 --out " + (s.dir / "mpi").string());
+  ASSERT_EQ(mpi.status, 0) << mpi.output;
+  EXPECT_NE(mpi.output.find("rank 1/2: signatures on more packings: 1 members, 0 cached, 0 resumed, 1 computed"), std::string::npos) << mpi.output;
+  EXPECT_NE(mpi.output.find("rank 0/2: signatures on more packings: 2 members, 0 cached, 0 resumed, 2 computed"), std::string::npos) << mpi.output;
+  const auto jm = read_json(s.dir / "mpi" / "diagnosis.json");
+  EXPECT_EQ(jm["mixture"], j["mixture"]);
+  EXPECT_EQ(jm["read_again"], j["read_again"]);
 }
 
 TEST(Diagnose, NamesACandidateOfTheUsersOwn) {

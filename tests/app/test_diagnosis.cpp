@@ -839,6 +839,32 @@ TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitOrIntervalPassesTheStrengthsR
   EXPECT_EQ(again(0.0328, 0.07), 0.0);  // read there already
 }
 
+TEST(Diagnosis, APairNamedIsRunOnTheRestOfThePackings) {
+  // Release and rolling resistance are physical (the first two candidates), the time origin a reading; the
+  // release's signature run on 2 of the base's 3 packings, rolling resistance's on 3.
+  DiagnosisData d;
+  for (const char* name : {"release", "rolling_resistance", "time_origin"}) {
+    DiagnosisData::Candidate c;
+    c.effect = name, c.runs.assign(3, {});
+    d.candidates.push_back(c);
+  }
+  d.candidates[0].runs.resize(2);
+  auto more = [&](const std::string& a, const std::string& b, bool explains = true, bool gap = true) {
+    DiagnosisResult r;
+    r.gap = gap;
+    MixtureFit m;
+    m.a = a, m.b = b, m.explains = explains;
+    r.mixture = m;
+    return physical_to_run_on_more_packings(r, d, 2, 3);
+  };
+  EXPECT_EQ(more("time_origin", "release"), (std::vector<bool>{true, false}));  // either way round
+  EXPECT_EQ(more("release", "rolling_resistance"), (std::vector<bool>{true, false}));  // run on all 3 already
+  EXPECT_TRUE(more("rolling_resistance", "time_origin").empty());                // so is the pair's only physical one
+  EXPECT_TRUE(more("time_origin", "release", false).empty());                    // a pair not named
+  EXPECT_TRUE(more("time_origin", "release", true, false).empty());              // no gap
+  EXPECT_TRUE(physical_to_run_on_more_packings(DiagnosisResult{}, d, 2, 3).empty());  // no pair
+}
+
 TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
   // An experiment with the early bump and the late slope both at 5 (their ranges opened to 10): each alone
   // leaves the other's part of the gap; fitted together they close it, both strengths inside their intervals.
