@@ -101,17 +101,25 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_NE(cohesim::read_file((s.dir / "two" / "report.md").string()).find("2 drops ("), std::string::npos);
 }
 
+// The tiny case at k = 3000 released at `release` m/s (seed 101) for `duration` s, read as a table up to
+// `last` with its time origin `time_origin` off (synthetic_table): the case file and the table, in `s`.
+std::pair<std::string, std::string> released_tiny_table(Scratch& s, double release, double duration, double last, double time_origin) {
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const fs::path truth = s.dir / "truth";
+  char sets[160];
+  std::snprintf(sets, sizeof sets, " --set cohesion.k=3000 --set run.seed=101 --set run.duration=%g --set effects.release.enabled=true --set effects.release.strength=%g",
+                duration, release);
+  EXPECT_EQ(run_cli("run " + c + sets + " --quiet --out " + truth.string()).status, 0);
+  return {c, s.write("released.csv", synthetic_table(truth, last, 0.002, 1, time_origin))};
+}
+
 TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
   // An experiment released three times as hard as the release's default (0.15 m/s against 0.05): its
   // signature, run at 0.05, is extended linearly past it, and the fit lies beyond 1.25 times 0.05. The
   // diagnosis runs the release again near its fit (a multiple of a quarter of 0.05), reads it there too and
   // fits again: 0.127 at first here, run again at 0.125, then 0.158, run again at 0.1625: 0.156 [0.127, 0.184].
   Scratch s("diagnose-read-again");
-  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
-  const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --set effects.release.enabled=true " +
-                    "--set effects.release.strength=0.15 --quiet --out " + truth.string()).status, 0);
-  const std::string table = s.write("strong.csv", synthetic_table(truth, 0.3, 0.002, 1));
+  const auto [c, table] = released_tiny_table(s, 0.15, 0.4, 0.3, 0);
   const std::string args = " --effects release,time_origin --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " + (s.dir / "cache").string();
   const auto r = run_cli("diagnose " + c + " --against " + table + args + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
@@ -137,11 +145,7 @@ TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
   // release, a member of it, is run on the third at every strength it was read at (its default and two
   // runs again) and the time origin read on those runs too: the diagnosis made again with 3 packings of it.
   Scratch s("diagnose-more-packings");
-  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
-  const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.5 --set effects.release.enabled=true " +
-                    "--set effects.release.strength=0.1 --quiet --out " + truth.string()).status, 0);
-  const std::string table = s.write("pair.csv", synthetic_table(truth, 0.45, 0.002, 1, -0.03));
+  const auto [c, table] = released_tiny_table(s, 0.1, 0.5, 0.45, -0.03);
   const std::string args = " --against " + table + " --effects release,time_origin --k 2000:4000:1000 --seeds 3 --signature-seeds 2 --signature-k 3000 " +
                            "--noise 0.002 --cache ";
   const std::string local = "diagnose " + c + args + (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
