@@ -412,11 +412,17 @@ int diagnose_main(const DiagnoseOptions& o) {
     }
   };
   std::vector<std::string> read_again_at;
-  // The runs asked for, run on every rank; rank 0 reads them back in the order runs_asked gives them.
+  // The runs asked for, run on every rank; rank 0 reads them back in the order runs_asked gives them. A run
+  // that fails throws on every rank (run_on_ranks), and the others leave with it: no one is left to tell.
   auto run_asked = [&](const Asked& asked) {
     const std::vector<Member> runs = runs_asked(asked);
     told_to_ranks(world, asked, physical_effects);
-    run_all(asked.again.empty() ? "signatures on more packings" : "signatures read again", runs);
+    try {
+      run_all(asked.again.empty() ? "signatures on more packings" : "signatures read again", runs);
+    } catch (...) {
+      others_left = true;
+      throw;
+    }
     return runs;
   };
   auto index_of = [&](const std::string& effect) {
