@@ -75,23 +75,38 @@ struct Fit {
   double k = 0, s = 0, log_l = -std::numeric_limits<double>::infinity();
 };
 
-// The mode of (k, s) on the grids: every 4th point of each, then every point around the best of those.
+// The mode of (k, s) on the grids: every 4th point of each, then every point around the best of those, then
+// s 40 times finer over the grid steps either side of it (k over its neighbours). The packing sd is the RMS
+// of such modes: on the grid alone, a strength the data fix to a fraction of a step (a time origin's 0.00083 s
+// steps, a release's 0.0017 m/s) lands on 0 in most pseudo-experiments and one step off in the rest, and
+// their RMS is the step's, not the scatter's.
 template <class Response>
 Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const std::vector<double>& s_grid,
                    const Response& response) {
   Eigen::VectorXd shift, extra;
   Fit best;
   size_t bi = 0, bq = 0;
-  auto try_at = [&](size_t i, size_t q) {
-    response(s_grid[q], shift, extra);
-    if (const double l = base.log_likelihood(k_grid[i], y, shift, extra); l > best.log_l) best = {k_grid[i], s_grid[q], l}, bi = i, bq = q;
+  auto try_at = [&](size_t i, double s) {
+    response(s, shift, extra);
+    if (const double l = base.log_likelihood(k_grid[i], y, shift, extra); l > best.log_l) best = {k_grid[i], s, l}, bi = i;
+  };
+  auto try_on_grid = [&](size_t i, size_t q) {
+    const double before = best.log_l;
+    try_at(i, s_grid[q]);
+    if (best.log_l > before) bq = q;
   };
   const size_t step = 4;
   for (size_t i = 0; i < k_grid.size(); i += step)
-    for (size_t q = 0; q < s_grid.size(); q += step) try_at(i, q);
+    for (size_t q = 0; q < s_grid.size(); q += step) try_on_grid(i, q);
   const size_t ci = bi, cq = bq;
   for (size_t i = ci > step ? ci - step : 0; i <= std::min(k_grid.size() - 1, ci + step); ++i)
-    for (size_t q = cq > step ? cq - step : 0; q <= std::min(s_grid.size() - 1, cq + step); ++q) try_at(i, q);
+    for (size_t q = cq > step ? cq - step : 0; q <= std::min(s_grid.size() - 1, cq + step); ++q) try_on_grid(i, q);
+  if (s_grid.size() < 2) return best;
+  const size_t fi = bi, fq = bq, per = 40;
+  const double from = s_grid[fq > 0 ? fq - 1 : 0], to = s_grid[std::min(s_grid.size() - 1, fq + 1)];
+  const size_t points = per * (fq > 0 && fq + 1 < s_grid.size() ? 2 : 1);
+  for (size_t i = fi > 0 ? fi - 1 : 0; i <= std::min(k_grid.size() - 1, fi + 1); ++i)
+    for (size_t q = 0; q <= points; ++q) try_at(i, from + (to - from) * double(q) / double(points));
   return best;
 }
 
@@ -190,16 +205,24 @@ std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interv
 
 // The same where the packing scatter changes with the strength (`sd_at(s)`): the floor holds every s whose own
 // scatter reaches the mode, |mode − s| ≤ 1.645 sd(s) (the 90% confidence set of that test, inverted), on a
-// grid ten times the fit's. A response that flattens is told apart from its flat part less well than from
-// below it: the floor reaches further up than down. With sd constant, mode ± 1.645 sd.
+// grid ten times the fit's, its ends found between that grid's points by bisection. A response that flattens
+// is told apart from its flat part less well than from below it: the floor reaches further up than down.
+// With sd constant, mode ± 1.645 sd.
 template <class SdAt>
 std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, const SdAt& sd_at, const std::vector<double>& grid) {
-  double low = mode, high = mode;
+  auto held = [&](double s) { return std::abs(mode - s) <= 1.645 * sd_at(s); };
   const int n = 10 * int(grid.size() - 1);
-  for (int q = 0; q <= n; ++q) {
-    const double s = grid.front() + (grid.back() - grid.front()) * q / n;
-    if (std::abs(mode - s) <= 1.645 * sd_at(s)) low = std::min(low, s), high = std::max(high, s);
-  }
+  const double ds = (grid.back() - grid.front()) / n;
+  double low = mode, high = mode;
+  for (int q = 0; q <= n; ++q)
+    if (const double s = grid.front() + ds * q; held(s)) low = std::min(low, s), high = std::max(high, s);
+  // The last point held and the first beyond it, the end between them.
+  auto edge = [&](double in, double out) {
+    for (int i = 0; i < 40; ++i) (held(0.5 * (in + out)) ? in : out) = 0.5 * (in + out);
+    return in;
+  };
+  if (high + ds <= grid.back()) high = edge(high, high + ds);
+  if (low - ds >= grid.front()) low = edge(low, low - ds);
   return {std::max(grid.front(), std::min(interval.first, low)), std::min(grid.back(), std::max(interval.second, high))};
 }
 
@@ -388,6 +411,35 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
   return best;
 }
 
+// A pair's mode (k, s_a, s_b) polished: both strengths within a step of the points of the tables it was found
+// on (`ta`, `tb`) about it, 10 times finer, and k within two of its grid's points; the responses `ra`, `rb`
+// and the cross term with seed `left` out. On the tables alone a mode is as coarse as they are, and so is the
+// RMS of such modes (the pair's packing sd: a time origin's step is 0.00083 s, its scatter a fraction of it).
+struct PairPoint {
+  double k = 0, a = 0, b = 0, log_l = -std::numeric_limits<double>::infinity();
+};
+PairPoint polished(const DiagnosisData& d, size_t ia, size_t ib, bool crossed, const Predictive& base, const Eigen::VectorXd& y,
+                   const std::vector<double>& k_fine, const Tabulated& ta, const Tabulated& tb, const std::vector<Read>& ra,
+                   const std::vector<Read>& rb, PairPoint mode, size_t left = kNoSeedLeft) {
+  auto around = [](const Tabulated& t, double at) {
+    const double ds = t.s[1] - t.s[0];
+    std::vector<double> near;
+    for (int q = -10; q <= 10; ++q)
+      if (const double s = at + ds * q / 10; s >= t.s.front() && s <= t.s.back()) near.push_back(s);
+    return near;
+  };
+  const Tabulated na = tabulate(ra, around(ta, mode.a)), nb = tabulate(rb, around(tb, mode.b));
+  const std::optional<Cross> nx = crossed ? cross_term(d, ia, ib, na.s, nb.s, left) : std::nullopt;
+  const size_t i0 = size_t(std::lower_bound(k_fine.begin(), k_fine.end(), mode.k) - k_fine.begin());
+  for (size_t i = i0 > 2 ? i0 - 2 : 0; i < std::min(k_fine.size(), i0 + 3); ++i) {
+    const PairLikelihood at(base, y, k_fine[i]);
+    for (size_t qa = 0; qa < na.s.size(); ++qa)
+      for (size_t qb = 0; qb < nb.s.size(); ++qb)
+        if (const double l = at(na, qa, nb, qb, nx ? &*nx : nullptr); l > mode.log_l) mode = {k_fine[i], na.s[qa], nb.s[qb], l};
+  }
+  return mode;
+}
+
 // Two effects at once: every pair of candidates, (k, s_a, s_b) fitted together, the two responses added (their
 // variances too, and their cross term where the two were read together: cross_term). The best pair is kept when it passes the screen: the likelihood ratio against the better of
 // its two alone below alpha / (pairs tried) at the chi-square's scale, and its criterion 2 below the leading
@@ -472,29 +524,10 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     if (narrow_a) interval_a = highest_density_90(g.a, g.weight_a);
     if (narrow_b) interval_b = highest_density_90(g.b, g.weight_b);
   }
-  // The mode polished: both strengths within a step of their tables' points about it, 10 times finer, and k
-  // within two of its grid's points.
-  {
-    auto around = [](const Tabulated& t, double at) {
-      const double ds = t.s[1] - t.s[0];
-      std::vector<double> near;
-      for (int q = -10; q <= 10; ++q)
-        if (const double s = at + ds * q / 10; s >= t.s.front() && s <= t.s.back()) near.push_back(s);
-      return near;
-    };
-    const Tabulated na = tabulate(responses[ia], around(ta, mode_a)), nb = tabulate(responses[ib], around(tb, mode_b));
-    const std::optional<Cross> nx = x ? cross_term(d, ia, ib, na.s, nb.s) : std::nullopt;
-    const size_t i0 = size_t(std::lower_bound(k_fine.begin(), k_fine.end(), mode_k) - k_fine.begin());
-    for (size_t i = i0 > 2 ? i0 - 2 : 0; i < std::min(k_fine.size(), i0 + 3); ++i) {
-      const PairLikelihood at(base, y, k_fine[i]);
-      for (size_t qa = 0; qa < na.s.size(); ++qa)
-        for (size_t qb = 0; qb < nb.s.size(); ++qb)
-          if (const double l = at(na, qa, nb, qb, nx ? &*nx : nullptr); l > mode_log_l) mode_k = k_fine[i], mode_a = na.s[qa], mode_b = nb.s[qb], mode_log_l = l;
-    }
-  }
-  mix.k = mode_k, mix.strength_a = mode_a, mix.strength_b = mode_b;
-  mix.criterion = (-2 * mode_log_l + 6) - aic0;
-  mix.p_improvement = chi2_survival(std::max(0.0, 2 * (mode_log_l - alone_log_l)) / chi2_scale, 1);
+  const PairPoint mode = polished(d, ia, ib, x != nullptr, base, y, k_fine, ta, tb, responses[ia], responses[ib], {mode_k, mode_a, mode_b, mode_log_l});
+  mix.k = mode.k, mix.strength_a = mode.a, mix.strength_b = mode.b;
+  mix.criterion = (-2 * mode.log_l + 6) - aic0;
+  mix.p_improvement = chi2_survival(std::max(0.0, 2 * (mode.log_l - alone_log_l)) / chi2_scale, 1);
 
   // Each strength's scatter over the packings, as a single candidate's: each of the base's seeds read as an
   // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
@@ -502,9 +535,11 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     const Tabulated wa = tabulate(responses[ia], mirrored_below_zero(s_grids[ia])), wb = tabulate(responses[ib], mirrored_below_zero(s_grids[ib]));
     const std::optional<Cross> wide = cross_term(d, ia, ib, wa.s, wb.s);
     for (const auto& e : pseudo.experiments) {
-      const PairMode m = pair_mode(*e.base, e.y, k_fine, wa, wb, wide ? &*wide : nullptr, 8);
-      mix.packing_sd_a += std::pow(wa.s[m.a], 2) / double(pseudo.experiments.size());
-      mix.packing_sd_b += std::pow(wb.s[m.b], 2) / double(pseudo.experiments.size());
+      const PairMode coarse_mode = pair_mode(*e.base, e.y, k_fine, wa, wb, wide ? &*wide : nullptr, 8);
+      const PairPoint m = polished(d, ia, ib, wide.has_value(), *e.base, e.y, k_fine, wa, wb, responses[ia], responses[ib],
+                                   {coarse_mode.k, wa.s[coarse_mode.a], wb.s[coarse_mode.b], coarse_mode.log_l});
+      mix.packing_sd_a += std::pow(m.a, 2) / double(pseudo.experiments.size());
+      mix.packing_sd_b += std::pow(m.b, 2) / double(pseudo.experiments.size());
       mix.k_packing_sd += std::pow(m.k - base.grid()[e.grid_index], 2) / double(pseudo.experiments.size());
     }
     mix.packing_sd_a = std::sqrt(mix.packing_sd_a) * pseudo.to_full_base;
@@ -542,8 +577,10 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
       const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(level->runs[e.seed].data(), m) - Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), m);
       const Tabulated wa = tabulate(responses_without[ia][e.seed], ta.s), wb = tabulate(responses_without[ib][e.seed], tb.s);
       const std::optional<Cross> its = cross_term(d, ia, ib, ta.s, tb.s, e.seed);
-      const PairMode fit = pair_mode(*e.base, with, k_fine, wa, wb, its ? &*its : nullptr);
-      sum2_a += std::pow(wa.s[fit.a] - read_a, 2), sum2_b += std::pow(wb.s[fit.b] - read_b, 2), ++read;
+      const PairMode coarse_fit = pair_mode(*e.base, with, k_fine, wa, wb, its ? &*its : nullptr);
+      const PairPoint fit = polished(d, ia, ib, its.has_value(), *e.base, with, k_fine, wa, wb, responses_without[ia][e.seed], responses_without[ib][e.seed],
+                                     {coarse_fit.k, wa.s[coarse_fit.a], wb.s[coarse_fit.b], coarse_fit.log_l}, e.seed);
+      sum2_a += std::pow(fit.a - read_a, 2), sum2_b += std::pow(fit.b - read_b, 2), ++read;
     }
     if (read) {
       mix.interval_sd_a = std::max(mix.packing_sd_a, std::sqrt(sum2_a / read) * pseudo.to_full_base);

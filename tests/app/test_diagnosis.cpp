@@ -641,6 +641,29 @@ TEST(Diagnosis, AStrongEffectsIntervalHoldsEachPackingsOwnResponse) {
   EXPECT_GT(at_strength, 1.5 * null_sd);
 }
 
+TEST(Diagnosis, AnIntervalsPackingFloorReachesExactlyItsReach) {
+  // The early bump at 3, its signature read at 1 alone: beyond 1 the packing sd is held, so where the floor
+  // sets an end beyond 1 it is mode ± 1.645 sd to the last digit, not the last point of a grid ten times the
+  // fit's (0.005 here) within it. An end a hair short of its reach left a truth on that reach outside (a
+  // camera scale of -0.04 against -0.04000000000000001).
+  int ends = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    World w(35000 + seed);
+    const DiagnosisResult r = diagnose(w.data(w.experiment(4300, 0, 3), {0, 1, 2}));
+    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+    const double reach = 1.645 * f.interval_sd;
+    if (f.strength + reach < 6) {
+      EXPECT_GE(f.high, f.strength + reach - 1e-9) << "seed " << seed;
+      ++ends;
+    }
+    if (f.strength - reach > 1) {
+      EXPECT_LE(f.low, f.strength - reach + 1e-9) << "seed " << seed;
+      ++ends;
+    }
+  }
+  EXPECT_GT(ends, 20);
+}
+
 TEST(Diagnosis, AStrengthPinnedAtItsRangesEndExplainsNothing) {
   // The gap needs effect 0 at strength 10, its range ends at 6: the fit leans on the range's end and is
   // not named; with the range opened to 15 it is, strength inside its interval.
@@ -992,6 +1015,37 @@ TEST(Diagnosis, APairsNarrowPosteriorsAreNotTheirStrengthGrids) {
   EXPECT_LT(width / named, 5.0);
 }
 
+TEST(Diagnosis, APairsPackingSdIsNotItsTablesStep) {
+  // The same pair on ranges of ±500, its tables stepping 4.2, at 6.25 each while the data fix each to about
+  // 1. The pair's packing sd is the RMS of its modes in pseudo-experiments (the base's seeds read as
+  // experiments): found on the tables alone they land on 0 or a step off, and it came out 0.08 (the build
+  // before). Polished below the step it is 0.71, against the named strengths' RMS error of 1.10 (which holds
+  // the error of finding a pair's mode on such tables too).
+  const double truth = 6.25, range = 500;
+  const int trials = 30;
+  int named = 0;
+  double err2 = 0, packing = 0;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    World w(34000 + seed);
+    std::vector<double> y = w.experiment(4300, 0, truth);
+    for (int j = 0; j < kObs; ++j) y[size_t(j)] += truth * 0.01 * shape(1, j);
+    DiagnosisData d = w.data(y, {0, 1, 2});
+    for (auto& c : d.candidates) c.min_strength = -range, c.max_strength = range;
+    const DiagnosisResult r = diagnose(d);
+    if (!r.mixture || r.verdict != r.mixture->a + " + " + r.mixture->b) continue;
+    const MixtureFit& m = *r.mixture;
+    if (!((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0"))) continue;
+    ++named;
+    err2 += (std::pow(m.strength_a - truth, 2) + std::pow(m.strength_b - truth, 2)) / 2;
+    packing += (m.packing_sd_a + m.packing_sd_b) / 2;
+  }
+  ASSERT_GE(named, trials / 2);
+  std::printf("a pair on tables stepping 4.2: named in %d of %d; the strengths' RMS error %.2f, packing sd %.2f\n", named, trials,
+              std::sqrt(err2 / named), packing / named);
+  EXPECT_GT(packing / named / std::sqrt(err2 / named), 0.5);
+  EXPECT_LT(packing / named / std::sqrt(err2 / named), 1.3);
+}
+
 TEST(Diagnosis, AnEffectWithNoResponseIsRankedNotRefused) {
   // A physical candidate whose runs are the base's own (a wall friction the blob never reaches), read at one
   // strength and at two: the diagnosis goes on, names the effect that made the gap, and says the silent one
@@ -1037,6 +1091,32 @@ TEST(Diagnosis, ANarrowPosteriorsStrengthAndIntervalAreNotTheStrengthGrids) {
   EXPECT_GE(holds, 15);
   EXPECT_LT(std::sqrt(err2), 1.0);
   EXPECT_LT(width, 4.0);
+}
+
+TEST(Diagnosis, ANarrowPosteriorsPackingSdIsNotItsStrengthGrids) {
+  // Null experiments on the same coarse grid (the early bump over ±1000 or 0 to 1000, steps of 8.3, its
+  // strength fixed to about 0.6): the packing sd is the RMS of the strength fitted in pseudo-experiments, and
+  // on the grid alone those land on 0 or a step off, which makes it 0 or several times too large (a time
+  // origin's and a release's packing sd were so: 1 of 18 one step off). Found below the step, it matches the
+  // RMS of the two-sided strength over the experiments, on a two-sided range and on a one-sided one (mirrored
+  // below 0 for it).
+  const int trials = 40;
+  double sum2 = 0, two_sided = 0, one_sided = 0;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    for (double bottom : {-1000.0, 0.0}) {
+      World w(33000 + seed);
+      DiagnosisData d = w.data(w.experiment(4300, -1, 0), {0, 1});
+      d.candidates[0].min_strength = bottom, d.candidates[0].max_strength = 1000;
+      const DiagnosisResult r = diagnose(d);
+      const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+      if (bottom < 0) sum2 += f.strength * f.strength / trials, two_sided += f.packing_sd / trials;
+      else one_sided += f.packing_sd / trials;
+    }
+  }
+  const double rms = std::sqrt(sum2);
+  std::printf("a null on a coarse grid (steps 8.3): the strength's RMS %.3f; packing sd %.3f two-sided, %.3f one-sided\n", rms, two_sided, one_sided);
+  EXPECT_NEAR(two_sided / rms, 1.0, 0.3);
+  EXPECT_NEAR(one_sided / rms, 1.0, 0.3);
 }
 
 TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
