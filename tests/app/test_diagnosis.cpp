@@ -980,6 +980,27 @@ TEST(Diagnosis, TwoEffectsThatActTogetherAreFittedWithTheirCrossTerm) {
   EXPECT_LE(covered[0], covered[1] - 5);
 }
 
+namespace {
+
+// An experiment with the early bump and the late slope both at `truth`, diagnosed with three candidates on
+// ranges of ±`range`; and whether its verdict names those two together.
+DiagnosisResult bump_and_slope(unsigned world, double truth, double range) {
+  World w(world);
+  std::vector<double> y = w.experiment(4300, 0, truth);
+  for (int j = 0; j < kObs; ++j) y[size_t(j)] += truth * 0.01 * shape(1, j);
+  DiagnosisData d = w.data(y, {0, 1, 2});
+  for (auto& c : d.candidates) c.min_strength = -range, c.max_strength = range;
+  return diagnose(d);
+}
+
+bool names_bump_and_slope(const DiagnosisResult& r) {
+  if (!r.mixture) return false;
+  const MixtureFit& m = *r.mixture;
+  return ((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0")) && r.verdict == m.a + " + " + m.b;
+}
+
+}  // namespace
+
 TEST(Diagnosis, APairsNarrowPosteriorsAreNotTheirStrengthGrids) {
   // ANarrowPosteriorsStrengthAndIntervalAreNotTheStrengthGrids for a pair: the early bump and the late slope
   // at 6.25 each on ranges of ±300, whose tables step 2.5 (6.25 halfway between two points) and whose
@@ -992,15 +1013,9 @@ TEST(Diagnosis, APairsNarrowPosteriorsAreNotTheirStrengthGrids) {
   int named = 0, holds = 0;
   double err2 = 0, width = 0;
   for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
-    World w(32000 + seed);
-    std::vector<double> y = w.experiment(4300, 0, truth);
-    for (int j = 0; j < kObs; ++j) y[size_t(j)] += truth * 0.01 * shape(1, j);
-    DiagnosisData d = w.data(y, {0, 1, 2});
-    for (auto& c : d.candidates) c.min_strength = -range, c.max_strength = range;
-    const DiagnosisResult r = diagnose(d);
-    if (!r.mixture) continue;
+    const DiagnosisResult r = bump_and_slope(32000 + seed, truth, range);
+    if (!names_bump_and_slope(r)) continue;
     const MixtureFit& m = *r.mixture;
-    if (!((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0")) || r.verdict != m.a + " + " + m.b) continue;
     ++named;
     holds += m.low_a <= truth && truth <= m.high_a && m.low_b <= truth && truth <= m.high_b;
     err2 += (std::pow(m.strength_a - truth, 2) + std::pow(m.strength_b - truth, 2)) / 2;
@@ -1026,15 +1041,9 @@ TEST(Diagnosis, APairsPackingSdIsNotItsTablesStep) {
   int named = 0;
   double err2 = 0, packing = 0;
   for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
-    World w(34000 + seed);
-    std::vector<double> y = w.experiment(4300, 0, truth);
-    for (int j = 0; j < kObs; ++j) y[size_t(j)] += truth * 0.01 * shape(1, j);
-    DiagnosisData d = w.data(y, {0, 1, 2});
-    for (auto& c : d.candidates) c.min_strength = -range, c.max_strength = range;
-    const DiagnosisResult r = diagnose(d);
-    if (!r.mixture || r.verdict != r.mixture->a + " + " + r.mixture->b) continue;
+    const DiagnosisResult r = bump_and_slope(34000 + seed, truth, range);
+    if (!names_bump_and_slope(r)) continue;
     const MixtureFit& m = *r.mixture;
-    if (!((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0"))) continue;
     ++named;
     err2 += (std::pow(m.strength_a - truth, 2) + std::pow(m.strength_b - truth, 2)) / 2;
     packing += (m.packing_sd_a + m.packing_sd_b) / 2;
