@@ -1106,7 +1106,7 @@ TEST(Diagnosis, ANarrowPosteriorsPackingSdIsNotItsStrengthGrids) {
   // Null experiments on the same coarse grid (the early bump over ±1000 or 0 to 1000, steps of 8.3, its
   // strength fixed to about 0.6): the packing sd is the RMS of the strength fitted in pseudo-experiments, and
   // on the grid alone those land on 0 or a step off, which makes it 0 or several times too large (here 0.000;
-  // the benchmark's release had 0 in every diagnosis). Found below the step, it matches the RMS of the
+  // the benchmark's release had 0 in 14 of 16 diagnoses). Found below the step, it matches the RMS of the
   // two-sided strength over the experiments, on a two-sided range and on a one-sided one (mirrored below 0
   // for it).
   const int trials = 40;
