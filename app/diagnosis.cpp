@@ -85,14 +85,15 @@ Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::
   Eigen::VectorXd shift, extra;
   Fit best;
   size_t bi = 0, bq = 0;
-  auto try_at = [&](size_t i, double s) {
+  auto try_at = [&](size_t i, double s) {  // whether (k_i, s) is the best yet
     response(s, shift, extra);
-    if (const double l = base.log_likelihood(k_grid[i], y, shift, extra); l > best.log_l) best = {k_grid[i], s, l}, bi = i;
+    const double l = base.log_likelihood(k_grid[i], y, shift, extra);
+    if (!(l > best.log_l)) return false;
+    best = {k_grid[i], s, l}, bi = i;
+    return true;
   };
   auto try_on_grid = [&](size_t i, size_t q) {
-    const double before = best.log_l;
-    try_at(i, s_grid[q]);
-    if (best.log_l > before) bq = q;
+    if (try_at(i, s_grid[q])) bq = q;
   };
   const size_t step = 4;
   for (size_t i = 0; i < k_grid.size(); i += step)
@@ -485,7 +486,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   struct Marginals {
     std::vector<double> a, b, k, weight_a, weight_b, weight_k;
   };
-  double mode_k = best.k, mode_a = ta.s[best.a], mode_b = tb.s[best.b], mode_log_l = best.log_l;
+  PairPoint mode{best.k, ta.s[best.a], tb.s[best.b], best.log_l};  // the most likely point met
   auto marginals = [&](const Tabulated& at_a, size_t step_a, const Tabulated& at_b, size_t step_b, const Cross* cx) {
     Marginals g;
     for (size_t q = 0; q < at_a.s.size(); q += step_a) g.a.push_back(at_a.s[q]);
@@ -497,7 +498,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
       for (size_t qa = 0; qa < g.a.size(); ++qa)
         for (size_t qb = 0; qb < g.b.size(); ++qb) {
           const double l = at(at_a, step_a * qa, at_b, step_b * qb, cx);
-          if (l > mode_log_l) mode_k = k_fine[i], mode_a = g.a[qa], mode_b = g.b[qb], mode_log_l = l;
+          if (l > mode.log_l) mode = {k_fine[i], g.a[qa], g.b[qb], l};
           const double w = std::exp(l - best.log_l);
           g.weight_a[qa] += w, g.weight_b[qb] += w, g.weight_k.back() += w;
         }
@@ -523,7 +524,7 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     if (narrow_a) interval_a = highest_density_90(g.a, g.weight_a);
     if (narrow_b) interval_b = highest_density_90(g.b, g.weight_b);
   }
-  const PairPoint mode = polished(d, ia, ib, x != nullptr, base, y, k_fine, ta, tb, responses[ia], responses[ib], {mode_k, mode_a, mode_b, mode_log_l});
+  mode = polished(d, ia, ib, x != nullptr, base, y, k_fine, ta, tb, responses[ia], responses[ib], mode);
   mix.k = mode.k, mix.strength_a = mode.a, mix.strength_b = mode.b;
   mix.criterion = (-2 * mode.log_l + 6) - aic0;
   mix.p_improvement = chi2_survival(std::max(0.0, 2 * (mode.log_l - alone_log_l)) / chi2_scale, 1);
