@@ -7,8 +7,8 @@
 // same whatever the number of threads.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include "engine/cohesion_sjkr.hpp"
 #include "engine/cohesion_sjkr2.hpp"
@@ -21,24 +21,24 @@
 namespace cohesim {
 
 struct ContactBatch {
+  // Fixed-size arrays at fixed offsets: a loop over a batch needs one base register, not one per array. Not a
+  // power of two: arrays 4 KiB apart make loads wait on stores to the same offset of another array (the
+  // store buffer compares addresses modulo 4 KiB).
+  static constexpr size_t kCapacity = 520;
   size_t count = 0;
-  std::vector<uint32_t> slot, owner;  // the pair's slot; the particle i it belongs to
-  std::vector<uint32_t> near_slot, near_owner;  // the same for the pairs within the near-pair forces' reach
-  std::vector<uint8_t> was;           // whether the pair touched at the last evaluation
+  alignas(64) uint32_t slot[kCapacity], owner[kCapacity];  // the pair's slot; the particle i it belongs to
+  alignas(64) uint32_t near_slot[kCapacity], near_owner[kCapacity];  // the pairs within the near-pair forces' reach
+  alignas(64) uint8_t was[kCapacity];  // whether the pair touched at the last evaluation
   // inputs: x_i − x_j, v_i − v_j, ω_i, ω_j, radii, masses, histories
-  std::vector<double> dx, dy, dz, dvx, dvy, dvz, wix, wiy, wiz, wjx, wjy, wjz, ri, rj, mi, mj;
-  std::vector<double> sx, sy, sz, qx, qy, qz;  // tangential elongation ξ; rolling torque (in and out)
-  std::vector<double> wet_gamma;               // the contact's damping factor from its impact (wet restitution)
+  alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity], dvx[kCapacity], dvy[kCapacity], dvz[kCapacity];
+  alignas(64) double wix[kCapacity], wiy[kCapacity], wiz[kCapacity], wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];
+  alignas(64) double ri[kCapacity], rj[kCapacity], mi[kCapacity], mj[kCapacity];
+  // tangential elongation ξ; rolling torque (in and out)
+  alignas(64) double sx[kCapacity], sy[kCapacity], sz[kCapacity], qx[kCapacity], qy[kCapacity], qz[kCapacity];
+  alignas(64) double wet_gamma[kCapacity];  // the contact's damping factor from its impact (wet restitution)
   // outputs: force on i, torques on i and j
-  std::vector<double> fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
-
-  void resize(size_t n) {
-    for (auto* v : {&slot, &owner, &near_slot, &near_owner}) v->resize(n);
-    was.resize(n);
-    for (auto* v : {&dx, &dy, &dz, &dvx, &dvy, &dvz, &wix, &wiy, &wiz, &wjx, &wjy, &wjz, &ri,  &rj,  &mi, &mj,
-                    &sx, &sy, &sz, &qx,  &qy,  &qz, &wet_gamma, &fx,  &fy,  &fz,  &tix, &tiy, &tiz, &tjx, &tjy, &tjz})
-      v->resize(n);
-  }
+  alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity];
+  alignas(64) double tix[kCapacity], tiy[kCapacity], tiz[kCapacity], tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
 };
 
 // Geometry and relative velocity as LIGGGHTS's surface_model_default.h: n points from j to i,
@@ -48,19 +48,19 @@ template <class Cohesion, bool Rolling, bool UpdateHistory, bool Wet = false>
 void resolve_contacts(const ContactLaw& law, ContactBatch& b, double dt) {
   const double k = law.cohesion_k, mu = law.friction, mu_r = law.rolling_friction;
   const size_t n = b.count;
-  // Raw pointers, so the compiler knows the stores below do not move the arrays.
-  const double* __restrict dx = b.dx.data(), * __restrict dy = b.dy.data(), * __restrict dz = b.dz.data();
-  const double* __restrict dvx = b.dvx.data(), * __restrict dvy = b.dvy.data(), * __restrict dvz = b.dvz.data();
-  const double* __restrict wix = b.wix.data(), * __restrict wiy = b.wiy.data(), * __restrict wiz = b.wiz.data();
-  const double* __restrict wjx = b.wjx.data(), * __restrict wjy = b.wjy.data(), * __restrict wjz = b.wjz.data();
-  const double* __restrict rip = b.ri.data(), * __restrict rjp = b.rj.data();
-  const double* __restrict mip = b.mi.data(), * __restrict mjp = b.mj.data();
-  double* __restrict sx = b.sx.data(), * __restrict sy = b.sy.data(), * __restrict sz = b.sz.data();
-  double* __restrict qx = b.qx.data(), * __restrict qy = b.qy.data(), * __restrict qz = b.qz.data();
-  double* __restrict fx = b.fx.data(), * __restrict fy = b.fy.data(), * __restrict fz = b.fz.data();
-  double* __restrict tix = b.tix.data(), * __restrict tiy = b.tiy.data(), * __restrict tiz = b.tiz.data();
-  double* __restrict tjx = b.tjx.data(), * __restrict tjy = b.tjy.data(), * __restrict tjz = b.tjz.data();
-  const double* __restrict wet_gamma = b.wet_gamma.data();
+  // Raw pointers, so the compiler knows the stores below do not overlap the loads.
+  const double* __restrict dx = b.dx, * __restrict dy = b.dy, * __restrict dz = b.dz;
+  const double* __restrict dvx = b.dvx, * __restrict dvy = b.dvy, * __restrict dvz = b.dvz;
+  const double* __restrict wix = b.wix, * __restrict wiy = b.wiy, * __restrict wiz = b.wiz;
+  const double* __restrict wjx = b.wjx, * __restrict wjy = b.wjy, * __restrict wjz = b.wjz;
+  const double* __restrict rip = b.ri, * __restrict rjp = b.rj;
+  const double* __restrict mip = b.mi, * __restrict mjp = b.mj;
+  double* __restrict sx = b.sx, * __restrict sy = b.sy, * __restrict sz = b.sz;
+  double* __restrict qx = b.qx, * __restrict qy = b.qy, * __restrict qz = b.qz;
+  double* __restrict fx = b.fx, * __restrict fy = b.fy, * __restrict fz = b.fz;
+  double* __restrict tix = b.tix, * __restrict tiy = b.tiy, * __restrict tiz = b.tiz;
+  double* __restrict tjx = b.tjx, * __restrict tjy = b.tjy, * __restrict tjz = b.tjz;
+  const double* __restrict wet_gamma = b.wet_gamma;
 #pragma GCC ivdep
   for (size_t c = 0; c < n; ++c) {
     const Vec3 d{dx[c], dy[c], dz[c]};

@@ -85,119 +85,143 @@ void DemSolver::stop_motion() {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Particle pairs, in blocks of kBlock particles (contact_batch.hpp): find the touching slots, gather, resolve,
-// scatter. A pair that stops touching loses its history (LIGGGHTS's surfacesClose): its `touching` flag
-// drops, and a flag that is down means "no history". Each particle sums its own pairs in slot order.
+// Particle pairs, in blocks of kBlock particles: find the touching slots, gather them into a batch
+// (contact_batch.hpp), resolve, scatter. A block whose slots do not fit one batch is taken in pieces of
+// consecutive slots; each contact's arithmetic, and the order in which a particle sums its pairs (slot
+// order), do not depend on the cut. A pair that stops touching loses its history (LIGGGHTS's
+// surfacesClose): its `touching` flag drops, and a flag that is down means "no history".
 
 template <class Cohesion, bool Rolling, bool Wet>
 void DemSolver::pair_forces(bool update_history) {
   constexpr size_t kBlock = 64;
   const ContactLaw law = settings_.contact;
   const double dt = settings_.dt;
-  const Vec3* x = particles_.position.data();
-  const Vec3* v = particles_.velocity.data();
-  const Vec3* w = particles_.angular_velocity.data();
-  const double* rad = particles_.radius.data();
-  const double* m = particles_.mass.data();
-  const uint32_t* off = neighbors_.offset.data();
-  const uint32_t* partner = neighbors_.partner.data();
-  Vec3* shear = neighbors_.shear.data();
-  Vec3* rolling = neighbors_.rolling.data();
-  uint8_t* touching = neighbors_.touching.data();
-  double* wet_damping = neighbors_.wet_damping.data();
-  Vec3* near_force = neighbors_.near_force.data();
-  uint8_t* near_flag = neighbors_.near.data();
+  const Vec3* __restrict x = particles_.position.data();
+  const Vec3* __restrict v = particles_.velocity.data();
+  const Vec3* __restrict w = particles_.angular_velocity.data();
+  const double* __restrict rad = particles_.radius.data();
+  const double* __restrict m = particles_.mass.data();
+  const uint32_t* __restrict off = neighbors_.offset.data();
+  const uint32_t* __restrict partner = neighbors_.partner.data();
+  Vec3* __restrict shear = neighbors_.shear.data();
+  Vec3* __restrict rolling = neighbors_.rolling.data();
+  uint8_t* __restrict touching = neighbors_.touching.data();
+  double* __restrict wet_damping = neighbors_.wet_damping.data();
+  Vec3* __restrict near_force = neighbors_.near_force.data();
+  uint8_t* __restrict near_flag = neighbors_.near.data();
   const bool near = law.near_forces();
   const double near_reach = law.near_reach();
-  Vec3* pf = neighbors_.partner_force.data();
-  Vec3* pt = neighbors_.partner_torque.data();
+  Vec3* __restrict pf = neighbors_.partner_force.data();
+  Vec3* __restrict pt = neighbors_.partner_torque.data();
   const size_t n = particles_.size();
   const auto blocks = int64_t((n + kBlock - 1) / kBlock);
   ContactBatch& b = batches_[size_t(omp_get_thread_num())];
-  std::vector<uint8_t>& was = b.was;
 
 #pragma omp for schedule(static)
   for (int64_t block = 0; block < blocks; ++block) {
     const size_t i0 = size_t(block) * kBlock, i1 = std::min(n, i0 + kBlock);
-    if (b.slot.size() < off[i1] - off[i0]) b.resize(off[i1] - off[i0]);
-    // Touching pairs keep their history only if they touched at the last evaluation as well.
-    size_t count = 0, near_count = 0;
-    for (size_t i = i0; i < i1; ++i) {
-      const Vec3 xi = x[i];
-      const double ri = rad[i];
-      for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
-        const Vec3 d = xi - x[partner[s]];
-        const double radsum = ri + rad[partner[s]], d2 = dot(d, d);
-        const bool touch = d2 < radsum * radsum;
-        was[count] = touching[s];
-        touching[s] = touch;
-        b.slot[count] = s;
-        b.owner[count] = uint32_t(i);
-        b.dx[count] = d.x, b.dy[count] = d.y, b.dz[count] = d.z;
-        count += touch;
-        if (near) {  // the pairs within reach of the near-pair forces, touching or not
-          const double reach = radsum + near_reach;
-          const bool close = d2 < reach * reach;
-          near_flag[s] = close;
-          b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
-          near_count += close;
-        }
-      }
-    }
-    b.count = count;
-    for (size_t c = 0; c < count; ++c) {
-      const uint32_t s = b.slot[c], i = b.owner[c], j = partner[s];
-      const Vec3 dv = v[i] - v[j];
-      b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
-      b.wix[c] = w[i].x, b.wiy[c] = w[i].y, b.wiz[c] = w[i].z;
-      b.wjx[c] = w[j].x, b.wjy[c] = w[j].y, b.wjz[c] = w[j].z;
-      b.ri[c] = rad[i], b.rj[c] = rad[j], b.mi[c] = m[i], b.mj[c] = m[j];
-      const Vec3 xi = was[c] ? shear[s] : Vec3{};
-      b.sx[c] = xi.x, b.sy[c] = xi.y, b.sz[c] = xi.z;
-      if constexpr (Rolling) {
-        const Vec3 q = was[c] ? rolling[s] : Vec3{};
-        b.qx[c] = q.x, b.qy[c] = q.y, b.qz[c] = q.z;
-      }
-      if constexpr (Wet) {
-        // A new contact takes the damping of its impact speed now (contact_hertz.hpp) and keeps it.
-        if (was[c]) {
-          b.wet_gamma[c] = wet_damping[s];
-        } else {
-          const double r = std::sqrt(b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c]);
-          const double vn = (dv.x * b.dx[c] + dv.y * b.dy[c] + dv.z * b.dz[c]) / r;
-          b.wet_gamma[c] = wet_gamma_factor(law, std::max(-vn, 0.0), rad[i] * rad[j] / (rad[i] + rad[j]), m[i] * m[j] / (m[i] + m[j]));
-        }
-      }
-    }
-    if (update_history)
-      resolve_contacts<Cohesion, Rolling, true, Wet>(law, b, dt);
-    else
-      resolve_contacts<Cohesion, Rolling, false, Wet>(law, b, dt);
-
     Vec3 fi[kBlock] = {}, ti[kBlock] = {};
-    for (size_t c = 0; c < count; ++c) {
-      const uint32_t s = b.slot[c];
-      const size_t local = b.owner[c] - i0;
-      fi[local] += Vec3{b.fx[c], b.fy[c], b.fz[c]};
-      ti[local] += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
-      pf[s] = {-b.fx[c], -b.fy[c], -b.fz[c]};
-      pt[s] = {b.tjx[c], b.tjy[c], b.tjz[c]};
-      shear[s] = {b.sx[c], b.sy[c], b.sz[c]};
-      if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
-      if constexpr (Wet) wet_damping[s] = b.wet_gamma[c];
-    }
-    // Near-pair forces (near_pair.hpp) on the pairs within reach: the list holds all pairs closer than
-    // skin/2 beyond contact, which the effects' checks keep above the reach.
-    for (size_t c = 0; c < near_count; ++c) {
-      const uint32_t s = b.near_slot[c], i = b.near_owner[c], j = partner[s];
-      const Vec3 d = x[i] - x[j];
-      const double r = std::sqrt(dot(d, d));
-      const Vec3 en = d * (1.0 / r);
-      const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
-      const Vec3 f = en * near_pair_force(law, r - rad[i] - rad[j], dot(v[i] - v[j], en), r_eff);
-      fi[i - i0] += f;
-      near_force[s] = -f;
-    }
+    // Pieces of at most a batch's capacity of consecutive slots: slots [s0, s1) of particles [ia, ib] (the
+    // first and last possibly in part). for_pieces(f) calls f(ia, ib, s0, s1) for each, in slot order.
+    auto for_pieces = [&](auto&& f) {
+      size_t ia = i0;
+      for (uint32_t s0 = off[i0]; s0 < off[i1];) {
+        const uint32_t s1 = std::min<uint32_t>(off[i1], s0 + uint32_t(ContactBatch::kCapacity));
+        while (off[ia + 1] <= s0) ++ia;  // the particle holding slot s0
+        size_t ib = ia;
+        while (off[ib + 1] < s1) ++ib;  // the particle holding slot s1 − 1
+        f(ia, ib, s0, s1);
+        s0 = s1;
+      }
+    };
+    for_pieces([&](size_t ia, size_t ib, uint32_t s0, uint32_t s1) {
+      // Touching pairs keep their history only if they touched at the last evaluation as well.
+      size_t count = 0;
+      for (size_t i = ia; i <= ib; ++i) {
+        const Vec3 xi = x[i];
+        const double ri = rad[i];
+        const uint32_t lo = std::max(off[i], s0), hi = std::min(off[i + 1], s1);
+        for (uint32_t s = lo; s < hi; ++s) {
+          const Vec3 d = xi - x[partner[s]];
+          const double radsum = ri + rad[partner[s]], d2 = dot(d, d);
+          const bool touch = d2 < radsum * radsum;
+          b.was[count] = touching[s];
+          touching[s] = touch;
+          b.slot[count] = s;
+          b.owner[count] = uint32_t(i);
+          b.dx[count] = d.x, b.dy[count] = d.y, b.dz[count] = d.z;
+          count += touch;
+        }
+      }
+      b.count = count;
+      for (size_t c = 0; c < count; ++c) {
+        const uint32_t s = b.slot[c], i = b.owner[c], j = partner[s];
+        const Vec3 dv = v[i] - v[j];
+        b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
+        b.wix[c] = w[i].x, b.wiy[c] = w[i].y, b.wiz[c] = w[i].z;
+        b.wjx[c] = w[j].x, b.wjy[c] = w[j].y, b.wjz[c] = w[j].z;
+        b.ri[c] = rad[i], b.rj[c] = rad[j], b.mi[c] = m[i], b.mj[c] = m[j];
+        const Vec3 xi = b.was[c] ? shear[s] : Vec3{};
+        b.sx[c] = xi.x, b.sy[c] = xi.y, b.sz[c] = xi.z;
+        if constexpr (Rolling) {
+          const Vec3 q = b.was[c] ? rolling[s] : Vec3{};
+          b.qx[c] = q.x, b.qy[c] = q.y, b.qz[c] = q.z;
+        }
+        if constexpr (Wet) {
+          // A new contact takes the damping of its impact speed now (contact_hertz.hpp) and keeps it.
+          if (b.was[c]) {
+            b.wet_gamma[c] = wet_damping[s];
+          } else {
+            const double r = std::sqrt(b.dx[c] * b.dx[c] + b.dy[c] * b.dy[c] + b.dz[c] * b.dz[c]);
+            const double vn = (dv.x * b.dx[c] + dv.y * b.dy[c] + dv.z * b.dz[c]) / r;
+            b.wet_gamma[c] = wet_gamma_factor(law, std::max(-vn, 0.0), rad[i] * rad[j] / (rad[i] + rad[j]),
+                                              m[i] * m[j] / (m[i] + m[j]));
+          }
+        }
+      }
+      if (update_history)
+        resolve_contacts<Cohesion, Rolling, true, Wet>(law, b, dt);
+      else
+        resolve_contacts<Cohesion, Rolling, false, Wet>(law, b, dt);
+      for (size_t c = 0; c < count; ++c) {
+        const uint32_t s = b.slot[c];
+        const size_t local = b.owner[c] - i0;
+        fi[local] += Vec3{b.fx[c], b.fy[c], b.fz[c]};
+        ti[local] += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+        pf[s] = {-b.fx[c], -b.fy[c], -b.fz[c]};
+        pt[s] = {b.tjx[c], b.tjy[c], b.tjz[c]};
+        shear[s] = {b.sx[c], b.sy[c], b.sz[c]};
+        if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
+        if constexpr (Wet) wet_damping[s] = b.wet_gamma[c];
+      }
+    });
+    // Near-pair forces (near_pair.hpp) on the pairs within reach, touching or not, after the contacts: the
+    // list holds all pairs closer than skin/2 beyond contact, which the effects' checks keep above the reach.
+    if (near)
+      for_pieces([&](size_t ia, size_t ib, uint32_t s0, uint32_t s1) {
+        size_t near_count = 0;
+        for (size_t i = ia; i <= ib; ++i) {
+          const uint32_t lo = std::max(off[i], s0), hi = std::min(off[i + 1], s1);
+          for (uint32_t s = lo; s < hi; ++s) {
+            const Vec3 d = x[i] - x[partner[s]];
+            const double reach = rad[i] + rad[partner[s]] + near_reach;
+            const bool close = dot(d, d) < reach * reach;
+            near_flag[s] = close;
+            b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
+            near_count += close;
+          }
+        }
+        for (size_t c = 0; c < near_count; ++c) {
+          const uint32_t s = b.near_slot[c], i = b.near_owner[c], j = partner[s];
+          const Vec3 d = x[i] - x[j];
+          const double r = std::sqrt(dot(d, d));
+          const Vec3 en = d * (1.0 / r);
+          const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
+          const Vec3 f = en * near_pair_force(law, r - rad[i] - rad[j], dot(v[i] - v[j], en), r_eff);
+          fi[i - i0] += f;
+          near_force[s] = -f;
+        }
+      });
     for (size_t i = i0; i < i1; ++i) {
       particles_.force[i] = fi[i - i0];
       particles_.torque[i] = ti[i - i0];
@@ -320,14 +344,26 @@ void DemSolver::compute_forces(bool update_history) {
   const bool near = settings_.contact.near_forces();
   const auto [begin, end] = thread_range(p.size());
   const auto& nl = neighbors_;
-  for (size_t j = begin; j < end; ++j)
-    for (uint32_t r = nl.reverse_offset[j]; r < nl.reverse_offset[j + 1]; ++r) {
-      const uint32_t s = nl.reverse_slot[r];
-      if (near && nl.near[s]) p.force[j] += nl.near_force[s];
-      if (!nl.touching[s]) continue;
-      p.force[j] += nl.partner_force[s];
-      p.torque[j] += nl.partner_torque[s];
+  const uint32_t* __restrict rev_off = nl.reverse_offset.data();
+  const uint32_t* __restrict rev_slot = nl.reverse_slot.data();
+  const uint8_t* __restrict touching = nl.touching.data();
+  const uint8_t* __restrict near_flag = nl.near.data();
+  const Vec3* __restrict pf = nl.partner_force.data();
+  const Vec3* __restrict pt = nl.partner_torque.data();
+  const Vec3* __restrict nf = nl.near_force.data();
+  // Summed in registers and without a branch: a slot that does not touch adds its stale force times 0.
+  // That leaves the sum's bits as they were, since a sum that starts from +0 is never −0 (x + 0 = x).
+  for (size_t j = begin; j < end; ++j) {
+    Vec3 f = p.force[j], t = p.torque[j];
+    for (uint32_t r = rev_off[j]; r < rev_off[j + 1]; ++r) {
+      const uint32_t s = rev_slot[r];
+      if (near && near_flag[s]) f += nf[s];
+      const double on = double(touching[s]);
+      f.x += pf[s].x * on, f.y += pf[s].y * on, f.z += pf[s].z * on;
+      t.x += pt[s].x * on, t.y += pt[s].y * on, t.z += pt[s].z * on;
     }
+    p.force[j] = f, p.torque[j] = t;
+  }
   wall_forces_dispatch(begin, end, update_history);
   for (size_t i = begin; i < end; ++i) p.fluid_force[i] = {};
   for (const auto& model : forces_) model->add(p, begin, end, model->fluid() ? p.fluid_force : p.force, p.torque);

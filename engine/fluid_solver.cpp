@@ -1,6 +1,7 @@
 #include "engine/fluid_solver.hpp"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -200,21 +201,31 @@ void FluidSolver::predict(double dt) {
 
 FluidStepStats FluidSolver::step(double dt) {
   const Grid& g = grid_;
+  using Clock = std::chrono::steady_clock;
+  auto lap = [last = Clock::now()](double& into) mutable {
+    const auto now = Clock::now();
+    into += std::chrono::duration<double>(now - last).count();
+    last = now;
+  };
   apply_velocity_boundaries();
   predict<0>(dt);
   predict<1>(dt);
   predict<2>(dt);
   has_prev_ = true;
+  lap(times_.predict);
 
   // The projection: ∇·(β∇p) = ∇·(ε û) + ∂ε/∂t.
   divergence(hat_, rhs_);
+  lap(times_.divergence);
   // β = εΔt/(ρa) changes where ε or K did (or everywhere with a new Δt).
   if (dt != last_dt_) changed_ = CellBox::everything(g);
   pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top, changed_);
   changed_ = CellBox{}, last_dt_ = dt;
+  lap(times_.pressure_operator);
   // Start from the last pressure. (Extrapolating it in time, 2pⁿ − pⁿ⁻¹, lets errors below the tolerance
   // grow step after step when no iteration is needed: the last solution is the stable guess.)
   const PressureSolveStats ps = pressure_.solve(p_, rhs_, settings_.divergence_tolerance);
+  lap(times_.pressure_solve);
 
   // Corrector: u = û − (β/ε) ∂p/∂x (= Δt/(ρa) ∂p/∂x). Above an open top p = 0: the ghost is −p.
   if (settings_.open_top)
@@ -237,6 +248,7 @@ FluidStepStats FluidSolver::step(double dt) {
       }
   }
   apply_velocity_boundaries();
+  lap(times_.correct);
   // ∇·(εu) + ∂ε/∂t of the corrected velocity is the pressure equation's residual, to round-off.
   last_divergence_ = ps.residual_rms;
   return {ps.iterations, last_divergence_};

@@ -39,6 +39,15 @@ struct FluidStepStats {
   double divergence_rms = 0.0;  // 1/s, after the projection
 };
 
+// Wall time spent in each part of the steps so far, s.
+struct FluidStepTimes {
+  double predict = 0;            // the explicit terms and the implicit drag: û
+  double divergence = 0;         // the projection's right-hand side, ∇·(εû) + ∂ε/∂t
+  double pressure_operator = 0;  // refreshing the pressure operator where ε or K changed
+  double pressure_solve = 0;     // MG-preconditioned CG
+  double correct = 0;            // u = û − Δt/(ρa) ∇p and the boundary ghosts
+};
+
 class FluidSolver {
  public:
   FluidSolver(const Grid& grid, const FluidSettings& settings);
@@ -74,6 +83,7 @@ class FluidSolver {
   }
   const ScalarField& drag_coefficient(int axis) const { return k_[axis]; }
   const ScalarField& drag_source(int axis) const { return ks_[axis]; }
+  const FluidStepTimes& times() const { return times_; }
 
   // Diagnostics.
   double kinetic_energy() const;    // J, Σ ½ ρ ε |u|² V over cells (cell-centred velocity)
@@ -117,6 +127,7 @@ class FluidSolver {
   CellBox changed_;          // cells whose faces' ε or K changed since the last step (pressure operator)
   double last_dt_ = -1.0;    // the step of the last pressure operator
   double last_divergence_ = 0.0;
+  FluidStepTimes times_;
 
   PressureSolver pressure_;
 };

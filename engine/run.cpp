@@ -286,6 +286,12 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       const CouplingTimes& t = cp->times();
       j["time_split_s"] = {{"dem", t.dem}, {"fluid", t.fluid}, {"void_fraction", t.void_fraction},
                            {"drag_to_grid", t.drag}, {"forces_on_particles", t.forces}};
+      // The liquid step's own parts; "health" is the survey for NaN, runaway speed and the CFL number.
+      const FluidStepTimes& f = cp->fluid().times();
+      const double parts = f.predict + f.divergence + f.pressure_operator + f.pressure_solve + f.correct;
+      j["liquid_step_s"] = {{"predict", f.predict}, {"divergence", f.divergence},
+                            {"pressure_operator", f.pressure_operator}, {"pressure_solve", f.pressure_solve},
+                            {"correct", f.correct}, {"health", t.fluid - parts}};
       j["cfd_steps"] = sim->step() / cp->dem_steps();
       j["fluid_cells"] = cp->grid().cells();
     }
