@@ -20,6 +20,16 @@ std::pair<size_t, size_t> thread_range(size_t n) {
   return {std::min(n, blocks * t / nt * 8), std::min(n, blocks * (t + 1) / nt * 8)};
 }
 
+// The end of the piece of a block's slots that starts at slot s0 and fills at most one contact batch; ia and
+// ib become the particles holding its first and last slot (a half list in CSR form: off[i] ≤ s < off[i + 1]).
+uint32_t next_piece(const uint32_t* off, size_t i1, uint32_t s0, size_t& ia, size_t& ib) {
+  const uint32_t s1 = std::min<uint32_t>(off[i1], s0 + uint32_t(ContactBatch::kCapacity));
+  while (off[ia + 1] <= s0) ++ia;
+  ib = ia;
+  while (off[ib + 1] < s1) ++ib;
+  return s1;
+}
+
 // 0 asks for all cores, but a small system gets one thread per 2000 particles at most: its steps are too
 // short for a second thread to pay for the barriers. Results do not depend on the choice.
 int resolve_threads(int requested, size_t particles) {
@@ -122,19 +132,11 @@ void DemSolver::pair_forces(bool update_history) {
     const size_t i0 = size_t(block) * kBlock, i1 = std::min(n, i0 + kBlock);
     Vec3 fi[kBlock] = {}, ti[kBlock] = {};
     // Pieces of at most a batch's capacity of consecutive slots: slots [s0, s1) of particles [ia, ib] (the
-    // first and last possibly in part). for_pieces(f) calls f(ia, ib, s0, s1) for each, in slot order.
-    auto for_pieces = [&](auto&& f) {
-      size_t ia = i0;
-      for (uint32_t s0 = off[i0]; s0 < off[i1];) {
-        const uint32_t s1 = std::min<uint32_t>(off[i1], s0 + uint32_t(ContactBatch::kCapacity));
-        while (off[ia + 1] <= s0) ++ia;  // the particle holding slot s0
-        size_t ib = ia;
-        while (off[ib + 1] < s1) ++ib;  // the particle holding slot s1 − 1
-        f(ia, ib, s0, s1);
-        s0 = s1;
-      }
-    };
-    for_pieces([&](size_t ia, size_t ib, uint32_t s0, uint32_t s1) {
+    // first and last possibly in part), in slot order. (Loops, not a lambda: the flag stores, bytes, may
+    // alias anything, and would make a lambda reload every pointer it captured after each one.)
+    size_t ia = i0, ib = i0;
+    for (uint32_t s0 = off[i0], s1; s0 < off[i1]; s0 = s1) {
+      s1 = next_piece(off, i1, s0, ia, ib);
       // Touching pairs keep their history only if they touched at the last evaluation as well.
       size_t count = 0;
       for (size_t i = ia; i <= ib; ++i) {
@@ -194,34 +196,35 @@ void DemSolver::pair_forces(bool update_history) {
         if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
         if constexpr (Wet) wet_damping[s] = b.wet_gamma[c];
       }
-    });
+    }
     // Near-pair forces (near_pair.hpp) on the pairs within reach, touching or not, after the contacts: the
     // list holds all pairs closer than skin/2 beyond contact, which the effects' checks keep above the reach.
-    if (near)
-      for_pieces([&](size_t ia, size_t ib, uint32_t s0, uint32_t s1) {
-        size_t near_count = 0;
-        for (size_t i = ia; i <= ib; ++i) {
-          const uint32_t lo = std::max(off[i], s0), hi = std::min(off[i + 1], s1);
-          for (uint32_t s = lo; s < hi; ++s) {
-            const Vec3 d = x[i] - x[partner[s]];
-            const double reach = rad[i] + rad[partner[s]] + near_reach;
-            const bool close = dot(d, d) < reach * reach;
-            near_flag[s] = close;
-            b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
-            near_count += close;
-          }
+    ia = ib = i0;
+    for (uint32_t s0 = off[i0], s1; near && s0 < off[i1]; s0 = s1) {
+      s1 = next_piece(off, i1, s0, ia, ib);
+      size_t near_count = 0;
+      for (size_t i = ia; i <= ib; ++i) {
+        const uint32_t lo = std::max(off[i], s0), hi = std::min(off[i + 1], s1);
+        for (uint32_t s = lo; s < hi; ++s) {
+          const Vec3 d = x[i] - x[partner[s]];
+          const double reach = rad[i] + rad[partner[s]] + near_reach;
+          const bool close = dot(d, d) < reach * reach;
+          near_flag[s] = close;
+          b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
+          near_count += close;
         }
-        for (size_t c = 0; c < near_count; ++c) {
-          const uint32_t s = b.near_slot[c], i = b.near_owner[c], j = partner[s];
-          const Vec3 d = x[i] - x[j];
-          const double r = std::sqrt(dot(d, d));
-          const Vec3 en = d * (1.0 / r);
-          const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
-          const Vec3 f = en * near_pair_force(law, r - rad[i] - rad[j], dot(v[i] - v[j], en), r_eff);
-          fi[i - i0] += f;
-          near_force[s] = -f;
-        }
-      });
+      }
+      for (size_t c = 0; c < near_count; ++c) {
+        const uint32_t s = b.near_slot[c], i = b.near_owner[c], j = partner[s];
+        const Vec3 d = x[i] - x[j];
+        const double r = std::sqrt(dot(d, d));
+        const Vec3 en = d * (1.0 / r);
+        const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
+        const Vec3 f = en * near_pair_force(law, r - rad[i] - rad[j], dot(v[i] - v[j], en), r_eff);
+        fi[i - i0] += f;
+        near_force[s] = -f;
+      }
+    }
     for (size_t i = i0; i < i1; ++i) {
       particles_.force[i] = fi[i - i0];
       particles_.torque[i] = ti[i - i0];
