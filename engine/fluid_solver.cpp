@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <vector>
 
 #include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
@@ -32,6 +33,33 @@ void for_box(int i0, int i1, int j0, int j1, int k0, int k1, Op&& op) {
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j)
       for (int i = i0; i < i1; ++i) op(i, j, k);
+}
+
+// The smallest box holding the cells (or faces) of `region` where nonuniform(i, j, k) holds; per z-plane in
+// parallel (min and max do not depend on the order).
+template <class Pred>
+CellBox bounding_box(const CellBox& region, Pred&& nonuniform) {
+  CellBox found;
+  if (region.empty()) return found;
+  const int planes = region.hi[2] - region.lo[2];
+  std::vector<CellBox> per_plane(static_cast<size_t>(planes));
+#pragma omp parallel for schedule(static)
+  for (int k = region.lo[2]; k < region.hi[2]; ++k) {
+    CellBox b;
+    for (int j = region.lo[1]; j < region.hi[1]; ++j)
+      for (int i = region.lo[0]; i < region.hi[0]; ++i)
+        if (nonuniform(i, j, k)) b = b.united({{i, j, k}, {i + 1, j + 1, k + 1}});
+    per_plane[size_t(k - region.lo[2])] = b;
+  }
+  for (const CellBox& b : per_plane) found = found.united(b);
+  return found;
+}
+
+// The part of a box inside the index range [0, n).
+CellBox clipped(const CellBox& b, const std::array<int, 3>& n) {
+  CellBox c;
+  for (size_t a = 0; a < 3; ++a) c.lo[a] = std::max(0, b.lo[a]), c.hi[a] = std::min(n[a], b.hi[a]);
+  return c;
 }
 
 }  // namespace
@@ -69,6 +97,9 @@ void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_prev
     for (int i = -1; i <= g.nx; ++i) eps_(i, -1, k) = eps_(i, 0, k), eps_(i, g.ny, k) = eps_(i, g.ny - 1, k);
   for (int j = -1; j <= g.ny; ++j)
     for (int i = -1; i <= g.nx; ++i) eps_(i, j, -1) = eps_(i, j, 0), eps_(i, j, g.nz) = eps_(i, j, g.nz - 1);
+  // Cells outside b kept their ε and ∂ε/∂t, which were uniform outside the last box.
+  eps_box_ = bounding_box(b.united(eps_box_),
+                          [&](int i, int j, int k) { return eps_(i, j, k) != 1.0 || deps_dt_(i, j, k) != 0.0; });
   // The faces of the changed cells (one more along each face's normal).
   for (int c = 0; c < 3; ++c) {
     const auto n = epsf_[c].extent();
@@ -128,6 +159,49 @@ double FluidSolver::face_void_fraction(int c, int i, int j, int k) const {
   return 0.5 * (eps_(i, j, k) + eps_(i - di, j - dj, k - dk));
 }
 
+CellBox FluidSolver::faces_reached(int c, int grow) const {
+  const auto n = grid_.extent(c);
+  CellBox r;
+  if (!eps_box_.empty()) {
+    for (size_t a = 0; a < 3; ++a) {
+      const bool along = int(a) == c;  // face f of c lies between cells f − 1 and f
+      r.lo[a] = eps_box_.lo[a] - (along ? 0 : grow);
+      r.hi[a] = eps_box_.hi[a] + (along ? 1 : grow);
+    }
+    r = clipped(r, n);
+  }
+  return r.united(drag_box_[c]);
+}
+
+void FluidSolver::find_drag_faces() {
+  for (int c = 0; c < 3; ++c) {
+    const CellBox region = clipped(drag_named_[c].united(drag_box_[c]), grid_.extent(c));
+    const ScalarField &kf = k_[c], &ks = ks_[c];
+    drag_box_[c] = bounding_box(region, [&](int i, int j, int k) { return kf(i, j, k) != 0.0 || ks(i, j, k) != 0.0; });
+    drag_named_[c] = CellBox{};
+  }
+}
+
+// β = εΔt/(ρa), a = 1 + ΔtK/(ρε), on the interior faces of the cells of `cells` (as predict() computes a).
+void FluidSolver::refresh_beta(double dt, const CellBox& cells) {
+  if (cells.empty()) return;
+  const double rho = settings_.density;
+  for (int c = 0; c < 3; ++c) {
+    const auto n = grid_.extent(c);
+    int lo[3] = {cells.lo[0], cells.lo[1], cells.lo[2]}, hi[3] = {cells.hi[0], cells.hi[1], cells.hi[2]};
+    lo[c] = std::max(1, lo[c]);
+    hi[c] = std::min(n[c] - ((c == 2 && settings_.open_top) ? 0 : 1), hi[c] + 1);
+    const ScalarField &ef = epsf_[c], &kd = k_[c];
+    ScalarField& beta = beta_[c];
+    for_box(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], [&](int i, int j, int k) {
+      const double eps_f = ef(i, j, k);
+      const double drag = dt / (rho * eps_f);
+      const double gain = 1.0 / (1.0 + drag * kd(i, j, k));
+      beta(i, j, k) = eps_f * dt / rho * gain;
+    });
+  }
+}
+
 // The predictor for component C on its interior faces, in one pass:
 //   E = −(u·∇)φ + ν∇²φ + ν(∇ε·∇φ)/ε + body acceleration       (the explicit terms at time n)
 //   û = (φ + Δt(3E − E_prev)/2 + ΔtK u_s/(ρε)) / a,  a = 1 + ΔtK/(ρε),   β = εΔt/(ρa)
@@ -151,6 +225,10 @@ void FluidSolver::predict(double dt) {
   lo[C] = 1;
   hi[C] = n[C] - ((C == 2 && settings_.open_top) ? 0 : 1);
 
+  // Rows of faces whose terms read no cell with ε ≠ 1 and no face with K ≠ 0 take the path with ε = 1 and
+  // K = 0 (no ε gradient, a = 1): the same numbers, without reading ε, K or K u_s.
+  const CellBox reached = faces_reached(C, 1);
+
 #pragma omp parallel for schedule(static) collapse(2)
   for (int k = lo[2]; k < hi[2]; ++k)
     for (int j = lo[1]; j < hi[1]; ++j) {
@@ -160,42 +238,55 @@ void FluidSolver::predict(double dt) {
       const double* e = &eps_(lo[0], j, k);
       const size_t f0 = hat_[C].index(lo[0], j, k);  // ghost-free face arrays share one layout
       double* __restrict hat = hat_[C].data() + f0;
-      double* __restrict beta = beta_[C].data() + f0;
       double* __restrict prev = explicit_prev_[C].data() + f0;
       const double* kd = k_[C].data() + f0;
       const double* ks = ks_[C].data() + f0;
       const double* ef = epsf_[C].data() + f0;
       const int len = hi[0] - lo[0];
+      auto row = [&]<bool Uniform>() {
 #pragma GCC ivdep
-      for (int i = 0; i < len; ++i) {
-        const double* u = p + i;
-        const double* v1 = r1 + i;
-        const double* v2 = r2 + i;
-        const double* e0 = e + i;      // the cell above this face along C
-        const double* e1 = e0 - se[C];  // and the one below
-        // The advecting velocity: this component, and the mean of the four faces of each other one.
-        const double a[3] = {u[0], 0.25 * (v1[-s1[C]] + v1[0] + v1[-s1[C] + s1[D1]] + v1[s1[D1]]),
-                             0.25 * (v2[-s2[C]] + v2[0] + v2[-s2[C] + s2[D2]] + v2[s2[D2]])};
-        const int axis[3] = {C, D1, D2};
-        double adv = 0.0, lap = 0.0, grad = 0.0;
-        for (int m = 0; m < 3; ++m) {
-          const int d = axis[m];
-          const ptrdiff_t s = sp[d];
-          adv += advect(u[-2 * s], u[-s], u[0], u[s], u[2 * s], a[m], inv_h[d]);
-          lap += (u[s] - 2.0 * u[0] + u[-s]) * (inv_h[d] * inv_h[d]);
-          const double de = d == C ? (e0[0] - e1[0]) * inv_h[d]
-                                   : 0.25 * inv_h[d] * (e0[se[d]] - e0[-se[d]] + e1[se[d]] - e1[-se[d]]);
-          grad += de * (u[s] - u[-s]) * (0.5 * inv_h[d]);
+        for (int i = 0; i < len; ++i) {
+          const double* u = p + i;
+          const double* v1 = r1 + i;
+          const double* v2 = r2 + i;
+          // The advecting velocity: this component, and the mean of the four faces of each other one.
+          const double a[3] = {u[0], 0.25 * (v1[-s1[C]] + v1[0] + v1[-s1[C] + s1[D1]] + v1[s1[D1]]),
+                               0.25 * (v2[-s2[C]] + v2[0] + v2[-s2[C] + s2[D2]] + v2[s2[D2]])};
+          const int axis[3] = {C, D1, D2};
+          double adv = 0.0, lap = 0.0, grad = 0.0;
+          for (int m = 0; m < 3; ++m) {
+            const int d = axis[m];
+            const ptrdiff_t s = sp[d];
+            adv += advect(u[-2 * s], u[-s], u[0], u[s], u[2 * s], a[m], inv_h[d]);
+            lap += (u[s] - 2.0 * u[0] + u[-s]) * (inv_h[d] * inv_h[d]);
+            if constexpr (!Uniform) {
+              const double* e0 = e + i;       // the cell above this face along C
+              const double* e1 = e0 - se[C];  // and the one below
+              const double de = d == C ? (e0[0] - e1[0]) * inv_h[d]
+                                       : 0.25 * inv_h[d] * (e0[se[d]] - e0[-se[d]] + e1[se[d]] - e1[-se[d]]);
+              grad += de * (u[s] - u[-s]) * (0.5 * inv_h[d]);
+            }
+          }
+          if constexpr (Uniform) {
+            const double explicit_now = -adv + nu * lap + body;
+            const double combined = ab_new * explicit_now - ab_old * prev[i];
+            prev[i] = explicit_now;
+            hat[i] = u[0] + dt * combined;
+          } else {
+            const double eps_f = ef[i];
+            const double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
+            const double combined = ab_new * explicit_now - ab_old * prev[i];
+            prev[i] = explicit_now;
+            const double drag = dt / (rho * eps_f);
+            const double gain = 1.0 / (1.0 + drag * kd[i]);
+            hat[i] = (u[0] + dt * combined + drag * ks[i]) * gain;
+          }
         }
-        const double eps_f = ef[i];
-        const double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
-        const double combined = ab_new * explicit_now - ab_old * prev[i];
-        prev[i] = explicit_now;
-        const double drag = dt / (rho * eps_f);
-        const double gain = 1.0 / (1.0 + drag * kd[i]);
-        hat[i] = (u[0] + dt * combined + drag * ks[i]) * gain;
-        beta[i] = eps_f * dt / rho * gain;
-      }
+      };
+      if (reached.meets_row(j, k))
+        row.template operator()<false>();
+      else
+        row.template operator()<true>();
     }
 }
 
@@ -207,7 +298,8 @@ FluidStepStats FluidSolver::step(double dt) {
     into += std::chrono::duration<double>(now - last).count();
     last = now;
   };
-  apply_velocity_boundaries();
+  if (!ghosts_valid_) apply_velocity_boundaries();
+  find_drag_faces();
   predict<0>(dt);
   predict<1>(dt);
   predict<2>(dt);
@@ -219,6 +311,7 @@ FluidStepStats FluidSolver::step(double dt) {
   lap(times_.divergence);
   // β = εΔt/(ρa) changes where ε or K did (or everywhere with a new Δt).
   if (dt != last_dt_) changed_ = CellBox::everything(g);
+  refresh_beta(dt, changed_);
   pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top, changed_);
   changed_ = CellBox{}, last_dt_ = dt;
   lap(times_.pressure_operator);
@@ -231,10 +324,13 @@ FluidStepStats FluidSolver::step(double dt) {
   if (settings_.open_top)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) p_(i, j, g.nz) = -p_(i, j, g.nz - 1);
+  // Where ε = 1 and K = 0, β/ε is Δt/ρ (as β = εΔt/(ρa) computes it: a = 1).
+  const double uniform_gain = 1.0 * dt / settings_.density * 1.0 / 1.0;
   for (int c = 0; c < 3; ++c) {
     const auto n = vel_[c].extent();
     const double inv_h = 1.0 / g.spacing(c);
     const ptrdiff_t sc = c == 0 ? 1 : c == 1 ? p_.stride_y() : p_.stride_z();
+    const CellBox reached = faces_reached(c, 0);
 #pragma omp parallel for schedule(static) collapse(2)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j) {
@@ -244,28 +340,43 @@ FluidStepStats FluidSolver::step(double dt) {
         const double* __restrict ef = epsf_[c].data() + f0;
         const double* pp = &p_(0, j, k);
         double* u = &vel_[c](0, j, k);
-        for (int i = 0; i < n[0]; ++i) u[i] = hat[i] - beta[i] / ef[i] * (pp[i] - pp[i - sc]) * inv_h;
+        if (reached.meets_row(j, k))
+          for (int i = 0; i < n[0]; ++i) u[i] = hat[i] - beta[i] / ef[i] * (pp[i] - pp[i - sc]) * inv_h;
+        else
+          for (int i = 0; i < n[0]; ++i) u[i] = hat[i] - uniform_gain * (pp[i] - pp[i - sc]) * inv_h;
       }
   }
   apply_velocity_boundaries();
+  ghosts_valid_ = true;
   lap(times_.correct);
   // ∇·(εu) + ∂ε/∂t of the corrected velocity is the pressure equation's residual, to round-off.
   last_divergence_ = ps.residual_rms;
   return {ps.iterations, last_divergence_};
 }
 
-// (∇·(ε f))_c + ∂ε/∂t on cells, for face fields f[0..2] (velocities or predictors).
+// (∇·(ε f))_c + ∂ε/∂t on cells, for face fields f[0..2] (velocities or predictors). Rows of cells whose faces
+// all have ε = 1 and whose ∂ε/∂t is 0 read neither.
 void FluidSolver::divergence(const ScalarField* f, ScalarField& out) const {
   const Grid& g = grid_;
   const double ix = 1 / g.dx, iy = 1 / g.dy, iz = 1 / g.dz;
+  const CellBox reached = eps_box_.grown(1, g);
 #pragma omp parallel for schedule(static) collapse(2)
   for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        auto flux = [&](int c, int fi, int fj, int fk) { return epsf_[c](fi, fj, fk) * f[c](fi, fj, fk); };
-        out(i, j, k) = (flux(0, i + 1, j, k) - flux(0, i, j, k)) * ix + (flux(1, i, j + 1, k) - flux(1, i, j, k)) * iy +
-                       (flux(2, i, j, k + 1) - flux(2, i, j, k)) * iz + deps_dt_(i, j, k);
+    for (int j = 0; j < g.ny; ++j) {
+      const double *u = &f[0](0, j, k), *v0 = &f[1](0, j, k), *v1 = &f[1](0, j + 1, k);
+      const double *w0 = &f[2](0, j, k), *w1 = &f[2](0, j, k + 1);
+      double* o = &out(0, j, k);
+      if (reached.meets_row(j, k)) {
+        const double *eu = &epsf_[0](0, j, k), *ev0 = &epsf_[1](0, j, k), *ev1 = &epsf_[1](0, j + 1, k);
+        const double *ew0 = &epsf_[2](0, j, k), *ew1 = &epsf_[2](0, j, k + 1), *de = &deps_dt_(0, j, k);
+        for (int i = 0; i < g.nx; ++i)
+          o[i] = (eu[i + 1] * u[i + 1] - eu[i] * u[i]) * ix + (ev1[i] * v1[i] - ev0[i] * v0[i]) * iy +
+                 (ew1[i] * w1[i] - ew0[i] * w0[i]) * iz + de[i];
+      } else {
+        for (int i = 0; i < g.nx; ++i)
+          o[i] = (u[i + 1] - u[i]) * ix + (v1[i] - v0[i]) * iy + (w1[i] - w0[i]) * iz;
       }
+    }
 }
 
 FluidSolver::Divergence FluidSolver::measure_divergence() const {
@@ -359,6 +470,9 @@ void FluidSolver::load(BinaryReader& in) {
   read(p_), read(eps_), read(deps_dt_);
   has_prev_ = in.scalar<uint8_t>() != 0;
   changed_ = CellBox::everything(grid_);
+  ghosts_valid_ = false;
+  eps_box_ = bounding_box(CellBox::everything(grid_),
+                          [&](int i, int j, int k) { return eps_(i, j, k) != 1.0 || deps_dt_(i, j, k) != 0.0; });
 }
 
 }  // namespace cohesim

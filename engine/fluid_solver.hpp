@@ -12,6 +12,11 @@
 // and u = û − Δt/(ρa) ∇p. Walls are no-slip; the top is open (p = 0, zero-gradient velocity) unless closed.
 //
 // One step reads top to bottom like that list (step()). Threading: OpenMP loops over z-planes.
+//
+// The particles fill a small part of the tank. Outside the cells where ε ≠ 1 or ∂ε/∂t ≠ 0 and the faces where
+// K ≠ 0 (both tracked as boxes), the terms of ε and K vanish: there the rows of faces and cells take a
+// path that reads neither, with the same arithmetic (ε = 1, K = 0), and the projection's coefficients are
+// refreshed only where ε or K changed.
 #pragma once
 
 #include <array>
@@ -67,18 +72,21 @@ class FluidSolver {
   const ScalarField& v() const { return vel_[1]; }
   const ScalarField& w() const { return vel_[2]; }
   const ScalarField& velocity(int axis) const { return vel_[axis]; }
-  ScalarField& velocity(int axis) { return vel_[axis]; }
+  ScalarField& velocity(int axis) {  // a caller that writes the velocity leaves its ghosts to the next step
+    ghosts_valid_ = false;
+    return vel_[axis];
+  }
   const ScalarField& pressure() const { return p_; }
   const ScalarField& void_fraction() const { return eps_; }
   // Drag coupling on the faces of each velocity component: K (kg/(m³·s)) and K·u_s (kg/(m²·s²)). A
   // writer names the box of faces it writes (face indices of that component), where the pressure
   // operator is then refreshed.
   ScalarField& drag_coefficient(int axis, const CellBox& written) {
-    mark_changed(written.grown(1, grid_));
+    name_drag_faces(axis, written);
     return k_[axis];
   }
   ScalarField& drag_source(int axis, const CellBox& written) {
-    mark_changed(written.grown(1, grid_));
+    name_drag_faces(axis, written);
     return ks_[axis];
   }
   const ScalarField& drag_coefficient(int axis) const { return k_[axis]; }
@@ -112,8 +120,17 @@ class FluidSolver {
  private:
   void apply_velocity_boundaries();
   void mark_changed(const CellBox& cells) { changed_ = changed_.united(cells); }
+  void name_drag_faces(int axis, const CellBox& written) {
+    mark_changed(written.grown(1, grid_));
+    drag_named_[axis] = drag_named_[axis].united(written);
+  }
+  // The faces of component c whose terms read a cell of eps_box_ (grown by `grow` across c: the ε-gradient
+  // stencil) or a face of drag_box_[c], in face indices of c.
+  CellBox faces_reached(int c, int grow) const;
+  void find_drag_faces();  // drag_box_ from the faces named since the last step and the last box
   template <int C>
   void predict(double dt);
+  void refresh_beta(double dt, const CellBox& cells);  // β = εΔt/(ρa) on the faces of `cells`
   void divergence(const ScalarField* faces, ScalarField& out) const;
   double face_void_fraction(int axis, int i, int j, int k) const;
 
@@ -124,7 +141,11 @@ class FluidSolver {
   ScalarField epsf_[3];  // the void fraction on the faces of each component (mean of the two cells)
   ScalarField p_, eps_, deps_dt_, rhs_;
   bool has_prev_ = false;
+  bool ghosts_valid_ = false;  // the velocity's ghost faces hold its boundary conditions
   CellBox changed_;          // cells whose faces' ε or K changed since the last step (pressure operator)
+  CellBox eps_box_;          // holds every cell where ε ≠ 1 or ∂ε/∂t ≠ 0
+  CellBox drag_box_[3];      // holds every face of each component where K ≠ 0 or K u_s ≠ 0
+  CellBox drag_named_[3];    // the faces writers named since the last step
   double last_dt_ = -1.0;    // the step of the last pressure operator
   double last_divergence_ = 0.0;
   FluidStepTimes times_;

@@ -45,6 +45,11 @@ struct CellBox {
     for (int a = 0; a < 3; ++a) u.lo[size_t(a)] = std::min(lo[size_t(a)], b.lo[size_t(a)]), u.hi[size_t(a)] = std::max(hi[size_t(a)], b.hi[size_t(a)]);
     return u;
   }
+  bool contains(int i, int j, int k) const {
+    return i >= lo[0] && i < hi[0] && j >= lo[1] && j < hi[1] && k >= lo[2] && k < hi[2];
+  }
+  // Whether the row of cells (·, j, k) along x meets the box.
+  bool meets_row(int j, int k) const { return !empty() && j >= lo[1] && j < hi[1] && k >= lo[2] && k < hi[2]; }
   // Grown by m cells each way and clipped to the grid.
   CellBox grown(int m, const Grid& g) const {
     if (empty()) return *this;
