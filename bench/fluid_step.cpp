@@ -45,4 +45,8 @@ int main(int argc, char** argv) {
               "continuity error (sum local) %.3g, RMS divergence %.3g 1/s (tolerance %.3g)\n",
               total_ms / timed, omp_get_max_threads(), double(iterations) / timed,
               dt * div.mean_abs, div.rms, s.divergence_tolerance);
+  const FluidStepTimes& t = fluid.times();  // every step, the first two included
+  std::printf("  ms per step: predict %.2f, divergence %.2f, pressure operator %.2f, pressure solve %.2f, correct %.2f\n",
+              1e3 * t.predict / steps, 1e3 * t.divergence / steps, 1e3 * t.pressure_operator / steps,
+              1e3 * t.pressure_solve / steps, 1e3 * t.correct / steps);
 }

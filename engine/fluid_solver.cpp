@@ -1,5 +1,6 @@
 #include "engine/fluid_solver.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -35,24 +36,34 @@ void for_box(int i0, int i1, int j0, int j1, int k0, int k1, Op&& op) {
       for (int i = i0; i < i1; ++i) op(i, j, k);
 }
 
-// The smallest box holding the cells (or faces) of `region` where nonuniform(i, j, k) holds; per z-plane in
-// parallel (min and max do not depend on the order).
+// The smallest box holding the cells (or faces) of `region` where hit(i, j, k) holds; each row is read from
+// both ends up to its first and last hit, the planes in parallel (min and max do not depend on the order).
 template <class Pred>
-CellBox bounding_box(const CellBox& region, Pred&& nonuniform) {
+CellBox bounding_box(const CellBox& region, Pred&& hit) {
   CellBox found;
   if (region.empty()) return found;
-  const int planes = region.hi[2] - region.lo[2];
-  std::vector<CellBox> per_plane(static_cast<size_t>(planes));
+  std::vector<CellBox> per_plane(static_cast<size_t>(region.hi[2] - region.lo[2]));
 #pragma omp parallel for schedule(static)
   for (int k = region.lo[2]; k < region.hi[2]; ++k) {
     CellBox b;
-    for (int j = region.lo[1]; j < region.hi[1]; ++j)
-      for (int i = region.lo[0]; i < region.hi[0]; ++i)
-        if (nonuniform(i, j, k)) b = b.united({{i, j, k}, {i + 1, j + 1, k + 1}});
+    for (int j = region.lo[1]; j < region.hi[1]; ++j) {
+      int lo = region.lo[0], hi = region.hi[0] - 1;
+      while (lo <= hi && !hit(lo, j, k)) ++lo;
+      if (lo > hi) continue;
+      while (!hit(hi, j, k)) --hi;
+      b = b.united({{lo, j, k}, {hi + 1, j + 1, k + 1}});
+    }
     per_plane[size_t(k - region.lo[2])] = b;
   }
   for (const CellBox& b : per_plane) found = found.united(b);
   return found;
+}
+
+bool holds(const CellBox& outer, const CellBox& inner) {
+  if (inner.empty()) return true;
+  for (size_t a = 0; a < 3; ++a)
+    if (inner.lo[a] < outer.lo[a] || inner.hi[a] > outer.hi[a]) return false;
+  return !outer.empty();
 }
 
 // The part of a box inside the index range [0, n).
@@ -86,10 +97,29 @@ void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_prev
   const CellBox& b = changed;
   if (b.empty()) return;
   mark_changed(b);
-  for_box(b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], [&](int i, int j, int k) {
-    deps_dt_(i, j, k) = dt_since_previous > 0.0 ? (eps(i, j, k) - eps_(i, j, k)) / dt_since_previous : 0.0;
-    eps_(i, j, k) = eps(i, j, k);
-  });
+  // The update, and the box of its cells where ε ≠ 1 or ∂ε/∂t ≠ 0 (each row's first and last such cell).
+  std::vector<CellBox> per_plane(static_cast<size_t>(b.hi[2] - b.lo[2]));
+#pragma omp parallel for schedule(static)
+  for (int k = b.lo[2]; k < b.hi[2]; ++k) {
+    CellBox found;
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      const double* in = &eps(0, j, k);
+      double* e = &eps_(0, j, k);
+      double* de = &deps_dt_(0, j, k);
+      int first = b.hi[0], last = b.lo[0] - 1;
+      for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+        de[i] = dt_since_previous > 0.0 ? (in[i] - e[i]) / dt_since_previous : 0.0;
+        e[i] = in[i];
+        const bool hit = e[i] != 1.0 || de[i] != 0.0;
+        first = hit ? std::min(first, i) : first;
+        last = hit ? i : last;
+      }
+      if (first <= last) found = found.united({{first, j, k}, {last + 1, j + 1, k + 1}});
+    }
+    per_plane[size_t(k - b.lo[2])] = found;
+  }
+  CellBox box;
+  for (const CellBox& f : per_plane) box = box.united(f);
   // Zero-gradient ghosts.
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j) eps_(-1, j, k) = eps_(0, j, k), eps_(g.nx, j, k) = eps_(g.nx - 1, j, k);
@@ -97,9 +127,12 @@ void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_prev
     for (int i = -1; i <= g.nx; ++i) eps_(i, -1, k) = eps_(i, 0, k), eps_(i, g.ny, k) = eps_(i, g.ny - 1, k);
   for (int j = -1; j <= g.ny; ++j)
     for (int i = -1; i <= g.nx; ++i) eps_(i, j, -1) = eps_(i, j, 0), eps_(i, j, g.nz) = eps_(i, j, g.nz - 1);
-  // Cells outside b kept their ε and ∂ε/∂t, which were uniform outside the last box.
-  eps_box_ = bounding_box(b.united(eps_box_),
-                          [&](int i, int j, int k) { return eps_(i, j, k) != 1.0 || deps_dt_(i, j, k) != 0.0; });
+  // Cells outside b kept their ε and ∂ε/∂t, which were uniform outside the last box: read that box again
+  // only where it reaches beyond b.
+  if (!holds(b, eps_box_))
+    box = box.united(bounding_box(
+        eps_box_, [&](int i, int j, int k) { return !b.contains(i, j, k) && (eps_(i, j, k) != 1.0 || deps_dt_(i, j, k) != 0.0); }));
+  eps_box_ = box;
   // The faces of the changed cells (one more along each face's normal).
   for (int c = 0; c < 3; ++c) {
     const auto n = epsf_[c].extent();
@@ -173,32 +206,23 @@ CellBox FluidSolver::faces_reached(int c, int grow) const {
   return r.united(drag_box_[c]);
 }
 
+CellBox FluidSolver::cells_with_particle_faces() const {
+  CellBox cells = eps_box_.grown(1, grid_);
+  for (int c = 0; c < 3; ++c) {
+    if (drag_box_[c].empty()) continue;
+    CellBox b = drag_box_[c];  // face f of c lies between cells f − 1 and f
+    b.lo[size_t(c)] -= 1;
+    cells = cells.united(clipped(b, grid_.extent(-1)));
+  }
+  return cells;
+}
+
 void FluidSolver::find_drag_faces() {
   for (int c = 0; c < 3; ++c) {
     const CellBox region = clipped(drag_named_[c].united(drag_box_[c]), grid_.extent(c));
     const ScalarField &kf = k_[c], &ks = ks_[c];
     drag_box_[c] = bounding_box(region, [&](int i, int j, int k) { return kf(i, j, k) != 0.0 || ks(i, j, k) != 0.0; });
     drag_named_[c] = CellBox{};
-  }
-}
-
-// β = εΔt/(ρa), a = 1 + ΔtK/(ρε), on the interior faces of the cells of `cells` (as predict() computes a).
-void FluidSolver::refresh_beta(double dt, const CellBox& cells) {
-  if (cells.empty()) return;
-  const double rho = settings_.density;
-  for (int c = 0; c < 3; ++c) {
-    const auto n = grid_.extent(c);
-    int lo[3] = {cells.lo[0], cells.lo[1], cells.lo[2]}, hi[3] = {cells.hi[0], cells.hi[1], cells.hi[2]};
-    lo[c] = std::max(1, lo[c]);
-    hi[c] = std::min(n[c] - ((c == 2 && settings_.open_top) ? 0 : 1), hi[c] + 1);
-    const ScalarField &ef = epsf_[c], &kd = k_[c];
-    ScalarField& beta = beta_[c];
-    for_box(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], [&](int i, int j, int k) {
-      const double eps_f = ef(i, j, k);
-      const double drag = dt / (rho * eps_f);
-      const double gain = 1.0 / (1.0 + drag * kd(i, j, k));
-      beta(i, j, k) = eps_f * dt / rho * gain;
-    });
   }
 }
 
@@ -226,8 +250,12 @@ void FluidSolver::predict(double dt) {
   hi[C] = n[C] - ((C == 2 && settings_.open_top) ? 0 : 1);
 
   // Rows of faces whose terms read no cell with ε ≠ 1 and no face with K ≠ 0 take the path with ε = 1 and
-  // K = 0 (no ε gradient, a = 1): the same numbers, without reading ε, K or K u_s.
+  // K = 0 (no ε gradient, a = 1): the same numbers, without reading ε, K or K u_s. β changes only on the
+  // faces of the cells where ε or K changed (changed_): only there is it written on such rows.
   const CellBox reached = faces_reached(C, 1);
+  CellBox refresh = changed_;
+  if (!refresh.empty()) refresh.hi[C] += 1;
+  const double uniform_beta = 1.0 * dt / rho * 1.0;  // β = εΔt/(ρa) at ε = 1, a = 1
 
 #pragma omp parallel for schedule(static) collapse(2)
   for (int k = lo[2]; k < hi[2]; ++k)
@@ -239,6 +267,8 @@ void FluidSolver::predict(double dt) {
       const size_t f0 = hat_[C].index(lo[0], j, k);  // ghost-free face arrays share one layout
       double* __restrict hat = hat_[C].data() + f0;
       double* __restrict prev = explicit_prev_[C].data() + f0;
+      double* __restrict beta = beta_[C].data() + f0;
+      const bool fresh_beta = refresh.meets_row(j, k);
       const double* kd = k_[C].data() + f0;
       const double* ks = ks_[C].data() + f0;
       const double* ef = epsf_[C].data() + f0;
@@ -280,13 +310,16 @@ void FluidSolver::predict(double dt) {
             const double drag = dt / (rho * eps_f);
             const double gain = 1.0 / (1.0 + drag * kd[i]);
             hat[i] = (u[0] + dt * combined + drag * ks[i]) * gain;
+            beta[i] = eps_f * dt / rho * gain;
           }
         }
       };
-      if (reached.meets_row(j, k))
+      if (reached.meets_row(j, k)) {
         row.template operator()<false>();
-      else
+      } else {
         row.template operator()<true>();
+        if (fresh_beta) std::fill(beta, beta + len, uniform_beta);
+      }
     }
 }
 
@@ -300,6 +333,8 @@ FluidStepStats FluidSolver::step(double dt) {
   };
   if (!ghosts_valid_) apply_velocity_boundaries();
   find_drag_faces();
+  // β = εΔt/(ρa) changes where ε or K did (or everywhere with a new Δt).
+  if (dt != last_dt_) changed_ = CellBox::everything(g);
   predict<0>(dt);
   predict<1>(dt);
   predict<2>(dt);
@@ -309,10 +344,9 @@ FluidStepStats FluidSolver::step(double dt) {
   // The projection: ∇·(β∇p) = ∇·(ε û) + ∂ε/∂t.
   divergence(hat_, rhs_);
   lap(times_.divergence);
-  // β = εΔt/(ρa) changes where ε or K did (or everywhere with a new Δt).
-  if (dt != last_dt_) changed_ = CellBox::everything(g);
-  refresh_beta(dt, changed_);
-  pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top, changed_);
+  const double uniform_beta = 1.0 * dt / settings_.density * 1.0;  // β at ε = 1, K = 0 (predict())
+  pressure_.set_coefficients(g, beta_[0], beta_[1], beta_[2], settings_.open_top, changed_, uniform_beta,
+                             cells_with_particle_faces());
   changed_ = CellBox{}, last_dt_ = dt;
   lap(times_.pressure_operator);
   // Start from the last pressure. (Extrapolating it in time, 2pⁿ − pⁿ⁻¹, lets errors below the tolerance

@@ -130,7 +130,7 @@ class FluidSolver {
   void find_drag_faces();  // drag_box_ from the faces named since the last step and the last box
   template <int C>
   void predict(double dt);
-  void refresh_beta(double dt, const CellBox& cells);  // β = εΔt/(ρa) on the faces of `cells`
+  CellBox cells_with_particle_faces() const;  // cells some of whose faces have ε ≠ 1 or K ≠ 0
   void divergence(const ScalarField* faces, ScalarField& out) const;
   double face_void_fraction(int axis, int i, int j, int k) const;
 

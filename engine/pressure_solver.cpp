@@ -53,24 +53,15 @@ std::vector<Stencil1D> prolongation_1d(int n_fine, bool coarsened, bool dirichle
   return s;
 }
 
-// The 7-point stencil on raw rows of an operator: the low and high faces of a cell along each axis.
-template <class T>
-struct Rows {
-  const T *wx, *wy0, *wy1, *wz0, *wz1;
-  template <class Op>
-  Rows(const Op& op, int j, int k)
-      : wx(&op.wx(0, j, k)), wy0(&op.wy(0, j, k)), wy1(&op.wy(0, j + 1, k)), wz0(&op.wz(0, j, k)), wz1(&op.wz(0, j, k + 1)) {}
-};
-
-// out = A x = diag·x − Σ w x_neighbour, over the interior cells.
-template <class T, class Op>
-void stencil_apply(const Op& op, int nx, int ny, int nz, const Field<T>& x, Field<T>& out, bool parallel) {
+// out = A x = diag·x − Σ w x_neighbour, over the interior cells; rows(j, k) gives each row's coefficients.
+template <class T, class RowsOf>
+void stencil_apply(RowsOf&& rows, int nx, int ny, int nz, const Field<T>& x, Field<T>& out, bool parallel) {
   const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
 #pragma omp parallel for schedule(static) collapse(2) if (parallel)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
-      const Rows<T> w(op, j, k);
-      const T* __restrict d = &op.diag(0, j, k);
+      const auto w = rows(j, k);
+      const T* __restrict d = w.diag;
       const T* xr = &x(0, j, k);
       T* __restrict o = &out(0, j, k);
       for (int i = 0; i < nx; ++i)
@@ -80,16 +71,16 @@ void stencil_apply(const Op& op, int nx, int ny, int nz, const Field<T>& x, Fiel
 }
 
 // out = A x on the finest grid (double), returning x·out in the same pass, summed as reduce() does.
-template <class Op>
-double stencil_apply_dot(const Op& op, int nx, int ny, int nz, const ScalarField& x, ScalarField& out) {
+template <class RowsOf>
+double stencil_apply_dot(RowsOf&& rows, int nx, int ny, int nz, const ScalarField& x, ScalarField& out) {
   const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
   std::vector<double> plane(size_t(nz), 0.0);
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k) {
     double s = 0.0;
     for (int j = 0; j < ny; ++j) {
-      const Rows<double> w(op, j, k);
-      const double* __restrict d = &op.diag(0, j, k);
+      const auto w = rows(j, k);
+      const double* __restrict d = w.diag;
       const double* xr = &x(0, j, k);
       double* __restrict o = &out(0, j, k);
       double row = 0.0;
@@ -131,8 +122,57 @@ CellBox with_neighbours(const CellBox& r, int nx, int ny, int nz) {
 // Levels below ~16k cells run on one thread: their loops are shorter than waking a team.
 bool PressureSolver::worth_threads(const Level& l) { return size_t(l.nx) * size_t(l.ny) * size_t(l.nz) > 16384; }
 
+int PressureSolver::row_kind(int j, int k) const {
+  const Level& f = levels_[0];
+  return int(j == 0) | int(j == f.ny - 1) << 1 | int(k == 0) << 2 | int(k == f.nz - 1) << 3;
+}
+
+bool PressureSolver::uniform_row(int j, int k) const {
+  return uniform_beta_ > 0.0 && !variable_.meets_row(j, k) && uniform_[row_kind(j, k)].ready;
+}
+
+PressureSolver::Row<float> PressureSolver::row(const Level& l, int j, int k) const {
+  if (&l == &levels_[0] && uniform_row(j, k)) {
+    const UniformRows& u = uniform_[row_kind(j, k)];
+    return {u.wx.data(), u.wy0.data(), u.wy1.data(), u.wz0.data(), u.wz1.data(), u.diag.data(), u.inv_diag.data()};
+  }
+  return {&l.op.wx(0, j, k), &l.op.wy(0, j, k),     &l.op.wy(0, j + 1, k), &l.op.wz(0, j, k),
+          &l.op.wz(0, j, k + 1), &l.op.diag(0, j, k), &l.inv_diag(0, j, k)};
+}
+
+PressureSolver::Row<double> PressureSolver::fine_row(int j, int k) const {
+  if (uniform_row(j, k)) {
+    const UniformRows& u = uniform_[row_kind(j, k)];
+    return {u.dwx.data(), u.dwy0.data(), u.dwy1.data(), u.dwz0.data(), u.dwz1.data(), u.ddiag.data(), nullptr};
+  }
+  return {&fine_.wx(0, j, k), &fine_.wy(0, j, k),     &fine_.wy(0, j + 1, k), &fine_.wz(0, j, k),
+          &fine_.wz(0, j, k + 1), &fine_.diag(0, j, k), nullptr};
+}
+
+void PressureSolver::cache_uniform_rows() {
+  const Level& f = levels_[0];
+  for (int kind = 0; kind < 16; ++kind) {
+    UniformRows& u = uniform_[kind];
+    if (u.ready) continue;
+    for (int k = 0; k < f.nz && !u.ready; ++k)
+      for (int j = 0; j < f.ny && !u.ready; ++j) {
+        if (row_kind(j, k) != kind || variable_.meets_row(j, k)) continue;
+        const size_t n = size_t(f.nx);
+        const Row<float> r = row(f, j, k);  // not ready yet: the stored row
+        u.wx.assign(r.wx, r.wx + n + 1), u.wy0.assign(r.wy0, r.wy0 + n), u.wy1.assign(r.wy1, r.wy1 + n);
+        u.wz0.assign(r.wz0, r.wz0 + n), u.wz1.assign(r.wz1, r.wz1 + n), u.diag.assign(r.diag, r.diag + n);
+        u.inv_diag.assign(r.inv_diag, r.inv_diag + n);
+        const Row<double> d = fine_row(j, k);
+        u.dwx.assign(d.wx, d.wx + n + 1), u.dwy0.assign(d.wy0, d.wy0 + n), u.dwy1.assign(d.wy1, d.wy1 + n);
+        u.dwz0.assign(d.wz0, d.wz0 + n), u.dwz1.assign(d.wz1, d.wz1 + n), u.ddiag.assign(d.diag, d.diag + n);
+        u.ready = true;
+      }
+  }
+}
+
 void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, const ScalarField& by,
-                                      const ScalarField& bz, bool open_top, const CellBox& changed) {
+                                      const ScalarField& bz, bool open_top, const CellBox& changed,
+                                      double uniform_beta, const CellBox& variable) {
   const std::array<int, 3> shape{grid.nx, grid.ny, grid.nz};
   CellBox region = changed;
   if (levels_.empty() || shape != shape_ || open_top != open_top_ || grid.dx != spacing_[0] ||
@@ -143,7 +183,15 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
     build_hierarchy(grid);
     region = CellBox::everything(grid);
   }
-  if (region.empty()) return;
+  if (uniform_beta != uniform_beta_) {  // (a new Δt: the caller refreshes everything)
+    uniform_beta_ = uniform_beta;
+    for (UniformRows& u : uniform_) u.ready = false;
+  }
+  variable_ = variable;
+  if (region.empty()) {
+    if (uniform_beta_ > 0.0) cache_uniform_rows();
+    return;
+  }
   // The finest operator on the faces of the region's cells, in double for the CG iteration and in float
   // for the V-cycle.
   Level& f = levels_[0];
@@ -173,6 +221,7 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
     fine_.diag(i, j, k) = d;
   });
   finish_level(f, fd);
+  if (uniform_beta_ > 0.0) cache_uniform_rows();  // from rows refreshed by now
   // Coarser levels: a coarse face averages fine faces, so the coarse cells over the region change.
   for (size_t l = 1; l < levels_.size(); ++l) {
     Level& c = levels_[l];
@@ -236,6 +285,26 @@ void PressureSolver::build_hierarchy(const Grid& grid) {
     l.r = FloatField({l.nx, l.ny, l.nz}, 0);
     l.top.assign(size_t(l.nx) * size_t(l.ny), 0.0f);
   }
+  // The restriction's taps: the prolongation's stencils turned round.
+  for (auto& t : taps_) t.clear();
+  for (size_t l = 1; l < levels_.size(); ++l) {
+    const Level &fine = levels_[l - 1], &coarse = levels_[l];
+    const int nf[3] = {fine.nx, fine.ny, fine.nz}, nc[3] = {coarse.nx, coarse.ny, coarse.nz};
+    for (int a = 0; a < 3; ++a) {
+      std::vector<Taps> taps(size_t(nc[a]));
+      const auto stencils = prolongation_1d(nf[a], coarse.coarsened[a], a == 2 && open_top_);
+      for (int i = 0; i < nf[a]; ++i) {
+        const Stencil1D& st = stencils[size_t(i)];
+        auto add = [&](int c, double w) {
+          Taps& t = taps[size_t(c)];
+          t.fine[t.count] = i, t.weight[t.count] = w, ++t.count;
+        };
+        add(st.i0, st.w0);
+        if (st.i1 >= 0) add(st.i1, st.w1);
+      }
+      taps_[a].push_back(std::move(taps));
+    }
+  }
   const Level& f = levels_[0];
   fine_.wx = ScalarField({f.nx + 1, f.ny, f.nz}, 0);
   fine_.wy = ScalarField({f.nx, f.ny + 1, f.nz}, 0);
@@ -282,7 +351,8 @@ void PressureSolver::restrict_coefficients(const Level& f, Level& c, const CellB
 
 void PressureSolver::apply_fine(const ScalarField& x, ScalarField& out) const {
   const Level& l = levels_[0];
-  stencil_apply(fine_, l.nx, l.ny, l.nz, x, out, true);
+  stencil_apply(
+      [this](int j, int k) { return fine_row(j, k); }, l.nx, l.ny, l.nz, x, out, true);
 }
 
 void PressureSolver::apply_laplacian(const ScalarField& p, ScalarField& out) const {
@@ -301,8 +371,8 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   const int nx = l.nx, ny = l.ny, nz = l.nz;
   auto sweep_plane = [&](int k, int color, float* __restrict t) {
     for (int j = 0; j < ny; ++j) {
-      const Rows<float> w(l.op, j, k);
-      const float* __restrict id = &l.inv_diag(0, j, k);
+      const Row<float> w = row(l, j, k);
+      const float* __restrict id = w.inv_diag;
       const float* __restrict b = &l.b(0, j, k);
       float* x = &l.x(0, j, k);
       for (int i = 0; i < nx; ++i)
@@ -332,45 +402,84 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   }
 }
 
+// r = b − A x in one pass (A x rounded to float first, as a stored product would be).
 void PressureSolver::residual(Level& l) const {
-  stencil_apply(l.op, l.nx, l.ny, l.nz, l.x, l.r, worth_threads(l));
-#pragma omp parallel for schedule(static) if (worth_threads(l))
+  const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
+#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(l))
   for (int k = 0; k < l.nz; ++k)
-    for (int j = 0; j < l.ny; ++j)
-      for (int i = 0; i < l.nx; ++i) l.r(i, j, k) = l.b(i, j, k) - l.r(i, j, k);
+    for (int j = 0; j < l.ny; ++j) {
+      const Row<float> w = row(l, j, k);
+      const float* __restrict d = w.diag;
+      const float* xr = &l.x(0, j, k);
+      const float* __restrict b = &l.b(0, j, k);
+      float* __restrict o = &l.r(0, j, k);
+      for (int i = 0; i < l.nx; ++i) {
+        const float ax = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
+                         w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
+        o[i] = b[i] - ax;
+      }
+    }
 }
 
 // Restriction: the transpose of the linear prolongation, over the number of children.
-void PressureSolver::restrict_residual(const Level& f, Level& c) const {
-  const auto px = prolongation_1d(f.nx, c.coarsened[0], false);
-  const auto py = prolongation_1d(f.ny, c.coarsened[1], false);
-  const auto pz = prolongation_1d(f.nz, c.coarsened[2], open_top_);
+// Restriction: the transpose of the linear prolongation, over the number of children. Each coarse cell
+// gathers its fine cells' residuals in storage order (z, then y, then x), each weighted by
+// float(w_x w_y) · (r w_z / children): the sums a scatter of the fine cells in storage order would make.
+void PressureSolver::restrict_residual(const Level& f, Level& c, size_t coarse) const {
+  const auto& tx = taps_[0][coarse - 1];
+  const auto& ty = taps_[1][coarse - 1];
+  const auto& tz = taps_[2][coarse - 1];
   const float children = float((c.coarsened[0] ? 2 : 1) * (c.coarsened[1] ? 2 : 1) * (c.coarsened[2] ? 2 : 1));
-  c.b.fill(0.0f);
-  // Scatter each fine residual to its coarse stencil. Coarse planes are written by one thread each (fine
-  // planes k feed coarse planes k/2 − 1 … k/2 + 1), so the loop goes by coarse plane.
-#pragma omp parallel for schedule(static) if (worth_threads(c))
-  for (int kc = 0; kc < c.nz; ++kc) {
-    const int k_lo = c.coarsened[2] ? std::max(0, 2 * kc - 1) : kc;
-    const int k_hi = c.coarsened[2] ? std::min(f.nz - 1, 2 * kc + 2) : kc;
-    for (int k = k_lo; k <= k_hi; ++k) {
-      const Stencil1D sz = pz[size_t(k)];
-      const float wz = float(sz.i0 == kc ? sz.w0 : (sz.i1 == kc ? sz.w1 : 0.0));
-      if (wz == 0.0f) continue;
-      for (int j = 0; j < f.ny; ++j) {
-        const Stencil1D sy = py[size_t(j)];
-        for (int i = 0; i < f.nx; ++i) {
-          const Stencil1D sx = px[size_t(i)];
-          const float r = f.r(i, j, k) * wz / children;
-          c.b(sx.i0, sy.i0, kc) += float(sx.w0 * sy.w0) * r;
-          if (sx.i1 >= 0) c.b(sx.i1, sy.i0, kc) += float(sx.w1 * sy.w0) * r;
-          if (sy.i1 >= 0) {
-            c.b(sx.i0, sy.i1, kc) += float(sx.w0 * sy.w1) * r;
-            if (sx.i1 >= 0) c.b(sx.i1, sy.i1, kc) += float(sx.w1 * sy.w1) * r;
+  // The coarse x-indices whose taps are the interior's (2i − 1, 2i, 2i + 1, 2i + 2; ¼, ¾, ¾, ¼).
+  int in_lo = c.nx, in_hi = c.nx;
+  if (c.coarsened[0]) {
+    auto interior = [&](int ci) {
+      const Taps& t = tx[size_t(ci)];
+      return t.count == 4 && t.fine[0] == 2 * ci - 1 && t.fine[3] == 2 * ci + 2 && t.weight[0] == 0.25 && t.weight[1] == 0.75 &&
+             t.weight[2] == 0.75 && t.weight[3] == 0.25;
+    };
+    in_lo = 1;
+    while (in_lo < c.nx && !interior(in_lo)) ++in_lo;
+    in_hi = in_lo;
+    while (in_hi < c.nx && interior(in_hi)) ++in_hi;
+  }
+#pragma omp parallel if (worth_threads(c))
+  {
+    std::vector<float> t(size_t(f.nx) + 2);
+#pragma omp for schedule(static) collapse(2)
+    for (int kc = 0; kc < c.nz; ++kc)
+      for (int cj = 0; cj < c.ny; ++cj) {
+        float* __restrict out = &c.b(0, cj, kc);
+        for (int ci = 0; ci < c.nx; ++ci) out[ci] = 0.0f;
+        const Taps& zt = tz[size_t(kc)];
+        const Taps& yt = ty[size_t(cj)];
+        for (int a = 0; a < zt.count; ++a) {
+          const float wz = float(zt.weight[a]);
+          for (int b = 0; b < yt.count; ++b) {
+            const double wy = yt.weight[b];
+            const float* fr = &f.r(0, yt.fine[b], zt.fine[a]);
+            float* __restrict tr = t.data();
+            for (int i = 0; i < f.nx; ++i) tr[i] = fr[i] * wz / children;
+            auto taps_of = [&](int ci) {
+              const Taps& xt = tx[size_t(ci)];
+              float acc = out[ci];
+              for (int q = 0; q < xt.count; ++q) acc += float(xt.weight[q] * wy) * tr[xt.fine[q]];
+              out[ci] = acc;
+            };
+            for (int ci = 0; ci < in_lo; ++ci) taps_of(ci);
+            const float w1 = float(0.25 * wy), w3 = float(0.75 * wy);
+            for (int ci = in_lo; ci < in_hi; ++ci) {
+              float acc = out[ci];
+              acc += w1 * tr[2 * ci - 1];
+              acc += w3 * tr[2 * ci];
+              acc += w3 * tr[2 * ci + 1];
+              acc += w1 * tr[2 * ci + 2];
+              out[ci] = acc;
+            }
+            for (int ci = in_hi; ci < c.nx; ++ci) taps_of(ci);
           }
         }
       }
-    }
   }
 }
 
@@ -378,28 +487,33 @@ void PressureSolver::prolong_add(const Level& c, Level& f) const {
   const auto px = prolongation_1d(f.nx, c.coarsened[0], false);
   const auto py = prolongation_1d(f.ny, c.coarsened[1], false);
   const auto pz = prolongation_1d(f.nz, c.coarsened[2], open_top_);
-#pragma omp parallel for schedule(static) if (worth_threads(f))
-  for (int k = 0; k < f.nz; ++k) {
-    const Stencil1D sz = pz[size_t(k)];
+#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(f))
+  for (int k = 0; k < f.nz; ++k)
     for (int j = 0; j < f.ny; ++j) {
-      const Stencil1D sy = py[size_t(j)];
+      const Stencil1D sz = pz[size_t(k)], sy = py[size_t(j)];
+      // The coarse rows: (y first, y second) in plane z first, then in plane z second.
+      const float* r00 = &c.x(0, sy.i0, sz.i0);
+      const float* r10 = sy.i1 >= 0 ? &c.x(0, sy.i1, sz.i0) : nullptr;
+      const float* r01 = sz.i1 >= 0 ? &c.x(0, sy.i0, sz.i1) : nullptr;
+      const float* r11 = sz.i1 >= 0 && sy.i1 >= 0 ? &c.x(0, sy.i1, sz.i1) : nullptr;
+      float* __restrict out = &f.x(0, j, k);
+      // The x- and y-interpolated value of a coarse plane given its two rows (ry1 null: no second y).
+      auto at = [&](const Stencil1D& a, const float* ry0, const float* ry1) {
+        double v = a.w0 * sy.w0 * ry0[a.i0];
+        if (a.i1 >= 0) v += a.w1 * sy.w0 * ry0[a.i1];
+        if (ry1) {
+          v += a.w0 * sy.w1 * ry1[a.i0];
+          if (a.i1 >= 0) v += a.w1 * sy.w1 * ry1[a.i1];
+        }
+        return v;
+      };
       for (int i = 0; i < f.nx; ++i) {
         const Stencil1D sx = px[size_t(i)];
-        auto at = [&](const Stencil1D& a, const Stencil1D& b, int kk) {  // x- and y-interpolated plane value
-          double v = a.w0 * b.w0 * c.x(a.i0, b.i0, kk);
-          if (a.i1 >= 0) v += a.w1 * b.w0 * c.x(a.i1, b.i0, kk);
-          if (b.i1 >= 0) {
-            v += a.w0 * b.w1 * c.x(a.i0, b.i1, kk);
-            if (a.i1 >= 0) v += a.w1 * b.w1 * c.x(a.i1, b.i1, kk);
-          }
-          return v;
-        };
-        double e = sz.w0 * at(sx, sy, sz.i0);
-        if (sz.i1 >= 0) e += sz.w1 * at(sx, sy, sz.i1);
-        f.x(i, j, k) += float(e);
+        double e = sz.w0 * at(sx, r00, r10);
+        if (r01) e += sz.w1 * at(sx, r01, r11);
+        out[i] += float(e);
       }
     }
-  }
 }
 
 void PressureSolver::vcycle(size_t l) {
@@ -412,7 +526,7 @@ void PressureSolver::vcycle(size_t l) {
   smooth(L, 2, true);
   residual(L);
   Level& C = levels_[l + 1];
-  restrict_residual(L, C);
+  restrict_residual(L, C, l + 1);
   C.x.fill(0.0f);
   vcycle(l + 1);
   prolong_add(C, L);
@@ -439,10 +553,12 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
   };
 
   // A = −∇·β∇ is positive (semi-)definite: solve A p = −f. The vector updates are fused with the sums
-  // over them (one pass over memory each): r with |r|² and the preconditioner's float copy of r; z with
-  // r·z; A d with d·A d.
+  // over them (one pass over memory each): r with |r|² and the preconditioner's float copy of r; A d with
+  // d·A d. The preconditioned residual z = M⁻¹ r is the V-cycle's float solution itself, read where it is
+  // needed (r·z, the new direction), unless its mean must be removed (a closed box).
   if (cg_r_.extent() != std::array<int, 3>{nx, ny, nz})
-    for (ScalarField* v : {&cg_r_, &cg_z_, &cg_d_, &cg_q_}) *v = ScalarField({nx, ny, nz}, 1);
+    for (ScalarField* v : {&cg_r_, &cg_d_, &cg_q_}) *v = ScalarField({nx, ny, nz}, 1);
+  if (singular && cg_z_.extent() != std::array<int, 3>{nx, ny, nz}) cg_z_ = ScalarField({nx, ny, nz}, 1);
   ScalarField &r = cg_r_, &z = cg_z_, &d = cg_d_, &q = cg_q_;
   apply_fine(p, q);
   double rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
@@ -463,20 +579,17 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
   auto precondition = [&] {  // z = M⁻¹ r (M⁻¹: one V-cycle on L.b = r); returns r·z
     L.x.fill(0.0f);
     vcycle(0);
-    if (!singular)
-      return reduce(nx, ny, nz, [&](int i, int j, int k) {
-        z(i, j, k) = double(L.x(i, j, k));
-        return r(i, j, k) * z(i, j, k);
-      });
+    if (!singular) return reduce(nx, ny, nz, [&](int i, int j, int k) { return r(i, j, k) * double(L.x(i, j, k)); });
     interior([&](int i, int j, int k) { z(i, j, k) = double(L.x(i, j, k)); });
     remove_mean(z);
     return dot(r, z);
   };
+  auto z_at = [&](int i, int j, int k) { return singular ? z(i, j, k) : double(L.x(i, j, k)); };
   if (st.residual_rms > tolerance) {
     double rz = precondition();
-    interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k); });
+    interior([&](int i, int j, int k) { d(i, j, k) = z_at(i, j, k); });
     while (st.iterations < max_iterations) {
-      const double alpha = rz / stencil_apply_dot(fine_, nx, ny, nz, d, q);
+      const double alpha = rz / stencil_apply_dot([this](int j, int k) { return fine_row(j, k); }, nx, ny, nz, d, q);
       rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
         p(i, j, k) += alpha * d(i, j, k);
         const double v = r(i, j, k) - alpha * q(i, j, k);
@@ -489,7 +602,7 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
       const double rz_new = precondition();
       const double beta = rz_new / rz;
       rz = rz_new;
-      interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k) + beta * d(i, j, k); });
+      interior([&](int i, int j, int k) { d(i, j, k) = z_at(i, j, k) + beta * d(i, j, k); });
     }
   }
   if (singular) remove_mean(p);

@@ -13,6 +13,11 @@
 //
 // Threading: every kernel is an OpenMP loop over z-planes (one thread on small levels); call it from
 // outside a parallel region.
+//
+// Given the value β takes away from the particles (uniform_beta), the rows of finest cells whose faces all
+// hold it read their coefficients from one cached row per kind of row (at a wall, under the surface, ...),
+// copied from such a row of the stored operator: the same numbers, without the traffic of the
+// coefficient arrays.
 #pragma once
 
 #include <vector>
@@ -33,8 +38,11 @@ class PressureSolver {
   // `open_top`, the top faces' β couples p to the zero pressure of the surface. `changed`: the cells
   // whose faces' β can differ from the last call (the operator is refreshed there only; everything on
   // the first call or a new grid).
+  // `uniform_beta` > 0: every face of a cell outside `variable` (and the surface's face above it) holds
+  // this β, and those cells' rows are applied from cached rows.
   void set_coefficients(const Grid& grid, const ScalarField& beta_x, const ScalarField& beta_y,
-                        const ScalarField& beta_z, bool open_top, const CellBox& changed);
+                        const ScalarField& beta_z, bool open_top, const CellBox& changed, double uniform_beta = 0.0,
+                        const CellBox& variable = {});
   void set_coefficients(const Grid& grid, const ScalarField& beta_x, const ScalarField& beta_y,
                         const ScalarField& beta_z, bool open_top) {
     set_coefficients(grid, beta_x, beta_y, beta_z, open_top, CellBox::everything(grid));
@@ -56,6 +64,18 @@ class PressureSolver {
   struct Operator {
     Field<T> wx, wy, wz, diag;
   };
+  // One row of cells (·, j, k) of an operator: the weights of its x-faces (nx + 1), of its low and high y-
+  // and z-faces, its diagonal and (float operators) the diagonal's inverse.
+  template <class T>
+  struct Row {
+    const T *wx, *wy0, *wy1, *wz0, *wz1, *diag, *inv_diag;
+  };
+  // The rows of one kind of uniform row: a wall at j = 0 and/or j = ny − 1, at k = 0 and/or k = nz − 1.
+  struct UniformRows {
+    bool ready = false;
+    std::vector<float> wx, wy0, wy1, wz0, wz1, diag, inv_diag;
+    std::vector<double> dwx, dwy0, dwy1, dwz0, dwz1, ddiag;
+  };
   struct Level {
     int nx = 0, ny = 0, nz = 0;
     double hx = 0, hy = 0, hz = 0;
@@ -65,14 +85,19 @@ class PressureSolver {
     std::vector<float> top;  // β/h² of the top faces, nx·ny (0 when closed)
   };
   static bool worth_threads(const Level& l);
+  int row_kind(int j, int k) const;
+  bool uniform_row(int j, int k) const;
+  Row<float> row(const Level& l, int j, int k) const;  // a float operator's row (the cached one if uniform)
+  Row<double> fine_row(int j, int k) const;            // the finest double operator's row
+  void cache_uniform_rows();  // the cached rows of the kinds that lack them
   void build_hierarchy(const Grid& grid);
   // The faces of the cells of `region` (coarse cells) from the finer level's.
   void restrict_coefficients(const Level& fine, Level& coarse, const CellBox& region) const;
   // Diagonal and its inverse from the weights and the top, on the cells of `region`.
   void finish_level(Level& l, const CellBox& region) const;
   void smooth(Level& l, int sweeps, bool red_first) const;
-  void residual(Level& l) const;
-  void restrict_residual(const Level& fine, Level& coarse) const;
+  void residual(Level& l) const;  // r = b − A x
+  void restrict_residual(const Level& fine, Level& coarse, size_t coarse_level) const;
   void prolong_add(const Level& coarse, Level& fine) const;
   void vcycle(size_t level);
   void apply_fine(const ScalarField& x, ScalarField& out) const;  // out = A x on the finest grid, in double
@@ -82,7 +107,16 @@ class PressureSolver {
   bool open_top_ = true;
   std::array<int, 3> shape_{0, 0, 0};
   double spacing_[3] = {0, 0, 0};
-  ScalarField cg_r_, cg_z_, cg_d_, cg_q_;  // conjugate-gradient work vectors, kept between solves
+  double uniform_beta_ = 0.0;  // 0: no uniform rows
+  CellBox variable_;           // the finest cells whose rows are not uniform
+  UniformRows uniform_[16];    // by row_kind()
+  // Restriction taps: for each coarse index along an axis, the fine indices that feed it and their weights.
+  struct Taps {
+    int count = 0, fine[4] = {0, 0, 0, 0};
+    double weight[4] = {0, 0, 0, 0};
+  };
+  std::vector<std::vector<Taps>> taps_[3];  // [axis][coarse level − 1][coarse index]
+  ScalarField cg_r_, cg_z_, cg_d_, cg_q_;  // conjugate-gradient work vectors, kept between solves (z: closed boxes only)
 };
 
 }  // namespace cohesim
