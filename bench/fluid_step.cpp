@@ -33,7 +33,9 @@ int main(int argc, char** argv) {
       }
   double total_ms = 0.0, timed = 0;
   int iterations = 0;
+  FluidStepTimes before{};  // the parts' times after the first two steps
   for (int n = 0; n < steps; ++n) {
+    if (n == 2) before = fluid.times();
     const auto t0 = std::chrono::steady_clock::now();
     const FluidStepStats st = fluid.step(dt);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -45,8 +47,10 @@ int main(int argc, char** argv) {
               "continuity error (sum local) %.3g, RMS divergence %.3g 1/s (tolerance %.3g)\n",
               total_ms / timed, omp_get_max_threads(), double(iterations) / timed,
               dt * div.mean_abs, div.rms, s.divergence_tolerance);
-  const FluidStepTimes& t = fluid.times();  // every step, the first two included
+  const FluidStepTimes& t = fluid.times();
+  auto ms = [&](double total, double first) { return 1e3 * (total - first) / timed; };
   std::printf("  ms per step: predict %.2f, divergence %.2f, pressure operator %.2f, pressure solve %.2f, correct %.2f\n",
-              1e3 * t.predict / steps, 1e3 * t.divergence / steps, 1e3 * t.pressure_operator / steps,
-              1e3 * t.pressure_solve / steps, 1e3 * t.correct / steps);
+              ms(t.predict, before.predict), ms(t.divergence, before.divergence),
+              ms(t.pressure_operator, before.pressure_operator), ms(t.pressure_solve, before.pressure_solve),
+              ms(t.correct, before.correct));
 }

@@ -60,13 +60,15 @@ void stencil_apply(RowsOf&& rows, int nx, int ny, int nz, const Field<T>& x, Fie
 #pragma omp parallel for schedule(static) collapse(2) if (parallel)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
-      const auto w = rows(j, k);
-      const T* __restrict d = w.diag;
+      const auto w = rows(j, k);  // (its pointers copied: the row's address escaped to the call)
+      const T *__restrict d = w.diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0, *__restrict wy1 = w.wy1;
+      const T *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
       const T* xr = &x(0, j, k);
       T* __restrict o = &out(0, j, k);
+#pragma GCC ivdep
       for (int i = 0; i < nx; ++i)
-        o[i] = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
-               w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
+        o[i] = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] - wy1[i] * xr[i + sy] -
+               wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
     }
 }
 
@@ -80,14 +82,15 @@ double stencil_apply_dot(RowsOf&& rows, int nx, int ny, int nz, const ScalarFiel
     double s = 0.0;
     for (int j = 0; j < ny; ++j) {
       const auto w = rows(j, k);
-      const double* __restrict d = w.diag;
+      const double *__restrict d = w.diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0, *__restrict wy1 = w.wy1;
+      const double *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
       const double* xr = &x(0, j, k);
       double* __restrict o = &out(0, j, k);
       double row = 0.0;
 #pragma omp simd reduction(+ : row)
       for (int i = 0; i < nx; ++i) {
-        o[i] = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
-               w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
+        o[i] = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] - wy1[i] * xr[i + sy] -
+               wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
         row += xr[i] * o[i];
       }
       s += row;
@@ -121,33 +124,6 @@ CellBox with_neighbours(const CellBox& r, int nx, int ny, int nz) {
 
 // Levels below ~16k cells run on one thread: their loops are shorter than waking a team.
 bool PressureSolver::worth_threads(const Level& l) { return size_t(l.nx) * size_t(l.ny) * size_t(l.nz) > 16384; }
-
-int PressureSolver::row_kind(int j, int k) const {
-  const Level& f = levels_[0];
-  return int(j == 0) | int(j == f.ny - 1) << 1 | int(k == 0) << 2 | int(k == f.nz - 1) << 3;
-}
-
-bool PressureSolver::uniform_row(int j, int k) const {
-  return uniform_beta_ > 0.0 && !variable_.meets_row(j, k) && uniform_[row_kind(j, k)].ready;
-}
-
-PressureSolver::Row<float> PressureSolver::row(const Level& l, int j, int k) const {
-  if (&l == &levels_[0] && uniform_row(j, k)) {
-    const UniformRows& u = uniform_[row_kind(j, k)];
-    return {u.wx.data(), u.wy0.data(), u.wy1.data(), u.wz0.data(), u.wz1.data(), u.diag.data(), u.inv_diag.data()};
-  }
-  return {&l.op.wx(0, j, k), &l.op.wy(0, j, k),     &l.op.wy(0, j + 1, k), &l.op.wz(0, j, k),
-          &l.op.wz(0, j, k + 1), &l.op.diag(0, j, k), &l.inv_diag(0, j, k)};
-}
-
-PressureSolver::Row<double> PressureSolver::fine_row(int j, int k) const {
-  if (uniform_row(j, k)) {
-    const UniformRows& u = uniform_[row_kind(j, k)];
-    return {u.dwx.data(), u.dwy0.data(), u.dwy1.data(), u.dwz0.data(), u.dwz1.data(), u.ddiag.data(), nullptr};
-  }
-  return {&fine_.wx(0, j, k), &fine_.wy(0, j, k),     &fine_.wy(0, j + 1, k), &fine_.wz(0, j, k),
-          &fine_.wz(0, j, k + 1), &fine_.diag(0, j, k), nullptr};
-}
 
 void PressureSolver::cache_uniform_rows() {
   const Level& f = levels_[0];
@@ -372,14 +348,17 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   auto sweep_plane = [&](int k, int color, float* __restrict t) {
     for (int j = 0; j < ny; ++j) {
       const Row<float> w = row(l, j, k);
-      const float* __restrict id = w.inv_diag;
+      const float *__restrict id = w.inv_diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0;
+      const float *__restrict wy1 = w.wy1, *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
       const float* __restrict b = &l.b(0, j, k);
-      float* x = &l.x(0, j, k);
+      float* __restrict x = &l.x(0, j, k);
+#pragma GCC ivdep
       for (int i = 0; i < nx; ++i)
-        t[i] = (b[i] + w.wx[i] * x[i - 1] + w.wx[i + 1] * x[i + 1] + w.wy0[i] * x[i - sy] + w.wy1[i] * x[i + sy] +
-                w.wz0[i] * x[i - sz] + w.wz1[i] * x[i + sz]) *
+        t[i] = (b[i] + wx[i] * x[i - 1] + wx[i + 1] * x[i + 1] + wy0[i] * x[i - sy] + wy1[i] * x[i + sy] +
+                wz0[i] * x[i - sz] + wz1[i] * x[i + sz]) *
                id[i];
-      for (int i = (j + k + color) & 1; i < nx; i += 2) x[i] = t[i];
+      const int parity = (j + k + color) & 1;
+      for (int i = 0; i < nx; ++i) x[i] = (i & 1) == parity ? t[i] : x[i];
     }
   };
   for (int s = 0; s < sweeps; ++s) {
@@ -405,17 +384,20 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
 // r = b − A x in one pass (A x rounded to float first, as a stored product would be).
 void PressureSolver::residual(Level& l) const {
   const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
-#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(l))
+#pragma omp parallel for schedule(static) if (worth_threads(l))
   for (int k = 0; k < l.nz; ++k)
     for (int j = 0; j < l.ny; ++j) {
       const Row<float> w = row(l, j, k);
-      const float* __restrict d = w.diag;
+      const float *__restrict d = w.diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0, *__restrict wy1 = w.wy1;
+      const float *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
       const float* xr = &l.x(0, j, k);
       const float* __restrict b = &l.b(0, j, k);
       float* __restrict o = &l.r(0, j, k);
-      for (int i = 0; i < l.nx; ++i) {
-        const float ax = d[i] * xr[i] - w.wx[i] * xr[i - 1] - w.wx[i + 1] * xr[i + 1] - w.wy0[i] * xr[i - sy] -
-                         w.wy1[i] * xr[i + sy] - w.wz0[i] * xr[i - sz] - w.wz1[i] * xr[i + sz];
+      const int nx = l.nx;
+#pragma GCC ivdep
+      for (int i = 0; i < nx; ++i) {
+        const float ax = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] -
+                         wy1[i] * xr[i + sy] - wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
         o[i] = b[i] - ax;
       }
     }

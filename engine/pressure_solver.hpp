@@ -85,10 +85,30 @@ class PressureSolver {
     std::vector<float> top;  // β/h² of the top faces, nx·ny (0 when closed)
   };
   static bool worth_threads(const Level& l);
-  int row_kind(int j, int k) const;
-  bool uniform_row(int j, int k) const;
-  Row<float> row(const Level& l, int j, int k) const;  // a float operator's row (the cached one if uniform)
-  Row<double> fine_row(int j, int k) const;            // the finest double operator's row
+  int row_kind(int j, int k) const {
+    return int(j == 0) | int(j == levels_[0].ny - 1) << 1 | int(k == 0) << 2 | int(k == levels_[0].nz - 1) << 3;
+  }
+  bool uniform_row(int j, int k) const {
+    return uniform_beta_ > 0.0 && !variable_.meets_row(j, k) && uniform_[row_kind(j, k)].ready;
+  }
+  // A float operator's row (the cached one if uniform).
+  Row<float> row(const Level& l, int j, int k) const {
+    if (&l == &levels_[0] && uniform_row(j, k)) {
+      const UniformRows& u = uniform_[row_kind(j, k)];
+      return {u.wx.data(), u.wy0.data(), u.wy1.data(), u.wz0.data(), u.wz1.data(), u.diag.data(), u.inv_diag.data()};
+    }
+    return {&l.op.wx(0, j, k),     &l.op.wy(0, j, k),   &l.op.wy(0, j + 1, k), &l.op.wz(0, j, k),
+            &l.op.wz(0, j, k + 1), &l.op.diag(0, j, k), &l.inv_diag(0, j, k)};
+  }
+  // The finest double operator's row.
+  Row<double> fine_row(int j, int k) const {
+    if (uniform_row(j, k)) {
+      const UniformRows& u = uniform_[row_kind(j, k)];
+      return {u.dwx.data(), u.dwy0.data(), u.dwy1.data(), u.dwz0.data(), u.dwz1.data(), u.ddiag.data(), nullptr};
+    }
+    return {&fine_.wx(0, j, k),     &fine_.wy(0, j, k),   &fine_.wy(0, j + 1, k), &fine_.wz(0, j, k),
+            &fine_.wz(0, j, k + 1), &fine_.diag(0, j, k), nullptr};
+  }
   void cache_uniform_rows();  // the cached rows of the kinds that lack them
   void build_hierarchy(const Grid& grid);
   // The faces of the cells of `region` (coarse cells) from the finer level's.
