@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <utility>
 
 #include "engine/binary_io.hpp"
@@ -22,7 +23,10 @@ class LiquidForcesOnParticles final : public ForceModel {
   void add(const Particles& p, size_t begin, size_t end, std::vector<Vec3>& force, std::vector<Vec3>&) const override {
     const auto& held = c_.held_by_id_;
     if (held.size() != p.size()) return;  // before the first coupling step
-    for (size_t i = begin; i < end; ++i) force[i] += held[p.id[i]];
+    if (p.permutations == c_.held_order_)
+      for (size_t i = begin; i < end; ++i) force[i] += c_.held_in_order_[i];
+    else
+      for (size_t i = begin; i < end; ++i) force[i] += held[p.id[i]];
     if (!c_.settings_.drag_every_dem_step || !c_.drag_) return;
     const Grid& g = c_.grid();
     const bool open = c_.fluid_.settings().open_top;
@@ -108,31 +112,44 @@ void Coupling::advance(DemSolver& dem) {
     last = now;
   };
 
-  // 1. Void fraction.
+  // 1. Void fraction; the first cell (in storage order) below the floor stops the run.
   const CellBox changed = void_fraction_.update(p);
   const ScalarField& eps = void_fraction_.field();
+  long long first_low = std::numeric_limits<long long>::max();
+#pragma omp parallel for schedule(static) reduction(min : first_low)
   for (int k = changed.lo[2]; k < changed.hi[2]; ++k)
     for (int j = changed.lo[1]; j < changed.hi[1]; ++j)
       for (int i = changed.lo[0]; i < changed.hi[0]; ++i)
-        if (eps(i, j, k) < settings_.min_void_fraction) {
-          char msg[240];
-          std::snprintf(msg, sizeof msg,
-                        "void fraction %.3f in cell (%d, %d, %d) after %lld coupling steps is below "
-                        "fluid.min_void_fraction = %.3g: particles are packed beyond what the drag model holds",
-                        eps(i, j, k), i, j, k, (long long)interval_, settings_.min_void_fraction);
-          throw SimulationError(msg);
-        }
+        if (eps(i, j, k) < settings_.min_void_fraction)
+          first_low = std::min(first_low, (static_cast<long long>(k) * g.ny + j) * g.nx + i);
+  if (first_low != std::numeric_limits<long long>::max()) {
+    const int i = int(first_low % g.nx), j = int(first_low / g.nx % g.ny), k = int(first_low / (g.nx * g.ny));
+    char msg[240];
+    std::snprintf(msg, sizeof msg,
+                  "void fraction %.3f in cell (%d, %d, %d) after %lld coupling steps is below "
+                  "fluid.min_void_fraction = %.3g: particles are packed beyond what the drag model holds",
+                  eps(i, j, k), i, j, k, (long long)interval_, settings_.min_void_fraction);
+    throw SimulationError(msg);
+  }
   fluid_.set_void_fraction(eps, has_previous_void_fraction_ ? dt : 0.0, changed);
   has_previous_void_fraction_ = true;
   lap(times_.void_fraction);
 
-  // 2. Drag coefficients from the liquid as it is, spread to the faces.
-  std::vector<std::array<GridStencil, 3>> faces(n);
-  std::vector<GridStencil> cells(n);
-  std::vector<double> beta(n, 0.0);
-#pragma omp parallel for schedule(static)
+  // 2. Drag coefficients from the liquid as it is, spread to the faces. The faces the particles' stencils
+  // reach (this step and the last: those are the faces to clear) are found in the same pass.
+  faces_.resize(n), cells_.resize(n), beta_.assign(n, 0.0), drag_force_.resize(n);
+  auto& faces = faces_;
+  auto& cells = cells_;
+  auto& beta = beta_;
+  int r_lo0 = g.nx + 1, r_lo1 = g.ny + 1, r_lo2 = g.nz + 1, r_hi0 = 0, r_hi1 = 0, r_hi2 = 0;
+#pragma omp parallel for schedule(static) reduction(min : r_lo0, r_lo1, r_lo2) reduction(max : r_hi0, r_hi1, r_hi2)
   for (size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) faces[i][size_t(c)] = face_stencil(g, p.position[i], c, open);
+    for (int c = 0; c < 3; ++c) {
+      const GridStencil s = face_stencil(g, p.position[i], c, open);
+      faces[i][size_t(c)] = s;
+      r_lo0 = std::min(r_lo0, s.i[0]), r_lo1 = std::min(r_lo1, s.j[0]), r_lo2 = std::min(r_lo2, s.k[0]);
+      r_hi0 = std::max(r_hi0, s.i[2] + 1), r_hi1 = std::max(r_hi1, s.j[2] + 1), r_hi2 = std::max(r_hi2, s.k[2] + 1);
+    }
     cells[i] = cell_stencil(g, p.position[i]);
     if (drag_) {
       const ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], false);
@@ -140,17 +157,8 @@ void Coupling::advance(DemSolver& dem) {
     }
   }
   const double inv_v = 1.0 / g.cell_volume();
-  // The faces the particles' stencils reach (this step and the last: those are the faces to clear).
   CellBox reach;
-  if (n) {
-    reach.lo = {g.nx + 1, g.ny + 1, g.nz + 1};
-    for (size_t i = 0; i < n; ++i)
-      for (const GridStencil& s : faces[i]) {
-        const int lo[3] = {s.i[0], s.j[0], s.k[0]}, hi[3] = {s.i[2], s.j[2], s.k[2]};
-        for (int a = 0; a < 3; ++a)
-          reach.lo[size_t(a)] = std::min(reach.lo[size_t(a)], lo[a]), reach.hi[size_t(a)] = std::max(reach.hi[size_t(a)], hi[a] + 1);
-      }
-  }
+  if (n) reach = {{r_lo0, r_lo1, r_lo2}, {r_hi0, r_hi1, r_hi2}};
   const CellBox clear = reach.united(drag_reach_);
   drag_reach_ = reach;
   for (int c = 0; c < 3; ++c) {
@@ -194,7 +202,9 @@ void Coupling::advance(DemSolver& dem) {
 
   // 4. The forces on the particles from the new liquid, and the mass it adds to them.
   held_by_id_.assign(n, Vec3{});
-  std::vector<Vec3> drag(n);
+  held_in_order_.resize(n);
+  held_order_ = p.permutations;
+  auto& drag = drag_force_;
   bool vorticity = false;
   for (const auto& model : forces_) {
     model->begin_step(n, double(dem.step()) * settings_.dem_dt + dt, dt);
@@ -217,6 +227,7 @@ void Coupling::advance(DemSolver& dem) {
     drag[i] = (f.velocity - p.velocity[i]) * beta[i];
     if (!settings_.drag_every_dem_step) total += drag[i];
     held_by_id_[p.id[i]] = total;
+    held_in_order_[i] = total;
   }
   drag_sum_ = {};
   for (const Vec3& d : drag) drag_sum_ += d;
@@ -280,6 +291,7 @@ void Coupling::load(BinaryReader& in) {
   has_previous_void_fraction_ = in.scalar<uint8_t>() != 0;
   interval_ = in.scalar<int64_t>();
   in.array(held_by_id_);
+  held_order_ = std::numeric_limits<uint64_t>::max();  // the storage order is not saved: read by id
   for (const auto& f : forces_) f->load(in);
 }
 

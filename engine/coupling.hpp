@@ -16,6 +16,7 @@
 // themselves.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -89,8 +90,15 @@ class Coupling {
   bool has_previous_void_fraction_ = false;
   int64_t interval_ = 0;
   // The liquid's forces on each particle, by particle id: all of them, or all but the drag when the drag
-  // is re-evaluated every DEM step.
-  std::vector<Vec3> held_by_id_;
+  // is re-evaluated every DEM step. The same in storage order, valid while the DEM keeps the order it had
+  // at the coupling step (held_order_: its Particles::permutations then).
+  std::vector<Vec3> held_by_id_, held_in_order_;
+  uint64_t held_order_ = 0;
+  // Per particle, this step: its face and cell stencils, drag coefficient β and drag force.
+  std::vector<std::array<GridStencil, 3>> faces_;
+  std::vector<GridStencil> cells_;
+  std::vector<double> beta_;
+  std::vector<Vec3> drag_force_;
   bool adds_mass_ = false;                // some force adds mass (added_mass effect)
   std::vector<double> added_mass_by_id_;  // kg
   FluidStepStats last_step_;

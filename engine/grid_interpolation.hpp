@@ -34,9 +34,20 @@ struct GridStencil {
       }
     }
   }
+  // Σ w f over the corners, summed axis by axis (x, then y, then z). Every index is a valid sample, the
+  // unused ones with weight 0, so the sum needs no branch.
   double sample(const ScalarField& f) const {
+    const ptrdiff_t sy = f.stride_y(), sz = f.stride_z();
+    const double* base = f.data() + f.index(0, 0, 0);
     double v = 0.0;
-    for_each([&](int a, int b, int c, double w) { v += w * f(a, b, c); });
+    for (int c = 0; c < 3; ++c) {
+      double plane = 0.0;
+      for (int b = 0; b < 3; ++b) {
+        const double* row = base + j[b] * sy + k[c] * sz;
+        plane += wj[b] * (wi[0] * row[i[0]] + wi[1] * row[i[1]] + wi[2] * row[i[2]]);
+      }
+      v += wk[c] * plane;
+    }
     return v;
   }
 };

@@ -23,6 +23,7 @@ struct Particles {
   std::vector<double> inv_mass;        // 1/kg
   std::vector<double> inv_inertia;     // 1/(kg·m²), of I = (2/5) m R²
   std::vector<uint32_t> id;
+  uint64_t permutations = 0;  // how many times permute() has reordered the arrays
 
   size_t size() const { return position.size(); }
 
@@ -59,6 +60,7 @@ struct Particles {
     };
     apply(position), apply(velocity), apply(angular_velocity), apply(force), apply(torque), apply(fluid_force);
     apply(radius), apply(density), apply(mass), apply(inv_mass), apply(inv_inertia), apply(id);
+    ++permutations;
   }
 };
 

@@ -72,8 +72,10 @@ CellBox VoidFraction::update(const Particles& p) {
       for (int a = 0; a < 3; ++a)
         box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a] - 1), box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 2);
     }
-    box = box.grown(steps_ + 1, g);  // (grown() also clips the −1 / +2 above to the grid)
+    box = box.grown(0, g);  // clips the −1 / +2 above to the grid
   }
+  const CellBox deposit = box;  // the cells the points' shares reach
+  box = box.grown(steps_ + 1, g);
   const CellBox work = box.united(last_);
   auto for_box = [&](const CellBox& b, auto&& op) {
 #pragma omp parallel for schedule(static)
@@ -122,14 +124,17 @@ CellBox VoidFraction::update(const Particles& p) {
   // the box nothing reaches its edge, where the cells beyond hold 0.)
   const double cx = tau_ / (g.dx * g.dx), cy = tau_ / (g.dy * g.dy), cz = tau_ / (g.dz * g.dz);
   const ptrdiff_t sy = solid_.stride_y(), sz = solid_.stride_z();
+  // Sweep s can only reach s + 1 cells beyond the deposit: it runs there (the cells beyond stay 0 in both
+  // buffers).
   for (int s = 0; s < steps_; ++s) {
     mirror_walls(solid_, box);
+    const CellBox r = deposit.grown(s + 1, g);
 #pragma omp parallel for schedule(static) collapse(2)
-    for (int k = box.lo[2]; k < box.hi[2]; ++k)
-      for (int j = box.lo[1]; j < box.hi[1]; ++j) {
-        const double* __restrict a = &solid_(box.lo[0], j, k);
-        double* __restrict out = &next_(box.lo[0], j, k);
-        const int len = box.hi[0] - box.lo[0];
+    for (int k = r.lo[2]; k < r.hi[2]; ++k)
+      for (int j = r.lo[1]; j < r.hi[1]; ++j) {
+        const double* __restrict a = &solid_(r.lo[0], j, k);
+        double* __restrict out = &next_(r.lo[0], j, k);
+        const int len = r.hi[0] - r.lo[0];
         for (int i = 0; i < len; ++i) {
           const double c2 = 2.0 * a[i];
           out[i] = a[i] + cx * (a[i - 1] + a[i + 1] - c2) + cy * (a[i - sy] + a[i + sy] - c2) +
