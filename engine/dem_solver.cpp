@@ -127,8 +127,22 @@ void DemSolver::pair_forces(bool update_history) {
   const auto blocks = int64_t((n + kBlock - 1) / kBlock);
   ContactBatch& b = batches_[size_t(omp_get_thread_num())];
 
-#pragma omp for schedule(static)
-  for (int64_t block = 0; block < blocks; ++block) {
+  // This thread's blocks: a share of the slots rather than of the particles, since a block's cost is its
+  // slots' (the blob is denser in some places than in others). Which thread takes a block changes no bit.
+  const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+  auto first_block = [&](int thread) {
+    if (thread >= nt) return blocks;
+    const uint64_t target = uint64_t(off[n]) * uint64_t(thread) / uint64_t(nt);
+    int64_t lo = 0, hi = blocks;  // the first block that starts at or beyond the target slot
+    while (lo < hi) {
+      const int64_t mid = (lo + hi) / 2;
+      if (off[size_t(mid) * kBlock] < target) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+  const int64_t my_first = first_block(t), my_end = first_block(t + 1);
+  for (int64_t block = my_first; block < my_end; ++block) {
     const size_t i0 = size_t(block) * kBlock, i1 = std::min(n, i0 + kBlock);
     Vec3 fi[kBlock] = {}, ti[kBlock] = {};
     // Pieces of at most a batch's capacity of consecutive slots: slots [s0, s1) of particles [ia, ib] (the
@@ -230,6 +244,7 @@ void DemSolver::pair_forces(bool update_history) {
       particles_.torque[i] = ti[i - i0];
     }
   }
+#pragma omp barrier
 }
 
 // Walls as LIGGGHTS fix wall/gran: R* = R_i, m* = m_i, the wall at rest. Only the (particle, wall) pairs

@@ -351,8 +351,7 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
       const float *__restrict id = w.inv_diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0;
       const float *__restrict wy1 = w.wy1, *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
       const float* __restrict b = &l.b(0, j, k);
-      float* __restrict x = &l.x(0, j, k);
-#pragma GCC ivdep
+      float* x = &l.x(0, j, k);
       for (int i = 0; i < nx; ++i)
         t[i] = (b[i] + wx[i] * x[i - 1] + wx[i + 1] * x[i + 1] + wy0[i] * x[i - sy] + wy1[i] * x[i + sy] +
                 wz0[i] * x[i - sz] + wz1[i] * x[i + sz]) *
@@ -403,99 +402,94 @@ void PressureSolver::residual(Level& l) const {
     }
 }
 
-// Restriction: the transpose of the linear prolongation, over the number of children.
-// Restriction: the transpose of the linear prolongation, over the number of children. Each coarse cell
-// gathers its fine cells' residuals in storage order (z, then y, then x), each weighted by
-// float(w_x w_y) · (r w_z / children): the sums a scatter of the fine cells in storage order would make.
+// Restriction: the transpose of the linear prolongation, over the number of children. Separable: each fine
+// row that feeds a coarse plane is first restricted along x, then the coarse rows combine those along y and z.
 void PressureSolver::restrict_residual(const Level& f, Level& c, size_t coarse) const {
   const auto& tx = taps_[0][coarse - 1];
   const auto& ty = taps_[1][coarse - 1];
   const auto& tz = taps_[2][coarse - 1];
-  const float children = float((c.coarsened[0] ? 2 : 1) * (c.coarsened[1] ? 2 : 1) * (c.coarsened[2] ? 2 : 1));
+  const float inv_children =
+      1.0f / float((c.coarsened[0] ? 2 : 1) * (c.coarsened[1] ? 2 : 1) * (c.coarsened[2] ? 2 : 1));
+  const int ncx = c.nx, nfy = f.ny;
   // The coarse x-indices whose taps are the interior's (2i − 1, 2i, 2i + 1, 2i + 2; ¼, ¾, ¾, ¼).
-  int in_lo = c.nx, in_hi = c.nx;
+  int in_lo = ncx, in_hi = ncx;
   if (c.coarsened[0]) {
     auto interior = [&](int ci) {
       const Taps& t = tx[size_t(ci)];
-      return t.count == 4 && t.fine[0] == 2 * ci - 1 && t.fine[3] == 2 * ci + 2 && t.weight[0] == 0.25 && t.weight[1] == 0.75 &&
-             t.weight[2] == 0.75 && t.weight[3] == 0.25;
+      return t.count == 4 && t.fine[0] == 2 * ci - 1 && t.fine[3] == 2 * ci + 2 && t.weight[0] == 0.25 &&
+             t.weight[1] == 0.75 && t.weight[2] == 0.75 && t.weight[3] == 0.25;
     };
     in_lo = 1;
-    while (in_lo < c.nx && !interior(in_lo)) ++in_lo;
+    while (in_lo < ncx && !interior(in_lo)) ++in_lo;
     in_hi = in_lo;
-    while (in_hi < c.nx && interior(in_hi)) ++in_hi;
+    while (in_hi < ncx && interior(in_hi)) ++in_hi;
   }
 #pragma omp parallel if (worth_threads(c))
   {
-    std::vector<float> t(size_t(f.nx) + 2);
-#pragma omp for schedule(static) collapse(2)
-    for (int kc = 0; kc < c.nz; ++kc)
-      for (int cj = 0; cj < c.ny; ++cj) {
-        float* __restrict out = &c.b(0, cj, kc);
-        for (int ci = 0; ci < c.nx; ++ci) out[ci] = 0.0f;
-        const Taps& zt = tz[size_t(kc)];
-        const Taps& yt = ty[size_t(cj)];
-        for (int a = 0; a < zt.count; ++a) {
-          const float wz = float(zt.weight[a]);
-          for (int b = 0; b < yt.count; ++b) {
-            const double wy = yt.weight[b];
-            const float* fr = &f.r(0, yt.fine[b], zt.fine[a]);
-            float* __restrict tr = t.data();
-            for (int i = 0; i < f.nx; ++i) tr[i] = fr[i] * wz / children;
-            auto taps_of = [&](int ci) {
-              const Taps& xt = tx[size_t(ci)];
-              float acc = out[ci];
-              for (int q = 0; q < xt.count; ++q) acc += float(xt.weight[q] * wy) * tr[xt.fine[q]];
-              out[ci] = acc;
-            };
-            for (int ci = 0; ci < in_lo; ++ci) taps_of(ci);
-            const float w1 = float(0.25 * wy), w3 = float(0.75 * wy);
-            for (int ci = in_lo; ci < in_hi; ++ci) {
-              float acc = out[ci];
-              acc += w1 * tr[2 * ci - 1];
-              acc += w3 * tr[2 * ci];
-              acc += w3 * tr[2 * ci + 1];
-              acc += w1 * tr[2 * ci + 2];
-              out[ci] = acc;
-            }
-            for (int ci = in_hi; ci < c.nx; ++ci) taps_of(ci);
-          }
+    // rx[(a · nfy + j) · ncx + ci]: fine row j of the plane's a-th z-tap, restricted along x.
+    std::vector<float> rx(size_t(4) * size_t(nfy) * size_t(ncx));
+#pragma omp for schedule(static)
+    for (int kc = 0; kc < c.nz; ++kc) {
+      const Taps& zt = tz[size_t(kc)];
+      for (int a = 0; a < zt.count; ++a)
+        for (int j = 0; j < nfy; ++j) {
+          const float* fr = &f.r(0, j, zt.fine[a]);
+          float* __restrict out = &rx[(size_t(a) * size_t(nfy) + size_t(j)) * size_t(ncx)];
+          auto taps_of = [&](int ci) {
+            const Taps& t = tx[size_t(ci)];
+            float v = 0.0f;
+            for (int q = 0; q < t.count; ++q) v += float(t.weight[q]) * fr[t.fine[q]];
+            out[ci] = v;
+          };
+          for (int ci = 0; ci < in_lo; ++ci) taps_of(ci);
+          for (int ci = in_lo; ci < in_hi; ++ci)
+            out[ci] = 0.25f * fr[2 * ci - 1] + 0.75f * fr[2 * ci] + 0.75f * fr[2 * ci + 1] + 0.25f * fr[2 * ci + 2];
+          for (int ci = in_hi; ci < ncx; ++ci) taps_of(ci);
         }
+      for (int cj = 0; cj < c.ny; ++cj) {
+        const Taps& yt = ty[size_t(cj)];
+        float* __restrict out = &c.b(0, cj, kc);
+        for (int ci = 0; ci < ncx; ++ci) out[ci] = 0.0f;
+        for (int a = 0; a < zt.count; ++a)
+          for (int q = 0; q < yt.count; ++q) {
+            const float w = float(zt.weight[a] * yt.weight[q]) * inv_children;
+            const float* __restrict in = &rx[(size_t(a) * size_t(nfy) + size_t(yt.fine[q])) * size_t(ncx)];
+            for (int ci = 0; ci < ncx; ++ci) out[ci] += w * in[ci];
+          }
       }
+    }
   }
 }
 
+// Prolongation: the coarse correction interpolated linearly and added. Separable: the coarse rows under a
+// fine row are combined along y and z first, then interpolated along x.
 void PressureSolver::prolong_add(const Level& c, Level& f) const {
   const auto px = prolongation_1d(f.nx, c.coarsened[0], false);
   const auto py = prolongation_1d(f.ny, c.coarsened[1], false);
   const auto pz = prolongation_1d(f.nz, c.coarsened[2], open_top_);
-#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(f))
-  for (int k = 0; k < f.nz; ++k)
-    for (int j = 0; j < f.ny; ++j) {
-      const Stencil1D sz = pz[size_t(k)], sy = py[size_t(j)];
-      // The coarse rows: (y first, y second) in plane z first, then in plane z second.
-      const float* r00 = &c.x(0, sy.i0, sz.i0);
-      const float* r10 = sy.i1 >= 0 ? &c.x(0, sy.i1, sz.i0) : nullptr;
-      const float* r01 = sz.i1 >= 0 ? &c.x(0, sy.i0, sz.i1) : nullptr;
-      const float* r11 = sz.i1 >= 0 && sy.i1 >= 0 ? &c.x(0, sy.i1, sz.i1) : nullptr;
-      float* __restrict out = &f.x(0, j, k);
-      // The x- and y-interpolated value of a coarse plane given its two rows (ry1 null: no second y).
-      auto at = [&](const Stencil1D& a, const float* ry0, const float* ry1) {
-        double v = a.w0 * sy.w0 * ry0[a.i0];
-        if (a.i1 >= 0) v += a.w1 * sy.w0 * ry0[a.i1];
-        if (ry1) {
-          v += a.w0 * sy.w1 * ry1[a.i0];
-          if (a.i1 >= 0) v += a.w1 * sy.w1 * ry1[a.i1];
+  const int ncx = c.nx, nfx = f.nx;
+#pragma omp parallel if (worth_threads(f))
+  {
+    std::vector<float> q(static_cast<size_t>(ncx));
+#pragma omp for schedule(static) collapse(2)
+    for (int k = 0; k < f.nz; ++k)
+      for (int j = 0; j < f.ny; ++j) {
+        const Stencil1D sz = pz[size_t(k)], sy = py[size_t(j)];
+        const float z0y0 = float(sz.w0 * sy.w0), z0y1 = float(sz.w0 * sy.w1);
+        const float z1y0 = float(sz.w1 * sy.w0), z1y1 = float(sz.w1 * sy.w1);
+        const float* r00 = &c.x(0, sy.i0, sz.i0);
+        const float* r10 = &c.x(0, sy.i1 >= 0 ? sy.i1 : sy.i0, sz.i0);  // weight 0 when missing
+        const float* r01 = &c.x(0, sy.i0, sz.i1 >= 0 ? sz.i1 : sz.i0);
+        const float* r11 = &c.x(0, sy.i1 >= 0 ? sy.i1 : sy.i0, sz.i1 >= 0 ? sz.i1 : sz.i0);
+        float* __restrict qr = q.data();
+        for (int m = 0; m < ncx; ++m) qr[m] = z0y0 * r00[m] + z0y1 * r10[m] + z1y0 * r01[m] + z1y1 * r11[m];
+        float* __restrict out = &f.x(0, j, k);
+        for (int i = 0; i < nfx; ++i) {
+          const Stencil1D& sx = px[size_t(i)];
+          out[i] += float(sx.w0) * qr[sx.i0] + float(sx.w1) * qr[sx.i1 >= 0 ? sx.i1 : sx.i0];
         }
-        return v;
-      };
-      for (int i = 0; i < f.nx; ++i) {
-        const Stencil1D sx = px[size_t(i)];
-        double e = sz.w0 * at(sx, r00, r10);
-        if (r01) e += sz.w1 * at(sx, r01, r11);
-        out[i] += float(e);
       }
-    }
+  }
 }
 
 void PressureSolver::vcycle(size_t l) {
@@ -505,14 +499,14 @@ void PressureSolver::vcycle(size_t l) {
     smooth(L, 20, false);
     return;
   }
-  smooth(L, 2, true);
+  smooth(L, 3, true);
   residual(L);
   Level& C = levels_[l + 1];
   restrict_residual(L, C, l + 1);
   C.x.fill(0.0f);
   vcycle(l + 1);
   prolong_add(C, L);
-  smooth(L, 2, false);
+  smooth(L, 3, false);
 }
 
 PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, double tolerance, int max_iterations) {
@@ -568,8 +562,22 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
   };
   auto z_at = [&](int i, int j, int k) { return singular ? z(i, j, k) : double(L.x(i, j, k)); };
   if (st.residual_rms > tolerance) {
-    double rz = precondition();
-    interior([&](int i, int j, int k) { d(i, j, k) = z_at(i, j, k); });
+    // The first direction is z itself, copied in the pass that sums r·z.
+    L.x.fill(0.0f);
+    vcycle(0);
+    double rz;
+    if (!singular) {
+      rz = reduce(nx, ny, nz, [&](int i, int j, int k) {
+        const double zv = double(L.x(i, j, k));
+        d(i, j, k) = zv;
+        return r(i, j, k) * zv;
+      });
+    } else {
+      interior([&](int i, int j, int k) { z(i, j, k) = double(L.x(i, j, k)); });
+      remove_mean(z);
+      rz = dot(r, z);
+      interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k); });
+    }
     while (st.iterations < max_iterations) {
       const double alpha = rz / stencil_apply_dot([this](int j, int k) { return fine_row(j, k); }, nx, ny, nz, d, q);
       rr = reduce(nx, ny, nz, [&](int i, int j, int k) {

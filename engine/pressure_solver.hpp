@@ -6,9 +6,11 @@
 // precision (the V-cycle is memory-bound: floats halve its traffic, and a preconditioner need not be exact):
 // cell-centred coarsening by two along every axis of three cells or more (an odd count leaves the last
 // coarse cell one child; spacings kept within a factor of two of each other), face-averaged coefficients,
-// linear prolongation and its transpose as restriction, two red-black Gauss–Seidel sweeps before and after
-// (the post-sweeps in reverse colour order, so the preconditioner is symmetric), many sweeps on the
-// coarsest grid. A closed box (no open top) is singular: the right-hand side's mean is removed and p is
+// linear prolongation and its transpose as restriction (both separable, axis by axis), three red-black
+// Gauss–Seidel sweeps before and after (the post-sweeps in reverse colour order, so the preconditioner is
+// symmetric), many sweeps on the coarsest grid. Three rather than two: in the paper's case a V-cycle then
+// cuts the residual about 12-fold instead of 6-fold, enough for the tolerance in one CG iteration rather
+// than two, which outweighs the extra sweeps. A closed box (no open top) is singular: the right-hand side's mean is removed and p is
 // returned with zero mean.
 //
 // Threading: every kernel is an OpenMP loop over z-planes (one thread on small levels); call it from
