@@ -426,13 +426,34 @@ void DemSolver::advance(int64_t steps) {
 #pragma omp barrier
     }
     const auto [begin, end] = thread_range(p.size());
+    // The kicks run over the components as flat arrays (so they vectorise), with each particle's ½dt/m and
+    // ½dt/I spread to its three components: the same products as per particle.
+    std::vector<double> kick_v(3 * (end - begin)), kick_w(3 * (end - begin));
+    uint64_t kicks_for = ~uint64_t(0);
+    auto half_kick = [&] {
+      if (kicks_for != p.permutations) {  // (again after a neighbour build re-sorts the particles)
+        for (size_t i = begin; i < end; ++i)
+          for (size_t c = 0; c < 3; ++c)
+            kick_v[3 * (i - begin) + c] = half * p.inv_mass[i], kick_w[3 * (i - begin) + c] = half * p.inv_inertia[i];
+        kicks_for = p.permutations;
+      }
+      double* __restrict v = &p.velocity[0].x + 3 * begin;
+      double* __restrict w = &p.angular_velocity[0].x + 3 * begin;
+      const double* __restrict f = &p.force[0].x + 3 * begin;
+      const double* __restrict t = &p.torque[0].x + 3 * begin;
+      const double *__restrict kv = kick_v.data(), *__restrict kw = kick_w.data();
+      for (size_t k = 0; k < 3 * (end - begin); ++k) v[k] += f[k] * kv[k], w[k] += t[k] * kw[k];
+    };
     for (int64_t s = 0; s < steps; ++s) {
       bool moved = false;
       const auto& ref = neighbors_.reference_position();
+      half_kick();
+      {
+        double* __restrict x = &p.position[0].x + 3 * begin;
+        const double* __restrict v = &p.velocity[0].x + 3 * begin;
+        for (size_t k = 0; k < 3 * (end - begin); ++k) x[k] += v[k] * dt;
+      }
       for (size_t i = begin; i < end; ++i) {
-        p.velocity[i] += p.force[i] * (half * p.inv_mass[i]);
-        p.angular_velocity[i] += p.torque[i] * (half * p.inv_inertia[i]);
-        p.position[i] += p.velocity[i] * dt;
         const Vec3 d = p.position[i] - ref[i];
         moved |= dot(d, d) > limit2;
       }
@@ -450,10 +471,7 @@ void DemSolver::advance(int64_t steps) {
       if (rebuild) rebuild_neighbors(rolling);
       compute_forces(true);
       // Rebuilding re-sorts particles, but this thread's range holds whichever particles are there now.
-      for (size_t i = begin; i < end; ++i) {
-        p.velocity[i] += p.force[i] * (half * p.inv_mass[i]);
-        p.angular_velocity[i] += p.torque[i] * (half * p.inv_inertia[i]);
-      }
+      half_kick();
     }
   }
   step_ += steps;

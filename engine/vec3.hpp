@@ -41,4 +41,7 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
+// Arrays of Vec3 are read as flat arrays of 3n doubles in the DEM's integrator.
+static_assert(sizeof(Vec3) == 3 * sizeof(double));
+
 }  // namespace cohesim
