@@ -441,39 +441,69 @@ double FluidSolver::kinetic_energy() const {
 
 double FluidSolver::max_speed() const { return survey(0.0).max_speed; }
 
+// Row by row: the row's largest |u|², CFL sum and whether any cell is not finite, in loops that vectorise;
+// the cell itself is looked for only in the row that holds the answer (the first such row in storage order).
 FluidSolver::Survey FluidSolver::survey(double dt) const {
   const Grid& g = grid_;
-  Survey all;
-  long long first_bad = std::numeric_limits<long long>::max();
+  const double ix = 1.0 / g.dx, iy = 1.0 / g.dy, iz = 1.0 / g.dz;
+  struct Best {
+    double s2 = 0.0, cfl = 0.0;
+    long long fast_row = -1, bad_row = std::numeric_limits<long long>::max();
+  };
+  Best all;
 #pragma omp parallel
   {
-    Survey mine;
-    long long my_bad = std::numeric_limits<long long>::max();
+    Best mine;
 #pragma omp for schedule(static) collapse(2) nowait
     for (int k = 0; k < g.nz; ++k)
-      for (int j = 0; j < g.ny; ++j)
+      for (int j = 0; j < g.ny; ++j) {
+        const double *u = &vel_[0](0, j, k), *v0 = &vel_[1](0, j, k), *v1 = &vel_[1](0, j + 1, k);
+        const double *w0 = &vel_[2](0, j, k), *w1 = &vel_[2](0, j, k + 1), *p = &p_(0, j, k);
+        double s2_max = 0.0, c_max = 0.0;
+        bool bad = false;
         for (int i = 0; i < g.nx; ++i) {
-          const Vec3 u = cell_velocity(i, j, k);
-          const double s2 = dot(u, u);
-          const double c = std::fabs(u.x) / g.dx + std::fabs(u.y) / g.dy + std::fabs(u.z) / g.dz;
-          if (!std::isfinite(s2 + p_(i, j, k))) {
-            const long long at = (static_cast<long long>(k) * g.ny + j) * g.nx + i;
-            if (at < my_bad) my_bad = at, mine.non_finite = {i, j, k};
-            continue;
-          }
-          if (s2 > mine.max_speed) mine.max_speed = s2, mine.fastest = {i, j, k};
-          mine.cfl = std::max(mine.cfl, c);
+          const double ux = 0.5 * (u[i] + u[i + 1]), uy = 0.5 * (v0[i] + v1[i]), uz = 0.5 * (w0[i] + w1[i]);
+          const double s2 = ux * ux + uy * uy + uz * uz, t = s2 + p[i];
+          bad |= !(t - t == 0.0);  // NaN or ±inf
+          s2_max = std::max(s2_max, s2);
+          c_max = std::max(c_max, std::fabs(ux) * ix + std::fabs(uy) * iy + std::fabs(uz) * iz);
         }
+        const long long row = static_cast<long long>(k) * g.ny + j;
+        if (bad) {
+          mine.bad_row = std::min(mine.bad_row, row);
+          continue;
+        }
+        if (s2_max > mine.s2) mine.s2 = s2_max, mine.fast_row = row;
+        mine.cfl = std::max(mine.cfl, c_max);
+      }
 #pragma omp critical
     {
-      if (mine.max_speed > all.max_speed) all.max_speed = mine.max_speed, all.fastest = mine.fastest;
+      if (mine.s2 > all.s2 || (mine.s2 == all.s2 && mine.fast_row >= 0 && mine.fast_row < all.fast_row))
+        all.s2 = mine.s2, all.fast_row = mine.fast_row;
       all.cfl = std::max(all.cfl, mine.cfl);
-      if (my_bad < first_bad) first_bad = my_bad, all.non_finite = mine.non_finite;
+      all.bad_row = std::min(all.bad_row, mine.bad_row);
     }
   }
-  all.max_speed = std::sqrt(all.max_speed);
-  all.cfl *= dt;
-  return all;
+  Survey out;
+  out.max_speed = std::sqrt(all.s2);
+  out.cfl = all.cfl * dt;
+  auto cell_of = [&](long long row, auto&& is_it) {  // the first cell of the row that is_it
+    const int j = int(row % g.ny), k = int(row / g.ny);
+    for (int i = 0; i < g.nx; ++i)
+      if (is_it(i, j, k)) return std::array<int, 3>{i, j, k};
+    return std::array<int, 3>{0, j, k};
+  };
+  if (all.fast_row >= 0)
+    out.fastest = cell_of(all.fast_row, [&](int i, int j, int k) {
+      const Vec3 u = cell_velocity(i, j, k);
+      return dot(u, u) == all.s2;
+    });
+  if (all.bad_row != std::numeric_limits<long long>::max())
+    out.non_finite = cell_of(all.bad_row, [&](int i, int j, int k) {
+      const Vec3 u = cell_velocity(i, j, k);
+      return !std::isfinite(dot(u, u) + p_(i, j, k));
+    });
+  return out;
 }
 
 FluidSolver::Survey FluidSolver::check_health(double max_allowed_speed, double dt) const {

@@ -10,8 +10,10 @@ inline constexpr const char* kBuildTarget = COHESIM_BUILD_TARGET;
 
 // The revision of the engine's arithmetic, raised whenever a change makes a case compute other bits on the same
 // build target, so that no cache passes an older binary's packings and runs for this one's. 2: the contact
-// loop vectorised (stop 27): the same case, thread-count independent still, ends in other last bits.
-inline constexpr int kArithmeticRevision = 2;
+// loop vectorised. 3: the liquid's kernels vectorised and reordered, three smoothing sweeps a side in the
+// pressure's V-cycle, the interpolation to the particles summed axis by axis (coupled runs end in other
+// last bits; DEM-only runs, packings included, compute the same bits as under 2).
+inline constexpr int kArithmeticRevision = 3;
 
 // What a cache key adds for this build: the arithmetic's revision, and " build=<target>" for any build but the
 // reference (Release, x86-64-v3), so that its packings and runs never pass for the reference's.
