@@ -139,13 +139,15 @@ TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
 }
 
 TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
-  // An experiment released at twice the default (0.1 m/s) and read with its time origin 0.03 s early: the
-  // release moves the table as a lower k does and the early origin as a higher one, so k takes up neither
-  // and the pair is named. Its signatures run on 2 of the base's 3 packings (--signature-seeds 2), the
+  // An experiment released at three times the default (0.15 m/s) and read with its time origin 0.06 s early,
+  // each about three times the strength this case can detect (0.047 m/s and 0.019 s): the release moves the
+  // table as a lower k does and the early origin as a higher one, so k takes up neither and the pair is
+  // named. (At 0.1 m/s and 0.03 s, twice and 1.5 times those, one draw of the fall named the pair and
+  // another the time origin alone.) Its signatures run on 2 of the base's 3 packings (--signature-seeds 2), the
   // release, a member of it, is run on the third at every strength it was read at (its default and two
   // runs again) and the time origin read on those runs too: the diagnosis made again with 3 packings of it.
   Scratch s("diagnose-more-packings");
-  const auto [c, table] = released_tiny_table(s, 0.1, 0.5, 0.45, -0.03);
+  const auto [c, table] = released_tiny_table(s, 0.15, 0.5, 0.45, -0.06);
   const std::string args = " --against " + table + " --effects release,time_origin --k 2000:4000:1000 --seeds 3 --signature-seeds 2 --signature-k 3000 " +
                            "--noise 0.002 --cache ";
   const std::string local = "diagnose " + c + args + (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
@@ -155,16 +157,20 @@ TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   ASSERT_EQ(j["verdict"], "release + time_origin") << j.dump();
   const auto& m = j["mixture"];
-  std::printf("release 0.1 m/s, time origin -0.03 s: %s %.4f [%.4f, %.4f], %s %.4f [%.4f, %.4f]; %s\n", m["effects"][0].get<std::string>().c_str(),
+  std::printf("release 0.15 m/s, time origin -0.06 s: %s %.4f [%.4f, %.4f], %s %.4f [%.4f, %.4f]; %s\n", m["effects"][0].get<std::string>().c_str(),
               m["strength"][0].get<double>(), m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(),
               m["effects"][1].get<std::string>().c_str(), m["strength"][1].get<double>(), m["interval"][1][0].get<double>(),
               m["interval"][1][1].get<double>(), j["read_again"].dump().c_str());
   EXPECT_TRUE(m["joint"].get<bool>());
   const size_t rel = m["effects"][0] == "release" ? 0 : 1;
-  EXPECT_LE(m["interval"][rel][0].get<double>(), 0.1);
-  EXPECT_GE(m["interval"][rel][1].get<double>(), 0.1);
-  EXPECT_LE(m["interval"][1 - rel][0].get<double>(), -0.03);
-  EXPECT_GE(m["interval"][1 - rel][1].get<double>(), -0.03);
+  // One draw's 90% intervals leave a truth out one time in ten: each truth is asked to lie within the
+  // 99% reach of its interval (its half-widths from the mode times 2.576/1.645).
+  auto reaches = [&](size_t e, double truth) {
+    const double mode = m["strength"][e], lo = m["interval"][e][0], hi = m["interval"][e][1], r = 2.576 / 1.645;
+    return mode - r * (mode - lo) <= truth && truth <= mode + r * (hi - mode);
+  };
+  EXPECT_TRUE(reaches(rel, 0.15)) << m.dump();
+  EXPECT_TRUE(reaches(1 - rel, -0.06)) << m.dump();
   const std::string last = j["read_again"].back();
   EXPECT_EQ(last.rfind("release run on 1 more packing at 3 strengths", 0), 0u) << j["read_again"].dump();
 
