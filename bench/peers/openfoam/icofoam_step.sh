@@ -4,7 +4,8 @@
 # same Gaussian downward jet as the initial field (bench/fluid_step.cpp), no-slip walls, p = 0 at the top.
 # icoFoam: PISO with 2 correctors, p by GAMG to 1e-6 with relTol 0.05 (0 on the final corrector), U by
 # smoothSolver/symGaussSeidel to 1e-5. cohesim: one projection per step, multigrid-preconditioned CG to an
-# RMS divergence of 1e-4 1/s. Both report their continuity error per step (OpenFOAM's "sum local").
+# RMS divergence of 1e-4 1/s (the default), 1e-6 and 1e-8 1/s (icoFoam's continuity error). Both report their
+# continuity error per step (OpenFOAM's "sum local"); the last column is the ratio of the times per step.
 # Usage: bench/peers/openfoam/icofoam_step.sh [WORK_DIR] [STEPS=20]   (needs: apt-get install openfoam)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
@@ -95,16 +96,22 @@ rm -rf "$WORK/parallel/processor"* "$WORK/parallel/0."*
 
 echo "Liquid step on 60 x 60 x 200 cells, dt = 5e-4 s, $STEPS steps ($(date -u +%F), $(nproc) cores)"
 echo
-echo "| solver | cores | time per step | continuity error per step |"
-echo "|---|---|---|---|"
+echo "| solver | cores | ms per step | pressure iterations per step | continuity error per step | icoFoam / cohesim |"
+echo "|---|---|---|---|---|---|"
 for cores in 1 2; do
   d=$([[ $cores == 1 ]] && echo serial || echo parallel)
   line=$(summarise "$WORK/$d/log")
-  echo "| icoFoam (PISO, 2 correctors, GAMG 1e-6 / relTol 0.05) | $cores | ${line%%,*} | ${line#*sum local) } |"
-  c=$("$BENCH" "$STEPS" "$cores")
-  ms=$(echo "$c" | sed -E 's/.*step: ([0-9.]+) ms.*/\1/')
-  err=$(echo "$c" | sed -E 's/.*sum local\) ([0-9.e+-]+),.*/\1/')
-  echo "| cohesim (projection, MG-PCG to RMS div 1e-4 1/s) | $cores | $ms ms per step | $err |"
+  ico=${line%% ms*}
+  echo "| icoFoam (PISO, 2 correctors, GAMG 1e-6 / relTol 0.05) | $cores | $ico | | ${line#*sum local) } | |"
+  # cohesim at its default tolerance, and tightened to icoFoam's continuity error (1e-8 1/s).
+  for tol in 1e-4 1e-6 1e-8; do
+    c=$("$BENCH" "$STEPS" "$cores" "$tol" | head -1)
+    ms=$(echo "$c" | sed -E 's/.*step: ([0-9.]+) ms.*/\1/')
+    it=$(echo "$c" | sed -E 's/.*, ([0-9.]+) pressure iterations.*/\1/')
+    err=$(echo "$c" | sed -E 's/.*sum local\) ([0-9.e+-]+),.*/\1/')
+    ratio=$(awk -v a="$ico" -v b="$ms" 'BEGIN { printf "%.1fx", a / b }')
+    echo "| cohesim (projection, MG-PCG to RMS div $tol 1/s) | $cores | $ms | $it | $err | $ratio |"
+  done
 done
 echo
 echo "work folder: $WORK"
