@@ -43,14 +43,16 @@ int main(int argc, char** argv) {
   }
   // Δt · mean |∇·u| over the cells (OpenFOAM's "sum local"); the RMS is what cohesim's tolerance bounds.
   const FluidSolver::Divergence div = fluid.measure_divergence();
-  std::printf("cohesim fluid step: %.2f ms per step (%d threads), %.1f pressure iterations per step, "
-              "continuity error (sum local) %.3g, RMS divergence %.3g 1/s (tolerance %.3g)\n",
-              total_ms / timed, omp_get_max_threads(), double(iterations) / timed,
-              dt * div.mean_abs, div.rms, s.divergence_tolerance);
+  std::printf(
+      "cohesim fluid step: %.2f ms per step (%d threads), %.1f pressure iterations per step, "
+      "continuity error (sum local) %.3g, RMS divergence %.3g 1/s (tolerance %.3g)\n",
+      total_ms / timed, omp_get_max_threads(), double(iterations) / timed, dt * div.mean_abs, div.rms,
+      s.divergence_tolerance);
   const FluidStepTimes& t = fluid.times();
   auto ms = [&](double total, double first) { return 1e3 * (total - first) / timed; };
-  std::printf("  ms per step: predict %.2f, divergence %.2f, pressure operator %.2f, pressure solve %.2f, correct %.2f\n",
-              ms(t.predict, before.predict), ms(t.divergence, before.divergence),
-              ms(t.pressure_operator, before.pressure_operator), ms(t.pressure_solve, before.pressure_solve),
-              ms(t.correct, before.correct));
+  std::printf(
+      "  ms per step: predict %.2f, divergence %.2f, pressure operator %.2f, pressure solve %.2f, correct %.2f\n",
+      ms(t.predict, before.predict), ms(t.divergence, before.divergence),
+      ms(t.pressure_operator, before.pressure_operator), ms(t.pressure_solve, before.pressure_solve),
+      ms(t.correct, before.correct));
 }

@@ -26,9 +26,9 @@ struct ContactBatch {
   // store buffer compares addresses modulo 4 KiB).
   static constexpr size_t kCapacity = 520;
   size_t count = 0;
-  alignas(64) uint32_t slot[kCapacity], owner[kCapacity];  // the pair's slot; the particle i it belongs to
+  alignas(64) uint32_t slot[kCapacity], owner[kCapacity];            // the pair's slot; the particle i it belongs to
   alignas(64) uint32_t near_slot[kCapacity], near_owner[kCapacity];  // the pairs within the near-pair forces' reach
-  alignas(64) uint8_t was[kCapacity];  // whether the pair touched at the last evaluation
+  alignas(64) uint8_t was[kCapacity];                                // whether the pair touched at the last evaluation
   // inputs: x_i − x_j, v_i − v_j, ω_i, ω_j, radii, masses, histories
   alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity], dvx[kCapacity], dvy[kCapacity], dvz[kCapacity];
   alignas(64) double wix[kCapacity], wiy[kCapacity], wiz[kCapacity], wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];

@@ -55,7 +55,9 @@ Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingS
   for (const auto& f : forces_) adds_mass_ = adds_mass_ || f->adds_mass();
 }
 
-std::unique_ptr<ForceModel> Coupling::make_particle_forces() { return std::make_unique<LiquidForcesOnParticles>(*this); }
+std::unique_ptr<ForceModel> Coupling::make_particle_forces() {
+  return std::make_unique<LiquidForcesOnParticles>(*this);
+}
 
 ParticleFlow Coupling::flow_at(const Vec3& x, const GridStencil s[3], const GridStencil& cell, bool gradients) const {
   ParticleFlow f;
@@ -76,8 +78,9 @@ ParticleFlow Coupling::flow_at(const Vec3& x, const GridStencil s[3], const Grid
     linear_face_stencil(g, x, c, open).for_each([&](int i, int j, int k, double w) {
       grad[c] += w * (p(i, j, k) - p(i - dc[0], j - dc[1], k - dc[2])) / h[c];
       const double u0 = u(i, j, k);
-      lap[c] += w * ((u(i + 1, j, k) - 2 * u0 + u(i - 1, j, k)) * ix2 + (u(i, j + 1, k) - 2 * u0 + u(i, j - 1, k)) * iy2 +
-                     (u(i, j, k + 1) - 2 * u0 + u(i, j, k - 1)) * iz2);
+      lap[c] +=
+          w * ((u(i + 1, j, k) - 2 * u0 + u(i - 1, j, k)) * ix2 + (u(i, j + 1, k) - 2 * u0 + u(i, j - 1, k)) * iy2 +
+               (u(i, j, k + 1) - 2 * u0 + u(i, j, k - 1)) * iz2);
     });
   }
   f.pressure_gradient = {grad[0], grad[1], grad[2]};
@@ -91,8 +94,8 @@ void Coupling::check_particles(const Particles& p) const {
     const Vec3& x = p.position[i];
     if (!std::isfinite(v) || v > settings_.max_speed || !std::isfinite(x.x + x.y + x.z)) {
       char msg[200];
-      std::snprintf(msg, sizeof msg, "particle blow-up: particle %u at (%.4g, %.4g, %.4g) m moves at %.3g m/s",
-                    p.id[i], x.x, x.y, x.z, v);
+      std::snprintf(msg, sizeof msg, "particle blow-up: particle %u at (%.4g, %.4g, %.4g) m moves at %.3g m/s", p.id[i],
+                    x.x, x.y, x.z, v);
       throw SimulationError(msg);
     }
   }
@@ -253,7 +256,8 @@ Vec3 Coupling::vorticity_at(const Vec3& x) const {
     (a == 0 ? down.x : a == 1 ? down.y : down.z) -= h[a];
     return (sample(c, up) - sample(c, down)) / (2.0 * h[a]);
   };
-  return {derivative(2, 1) - derivative(1, 2), derivative(0, 2) - derivative(2, 0), derivative(1, 0) - derivative(0, 1)};
+  return {derivative(2, 1) - derivative(1, 2), derivative(0, 2) - derivative(2, 0),
+          derivative(1, 0) - derivative(0, 1)};
 }
 
 Vec3 Coupling::drag_on_liquid() const {

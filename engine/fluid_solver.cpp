@@ -130,8 +130,9 @@ void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_prev
   // Cells outside b kept their ε and ∂ε/∂t, which were uniform outside the last box: read that box again
   // only where it reaches beyond b.
   if (!holds(b, eps_box_))
-    box = box.united(bounding_box(
-        eps_box_, [&](int i, int j, int k) { return !b.contains(i, j, k) && (eps_(i, j, k) != 1.0 || deps_dt_(i, j, k) != 0.0); }));
+    box = box.united(bounding_box(eps_box_, [&](int i, int j, int k) {
+      return !b.contains(i, j, k) && (eps_(i, j, k) != 1.0 || deps_dt_(i, j, k) != 0.0);
+    }));
   eps_box_ = box;
   // The faces of the changed cells (one more along each face's normal).
   for (int c = 0; c < 3; ++c) {
@@ -240,8 +241,9 @@ void FluidSolver::predict(double dt) {
   const auto n = phi.extent();
   const double rho = settings_.density, nu = settings_.viscosity / settings_.density;
   const double inv_h[3] = {1 / g.dx, 1 / g.dy, 1 / g.dz};
-  const double body = C == 0 ? settings_.body_acceleration.x
-                             : C == 1 ? settings_.body_acceleration.y : settings_.body_acceleration.z;
+  const double body = C == 0   ? settings_.body_acceleration.x
+                      : C == 1 ? settings_.body_acceleration.y
+                               : settings_.body_acceleration.z;
   const double ab_new = has_prev_ ? 1.5 : 1.0, ab_old = has_prev_ ? 0.5 : 0.0;
   auto strides = [](const ScalarField& f) { return std::array<ptrdiff_t, 3>{1, f.stride_y(), f.stride_z()}; };
   const auto sp = strides(phi), s1 = strides(q1), s2 = strides(q2), se = strides(eps_);
@@ -407,8 +409,7 @@ void FluidSolver::divergence(const ScalarField* f, ScalarField& out) const {
           o[i] = (eu[i + 1] * u[i + 1] - eu[i] * u[i]) * ix + (ev1[i] * v1[i] - ev0[i] * v0[i]) * iy +
                  (ew1[i] * w1[i] - ew0[i] * w0[i]) * iz + de[i];
       } else {
-        for (int i = 0; i < g.nx; ++i)
-          o[i] = (u[i + 1] - u[i]) * ix + (v1[i] - v0[i]) * iy + (w1[i] - w0[i]) * iz;
+        for (int i = 0; i < g.nx; ++i) o[i] = (u[i + 1] - u[i]) * ix + (v1[i] - v0[i]) * iy + (w1[i] - w0[i]) * iz;
       }
     }
 }
@@ -513,8 +514,8 @@ FluidSolver::Survey FluidSolver::check_health(double max_allowed_speed, double d
   const auto [i, j, k] = finite ? s.fastest : s.non_finite;
   const Vec3 u = cell_velocity(i, j, k);
   char msg[200];
-  std::snprintf(msg, sizeof msg, "liquid blow-up in cell (%d, %d, %d): |u| = %.3g m/s, p = %.3g Pa", i, j, k,
-                norm(u), p_(i, j, k));
+  std::snprintf(msg, sizeof msg, "liquid blow-up in cell (%d, %d, %d): |u| = %.3g m/s, p = %.3g Pa", i, j, k, norm(u),
+                p_(i, j, k));
   throw SimulationError(msg);
 }
 

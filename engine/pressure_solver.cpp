@@ -46,9 +46,12 @@ std::vector<Stencil1D> prolongation_1d(int n_fine, bool coarsened, bool dirichle
   const int n_coarse = (n_fine + 1) / 2;
   for (int i = 0; i < n_fine; ++i) {
     const int c = i / 2, nb = (i % 2 == 0) ? c - 1 : c + 1;
-    if (nb < 0) s[size_t(i)] = {c, -1, 1.0, 0.0};  // Neumann: the ghost mirrors the cell
-    else if (nb >= n_coarse) s[size_t(i)] = {c, -1, dirichlet_high ? 0.5 : 1.0, 0.0};  // Dirichlet: ghost = −e
-    else s[size_t(i)] = {c, nb, 0.75, 0.25};
+    if (nb < 0)
+      s[size_t(i)] = {c, -1, 1.0, 0.0};  // Neumann: the ghost mirrors the cell
+    else if (nb >= n_coarse)
+      s[size_t(i)] = {c, -1, dirichlet_high ? 0.5 : 1.0, 0.0};  // Dirichlet: ghost = −e
+    else
+      s[size_t(i)] = {c, nb, 0.75, 0.25};
   }
   return s;
 }
@@ -61,8 +64,8 @@ void stencil_apply(RowsOf&& rows, int nx, int ny, int nz, const Field<T>& x, Fie
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const auto w = rows(j, k);  // (its pointers copied: the row's address escaped to the call)
-      const T *__restrict d = w.diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0, *__restrict wy1 = w.wy1;
-      const T *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
+      const T* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
+      const T* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
       const T* xr = &x(0, j, k);
       T* __restrict o = &out(0, j, k);
 #pragma GCC ivdep
@@ -82,8 +85,8 @@ double stencil_apply_dot(RowsOf&& rows, int nx, int ny, int nz, const ScalarFiel
     double s = 0.0;
     for (int j = 0; j < ny; ++j) {
       const auto w = rows(j, k);
-      const double *__restrict d = w.diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0, *__restrict wy1 = w.wy1;
-      const double *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
+      const double* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
+      const double* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
       const double* xr = &x(0, j, k);
       double* __restrict o = &out(0, j, k);
       double row = 0.0;
@@ -147,12 +150,12 @@ void PressureSolver::cache_uniform_rows() {
 }
 
 void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, const ScalarField& by,
-                                      const ScalarField& bz, bool open_top, const CellBox& changed,
-                                      double uniform_beta, const CellBox& variable) {
+                                      const ScalarField& bz, bool open_top, const CellBox& changed, double uniform_beta,
+                                      const CellBox& variable) {
   const std::array<int, 3> shape{grid.nx, grid.ny, grid.nz};
   CellBox region = changed;
-  if (levels_.empty() || shape != shape_ || open_top != open_top_ || grid.dx != spacing_[0] ||
-      grid.dy != spacing_[1] || grid.dz != spacing_[2]) {
+  if (levels_.empty() || shape != shape_ || open_top != open_top_ || grid.dx != spacing_[0] || grid.dy != spacing_[1] ||
+      grid.dz != spacing_[2]) {
     shape_ = shape;
     spacing_[0] = grid.dx, spacing_[1] = grid.dy, spacing_[2] = grid.dz;
     open_top_ = open_top;
@@ -215,8 +218,8 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
 
 void PressureSolver::finish_level(Level& L, const CellBox& region) const {
   over(region.lo, region.hi, worth_threads(L), [&](int i, int j, int k) {
-    float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) +
-              L.op.wz(i, j, k) + L.op.wz(i, j, k + 1);
+    float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) + L.op.wz(i, j, k) +
+              L.op.wz(i, j, k + 1);
     if (k == L.nz - 1) d += 2.0f * L.top[size_t(j) * size_t(L.nx) + size_t(i)];
     L.op.diag(i, j, k) = d;
     L.inv_diag(i, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
@@ -306,13 +309,16 @@ void PressureSolver::restrict_coefficients(const Level& f, Level& c, const CellB
   const CellBox& r = region;
   const bool threads = worth_threads(c);
   over(r.lo, {r.hi[0] + 1, r.hi[1], r.hi[2]}, threads, [&](int i, int j, int k) {
-    c.op.wx(i, j, k) = (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
+    c.op.wx(i, j, k) =
+        (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
   });
   over(r.lo, {r.hi[0], r.hi[1] + 1, r.hi[2]}, threads, [&](int i, int j, int k) {
-    c.op.wy(i, j, k) = (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
+    c.op.wy(i, j, k) =
+        (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
   });
   over(r.lo, {r.hi[0], r.hi[1], r.hi[2] + 1}, threads, [&](int i, int j, int k) {
-    c.op.wz(i, j, k) = (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
+    c.op.wz(i, j, k) =
+        (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
   });
   if (r.hi[2] < c.nz) return;  // the top faces lie outside the region
   for (int j = r.lo[1]; j < r.hi[1]; ++j)
@@ -320,15 +326,15 @@ void PressureSolver::restrict_coefficients(const Level& f, Level& c, const CellB
       float s = 0.0f;
       int count = 0;
       for (int b = 0; b < fy && j * fy + b < f.ny; ++b)
-        for (int a = 0; a < fx && i * fx + a < f.nx; ++a, ++count) s += f.top[size_t(j * fy + b) * size_t(f.nx) + size_t(i * fx + a)];
+        for (int a = 0; a < fx && i * fx + a < f.nx; ++a, ++count)
+          s += f.top[size_t(j * fy + b) * size_t(f.nx) + size_t(i * fx + a)];
       c.top[size_t(j) * size_t(c.nx) + size_t(i)] = s / float(count) * sz;
     }
 }
 
 void PressureSolver::apply_fine(const ScalarField& x, ScalarField& out) const {
   const Level& l = levels_[0];
-  stencil_apply(
-      [this](int j, int k) { return fine_row(j, k); }, l.nx, l.ny, l.nz, x, out, true);
+  stencil_apply([this](int j, int k) { return fine_row(j, k); }, l.nx, l.ny, l.nz, x, out, true);
 }
 
 void PressureSolver::apply_laplacian(const ScalarField& p, ScalarField& out) const {
@@ -348,8 +354,8 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   auto sweep_plane = [&](int k, int color, float* __restrict t) {
     for (int j = 0; j < ny; ++j) {
       const Row<float> w = row(l, j, k);
-      const float *__restrict id = w.inv_diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0;
-      const float *__restrict wy1 = w.wy1, *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
+      const float* __restrict id = w.inv_diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0;
+      const float* __restrict wy1 = w.wy1, * __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
       const float* __restrict b = &l.b(0, j, k);
       float* x = &l.x(0, j, k);
       for (int i = 0; i < nx; ++i)
@@ -387,8 +393,8 @@ void PressureSolver::residual(Level& l) const {
   for (int k = 0; k < l.nz; ++k)
     for (int j = 0; j < l.ny; ++j) {
       const Row<float> w = row(l, j, k);
-      const float *__restrict d = w.diag, *__restrict wx = w.wx, *__restrict wy0 = w.wy0, *__restrict wy1 = w.wy1;
-      const float *__restrict wz0 = w.wz0, *__restrict wz1 = w.wz1;
+      const float* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
+      const float* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
       const float* xr = &l.x(0, j, k);
       const float* __restrict b = &l.b(0, j, k);
       float* __restrict o = &l.r(0, j, k);

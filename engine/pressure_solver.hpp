@@ -10,8 +10,8 @@
 // Gauss–Seidel sweeps before and after (the post-sweeps in reverse colour order, so the preconditioner is
 // symmetric), many sweeps on the coarsest grid. Three rather than two: in the paper's case a V-cycle then
 // cuts the residual about 12-fold instead of 6-fold, enough for the tolerance in one CG iteration rather
-// than two, which outweighs the extra sweeps. A closed box (no open top) is singular: the right-hand side's mean is removed and p is
-// returned with zero mean.
+// than two, which outweighs the extra sweeps. A closed box (no open top) is singular: the right-hand side's mean is
+// removed and p is returned with zero mean.
 //
 // Threading: every kernel is an OpenMP loop over z-planes (one thread on small levels); call it from
 // outside a parallel region.
@@ -108,8 +108,13 @@ class PressureSolver {
       const UniformRows& u = uniform_[row_kind(j, k)];
       return {u.dwx.data(), u.dwy0.data(), u.dwy1.data(), u.dwz0.data(), u.dwz1.data(), u.ddiag.data(), nullptr};
     }
-    return {&fine_.wx(0, j, k),     &fine_.wy(0, j, k),   &fine_.wy(0, j + 1, k), &fine_.wz(0, j, k),
-            &fine_.wz(0, j, k + 1), &fine_.diag(0, j, k), nullptr};
+    return {&fine_.wx(0, j, k),
+            &fine_.wy(0, j, k),
+            &fine_.wy(0, j + 1, k),
+            &fine_.wz(0, j, k),
+            &fine_.wz(0, j, k + 1),
+            &fine_.diag(0, j, k),
+            nullptr};
   }
   void cache_uniform_rows();  // the cached rows of the kinds that lack them
   void build_hierarchy(const Grid& grid);
@@ -138,7 +143,8 @@ class PressureSolver {
     double weight[4] = {0, 0, 0, 0};
   };
   std::vector<std::vector<Taps>> taps_[3];  // [axis][coarse level − 1][coarse index]
-  ScalarField cg_r_, cg_z_, cg_d_, cg_q_;  // conjugate-gradient work vectors, kept between solves (z: closed boxes only)
+  ScalarField cg_r_, cg_z_, cg_d_,
+      cg_q_;  // conjugate-gradient work vectors, kept between solves (z: closed boxes only)
 };
 
 }  // namespace cohesim

@@ -15,7 +15,7 @@ namespace {
 std::array<Vec3, 29> divided_points() {
   std::array<Vec3, 29> pts{};
   const double d = 1.0 / std::sqrt(3.0);
-  const Vec3 dirs[14] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {d, d, d},
+  const Vec3 dirs[14] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {d, d, d},
                          {d, d, -d}, {d, -d, d}, {d, -d, -d}, {-d, d, d}, {-d, d, -d}, {-d, -d, d}, {-d, -d, -d}};
   size_t n = 1;  // pts[0] is the centre
   for (double shell : {0.6239, 0.9179})
@@ -66,11 +66,14 @@ CellBox VoidFraction::update(const Particles& p) {
     for (size_t i = 0; i < p.size(); ++i) {
       const Vec3& x = p.position[i];
       const double r = p.radius[i];
-      const int lo[3] = {clamp_cell(x.x - r, g.dx, g.nx), clamp_cell(x.y - r, g.dy, g.ny), clamp_cell(x.z - r, g.dz, g.nz)};
-      const int hi[3] = {clamp_cell(x.x + r, g.dx, g.nx), clamp_cell(x.y + r, g.dy, g.ny), clamp_cell(x.z + r, g.dz, g.nz)};
+      const int lo[3] = {clamp_cell(x.x - r, g.dx, g.nx), clamp_cell(x.y - r, g.dy, g.ny),
+                         clamp_cell(x.z - r, g.dz, g.nz)};
+      const int hi[3] = {clamp_cell(x.x + r, g.dx, g.nx), clamp_cell(x.y + r, g.dy, g.ny),
+                         clamp_cell(x.z + r, g.dz, g.nz)};
       // (+1 cell each way: the linear weights reach the neighbouring cell centres)
       for (int a = 0; a < 3; ++a)
-        box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a] - 1), box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 2);
+        box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a] - 1),
+        box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 2);
     }
     box = box.grown(0, g);  // clips the −1 / +2 above to the grid
   }
@@ -100,7 +103,8 @@ CellBox VoidFraction::update(const Particles& p) {
   scatter_in_z_slabs(
       g.nz, p.size(),
       [&](size_t i) {  // the points lie within 0.92 R of the centre; their weights reach one layer up
-        return std::pair{layer(p.position[i].z - p.radius[i]), std::min(g.nz - 1, layer(p.position[i].z + p.radius[i]) + 1)};
+        return std::pair{layer(p.position[i].z - p.radius[i]),
+                         std::min(g.nz - 1, layer(p.position[i].z + p.radius[i]) + 1)};
       },
       [&](size_t i, int k0, int k1) {
         const double r = p.radius[i];
