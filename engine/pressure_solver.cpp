@@ -178,15 +178,15 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
   const CellBox& r = region;
   over(r.lo, {r.hi[0] + 1, r.hi[1], r.hi[2]}, true, [&](int i, int j, int k) {
     const double w = (i == 0 || i == f.nx) ? 0.0 : bx(i, j, k) * ix;
-    fine_.wx(i, j, k) = w, f.op.wx(i, j, k) = float(w);
+    fine_.wx(i, j, k) = w, f.op.wx(f.face(i), j, k) = float(w);
   });
   over(r.lo, {r.hi[0], r.hi[1] + 1, r.hi[2]}, true, [&](int i, int j, int k) {
     const double w = (j == 0 || j == f.ny) ? 0.0 : by(i, j, k) * iy;
-    fine_.wy(i, j, k) = w, f.op.wy(i, j, k) = float(w);
+    fine_.wy(i, j, k) = w, f.op.wy(f.cell(i), j, k) = float(w);
   });
   over(r.lo, {r.hi[0], r.hi[1], r.hi[2] + 1}, true, [&](int i, int j, int k) {
     const double w = (k == 0 || k == f.nz) ? 0.0 : bz(i, j, k) * iz;
-    fine_.wz(i, j, k) = w, f.op.wz(i, j, k) = float(w);
+    fine_.wz(i, j, k) = w, f.op.wz(f.cell(i), j, k) = float(w);
   });
   if (r.hi[2] == f.nz)
     for (int j = r.lo[1]; j < r.hi[1]; ++j)
@@ -218,11 +218,12 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
 
 void PressureSolver::finish_level(Level& L, const CellBox& region) const {
   over(region.lo, region.hi, worth_threads(L), [&](int i, int j, int k) {
-    float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) + L.op.wz(i, j, k) +
-              L.op.wz(i, j, k + 1);
+    const int c = L.cell(i);
+    float d = L.op.wx(L.face(i), j, k) + L.op.wx(L.face(i + 1), j, k) + L.op.wy(c, j, k) + L.op.wy(c, j + 1, k) +
+              L.op.wz(c, j, k) + L.op.wz(c, j, k + 1);
     if (k == L.nz - 1) d += 2.0f * L.top[size_t(j) * size_t(L.nx) + size_t(i)];
-    L.op.diag(i, j, k) = d;
-    L.inv_diag(i, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
+    L.op.diag(c, j, k) = d;
+    L.inv_diag(c, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
   });
 }
 
@@ -231,6 +232,7 @@ void PressureSolver::build_hierarchy(const Grid& grid) {
   Level l0;
   l0.nx = grid.nx, l0.ny = grid.ny, l0.nz = grid.nz;
   l0.hx = grid.dx, l0.hy = grid.dy, l0.hz = grid.dz;
+  l0.split = true;
   levels_.push_back(std::move(l0));
   while (true) {
     const Level& f = levels_.back();
@@ -298,27 +300,31 @@ void PressureSolver::restrict_coefficients(const Level& f, Level& c, const CellB
   const float sx = float((f.hx * f.hx) / (c.hx * c.hx)), sy = float((f.hy * f.hy) / (c.hy * c.hy)),
               sz = float((f.hz * f.hz) / (c.hz * c.hz));
   // The mean of fine faces (normal index fixed) over the children along the two other axes.
-  auto mean = [](const FloatField& w, int i0, int ni, int fi, int j0, int nj, int fj, int k0, int nk, int fk) {
+  // (pos: a fine x-index's position in its row)
+  auto mean = [](const FloatField& w, auto&& pos, int i0, int ni, int fi, int j0, int nj, int fj, int k0, int nk,
+                 int fk) {
     float s = 0;
     int count = 0;
     for (int k = k0; k < k0 + fk && k < nk; ++k)
       for (int j = j0; j < j0 + fj && j < nj; ++j)
-        for (int i = i0; i < i0 + fi && i < ni; ++i, ++count) s += w(i, j, k);
+        for (int i = i0; i < i0 + fi && i < ni; ++i, ++count) s += w(pos(i), j, k);
     return count ? s / float(count) : 0.0f;
   };
+  auto face = [&f](int i) { return f.face(i); };
+  auto cell = [&f](int i) { return f.cell(i); };
   const CellBox& r = region;
   const bool threads = worth_threads(c);
   over(r.lo, {r.hi[0] + 1, r.hi[1], r.hi[2]}, threads, [&](int i, int j, int k) {
     c.op.wx(i, j, k) =
-        (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
+        (i == 0 || i == c.nx) ? 0.0f : sx * mean(f.op.wx, face, i * fx, f.nx, 1, j * fy, f.ny, fy, k * fz, f.nz, fz);
   });
   over(r.lo, {r.hi[0], r.hi[1] + 1, r.hi[2]}, threads, [&](int i, int j, int k) {
     c.op.wy(i, j, k) =
-        (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
+        (j == 0 || j == c.ny) ? 0.0f : sy * mean(f.op.wy, cell, i * fx, f.nx, fx, j * fy, f.ny, 1, k * fz, f.nz, fz);
   });
   over(r.lo, {r.hi[0], r.hi[1], r.hi[2] + 1}, threads, [&](int i, int j, int k) {
     c.op.wz(i, j, k) =
-        (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
+        (k == 0 || k == c.nz) ? 0.0f : sz * mean(f.op.wz, cell, i * fx, f.nx, fx, j * fy, f.ny, fy, k * fz, f.nz, 1);
   });
   if (r.hi[2] < c.nz) return;  // the top faces lie outside the region
   for (int j = r.lo[1]; j < r.hi[1]; ++j)
@@ -349,6 +355,7 @@ void PressureSolver::apply_laplacian(const ScalarField& p, ScalarField& out) con
 // the new values of every cell go to a scratch row and only the cells of the colour being swept take
 // theirs; the cells of one colour only read cells of the other, so this is the point-wise sweep.
 void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
+  if (l.split) return smooth_split(l, sweeps, red_first);
   const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
   const int nx = l.nx, ny = l.ny, nz = l.nz;
   auto sweep_plane = [&](int k, int color, float* __restrict t) {
@@ -386,6 +393,52 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
   }
 }
 
+// The same sweep on a split level: each row updates its half of the colour swept, in place (its x-neighbours
+// lie in the other half), the same arithmetic cell by cell.
+void PressureSolver::smooth_split(Level& l, int sweeps, bool red_first) const {
+  const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
+  const int ny = l.ny, nz = l.nz, ne = (l.nx + 1) / 2, no = l.nx / 2, nfe = l.nx / 2 + 1;
+  auto sweep_plane = [&](int k, int color) {
+    for (int j = 0; j < ny; ++j) {
+      const Row<float> w = row(l, j, k);
+      const float* __restrict id = w.inv_diag, * __restrict fe = w.wx, * __restrict fo = w.wx + nfe;
+      const float* __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1, * __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
+      const float* __restrict b = &l.b(0, j, k);
+      float* x = &l.x(0, j, k);
+      if (((j + k + color) & 1) == 0) {  // even cells 2m: x-neighbours odd m − 1 and m
+#pragma GCC ivdep
+        for (int m = 0; m < ne; ++m)
+          x[m] = (b[m] + fe[m] * x[ne + m - 1] + fo[m] * x[ne + m] + wy0[m] * x[m - sy] + wy1[m] * x[m + sy] +
+                  wz0[m] * x[m - sz] + wz1[m] * x[m + sz]) *
+                 id[m];
+      } else {  // odd cells 2m + 1: x-neighbours even m and m + 1
+#pragma GCC ivdep
+        for (int m = 0; m < no; ++m) {
+          const int c = ne + m;
+          x[c] = (b[c] + fo[m] * x[m] + fe[m + 1] * x[m + 1] + wy0[c] * x[c - sy] + wy1[c] * x[c + sy] +
+                  wz0[c] * x[c - sz] + wz1[c] * x[c + sz]) *
+                 id[c];
+        }
+      }
+    }
+  };
+  for (int s = 0; s < sweeps; ++s) {
+    const int first = red_first ? 0 : 1, second = 1 - first;
+#pragma omp parallel if (worth_threads(l))
+    {
+      const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+      const int k0 = int(int64_t(nz) * t / nt), k1 = int(int64_t(nz) * (t + 1) / nt);
+      for (int k = k0; k < k1; ++k) {
+        sweep_plane(k, first);
+        if (k - 1 > k0) sweep_plane(k - 1, second);
+      }
+#pragma omp barrier
+      if (k1 > k0) sweep_plane(k0, second);
+      if (k1 - 1 > k0) sweep_plane(k1 - 1, second);
+    }
+  }
+}
+
 // r = b − A x in one pass (A x rounded to float first, as a stored product would be).
 void PressureSolver::residual(Level& l) const {
   const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
@@ -399,6 +452,24 @@ void PressureSolver::residual(Level& l) const {
       const float* __restrict b = &l.b(0, j, k);
       float* __restrict o = &l.r(0, j, k);
       const int nx = l.nx;
+      if (l.split) {
+        const int ne = (nx + 1) / 2, no = nx / 2;
+        const float* __restrict fe = wx, * __restrict fo = wx + nx / 2 + 1;
+#pragma GCC ivdep
+        for (int m = 0; m < ne; ++m) {
+          const float ax = d[m] * xr[m] - fe[m] * xr[ne + m - 1] - fo[m] * xr[ne + m] - wy0[m] * xr[m - sy] -
+                           wy1[m] * xr[m + sy] - wz0[m] * xr[m - sz] - wz1[m] * xr[m + sz];
+          o[m] = b[m] - ax;
+        }
+#pragma GCC ivdep
+        for (int m = 0; m < no; ++m) {
+          const int c = ne + m;
+          const float ax = d[c] * xr[c] - fo[m] * xr[m] - fe[m + 1] * xr[m + 1] - wy0[c] * xr[c - sy] -
+                           wy1[c] * xr[c + sy] - wz0[c] * xr[c - sz] - wz1[c] * xr[c + sz];
+          o[c] = b[c] - ax;
+        }
+        continue;
+      }
 #pragma GCC ivdep
       for (int i = 0; i < nx; ++i) {
         const float ax = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] -
@@ -416,7 +487,7 @@ void PressureSolver::restrict_residual(const Level& f, Level& c, size_t coarse) 
   const auto& tz = taps_[2][coarse - 1];
   const float inv_children =
       1.0f / float((c.coarsened[0] ? 2 : 1) * (c.coarsened[1] ? 2 : 1) * (c.coarsened[2] ? 2 : 1));
-  const int ncx = c.nx, nfy = f.ny;
+  const int ncx = c.nx, nfy = f.ny, ne = (f.nx + 1) / 2;
   // The coarse x-indices whose taps are the interior's (2i − 1, 2i, 2i + 1, 2i + 2; ¼, ¾, ¾, ¼).
   int in_lo = ncx, in_hi = ncx;
   if (c.coarsened[0]) {
@@ -444,12 +515,16 @@ void PressureSolver::restrict_residual(const Level& f, Level& c, size_t coarse) 
           auto taps_of = [&](int ci) {
             const Taps& t = tx[size_t(ci)];
             float v = 0.0f;
-            for (int q = 0; q < t.count; ++q) v += float(t.weight[q]) * fr[t.fine[q]];
+            for (int q = 0; q < t.count; ++q) v += float(t.weight[q]) * fr[f.cell(t.fine[q])];
             out[ci] = v;
           };
           for (int ci = 0; ci < in_lo; ++ci) taps_of(ci);
-          for (int ci = in_lo; ci < in_hi; ++ci)
-            out[ci] = 0.25f * fr[2 * ci - 1] + 0.75f * fr[2 * ci] + 0.75f * fr[2 * ci + 1] + 0.25f * fr[2 * ci + 2];
+          if (f.split)  // fine cells 2ci − 1 … 2ci + 2 at odd ci − 1, even ci, odd ci, even ci + 1
+            for (int ci = in_lo; ci < in_hi; ++ci)
+              out[ci] = 0.25f * fr[ne + ci - 1] + 0.75f * fr[ci] + 0.75f * fr[ne + ci] + 0.25f * fr[ci + 1];
+          else
+            for (int ci = in_lo; ci < in_hi; ++ci)
+              out[ci] = 0.25f * fr[2 * ci - 1] + 0.75f * fr[2 * ci] + 0.75f * fr[2 * ci + 1] + 0.25f * fr[2 * ci + 2];
           for (int ci = in_hi; ci < ncx; ++ci) taps_of(ci);
         }
       for (int cj = 0; cj < c.ny; ++cj) {
@@ -490,9 +565,16 @@ void PressureSolver::prolong_add(const Level& c, Level& f) const {
         float* __restrict qr = q.data();
         for (int m = 0; m < ncx; ++m) qr[m] = z0y0 * r00[m] + z0y1 * r10[m] + z1y0 * r01[m] + z1y1 * r11[m];
         float* __restrict out = &f.x(0, j, k);
-        for (int i = 0; i < nfx; ++i) {
+        auto add = [&](int i, int at) {
           const Stencil1D& sx = px[size_t(i)];
-          out[i] += float(sx.w0) * qr[sx.i0] + float(sx.w1) * qr[sx.i1 >= 0 ? sx.i1 : sx.i0];
+          out[at] += float(sx.w0) * qr[sx.i0] + float(sx.w1) * qr[sx.i1 >= 0 ? sx.i1 : sx.i0];
+        };
+        if (f.split) {
+          const int ne = (nfx + 1) / 2;
+          for (int m = 0; m < ne; ++m) add(2 * m, m);
+          for (int m = 0; m < nfx / 2; ++m) add(2 * m + 1, ne + m);
+        } else {
+          for (int i = 0; i < nfx; ++i) add(i, i);
         }
       }
   }
@@ -513,6 +595,33 @@ void PressureSolver::vcycle(size_t l) {
   vcycle(l + 1);
   prolong_add(C, L);
   smooth(L, 3, false);
+}
+
+// The finest level's rows are split (even cells, then odd): the right-hand side is split on the way in, the
+// answer merged on the way out. Its start, x = 0, is written with the split (the ghosts stay 0 throughout:
+// no kernel writes them).
+void PressureSolver::precondition_fine() {
+  Level& L = levels_[0];
+  const int nx = L.nx, ne = (nx + 1) / 2, no = nx / 2;
+#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(L))
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j) {
+      const float* __restrict in = &cg_b_(0, j, k);
+      float* __restrict b = &L.b(0, j, k);
+      float* __restrict x = &L.x(0, j, k);
+      for (int m = 0; m < ne; ++m) b[m] = in[2 * m];
+      for (int m = 0; m < no; ++m) b[ne + m] = in[2 * m + 1];
+      for (int i = 0; i < nx; ++i) x[i] = 0.0f;
+    }
+  vcycle(0);
+#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(L))
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j) {
+      const float* __restrict x = &L.x(0, j, k);
+      float* __restrict out = &cg_x_(0, j, k);
+      for (int m = 0; m < ne; ++m) out[2 * m] = x[m];
+      for (int m = 0; m < no; ++m) out[2 * m + 1] = x[ne + m];
+    }
 }
 
 PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, double tolerance, int max_iterations) {
@@ -541,45 +650,45 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
   if (cg_r_.extent() != std::array<int, 3>{nx, ny, nz})
     for (ScalarField* v : {&cg_r_, &cg_d_, &cg_q_}) *v = ScalarField({nx, ny, nz}, 1);
   if (singular && cg_z_.extent() != std::array<int, 3>{nx, ny, nz}) cg_z_ = ScalarField({nx, ny, nz}, 1);
+  if (cg_b_.extent() != std::array<int, 3>{nx, ny, nz})
+    for (FloatField* v : {&cg_b_, &cg_x_}) *v = FloatField({nx, ny, nz}, 0);
   ScalarField &r = cg_r_, &z = cg_z_, &d = cg_d_, &q = cg_q_;
   apply_fine(p, q);
   double rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
     const double v = -f(i, j, k) - q(i, j, k);
-    r(i, j, k) = v, L.b(i, j, k) = float(v);
+    r(i, j, k) = v, cg_b_(i, j, k) = float(v);
     return v * v;
   });
   if (singular) {
     remove_mean(r);
     rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
-      L.b(i, j, k) = float(r(i, j, k));
+      cg_b_(i, j, k) = float(r(i, j, k));
       return r(i, j, k) * r(i, j, k);
     });
   }
   PressureSolveStats st;
   st.initial_rms = std::sqrt(rr / n_cells);
   st.residual_rms = st.initial_rms;
-  auto precondition = [&] {  // z = M⁻¹ r (M⁻¹: one V-cycle on L.b = r); returns r·z
-    L.x.fill(0.0f);
-    vcycle(0);
-    if (!singular) return reduce(nx, ny, nz, [&](int i, int j, int k) { return r(i, j, k) * double(L.x(i, j, k)); });
-    interior([&](int i, int j, int k) { z(i, j, k) = double(L.x(i, j, k)); });
+  auto precondition = [&] {  // z = M⁻¹ r (M⁻¹: one V-cycle on cg_b_ = r); returns r·z
+    precondition_fine();
+    if (!singular) return reduce(nx, ny, nz, [&](int i, int j, int k) { return r(i, j, k) * double(cg_x_(i, j, k)); });
+    interior([&](int i, int j, int k) { z(i, j, k) = double(cg_x_(i, j, k)); });
     remove_mean(z);
     return dot(r, z);
   };
-  auto z_at = [&](int i, int j, int k) { return singular ? z(i, j, k) : double(L.x(i, j, k)); };
+  auto z_at = [&](int i, int j, int k) { return singular ? z(i, j, k) : double(cg_x_(i, j, k)); };
   if (st.residual_rms > tolerance) {
     // The first direction is z itself, copied in the pass that sums r·z.
-    L.x.fill(0.0f);
-    vcycle(0);
+    precondition_fine();
     double rz;
     if (!singular) {
       rz = reduce(nx, ny, nz, [&](int i, int j, int k) {
-        const double zv = double(L.x(i, j, k));
+        const double zv = double(cg_x_(i, j, k));
         d(i, j, k) = zv;
         return r(i, j, k) * zv;
       });
     } else {
-      interior([&](int i, int j, int k) { z(i, j, k) = double(L.x(i, j, k)); });
+      interior([&](int i, int j, int k) { z(i, j, k) = double(cg_x_(i, j, k)); });
       remove_mean(z);
       rz = dot(r, z);
       interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k); });
@@ -589,7 +698,7 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
       rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
         p(i, j, k) += alpha * d(i, j, k);
         const double v = r(i, j, k) - alpha * q(i, j, k);
-        r(i, j, k) = v, L.b(i, j, k) = float(v);
+        r(i, j, k) = v, cg_b_(i, j, k) = float(v);
         return v * v;
       });
       ++st.iterations;

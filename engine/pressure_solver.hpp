@@ -78,10 +78,17 @@ class PressureSolver {
     std::vector<float> wx, wy0, wy1, wz0, wz1, diag, inv_diag;
     std::vector<double> dwx, dwy0, dwy1, dwz0, dwz1, ddiag;
   };
+  // A level's arrays hold rows along x. On a split level (the finest) each row of cells stores its even-i
+  // cells first, then its odd-i cells: a row's cells of one colour of the red-black ordering lie together,
+  // so a half-sweep computes only the cells it updates. A row of x-faces stores its even faces, then its
+  // odd ones (even cell 2m: faces 2m and 2m + 1, neighbours 2m − 1 and 2m + 1, all of the other half).
   struct Level {
     int nx = 0, ny = 0, nz = 0;
     double hx = 0, hy = 0, hz = 0;
     bool coarsened[3] = {false, false, false};  // relative to the finer level
+    bool split = false;
+    int cell(int i) const { return split ? ((i & 1) ? (nx + 1) / 2 + (i >> 1) : i >> 1) : i; }  // position in row
+    int face(int i) const { return split ? ((i & 1) ? nx / 2 + 1 + (i >> 1) : i >> 1) : i; }    // x-face i's
     Operator<float> op;
     FloatField inv_diag, x, b, r;
     std::vector<float> top;  // β/h² of the top faces, nx·ny (0 when closed)
@@ -123,6 +130,7 @@ class PressureSolver {
   // Diagonal and its inverse from the weights and the top, on the cells of `region`.
   void finish_level(Level& l, const CellBox& region) const;
   void smooth(Level& l, int sweeps, bool red_first) const;
+  void smooth_split(Level& l, int sweeps, bool red_first) const;
   void residual(Level& l) const;  // r = b − A x
   void restrict_residual(const Level& fine, Level& coarse, size_t coarse_level) const;
   void prolong_add(const Level& coarse, Level& fine) const;
@@ -144,7 +152,9 @@ class PressureSolver {
   };
   std::vector<std::vector<Taps>> taps_[3];  // [axis][coarse level − 1][coarse index]
   ScalarField cg_r_, cg_z_, cg_d_,
-      cg_q_;  // conjugate-gradient work vectors, kept between solves (z: closed boxes only)
+      cg_q_;                 // conjugate-gradient work vectors, kept between solves (z: closed boxes only)
+  FloatField cg_b_, cg_x_;   // the V-cycle's right-hand side and answer on the finest grid, in natural order
+  void precondition_fine();  // cg_x_ = M⁻¹ cg_b_: one V-cycle
 };
 
 }  // namespace cohesim
