@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace cohesim {
 namespace {
@@ -28,6 +29,28 @@ double reduce(int nx, int ny, int nz, F&& term) {
   double s = 0.0;
   for (double v : plane) s += v;
   return s;
+}
+
+// Eight floats as one vector (GCC/Clang vector extensions: AVX registers on x86-64-v3), unaligned.
+using Float8 = float __attribute__((vector_size(32)));
+inline Float8 load8(const float* p) {
+  Float8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store8(float* p, Float8 v) { std::memcpy(p, &v, sizeof v); }
+
+// op8(m) on [0, n) eight at a time, the last eight ending at n (overlapping the group before) when n is
+// not a multiple of 8; op1(m) one at a time when n < 8. For loops that may compute a cell twice.
+template <class Op8, class Op1>
+inline void in_eights(int n, Op8&& op8, Op1&& op1) {
+  if (n < 8) {
+    for (int m = 0; m < n; ++m) op1(m);
+    return;
+  }
+  int m = 0;
+  for (; m + 8 <= n; m += 8) op8(m);
+  if (m < n) op8(n - 8);
 }
 
 // Linear interpolation from coarse to fine along one axis: fine index i takes w0·e[i0] + w1·e[i1];
@@ -405,20 +428,33 @@ void PressureSolver::smooth_split(Level& l, int sweeps, bool red_first) const {
       const float* __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1, * __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
       const float* __restrict b = &l.b(0, j, k);
       float* x = &l.x(0, j, k);
+      // (in_eights: a cell computed twice gets the same value, as its inputs are of the other colour)
       if (((j + k + color) & 1) == 0) {  // even cells 2m: x-neighbours odd m − 1 and m
-#pragma GCC ivdep
-        for (int m = 0; m < ne; ++m)
+        auto even = [&](int m) {
+          store8(x + m, (load8(b + m) + load8(fe + m) * load8(x + ne + m - 1) + load8(fo + m) * load8(x + ne + m) +
+                         load8(wy0 + m) * load8(x + m - sy) + load8(wy1 + m) * load8(x + m + sy) +
+                         load8(wz0 + m) * load8(x + m - sz) + load8(wz1 + m) * load8(x + m + sz)) *
+                            load8(id + m));
+        };
+        in_eights(ne, even, [&](int m) {
           x[m] = (b[m] + fe[m] * x[ne + m - 1] + fo[m] * x[ne + m] + wy0[m] * x[m - sy] + wy1[m] * x[m + sy] +
                   wz0[m] * x[m - sz] + wz1[m] * x[m + sz]) *
                  id[m];
+        });
       } else {  // odd cells 2m + 1: x-neighbours even m and m + 1
-#pragma GCC ivdep
-        for (int m = 0; m < no; ++m) {
-          const int c = ne + m;
-          x[c] = (b[c] + fo[m] * x[m] + fe[m + 1] * x[m + 1] + wy0[c] * x[c - sy] + wy1[c] * x[c + sy] +
-                  wz0[c] * x[c - sz] + wz1[c] * x[c + sz]) *
-                 id[c];
-        }
+        float* __restrict xo = x + ne;
+        const float* __restrict bo = b + ne, * __restrict ido = id + ne, * __restrict y0 = wy0 + ne, * __restrict y1 = wy1 + ne, * __restrict z0 = wz0 + ne, * __restrict z1 = wz1 + ne;
+        auto odd = [&](int m) {
+          store8(xo + m, (load8(bo + m) + load8(fo + m) * load8(x + m) + load8(fe + m + 1) * load8(x + m + 1) +
+                          load8(y0 + m) * load8(xo + m - sy) + load8(y1 + m) * load8(xo + m + sy) +
+                          load8(z0 + m) * load8(xo + m - sz) + load8(z1 + m) * load8(xo + m + sz)) *
+                             load8(ido + m));
+        };
+        in_eights(no, odd, [&](int m) {
+          xo[m] = (bo[m] + fo[m] * x[m] + fe[m + 1] * x[m + 1] + y0[m] * xo[m - sy] + y1[m] * xo[m + sy] +
+                   z0[m] * xo[m - sz] + z1[m] * xo[m + sz]) *
+                  ido[m];
+        });
       }
     }
   };
@@ -455,19 +491,32 @@ void PressureSolver::residual(Level& l) const {
       if (l.split) {
         const int ne = (nx + 1) / 2, no = nx / 2;
         const float* __restrict fe = wx, * __restrict fo = wx + nx / 2 + 1;
-#pragma GCC ivdep
-        for (int m = 0; m < ne; ++m) {
-          const float ax = d[m] * xr[m] - fe[m] * xr[ne + m - 1] - fo[m] * xr[ne + m] - wy0[m] * xr[m - sy] -
-                           wy1[m] * xr[m + sy] - wz0[m] * xr[m - sz] - wz1[m] * xr[m + sz];
-          o[m] = b[m] - ax;
-        }
-#pragma GCC ivdep
-        for (int m = 0; m < no; ++m) {
-          const int c = ne + m;
-          const float ax = d[c] * xr[c] - fo[m] * xr[m] - fe[m + 1] * xr[m + 1] - wy0[c] * xr[c - sy] -
-                           wy1[c] * xr[c + sy] - wz0[c] * xr[c - sz] - wz1[c] * xr[c + sz];
-          o[c] = b[c] - ax;
-        }
+        in_eights(
+            ne,
+            [&](int m) {
+              store8(o + m, load8(b + m) - (load8(d + m) * load8(xr + m) - load8(fe + m) * load8(xr + ne + m - 1) -
+                                            load8(fo + m) * load8(xr + ne + m) - load8(wy0 + m) * load8(xr + m - sy) -
+                                            load8(wy1 + m) * load8(xr + m + sy) - load8(wz0 + m) * load8(xr + m - sz) -
+                                            load8(wz1 + m) * load8(xr + m + sz)));
+            },
+            [&](int m) {
+              o[m] = b[m] - (d[m] * xr[m] - fe[m] * xr[ne + m - 1] - fo[m] * xr[ne + m] - wy0[m] * xr[m - sy] -
+                             wy1[m] * xr[m + sy] - wz0[m] * xr[m - sz] - wz1[m] * xr[m + sz]);
+            });
+        in_eights(
+            no,
+            [&](int m) {
+              const int c = ne + m;
+              store8(o + c, load8(b + c) - (load8(d + c) * load8(xr + c) - load8(fo + m) * load8(xr + m) -
+                                            load8(fe + m + 1) * load8(xr + m + 1) -
+                                            load8(wy0 + c) * load8(xr + c - sy) - load8(wy1 + c) * load8(xr + c + sy) -
+                                            load8(wz0 + c) * load8(xr + c - sz) - load8(wz1 + c) * load8(xr + c + sz)));
+            },
+            [&](int m) {
+              const int c = ne + m;
+              o[c] = b[c] - (d[c] * xr[c] - fo[m] * xr[m] - fe[m + 1] * xr[m + 1] - wy0[c] * xr[c - sy] -
+                             wy1[c] * xr[c + sy] - wz0[c] * xr[c - sz] - wz1[c] * xr[c + sz]);
+            });
         continue;
       }
 #pragma GCC ivdep
@@ -567,9 +616,17 @@ void PressureSolver::prolong_add(const Level& c, Level& f) const {
         float* __restrict out = &f.x(0, j, k);
         auto add = [&](int i, int at) {
           const Stencil1D& sx = px[size_t(i)];
-          out[at] += float(sx.w0) * qr[sx.i0] + float(sx.w1) * qr[sx.i1 >= 0 ? sx.i1 : sx.i0];
+          out[at] += std::fma(float(sx.w1), qr[sx.i1 >= 0 ? sx.i1 : sx.i0], float(sx.w0) * qr[sx.i0]);
         };
-        if (f.split) {
+        if (f.split && c.coarsened[0]) {
+          // Fine cell 2m takes ¾ of coarse m and ¼ of m − 1, 2m + 1 ¾ of m and ¼ of m + 1, away from the walls
+          // (the fused multiply-add written out, as in add(), so that both give the same bits).
+          const int ne = (nfx + 1) / 2, no = nfx / 2, odd_inside = std::min(no, ne - 1);
+          add(0, 0);
+          for (int m = 1; m < ne; ++m) out[m] += std::fma(0.25f, qr[m - 1], 0.75f * qr[m]);
+          for (int m = 0; m < odd_inside; ++m) out[ne + m] += std::fma(0.25f, qr[m + 1], 0.75f * qr[m]);
+          for (int m = odd_inside; m < no; ++m) add(2 * m + 1, ne + m);
+        } else if (f.split) {
           const int ne = (nfx + 1) / 2;
           for (int m = 0; m < ne; ++m) add(2 * m, m);
           for (int m = 0; m < nfx / 2; ++m) add(2 * m + 1, ne + m);
