@@ -137,6 +137,21 @@ void over(const std::array<int, 3>& lo, const std::array<int, 3>& hi, bool paral
       for (int i = lo[0]; i < hi[0]; ++i) op(i, j, k);
 }
 
+// Runs op(j, k) over the rows of [j0, j1) × [k0, k1), in parallel when `parallel`.
+template <class Op>
+void over_rows(int j0, int j1, int k0, int k1, bool parallel, Op&& op) {
+#pragma omp parallel for schedule(static) collapse(2) if (parallel)
+  for (int k = k0; k < k1; ++k)
+    for (int j = j0; j < j1; ++j) op(j, k);
+}
+
+// The entries [lo, hi) of a row in natural order, as floats into a split row (even entries first, the odd
+// ones from `half` on).
+inline void split_copy(const double* in, float* out, int lo, int hi, int half) {
+  for (int m = (lo + 1) / 2; m < (hi + 1) / 2; ++m) out[m] = float(in[2 * m]);
+  for (int m = lo / 2; m < hi / 2; ++m) out[half + m] = float(in[2 * m + 1]);
+}
+
 // A level's cells that hold the faces of region's cells: the cells themselves and their neighbours, whose
 // diagonals read those faces.
 CellBox with_neighbours(const CellBox& r, int nx, int ny, int nz) {
@@ -199,17 +214,27 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
   Level& f = levels_[0];
   const double ix = 1.0 / (f.hx * f.hx), iy = 1.0 / (f.hy * f.hy), iz = 1.0 / (f.hz * f.hz);
   const CellBox& r = region;
-  over(r.lo, {r.hi[0] + 1, r.hi[1], r.hi[2]}, true, [&](int i, int j, int k) {
-    const double w = (i == 0 || i == f.nx) ? 0.0 : bx(i, j, k) * ix;
-    fine_.wx(i, j, k) = w, f.op.wx(f.face(i), j, k) = float(w);
+  // Row by row: the double weights in natural order, then their float copies into the split rows.
+  const int i0 = r.lo[0], i1 = r.hi[0], cells_half = (f.nx + 1) / 2, faces_half = f.nx / 2 + 1;
+  over_rows(r.lo[1], r.hi[1], r.lo[2], r.hi[2], true, [&](int j, int k) {
+    const double* in = &bx(0, j, k);
+    double* w = &fine_.wx(0, j, k);
+    for (int i = i0; i <= i1; ++i) w[i] = (i == 0 || i == f.nx) ? 0.0 : in[i] * ix;
+    split_copy(w, &f.op.wx(0, j, k), i0, i1 + 1, faces_half);
   });
-  over(r.lo, {r.hi[0], r.hi[1] + 1, r.hi[2]}, true, [&](int i, int j, int k) {
-    const double w = (j == 0 || j == f.ny) ? 0.0 : by(i, j, k) * iy;
-    fine_.wy(i, j, k) = w, f.op.wy(f.cell(i), j, k) = float(w);
+  over_rows(r.lo[1], r.hi[1] + 1, r.lo[2], r.hi[2], true, [&](int j, int k) {
+    const double* in = &by(0, j, k);
+    double* w = &fine_.wy(0, j, k);
+    const bool wall = j == 0 || j == f.ny;
+    for (int i = i0; i < i1; ++i) w[i] = wall ? 0.0 : in[i] * iy;
+    split_copy(w, &f.op.wy(0, j, k), i0, i1, cells_half);
   });
-  over(r.lo, {r.hi[0], r.hi[1], r.hi[2] + 1}, true, [&](int i, int j, int k) {
-    const double w = (k == 0 || k == f.nz) ? 0.0 : bz(i, j, k) * iz;
-    fine_.wz(i, j, k) = w, f.op.wz(f.cell(i), j, k) = float(w);
+  over_rows(r.lo[1], r.hi[1], r.lo[2], r.hi[2] + 1, true, [&](int j, int k) {
+    const double* in = &bz(0, j, k);
+    double* w = &fine_.wz(0, j, k);
+    const bool wall = k == 0 || k == f.nz;
+    for (int i = i0; i < i1; ++i) w[i] = wall ? 0.0 : in[i] * iz;
+    split_copy(w, &f.op.wz(0, j, k), i0, i1, cells_half);
   });
   if (r.hi[2] == f.nz)
     for (int j = r.lo[1]; j < r.hi[1]; ++j)
@@ -240,6 +265,24 @@ void PressureSolver::set_coefficients(const Grid& grid, const ScalarField& bx, c
 }
 
 void PressureSolver::finish_level(Level& L, const CellBox& region) const {
+  if (L.split) {  // row by row, each half contiguous; the same sums cell by cell as below
+    const int ne = (L.nx + 1) / 2, nfe = L.nx / 2 + 1, i0 = region.lo[0], i1 = region.hi[0];
+    over_rows(region.lo[1], region.hi[1], region.lo[2], region.hi[2], worth_threads(L), [&](int j, int k) {
+      const float *fe = &L.op.wx(0, j, k), *fo = fe + nfe, *wy0 = &L.op.wy(0, j, k), *wy1 = &L.op.wy(0, j + 1, k);
+      const float *wz0 = &L.op.wz(0, j, k), *wz1 = &L.op.wz(0, j, k + 1);
+      const float* top = k == L.nz - 1 ? &L.top[size_t(j) * size_t(L.nx)] : nullptr;
+      float *diag = &L.op.diag(0, j, k), *inv = &L.inv_diag(0, j, k);
+      auto cell = [&](int i, int c, float left, float right) {
+        float d = left + right + wy0[c] + wy1[c] + wz0[c] + wz1[c];
+        if (top) d += 2.0f * top[i];
+        diag[c] = d;
+        inv[c] = d > 0.0f ? 1.0f / d : 0.0f;
+      };
+      for (int m = (i0 + 1) / 2; m < (i1 + 1) / 2; ++m) cell(2 * m, m, fe[m], fo[m]);
+      for (int m = i0 / 2; m < i1 / 2; ++m) cell(2 * m + 1, ne + m, fo[m], fe[m + 1]);
+    });
+    return;
+  }
   over(region.lo, region.hi, worth_threads(L), [&](int i, int j, int k) {
     const int c = L.cell(i);
     float d = L.op.wx(L.face(i), j, k) + L.op.wx(L.face(i + 1), j, k) + L.op.wy(c, j, k) + L.op.wy(c, j + 1, k) +
