@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "engine/balanced_rows.hpp"
 #include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
 
@@ -259,70 +260,70 @@ void FluidSolver::predict(double dt) {
   if (!refresh.empty()) refresh.hi[C] += 1;
   const double uniform_beta = 1.0 * dt / rho * 1.0;  // β = εΔt/(ρa) at ε = 1, a = 1
 
-#pragma omp parallel for schedule(static) collapse(2)
-  for (int k = lo[2]; k < hi[2]; ++k)
-    for (int j = lo[1]; j < hi[1]; ++j) {
-      const double* p = &phi(lo[0], j, k);
-      const double* r1 = &q1(lo[0], j, k);  // this face's index in the other components' index spaces
-      const double* r2 = &q2(lo[0], j, k);
-      const double* e = &eps_(lo[0], j, k);
-      const size_t f0 = hat_[C].index(lo[0], j, k);  // ghost-free face arrays share one layout
-      double* __restrict hat = hat_[C].data() + f0;
-      double* __restrict prev = explicit_prev_[C].data() + f0;
-      double* __restrict beta = beta_[C].data() + f0;
-      const bool fresh_beta = refresh.meets_row(j, k);
-      const double* kd = k_[C].data() + f0;
-      const double* ks = ks_[C].data() + f0;
-      const double* ef = epsf_[C].data() + f0;
-      const int len = hi[0] - lo[0];
-      auto row = [&]<bool Uniform>() {
+  // (rows that meet the particles read about twice the bytes)
+#pragma omp parallel
+  for_balanced_rows(lo[1], hi[1], lo[2], hi[2], reached, 2, [&](int j, int k) {
+    const double* p = &phi(lo[0], j, k);
+    const double* r1 = &q1(lo[0], j, k);  // this face's index in the other components' index spaces
+    const double* r2 = &q2(lo[0], j, k);
+    const double* e = &eps_(lo[0], j, k);
+    const size_t f0 = hat_[C].index(lo[0], j, k);  // ghost-free face arrays share one layout
+    double* __restrict hat = hat_[C].data() + f0;
+    double* __restrict prev = explicit_prev_[C].data() + f0;
+    double* __restrict beta = beta_[C].data() + f0;
+    const bool fresh_beta = refresh.meets_row(j, k);
+    const double* kd = k_[C].data() + f0;
+    const double* ks = ks_[C].data() + f0;
+    const double* ef = epsf_[C].data() + f0;
+    const int len = hi[0] - lo[0];
+    auto row = [&]<bool Uniform>() {
 #pragma GCC ivdep
-        for (int i = 0; i < len; ++i) {
-          const double* u = p + i;
-          const double* v1 = r1 + i;
-          const double* v2 = r2 + i;
-          // The advecting velocity: this component, and the mean of the four faces of each other one.
-          const double a[3] = {u[0], 0.25 * (v1[-s1[C]] + v1[0] + v1[-s1[C] + s1[D1]] + v1[s1[D1]]),
-                               0.25 * (v2[-s2[C]] + v2[0] + v2[-s2[C] + s2[D2]] + v2[s2[D2]])};
-          const int axis[3] = {C, D1, D2};
-          double adv = 0.0, lap = 0.0, grad = 0.0;
-          for (int m = 0; m < 3; ++m) {
-            const int d = axis[m];
-            const ptrdiff_t s = sp[d];
-            adv += advect(u[-2 * s], u[-s], u[0], u[s], u[2 * s], a[m], inv_h[d]);
-            lap += (u[s] - 2.0 * u[0] + u[-s]) * (inv_h[d] * inv_h[d]);
-            if constexpr (!Uniform) {
-              const double* e0 = e + i;       // the cell above this face along C
-              const double* e1 = e0 - se[C];  // and the one below
-              const double de = d == C ? (e0[0] - e1[0]) * inv_h[d]
-                                       : 0.25 * inv_h[d] * (e0[se[d]] - e0[-se[d]] + e1[se[d]] - e1[-se[d]]);
-              grad += de * (u[s] - u[-s]) * (0.5 * inv_h[d]);
-            }
-          }
-          if constexpr (Uniform) {
-            const double explicit_now = -adv + nu * lap + body;
-            const double combined = ab_new * explicit_now - ab_old * prev[i];
-            prev[i] = explicit_now;
-            hat[i] = u[0] + dt * combined;
-          } else {
-            const double eps_f = ef[i];
-            const double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
-            const double combined = ab_new * explicit_now - ab_old * prev[i];
-            prev[i] = explicit_now;
-            const double drag = dt / (rho * eps_f);
-            const double gain = 1.0 / (1.0 + drag * kd[i]);
-            hat[i] = (u[0] + dt * combined + drag * ks[i]) * gain;
-            beta[i] = eps_f * dt / rho * gain;
+      for (int i = 0; i < len; ++i) {
+        const double* u = p + i;
+        const double* v1 = r1 + i;
+        const double* v2 = r2 + i;
+        // The advecting velocity: this component, and the mean of the four faces of each other one.
+        const double a[3] = {u[0], 0.25 * (v1[-s1[C]] + v1[0] + v1[-s1[C] + s1[D1]] + v1[s1[D1]]),
+                             0.25 * (v2[-s2[C]] + v2[0] + v2[-s2[C] + s2[D2]] + v2[s2[D2]])};
+        const int axis[3] = {C, D1, D2};
+        double adv = 0.0, lap = 0.0, grad = 0.0;
+        for (int m = 0; m < 3; ++m) {
+          const int d = axis[m];
+          const ptrdiff_t s = sp[d];
+          adv += advect(u[-2 * s], u[-s], u[0], u[s], u[2 * s], a[m], inv_h[d]);
+          lap += (u[s] - 2.0 * u[0] + u[-s]) * (inv_h[d] * inv_h[d]);
+          if constexpr (!Uniform) {
+            const double* e0 = e + i;       // the cell above this face along C
+            const double* e1 = e0 - se[C];  // and the one below
+            const double de = d == C ? (e0[0] - e1[0]) * inv_h[d]
+                                     : 0.25 * inv_h[d] * (e0[se[d]] - e0[-se[d]] + e1[se[d]] - e1[-se[d]]);
+            grad += de * (u[s] - u[-s]) * (0.5 * inv_h[d]);
           }
         }
-      };
-      if (reached.meets_row(j, k)) {
-        row.template operator()<false>();
-      } else {
-        row.template operator()<true>();
-        if (fresh_beta) std::fill(beta, beta + len, uniform_beta);
+        if constexpr (Uniform) {
+          const double explicit_now = -adv + nu * lap + body;
+          const double combined = ab_new * explicit_now - ab_old * prev[i];
+          prev[i] = explicit_now;
+          hat[i] = u[0] + dt * combined;
+        } else {
+          const double eps_f = ef[i];
+          const double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
+          const double combined = ab_new * explicit_now - ab_old * prev[i];
+          prev[i] = explicit_now;
+          const double drag = dt / (rho * eps_f);
+          const double gain = 1.0 / (1.0 + drag * kd[i]);
+          hat[i] = (u[0] + dt * combined + drag * ks[i]) * gain;
+          beta[i] = eps_f * dt / rho * gain;
+        }
       }
+    };
+    if (reached.meets_row(j, k)) {
+      row.template operator()<false>();
+    } else {
+      row.template operator()<true>();
+      if (fresh_beta) std::fill(beta, beta + len, uniform_beta);
     }
+  });
 }
 
 FluidStepStats FluidSolver::step(double dt) {
@@ -396,22 +397,21 @@ void FluidSolver::divergence(const ScalarField* f, ScalarField& out) const {
   const Grid& g = grid_;
   const double ix = 1 / g.dx, iy = 1 / g.dy, iz = 1 / g.dz;
   const CellBox reached = eps_box_.grown(1, g);
-#pragma omp parallel for schedule(static) collapse(2)
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j) {
-      const double *u = &f[0](0, j, k), *v0 = &f[1](0, j, k), *v1 = &f[1](0, j + 1, k);
-      const double *w0 = &f[2](0, j, k), *w1 = &f[2](0, j, k + 1);
-      double* o = &out(0, j, k);
-      if (reached.meets_row(j, k)) {
-        const double *eu = &epsf_[0](0, j, k), *ev0 = &epsf_[1](0, j, k), *ev1 = &epsf_[1](0, j + 1, k);
-        const double *ew0 = &epsf_[2](0, j, k), *ew1 = &epsf_[2](0, j, k + 1), *de = &deps_dt_(0, j, k);
-        for (int i = 0; i < g.nx; ++i)
-          o[i] = (eu[i + 1] * u[i + 1] - eu[i] * u[i]) * ix + (ev1[i] * v1[i] - ev0[i] * v0[i]) * iy +
-                 (ew1[i] * w1[i] - ew0[i] * w0[i]) * iz + de[i];
-      } else {
-        for (int i = 0; i < g.nx; ++i) o[i] = (u[i + 1] - u[i]) * ix + (v1[i] - v0[i]) * iy + (w1[i] - w0[i]) * iz;
-      }
+#pragma omp parallel
+  for_balanced_rows(0, g.ny, 0, g.nz, reached, 2, [&](int j, int k) {
+    const double *u = &f[0](0, j, k), *v0 = &f[1](0, j, k), *v1 = &f[1](0, j + 1, k);
+    const double *w0 = &f[2](0, j, k), *w1 = &f[2](0, j, k + 1);
+    double* o = &out(0, j, k);
+    if (reached.meets_row(j, k)) {
+      const double *eu = &epsf_[0](0, j, k), *ev0 = &epsf_[1](0, j, k), *ev1 = &epsf_[1](0, j + 1, k);
+      const double *ew0 = &epsf_[2](0, j, k), *ew1 = &epsf_[2](0, j, k + 1), *de = &deps_dt_(0, j, k);
+      for (int i = 0; i < g.nx; ++i)
+        o[i] = (eu[i + 1] * u[i + 1] - eu[i] * u[i]) * ix + (ev1[i] * v1[i] - ev0[i] * v0[i]) * iy +
+               (ew1[i] * w1[i] - ew0[i] * w0[i]) * iz + de[i];
+    } else {
+      for (int i = 0; i < g.nx; ++i) o[i] = (u[i + 1] - u[i]) * ix + (v1[i] - v0[i]) * iy + (w1[i] - w0[i]) * iz;
     }
+  });
 }
 
 FluidSolver::Divergence FluidSolver::measure_divergence() const {

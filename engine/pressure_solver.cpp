@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/balanced_rows.hpp"
+
 namespace cohesim {
 namespace {
 
@@ -81,47 +83,51 @@ std::vector<Stencil1D> prolongation_1d(int n_fine, bool coarsened, bool dirichle
 
 // out = A x = diag·x − Σ w x_neighbour, over the interior cells; rows(j, k) gives each row's coefficients.
 template <class T, class RowsOf>
-void stencil_apply(RowsOf&& rows, int nx, int ny, int nz, const Field<T>& x, Field<T>& out, bool parallel) {
+void stencil_apply(RowsOf&& rows, int nx, int ny, int nz, const Field<T>& x, Field<T>& out, bool parallel,
+                   const CellBox& heavy) {
   const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
-#pragma omp parallel for schedule(static) collapse(2) if (parallel)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const auto w = rows(j, k);  // (its pointers copied: the row's address escaped to the call)
-      const T* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
-      const T* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
-      const T* xr = &x(0, j, k);
-      T* __restrict o = &out(0, j, k);
+#pragma omp parallel if (parallel)
+  for_balanced_rows(0, ny, 0, nz, heavy, 2, [&](int j, int k) {
+    const auto w = rows(j, k);  // (its pointers copied: the row's address escaped to the call)
+    const T* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
+    const T* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
+    const T* xr = &x(0, j, k);
+    T* __restrict o = &out(0, j, k);
 #pragma GCC ivdep
-      for (int i = 0; i < nx; ++i)
-        o[i] = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] - wy1[i] * xr[i + sy] -
-               wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
-    }
+    for (int i = 0; i < nx; ++i)
+      o[i] = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] - wy1[i] * xr[i + sy] -
+             wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
+  });
 }
 
 // out = A x on the finest grid (double), returning x·out in the same pass, summed as reduce() does.
 template <class RowsOf>
-double stencil_apply_dot(RowsOf&& rows, int nx, int ny, int nz, const ScalarField& x, ScalarField& out) {
+double stencil_apply_dot(RowsOf&& rows, int nx, int ny, int nz, const ScalarField& x, ScalarField& out,
+                         const CellBox& heavy) {
   const ptrdiff_t sy = x.stride_y(), sz = x.stride_z();
   std::vector<double> plane(size_t(nz), 0.0);
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < nz; ++k) {
-    double s = 0.0;
-    for (int j = 0; j < ny; ++j) {
-      const auto w = rows(j, k);
-      const double* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
-      const double* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
-      const double* xr = &x(0, j, k);
-      double* __restrict o = &out(0, j, k);
-      double row = 0.0;
+#pragma omp parallel
+  {
+    const auto [k0, k1] = balanced_planes(ny, nz, heavy, 2);
+    for (int k = k0; k < k1; ++k) {
+      double s = 0.0;
+      for (int j = 0; j < ny; ++j) {
+        const auto w = rows(j, k);
+        const double* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
+        const double* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
+        const double* xr = &x(0, j, k);
+        double* __restrict o = &out(0, j, k);
+        double row = 0.0;
 #pragma omp simd reduction(+ : row)
-      for (int i = 0; i < nx; ++i) {
-        o[i] = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] - wy1[i] * xr[i + sy] -
-               wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
-        row += xr[i] * o[i];
+        for (int i = 0; i < nx; ++i) {
+          o[i] = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] - wy1[i] * xr[i + sy] -
+                 wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
+          row += xr[i] * o[i];
+        }
+        s += row;
       }
-      s += row;
+      plane[size_t(k)] = s;
     }
-    plane[size_t(k)] = s;
   }
   double s = 0.0;
   for (double v : plane) s += v;
@@ -406,7 +412,7 @@ void PressureSolver::restrict_coefficients(const Level& f, Level& c, const CellB
 
 void PressureSolver::apply_fine(const ScalarField& x, ScalarField& out) const {
   const Level& l = levels_[0];
-  stencil_apply([this](int j, int k) { return fine_row(j, k); }, l.nx, l.ny, l.nz, x, out, true);
+  stencil_apply([this](int j, int k) { return fine_row(j, k); }, l.nx, l.ny, l.nz, x, out, true, heavy_rows(l));
 }
 
 void PressureSolver::apply_laplacian(const ScalarField& p, ScalarField& out) const {
@@ -464,6 +470,7 @@ void PressureSolver::smooth(Level& l, int sweeps, bool red_first) const {
 void PressureSolver::smooth_split(Level& l, int sweeps, bool red_first) const {
   const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
   const int ny = l.ny, nz = l.nz, ne = (l.nx + 1) / 2, no = l.nx / 2, nfe = l.nx / 2 + 1;
+  const CellBox heavy = heavy_rows(l);
   auto sweep_plane = [&](int k, int color) {
     for (int j = 0; j < ny; ++j) {
       const Row<float> w = row(l, j, k);
@@ -505,8 +512,7 @@ void PressureSolver::smooth_split(Level& l, int sweeps, bool red_first) const {
     const int first = red_first ? 0 : 1, second = 1 - first;
 #pragma omp parallel if (worth_threads(l))
     {
-      const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-      const int k0 = int(int64_t(nz) * t / nt), k1 = int(int64_t(nz) * (t + 1) / nt);
+      const auto [k0, k1] = balanced_planes(ny, nz, heavy, 2);
       for (int k = k0; k < k1; ++k) {
         sweep_plane(k, first);
         if (k - 1 > k0) sweep_plane(k - 1, second);
@@ -521,54 +527,54 @@ void PressureSolver::smooth_split(Level& l, int sweeps, bool red_first) const {
 // r = b − A x in one pass (A x rounded to float first, as a stored product would be).
 void PressureSolver::residual(Level& l) const {
   const ptrdiff_t sy = l.x.stride_y(), sz = l.x.stride_z();
-#pragma omp parallel for schedule(static) if (worth_threads(l))
-  for (int k = 0; k < l.nz; ++k)
-    for (int j = 0; j < l.ny; ++j) {
-      const Row<float> w = row(l, j, k);
-      const float* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
-      const float* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
-      const float* xr = &l.x(0, j, k);
-      const float* __restrict b = &l.b(0, j, k);
-      float* __restrict o = &l.r(0, j, k);
-      const int nx = l.nx;
-      if (l.split) {
-        const int ne = (nx + 1) / 2, no = nx / 2;
-        const float* __restrict fe = wx, * __restrict fo = wx + nx / 2 + 1;
-        in_eights(
-            ne,
-            [&](int m) {
-              store8(o + m, load8(b + m) - (load8(d + m) * load8(xr + m) - load8(fe + m) * load8(xr + ne + m - 1) -
-                                            load8(fo + m) * load8(xr + ne + m) - load8(wy0 + m) * load8(xr + m - sy) -
-                                            load8(wy1 + m) * load8(xr + m + sy) - load8(wz0 + m) * load8(xr + m - sz) -
-                                            load8(wz1 + m) * load8(xr + m + sz)));
-            },
-            [&](int m) {
-              o[m] = b[m] - (d[m] * xr[m] - fe[m] * xr[ne + m - 1] - fo[m] * xr[ne + m] - wy0[m] * xr[m - sy] -
-                             wy1[m] * xr[m + sy] - wz0[m] * xr[m - sz] - wz1[m] * xr[m + sz]);
-            });
-        in_eights(
-            no,
-            [&](int m) {
-              const int c = ne + m;
-              store8(o + c, load8(b + c) - (load8(d + c) * load8(xr + c) - load8(fo + m) * load8(xr + m) -
-                                            load8(fe + m + 1) * load8(xr + m + 1) -
-                                            load8(wy0 + c) * load8(xr + c - sy) - load8(wy1 + c) * load8(xr + c + sy) -
-                                            load8(wz0 + c) * load8(xr + c - sz) - load8(wz1 + c) * load8(xr + c + sz)));
-            },
-            [&](int m) {
-              const int c = ne + m;
-              o[c] = b[c] - (d[c] * xr[c] - fo[m] * xr[m] - fe[m + 1] * xr[m + 1] - wy0[c] * xr[c - sy] -
-                             wy1[c] * xr[c + sy] - wz0[c] * xr[c - sz] - wz1[c] * xr[c + sz]);
-            });
-        continue;
-      }
-#pragma GCC ivdep
-      for (int i = 0; i < nx; ++i) {
-        const float ax = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] -
-                         wy1[i] * xr[i + sy] - wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
-        o[i] = b[i] - ax;
-      }
+  const CellBox heavy = heavy_rows(l);
+#pragma omp parallel if (worth_threads(l))
+  for_balanced_rows(0, l.ny, 0, l.nz, heavy, 2, [&](int j, int k) {
+    const Row<float> w = row(l, j, k);
+    const float* __restrict d = w.diag, * __restrict wx = w.wx, * __restrict wy0 = w.wy0, * __restrict wy1 = w.wy1;
+    const float* __restrict wz0 = w.wz0, * __restrict wz1 = w.wz1;
+    const float* xr = &l.x(0, j, k);
+    const float* __restrict b = &l.b(0, j, k);
+    float* __restrict o = &l.r(0, j, k);
+    const int nx = l.nx;
+    if (l.split) {
+      const int ne = (nx + 1) / 2, no = nx / 2;
+      const float* __restrict fe = wx, * __restrict fo = wx + nx / 2 + 1;
+      in_eights(
+          ne,
+          [&](int m) {
+            store8(o + m, load8(b + m) - (load8(d + m) * load8(xr + m) - load8(fe + m) * load8(xr + ne + m - 1) -
+                                          load8(fo + m) * load8(xr + ne + m) - load8(wy0 + m) * load8(xr + m - sy) -
+                                          load8(wy1 + m) * load8(xr + m + sy) - load8(wz0 + m) * load8(xr + m - sz) -
+                                          load8(wz1 + m) * load8(xr + m + sz)));
+          },
+          [&](int m) {
+            o[m] = b[m] - (d[m] * xr[m] - fe[m] * xr[ne + m - 1] - fo[m] * xr[ne + m] - wy0[m] * xr[m - sy] -
+                           wy1[m] * xr[m + sy] - wz0[m] * xr[m - sz] - wz1[m] * xr[m + sz]);
+          });
+      in_eights(
+          no,
+          [&](int m) {
+            const int c = ne + m;
+            store8(o + c, load8(b + c) - (load8(d + c) * load8(xr + c) - load8(fo + m) * load8(xr + m) -
+                                          load8(fe + m + 1) * load8(xr + m + 1) - load8(wy0 + c) * load8(xr + c - sy) -
+                                          load8(wy1 + c) * load8(xr + c + sy) - load8(wz0 + c) * load8(xr + c - sz) -
+                                          load8(wz1 + c) * load8(xr + c + sz)));
+          },
+          [&](int m) {
+            const int c = ne + m;
+            o[c] = b[c] - (d[c] * xr[c] - fo[m] * xr[m] - fe[m + 1] * xr[m + 1] - wy0[c] * xr[c - sy] -
+                           wy1[c] * xr[c + sy] - wz0[c] * xr[c - sz] - wz1[c] * xr[c + sz]);
+          });
+      return;
     }
+#pragma GCC ivdep
+    for (int i = 0; i < nx; ++i) {
+      const float ax = d[i] * xr[i] - wx[i] * xr[i - 1] - wx[i + 1] * xr[i + 1] - wy0[i] * xr[i - sy] -
+                       wy1[i] * xr[i + sy] - wz0[i] * xr[i - sz] - wz1[i] * xr[i + sz];
+      o[i] = b[i] - ax;
+    }
+  });
 }
 
 // Restriction: the transpose of the linear prolongation, over the number of children. Separable: each fine
@@ -794,7 +800,8 @@ PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, d
       interior([&](int i, int j, int k) { d(i, j, k) = z(i, j, k); });
     }
     while (st.iterations < max_iterations) {
-      const double alpha = rz / stencil_apply_dot([this](int j, int k) { return fine_row(j, k); }, nx, ny, nz, d, q);
+      const double alpha =
+          rz / stencil_apply_dot([this](int j, int k) { return fine_row(j, k); }, nx, ny, nz, d, q, heavy_rows(L));
       rr = reduce(nx, ny, nz, [&](int i, int j, int k) {
         p(i, j, k) += alpha * d(i, j, k);
         const double v = r(i, j, k) - alpha * q(i, j, k);

@@ -100,6 +100,11 @@ class PressureSolver {
   bool uniform_row(int j, int k) const {
     return uniform_beta_ > 0.0 && !variable_.meets_row(j, k) && uniform_[row_kind(j, k)].ready;
   }
+  // The rows whose coefficients are read from the stored operator rather than a cached row: they cost the
+  // kernels about twice the traffic (empty: every row alike).
+  CellBox heavy_rows(const Level& l) const {
+    return (&l == &levels_[0] && uniform_beta_ > 0.0) ? variable_ : CellBox{};
+  }
   // A float operator's row (the cached one if uniform).
   Row<float> row(const Level& l, int j, int k) const {
     if (&l == &levels_[0] && uniform_row(j, k)) {

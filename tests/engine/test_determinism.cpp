@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "engine/balanced_rows.hpp"
 #include "engine/dem_fixture.hpp"
 #include "engine/dem_solver.hpp"
 
@@ -44,3 +45,55 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameState) {
 TEST(Determinism, SameInputSameHash) { EXPECT_EQ(run(2, 0.0), run(2, 0.0)); }
 
 TEST(Determinism, HashSeesTheState) { EXPECT_NE(run(1, 0.0), run(1, 0.1)); }
+
+// The rows of a box shared by cost: every row exactly once, each thread one contiguous run in storage
+// order, and each share within one heavy row of an even split of the cost.
+TEST(BalancedRows, EveryRowOnceInRunsOfEvenCost) {
+  const int j0 = 1, j1 = 13, k0 = 2, k1 = 23, ny = j1 - j0, rows = ny * (k1 - k0);
+  CellBox heavy;
+  heavy.lo = {0, 4, 10}, heavy.hi = {5, 9, 17};
+  const int heavy_cost = 3;
+  auto cost_of = [&](int j, int k) { return heavy.meets_row(j, k) ? heavy_cost : 1; };
+  int total = 0;
+  for (int k = k0; k < k1; ++k)
+    for (int j = j0; j < j1; ++j) total += cost_of(j, k);
+  for (int nt : {1, 2, 3, 5}) {
+    std::vector<int> owner(size_t(rows), -1), cost(size_t(nt), 0);
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      for_balanced_rows(j0, j1, k0, k1, heavy, heavy_cost, [&](int j, int k) {
+        const size_t r = size_t((k - k0) * ny + (j - j0));
+#pragma omp critical
+        {
+          EXPECT_EQ(owner[r], -1) << "row visited twice";
+          owner[r] = t, cost[size_t(t)] += cost_of(j, k);
+        }
+      });
+    }
+    for (size_t r = 0; r < owner.size(); ++r) {
+      ASSERT_GE(owner[r], 0) << "row " << r << " not visited on " << nt << " threads";
+      if (r) {
+        EXPECT_GE(owner[r], owner[r - 1]) << "runs not contiguous";
+      }
+    }
+    for (int t = 0; t < nt; ++t) EXPECT_NEAR(cost[size_t(t)], double(total) / nt, heavy_cost) << nt << " threads";
+  }
+}
+
+TEST(BalancedRows, PlanesCoverTheBoxInOrder) {
+  const int ny = 10, nz = 40;
+  CellBox heavy;
+  heavy.lo = {0, 0, 0}, heavy.hi = {3, 10, 12};  // the first 12 planes weigh twice the others
+  for (int nt : {1, 2, 3}) {
+    std::vector<std::pair<int, int>> span(static_cast<size_t>(nt));
+#pragma omp parallel num_threads(nt)
+    span[size_t(omp_get_thread_num())] = balanced_planes(ny, nz, heavy, 2);
+    EXPECT_EQ(span.front().first, 0);
+    EXPECT_EQ(span.back().second, nz);
+    for (size_t t = 1; t < span.size(); ++t) EXPECT_EQ(span[t].first, span[t - 1].second);
+    if (nt == 2) {
+      EXPECT_LT(span[0].second, nz / 2);  // the heavy planes make the first share shorter
+    }
+  }
+}
