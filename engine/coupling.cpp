@@ -214,7 +214,7 @@ void Coupling::advance(DemSolver& dem) {
     vorticity = vorticity || model->needs_vorticity();
   }
   const bool adds_mass = adds_mass_;
-  if (adds_mass) added_mass_by_id_.assign(n, 0.0);
+  if (adds_mass) added_mass_by_id_.assign(n, 0.0), added_in_order_.resize(n);
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; ++i) {
     ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], true);
@@ -226,12 +226,15 @@ void Coupling::advance(DemSolver& dem) {
       total += model->force(st, f, liquid_);
       if (adds_mass) added += model->added_mass(st, f, liquid_);
     }
-    if (adds_mass) added_mass_by_id_[p.id[i]] = added;
+    if (adds_mass) added_in_order_[i] = added;
     drag[i] = (f.velocity - p.velocity[i]) * beta[i];
     if (!settings_.drag_every_dem_step) total += drag[i];
-    held_by_id_[p.id[i]] = total;
     held_in_order_[i] = total;
   }
+  // By id, on one thread: written from both, the scattered entries would share cache lines between cores.
+  for (size_t i = 0; i < n; ++i) held_by_id_[p.id[i]] = held_in_order_[i];
+  if (adds_mass)
+    for (size_t i = 0; i < n; ++i) added_mass_by_id_[p.id[i]] = added_in_order_[i];
   drag_sum_ = {};
   for (const Vec3& d : drag) drag_sum_ += d;
   lap(times_.forces);

@@ -29,12 +29,12 @@
 namespace cohesim {
 
 struct CouplingSettings {
-  int64_t dem_steps = 100;           // DEM steps per liquid step
-  double dem_dt = 5e-6;              // s
-  double smoothing_length = 1e-3;    // m
+  int64_t dem_steps = 100;         // DEM steps per liquid step
+  double dem_dt = 5e-6;            // s
+  double smoothing_length = 1e-3;  // m
   double min_void_fraction = 0.25;
   bool drag_every_dem_step = false;
-  double max_speed = 10.0;           // m/s, beyond which the run is stopped as a blow-up
+  double max_speed = 10.0;  // m/s, beyond which the run is stopped as a blow-up
   double max_cfl = 0.8;
 };
 
@@ -99,8 +99,8 @@ class Coupling {
   std::vector<GridStencil> cells_;
   std::vector<double> beta_;
   std::vector<Vec3> drag_force_;
-  bool adds_mass_ = false;                // some force adds mass (added_mass effect)
-  std::vector<double> added_mass_by_id_;  // kg
+  bool adds_mass_ = false;                                 // some force adds mass (added_mass effect)
+  std::vector<double> added_mass_by_id_, added_in_order_;  // kg
   FluidStepStats last_step_;
   CouplingTimes times_;
   double last_cfl_ = 0.0;

@@ -121,13 +121,18 @@ void FluidSolver::set_void_fraction(const ScalarField& eps, double dt_since_prev
   }
   CellBox box;
   for (const CellBox& f : per_plane) box = box.united(f);
-  // Zero-gradient ghosts.
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j) eps_(-1, j, k) = eps_(0, j, k), eps_(g.nx, j, k) = eps_(g.nx - 1, j, k);
-  for (int k = 0; k < g.nz; ++k)
-    for (int i = -1; i <= g.nx; ++i) eps_(i, -1, k) = eps_(i, 0, k), eps_(i, g.ny, k) = eps_(i, g.ny - 1, k);
-  for (int j = -1; j <= g.ny; ++j)
-    for (int i = -1; i <= g.nx; ++i) eps_(i, j, -1) = eps_(i, j, 0), eps_(i, j, g.nz) = eps_(i, j, g.nz - 1);
+    // Zero-gradient ghosts (the x ghosts first: the y and z ones copy them at the edges).
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int k = 0; k < g.nz; ++k) {
+      for (int j = 0; j < g.ny; ++j) eps_(-1, j, k) = eps_(0, j, k), eps_(g.nx, j, k) = eps_(g.nx - 1, j, k);
+      for (int i = -1; i <= g.nx; ++i) eps_(i, -1, k) = eps_(i, 0, k), eps_(i, g.ny, k) = eps_(i, g.ny - 1, k);
+    }
+#pragma omp for schedule(static)
+    for (int j = -1; j <= g.ny; ++j)
+      for (int i = -1; i <= g.nx; ++i) eps_(i, j, -1) = eps_(i, j, 0), eps_(i, j, g.nz) = eps_(i, j, g.nz - 1);
+  }
   // Cells outside b kept their ε and ∂ε/∂t, which were uniform outside the last box: read that box again
   // only where it reaches beyond b.
   if (!holds(b, eps_box_))

@@ -24,11 +24,18 @@ void scatter_in_z_slabs(int nz, size_t n, Reach&& reach, Deposit&& deposit) {
     return;
   }
   // Particles per layer (by their first layer), summed up: the split points.
+  // (counted per thread and added up: integers, the same on any thread count)
   std::vector<size_t> below(size_t(nz) + 1, 0);
-  for (size_t i = 0; i < n; ++i) ++below[size_t(std::clamp(reach(i).first, 0, nz - 1)) + 1];
-  for (int k = 0; k < nz; ++k) below[size_t(k) + 1] += below[size_t(k)];
 #pragma omp parallel
   {
+    std::vector<size_t> mine(size_t(nz) + 1, 0);
+#pragma omp for schedule(static) nowait
+    for (size_t i = 0; i < n; ++i) ++mine[size_t(std::clamp(reach(i).first, 0, nz - 1)) + 1];
+#pragma omp critical
+    for (size_t k = 0; k < mine.size(); ++k) below[k] += mine[k];
+#pragma omp barrier
+#pragma omp single
+    for (int k = 0; k < nz; ++k) below[size_t(k) + 1] += below[size_t(k)];
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
     // below[k]: the particles whose first layer is under k. Thread s starts at the first layer with
     // s/threads of them below it; the ranges tile [0, nz).

@@ -26,18 +26,22 @@ std::array<Vec3, 29> divided_points() {
 int clamp_cell(double x, double h, int n) { return std::clamp(int(std::floor(x / h)), 0, n - 1); }
 
 // The ghost cells beyond the walls that box b touches take the value of the cell inside: no flux.
+// Each ghost reads only cells inside the grid: the three faces' loops are independent. Call inside a
+// parallel region.
 void mirror_walls(ScalarField& f, const CellBox& b) {
   const auto n = f.extent();
-  for (int k = b.lo[2]; k < b.hi[2]; ++k)
+#pragma omp for schedule(static) nowait
+  for (int k = b.lo[2]; k < b.hi[2]; ++k) {
     for (int j = b.lo[1]; j < b.hi[1]; ++j) {
       if (b.lo[0] == 0) f(-1, j, k) = f(0, j, k);
       if (b.hi[0] == n[0]) f(n[0], j, k) = f(n[0] - 1, j, k);
     }
-  for (int k = b.lo[2]; k < b.hi[2]; ++k)
     for (int i = b.lo[0]; i < b.hi[0]; ++i) {
       if (b.lo[1] == 0) f(i, -1, k) = f(i, 0, k);
       if (b.hi[1] == n[1]) f(i, n[1], k) = f(i, n[1] - 1, k);
     }
+  }
+#pragma omp for schedule(static)
   for (int j = b.lo[1]; j < b.hi[1]; ++j)
     for (int i = b.lo[0]; i < b.hi[0]; ++i) {
       if (b.lo[2] == 0) f(i, j, -1) = f(i, j, 0);
@@ -62,20 +66,20 @@ CellBox VoidFraction::update(const Particles& p) {
   // The cells the points fall in, grown by the smoothing's reach.
   CellBox box;
   if (p.size()) {
-    box.lo = {g.nx, g.ny, g.nz};
+    int lo0 = g.nx, lo1 = g.ny, lo2 = g.nz, hi0 = 0, hi1 = 0, hi2 = 0;
+#pragma omp parallel for schedule(static) reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2)
     for (size_t i = 0; i < p.size(); ++i) {
       const Vec3& x = p.position[i];
       const double r = p.radius[i];
-      const int lo[3] = {clamp_cell(x.x - r, g.dx, g.nx), clamp_cell(x.y - r, g.dy, g.ny),
-                         clamp_cell(x.z - r, g.dz, g.nz)};
-      const int hi[3] = {clamp_cell(x.x + r, g.dx, g.nx), clamp_cell(x.y + r, g.dy, g.ny),
-                         clamp_cell(x.z + r, g.dz, g.nz)};
-      // (+1 cell each way: the linear weights reach the neighbouring cell centres)
-      for (int a = 0; a < 3; ++a)
-        box.lo[size_t(a)] = std::min(box.lo[size_t(a)], lo[a] - 1),
-        box.hi[size_t(a)] = std::max(box.hi[size_t(a)], hi[a] + 2);
+      // (−1 and +2 cells: the linear weights reach the neighbouring cell centres)
+      lo0 = std::min(lo0, clamp_cell(x.x - r, g.dx, g.nx) - 1),
+      hi0 = std::max(hi0, clamp_cell(x.x + r, g.dx, g.nx) + 2);
+      lo1 = std::min(lo1, clamp_cell(x.y - r, g.dy, g.ny) - 1),
+      hi1 = std::max(hi1, clamp_cell(x.y + r, g.dy, g.ny) + 2);
+      lo2 = std::min(lo2, clamp_cell(x.z - r, g.dz, g.nz) - 1),
+      hi2 = std::max(hi2, clamp_cell(x.z + r, g.dz, g.nz) + 2);
     }
-    box = box.grown(0, g);  // clips the −1 / +2 above to the grid
+    box = CellBox{{lo0, lo1, lo2}, {hi0, hi1, hi2}}.grown(0, g);  // clips the −1 / +2 above to the grid
   }
   const CellBox deposit = box;  // the cells the points' shares reach
   box = box.grown(steps_ + 1, g);
@@ -131,20 +135,23 @@ CellBox VoidFraction::update(const Particles& p) {
   // Sweep s can only reach s + 1 cells beyond the deposit: it runs there (the cells beyond stay 0 in both
   // buffers).
   for (int s = 0; s < steps_; ++s) {
-    mirror_walls(solid_, box);
     const CellBox r = deposit.grown(s + 1, g);
-#pragma omp parallel for schedule(static) collapse(2)
-    for (int k = r.lo[2]; k < r.hi[2]; ++k)
-      for (int j = r.lo[1]; j < r.hi[1]; ++j) {
-        const double* __restrict a = &solid_(r.lo[0], j, k);
-        double* __restrict out = &next_(r.lo[0], j, k);
-        const int len = r.hi[0] - r.lo[0];
-        for (int i = 0; i < len; ++i) {
-          const double c2 = 2.0 * a[i];
-          out[i] = a[i] + cx * (a[i - 1] + a[i + 1] - c2) + cy * (a[i - sy] + a[i + sy] - c2) +
-                   cz * (a[i - sz] + a[i + sz] - c2);
+#pragma omp parallel
+    {
+      mirror_walls(solid_, box);  // (its last loop ends with a barrier)
+#pragma omp for schedule(static) collapse(2)
+      for (int k = r.lo[2]; k < r.hi[2]; ++k)
+        for (int j = r.lo[1]; j < r.hi[1]; ++j) {
+          const double* __restrict a = &solid_(r.lo[0], j, k);
+          double* __restrict out = &next_(r.lo[0], j, k);
+          const int len = r.hi[0] - r.lo[0];
+          for (int i = 0; i < len; ++i) {
+            const double c2 = 2.0 * a[i];
+            out[i] = a[i] + cx * (a[i - 1] + a[i + 1] - c2) + cy * (a[i - sy] + a[i + sy] - c2) +
+                     cz * (a[i - sz] + a[i + sz] - c2);
+          }
         }
-      }
+    }
     std::swap(solid_, next_);
   }
   for_box(work, [&](int i, int j, int k) { eps_(i, j, k) = 1.0 - solid_(i, j, k); });
