@@ -13,11 +13,11 @@ endif()
 # that has them, and so the same runs. The DEM is chaotic: builds for two CPUs (native Zen 3 and x86-64-v3)
 # part in the last digits at the first output and by 0.1 mm in the tiny case's front at 0.3 s, so that a
 # run cache, the tests' fitted numbers and the README's would hold on one kind of machine only. "native"
-# optimises for this machine alone (on a 2-core AMD EPYC it was no faster: 8.52 s against 8.25 s).
+# optimises for this machine alone.
 set(COHESIM_ARCH "x86-64-v3" CACHE STRING "-march of the Release build: x86-64-v3 (the same runs on every such machine), native, or empty (the compiler's default)")
 # -fno-math-errno and -fno-trapping-math change no result: they let the compiler compute a square root or a
 # division that a branch may not need, so that the contact loop (contact_batch.hpp) is vectorised. Without
-# the second, GCC 12 turned its selects back into branches and left it scalar (1.36x slower DEM, stop 27).
+# the second, GCC 12 turns its selects back into branches and leaves it scalar.
 add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(COHESIM_ARCH STREQUAL "x86-64-v3")
@@ -32,7 +32,7 @@ if(COHESIM_ARCH)
 endif()
 # What the packing and run caches name besides the case: another build's packings and runs are other draws
 # of it. The Release x86-64-v3 build is the reference and adds nothing to the keys; "native" is resolved to the
-# CPU the compiler chose (on stop 21's AMD EPYC, znver3), since two machines' native builds differ too.
+# CPU the compiler chose (e.g. znver3), since two machines' native builds differ too.
 set(cohesim_target "${COHESIM_ARCH}")
 if(COHESIM_ARCH STREQUAL "native")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target OUTPUT_VARIABLE cohesim_q ERROR_QUIET)

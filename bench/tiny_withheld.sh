@@ -74,10 +74,10 @@ for s in $(seq 121 130); do clip "release$s" "$s" --effect release=$release; don
 for s in $(seq 131 140); do clip "scale$s" "$s" --effect camera_scale=$scale; done
 for s in $(seq 141 150); do clip "drag$s" "$s" --effect drag_closure=$drag; done
 for s in $(seq 151 160); do clip "time$s" "$s" --effect time_origin=$time; done
-# Two at once (stop 25): the release and the time origin together, each at twice the strength above.
+# Two at once: the release and the time origin together, each at twice the strength above.
 both_release=0.012 both_time=0.008
 for s in $(seq 161 170); do clip "both$s" "$s" --effect release=$both_release --effect time_origin=$both_time; done
-# Causes outside the candidates (stop 25), as the quick benchmark's: the bath 5 C cooler than the case says
+# Causes outside the candidates, as the quick benchmark's: the bath 5 C cooler than the case says
 # (dodecane at 80 C), and the particles 1% denser. Right is `unexplained`.
 for s in $(seq 171 180); do clip "bath$s" "$s" --set fluid.density=704 --set fluid.viscosity=0.618e-3; done
 for s in $(seq 181 190); do clip "denser$s" "$s" --set particles.density=861.5; done

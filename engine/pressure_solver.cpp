@@ -152,10 +152,16 @@ void over_rows(int j0, int j1, int k0, int k1, bool parallel, Op&& op) {
 }
 
 // The entries [lo, hi) of a row in natural order, as floats into a split row (even entries first, the odd
-// ones from `half` on).
-inline void split_copy(const double* in, float* out, int lo, int hi, int half) {
+// ones from `half` on), and a whole split row of n entries back into natural order.
+template <class T>
+void split_copy(const T* in, float* out, int lo, int hi, int half) {
   for (int m = (lo + 1) / 2; m < (hi + 1) / 2; ++m) out[m] = float(in[2 * m]);
   for (int m = lo / 2; m < hi / 2; ++m) out[half + m] = float(in[2 * m + 1]);
+}
+inline void merge_copy(const float* in, float* out, int n) {
+  const int half = (n + 1) / 2;
+  for (int m = 0; m < half; ++m) out[2 * m] = in[m];
+  for (int m = 0; m < n / 2; ++m) out[2 * m + 1] = in[half + m];
 }
 
 // A level's cells that hold the faces of region's cells: the cells themselves and their neighbours, whose
@@ -290,12 +296,11 @@ void PressureSolver::finish_level(Level& L, const CellBox& region) const {
     return;
   }
   over(region.lo, region.hi, worth_threads(L), [&](int i, int j, int k) {
-    const int c = L.cell(i);
-    float d = L.op.wx(L.face(i), j, k) + L.op.wx(L.face(i + 1), j, k) + L.op.wy(c, j, k) + L.op.wy(c, j + 1, k) +
-              L.op.wz(c, j, k) + L.op.wz(c, j, k + 1);
+    float d = L.op.wx(i, j, k) + L.op.wx(i + 1, j, k) + L.op.wy(i, j, k) + L.op.wy(i, j + 1, k) + L.op.wz(i, j, k) +
+              L.op.wz(i, j, k + 1);
     if (k == L.nz - 1) d += 2.0f * L.top[size_t(j) * size_t(L.nx) + size_t(i)];
-    L.op.diag(c, j, k) = d;
-    L.inv_diag(c, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
+    L.op.diag(i, j, k) = d;
+    L.inv_diag(i, j, k) = d > 0.0f ? 1.0f / d : 0.0f;
   });
 }
 
@@ -708,26 +713,13 @@ void PressureSolver::vcycle(size_t l) {
 // no kernel writes them).
 void PressureSolver::precondition_fine() {
   Level& L = levels_[0];
-  const int nx = L.nx, ne = (nx + 1) / 2, no = nx / 2;
-#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(L))
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      const float* __restrict in = &cg_b_(0, j, k);
-      float* __restrict b = &L.b(0, j, k);
-      float* __restrict x = &L.x(0, j, k);
-      for (int m = 0; m < ne; ++m) b[m] = in[2 * m];
-      for (int m = 0; m < no; ++m) b[ne + m] = in[2 * m + 1];
-      for (int i = 0; i < nx; ++i) x[i] = 0.0f;
-    }
+  const int nx = L.nx;
+  over_rows(0, L.ny, 0, L.nz, worth_threads(L), [&](int j, int k) {
+    split_copy(&cg_b_(0, j, k), &L.b(0, j, k), 0, nx, (nx + 1) / 2);
+    std::fill_n(&L.x(0, j, k), nx, 0.0f);
+  });
   vcycle(0);
-#pragma omp parallel for schedule(static) collapse(2) if (worth_threads(L))
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      const float* __restrict x = &L.x(0, j, k);
-      float* __restrict out = &cg_x_(0, j, k);
-      for (int m = 0; m < ne; ++m) out[2 * m] = x[m];
-      for (int m = 0; m < no; ++m) out[2 * m + 1] = x[ne + m];
-    }
+  over_rows(0, L.ny, 0, L.nz, worth_threads(L), [&](int j, int k) { merge_copy(&L.x(0, j, k), &cg_x_(0, j, k), nx); });
 }
 
 PressureSolveStats PressureSolver::solve(ScalarField& p, const ScalarField& f, double tolerance, int max_iterations) {
