@@ -62,8 +62,8 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
 // predicted at its own times. The observables are named as the first drop's, at the drops' mean times.
 // InputError when the drops' kinds or observables' metrics differ.
 Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::string>& paths);
-// A clip's metrics when none are asked for: the blob's height beside its front and width. On the withheld-effect
-// benchmark's clips it names 8 of 11 effects against 7 without it, the weak release among them (README).
+// A clip's metrics when none are asked for: the blob's height beside its front and width, which the release
+// moves more than the other two (the withheld-effect benchmark, docs/diagnosis.md).
 inline constexpr const char* kClipMetrics = "front_depth,width,height";
 // The help of calibrate's and diagnose's --every-frame-until (read_experiment).
 inline constexpr const char* kEveryFrameHelp = "A clip read at every frame up to this time (s; e.g. 0.2, the acceleration window), every 0.1 s after";
