@@ -7,7 +7,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(
   build-essential cmake pkg-config git          # toolchain
-  libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev   # engine, app, tests
+  libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libgtest-dev   # engine, app, tests
   liggghts                                       # the DEM peer in cross-checks and benchmarks
   openmpi-bin libopenmpi-dev                     # mpirun and MPI: calibration ensembles across ranks, LIGGGHTS on 2 ranks
   python3-vtk9 python3-numpy                     # VTK's own reader opens the .vtu snapshots in a test (its numpy_support needs numpy)

@@ -26,6 +26,7 @@
 #include "video/video_file.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/run_manifest.hpp"
 
 namespace fs = std::filesystem;
 
@@ -200,6 +201,7 @@ int compare_footage(const CompareOptions& o) {
   video->finish();
   write_file_atomically((out / "comparison.csv").string(), csv.str());
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
+  record_outputs_in_run(o.run_dir, out, {"comparison.csv", "summary.json", "compare.mp4"}, "compare");
   std::printf("%s%zu frames compared; %s/{comparison.csv, summary.json, compare.mp4}\n", report.c_str(), sim.time.size(),
               out.string().c_str());
   return 0;
@@ -240,6 +242,7 @@ int compare(const CompareOptions& o) {
   std::fputs(table.c_str(), stdout);
   write_file_atomically((out / "comparison.csv").string(), csv.str());
   write_file_atomically((out / "summary.json").string(), j.dump(2) + "\n");
+  record_outputs_in_run(o.run_dir, out, {"comparison.csv", "summary.json"}, "compare");
   std::printf("\n%s, %zu points: mean |difference| %.4f m/s (%.0f%%), RMS %.4f m/s; %s\n", t.quantity.c_str(),
               t.time.size(), sum_abs / n, 100 * sum_rel / n, std::sqrt(sum_sq / n), out.string().c_str());
   return 0;

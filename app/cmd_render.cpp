@@ -16,6 +16,7 @@
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/run_manifest.hpp"
 #include "engine/version.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/snapshot.hpp"
@@ -94,6 +95,12 @@ int render_run(const RenderOptions& o) {
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
 
+  // What it writes inside the run directory goes into the run's manifest.
+  std::vector<std::string> written;
+  auto record = [&] {
+    record_outputs_in_run(dir, out, written, "render");
+    if (!o.video.empty()) record_outputs_in_run(dir, fs::path(o.video).parent_path(), {fs::path(o.video).filename().string()}, "render");
+  };
   // One snapshot: every view drawn, each written as DIR/<view>_<snapshot>.png; the views side by side.
   const std::string caption = o.caption.empty() ? caption_of(c) : o.caption;
   auto draw_snapshot = [&](size_t n) -> const std::vector<uint8_t>& {
@@ -111,6 +118,7 @@ int render_run(const RenderOptions& o) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_%06zu.png", view.c_str(), n);
       video::write_png((out / name).string(), img.width, img.height, img.rgb.data());
+      written.push_back(name);
     });
   };
 
@@ -131,14 +139,17 @@ int render_run(const RenderOptions& o) {
     for (size_t v = 0; v < views.size(); ++v) {
       const fs::path png = out / ("montage_" + views[v] + ".png");
       video::write_png(png.string(), w * int(at.size()), h, sheets[v].data());
+      written.push_back(png.filename().string());
       std::printf("%s\n", png.string().c_str());
     }
+    record();
     return 0;
   }
   if (o.video.empty()) {
     for (size_t n = 0; n < snapshots.size(); ++n) draw_snapshot(n);
     std::printf("%zu frames (%zu snapshots x %zu views) in %s\n", snapshots.size() * views.size(), snapshots.size(),
                 views.size(), out.string().c_str());
+    record();
     return 0;
   }
   // The video: one frame per 1/fps of simulated time, each showing the snapshot nearest to it.
@@ -152,6 +163,7 @@ int render_run(const RenderOptions& o) {
     writer.write(frame->data());
   }
   writer.finish();
+  record();
   std::printf("%s: %d frames at %g fps (%zu views side by side, %dx%d); PNG frames in %s\n", o.video.c_str(),
               writer.frames(), o.fps, views.size(), set.width(), set.height(), out.string().c_str());
   return 0;

@@ -9,6 +9,7 @@
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "engine/run.hpp"
+#include "engine/run_manifest.hpp"
 #include "engine/simulation.hpp"
 #include "render/snapshot.hpp"
 #include "video/video_file.hpp"
@@ -103,7 +104,10 @@ Command add_run_command(CLI::App& app) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const RunStatus status = run_case(c, dir, options);
-    if (live && status == RunStatus::completed) live->finish();
+    if (live && status == RunStatus::completed) {
+      live->finish();
+      record_in_manifest(dir, {"render.mp4"}, "run --render");
+    }
     if (status == RunStatus::interrupted) {
       std::fprintf(stderr, "cohesim: interrupted; continue with: cohesim run %s --out %s --resume\n",
                    args->case_file.c_str(), dir.c_str());

@@ -6,12 +6,15 @@
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
+#include "engine/checkpoint.hpp"
 #include "engine/cores.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/run.hpp"
+#include "engine/run_manifest.hpp"
 #include "engine/text_hash.hpp"
 #include "engine/version.hpp"
 
@@ -28,15 +31,39 @@ std::string case_hash(const Case& c_in) {
 
 std::string member_dir(const std::string& cache, const Member& m) { return (fs::path(cache) / case_hash(m.c)).string(); }
 
-CacheState cache_state(const std::string& run_dir) {
+CacheState cache_state(const std::string& run_dir, std::string* why) {
   const fs::path dir(run_dir);
-  if (fs::is_regular_file(dir / "summary.json")) {
+  auto damaged = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return CacheState::damaged;
+  };
+  const bool has_checkpoint = fs::is_regular_file(dir / "checkpoint.bin");
+  if (!fs::is_regular_file(dir / "summary.json") && !has_checkpoint) return CacheState::missing;
+  std::optional<RunManifest> manifest;
+  try {
+    manifest = RunManifest::load(dir);
+  } catch (const InputError& e) {
+    return damaged(e.what());
+  }
+  if (!manifest) return damaged("no manifest.json (written before run manifests)");
+  bool completed = false;
+  if (manifest->check("summary.json").empty()) {
     try {
-      if (nlohmann::json::parse(read_file((dir / "summary.json").string())).value("status", "") == "completed") return CacheState::completed;
+      completed = nlohmann::json::parse(read_file((dir / "summary.json").string())).value("status", "") == "completed";
     } catch (const std::exception&) {
     }
   }
-  return fs::is_regular_file(dir / "checkpoint.bin") ? CacheState::partial : CacheState::missing;
+  if (completed) {
+    if (std::string bad = manifest->check_all(); !bad.empty()) return damaged(bad);
+    return CacheState::completed;
+  }
+  if (!has_checkpoint) return CacheState::missing;
+  try {  // the checkpoint carries its own length and CRC-32
+    checkpoint_body(read_file((dir / "checkpoint.bin").string()), (dir / "checkpoint.bin").string());
+  } catch (const InputError& e) {
+    return damaged(e.what());
+  }
+  return CacheState::partial;
 }
 
 EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOptions& o) {
@@ -66,9 +93,15 @@ EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOp
       const size_t i = report.mine[j];
       const Member& m = members[i];
       const std::string dir = member_dir(o.cache, m);
-      const CacheState state = cache_state(dir);
-      // A member's directory without its case.toml is one a killed run was still making (the cache names
-      // its directories by hash, so it is ours): start it again rather than refuse to replace it.
+      std::string why;
+      CacheState state = cache_state(dir, &why);
+      // The cache names its directories by hash, so what is there is ours: a damaged member is computed again,
+      // and so is one a killed run left without its case.toml.
+      if (state == CacheState::damaged) {
+        log("cache: " + dir + ": " + why + "; computing the member again");
+        fs::remove_all(dir);
+        state = CacheState::missing;
+      }
       if (state == CacheState::missing && fs::is_directory(dir) && !fs::exists(fs::path(dir) / "case.toml")) fs::remove_all(dir);
       char head[160];
       std::snprintf(head, sizeof head, "rank %d/%d: member %zu/%zu (%s, %s)", o.rank, o.ranks, i + 1, members.size(), m.tag.c_str(),

@@ -25,8 +25,11 @@ struct Member {
 // The hash of the resolved case (its TOML echo with name and thread count left out), 16 hex digits.
 std::string case_hash(const Case& c);
 
-enum class CacheState { missing, partial, completed };
-CacheState cache_state(const std::string& run_dir);
+// A member's run directory in the cache: completed only when its summary says so and every file its manifest
+// lists matches its length and CRC-32; partial when its checkpoint passes its own checks; damaged otherwise
+// (`why` says what failed), and then computed again.
+enum class CacheState { missing, partial, completed, damaged };
+CacheState cache_state(const std::string& run_dir, std::string* why = nullptr);
 
 struct EnsembleOptions {
   std::string cache;      // the cache root

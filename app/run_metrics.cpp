@@ -5,6 +5,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/run_manifest.hpp"
 #include "engine/measurement.hpp"
 
 namespace fs = std::filesystem;
@@ -25,6 +26,7 @@ double Metrics::at(double time, const std::string& column) const {
 
 Metrics read_metrics(const fs::path& file) {
   if (!fs::is_regular_file(file)) throw InputError(file.string() + " does not exist: not a run directory");
+  check_run_file(file);
   Metrics m;
   std::istringstream in(read_file(file.string()));
   std::string line;

@@ -26,6 +26,7 @@ add_library(cohesim_engine STATIC
   fluid_forces.cpp
   force_pressure_gradient.cpp
   force_viscous.cpp
+  checked_file.cpp
   checkpoint.cpp
   clusters.cpp
   dem_solver.cpp
@@ -41,6 +42,7 @@ add_library(cohesim_engine STATIC
   particle_csv.cpp
   pressure_solver.cpp
   run.cpp
+  run_manifest.cpp
   simulation.cpp
   vtk_writer.cpp
   void_fraction.cpp
@@ -50,5 +52,5 @@ add_library(cohesim_engine STATIC
 target_include_directories(cohesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohesim_engine
   PUBLIC OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(cohesim_engine PUBLIC COHESIM_VERSION="${PROJECT_VERSION}" COHESIM_BUILD_TARGET="${COHESIM_BUILD_TARGET}")

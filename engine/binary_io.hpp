@@ -36,12 +36,16 @@ class BinaryWriter {
   std::ostream& out_;
 };
 
+// Reads at most `bytes` bytes: a length prefix asking for more than is left is refused before anything is
+// allocated for it.
 class BinaryReader {
  public:
-  BinaryReader(std::istream& in, std::string what) : in_(in), what_(std::move(what)) {}
+  BinaryReader(std::istream& in, std::string what, uint64_t bytes = UINT64_MAX)
+      : in_(in), what_(std::move(what)), left_(bytes) {}
   template <class T>
   T scalar() {
     T v{};
+    take(sizeof v);
     in_.read(reinterpret_cast<char*>(&v), sizeof v);
     check();
     return v;
@@ -49,14 +53,17 @@ class BinaryReader {
   template <class T>
   void array(std::vector<T>& v, uint64_t max_size = uint64_t(1) << 34) {
     const auto n = scalar<uint64_t>();
-    if (n > max_size) throw InputError(what_ + ": corrupt (array of " + std::to_string(n) + " elements)");
+    if (n > max_size || n > left_ / sizeof(T))
+      throw InputError(what_ + ": corrupt (array of " + std::to_string(n) + " elements)");
+    take(n * sizeof(T));
     v.resize(n);
     in_.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(T)));
     check();
   }
   std::string string() {
     const auto n = scalar<uint64_t>();
-    if (n > (1u << 24)) throw InputError(what_ + ": corrupt (string of " + std::to_string(n) + " bytes)");
+    if (n > (1u << 24) || n > left_) throw InputError(what_ + ": corrupt (string of " + std::to_string(n) + " bytes)");
+    take(n);
     std::string s(n, '\0');
     in_.read(s.data(), std::streamsize(n));
     check();
@@ -64,11 +71,16 @@ class BinaryReader {
   }
 
  private:
+  void take(uint64_t n) {
+    if (n > left_) throw InputError(what_ + ": truncated");
+    left_ -= n;
+  }
   void check() {
     if (!in_) throw InputError(what_ + ": truncated or unreadable");
   }
   std::istream& in_;
   std::string what_;
+  uint64_t left_;
 };
 
 }  // namespace cohesim

@@ -367,6 +367,8 @@ Case case_from_toml_text(const std::string& text, const std::string& source_name
     const auto& b = e.source().begin;
     throw InputError(source_name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
                      ": malformed TOML: " + std::string(e.description()));
+  } catch (const std::exception& e) {  // toml++ throws std::length_error on some malformed input
+    throw InputError(source_name + ": malformed TOML (" + std::string(e.what()) + ")");
   }
   read_table(c, t, "", source_name);
   apply_overrides(c, overrides);

@@ -28,7 +28,15 @@ struct Checkpoint {
   RunLoopState state;
   std::unique_ptr<Simulation> simulation;
 };
-// Restores the simulation for case `c` (walls, contact law and forces come from the case).
+// Restores the simulation for case `c` (walls, contact law and forces come from the case). InputError if the
+// file is not a checkpoint of this format, fails its length or CRC-32, or was written for another case (keys
+// other than run.duration, run.threads and name differ).
 Checkpoint load_checkpoint(const std::string& path, const Case& c);
+
+// The file's bytes around a body: magic, format, length and CRC-32 first. checkpoint_body checks them and
+// returns the body; restore_checkpoint reads a body (`path` names it in messages).
+std::string checkpoint_bytes(const std::string& body);
+std::string checkpoint_body(const std::string& data, const std::string& path);
+Checkpoint restore_checkpoint(const std::string& body, const Case& c, const std::string& path);
 
 }  // namespace cohesim

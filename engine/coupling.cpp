@@ -298,6 +298,10 @@ void Coupling::load(BinaryReader& in) {
   has_previous_void_fraction_ = in.scalar<uint8_t>() != 0;
   interval_ = in.scalar<int64_t>();
   in.array(held_by_id_);
+  if (interval_ < 0) throw InputError("checkpoint: coupling interval " + std::to_string(interval_));
+  for (const Vec3& f : held_by_id_)
+    if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
+      throw InputError("checkpoint: a held liquid force is not finite");
   held_order_ = std::numeric_limits<uint64_t>::max();  // the storage order is not saved: read by id
   for (const auto& f : forces_) f->load(in);
 }

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "engine/binary_io.hpp"
@@ -585,6 +586,20 @@ DemSolver DemSolver::load(BinaryReader& in, DemSettings settings, std::vector<st
   for (size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
                       p.fluid_force.size(), p.radius.size(), p.density.size(), p.mass.size(), p.id.size()})
     if (size != n) throw InputError("checkpoint: particle arrays of different lengths");
+  if (n == 0 || n > (size_t(1) << 31)) throw InputError("checkpoint: " + std::to_string(n) + " particles");
+  // Every particle's state finite, its radius, density and mass positive, the ids a permutation of 0..n-1:
+  // the restored state is then one the solver could have made.
+  std::vector<uint8_t> seen(n, 0);
+  auto finite = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  for (size_t i = 0; i < n; ++i) {
+    if (!finite(p.position[i]) || !finite(p.velocity[i]) || !finite(p.angular_velocity[i]) || !finite(p.force[i]) ||
+        !finite(p.torque[i]) || !finite(p.fluid_force[i]))
+      throw InputError("checkpoint: particle " + std::to_string(i) + " has a non-finite state");
+    if (!(p.radius[i] > 0.0 && p.radius[i] < 1.0) || !(p.density[i] > 0.0 && std::isfinite(p.density[i])) ||
+        !(p.mass[i] > 0.0 && std::isfinite(p.mass[i])))
+      throw InputError("checkpoint: particle " + std::to_string(i) + " has a radius, density or mass out of range");
+    if (p.id[i] >= n || seen[p.id[i]]++) throw InputError("checkpoint: particle ids are not 0.." + std::to_string(n - 1));
+  }
   p.derive();
   DemSolver dem(std::move(settings), std::move(p), std::move(forces));
   in.array(dem.wall_shear_);
@@ -592,6 +607,7 @@ DemSolver DemSolver::load(BinaryReader& in, DemSettings settings, std::vector<st
   if (dem.wall_shear_.size() != n * dem.settings_.walls.size())
     throw InputError("checkpoint: wall contacts do not match the case's walls");
   dem.neighbors_.load(in, n, dem.settings_.contact.wet());
+  if (step < 0) throw InputError("checkpoint: step " + std::to_string(step));
   dem.step_ = step;
   dem.forces_valid_ = forces_valid;
   return dem;

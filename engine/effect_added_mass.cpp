@@ -37,7 +37,10 @@ class AddedMass final : public FluidForce {
     return cm * l.density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius;
   }
   void save(BinaryWriter& out) const override { out.array(previous_), out.array(seen_); }
-  void load(BinaryReader& in) override { in.array(previous_), in.array(seen_); }
+  void load(BinaryReader& in) override {
+    in.array(previous_), in.array(seen_);
+    if (seen_.size() != previous_.size()) throw InputError("checkpoint: added-mass history damaged");
+  }
 
  private:
   double cm_;

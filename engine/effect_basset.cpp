@@ -56,7 +56,10 @@ class BassetForce final : public FluidForce {
     return integral * coefficient;
   }
   void save(BinaryWriter& out) const override { out.array(history_), out.array(count_); }
-  void load(BinaryReader& in) override { in.array(history_), in.array(count_); }
+  void load(BinaryReader& in) override {
+    in.array(history_), in.array(count_);
+    if (history_.size() != count_.size() * (depth_ + 1)) throw InputError("checkpoint: Basset history damaged");
+  }
 
  private:
   double multiplier_, window_, dt_ = 0.0;

@@ -8,9 +8,10 @@
 namespace cohesim {
 
 int64_t NeighborList::CellGrid::cell_of(const Vec3& x) const {
-  auto index = [&](double v, double o, int64_t n) {
-    const auto i = int64_t(std::floor((v - o) / size));
-    return std::clamp<int64_t>(i, 0, n - 1);
+  auto index = [&](double v, double o, int64_t n) {  // clamped into the grid; a NaN to its first cell
+    const double q = std::floor((v - o) / size);
+    if (!(q >= 0.0)) return int64_t(0);
+    return q >= double(n - 1) ? n - 1 : int64_t(q);
   };
   return (index(x.z, origin.z, nz) * ny + index(x.y, origin.y, ny)) * nx + index(x.x, origin.x, nx);
 }
@@ -20,11 +21,16 @@ void NeighborList::make_grid(const Particles& p) {
   double r_max = 0.0;
   for (size_t i = 0; i < p.size(); ++i) {
     const Vec3& x = p.position[i];
+    if (!std::isfinite(x.x + x.y + x.z)) continue;  // a blown-up particle: the health checks stop the run
     lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     r_max = std::max(r_max, p.radius[i]);
   }
-  if (p.size() == 0) lo = hi = {};
+  if (!(lo.x <= hi.x) || !std::isfinite((hi - lo).x + (hi - lo).y + (hi - lo).z)) {
+    // No finite position, or positions too far apart to difference: one cell holds them all.
+    grid_.origin = {}, grid_.size = 1.0, grid_.nx = grid_.ny = grid_.nz = 1;
+    return;
+  }
   // Cells at least one cutoff wide, so the 27 cells around a particle hold all its neighbours; widened
   // when the particles are spread thin, so the grid never has many more cells than particles.
   const Vec3 extent = hi - lo;
@@ -203,6 +209,12 @@ void NeighborList::load(BinaryReader& in, size_t n, bool with_wet_damping) {
     throw InputError("checkpoint: neighbour list does not match the particles");
   for (uint32_t j : partner)
     if (j >= n) throw InputError("checkpoint: neighbour list does not match the particles");
+  for (size_t i = 0; i < n; ++i)
+    if (offset[i] > offset[i + 1]) throw InputError("checkpoint: neighbour list does not match the particles");
+  if (offset[0] != 0 || !(skin_ >= 0.0 && skin_ < 1.0)) throw InputError("checkpoint: neighbour list damaged");
+  for (const Vec3& x : reference_position_)
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      throw InputError("checkpoint: neighbour list damaged");
   partner_force.assign(partner.size(), Vec3{});
   partner_torque.assign(partner.size(), Vec3{});
   near_force.assign(partner.size(), Vec3{});

@@ -10,8 +10,10 @@
 #include <random>
 #include <sstream>
 
+#include "engine/checked_file.hpp"
 #include "engine/dem_solver.hpp"
 #include "engine/errors.hpp"
+#include "engine/file_util.hpp"
 #include "engine/material.hpp"
 #include "engine/particle_csv.hpp"
 #include "engine/text_hash.hpp"
@@ -253,18 +255,11 @@ Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache)
   const auto start = std::chrono::steady_clock::now();
   const std::string key = packing_cache_key(s);
   const std::string file = cache_directory() + "/packings/" + text_hash(key) + ".csv";
-  Particles p;
-  bool hit = false;
-  if (use_cache && std::filesystem::is_regular_file(file)) {
-    try {
-      p = read_particle_csv(file, s.density);
-      hit = int64_t(p.size()) == s.count;
-    } catch (const InputError&) {
-      hit = false;  // a damaged cache entry is rebuilt
-    }
-  }
+  auto fits_report = [&](const PackingReport& rep) {
+    return rep.max_overlap <= 0.02 * s.diameter && rep.bed_height <= s.cylinder_height + 0.02 * s.diameter;
+  };
   auto fits = [&](const PackingReport& rep) {
-    if (rep.max_overlap <= 0.02 * s.diameter && rep.bed_height <= s.cylinder_height + 0.02 * s.diameter) return;
+    if (fits_report(rep)) return;
     char msg[300];
     std::snprintf(msg, sizeof msg,
                   "blob preparation: %lld particles do not fit the cylinder (packed bed %.4g m high, largest overlap "
@@ -272,14 +267,36 @@ Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache)
                   (long long)s.count, rep.bed_height, rep.max_overlap);
     throw InputError(msg);
   };
+  // A cache entry is used only when its check line matches its content and it holds what its key promises;
+  // anything else is packed again, with one line on stderr.
+  Particles p;
+  bool hit = false;
+  if (use_cache && std::filesystem::is_regular_file(file)) {
+    std::string why;
+    try {
+      const CheckedText text = check_text(read_file(file));
+      if (text.status != TextCheck::ok) {
+        why = text.detail;
+      } else {
+        p = parse_particle_csv(text.body, file, s.density);
+        if (int64_t(p.size()) != s.count) why = std::to_string(p.size()) + " particles, not " + std::to_string(s.count);
+        else if (!fits_report(measure(s, p))) why = "its particles do not fit the cylinder";
+        else hit = true;
+      }
+    } catch (const InputError& e) {
+      why = e.what();
+    }
+    if (!hit) std::fprintf(stderr, "cache: %s: %s; packing the blob again\n", file.c_str(), why.c_str());
+  }
   if (!hit) {
     p = pack(s);
     fits(measure(s, p));
     if (use_cache) {
       std::error_code ec;
       std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);
-      write_particle_csv(file, p, key);
-      p = read_particle_csv(file, s.density);  // a cache hit and a miss start from the same numbers
+      const std::string text = particle_csv_text(p, key);
+      write_file_atomically(file, with_check_line(text));
+      p = parse_particle_csv(text, file, s.density);  // a cache hit and a miss start from the same numbers
     }
   }
   PackingReport rep = measure(s, p);

@@ -50,8 +50,13 @@ void check_particle(const Vec3&, double r, double rho, const std::string& where)
 }  // namespace
 
 Particles read_particle_csv(const std::string& path, double default_density) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the particle file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": cannot read the particle file");
+  return parse_particle_csv(read_file(path), path, default_density);
+}
+
+Particles parse_particle_csv(const std::string& text, const std::string& path, double default_density) {
+  std::istringstream in(text);
   std::string line;
   std::map<std::string, size_t> column;
   size_t line_no = 0;
@@ -86,6 +91,10 @@ Particles read_particle_csv(const std::string& path, double default_density) {
 }
 
 void write_particle_csv(const std::string& path, const Particles& p, const std::string& comment) {
+  write_file_atomically(path, particle_csv_text(p, comment));
+}
+
+std::string particle_csv_text(const Particles& p, const std::string& comment) {
   std::vector<size_t> by_id(p.size());
   for (size_t i = 0; i < p.size(); ++i) by_id[p.id[i]] = i;
   std::ostringstream out;
@@ -95,7 +104,7 @@ void write_particle_csv(const std::string& path, const Particles& p, const std::
   for (size_t i : by_id)
     out << p.position[i].x << "," << p.position[i].y << "," << p.position[i].z << "," << p.radius[i] << ","
         << p.density[i] << "\n";
-  write_file_atomically(path, out.str());
+  return out.str();
 }
 
 Particles read_liggghts_dump(const std::string& path, double default_density) {

@@ -10,9 +10,12 @@ namespace cohesim {
 
 // Reads particles in file order (ids 0..N−1). Density comes from the file or `default_density`.
 Particles read_particle_csv(const std::string& path, double default_density);
+// The same from the file's text; `path` names it in messages.
+Particles parse_particle_csv(const std::string& text, const std::string& path, double default_density);
 
 // Writes positions, radii and densities in id order, exactly (17 significant digits), atomically.
 void write_particle_csv(const std::string& path, const Particles& p, const std::string& comment = "");
+std::string particle_csv_text(const Particles& p, const std::string& comment = "");
 
 // Reads the last snapshot of a LIGGGHTS `dump custom` file with columns including x y z radius
 // (and optionally id, density).

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "engine/liquid_output.hpp"
 #include "engine/metrics.hpp"
 #include "engine/particle_csv.hpp"
+#include "engine/run_manifest.hpp"
 #include "engine/simulation.hpp"
 #include "engine/version.hpp"
 #include "engine/vtk_writer.hpp"
@@ -56,6 +58,14 @@ bool is_empty_dir(const fs::path& p) {
   return fs::is_directory(p) && fs::directory_iterator(p) == fs::directory_iterator();
 }
 
+// Every file and folder under DIR, by its path inside it.
+std::vector<std::string> contents(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    names.push_back(fs::relative(entry.path(), dir).generic_string());
+  return names;
+}
+
 // Refuses a directory the mode may not use; changes nothing.
 void check_directory(const fs::path& dir, DirectoryMode mode) {
   const bool exists = fs::exists(dir);
@@ -68,10 +78,17 @@ void check_directory(const fs::path& dir, DirectoryMode mode) {
                          "' exists and is not empty: use --force to replace it or --resume to continue it");
       break;
     case DirectoryMode::replace:
-      if (occupied && !fs::exists(dir / "case.toml"))
+      if (!occupied) break;
+      if (RunManifest::load(dir)) break;  // --force removes what the manifest lists
+      if (!fs::exists(dir / "case.toml"))
         throw InputError("--force: '" + dir.string() +
                          "' is not a cohesim run directory (no case.toml); "
                          "refusing to delete it");
+      // A run directory made before manifests: only the names a run directory holds.
+      for (const auto& name : contents(dir))
+        if (!is_documented_run_file(name))
+          throw InputError("--force: '" + dir.string() + "' holds '" + name +
+                           "', which no cohesim command writes; refusing to delete the directory's files");
       break;
     case DirectoryMode::resume:
       if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "case.toml"))
@@ -80,24 +97,36 @@ void check_directory(const fs::path& dir, DirectoryMode mode) {
   }
 }
 
+// Removes what cohesim wrote into DIR: the files its manifest lists, or in a directory made before manifests
+// its documented names (check_directory has made sure there is nothing else), then the folders left empty.
+void remove_run_files(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (auto m = RunManifest::load(dir)) {
+    for (const auto& [name, e] : m->entries()) names.push_back(name);
+    names.push_back(RunManifest::kFileName);
+  } else {
+    names = contents(dir);
+  }
+  std::vector<fs::path> folders;
+  for (const auto& name : names) {
+    const fs::path p = dir / name;
+    if (fs::is_directory(p)) folders.push_back(p);
+    else fs::remove(p);
+    for (fs::path up = fs::path(name).parent_path(); !up.empty(); up = up.parent_path()) folders.push_back(dir / up);
+  }
+  std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {
+    return a.string().size() > b.string().size();  // the deepest first
+  });
+  for (const auto& f : folders)
+    if (is_empty_dir(f)) fs::remove(f);
+}
+
 // Empties (replace) and creates the directory, once everything that could fail on bad input has passed.
 void prepare_directory(const fs::path& dir, DirectoryMode mode) {
   check_directory(dir, mode);
   if (mode == DirectoryMode::resume) return;
-  if (mode == DirectoryMode::replace && fs::exists(dir))
-    for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
+  if (mode == DirectoryMode::replace && fs::exists(dir)) remove_run_files(dir);
   fs::create_directories(dir / "snapshots");
-}
-
-// The case stored in DIR must describe the same physics: only how long it runs and on how many threads
-// may change.
-void check_resume_case(const Case& c, const fs::path& dir) {
-  const Case stored = load_case((dir / "case.toml").string());
-  for (const auto& key : differing_keys(c, stored)) {
-    if (key == "run.duration" || key == "run.threads" || key == "name") continue;
-    throw InputError("--resume: key '" + key + "' = " + key_value_text(c, key) + " differs from the run's " +
-                     (dir / "case.toml").string() + " (" + key_value_text(stored, key) + ")");
-  }
 }
 
 class ProgressLine {
@@ -169,9 +198,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   nlohmann::json packing_json = nlohmann::json::object();
   std::unique_ptr<Simulation> sim;
   RunLoopState state;
+  std::optional<RunManifest> manifest;
   check_directory(dir, options.mode);
   if (resume) {
-    check_resume_case(c, dir);
     Checkpoint ck = load_checkpoint((dir / "checkpoint.bin").string(), c);
     state = ck.state;
     sim = std::move(ck.simulation);
@@ -183,6 +212,13 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       if (old.contains("packing")) packing_json = old["packing"];
     } catch (const std::exception&) {
     }
+    manifest = RunManifest::load(dir);
+    if (!manifest) {  // a run directory made before manifests: what it holds of a run's files
+      manifest.emplace(dir);
+      for (const auto& name : contents(dir))
+        if (is_documented_run_file(name) && fs::is_regular_file(dir / name)) manifest->touch(name, "run");
+    }
+    manifest->touch("case.toml", "run");
     write_file_atomically((dir / "case.toml").string(), case_to_toml(c));  // the new duration and threads
   } else {
     PackingReport rep;
@@ -201,7 +237,10 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
                      rep.mean_coordination, rep.wall_seconds);
     }
     prepare_directory(dir, options.mode);
+    manifest.emplace(dir);
+    manifest->touch("case.toml", "run");
     write_file_atomically((dir / "case.toml").string(), case_to_toml(c));  // a run directory from its first moment
+    manifest->touch("initial_particles.csv", "run");
     sim = std::make_unique<Simulation>(c, std::move(initial));
     write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
                        "particles at the release, t = 0");
@@ -232,10 +271,12 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       bool kept = false;
       for (const auto& s : series)
         for (const auto& e : s.entries) kept |= e.second == name;
-      if (!kept) fs::remove(entry.path());
+      if (!kept) fs::remove(entry.path()), manifest->forget(name);
     }
+    manifest->touch("metrics.csv", "run");
     write_file_atomically((dir / "metrics.csv").string(), truncated_metrics(dir / "metrics.csv", start_step));
   } else {
+    manifest->touch("metrics.csv", "run");
     write_file_atomically((dir / "metrics.csv").string(), metrics_csv_header());
   }
   std::ofstream metrics(dir / "metrics.csv", std::ios::app);
@@ -251,6 +292,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
           measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr,
                           sim->coupling());
       metrics << metrics_csv_line(row) << std::flush;
+      manifest->touch("metrics.csv", "run");
       state.last_metrics = row;
       state.has_last_metrics = true;
     }
@@ -258,11 +300,14 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       if (s.every <= 0 || step % s.every != 0) continue;
       const std::string name = s.name(step / s.every);
       const double t = double(step) * dt;
+      const std::string pvd = std::string(s.stem) + ".pvd";
+      manifest->touch(name, "run");
+      manifest->touch(pvd, "run");
       if (s.ext == std::string("vtu")) write_particles_vtu((dir / name).string(), sim->dem());
       else if (s.stem == std::string("liquid_slice")) write_liquid_slice((dir / name).string(), sim->coupling()->fluid(), t);
       else write_liquid_field((dir / name).string(), sim->coupling()->fluid(), t);
       s.entries.emplace_back(t, name);
-      write_pvd((dir / (std::string(s.stem) + ".pvd")).string(), s.entries);
+      write_pvd((dir / pvd).string(), s.entries);
     }
   };
   auto summary = [&](const char* status) {
@@ -299,13 +344,17 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     if (state.has_last_metrics)
       for (const auto& [name, value] : metrics_columns(state.last_metrics)) last[name] = value;
     j["final"] = last;
+    manifest->touch("summary.json", "run");
     write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
+    manifest->seal();
   };
   auto checkpoint = [&] {
     RunLoopState s = state;
     s.wall_seconds += wall();
     s.steps_timed += sim->step() - start_step;
+    manifest->touch("checkpoint.bin", "run");
     save_checkpoint((dir / "checkpoint.bin").string(), c, *sim, s);
+    manifest->seal();
   };
 
   if (!resume) outputs_at(0);

@@ -123,6 +123,14 @@ Simulation::Simulation(const Case& c, Particles initial) : case_(c), coupling_(m
 
 Simulation::Simulation(const Case& c, BinaryReader& in) : case_(c), coupling_(make_coupling(c)),
     dem_(DemSolver::load(in, dem_settings_from_case(c), force_models(c, coupling_.get()))) {
+  // A restored particle lies in the tank, give or take the overlap a wall contact allows.
+  const Particles& p = dem_.particles();
+  for (size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double v = a == 0 ? p.position[i].x : a == 1 ? p.position[i].y : p.position[i].z;
+      if (v < -p.radius[i] || v > c.domain.size[size_t(a)] + p.radius[i])
+        throw InputError("checkpoint: particle " + std::to_string(p.id[i]) + " lies outside the tank");
+    }
   const bool had_liquid = in.scalar<uint8_t>() != 0;
   if (had_liquid != bool(coupling_))
     throw InputError("checkpoint: written with fluid.enabled = " + std::string(had_liquid ? "true" : "false") +

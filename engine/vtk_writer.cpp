@@ -9,6 +9,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/run_manifest.hpp"
 
 namespace cohesim {
 namespace {
@@ -229,6 +230,7 @@ VtuData read_appended(const std::string& path, const std::string& text) {
 
 std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file");
+  check_run_file(path);
   const std::string text = read_file(path);
   if (text.find("<VTKFile type=\"Collection\"") == std::string::npos) throw InputError(path + ": not a .pvd collection");
   std::vector<std::pair<double, std::string>> entries;
@@ -250,9 +252,13 @@ size_t nearest_entry(const std::vector<std::pair<double, std::string>>& entries,
   return best;
 }
 
-VtuData read_particles_vtu(const std::string& path) { return read_appended(path, read_file(path)); }
+VtuData read_particles_vtu(const std::string& path) {
+  check_run_file(path);
+  return read_appended(path, read_file(path));
+}
 
 CellImage read_cell_image(const std::string& path) {
+  check_run_file(path);
   const std::string text = read_file(path);
   const auto at = text.find("<ImageData");
   if (at == std::string::npos) throw InputError(path + ": not a VTK image (.vti)");

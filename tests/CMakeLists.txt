@@ -14,6 +14,7 @@ add_executable(engine_tests
   engine/test_effects.cpp
   engine/test_effect_physics.cpp
   engine/test_case.cpp
+  engine/test_checked_files.cpp
   engine/test_clusters.cpp
   engine/test_contact_pair.cpp
   engine/test_coupling.cpp
@@ -56,7 +57,7 @@ target_link_libraries(pipeline_tests PRIVATE cohesim_filming cohesim_render cohe
 target_compile_definitions(pipeline_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
-add_executable(app_tests app/test_cli.cpp app/test_calibration.cpp app/test_calibrate.cpp app/test_diagnosis.cpp app/test_diagnose.cpp)
+add_executable(app_tests app/test_cli.cpp app/test_run_directory.cpp app/test_calibration.cpp app/test_calibrate.cpp app/test_diagnosis.cpp app/test_diagnose.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_filming cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"

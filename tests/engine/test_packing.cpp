@@ -1,11 +1,14 @@
 // The packed blob: dense, inside its cylinder, reproducible by seed, the same from the cache.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 
 #include "engine/errors.hpp"
+#include "engine/file_util.hpp"
 #include "engine/packing.hpp"
 
 using namespace cohesim;
@@ -64,6 +67,40 @@ TEST(Packing, ReproducibleBySeedAndIdenticalFromTheCache) {
   EXPECT_TRUE(hit.from_cache);
   EXPECT_EQ(m.position, h.position);
   EXPECT_EQ(m.position, a.position);  // the CSV round trip is exact
+}
+
+// A cached packing is used only when its check line matches: a coordinate moved by 1e-7 or 1e-4 m, or an entry
+// without its check line, is packed again (the same particles as a fresh packing), with one line on stderr.
+TEST(Packing, ADamagedCacheEntryIsPackedAgain) {
+  const BlobSpec s = small_blob(4, 150, 0.003);
+  PackingReport rep;
+  const Particles fresh = prepare_blob(s, nullptr, false);
+  prepare_blob(s, &rep, true);
+  ASSERT_FALSE(rep.cache_file.empty());
+  const std::string good = read_file(rep.cache_file);
+  auto moved = [&](double dx) {  // the first particle's x changed by dx, everything else as it was
+    std::string text = good;
+    const size_t row = text.find('\n', text.find("x_m,")) + 1;
+    const size_t comma = text.find(',', row);
+    std::ostringstream x;
+    x.precision(17);
+    x << std::stod(text.substr(row, comma - row)) + dx;
+    return text.replace(row, comma - row, x.str());
+  };
+  const size_t check_line = good.rfind("# cohesim-check");
+  ASSERT_NE(check_line, std::string::npos);
+  for (const std::string& damaged : {moved(1e-7), moved(1e-4), good.substr(0, check_line)}) {
+    write_file_atomically(rep.cache_file, damaged);
+    testing::internal::CaptureStderr();
+    PackingReport again;
+    const Particles p = prepare_blob(s, &again, true);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_FALSE(again.from_cache);
+    EXPECT_EQ(p.position, fresh.position);
+    EXPECT_NE(err.find(rep.cache_file), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_EQ(read_file(rep.cache_file), good);  // rewritten whole
+  }
 }
 
 TEST(Packing, RefusesMoreParticlesThanFit) {
