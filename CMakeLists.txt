@@ -41,6 +41,14 @@ if(COHESIM_ARCH STREQUAL "native")
 elseif(NOT COHESIM_ARCH)
   set(cohesim_target "default")
 endif()
+# AddressSanitizer and UndefinedBehaviorSanitizer over everything, tests included (README: "Sanitizers"). Any
+# undefined behaviour stops the program; the build is its own cache key, as its arithmetic may differ.
+option(COHESIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(COHESIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(cohesim_target "${cohesim_target}+sanitize")
+endif()
 set(COHESIM_BUILD_TARGET "${CMAKE_BUILD_TYPE}/${cohesim_target}")
 message(STATUS "cohesim build target (named by the caches unless Release/x86-64-v3): ${COHESIM_BUILD_TARGET}")
 

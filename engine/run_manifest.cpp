@@ -3,7 +3,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <set>
 
 #include "engine/checked_file.hpp"
 #include "engine/errors.hpp"
@@ -154,12 +154,31 @@ void check_run_file(const fs::path& file) {
     throw InputError(file.string() + ": " + why + " (checked against " + (dir / RunManifest::kFileName).string() + ")");
 }
 
-bool is_documented_run_file(const std::string& name) {
-  static const std::regex documented(
-      R"((case\.toml|metrics\.csv|summary\.json|checkpoint\.bin|initial_particles\.csv|render\.mp4|)"
-      R"((particles|liquid_slice|liquid)\.pvd|manifest\.json|snapshots|snapshots/(particles_\d+\.vtu|)"
-      R"(liquid_slice_\d+\.vti|liquid_\d+\.vti)|comparison|comparison/[^/]+|frames|frames/[^/]+)(\.tmp\d+)?)");
-  return std::regex_match(name, documented);
+bool is_documented_run_file(const std::string& name_in) {
+  std::string name = name_in;
+  // An atomic write's temporary: NAME.tmpPID.
+  if (const size_t t = name.rfind(".tmp"); t != std::string::npos && t + 4 < name.size() &&
+      name.find_first_not_of("0123456789", t + 4) == std::string::npos)
+    name.resize(t);
+  static const std::set<std::string> files = {
+      "case.toml",     "metrics.csv", "summary.json", "checkpoint.bin", "initial_particles.csv", "render.mp4",
+      "particles.pvd", "liquid_slice.pvd", "liquid.pvd", "manifest.json", "snapshots", "comparison", "frames"};
+  if (files.count(name)) return true;
+  const size_t slash = name.find('/');
+  if (slash == std::string::npos || name.find('/', slash + 1) != std::string::npos) return false;
+  const std::string folder = name.substr(0, slash), file = name.substr(slash + 1);
+  if (file.empty()) return false;
+  if (folder == "comparison" || folder == "frames") return true;
+  if (folder != "snapshots") return false;
+  // snapshots/<series>_NNNNNN.<ext>
+  auto series = [&](const std::string& stem, const std::string& ext) {
+    if (file.size() <= stem.size() + 1 + ext.size() || file.compare(0, stem.size() + 1, stem + "_") != 0 ||
+        file.compare(file.size() - ext.size(), ext.size(), ext) != 0)
+      return false;
+    const std::string digits = file.substr(stem.size() + 1, file.size() - stem.size() - 1 - ext.size());
+    return !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
+  };
+  return series("particles", ".vtu") || series("liquid_slice", ".vti") || series("liquid", ".vti");
 }
 
 }  // namespace cohesim

@@ -249,3 +249,13 @@ TEST(Fuzz, RunManifestTextNeverCrashesTheReader) {
   }
   fs::remove_all(dir);
 }
+
+TEST(RunManifest, DocumentedNamesAreARunDirectorysOwn) {
+  for (const char* name : {"case.toml", "metrics.csv", "snapshots/particles_000012.vtu", "snapshots/liquid_000001.vti",
+                           "snapshots/liquid_slice_000003.vti", "comparison/compare.mp4", "frames/front_000001.png",
+                           "summary.json.tmp1234", "liquid_slice.pvd"})
+    EXPECT_TRUE(is_documented_run_file(name)) << name;
+  for (const char* name : {"notes.txt", "snapshots/particles_x.vtu", "snapshots/mine.vtu", "snapshots/a/b.vtu",
+                           "figures/a.png", "case.toml.bak", "summary.json.tmp", "snapshots/liquid_.vti"})
+    EXPECT_FALSE(is_documented_run_file(name)) << name;
+}
