@@ -47,7 +47,8 @@ add_executable(video_tests video/test_video.cpp video/test_footage.cpp video/tes
 target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_imgproc opencv_core GTest::gtest_main)
 target_include_directories(video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_program(FFPROBE ffprobe REQUIRED)
-target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
+find_program(FFMPEG ffmpeg REQUIRED)  # remuxes test clips (faststart) and encodes them as other tools do
+target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}" FFMPEG="${FFMPEG}")
 gtest_discover_tests(video_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 # Across libraries: simulation state → render → image metrics.

@@ -9,6 +9,7 @@ extern "C" {
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct Footage::Impl {
   double fps = 0.0;
   bool draining = false, finished = false;
   int64_t skip_until = -1;  // after a seek: drop frames before this index
+  int64_t furthest = -1;    // the highest frame index decoded so far
+  bool length_stated = false;  // the container states the stream's length (not an estimate from the bitrate)
   // swscale's SIMD writes whole vectors: rows 3 × width bytes long (width not a multiple of 16 or so) overrun
   // the row and the last one the buffer. It scales into rows padded to 64 bytes, then copies them out.
   std::vector<uint8_t> padded;
@@ -85,6 +88,12 @@ Footage::Footage(const std::string& path) : impl_(std::make_unique<Impl>()), pat
                                                  : double(m.format->duration) / AV_TIME_BASE;
   if (info_.frames == 0 && info_.duration > 0) info_.frames = std::llround(info_.duration * m.fps);
   info_.codec = avcodec_get_name(s->codecpar->codec_id);
+  m.length_stated = info_.frames > 0 && m.format->duration_estimation_method != AVFMT_DURATION_FROM_BITRATE;
+  // A still image is not a clip: FFmpeg opens one as a one-frame stream (image2, png_pipe, jpeg_pipe, ...).
+  const std::string demuxer = m.format->iformat->name;
+  if (demuxer == "image2" || (demuxer.size() > 5 && demuxer.compare(demuxer.size() - 5, 5, "_pipe") == 0))
+    throw FootageError(path + ": a still image (" + info_.codec + "), not a video clip");
+  if (info_.frames == 1) throw FootageError(path + ": a single frame, not a video clip");
 }
 
 Footage::~Footage() = default;
@@ -96,6 +105,7 @@ bool Footage::next(Frame& out) {
     if (e == 0) {
       const int64_t pts = m.decoded->best_effort_timestamp != AV_NOPTS_VALUE ? m.decoded->best_effort_timestamp : m.decoded->pts;
       const int64_t index = m.index_of(pts);
+      m.furthest = std::max(m.furthest, index);
       if (index < m.skip_until) continue;
       m.skip_until = -1;
       const int w = m.decoded->width, h = m.decoded->height;
@@ -113,6 +123,7 @@ bool Footage::next(Frame& out) {
     }
     if (e == AVERROR_EOF) {
       m.finished = true;
+      check_length();
       break;
     }
     if (e != AVERROR(EAGAIN)) throw FootageError(path_ + ": corrupt video data (" + av_error(e) + ")");
@@ -133,6 +144,22 @@ bool Footage::next(Frame& out) {
     av_packet_unref(m.packet);
   }
   return false;
+}
+
+void Footage::check_length() const {
+  // The stream must reach the length its container states, to within kLengthTolerance frames: a shorter one
+  // was cut off (a partial download or copy) or lost its end.
+  const Impl& m = *impl_;
+  const int64_t decoded = m.furthest + 1;
+  if (m.length_stated && decoded + kLengthTolerance < info_.frames) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  ": its frames end after %lld of the %lld its container states (%.2f of %.2f s): "
+                  "truncated or damaged",
+                  (long long)decoded, (long long)info_.frames, double(decoded) / m.fps, double(info_.frames) / m.fps);
+    throw FootageError(path_ + text);
+  }
+  if (decoded == 1) throw FootageError(path_ + ": a single frame, not a video clip");
 }
 
 bool Footage::seek(int64_t index) {

@@ -33,19 +33,23 @@ struct Frame {
 class Footage {
  public:
   // Throws FootageError naming the file: missing, empty, not a video FFmpeg reads, no video stream, a
-  // codec without a decoder.
+  // codec without a decoder, a still image or a single frame.
   explicit Footage(const std::string& path);
   ~Footage();
   Footage(const Footage&) = delete;
   Footage& operator=(const Footage&) = delete;
 
   const FootageInfo& info() const { return info_; }
-  // The next frame in presentation order; false at the end. Throws FootageError on corrupt data.
+  // The next frame in presentation order; false at the end. Throws FootageError on corrupt data, and at the
+  // end when the frames stop more than kLengthTolerance frames short of the length the container states.
   bool next(Frame& frame);
   // Positions the reader so that next() returns frame `index` (0-based). False if beyond the end.
   bool seek(int64_t index);
 
+  static constexpr int64_t kLengthTolerance = 2;  // frames
+
  private:
+  void check_length() const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   FootageInfo info_;

@@ -18,6 +18,7 @@
 #include "engine/effect.hpp"
 #include "engine/file_util.hpp"
 #include "video/footage.hpp"
+#include "video/image_io.hpp"
 #include "video/video_file.hpp"
 #include "app/cli_helpers.hpp"
 #include "app/footage_calibration.hpp"
@@ -387,9 +388,8 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
 namespace {
 
 cohesim::video::Frame read_png(const fs::path& png) {
-  cohesim::video::Footage reader(png.string());  // FFmpeg reads PNG too
   cohesim::video::Frame f;
-  EXPECT_TRUE(reader.next(f)) << png;
+  EXPECT_TRUE(cohesim::video::read_png(png.string(), f.width, f.height, f.rgb)) << png;
   return f;
 }
 

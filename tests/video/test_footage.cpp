@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
@@ -10,6 +11,7 @@
 
 #include "video/footage.hpp"
 #include "video/frames.hpp"
+#include "video/image_io.hpp"
 #include "video/video_file.hpp"
 
 namespace fs = std::filesystem;
@@ -136,4 +138,99 @@ TEST(Footage, BadFilesGiveClearErrors) {
   EXPECT_FALSE(half.empty());
   // An image is not footage: no video stream, or a single frame at most, never a crash.
   EXPECT_NO_THROW(error_of(d.path / "text.mp4"));
+}
+
+namespace {
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void write_bytes(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+
+// Every frame read; the error that stopped the reading ("" when none) and the frames read before it.
+std::string read_all(const fs::path& p, int& frames) {
+  frames = 0;
+  try {
+    Footage f(p.string());
+    Frame fr;
+    while (f.next(fr)) ++frames;
+  } catch (const FootageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+int shell(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()); }
+
+}  // namespace
+
+TEST(Footage, RefusesAClipCutShortOfTheLengthItsContainerStates) {
+  // A faststart .mp4 (its index before the frames) cut short keeps its index: FFmpeg opens it and reads the
+  // frames that are left, then stops as at a normal end. The container's 30 frames are the reference.
+  Dir d;
+  const std::string whole = write_h264(d.path / "whole.mp4", 30);
+  const fs::path faststart = d.path / "faststart.mp4";
+  ASSERT_EQ(shell(std::string(FFMPEG) + " -y -i " + whole + " -c copy -movflags +faststart " + faststart.string()), 0);
+  int frames = 0;
+  EXPECT_EQ(read_all(faststart, frames), "");
+  EXPECT_EQ(frames, 30);
+  const std::string bytes = bytes_of(faststart);
+  write_bytes(d.path / "cut.mp4", bytes.substr(0, bytes.size() / 2));
+  {
+    Footage f((d.path / "cut.mp4").string());
+    EXPECT_EQ(f.info().frames, 30);  // as the index states
+  }
+  const std::string cut = read_all(d.path / "cut.mp4", frames);
+  EXPECT_NE(cut.find("cut.mp4: its frames end after"), std::string::npos) << cut;
+  EXPECT_NE(cut.find("of the 30 its container states"), std::string::npos) << cut;
+  EXPECT_EQ(cut.find('\n'), std::string::npos) << cut;
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(frames, 30 - 2);
+  // Seeking past the cut and reading on ends the same way.
+  {
+    Footage f((d.path / "cut.mp4").string());
+    Frame fr;
+    ASSERT_TRUE(f.seek(25));
+    EXPECT_THROW(f.next(fr), FootageError);
+  }
+  // Within the tolerance: the last frame's bytes lost.
+  write_bytes(d.path / "last.mp4", bytes.substr(0, bytes.size() - 50));
+  EXPECT_EQ(read_all(d.path / "last.mp4", frames), "");
+  EXPECT_GE(frames, 30 - 2);
+}
+
+TEST(Footage, RefusesAStillImageAndASingleFrame) {
+  Dir d;
+  write_png((d.path / "still.png").string(), 64, 48, pattern(64, 48, 1).data());
+  fs::copy(d.path / "still.png", d.path / "still.mp4");
+  int frames = 0;
+  for (const char* name : {"still.png", "still.mp4"}) {
+    const std::string e = read_all(d.path / name, frames);
+    EXPECT_NE(e.find(std::string(name) + ": a still image (png), not a video clip"), std::string::npos) << e;
+  }
+  write_h264(d.path / "one.mp4", 1);
+  const std::string one = read_all(d.path / "one.mp4", frames);
+  EXPECT_NE(one.find("one.mp4: a single frame, not a video clip"), std::string::npos) << one;
+  write_h264(d.path / "two.mp4", 2);  // two frames: a (short) clip
+  EXPECT_EQ(read_all(d.path / "two.mp4", frames), "");
+  EXPECT_EQ(frames, 2);
+}
+
+TEST(Footage, ClipsFromOtherEncodersReachTheirStatedLength) {
+  // No false alarm on what other tools write: B-frames and an edit list (libx264's defaults), Matroska's
+  // duration without a frame count, QuickTime, MJPEG in AVI, VP9 in WebM.
+  Dir d;
+  const std::string source = std::string(FFMPEG) + " -y -f lavfi -i testsrc=size=160x120:rate=25 -frames:v 40 ";
+  for (const char* out : {"x264.mp4", "x264.mkv", "x264.mov", "mjpeg.avi", "vp9.webm"}) {
+    const std::string name(out);
+    const std::string codec = name == "mjpeg.avi"  ? "-c:v mjpeg "
+                              : name == "vp9.webm" ? "-c:v libvpx-vp9 -deadline realtime "
+                                                   : "-c:v libx264 ";
+    ASSERT_EQ(shell(source + codec + (d.path / out).string()), 0) << out;
+    int frames = 0;
+    EXPECT_EQ(read_all(d.path / out, frames), "") << out;
+    EXPECT_EQ(frames, 40) << out;
+  }
 }
