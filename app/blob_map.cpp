@@ -37,7 +37,7 @@ std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<u
 }
 
 BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const Vec3& box, const std::vector<double>& times) {
-  const FootageCalibration cal = resolve_calibration(clip, "", 0, -1, -1);
+  const FootageCalibration cal = resolve_calibration(clip);
   video::FootageInfo info;
   const BlobSeries series = measure_footage(clip, cal, &info);
   const int w = info.width, h = info.height;

@@ -36,6 +36,32 @@ struct CompareOptions {
   std::string run_dir, table, footage, calib, out;
 };
 
+// The files compare writes into its output folder.
+constexpr const char* kOutputs[] = {"comparison.csv", "summary.json", "compare.mp4"};
+
+// The output folder: new, empty, or one compare wrote before (its own files only, or what is left of them
+// being written: NAME.tmpPID, NAME.part.mp4). Another folder's files are never overwritten, as `run` keeps
+// a run directory (engine/run.cpp, check_directory).
+fs::path output_folder(const CompareOptions& o) {
+  const fs::path out = o.out.empty() ? fs::path(o.run_dir) / "comparison" : fs::path(o.out);
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return out;
+  if (!fs::is_directory(out, ec)) throw InputError("output folder " + out.string() + " is a file");
+  std::error_code listing;
+  for (const auto& entry : fs::directory_iterator(out, listing)) {
+    const std::string name = entry.path().filename().string();
+    const bool own =
+        entry.is_regular_file(ec) && std::any_of(std::begin(kOutputs), std::end(kOutputs), [&](const char* f) {
+          return name == f || name.rfind(std::string(f) + ".tmp", 0) == 0 || name == std::string(f) + ".part.mp4";
+        });
+    if (!own)
+      throw InputError("output folder " + out.string() + " is not empty and holds '" + printable(name) +
+                       "', which compare did not write: give a new or empty folder with --out");
+  }
+  if (listing) throw InputError("output folder " + out.string() + ": cannot list it (" + listing.message() + ")");
+  return out;
+}
+
 // The run against a clip: the clip measured as `cohesim measure` does; the run drawn through a front camera
 // set from the clip's calibration, at the clip's size, in the backlit look (dark particles on white),
 // against the empty tank drawn the same way as its background, and measured by the same code at every
@@ -45,7 +71,8 @@ int compare_footage(const CompareOptions& o) {
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir) || !fs::is_regular_file(dir / "particles.pvd") || !fs::is_regular_file(dir / "case.toml"))
     throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
-  const FootageCalibration cal = resolve_calibration(o.footage, o.calib, 0, -1, -1);
+  const fs::path out = output_folder(o);
+  const FootageCalibration cal = resolve_calibration(o.footage, o.calib);
   video::FootageInfo info;
   const BlobSeries clip = measure_footage(o.footage, cal, &info);
   const Case c = load_case((dir / "case.toml").string());
@@ -54,7 +81,6 @@ int compare_footage(const CompareOptions& o) {
   std::vector<std::pair<double, std::string>> slices;
   if (fs::is_regular_file(dir / "liquid_slice.pvd")) slices = read_pvd((dir / "liquid_slice.pvd").string());
   if (snapshots.empty()) throw InputError(o.run_dir + "/particles.pvd lists no snapshots");
-  const fs::path out = o.out.empty() ? dir / "comparison" : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
@@ -210,6 +236,7 @@ int compare(const CompareOptions& o) {
   if (!o.footage.empty()) return compare_footage(o);
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir)) throw InputError("run directory " + o.run_dir + " does not exist");
+  const fs::path out = output_folder(o);
   const Metrics m = read_metrics(dir / "metrics.csv");
   const VelocityTable t = read_table(o.table);
   const std::vector<double> simulated = table_reading(m, t);
@@ -233,7 +260,6 @@ int compare(const CompareOptions& o) {
                       {"mean_abs_difference_m_s", sum_abs / n}, {"mean_relative_difference", sum_rel / n},
                       {"rms_difference_m_s", std::sqrt(sum_sq / n)}};
   // Everything computed: only now is anything written (or printed).
-  const fs::path out = o.out.empty() ? dir / "comparison" : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw InputError("cannot create the output folder " + out.string());
@@ -254,7 +280,9 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--footage", o->footage, "A clip of the experiment, calibrated (its sidecar <clip>.calib.toml or --calib)");
   sub->add_option("--calib", o->calib, "With --footage: the calibration TOML (default: the clip's sidecar)");
   sub->add_option("--table", o->table, "Velocity table CSV: time_s,velocity_m_s and a '# quantity:' line (assets/paper/table3.csv)");
-  sub->add_option("--out", o->out, "Folder for comparison.csv and summary.json (default: RUN_DIR/comparison)");
+  sub->add_option(
+      "--out", o->out,
+      "Folder for comparison.csv and summary.json (default: RUN_DIR/comparison): new, empty, or one compare wrote");
   return [o] { return compare(*o); };
 }
 

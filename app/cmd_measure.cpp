@@ -29,11 +29,17 @@ namespace {
 
 struct MeasureOptions {
   std::string footage, calib, out;
-  double mm_per_px = 0, surface_row = -1, release_time = -1;
+  double mm_per_px = 0, surface_row = 0, release_time = 0;
+  CLI::Option *mm_option = nullptr, *row_option = nullptr, *release_option = nullptr;
 };
 
 int measure(const MeasureOptions& o) {
-  const FootageCalibration cal = resolve_calibration(o.footage, o.calib, o.mm_per_px, o.surface_row, o.release_time);
+  // An option given is used, whatever its value (resolve_calibration checks it), never taken as "not given".
+  CalibrationOverrides given;
+  if (o.mm_option->count()) given.mm_per_px = o.mm_per_px;
+  if (o.row_option->count()) given.surface_row = o.surface_row;
+  if (o.release_option->count()) given.release_time = o.release_time;
+  const FootageCalibration cal = resolve_calibration(o.footage, o.calib, given);
   const BlobSeries series = measure_footage(o.footage, cal);
   const std::string out = o.out.empty() ? fs::path(o.footage).replace_extension(".metrics.csv").string() : o.out;
   const std::string profile = fs::path(out).replace_extension(".width_profile.csv").string();
@@ -51,9 +57,11 @@ Command add_measure_command(CLI::App& app) {
   auto o = std::make_shared<MeasureOptions>();
   sub->add_option("footage", o->footage, "The clip (.mp4, .mov, .avi, ...)")->required();
   sub->add_option("--calib", o->calib, "Calibration TOML (default: the clip's sidecar <clip>.calib.toml)");
-  sub->add_option("--mm-per-px", o->mm_per_px, "Scale, mm per pixel (overrides the calibration)");
-  sub->add_option("--surface-row", o->surface_row, "Image row of the liquid surface (overrides the calibration)");
-  sub->add_option("--release-time", o->release_time, "Release time in the clip, s (default: detected)");
+  o->mm_option = sub->add_option("--mm-per-px", o->mm_per_px, "Scale, mm per pixel (overrides the calibration)");
+  o->row_option =
+      sub->add_option("--surface-row", o->surface_row, "Image row of the liquid surface (overrides the calibration)");
+  o->release_option =
+      sub->add_option("--release-time", o->release_time, "Release time in the clip, s (default: detected)");
   sub->add_option("--out", o->out, "Metrics CSV (default: <clip>.metrics.csv)");
   return [o] { return measure(*o); };
 }

@@ -54,7 +54,7 @@ int render_run(const RenderOptions& o) {
   const std::vector<std::string> views = parse_views(o.views);
   CameraPlacement placement = parse_camera(o.camera_position, o.camera_target, o.fov);
   if (!o.calib.empty()) {
-    const CameraPlacement calibrated = placement_of(resolve_calibration("", o.calib, 0, -1, -1));
+    const CameraPlacement calibrated = placement_of(resolve_calibration("", o.calib));
     placement.m_per_px = calibrated.m_per_px, placement.surface_row = calibrated.surface_row;
     placement.distance_m = calibrated.distance_m, placement.focal_px = calibrated.focal_px;
   }

@@ -38,7 +38,7 @@ int synth(const SynthOptions& o) {
   if (!fs::is_regular_file(dir / "particles.pvd") || !fs::is_regular_file(dir / "case.toml"))
     throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
   if (fs::path(o.out).extension() != ".mp4") throw InputError("--out " + o.out + " must end in .mp4");
-  const FootageCalibration cal = resolve_calibration("", o.calib, 0, -1, -1);
+  const FootageCalibration cal = resolve_calibration("", o.calib);
   const auto [w, h] = parse_size(o.size);
   const Case c = load_case((dir / "case.toml").string());
   const auto snapshots = read_pvd((dir / "particles.pvd").string());

@@ -163,7 +163,7 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
 // Noise: each metric's frame-to-frame scatter in the clip at rest before the release (reading_noise).
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until,
                               double every_frame_until) {
-  const FootageCalibration cal = resolve_calibration(path, "", 0, -1, -1);
+  const FootageCalibration cal = resolve_calibration(path);
   video::FootageInfo info;
   const BlobSeries clip = measure_footage(path, cal, &info);
   std::vector<std::string> metrics;

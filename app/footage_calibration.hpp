@@ -16,11 +16,16 @@
 //                             # focal_length_px; mm_per_px then defaults to distance_mm / focal_length_px
 //   blur_px = 0.0             # the lens's blur, a Gaussian sigma in pixels (its point-spread function, as
 //                             # measured on a target): runs filmed through this camera are blurred as much
+// Each value is checked as read (a number where one is due, finite, in its range) and against the clip it
+// belongs to (check_calibration): a wrong value is refused by name, never used.
 #pragma once
 
+#include <map>
+#include <optional>
 #include <string>
 
 #include "video/blob_metrics.hpp"
+#include "video/footage.hpp"
 
 namespace cohesim::app {
 
@@ -33,18 +38,41 @@ struct FootageCalibration {
   std::string background = "median";
   double release_time = -1.0;
   double blur_px = 0.0;  // the point-spread function's sigma, pixels
+  // Where the values came from, for messages: the file read ("" when none), the key that gave the scale, and
+  // the command-line options that overrode a value (key -> "--option value").
+  std::string file;
+  std::string scale_key = "mm_per_px";
+  std::map<std::string, std::string> options;
+  // "FILE: 'key' = VALUE", "--option VALUE" or "'key' = VALUE (the default)": where a value came from.
+  std::string source_of(const std::string& key, const std::string& value) const;
 };
 
-// Reads FILE (InputError naming the key or line when malformed).
+// Reads FILE (InputError naming the key or line when malformed, of the wrong type, not finite or out of range).
 FootageCalibration read_calibration(const std::string& path);
+// The same from the file's text; `path` names it in messages.
+FootageCalibration parse_calibration(const std::string& text, const std::string& path);
 // A calibration file's text with KEY set to VALUE: its own KEY lines dropped, `KEY = VALUE  # COMMENT`
 // appended (a synthetic clip's sidecar states its release and its lens's blur).
 std::string calibration_text_with(const std::string& text, const std::string& key, double value, const std::string& comment);
 // The sidecar calibration of a clip if there is one ("" otherwise).
 std::string sidecar_of(const std::string& footage);
-// The calibration a command uses: FILE (or the sidecar), then the values given on the command line
-// (mm_per_px > 0, surface_row >= 0, release_time >= 0 override). InputError when there is none.
-FootageCalibration resolve_calibration(const std::string& footage, const std::string& calib, double mm_per_px,
-                                       double surface_row, double release_time);
+
+// Values given on the command line, over the calibration's.
+struct CalibrationOverrides {
+  std::optional<double> mm_per_px, surface_row, release_time;
+};
+// The calibration a command uses: CALIB (or the clip's sidecar), then the values given on the command line
+// (--mm-per-px finite > 0, --surface-row finite, --release-time finite >= 0). InputError when the clip (if
+// named) does not exist, when there is no calibration, or for a bad value.
+FootageCalibration resolve_calibration(const std::string& footage, const std::string& calib = "",
+                                       const CalibrationOverrides& given = {});
+
+// The calibration against the clip it belongs to (InputError naming the key and its file or option):
+//  - the scale gives a plausible field of view: the frame's larger side between kFieldOfViewMin and Max;
+//  - surface_row within the image's rows [0, height]; the roi inside the frame;
+//  - open_px below the region's smaller side, min_fragment_px at most its area;
+//  - release_time (when set, >= 0) within the clip's duration.
+inline constexpr double kFieldOfViewMin = 1e-3, kFieldOfViewMax = 10.0;  // m
+void check_calibration(const FootageCalibration& c, const video::FootageInfo& clip, const std::string& footage);
 
 }  // namespace cohesim::app

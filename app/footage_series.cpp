@@ -13,14 +13,17 @@ namespace {
 
 // The per-pixel median of `count` frames spread over [first, last] (a background without the moving blob);
 // the frames it took in `taken`.
-std::vector<uint8_t> median_background(video::Footage& f, int64_t first, int64_t last, int count, std::vector<size_t>& taken) {
+std::vector<uint8_t> median_background(video::Footage& f, const std::string& path, int64_t first, int64_t last,
+                                       int count, std::vector<size_t>& taken) {
   std::vector<std::vector<uint8_t>> samples;
   video::Frame fr;
   for (int i = 0; i < count; ++i) {
     const int64_t index = first + (last - first) * i / std::max(1, count - 1);
     if (f.seek(index) && f.next(fr)) samples.push_back(fr.rgb), taken.push_back(size_t(index));
   }
-  if (samples.empty()) throw InputError("cannot read frames for the background");
+  if (samples.empty())
+    throw InputError(path + ": cannot read frames " + std::to_string(first) + " to " + std::to_string(last) +
+                     " for the background");
   std::vector<uint8_t> bg(samples[0].size()), column(samples.size());
   for (size_t p = 0; p < bg.size(); ++p) {
     for (size_t s = 0; s < samples.size(); ++s) column[s] = samples[s][p];
@@ -49,14 +52,12 @@ double detect_release(const std::vector<double>& t, const std::vector<double>& d
   return t.empty() ? 0.0 : t.front();
 }
 
-BlobSeries measure_footage(const std::string& path, const FootageCalibration& cal, video::FootageInfo* info_out) {
-  std::unique_ptr<video::Footage> f;
-  try {
-    f = std::make_unique<video::Footage>(path);
-  } catch (const video::FootageError& e) {
-    throw InputError(e.what());
-  }
+namespace {
+
+BlobSeries measure_clip(const std::string& path, const FootageCalibration& cal, video::FootageInfo* info_out) {
+  auto f = std::make_unique<video::Footage>(path);
   const auto info = f->info();
+  check_calibration(cal, info, path);
   if (info_out) *info_out = info;
   const int64_t frames = std::max<int64_t>(info.frames, 1);
   BlobSeries s;
@@ -71,18 +72,16 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
     const std::vector<uint8_t> background =
         cal.background == "none" ? std::vector<uint8_t>()
         : cal.background == "pre_release" && release_frame >= 1
-            ? median_background(*f, 0, release_frame - 1, int(std::min<int64_t>(release_frame, 9)), s.background_frames)
-            : median_background(*f, first, frames - 1, int(std::min<int64_t>(frames - first, 15)), s.background_frames);
+            ? median_background(*f, path, 0, release_frame - 1, int(std::min<int64_t>(release_frame, 9)),
+                                s.background_frames)
+            : median_background(*f, path, first, frames - 1, int(std::min<int64_t>(frames - first, 15)),
+                                s.background_frames);
     f->seek(0);
     video::Frame fr;
-    try {
-      while (f->next(fr)) {
-        s.blob.push_back(video::measure_blob(fr.rgb.data(), fr.width, fr.height, cal.scale,
-                                             background.empty() ? nullptr : background.data()));
-        clip_time.push_back(fr.time);
-      }
-    } catch (const video::FootageError& e) {
-      throw InputError(e.what());
+    while (f->next(fr)) {
+      s.blob.push_back(video::measure_blob(fr.rgb.data(), fr.width, fr.height, cal.scale,
+                                           background.empty() ? nullptr : background.data()));
+      clip_time.push_back(fr.time);
     }
     if (s.blob.empty()) throw InputError(path + ": no frames");
   };
@@ -102,6 +101,17 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
   }
   for (double t : clip_time) s.time.push_back(t - s.release);
   return s;
+}
+
+}  // namespace
+
+BlobSeries measure_footage(const std::string& path, const FootageCalibration& cal, video::FootageInfo* info_out) {
+  // A clip that cannot be read to its end (video/footage.hpp) is bad input, wherever the reading stops.
+  try {
+    return measure_clip(path, cal, info_out);
+  } catch (const video::FootageError& e) {
+    throw InputError(e.what());
+  }
 }
 
 double metric_rounding(const std::string& metric, double px, double area_m2) {

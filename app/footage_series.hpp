@@ -25,7 +25,8 @@ struct BlobSeries {
   std::vector<double> smoothed_velocity() const { return video::smoothed_velocity(front_depth(), fps, 5); }
 };
 
-// Measures every frame of the clip (InputError for a file FFmpeg cannot read).
+// Measures every frame of the clip (InputError for a file FFmpeg cannot read, a clip cut short or a still
+// image, and a calibration that does not fit the clip: check_calibration).
 BlobSeries measure_footage(const std::string& path, const FootageCalibration& calibration, video::FootageInfo* info = nullptr);
 
 // The release: the frame before the front first moves down by more than 2 px and keeps moving for the

@@ -61,7 +61,7 @@ add_executable(app_tests app/test_cli.cpp app/test_calibration.cpp app/test_cali
 target_link_libraries(app_tests PRIVATE cohesim_filming cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
-                                             COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                                             COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFMPEG="${FFMPEG}")
 add_dependencies(app_tests cohesim)
 gtest_discover_tests(app_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 

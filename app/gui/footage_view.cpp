@@ -7,7 +7,8 @@
 
 namespace cohesim::app::gui {
 FootageView::FootageView(const std::string& path)
-    : path_(path), calibration_(resolve_calibration(path, "", 0, -1, -1)), series_(measure_footage(path, calibration_)), reader_(path) {
+    : path_(path), calibration_(resolve_calibration(path)), series_(measure_footage(path, calibration_)),
+      reader_(path) {
   if (series_.time.empty()) throw InputError(path + ": the clip has no frames");
 }
 

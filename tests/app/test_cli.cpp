@@ -47,6 +47,50 @@ void expect_one_line_error(const Result& r, const std::string& needle) {
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
 
+// Bad input: exit status 2 and one line naming the problem.
+void expect_bad_input(const Result& r, const std::string& needle) {
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_one_line_error(r, needle);
+}
+
+// A dark disc on a bright backlight, still for 5 frames, then falling 4 px a frame; W x H px, N frames at 25 fps.
+void write_drop_clip(const fs::path& path, int w, int h, int n) {
+  cohesim::video::VideoWriter out(path.string(), w, h, 25.0);
+  for (int f = 0; f < n; ++f) {
+    std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
+    const double cy = 40 + 4.0 * std::max(0, f - 5);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const bool in = (x + 0.5 - w / 2.0) * (x + 0.5 - w / 2.0) + (y + 0.5 - cy) * (y + 0.5 - cy) < 15 * 15;
+        const uint8_t g = uint8_t(in ? 40 : 200 + (x * 7 + y * 13 + f) % 5);
+        for (int c = 0; c < 3; ++c) rgb[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] = g;
+      }
+    out.write(rgb.data());
+  }
+  out.finish();
+}
+
+// The first half of CLIP's bytes after moving its index to the front (a faststart .mp4): the index still
+// states every frame, the frames end half-way.
+void write_cut_clip(const fs::path& clip, const fs::path& cut) {
+  const fs::path faststart = cut.string() + ".faststart.mp4";
+  ASSERT_EQ(cohesim::test::run_command(std::string(FFMPEG) + " -y -i " + clip.string() +
+                                       " -c copy -movflags +faststart " + faststart.string())
+                .status,
+            0);
+  const std::string bytes = cohesim::read_file(faststart.string());
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  fs::remove(faststart);
+}
+
+// A run directory as far as compare looks before it reads the clip.
+fs::path fake_run(const Scratch& s) {
+  fs::create_directories(s.dir / "run");
+  s.write("run/case.toml", kSmallCase);
+  s.write("run/particles.pvd", "");
+  return s.dir / "run";
+}
+
 }  // namespace
 
 TEST(Cli, HelpDocumentsTheSubcommands) {
@@ -415,6 +459,169 @@ double changed_fraction(const cohesim::video::Frame& a, const cohesim::video::Fr
 }
 
 }  // namespace
+
+TEST(Cli, FootageCutShortOrAStillImageIsRefusedByEveryCommand) {
+  // Every command that reads a clip reads it to the length its container states; a still image is no clip.
+  Scratch s("footage-cut");
+  write_drop_clip(s.dir / "drop.mp4", 160, 240, 30);
+  write_cut_clip(s.dir / "drop.mp4", s.dir / "cut.mp4");
+  const std::string calib = "mm_per_px = 0.1\nsurface_row = 10\n";
+  s.write("drop.calib.toml", calib), s.write("cut.calib.toml", calib), s.write("still.calib.toml", calib);
+  cohesim::video::write_png((s.dir / "still.mp4").string(), 64, 48, std::vector<uint8_t>(64 * 48 * 3, 200).data());
+  const Result whole = run_cli("measure " + (s.dir / "drop.mp4").string());
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  EXPECT_NE(whole.output.find("30 frames"), std::string::npos) << whole.output;
+  const std::string cut = (s.dir / "cut.mp4").string(), still = (s.dir / "still.mp4").string();
+  const std::string cut_error = cut + ": its frames end after",
+                    still_error = still + ": a still image (png), not a video clip";
+  expect_bad_input(run_cli("measure " + cut), cut_error);
+  expect_bad_input(run_cli("measure " + cut), "of the 30 its container states");
+  expect_bad_input(run_cli("measure " + still), still_error);
+  EXPECT_FALSE(fs::exists(s.dir / "cut.metrics.csv"));
+  EXPECT_FALSE(fs::exists(s.dir / "still.metrics.csv"));
+  const std::string run = fake_run(s).string(), small = s.write("small.toml", kSmallCase);
+  for (const std::string& clip : {cut, still}) {
+    const std::string error = clip == cut ? cut_error : still_error;
+    expect_bad_input(run_cli("compare " + run + " --footage " + clip + " --out " + (s.dir / "cmp").string()), error);
+    expect_bad_input(run_cli("calibrate " + small + " --against " + clip + " --out " + (s.dir / "cal").string() +
+                             " --cache " + (s.dir / "cache").string()),
+                     error);
+    expect_bad_input(run_cli("diagnose " + small + " --against " + clip + " --out " + (s.dir / "dia").string() +
+                             " --cache " + (s.dir / "cache").string()),
+                     error);
+  }
+  for (const char* out : {"cmp", "cal", "dia", "cache"}) EXPECT_FALSE(fs::exists(s.dir / out)) << out;
+}
+
+TEST(Cli, CalibrationValuesAreCheckedAgainstTheClip) {
+  // A 160 x 240 clip of 30 frames (1.2 s at 25 fps): every value of its sidecar and of the command line
+  // bounded by it, each refused by its key and file or its option.
+  Scratch s("calib-bounds");
+  const fs::path clip = s.dir / "drop.mp4";
+  write_drop_clip(clip, 160, 240, 30);
+  const std::string sidecar = (s.dir / "drop.calib.toml").string(), out = " --out " + (s.dir / "m.csv").string();
+  s.write("drop.calib.toml", "mm_per_px = 0.1\nsurface_row = 10\n");
+  ASSERT_EQ(run_cli("measure " + clip.string() + out).status, 0);
+  fs::remove(s.dir / "m.csv");
+  const std::pair<const char*, const char*> bad[] = {
+      {"mm_per_px = inf\nsurface_row = 10\n", "'mm_per_px' = inf is not a finite number"},
+      {"mm_per_px = 1e300\nsurface_row = 10\n", "'mm_per_px' gives 1e+300 mm a pixel"},
+      {"mm_per_px = 1e-6\nsurface_row = 10\n", "'mm_per_px' = 1e-06 makes "},
+      {"mm_per_px = 100\nsurface_row = 10\n", "24 m across (a plausible field of view: 1 mm to 10 m)"},
+      {"mm_per_px = 0.1\nsurface_row = nan\n", "'surface_row' = nan is not a finite number"},
+      {"mm_per_px = 0.1\nsurface_row = 1e9\n", "'surface_row' = 1e+09 must be an image row"},
+      {"mm_per_px = 0.1\nsurface_row = -1e9\n", "'surface_row' = -1e+09 must be an image row"},
+      {"mm_per_px = 0.1\nsurface_row = 241\n", "'surface_row' = 241 is off "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nroi = [100, 0, 100, 50]\n", "'roi' = [100, 0, 100, 50] reaches outside "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nroi = [0, 200, 50, 50]\n", "'roi' = [0, 200, 50, 50] reaches outside "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nroi = [0, 0, 0, 50]\n", "'roi' w = 0 must be in [1, 65536]"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nroi = [-1, 0, 10, 50]\n", "'roi' x = -1 must be in [0, 65536]"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nrelease_time = 1e9\n", "'release_time' = 1e+09 s is past the end of "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nrelease_time = 1.3\n", "'release_time' = 1.3 s is past the end of "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nrelease_time = nan\n", "'release_time' = nan is not a finite number"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nopen_px = 100000\n", "'open_px' = 100000 must be in [0, 65536]"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nopen_px = 160\n", "'open_px' = 160 is not below the smaller side of "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nroi = [0, 0, 20, 20]\nopen_px = 20\n", "the roi (20 x 20 px)"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nmin_fragment_px = 40000\n",
+       "'min_fragment_px' = 40000 exceeds the area of "},
+      {"mm_per_px = 0.1\nsurface_row = 10\nthreshold = \"high\"\n", "'threshold' must be a number"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nthreshold = 256\n", "'threshold' = 256 must be in [0, 255]"},
+      {"mm_per_px = 0.1\nsurface_row = 10\nblur_px = inf\n", "'blur_px' = inf is not a finite number"},
+      {"mm_per_px = 0.1\nsurface_row = 10\npolarity = 1\n", "'polarity' must be a string"},
+      {"tank_width_px = 1e-300\nsurface_row = 10\n", "'tank_width_px' gives 6e+301 mm a pixel"},
+      {"scale_points = [[0, 0], [inf, 0]]\nscale_distance_mm = 5\nsurface_row = 10\n",
+       "'scale_points' = inf is not a finite number"},
+      {"camera = \"perspective\"\ndistance_mm = 1e308\nfocal_length_px = 1e-300\nsurface_row = 10\n",
+       "'distance_mm / focal_length_px' gives inf mm a pixel"},
+      {"camera = \"perspective\"\ndistance_mm = 300\nfocal_length_px = 1e9\nsurface_row = 10\n",
+       "the scale from 'distance_mm / focal_length_px', 3e-07 mm a pixel, makes "},
+      {"mm_per_px = 0.1\nsurface_row = 10\n\"a\\nb\" = 1\n", "unknown key 'a\\nb'"},
+  };
+  for (const auto& [text, needle] : bad) {
+    s.write("drop.calib.toml", text);
+    // Refused at once: an opening wider than the frame was a measurement that never ended (killed here).
+    const Result r =
+        cohesim::test::run_command("timeout 60 " + std::string(COHESIM_BINARY) + " measure " + clip.string() + out);
+    expect_bad_input(r, sidecar + ": ");
+    expect_bad_input(r, needle);
+  }
+  // The command line's values: used when given (never taken for "not given"), and bounded the same way.
+  s.write("drop.calib.toml", "mm_per_px = 0.1\nsurface_row = 10\n");
+  const std::pair<const char*, const char*> options[] = {
+      {"--mm-per-px 0", "--mm-per-px 0: the scale must be a finite number of mm a pixel > 0"},
+      {"--mm-per-px -1", "--mm-per-px -1: the scale must be"},
+      {"--mm-per-px nan", "--mm-per-px nan: the scale must be"},
+      {"--mm-per-px inf", "--mm-per-px inf: the scale must be"},
+      {"--mm-per-px 1e-9", "--mm-per-px 1e-09 makes "},
+      {"--surface-row nan", "--surface-row nan: must be a finite image row"},
+      {"--surface-row 1e9", "--surface-row 1e+09 is off "},
+      {"--surface-row -5", "--surface-row -5 is off "},
+      {"--release-time 1e9", "--release-time 1e+09 s is past the end of "},
+      {"--release-time -1", "--release-time -1: must be a finite time >= 0 s"},
+      {"--release-time nan", "--release-time nan: must be a finite time >= 0 s"},
+  };
+  for (const auto& [option, needle] : options)
+    expect_bad_input(run_cli("measure " + clip.string() + " " + option + out), needle);
+  EXPECT_FALSE(fs::exists(s.dir / "m.csv"));  // nothing written
+  // Within the bounds: the clip's last frame as the release, the surface on the bottom row.
+  EXPECT_EQ(run_cli("measure " + clip.string() + " --release-time 1.16 --surface-row 240" + out).status, 0);
+}
+
+TEST(Cli, FootageMessagesNameTheFileAndCompareKeepsOtherFiles) {
+  Scratch s("footage-messages");
+  // A missing clip is missing, whether or not a calibration could be found for it.
+  const std::string nowhere = (s.dir / "nowhere.mp4").string();
+  for (const Result& r :
+       {run_cli("measure " + nowhere), run_cli("measure " + nowhere + " --mm-per-px 0.1 --surface-row 3")}) {
+    expect_bad_input(r, "clip " + nowhere + ": no such file");
+    EXPECT_EQ(r.output.find("no calibration"), std::string::npos) << r.output;
+  }
+  expect_bad_input(run_cli("calibrate " + s.write("small.toml", kSmallCase) + " --against " + nowhere + " --out " +
+                           (s.dir / "cal").string()),
+                   "clip " + nowhere + ": no such file");
+  // The background of frames past the cut of a clip cut short: the clip named.
+  write_drop_clip(s.dir / "drop.mp4", 160, 240, 30);
+  write_cut_clip(s.dir / "drop.mp4", s.dir / "cut.mp4");
+  s.write("cut.calib.toml", "mm_per_px = 0.1\nsurface_row = 10\nrelease_time = 1.0\n");
+  expect_bad_input(run_cli("measure " + (s.dir / "cut.mp4").string()), (s.dir / "cut.mp4").string() + ": ");
+  // compare --out: a folder holding anything compare did not write is refused before anything is written.
+  const fs::path run = s.dir / "run";
+  fs::create_directories(run);
+  std::string metrics = "time_s,centroid_z_m,centroid_vz_m_s,front_z_m\n";
+  for (int i = 0; i <= 100; ++i)
+    metrics += std::to_string(0.01 * i) + "," + std::to_string(0.19 - 0.03 * 0.01 * i) + ",-0.03," +
+               std::to_string(0.18 - 0.05 * 0.01 * i) + "\n";
+  s.write("run/metrics.csv", metrics);
+  s.write("run/case.toml", kSmallCase), s.write("run/particles.pvd", "");
+  const std::string table =
+      s.write("front.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.04\n0.4,0.05\n");
+  fs::create_directories(s.dir / "mine");
+  s.write("mine/notes.txt", "precious");
+  s.write("mine/summary.json", "{\"mine\": true}\n");
+  const std::string refused = "output folder " + (s.dir / "mine").string() + " is not empty and holds 'notes.txt'";
+  expect_bad_input(run_cli("compare " + run.string() + " --table " + table + " --out " + (s.dir / "mine").string()),
+                   refused);
+  s.write("drop.calib.toml", "mm_per_px = 0.1\nsurface_row = 10\n");
+  expect_bad_input(run_cli("compare " + run.string() + " --footage " + (s.dir / "drop.mp4").string() + " --out " +
+                           (s.dir / "mine").string()),
+                   refused);
+  EXPECT_EQ(cohesim::read_file((s.dir / "mine" / "notes.txt").string()), "precious");
+  EXPECT_EQ(cohesim::read_file((s.dir / "mine" / "summary.json").string()), "{\"mine\": true}\n");
+  EXPECT_FALSE(fs::exists(s.dir / "mine" / "comparison.csv"));
+  // A new folder, then the same one again (compare's own files only): written, then rewritten.
+  const std::string again = "compare " + run.string() + " --table " + table + " --out " + (s.dir / "ours").string();
+  ASSERT_EQ(run_cli(again).status, 0);
+  const Result rewritten = run_cli(again);
+  EXPECT_EQ(rewritten.status, 0) << rewritten.output;
+  s.write("ours/summary.json.tmp123", "");  // a write that was interrupted
+  EXPECT_EQ(run_cli(again).status, 0);
+  fs::create_directories(s.dir / "ours" / "sub");
+  expect_bad_input(run_cli(again), "holds 'sub', which compare did not write");
+  // The default folder, RUN_DIR/comparison, the same.
+  fs::create_directories(run / "comparison");
+  s.write("run/comparison/plot.png", "");
+  expect_bad_input(run_cli("compare " + run.string() + " --table " + table), "holds 'plot.png'");
+}
 
 TEST(Cli, GuiRunsInAWindowAndSavesIt) {
   // Under a virtual display: the controls (dark, left) beside the live front view (a white page).
