@@ -13,7 +13,14 @@ struct VelocityTable {
   std::vector<double> time, velocity;  // s; m/s, positive down
 };
 
-// InputError naming the file and line when it is missing or malformed.
+// The bounds of a row: a time after the release (the first interval starts there) and a sedimentation speed.
+inline constexpr double kTableTimeMax = 3600.0;  // s
+inline constexpr double kTableSpeedMax = 10.0;   // m/s
+
+// InputError naming the file and line when it is missing or malformed: a row that is not two numbers, a time
+// outside (0, kTableTimeMax] or not after the previous one, a velocity not finite or beyond kTableSpeedMax.
 VelocityTable read_table(const std::string& path);
+// The same from the file's text; `path` names it in messages.
+VelocityTable parse_table(const std::string& text, const std::string& path);
 
 }  // namespace cohesim::app
