@@ -48,7 +48,8 @@ add_executable(video_tests video/test_video.cpp video/test_footage.cpp video/tes
 target_link_libraries(video_tests PRIVATE cohesim_video opencv_videoio opencv_imgproc opencv_core GTest::gtest_main)
 target_include_directories(video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 find_program(FFPROBE ffprobe REQUIRED)
-target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}")
+find_program(FFMPEG ffmpeg REQUIRED)  # remuxes test clips (faststart) and encodes them as other tools do
+target_compile_definitions(video_tests PRIVATE FFPROBE="${FFPROBE}" FFMPEG="${FFMPEG}")
 gtest_discover_tests(video_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 # Across libraries: simulation state → render → image metrics.
@@ -57,11 +58,12 @@ target_link_libraries(pipeline_tests PRIVATE cohesim_filming cohesim_render cohe
 target_compile_definitions(pipeline_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
-add_executable(app_tests app/test_cli.cpp app/test_run_directory.cpp app/test_calibration.cpp app/test_calibrate.cpp app/test_diagnosis.cpp app/test_diagnose.cpp)
+add_executable(app_tests app/test_cli.cpp app/test_run_directory.cpp app/test_calibration.cpp app/test_calibrate.cpp
+                         app/test_diagnosis.cpp app/test_diagnose.cpp app/test_fuzz_footage_inputs.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_filming cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
-                                             COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                                             COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFMPEG="${FFMPEG}")
 add_dependencies(app_tests cohesim)
 gtest_discover_tests(app_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
