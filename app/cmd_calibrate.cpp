@@ -74,7 +74,7 @@ int calibrate_main(const CalibrateOptions& o) {
   std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
   if (o.plan) {  // for an external driver: one run per index
     if (world.rank() != 0) return 0;
-    fs::create_directories(out / "members");
+    make_directories((out / "members").string());
     std::string csv = "index,tag,k_J_m3,seed,hash,case,run_dir\n";
     for (size_t i = 0; i < members.size(); ++i) {
       char name[32];
@@ -176,7 +176,7 @@ int calibrate_main(const CalibrateOptions& o) {
                                        {"k_best", r.k_correlation}, {"misfit", r.misfit}, {"seed_spread", r.spread}}},
                       {"k_grid", grid}, {"seeds", o.seeds}, {"observables", e.names}, {"measured", e.measured}, {"noise", e.noise},
                       {"runs", runs}, {"computed_now", computed}};
-  fs::create_directories(out);
+  make_directories(out.string());
   write_file_atomically((out / "calibration.json").string(), j.dump(2) + "\n");
   write_file_atomically((out / "runs.csv").string(), csv);
   write_png(out / "misfit.png", misfit_png);

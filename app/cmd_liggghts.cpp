@@ -32,6 +32,7 @@ Command add_liggghts_command(CLI::App& app) {
     const Case c = load_case(a->case_file, overrides);
     const Particles p =
         a->particles.empty() ? initial_particles(c) : read_particle_csv(a->particles, c.particles.density);
+    if (!a->particles.empty()) check_start_particles(c, p, a->particles);
     write_liggghts_input(c, p, a->out, a->options);
     std::printf("%s/in.liggghts\n", a->out.c_str());
     return 0;

@@ -146,7 +146,7 @@ Command add_validate_command(CLI::App& app) {
     if (wanted("terminal")) terminal_checks(r);
     if (wanted("momentum")) momentum_checks(r);
     if (wanted("batch")) batch_checks(r, a->quick);
-    std::filesystem::create_directories(a->out);
+    make_directories(a->out);
     write_file_atomically(a->out + "/validation.md", r.md.str());
     std::printf("\n%s/validation.md\n", a->out.c_str());
     return 0;

@@ -202,7 +202,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << number(after.mean ? (*after.mean)[i] : r.mean[i]) << " | " << number(r.residual[i]) << " | "
        << number(after.residual ? (*after.residual)[i] : r.residual[i]) << " |\n";
 
-  fs::create_directories(out);
+  make_directories(out.string());
   for (const auto& [name, image] : plots) video::write_png((out / name).string(), image.width, image.height, image.rgb.data());  // atomic
   write_file_atomically((out / "report.md").string(), md.str());
   write_file_atomically((out / "diagnosis.json").string(), j.dump(2) + "\n");

@@ -53,7 +53,7 @@ EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOp
     else
       std::fprintf(stderr, "%s\n", line.c_str());
   };
-  fs::create_directories(o.cache);
+  make_directories(o.cache);
   std::atomic<size_t> next{0};
   std::atomic<int> hits{0}, resumed{0}, computed{0};
   std::string failure;

@@ -95,7 +95,7 @@ void write_liggghts_input(const Case& c, const Particles& p, const std::string& 
      << "thermo " << thermo << "\n"
      << "run " << steps << "\n";
 
-  std::filesystem::create_directories(dir);
+  make_directories(dir);
   write_file_atomically(dir + "/particles.data", data.str());
   write_file_atomically(dir + "/in.liggghts", in.str());
 }

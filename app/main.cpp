@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <new>
 
 #include "app/commands.hpp"
 #include "engine/errors.hpp"
@@ -45,8 +46,13 @@ int main(int argc, char** argv) {
   } catch (const cohesim::InputError& e) {
     std::fprintf(stderr, "cohesim: error: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "cohesim: error: out of memory: the machine cannot hold this case (lower grid.cells or "
+                 "particles.count, or run it on a larger machine)\n");
+    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "cohesim: error: %s\n", e.what());
+    std::fprintf(stderr, "cohesim: error: %s\n", cohesim::one_line(e.what()).c_str());
     return 1;
   }
 }

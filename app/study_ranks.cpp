@@ -10,6 +10,8 @@
 namespace cohesim::app {
 
 EnsembleOptions rank_ensemble_options(const MpiWorld& world, const std::string& cache, int workers, int threads) {
+  check_thread_count("--workers", workers);
+  check_thread_count("--threads", threads);
   EnsembleOptions eo;
   eo.cache = cache, eo.workers = workers, eo.threads = threads, eo.rank = world.rank(), eo.ranks = world.size();
   eo.cores = std::max(1, available_cores() / world.local_size());

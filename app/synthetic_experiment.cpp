@@ -108,7 +108,7 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
 
   const fs::path staging = dir.string() + ".making";
   fs::remove_all(staging);
-  fs::create_directories(staging);
+  make_directories(staging.string());
   const fs::path run_dir = fs::path(cache_directory()) / "synth-runs" / (std::to_string(::getpid()) + "-" + std::to_string(std::time(nullptr)));
   std::map<int, std::vector<uint8_t>> ready;
   int written = 0;

@@ -35,6 +35,7 @@ add_library(cohesim_engine STATIC
   fluid_solver.cpp
   force_models.cpp
   liquid_output.cpp
+  memory_estimate.cpp
   metrics.cpp
   neighbor_list.cpp
   packing.cpp

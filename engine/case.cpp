@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -207,6 +208,17 @@ const char* type_name(const toml::node& n) {
   }
 }
 
+std::string format_double(double v) {
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, end);
+  if (s.find_first_of(".eni") == std::string::npos) s += ".0";  // keep it a TOML float
+  return s;
+}
+
+// TOML integers are 64-bit.
+constexpr const char* kMaxInteger = "9223372036854775807";
+
 bool read_number(const toml::node& n, double& out) {
   if (auto v = n.as_floating_point()) return out = v->get(), true;
   if (auto v = n.as_integer()) return out = double(v->get()), true;
@@ -227,6 +239,9 @@ void assign(Case& c, const CaseKey& k, const toml::node& n, const std::string& o
         } else if constexpr (std::is_same_v<T, int64_t>) {
           if (auto v = n.as_integer())
             field = v->get();
+          else if (auto f = n.as_floating_point())
+            throw InputError(origin + "key '" + k.key + "' must be an integer (at most " + kMaxInteger + "), not " +
+                             format_double(f->get()));
           else
             fail("an integer");
         } else if constexpr (std::is_same_v<T, bool>) {
@@ -249,6 +264,9 @@ void assign(Case& c, const CaseKey& k, const toml::node& n, const std::string& o
           if (!a || a->size() != 3) fail("an array of 3 integers");
           for (size_t i = 0; i < 3; ++i) {
             auto v = a->get(i)->as_integer();
+            if (!v && a->get(i)->as_floating_point())
+              throw InputError(origin + "key '" + k.key + "' must be an array of 3 integers (each at most " +
+                               kMaxInteger + "), not " + format_double(a->get(i)->as_floating_point()->get()));
             if (!v) fail("an array of 3 integers");
             field[i] = v->get();
           }
@@ -269,14 +287,6 @@ void read_table(Case& c, const toml::table& t, const std::string& prefix, const 
     assign(c, *k, node, where(node, source));
     c.explicit_keys.insert(dotted);
   }
-}
-
-std::string format_double(double v) {
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, end);
-  if (s.find_first_of(".eni") == std::string::npos) s += ".0";  // keep it a TOML float
-  return s;
 }
 
 std::string quote(const std::string& s) {
@@ -347,7 +357,12 @@ void apply_overrides(Case& c, const std::vector<CaseOverride>& overrides) {
     toml::table holder;
     try {
       holder = toml::parse("v = " + o.value);
-    } catch (const toml::parse_error&) {
+    } catch (const toml::parse_error& e) {
+      // A number TOML cannot hold (an integer beyond 64 bits, a malformed exponent) is not a bare word.
+      const size_t digit = o.value.find_first_not_of("+-");
+      if (digit != std::string::npos && digit <= 1 && std::isdigit(static_cast<unsigned char>(o.value[digit])))
+        throw InputError("--set " + o.key + ": '" + o.value + "' is not a number TOML can hold (" +
+                         std::string(e.description()) + "; integers are at most " + kMaxInteger + ")");
       holder = toml::table{{"v", o.value}};
     }
     assign(c, *k, *holder.get("v"), "--set " + o.key + ": ");
@@ -375,10 +390,13 @@ Case case_from_toml_text(const std::string& text, const std::string& source_name
 }
 
 Case load_case(const std::string& path, const std::vector<CaseOverride>& overrides) {
+  // A directory opens as an empty stream: it would read as "all defaults".
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the case file");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read the case file");
   return case_from_toml_text(ss.str(), path, overrides, std::filesystem::absolute(path).parent_path().string());
 }
 

@@ -142,6 +142,18 @@ Case load_case(const std::string& path, const std::vector<CaseOverride>& overrid
 Case case_from_toml_text(const std::string& text, const std::string& source_name,
                          const std::vector<CaseOverride>& overrides = {}, const std::string& base_dir = ".");
 
+// Bounds of the counts a case implies, so that none overflows (validate_case names the key past one).
+// Steps of a run (and of a coupling interval): double(step) · dt stays exact (2^53) with room to spare, and no
+// run gets near (1e12 steps of one particle is days at this code's rate).
+constexpr double kMaxSteps = 1e12;
+// Steps of an output interval: one longer than the run means "never after t = 0" (1e9 s is a common way to
+// say it), so only the 64-bit step arithmetic (9.2e18) bounds it.
+constexpr double kMaxIntervalSteps = 1e18;
+constexpr int64_t kMaxParticles = 4294967295;  // particle ids are 32-bit
+constexpr int64_t kMaxCells = 2147483647;      // fields and cells are indexed by int
+// Characters of a case name: it names a directory, runs/<name>-<UTC time> (NAME_MAX is 255).
+constexpr size_t kMaxNameLength = 200;
+
 // Checks ranges and cross-key consistency (time step against the Rayleigh limit, blob inside the tank...).
 void validate_case(const Case& c);
 // Throws unless dt ≤ 20% of the Rayleigh time of the smallest particle.

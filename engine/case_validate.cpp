@@ -28,6 +28,27 @@ void require(bool ok, const std::string& key, double value, const std::string& w
 void positive(const std::string& key, double v) { require(std::isfinite(v) && v > 0, key, v, "must be > 0"); }
 void non_negative(const std::string& key, double v) { require(std::isfinite(v) && v >= 0, key, v, "must be >= 0"); }
 
+// The name becomes a directory under runs/: one path component, printable.
+void check_name(const std::string& name) {
+  auto refuse = [&](const std::string& why) { throw InputError("key 'name' = \"" + name + "\": " + why); };
+  if (name.empty()) refuse("must not be empty");
+  if (name == "." || name == "..") refuse("must not be '.' or '..' (it names a directory under runs/)");
+  if (name.size() > kMaxNameLength)
+    refuse("longer than " + std::to_string(kMaxNameLength) + " characters (it names a directory under runs/)");
+  for (const char ch : name) {
+    if (ch == '/' || ch == '\\') refuse("must not contain '/' or '\\' (it names a directory under runs/)");
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) refuse("must not contain control characters");
+  }
+}
+
+// The DEM steps an interval spans, at most `max_steps`.
+void bounded_steps(const std::string& key, double interval, double dt, double max_steps) {
+  const double steps = interval / dt;
+  if (!(steps <= max_steps))
+    throw InputError("key '" + key + "' = " + num(interval) + " s spans " + num(steps) + " DEM steps (" + key +
+                     " / time.dem_dt): at most " + num(max_steps));
+}
+
 }  // namespace
 
 void check_dem_time_step(double dt, double min_radius, double density, double youngs, double poisson) {
@@ -40,6 +61,7 @@ void check_dem_time_step(double dt, double min_radius, double density, double yo
 
 void validate_case(const Case& c) {
   const auto& p = c.particles;
+  check_name(c.name);
   check_effects(c);
   if (c.init_from_csv()) {
     for (const char* k : {"particles.count", "particles.diameter"})
@@ -49,6 +71,8 @@ void validate_case(const Case& c) {
                          "defines the particles");
   } else {
     require(p.count >= 1, "particles.count", double(p.count), "need at least one particle");
+    require(p.count <= kMaxParticles, "particles.count", double(p.count),
+            "at most " + std::to_string(kMaxParticles) + " (particle ids are 32-bit)");
     positive("particles.diameter", p.diameter);
   }
   positive("particles.density", p.density);
@@ -76,16 +100,23 @@ void validate_case(const Case& c) {
           c.fluid.min_void_fraction, "must lie in (0, 1)");
   non_negative("coupling.smoothing_length", c.coupling.smoothing_length);
   make_drag_model(c.coupling.drag);  // throws for an unknown closure
+  double cells = 1.0;
   for (int a = 0; a < 3; ++a) {
     require(c.grid.cells[a] >= 1, "grid.cells", double(c.grid.cells[a]), "every count must be >= 1");
+    cells *= double(c.grid.cells[a]);
     positive("domain.size", c.domain.size[a]);
     require(std::isfinite(c.gravity[a]), "gravity", c.gravity[a], "must be finite");
   }
+  require(cells <= double(kMaxCells), "grid.cells", cells,
+          "cells in all (nx ny nz): at most " + std::to_string(kMaxCells) + " (cells are indexed by int)");
   non_negative("dem.linear_drag", c.dem.linear_drag);
   positive("dem.neighbor_skin", c.dem.neighbor_skin);
   positive("time.dem_dt", c.time.dem_dt);
   positive("time.cfd_dt", c.time.cfd_dt);
   positive("run.duration", c.run.duration);
+  bounded_steps("run.duration", c.run.duration, c.time.dem_dt, kMaxSteps);
+  require(c.run.duration >= c.time.dem_dt * (1 - 1e-12), "run.duration", c.run.duration,
+          "must be at least one DEM step (time.dem_dt)");
   require(c.run.seed >= 0, "run.seed", double(c.run.seed), "must be >= 0");
   require(c.run.threads >= 0, "run.threads", double(c.run.threads), "must be >= 0 (0: all cores)");
   const std::pair<const char*, double> intervals[] = {{"output.metrics_every", c.output.metrics_every},
@@ -96,12 +127,14 @@ void validate_case(const Case& c) {
   for (auto [k, v] : intervals) {
     positive(k, v);
     require(v >= c.time.dem_dt * (1 - 1e-12), k, v, "must be at least one DEM step (time.dem_dt)");
+    bounded_steps(k, v, c.time.dem_dt, kMaxIntervalSteps);
   }
 
   if (c.fluid.enabled) {
     const double h[3] = {c.domain.size[0] / double(c.grid.cells[0]), c.domain.size[1] / double(c.grid.cells[1]),
                          c.domain.size[2] / double(c.grid.cells[2])};
     // The coupling interval is a whole number of DEM steps (the paper: 100).
+    bounded_steps("time.cfd_dt", c.time.cfd_dt, c.time.dem_dt, kMaxSteps);
     const double ratio = c.time.cfd_dt / c.time.dem_dt;
     if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
       throw InputError("key 'time.cfd_dt' = " + num(c.time.cfd_dt) + " s is not a whole number of DEM steps (" +
@@ -117,6 +150,8 @@ void validate_case(const Case& c) {
     for (double v : intervals)
       if (v < c.time.cfd_dt * (1 - 1e-12))
         throw InputError("output intervals must be at least one CFD step (time.cfd_dt = " + num(c.time.cfd_dt) + " s)");
+    require(c.run.duration >= c.time.cfd_dt * (1 - 1e-12), "run.duration", c.run.duration,
+            "must be at least one CFD step (time.cfd_dt) with the liquid on");
     if (!c.init_from_csv() && std::min({h[0], h[1], h[2]}) < p.diameter)
       throw InputError("grid cells of " + num(std::min({h[0], h[1], h[2]})) + " m are smaller than a particle diameter (" +
                        num(p.diameter) + " m): the void fraction model needs cells of at least one diameter");

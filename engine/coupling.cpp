@@ -88,26 +88,13 @@ ParticleFlow Coupling::flow_at(const Vec3& x, const GridStencil s[3], const Grid
   return f;
 }
 
-void Coupling::check_particles(const Particles& p) const {
-  for (size_t i = 0; i < p.size(); ++i) {
-    const double v = norm(p.velocity[i]);
-    const Vec3& x = p.position[i];
-    if (!std::isfinite(v) || v > settings_.max_speed || !std::isfinite(x.x + x.y + x.z)) {
-      char msg[200];
-      std::snprintf(msg, sizeof msg, "particle blow-up: particle %u at (%.4g, %.4g, %.4g) m moves at %.3g m/s", p.id[i],
-                    x.x, x.y, x.z, v);
-      throw SimulationError(msg);
-    }
-  }
-}
-
 void Coupling::advance(DemSolver& dem) {
   const Particles& p = dem.particles();
   const Grid& g = grid();
   const size_t n = p.size();
   const double dt = cfd_dt();
   const bool open = fluid_.settings().open_top;
-  check_particles(p);
+  check_particle_health(p, settings_.max_speed, dem.step(), settings_.dem_dt);
   using Clock = std::chrono::steady_clock;
   auto lap = [last = Clock::now()](double& into) mutable {
     const auto now = Clock::now();
@@ -242,7 +229,7 @@ void Coupling::advance(DemSolver& dem) {
   // 5. The particles.
   if (adds_mass) dem.set_added_mass(added_mass_by_id_);
   dem.advance(settings_.dem_steps);
-  check_particles(dem.particles());
+  check_particle_health(dem.particles(), settings_.max_speed, dem.step(), settings_.dem_dt);
   lap(times_.dem);
   ++interval_;
 }

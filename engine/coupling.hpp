@@ -77,7 +77,6 @@ class Coupling {
  private:
   friend class LiquidForcesOnParticles;
   ParticleFlow flow_at(const Vec3& x, const GridStencil stencils[3], const GridStencil& cell, bool gradients) const;
-  void check_particles(const Particles& p) const;
   Vec3 vorticity_at(const Vec3& x) const;
 
   FluidSolver fluid_;

@@ -3,11 +3,14 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "engine/binary_io.hpp"
 #include "engine/contact_batch.hpp"
 #include "engine/cores.hpp"
+#include "engine/errors.hpp"
 #include "engine/near_pair.hpp"
 
 namespace cohesim {
@@ -38,6 +41,24 @@ int resolve_threads(int requested, size_t particles) {
 }
 
 }  // namespace
+
+void check_particle_health(const Particles& p, double max_speed, int64_t step, double dt) {
+  size_t bad = p.size();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const double v = norm(p.velocity[i]);
+    const bool blown = !std::isfinite(v) || v > max_speed || !std::isfinite(x.x + x.y + x.z);
+    if (blown && (bad == p.size() || p.id[i] < p.id[bad])) bad = i;
+  }
+  if (bad == p.size()) return;
+  const Vec3& x = p.position[bad];
+  char msg[300];
+  std::snprintf(msg, sizeof msg,
+                "particle blow-up: particle %u at (%.4g, %.4g, %.4g) m moves at %.3g m/s at step %lld (t = %.6g s); "
+                "the limit is %.3g m/s",
+                p.id[bad], x.x, x.y, x.z, norm(p.velocity[bad]), (long long)step, double(step) * dt, max_speed);
+  throw SimulationError(msg);
+}
 
 DemSolver::DemSolver(DemSettings settings, Particles particles, std::vector<std::unique_ptr<ForceModel>> forces)
     : settings_(std::move(settings)),

@@ -47,6 +47,11 @@ struct ContactStats {
   double mean_cohesive_force = 0.0;  // N, k·A of the cohesion model
 };
 
+// A state that blew up stops the run: a particle whose position or velocity is not finite, or whose speed
+// exceeds `max_speed`. Throws SimulationError naming the particle (the lowest such id), where it is, its
+// speed and the step; the coupled and the DEM-only runs check every coupling interval (100 steps).
+void check_particle_health(const Particles& p, double max_speed, int64_t step, double dt);
+
 class DemSolver {
  public:
   DemSolver(DemSettings settings, Particles particles, std::vector<std::unique_ptr<ForceModel>> forces);

@@ -1,19 +1,46 @@
 // Error types. Every message is one line that names the problem (a key, a file position, a particle...).
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace cohesim {
 
+// The message as one line: control characters (a newline in a quoted key or value the message echoes)
+// written as escapes.
+inline std::string one_line(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u != 0x7f) {
+      out += ch;
+    } else if (ch == '\n') {
+      out += "\\n";
+    } else if (ch == '\r') {
+      out += "\\r";
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\x%02x", u);
+      out += esc;
+    }
+  }
+  return out;
+}
+
 // Bad input from the user: a malformed or non-physical case, an unusable file or run directory.
 struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& message) : std::runtime_error(one_line(message)) {}
+  explicit InputError(const char* message) : InputError(std::string(message)) {}
 };
 
 // The simulation itself failed (a blow-up, a preparation that cannot succeed).
 struct SimulationError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit SimulationError(const std::string& message) : std::runtime_error(one_line(message)) {}
+  explicit SimulationError(const char* message) : SimulationError(std::string(message)) {}
 };
 
 }  // namespace cohesim

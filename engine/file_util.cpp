@@ -32,7 +32,15 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+void make_directories(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path))
+    throw InputError(path + ": cannot create the folder (" + (ec ? ec.message() : "a file is in the way") + ")");
+}
+
 std::string read_file(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read");
   std::stringstream ss;

@@ -24,7 +24,8 @@ void NeighborList::make_grid(const Particles& p) {
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     r_max = std::max(r_max, p.radius[i]);
   }
-  if (p.size() == 0) lo = hi = {};
+  // No particles, or a state gone non-finite (the run's health check stops it): one cell.
+  if (p.size() == 0 || !std::isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z + r_max)) lo = hi = {};
   // Cells at least one cutoff wide, so the 27 cells around a particle hold all its neighbours; widened
   // when the particles are spread thin, so the grid never has many more cells than particles.
   const Vec3 extent = hi - lo;

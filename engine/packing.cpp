@@ -33,6 +33,9 @@ constexpr double kPrepGravity = 9.81;         // m/s²
 constexpr double kPrepRelaxationTime = 0.01;  // s, m/c of the damping drag
 constexpr double kLidSpeed = 0.05;            // m/s
 constexpr double kRayleighFraction = 0.15;    // time step of the preparation, of the Rayleigh time
+// Steps of the preparation's second of settling, at most: 1e8 steps of a blob of thousands take about a day
+// (the paper's particles need 1.6e5).
+constexpr double kMaxPackingSteps = 1e8;
 
 double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
@@ -44,7 +47,14 @@ std::pair<double, double> smallest_particle(const BlobSpec& s) {
 // Random sequential insertion of non-overlapping spheres of the given radii in a cylinder of the given height.
 std::vector<Vec3> insert_random(const BlobSpec& s, const std::vector<double>& radius, double height, std::mt19937_64& rng) {
   const double r_max = *std::max_element(radius.begin(), radius.end());
-  const double cell = 2.0 * r_max;
+  // Cells of at least a diameter, widened so that there are never many more cells than particles (tiny
+  // particles in a wide cylinder); which places are free does not depend on the cell size.
+  double cell = 2.0 * r_max;
+  auto cells = [&](double h) {
+    const double nxy = std::ceil(s.cylinder_diameter / h) + 1;
+    return nxy * nxy * (std::ceil(height / h) + 1);
+  };
+  while (cells(cell) > 4.0 * double(s.count) + 64.0) cell *= 1.25;
   const int64_t nxy = int64_t(std::ceil(s.cylinder_diameter / cell)) + 1;
   const int64_t nz = int64_t(std::ceil(height / cell)) + 1;
   std::vector<std::vector<uint32_t>> grid(size_t(nxy * nxy * nz));
@@ -151,6 +161,15 @@ Particles pack(const BlobSpec& s) {
   // 2. Settle under gravity.
   DemSolver dem(prep_settings(s, {cylinder, floor}), std::move(p), prep_forces(mass, kPrepGravity));
   const double dt = dem.dt();
+  if (!(1.0 / dt <= kMaxPackingSteps)) {
+    char msg[300];
+    std::snprintf(
+        msg, sizeof msg,
+        "blob preparation: its time step of %.3g s (15%% of the Rayleigh time) needs up to %.3g steps to "
+        "settle the blob, more than %.3g: particles.diameter is too small or contact.youngs_modulus too large",
+        dt, std::ceil(1.0 / dt), kMaxPackingSteps);
+    throw InputError(msg);
+  }
   const auto chunk = int64_t(std::ceil(0.002 / dt));
   const auto max_steps = int64_t(std::ceil(1.0 / dt));
   for (int64_t done = 0; done < max_steps; done += chunk) {
@@ -264,13 +283,22 @@ Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache)
     }
   }
   auto fits = [&](const PackingReport& rep) {
-    if (rep.max_overlap <= 0.02 * s.diameter && rep.bed_height <= s.cylinder_height + 0.02 * s.diameter) return;
-    char msg[300];
-    std::snprintf(msg, sizeof msg,
-                  "blob preparation: %lld particles do not fit the cylinder (packed bed %.4g m high, largest overlap "
-                  "%.3g m); lower particles.count",
-                  (long long)s.count, rep.bed_height, rep.max_overlap);
-    throw InputError(msg);
+    char msg[400];
+    if (rep.max_overlap > 0.02 * s.diameter) {  // the weight of the bed presses the particles into each other
+      std::snprintf(msg, sizeof msg,
+                    "blob preparation: the largest overlap of the packed bed, %.3g m, exceeds 2%% of a diameter "
+                    "(%.3g m): the contacts (contact.youngs_modulus = %.4g Pa) are too soft for the %.4g m/s^2 the "
+                    "blob settles under (gravity, less buoyancy with the liquid on)",
+                    rep.max_overlap, 0.02 * s.diameter, s.youngs_modulus, s.settle_gravity);
+      throw InputError(msg);
+    }
+    if (rep.bed_height > s.cylinder_height + 0.02 * s.diameter) {
+      std::snprintf(msg, sizeof msg,
+                    "blob preparation: %lld particles do not fit the cylinder: the packed bed is %.4g m high, the "
+                    "cylinder %.4g m (particles.blob_height); lower particles.count",
+                    (long long)s.count, rep.bed_height, s.cylinder_height);
+      throw InputError(msg);
+    }
   };
   if (!hit) {
     p = pack(s);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,6 +14,8 @@
 
 namespace cohesim {
 namespace {
+
+constexpr uint64_t kMaxParticleIds = 4294967295;  // ids are 32-bit
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out;
@@ -50,8 +54,13 @@ void check_particle(const Vec3&, double r, double rho, const std::string& where)
 }  // namespace
 
 Particles read_particle_csv(const std::string& path, double default_density) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a particle file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the particle file");
+  return read_particle_csv(in, path, default_density);
+}
+
+Particles read_particle_csv(std::istream& in, const std::string& path, double default_density) {
   std::string line;
   std::map<std::string, size_t> column;
   size_t line_no = 0;
@@ -78,6 +87,7 @@ Particles read_particle_csv(const std::string& path, double default_density) {
     const double rho =
         column.count("density_kg_m3") ? parse_number(fields[column["density_kg_m3"]], where) : default_density;
     check_particle(x, r, rho, where);
+    if (p.size() >= size_t(kMaxParticleIds)) throw InputError(where + ": more particles than 32-bit ids can number");
     p.add(x, r, rho);
   }
   if (column.empty()) throw InputError(path + ": empty particle file (no header)");

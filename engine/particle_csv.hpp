@@ -2,6 +2,7 @@
 // (columns in any order, '#' comment lines allowed), and LIGGGHTS custom dumps converted to it.
 #pragma once
 
+#include <istream>
 #include <string>
 
 #include "engine/particles.hpp"
@@ -10,6 +11,8 @@ namespace cohesim {
 
 // Reads particles in file order (ids 0..N−1). Density comes from the file or `default_density`.
 Particles read_particle_csv(const std::string& path, double default_density);
+// The same from a stream; `source` names it in the messages.
+Particles read_particle_csv(std::istream& in, const std::string& source, double default_density);
 
 // Writes positions, radii and densities in id order, exactly (17 significant digits), atomically.
 void write_particle_csv(const std::string& path, const Particles& p, const std::string& comment = "");

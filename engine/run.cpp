@@ -4,9 +4,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,9 +17,11 @@
 #include <sstream>
 
 #include "engine/checkpoint.hpp"
+#include "engine/cores.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/liquid_output.hpp"
+#include "engine/memory_estimate.hpp"
 #include "engine/metrics.hpp"
 #include "engine/particle_csv.hpp"
 #include "engine/simulation.hpp"
@@ -58,7 +63,9 @@ bool is_empty_dir(const fs::path& p) {
 
 // Refuses a directory the mode may not use; changes nothing.
 void check_directory(const fs::path& dir, DirectoryMode mode) {
-  const bool exists = fs::exists(dir);
+  std::error_code ec;
+  const bool exists = fs::exists(dir, ec);
+  if (ec) throw InputError("run directory '" + dir.string() + "' cannot be used: " + ec.message());
   if (exists && !fs::is_directory(dir)) throw InputError("run directory '" + dir.string() + "' is a file");
   const bool occupied = exists && !is_empty_dir(dir);
   switch (mode) {
@@ -74,8 +81,11 @@ void check_directory(const fs::path& dir, DirectoryMode mode) {
                          "refusing to delete it");
       break;
     case DirectoryMode::resume:
-      if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "case.toml"))
-        throw InputError("--resume: '" + dir.string() + "' holds no checkpoint to continue");
+      if (!exists) throw InputError("--resume: run directory '" + dir.string() + "' does not exist");
+      if (!fs::exists(dir / "case.toml"))
+        throw InputError("--resume: '" + dir.string() + "' has no case.toml: not a cohesim run directory");
+      if (!fs::exists(dir / "checkpoint.bin"))
+        throw InputError("--resume: '" + dir.string() + "' has no checkpoint.bin to continue from");
       break;
   }
 }
@@ -86,7 +96,24 @@ void prepare_directory(const fs::path& dir, DirectoryMode mode) {
   if (mode == DirectoryMode::resume) return;
   if (mode == DirectoryMode::replace && fs::exists(dir))
     for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
-  fs::create_directories(dir / "snapshots");
+  std::error_code ec;
+  fs::create_directories(dir / "snapshots", ec);
+  if (ec) throw InputError("run directory '" + dir.string() + "' cannot be created: " + ec.message());
+}
+
+// The run directory can be made: its nearest existing ancestor is a directory this process may write in.
+void check_creatable(const fs::path& dir) {
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec).lexically_normal();
+  while (!p.empty() && !fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    throw InputError("run directory '" + dir.string() + "' cannot be created: '" + p.string() + "' is not a directory");
+  // A probe made and removed at once: permissions alone miss read-only mounts and file systems such as /proc.
+  std::string probe = (p / ".cohesim-probe-XXXXXX").string();
+  if (!::mkdtemp(probe.data()))
+    throw InputError("run directory '" + dir.string() + "' cannot be created: no directory can be made in '" +
+                     p.string() + "' (" + std::strerror(errno) + ")");
+  ::rmdir(probe.c_str());
 }
 
 // The case stored in DIR must describe the same physics: only how long it runs and on how many threads
@@ -153,6 +180,7 @@ bool stop_requested() { return g_stop.load(); }
 
 RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions& options) {
   const fs::path dir(dir_text);
+  check_thread_count("key 'run.threads'", c.run.threads);
   if (c.run.threads > 0) omp_set_num_threads(int(c.run.threads));  // the liquid's loops; the DEM sets its own
   const double dt = c.time.dem_dt;
   const int64_t coupling = c.fluid.enabled ? std::llround(c.time.cfd_dt / dt) : 1;
@@ -170,6 +198,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   std::unique_ptr<Simulation> sim;
   RunLoopState state;
   check_directory(dir, options.mode);
+  if (!resume) check_creatable(dir);
+  // A case too big for this machine's memory, before anything is allocated (a particle file counted once read).
+  check_run_memory(c, c.init_from_csv() ? 0.0 : double(c.particles.count));
   if (resume) {
     check_resume_case(c, dir);
     Checkpoint ck = load_checkpoint((dir / "checkpoint.bin").string(), c);
@@ -190,6 +221,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       std::fprintf(stderr, "preparing the blob: %lld particles in a %.4g x %.4g m cylinder...\n",
                    (long long)c.particles.count, c.particles.blob_diameter, c.particles.blob_height);
     Particles initial = initial_particles(c, &rep);
+    if (c.init_from_csv()) check_run_memory(c, double(initial.size()));
     if (!c.init_from_csv()) {
       packing_json = {{"solid_fraction", rep.solid_fraction}, {"bed_height_m", rep.bed_height},
                       {"max_overlap_m", rep.max_overlap},     {"coordination", rep.mean_coordination},
@@ -200,9 +232,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
                      rep.from_cache ? "from the cache" : "packed", rep.solid_fraction, rep.bed_height,
                      rep.mean_coordination, rep.wall_seconds);
     }
+    sim = std::make_unique<Simulation>(c, std::move(initial));  // its arrays allocated before DIR is touched
     prepare_directory(dir, options.mode);
     write_file_atomically((dir / "case.toml").string(), case_to_toml(c));  // a run directory from its first moment
-    sim = std::make_unique<Simulation>(c, std::move(initial));
     write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
                        "particles at the release, t = 0");
   }
@@ -329,6 +361,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       sim->advance(next - step);
     } catch (const SimulationError& e) {
       fail(e);  // the last good checkpoint stays
+      throw;
+    } catch (const std::bad_alloc& e) {
+      fail(std::runtime_error("out of memory"));
       throw;
     }
     outputs_at(next);

@@ -16,13 +16,24 @@ namespace cohesim {
 class BinaryReader;
 class BinaryWriter;
 
+// A particle faster than this has blown up: at least kMinBlowUpSpeed (the paper's blob falls at centimetres
+// per second) and at least twice the fall across the tank's diagonal under the case's gravity, what no
+// settling particle reaches.
+constexpr double kMinBlowUpSpeed = 10.0;  // m/s
+double max_particle_speed(const Case& c);
+// DEM steps between the health checks of a run without the liquid: the paper's coupling interval.
+constexpr int64_t kHealthCheckSteps = 100;
+
 DemSettings dem_settings_from_case(const Case& c);
 BlobSpec blob_spec_from_case(const Case& c);
 Grid grid_from_case(const Case& c);
 
 // The particles at the release (t = 0): packed in the blob cylinder (cached) or read from the case's file,
-// checked against the tank and the time step.
+// checked against the tank, the time step and deep overlaps.
 Particles initial_particles(const Case& c, PackingReport* report = nullptr);
+// Throws InputError for particles (read from `path`) that do not fit the case: one outside the tank, one
+// too small for time.dem_dt, a pair overlapping by more than a quarter of the smaller radius.
+void check_start_particles(const Case& c, const Particles& p, const std::string& path);
 
 class Simulation {
  public:

@@ -25,9 +25,11 @@ add_executable(engine_tests
   engine/test_packing.cpp
   engine/test_outputs.cpp
   engine/test_particle_files.cpp
+  engine/test_fuzz_inputs.cpp
 )
 target_link_libraries(engine_tests PRIVATE cohesim_engine GTest::gtest_main)
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(engine_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the shipped cases
 gtest_discover_tests(engine_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests render/test_render.cpp)

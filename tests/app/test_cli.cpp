@@ -39,6 +39,12 @@ snapshot_every = 0.004
 checkpoint_every = 0.05
 )";
 
+// Two particles overlapping by a fifth of their radius, of a material a thousand times stiffer than the
+// paper's (the time step resolving it): a start the overlap check lets through, that blows up.
+constexpr const char* kStiffPair = "x_m,y_m,z_m,radius_m\n0.03,0.03,0.1,0.000265\n0.03,0.03,0.100477,0.000265\n";
+constexpr const char* kStiffPairKeys =
+    "[contact]\nyoungs_modulus = 1e9\n[time]\ndem_dt = 2e-7\n[run]\nduration = 0.001\n";
+
 void expect_one_line_error(const Result& r, const std::string& needle) {
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("cohesim: error: "), std::string::npos) << r.output;
@@ -108,8 +114,8 @@ TEST(Cli, ExistingResultsAreNeverOverwritten) {
   // --force replaces a run directory.
   EXPECT_EQ(run_cli("run " + c + " --set run.duration=0.002 --quiet --force --out " + run.string()).status, 0);
   EXPECT_NE(cohesim::read_file((run / "metrics.csv").string()), metrics);
-  // --resume needs a checkpoint.
-  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "nothing").string()), "holds no checkpoint");
+  // --resume needs a run directory with a checkpoint.
+  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "nothing").string()), "does not exist");
 }
 
 TEST(Cli, InterruptedRunResumesToTheUninterruptedResult) {
@@ -162,17 +168,16 @@ TEST(Cli, LiquidInputErrorsAreNamed) {
 
 TEST(Cli, BlowUpAndVoidFractionFloorStopTheRunNamingWhere) {
   Scratch s("blowup");
-  // Particles stacked 1 µm apart: the contacts blow them apart at once. The run stops naming the particle,
-  // with a non-zero exit, what was written kept and the summary saying why.
-  s.write("dense.csv", [] {
-    std::string csv = "x_m,y_m,z_m,radius_m\n";
-    for (int i = 0; i < 400; ++i) csv += "0.03,0.03," + std::to_string(0.1 + 1e-6 * i) + ",0.000265\n";
-    return csv;
-  }());
-  const std::string c = s.write("dense.toml", "[particles]\ninit = \"dense.csv\"\n[grid]\ncells = [30, 30, 100]\n");
+  // A stiff pair overlapping by a fifth of its radius (within what a particle file may start from): the
+  // contact throws it apart at 22 m/s. The run stops naming the particle and the step, with a non-zero exit,
+  // what was written kept and the summary saying why.
+  s.write("stiff.csv", kStiffPair);
+  const std::string c = s.write(
+      "stiff.toml", "[particles]\ninit = \"stiff.csv\"\n[grid]\ncells = [30, 30, 100]\n" + std::string(kStiffPairKeys));
   Result r = run_cli("run " + c + " --quiet --out " + (s.dir / "run").string());
   EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find("particle blow-up: particle "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle blow-up: particle 0 "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at step 2500 "), std::string::npos) << r.output;  // the first coupling interval
   auto summary = nlohmann::json::parse(cohesim::read_file((s.dir / "run" / "summary.json").string()));
   EXPECT_NE(summary["status"].get<std::string>().find("failed"), std::string::npos);
   EXPECT_TRUE(fs::exists(s.dir / "run" / "metrics.csv"));
@@ -183,6 +188,181 @@ TEST(Cli, BlowUpAndVoidFractionFloorStopTheRunNamingWhere) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("void fraction"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("in cell ("), std::string::npos) << r.output;
+}
+
+TEST(Cli, BlowUpWithoutTheLiquidStopsTheRunToo) {
+  // The DEM-only run has the coupled run's health check, every 100 steps: it once ran on with NaN metrics
+  // or particles thrown at 22 m/s to "completed", exit 0.
+  Scratch s("blowup-dem");
+  s.write("stiff.csv", kStiffPair);
+  const std::string c = s.write(
+      "stiff.toml", "[particles]\ninit = \"stiff.csv\"\n[fluid]\nenabled = false\n" + std::string(kStiffPairKeys));
+  const Result r = run_cli("run " + c + " --quiet --out " + (s.dir / "run").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("particle blow-up: particle 0 "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at step 100 "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the limit is 10 m/s"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  const auto summary = nlohmann::json::parse(cohesim::read_file((s.dir / "run" / "summary.json").string()));
+  EXPECT_EQ(summary["status"].get<std::string>().rfind("failed: particle blow-up: particle 0 ", 0), 0u)
+      << summary["status"];
+}
+
+TEST(Cli, DeepOverlapsInAParticleFileAreRefused) {
+  // Coincident particles (NaN from the first step) and particles 0.01 mm apart (thrown apart at 3.5 m/s).
+  Scratch s("overlap");
+  const std::string out = " --out " + (s.dir / "run").string();
+  s.write("same.csv", "x_m,y_m,z_m,radius_m\n0.03,0.03,0.1,0.000265\n0.02,0.02,0.1,0.000265\n0.03,0.03,0.1,0.000265\n");
+  s.write("near.csv", "x_m,y_m,z_m,radius_m\n0.03,0.03,0.1,0.000265\n0.03,0.03,0.10001,0.000265\n");
+  for (const bool liquid : {false, true}) {
+    const std::string keys = std::string("[fluid]\nenabled = ") + (liquid ? "true" : "false") + "\n";
+    expect_one_line_error(run_cli("run " + s.write("a.toml", "[particles]\ninit = \"same.csv\"\n" + keys) + out),
+                          "particles 0 and 2 overlap by 0.00053 m, 200% of the smaller radius (at most 25%");
+    const Result r = run_cli("run " + s.write("b.toml", "[particles]\ninit = \"near.csv\"\n" + keys) + out);
+    expect_one_line_error(r, "particles 0 and 1 overlap by 0.00052 m");
+    EXPECT_EQ(r.status, 2);
+  }
+  expect_one_line_error(
+      run_cli("liggghts " + s.write("c.toml", "") + " --particles " + (s.dir / "near.csv").string() + out),
+      "particles 0 and 1 overlap");
+  EXPECT_FALSE(fs::exists(s.dir / "run"));
+}
+
+TEST(Cli, CountsFromUserValuesAreBoundedBeforeAnythingIsWritten) {
+  Scratch s("bounds");
+  const std::string c = s.write("small.toml", kSmallCase);
+  const std::string out = " --quiet --out " + (s.dir / "run").string();
+  // 1e300 s once overflowed the step count: 0 steps, "completed", exit 0.
+  const std::pair<const char*, const char*> cases[] = {
+      {"run.duration=1e300", "key 'run.duration' = 1e+300 s spans 2e+305 DEM steps"},
+      {"output.metrics_every=1e300", "key 'output.metrics_every'"},
+      {"output.snapshot_every=1e300", "key 'output.snapshot_every'"},
+      {"output.checkpoint_every=1e300", "key 'output.checkpoint_every'"},
+      {"output.slice_every=1e300", "key 'output.slice_every'"},
+      {"output.field_every=1e300", "key 'output.field_every'"},
+      {"run.duration=1e-7", "key 'run.duration' = 1e-07: must be at least one DEM step"},
+      {"particles.count=10000000000", "key 'particles.count' = 1e+10: at most 4294967295"},
+      {"grid.cells=[100000,100000,100000]", "key 'grid.cells' = 1e+15: cells in all"},
+      {"run.threads=100000", "key 'run.threads' = 100000: must be from 0"},
+      {"run.threads=-1", "key 'run.threads'"},
+  };
+  for (const auto& [set, needle] : cases) {
+    const Result r = run_cli("run " + c + " --set '" + set + "'" + out);
+    expect_one_line_error(r, needle);
+    EXPECT_EQ(r.status, 2) << set;
+  }
+  const Result r =
+      run_cli("run " + c + " --set fluid.enabled=true --set 'grid.cells=[20,20,60]' --set time.cfd_dt=1e300" + out);
+  expect_one_line_error(r, "key 'time.cfd_dt' = 1e+300 s spans 2e+305 DEM steps");
+  EXPECT_FALSE(fs::exists(s.dir / "run"));
+}
+
+TEST(Cli, ThreadCountsAreCappedAtAFewPerCore) {
+  // 100000 threads once crashed in libgomp, 20000 took minutes to start.
+  Scratch s("threads");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.1,0.03\n");
+  const std::string where = " --cache " + (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
+  for (const char* command : {"calibrate", "diagnose"})
+    for (const char* option : {"--threads", "--workers"}) {
+      const Result r =
+          run_cli(std::string(command) + " " + c + " --against " + table + " " + option + " 100000" + where);
+      expect_one_line_error(r, std::string(option) + " = 100000: must be from 0 (all cores) to ");
+      EXPECT_EQ(r.status, 2) << command << " " << option;
+    }
+  expect_one_line_error(run_cli("liggghts " + c + " --set run.threads=100000 --out " + (s.dir / "out").string()),
+                        "key 'run.threads' = 100000");
+  EXPECT_FALSE(fs::exists(s.dir / "cache"));
+  EXPECT_FALSE(fs::exists(s.dir / "out"));
+}
+
+TEST(Cli, ADirectoryIsNotACaseFile) {
+  // A directory read as an empty case, i.e. the full paper case, exit 0.
+  Scratch s("dir-case");
+  fs::create_directories(s.dir / "folder.toml");
+  const std::string dir = (s.dir / "folder.toml").string(), out = " --out " + (s.dir / "out").string();
+  const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.1,0.03\n");
+  for (const std::string& args :
+       {"run " + dir + out, "liggghts " + dir + out, "calibrate " + dir + " --against " + table + out,
+        "diagnose " + dir + " --against " + table + out}) {
+    const Result r = run_cli(args);
+    expect_one_line_error(r, "folder.toml: is a directory, not a case file");
+    EXPECT_EQ(r.status, 2) << args;
+  }
+  EXPECT_FALSE(fs::exists(s.dir / "out"));
+}
+
+TEST(Cli, CaseNamesStayInsideRuns) {
+  // The default run directory is runs/<name>-<time>: a name with ../ put it outside runs/.
+  Scratch s("names");
+  fs::create_directories(s.dir / "work");
+  const std::string c = s.write("small.toml", kSmallCase);
+  for (const char* name : {"../escaped", "a/b", "..", ".", "", "tab\\there"}) {
+    const Result r = cohesim::test::run_command(
+        "cd " + (s.dir / "work").string() + " && " + COHESIM_BINARY + " run " +
+        s.write("named.toml", "name = \"" + std::string(name) + "\"\n" + kSmallCase) + " --quiet");
+    expect_one_line_error(r, "key 'name'");
+    EXPECT_EQ(r.status, 2) << name;
+  }
+  expect_one_line_error(run_cli("run " + c + " --set name=../../x --quiet"), "key 'name' = \"../../x\"");
+  EXPECT_TRUE(fs::is_empty(s.dir / "work"));
+  for (const auto& entry : fs::directory_iterator(s.dir))
+    EXPECT_NE(entry.path().filename().string().rfind("escaped", 0), 0u);
+}
+
+TEST(Cli, ACaseTooBigForTheMemoryIsRefusedBeforeWriting) {
+  // 1000 x 1000 x 2000 liquid cells need about 1 TB: refused with the estimate, exit 2, no run directory
+  // (it once died of a bare std::bad_alloc, leaving a half-made one).
+  Scratch s("memory");
+  std::ifstream meminfo("/proc/meminfo");
+  double available_kb = 0;
+  for (std::string key; meminfo >> key;)
+    if (key == "MemAvailable:") meminfo >> available_kb;
+  if (available_kb > 0.8e9) GTEST_SKIP() << "this machine has the memory for the case";
+  const std::string c = s.write("big.toml", "domain.size = [1.0, 1.0, 2.0]\ngrid.cells = [1000, 1000, 2000]\n");
+  const Result r = run_cli("run " + c + " --quiet --out " + (s.dir / "run").string());
+  expect_one_line_error(r, "the case needs about ");
+  EXPECT_NE(r.output.find(" GB of memory (6000 particles, 1000 x 1000 x 2000 liquid cells), more than the "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("available: lower grid.cells or particles.count"), std::string::npos) << r.output;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(fs::exists(s.dir / "run"));
+}
+
+TEST(Cli, MessagesSayWhatIsWrong) {
+  Scratch s("messages");
+  const std::string c = s.write("small.toml", kSmallCase);
+  // --resume: which file is missing.
+  fs::create_directories(s.dir / "notes");
+  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "notes").string()),
+                        "has no case.toml: not a cohesim run directory");
+  s.write("notes/case.toml", kSmallCase);
+  expect_one_line_error(run_cli("run " + c + " --resume --out " + (s.dir / "notes").string()),
+                        "has no checkpoint.bin to continue from");
+  // A packing that fails under extreme gravity: the contacts are too soft for it, not too many particles.
+  Result r = run_cli("run " + c + " --set 'gravity=[0,0,-1000]' --quiet --out " + (s.dir / "run").string());
+  expect_one_line_error(r, "blob preparation: the largest overlap of the packed bed");
+  EXPECT_NE(r.output.find("are too soft for the 1000 m/s^2 the blob settles under"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("lower particles.count"), std::string::npos) << r.output;
+  EXPECT_EQ(r.status, 2);
+  // A count beyond 64 bits: out of range, not "not a string".
+  r = run_cli("run " + c + " --set particles.count=1e20 --out " + (s.dir / "run").string());
+  expect_one_line_error(r, "'particles.count' must be an integer (at most 9223372036854775807), not 1e+20");
+  r = run_cli("run " + c + " --set particles.count=100000000000000000000 --out " + (s.dir / "run").string());
+  expect_one_line_error(r, "'100000000000000000000' is not a number TOML can hold");
+  EXPECT_EQ(r.output.find("string"), std::string::npos) << r.output;
+  // An --out that cannot be made is bad input (exit 2), found before the blob is prepared.
+  s.write("file", "x");
+  for (const std::string& out : {std::string("/proc/cohesim-x"), (s.dir / "file" / "run").string()}) {
+    r = run_cli("run " + c + " --quiet --out " + out);
+    expect_one_line_error(r, "run directory '" + out + "' cannot be created");
+    EXPECT_EQ(r.status, 2) << out;
+    r = run_cli("liggghts " + c + " --out " + out);
+    expect_one_line_error(r, out + ": cannot create the folder");
+    EXPECT_EQ(r.status, 2) << out;
+  }
+  EXPECT_FALSE(fs::exists(s.dir / "run"));
 }
 
 TEST(Cli, RenderWritesFramesAndRefusesBadInput) {

@@ -128,3 +128,79 @@ TEST(CaseErrors, OverrideSyntax) {
   EXPECT_THROW(parse_override("=5"), InputError);
   EXPECT_THROW(parse_override("cohesion.k="), InputError);
 }
+
+TEST(CaseErrors, CountsComputedFromUserValuesAreBounded) {
+  // Steps of the run and of each output interval: a duration of 1e300 s once rounded to 0 steps and "completed".
+  std::string e = error_of("[run]\nduration = 1e300\n");
+  EXPECT_NE(e.find("key 'run.duration'"), std::string::npos) << e;
+  EXPECT_NE(e.find("at most 1e+12"), std::string::npos) << e;
+  for (const char* k : {"metrics_every", "snapshot_every", "slice_every", "field_every", "checkpoint_every"}) {
+    e = error_of("[output]\n" + std::string(k) + " = 1e300\n");
+    EXPECT_NE(e.find("key 'output." + std::string(k) + "'"), std::string::npos) << e;
+    EXPECT_NE(e.find("at most 1e+18"), std::string::npos) << e;
+    EXPECT_EQ(error_of("[output]\n" + std::string(k) + " = 1e9\n"), "");  // longer than the run: never again
+  }
+  e = error_of("[time]\ncfd_dt = 1e300\n");
+  EXPECT_NE(e.find("key 'time.cfd_dt'"), std::string::npos) << e;
+  EXPECT_NE(e.find("at most 1e+12"), std::string::npos) << e;
+  // A run shorter than one step would make none.
+  e = error_of("[run]\nduration = 1e-7\n");
+  EXPECT_NE(e.find("'run.duration' = 1e-07: must be at least one DEM step"), std::string::npos) << e;
+  e = error_of("[run]\nduration = 1e-4\n");
+  EXPECT_NE(e.find("'run.duration' = 0.0001: must be at least one CFD step"), std::string::npos) << e;
+  EXPECT_EQ(error_of("[fluid]\nenabled = false\n[particles]\ncount = 20\n[run]\nduration = 1e-4\n"), "");
+  // Particles (32-bit ids) and cells (int indices).
+  e = error_of("[particles]\ncount = 10000000000\n");
+  EXPECT_NE(e.find("'particles.count' = 1e+10: at most 4294967295"), std::string::npos) << e;
+  e = error_of("[grid]\ncells = [100000, 100000, 100000]\n");
+  EXPECT_NE(e.find("'grid.cells' = 1e+15"), std::string::npos) << e;
+  EXPECT_NE(e.find("at most 2147483647"), std::string::npos) << e;
+}
+
+TEST(CaseErrors, IntegersBeyondRangeSaySo) {
+  // 1e20 is a float; 100000000000000000000 is no TOML value at all (it once read as "not a string").
+  std::string e = error_of("", {parse_override("particles.count=1e20")});
+  EXPECT_NE(e.find("'particles.count' must be an integer (at most 9223372036854775807), not 1e+20"), std::string::npos)
+      << e;
+  e = error_of("", {parse_override("particles.count=100000000000000000000")});
+  EXPECT_NE(e.find("'100000000000000000000' is not a number TOML can hold"), std::string::npos) << e;
+  EXPECT_EQ(e.find("string"), std::string::npos) << e;
+  e = error_of("", {parse_override("grid.cells=[10, 10, 1e3]")});
+  EXPECT_NE(e.find("'grid.cells' must be an array of 3 integers"), std::string::npos) << e;
+  e = error_of("[particles]\ncount = 100000000000000000000\n");
+  EXPECT_NE(e.find("case.toml:2:"), std::string::npos) << e;
+  EXPECT_EQ(error_of("", {parse_override("cohesion.model=sjkr")}), "");  // a bare word is still a string
+}
+
+TEST(CaseErrors, NamesAreOneDirectoryUnderRuns) {
+  for (const char* name : {"../x", "a/b", "/abs", "..", ".", "", "a\\\\b", "tab\\there", "line\\nbreak"}) {
+    const std::string e = error_of("name = \"" + std::string(name) + "\"\n");
+    EXPECT_NE(e.find("key 'name'"), std::string::npos) << name << ": " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of("name = \"" + std::string(300, 'x') + "\"\n").find("longer than 200"), std::string::npos);
+  EXPECT_EQ(error_of("name = \"paper-85C v2 (k=4000)\"\n"), "");
+  EXPECT_NE(error_of("", {parse_override("name=../../etc")}).find("key 'name'"), std::string::npos);
+}
+
+TEST(CaseErrors, ADirectoryIsNotACaseFile) {
+  // A directory opens as an empty stream, which read as the default (paper) case.
+  const std::string dir = testing::TempDir();
+  try {
+    load_case(dir);
+    ADD_FAILURE() << "a directory was read as a case";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory, not a case file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CaseErrors, MessagesAreOneLineWhateverTheyEcho) {
+  // A quoted key and a string value may hold newlines; the message shows them escaped.
+  std::string e = error_of("\"bad\\nkey\" = 1\n");
+  EXPECT_NE(e.find("bad\\nkey"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  e = error_of("[cohesion]\nmodel = \"jkr\\r\\nmore\"\n");
+  EXPECT_NE(e.find("jkr\\r\\nmore"), std::string::npos) << e;
+  EXPECT_EQ(e.find_first_of("\r\n"), std::string::npos) << e;
+  EXPECT_EQ(std::string(InputError("a\nb\x01").what()), "a\\nb\\x01");
+}
