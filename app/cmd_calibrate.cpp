@@ -64,6 +64,7 @@ int calibrate_main(const CalibrateOptions& o) {
   const Case base = load_case(o.case_file, overrides);
   const std::vector<double> grid = parse_grid(o.k_grid);
   if (o.seeds < 1) throw InputError("--seeds must be >= 1");
+  if (o.seeds > kMaxSeeds) throw InputError("--seeds must be at most " + std::to_string(kMaxSeeds));
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
   const Experiment e = read_experiment(o.against, o.metrics, box, base.run.duration, o.noise, o.every_frame_until);

@@ -150,6 +150,7 @@ int diagnose_main(const DiagnoseOptions& o) {
   const Case base = load_case(o.case_file, overrides);
   const std::vector<double> grid = parse_grid(o.k_grid);
   if (o.seeds < 2) throw InputError("--seeds must be >= 2 (the seed scatter is part of the test)");
+  if (o.seeds > kMaxSeeds) throw InputError("--seeds must be at most " + std::to_string(kMaxSeeds));
   const int signature_seeds = o.signature_seeds > 0 ? o.signature_seeds : o.seeds;
   if (o.signature_seeds < 0 || signature_seeds > o.seeds || signature_seeds < 2)
     throw InputError("--signature-seeds must be from 2 to --seeds (the signature's own scatter enters the model)");

@@ -31,6 +31,12 @@ std::vector<double> parse_grid(const std::string& text) {
   if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &c, &tail) != 3 || !(c > 0) || !(b > a) || a < 0)
     throw InputError("--k '" + text + "': expected FIRST:LAST:STEP with 0 <= FIRST < LAST and STEP > 0 (J/m^3)");
   const double n = (b - a) / c;
+  if (!(n < kMaxGridPoints)) {
+    char points[32];
+    std::snprintf(points, sizeof points, "%.4g", n + 1);
+    throw InputError("--k '" + text + "': " + points + " points, at most " + std::to_string(kMaxGridPoints) +
+                     " (each point is --seeds runs)");
+  }
   if (std::abs(n - std::round(n)) > 1e-6) throw InputError("--k '" + text + "': (LAST - FIRST) is not a whole number of steps (both ends are included)");
   std::vector<double> k;
   for (long i = 0; i <= std::lround(n); ++i) k.push_back(a + double(i) * c);

@@ -19,6 +19,9 @@
 
 namespace cohesim::app {
 
+// Points of a k grid and seeds per point, at most: each point is --seeds runs of minutes.
+constexpr int kMaxGridPoints = 1000;
+constexpr int kMaxSeeds = 1000;
 // "FIRST:LAST:STEP" in J/m^3, both ends included (InputError otherwise).
 std::vector<double> parse_grid(const std::string& text);
 // The index of the grid point nearest k.

@@ -257,7 +257,7 @@ TEST(Cli, CountsFromUserValuesAreBoundedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(s.dir / "run"));
 }
 
-TEST(Cli, ThreadCountsAreCappedAtAFewPerCore) {
+TEST(Cli, ThreadCountsAndEnsembleSizesAreBounded) {
   // 100000 threads once crashed in libgomp, 20000 took minutes to start.
   Scratch s("threads");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
@@ -272,6 +272,12 @@ TEST(Cli, ThreadCountsAreCappedAtAFewPerCore) {
     }
   expect_one_line_error(run_cli("liggghts " + c + " --set run.threads=100000 --out " + (s.dir / "out").string()),
                         "key 'run.threads' = 100000");
+  // The ensembles' other counts: the k grid's points and the seeds.
+  for (const char* command : {"calibrate", "diagnose"}) {
+    const std::string run = std::string(command) + " " + c + " --against " + table;
+    expect_one_line_error(run_cli(run + " --k 0:1e300:1" + where), "--k '0:1e300:1': 1e+300 points, at most 1000");
+    expect_one_line_error(run_cli(run + " --seeds 100000" + where), "--seeds must be at most 1000");
+  }
   EXPECT_FALSE(fs::exists(s.dir / "cache"));
   EXPECT_FALSE(fs::exists(s.dir / "out"));
 }

@@ -1,4 +1,4 @@
-// Case files: defaults, overrides, the echo, and a clear error for each kind of bad input.
+// Case files: defaults, overrides, the echo, a clear error for each kind of bad input, the memory a case needs.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -6,6 +6,7 @@
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "engine/material.hpp"
+#include "engine/memory_estimate.hpp"
 
 using namespace cohesim;
 
@@ -203,4 +204,23 @@ TEST(CaseErrors, MessagesAreOneLineWhateverTheyEcho) {
   EXPECT_NE(e.find("jkr\\r\\nmore"), std::string::npos) << e;
   EXPECT_EQ(e.find_first_of("\r\n"), std::string::npos) << e;
   EXPECT_EQ(std::string(InputError("a\nb\x01").what()), "a\\nb\\x01");
+}
+
+TEST(MemoryEstimate, FollowsTheLiquidsCellsAndTheParticles) {
+  const Case paper = case_from_toml_text("", "paper.toml");
+  const double e = estimated_run_memory(paper, 6000);
+  EXPECT_GT(e, 0.35e9);  // measured: 0.51 GB resident for the paper's case
+  EXPECT_LT(e, 0.8e9);
+  const Case big = case_from_toml_text("domain.size = [1.0, 1.0, 2.0]\ngrid.cells = [1000, 1000, 2000]\n", "big.toml");
+  EXPECT_GT(estimated_run_memory(big, 6000), 8e11);
+  Case dry = big;
+  dry.fluid.enabled = false;  // no liquid, no grid
+  EXPECT_LT(estimated_run_memory(dry, 6000), 0.2e9);
+  EXPECT_GT(estimated_run_memory(dry, 1e8), 1e11);
+  const double have = available_memory();
+  if (have > 0 && have < 8e11) {
+    EXPECT_THROW(check_run_memory(big, 6000), InputError);
+    EXPECT_THROW(check_run_memory(dry, 1e9), InputError);
+  }
+  if (have > 1e9) EXPECT_NO_THROW(check_run_memory(paper, 6000));
 }
