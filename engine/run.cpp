@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,9 +18,11 @@
 #include <sstream>
 
 #include "engine/checkpoint.hpp"
+#include "engine/cores.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/liquid_output.hpp"
+#include "engine/memory_estimate.hpp"
 #include "engine/metrics.hpp"
 #include "engine/particle_csv.hpp"
 #include "engine/run_manifest.hpp"
@@ -68,7 +73,9 @@ std::vector<std::string> contents(const fs::path& dir) {
 
 // Refuses a directory the mode may not use; changes nothing.
 void check_directory(const fs::path& dir, DirectoryMode mode) {
-  const bool exists = fs::exists(dir);
+  std::error_code ec;
+  const bool exists = fs::exists(dir, ec);
+  if (ec) throw InputError("run directory '" + dir.string() + "' cannot be used: " + ec.message());
   if (exists && !fs::is_directory(dir)) throw InputError("run directory '" + dir.string() + "' is a file");
   const bool occupied = exists && !is_empty_dir(dir);
   switch (mode) {
@@ -91,8 +98,11 @@ void check_directory(const fs::path& dir, DirectoryMode mode) {
                            "', which no cohesim command writes; refusing to delete the directory's files");
       break;
     case DirectoryMode::resume:
-      if (!fs::exists(dir / "checkpoint.bin") || !fs::exists(dir / "case.toml"))
-        throw InputError("--resume: '" + dir.string() + "' holds no checkpoint to continue");
+      if (!exists) throw InputError("--resume: run directory '" + dir.string() + "' does not exist");
+      if (!fs::exists(dir / "case.toml"))
+        throw InputError("--resume: '" + dir.string() + "' has no case.toml: not a cohesim run directory");
+      if (!fs::exists(dir / "checkpoint.bin"))
+        throw InputError("--resume: '" + dir.string() + "' has no checkpoint.bin to continue from");
       break;
   }
 }
@@ -126,7 +136,24 @@ void prepare_directory(const fs::path& dir, DirectoryMode mode) {
   check_directory(dir, mode);
   if (mode == DirectoryMode::resume) return;
   if (mode == DirectoryMode::replace && fs::exists(dir)) remove_run_files(dir);
-  fs::create_directories(dir / "snapshots");
+  std::error_code ec;
+  fs::create_directories(dir / "snapshots", ec);
+  if (ec) throw InputError("run directory '" + dir.string() + "' cannot be created: " + ec.message());
+}
+
+// The run directory can be made: its nearest existing ancestor is a directory this process may write in.
+void check_creatable(const fs::path& dir) {
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec).lexically_normal();
+  while (!p.empty() && !fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    throw InputError("run directory '" + dir.string() + "' cannot be created: '" + p.string() + "' is not a directory");
+  // A probe made and removed at once: permissions alone miss read-only mounts and file systems such as /proc.
+  std::string probe = (p / ".cohesim-probe-XXXXXX").string();
+  if (!::mkdtemp(probe.data()))
+    throw InputError("run directory '" + dir.string() + "' cannot be created: no directory can be made in '" +
+                     p.string() + "' (" + std::strerror(errno) + ")");
+  ::rmdir(probe.c_str());
 }
 
 class ProgressLine {
@@ -182,6 +209,7 @@ bool stop_requested() { return g_stop.load(); }
 
 RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions& options) {
   const fs::path dir(dir_text);
+  check_thread_count("key 'run.threads'", c.run.threads);
   if (c.run.threads > 0) omp_set_num_threads(int(c.run.threads));  // the liquid's loops; the DEM sets its own
   const double dt = c.time.dem_dt;
   const int64_t coupling = c.fluid.enabled ? std::llround(c.time.cfd_dt / dt) : 1;
@@ -200,6 +228,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   RunLoopState state;
   std::optional<RunManifest> manifest;
   check_directory(dir, options.mode);
+  if (!resume) check_creatable(dir);
+  // A case too big for this machine's memory, before anything is allocated (a particle file counted once read).
+  check_run_memory(c, c.init_from_csv() ? 0.0 : double(c.particles.count));
   if (resume) {
     Checkpoint ck = load_checkpoint((dir / "checkpoint.bin").string(), c);
     state = ck.state;
@@ -226,6 +257,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       std::fprintf(stderr, "preparing the blob: %lld particles in a %.4g x %.4g m cylinder...\n",
                    (long long)c.particles.count, c.particles.blob_diameter, c.particles.blob_height);
     Particles initial = initial_particles(c, &rep);
+    if (c.init_from_csv()) check_run_memory(c, double(initial.size()));
     if (!c.init_from_csv()) {
       packing_json = {{"solid_fraction", rep.solid_fraction}, {"bed_height_m", rep.bed_height},
                       {"max_overlap_m", rep.max_overlap},     {"coordination", rep.mean_coordination},
@@ -236,12 +268,12 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
                      rep.from_cache ? "from the cache" : "packed", rep.solid_fraction, rep.bed_height,
                      rep.mean_coordination, rep.wall_seconds);
     }
+    sim = std::make_unique<Simulation>(c, std::move(initial));  // its arrays allocated before DIR is touched
     prepare_directory(dir, options.mode);
     manifest.emplace(dir);
     manifest->touch("case.toml", "run");
     write_file_atomically((dir / "case.toml").string(), case_to_toml(c));  // a run directory from its first moment
     manifest->touch("initial_particles.csv", "run");
-    sim = std::make_unique<Simulation>(c, std::move(initial));
     write_particle_csv((dir / "initial_particles.csv").string(), sim->dem().particles(),
                        "particles at the release, t = 0");
   }
@@ -378,6 +410,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       sim->advance(next - step);
     } catch (const SimulationError& e) {
       fail(e);  // the last good checkpoint stays
+      throw;
+    } catch (const std::bad_alloc& e) {
+      fail(std::runtime_error("out of memory"));
       throw;
     }
     outputs_at(next);
