@@ -48,6 +48,8 @@ if(COHESIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
   set(cohesim_target "${cohesim_target}+sanitize")
+  add_library(cohesim_leak_suppressions OBJECT tests/sanitizer/leak_suppressions.cpp)
+  link_libraries(cohesim_leak_suppressions)  # every program made after this line
 endif()
 set(COHESIM_BUILD_TARGET "${CMAKE_BUILD_TYPE}/${cohesim_target}")
 message(STATUS "cohesim build target (named by the caches unless Release/x86-64-v3): ${COHESIM_BUILD_TARGET}")

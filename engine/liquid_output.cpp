@@ -50,7 +50,8 @@ void write_liquid_slice(const std::string& path, const FluidSolver& f, double ti
 
 std::vector<Vec3> central_slice_velocity(const FluidSolver& f) {
   const auto [j0, j1] = central_cells(f.grid());
-  const std::vector<float>& v = liquid_arrays(f, j0, j1, true)[0].values;  // "velocity", 3 components
+  const std::vector<CellArray> arrays = liquid_arrays(f, j0, j1, true);
+  const std::vector<float>& v = arrays[0].values;  // "velocity", 3 components
   std::vector<Vec3> out(v.size() / 3);
   for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
   return out;

@@ -67,6 +67,9 @@ target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
                                              COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFMPEG="${FFMPEG}")
 add_dependencies(app_tests cohesim)
+if(COHESIM_SANITIZE)
+  target_compile_definitions(app_tests PRIVATE COHESIM_SANITIZE=1)
+endif()
 gtest_discover_tests(app_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 # Longer validations, run on their own (build/tests/validation_tests), not by ctest.

@@ -31,6 +31,14 @@ inline Result run_command(const std::string& command) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
+// The app in a virtual X server. Under the sanitizers its leak check is off: Mesa's GL driver, loaded by GLX,
+// is unloaded at exit with its allocations held, and their stacks end in a module no longer there.
+#ifdef COHESIM_SANITIZE
+inline const std::string kXvfbGui = "ASAN_OPTIONS=detect_leaks=0 xvfb-run -a " + std::string(COHESIM_BINARY) + " gui ";
+#else
+inline const std::string kXvfbGui = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui ";
+#endif
+
 inline Result run_cli(const std::string& args) { return run_command(std::string(COHESIM_BINARY) + " " + args); }
 
 // A JSON file the command wrote (diagnosis.json, calibration.json, ...).

@@ -814,7 +814,7 @@ TEST(Cli, GuiRunsInAWindowAndSavesIt) {
   Scratch s("gui");
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path shot = s.dir / "gui.png";
-  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --frames 30 --screenshot " + shot.string() + " > /dev/null 2>&1";
+  const std::string cmd = cohesim::test::kXvfbGui + c + " --frames 30 --screenshot " + shot.string() + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const cohesim::video::Frame f = read_png(shot);
   EXPECT_EQ(f.width, 1600);
@@ -834,7 +834,7 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
                                                     "screenshot " + a.string() + "\nk 9000\nstep 2\nrecord " + (s.dir / "session.mp4").string() +
                                                     "\nstep 40\nstop\nscreenshot " + b.string() + "\noverlay off\nscreenshot " + (s.dir / "c.png").string() + "\n");
   // The case on the command line too: without one the app would first pack the paper's 6000 particles.
-  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const auto ja = nlohmann::json::parse(cohesim::read_file(a.string() + ".panels.json"));
   const auto jb = nlohmann::json::parse(cohesim::read_file(b.string() + ".panels.json"));
@@ -893,7 +893,7 @@ TEST(Cli, GuiSwitchesAnEffectAndSavesItInTheCase) {
   const fs::path saved = s.dir / "saved.toml";
   const std::string script = s.write("effect.txt", "open " + c + "\nset effects.release.enabled true\n"
                                                    "set effects.release.strength 0.03\nstep 1\nsave " + saved.string() + "\n");
-  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const std::string text = cohesim::read_file(saved.string());
   EXPECT_NE(text.find("\nrelease.enabled = true"), std::string::npos) << text;  // in the [effects] table
@@ -919,7 +919,7 @@ TEST(Cli, GuiShowsADiagnosisInItsDiagnosePanel) {
   const std::string json = s.write("diagnosis.json", d.dump());
   const fs::path shot = s.dir / "d.png";
   const std::string script = s.write("d.txt", "open " + c + "\ndiagnosis " + json + "\nframes 3\nscreenshot " + shot.string() + "\n");
-  const std::string cmd = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const auto panels = nlohmann::json::parse(cohesim::read_file(shot.string() + ".panels.json"))["panels"];
   ASSERT_TRUE(panels.contains("Diagnose")) << panels.dump();
@@ -937,12 +937,12 @@ TEST(Cli, GuiShowsADiagnosisInItsDiagnosePanel) {
   EXPECT_GT(blue, 100);
   const std::string bad = s.write("bad.json", "{\"verdict\": \"x\"}");
   const std::string bad_script = s.write("bad.txt", "open " + c + "\ndiagnosis " + bad + "\n");
-  const auto refused = cohesim::test::run_command("xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --script " + bad_script);
+  const auto refused = cohesim::test::run_command(cohesim::test::kXvfbGui + c + " --script " + bad_script);
   EXPECT_NE(refused.status, 0);
   EXPECT_NE(refused.output.find("bad.txt:2: " + bad + ": not a diagnosis (no 'where'"), std::string::npos) << refused.output;
   // Started with a case and no clip (without a case the app loads the sample clip).
   const std::string no_clip = s.write("noclip.txt", "diagnose " + (s.dir / "out").string() + " --seeds 2\n");
-  const auto r = cohesim::test::run_command("xvfb-run -a " + std::string(COHESIM_BINARY) + " gui " + c + " --script " + no_clip);
+  const auto r = cohesim::test::run_command(cohesim::test::kXvfbGui + c + " --script " + no_clip);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("noclip.txt:1: diagnose: load the experiment's clip first"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(s.dir / "out.case.toml"));

@@ -1,0 +1,3 @@
+// LeakSanitizer's suppressions, built into every program of a COHESIM_SANITIZE build: allocations that Mesa's
+// off-screen GL (OSMesaMakeCurrent and its driver) keeps until the process ends, outside cohesim.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
