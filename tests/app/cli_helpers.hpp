@@ -39,6 +39,15 @@ inline const std::string kXvfbGui = "ASAN_OPTIONS=detect_leaks=0 xvfb-run -a " +
 inline const std::string kXvfbGui = "xvfb-run -a " + std::string(COHESIM_BINARY) + " gui ";
 #endif
 
+// mpirun as root on one machine. Under the sanitizers its ranks run without the leak check: Open MPI's
+// components, loaded and unloaded at run time, keep allocations whose stacks end in modules no longer there.
+#ifdef COHESIM_SANITIZE
+inline const std::string kMpirun =
+    "env ASAN_OPTIONS=detect_leaks=0 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe ";
+#else
+inline const std::string kMpirun = "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe ";
+#endif
+
 inline Result run_cli(const std::string& args) { return run_command(std::string(COHESIM_BINARY) + " " + args); }
 
 // A JSON file the command wrote (diagnosis.json, calibration.json, ...).

@@ -86,7 +86,7 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   EXPECT_EQ(read_json(s.dir / "again-out" / "calibration.json")["runs"], jl["runs"]);
 
   // Two MPI ranks: each computes its share (its log says so), and the results are the local pool's.
-  const auto mpi = cohesim::test::run_command("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -n 2 " +
+  const auto mpi = cohesim::test::run_command(cohesim::test::kMpirun + "-n 2 " +
                            std::string(COHESIM_BINARY) + " " + args + " --cache " + (s.dir / "mpi").string() + " --out " + (s.dir / "mpi-out").string());
   ASSERT_EQ(mpi.status, 0) << mpi.output;
   EXPECT_EQ(count(mpi.output, "rank 0/2: member"), 2) << mpi.output;

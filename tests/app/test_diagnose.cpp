@@ -182,7 +182,7 @@ TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
     const size_t from = r.output.find(", ", at) + 2, to = r.output.find(')', from);
     fs::remove_all(copy / r.output.substr(from, to - from));
   }
-  const auto mpi = cohesim::test::run_command("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -n 2 " +
+  const auto mpi = cohesim::test::run_command(cohesim::test::kMpirun + "-n 2 " +
                                               std::string(COHESIM_BINARY) + " diagnose " + c + args + copy.string() + " --workers 1 --out " + (s.dir / "mpi").string());
   ASSERT_EQ(mpi.status, 0) << mpi.output;
   EXPECT_NE(mpi.output.find("rank 1/2: signatures on more packings: 1 members, 0 cached, 0 resumed, 1 computed"), std::string::npos) << mpi.output;
