@@ -92,6 +92,9 @@ const std::vector<CaseKey>& keys() {
           "of the blob's wake"),
       key("fluid.min_void_fraction", &C::fluid, &C::Fluid::min_void_fraction, "",
           "a cell whose void fraction falls below this stops the run (random close packing leaves 0.36)"),
+      key("fluid.void_fraction_rate", &C::fluid, &C::Fluid::void_fraction_rate, "",
+          "continuity with the particles' volume, d eps/dt + div(eps u) = 0; false: div(eps u) = 0, "
+          "CFDEMcoupling's default (useDDTvoidfraction off, cfdemCloud.C)"),
       key("coupling.drag", &C::coupling, &C::Coupling::drag, "",
           "drag closure: difelice (the paper's) or none"),
       key("coupling.pressure_gradient", &C::coupling, &C::Coupling::pressure_gradient, "",
@@ -104,6 +107,16 @@ const std::vector<CaseKey>& keys() {
           "coupling interval, as CFDEMcoupling)"),
       key("coupling.smoothing_length", &C::coupling, &C::Coupling::smoothing_length, "m",
           "smoothing length of the void fraction (about two particle diameters)"),
+      key("coupling.sampling", &C::coupling, &C::Coupling::sampling, "",
+          "liquid velocity, void fraction and pressure gradient at a particle: spline (quadratic B-spline over "
+          "3 x 3 x 3 cells) or cell (the values of the cell holding its centre, CFDEMcoupling's interpolation "
+          "off); the drag goes back to the liquid with the same weights"),
+      key("coupling.void_fraction_deposit", &C::coupling, &C::Coupling::void_fraction_deposit, "",
+          "where each of a particle's 29 volume points goes: linear (the 8 nearest cell centres) or cell (the "
+          "one cell holding it, CFDEMcoupling's divided model)"),
+      key("coupling.lagged_forces", &C::coupling, &C::Coupling::lagged_forces, "",
+          "forces on the particles from the liquid before its step, one CFD step behind (CFDEMcoupling's "
+          "order); false: from the liquid just computed"),
       key("grid.cells", &C::grid, &C::Grid::cells, "", "CFD cells [nx, ny, nz]; paper: 60 x 60 x 200"),
       key("domain.size", &C::domain, &C::Domain::size, "m", "tank [Lx, Ly, Lz]; the liquid surface is z = Lz"),
       top_key("gravity", &C::gravity, "m/s^2",

@@ -52,6 +52,7 @@ struct Case {
     bool free_slip_walls = false; // walls without friction for the liquid (validation: an unbounded suspension)
     double divergence_tolerance = 1e-4;  // 1/s, RMS divergence left by the pressure solver
     double min_void_fraction = 0.25;     // a cell below this stops the run
+    bool void_fraction_rate = true;      // continuity ∂ε/∂t + ∇·(εu) = 0; false: ∇·(εu) = 0 (CFDEMcoupling's default)
   } fluid;
 
   struct Coupling {
@@ -61,6 +62,9 @@ struct Case {
     bool buoyancy = true;
     bool drag_every_dem_step = false;  // re-evaluate drag each DEM step against the frozen liquid
     double smoothing_length = 1e-3;    // m, of the void fraction
+    std::string sampling = "spline";   // liquid at a particle: "spline" (3 × 3 × 3) or "cell" (its own cell)
+    std::string void_fraction_deposit = "linear";  // a point's volume: "linear" (8 cells) or "cell" (its own)
+    bool lagged_forces = false;        // forces from the liquid before its step (CFDEMcoupling's order)
   } coupling;
 
   struct Grid {

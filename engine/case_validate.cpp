@@ -99,6 +99,11 @@ void validate_case(const Case& c) {
   require(c.fluid.min_void_fraction > 0 && c.fluid.min_void_fraction < 1, "fluid.min_void_fraction",
           c.fluid.min_void_fraction, "must lie in (0, 1)");
   non_negative("coupling.smoothing_length", c.coupling.smoothing_length);
+  if (c.coupling.sampling != "spline" && c.coupling.sampling != "cell")
+    throw InputError("key 'coupling.sampling' = \"" + printable(c.coupling.sampling) + "\": expected spline or cell");
+  if (c.coupling.void_fraction_deposit != "linear" && c.coupling.void_fraction_deposit != "cell")
+    throw InputError("key 'coupling.void_fraction_deposit' = \"" + printable(c.coupling.void_fraction_deposit) +
+                     "\": expected linear or cell");
   make_drag_model(c.coupling.drag);  // throws for an unknown closure
   double cells = 1.0;
   for (int a = 0; a < 3; ++a) {

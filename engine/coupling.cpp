@@ -28,12 +28,10 @@ class LiquidForcesOnParticles final : public ForceModel {
     else
       for (size_t i = begin; i < end; ++i) force[i] += held[p.id[i]];
     if (!c_.settings_.drag_every_dem_step || !c_.drag_) return;
-    const Grid& g = c_.grid();
-    const bool open = c_.fluid_.settings().open_top;
     for (size_t i = begin; i < end; ++i) {
-      const GridStencil s[3] = {face_stencil(g, p.position[i], 0, open), face_stencil(g, p.position[i], 1, open),
-                                face_stencil(g, p.position[i], 2, open)};
-      const ParticleFlow f = c_.flow_at(p.position[i], s, cell_stencil(g, p.position[i]), false);
+      const GridStencil s[3] = {c_.face_stencil_at(p.position[i], 0), c_.face_stencil_at(p.position[i], 1),
+                                c_.face_stencil_at(p.position[i], 2)};
+      const ParticleFlow f = c_.flow_at(p.position[i], s, c_.cell_stencil_at(p.position[i]), false);
       const ParticleState st{p.radius[i], p.mass[i], p.velocity[i]};
       force[i] += (f.velocity - p.velocity[i]) * c_.drag_->coefficient(st, f, c_.liquid_);
     }
@@ -51,12 +49,27 @@ Coupling::Coupling(const Grid& grid, const FluidSettings& fluid, const CouplingS
       liquid_(liquid),
       drag_(std::move(drag)),
       forces_(std::move(forces)),
-      void_fraction_(grid, settings.smoothing_length) {
+      void_fraction_(grid, settings.smoothing_length, settings.cell_deposit) {
   for (const auto& f : forces_) adds_mass_ = adds_mass_ || f->adds_mass();
 }
 
-std::unique_ptr<ForceModel> Coupling::make_particle_forces() {
+std::unique_ptr<ForceModel> Coupling::make_particle_forces() const {
   return std::make_unique<LiquidForcesOnParticles>(*this);
+}
+
+bool Coupling::has_force(const std::string& name) const {
+  for (const auto& f : forces_)
+    if (f->name() == name) return true;
+  return false;
+}
+
+GridStencil Coupling::face_stencil_at(const Vec3& x, int c) const {
+  const bool open = fluid_.settings().open_top;
+  return settings_.cell_sampling ? own_cell_face_stencil(grid(), x, c, open) : face_stencil(grid(), x, c, open);
+}
+
+GridStencil Coupling::cell_stencil_at(const Vec3& x) const {
+  return settings_.cell_sampling ? own_cell_stencil(grid(), x) : cell_stencil(grid(), x);
 }
 
 ParticleFlow Coupling::flow_at(const Vec3& x, const GridStencil s[3], const GridStencil& cell, bool gradients) const {
@@ -75,13 +88,21 @@ ParticleFlow Coupling::flow_at(const Vec3& x, const GridStencil s[3], const Grid
   for (int c = 0; c < 3; ++c) {
     const int dc[3] = {c == 0, c == 1, c == 2};
     const ScalarField& u = fluid_.velocity(c);
-    linear_face_stencil(g, x, c, open).for_each([&](int i, int j, int k, double w) {
-      grad[c] += w * (p(i, j, k) - p(i - dc[0], j - dc[1], k - dc[2])) / h[c];
+    auto face_gradient = [&](int i, int j, int k, double w) {  // w ∂p/∂x_c on face (i, j, k)
+      return w * (p(i, j, k) - p(i - dc[0], j - dc[1], k - dc[2])) / h[c];
+    };
+    // (CFDEMcoupling's gradPForce without interpolation takes the cell's Gauss-linear gradient, the mean of
+    // its two faces'; its viscForce in the model-A tutorial interpolates, as here.)
+    const GridStencil linear = linear_face_stencil(g, x, c, open);
+    linear.for_each([&](int i, int j, int k, double w) {
+      if (!settings_.cell_sampling) grad[c] += face_gradient(i, j, k, w);
       const double u0 = u(i, j, k);
       lap[c] +=
           w * ((u(i + 1, j, k) - 2 * u0 + u(i - 1, j, k)) * ix2 + (u(i, j + 1, k) - 2 * u0 + u(i, j - 1, k)) * iy2 +
                (u(i, j, k + 1) - 2 * u0 + u(i, j, k - 1)) * iz2);
     });
+    if (settings_.cell_sampling)
+      s[c].for_each([&](int i, int j, int k, double w) { grad[c] += face_gradient(i, j, k, w); });
   }
   f.pressure_gradient = {grad[0], grad[1], grad[2]};
   f.velocity_laplacian = {lap[0], lap[1], lap[2]};
@@ -93,7 +114,6 @@ void Coupling::advance(DemSolver& dem) {
   const Grid& g = grid();
   const size_t n = p.size();
   const double dt = cfd_dt();
-  const bool open = fluid_.settings().open_top;
   check_particle_health(p, settings_.max_speed, dem.step(), settings_.dem_dt);
   using Clock = std::chrono::steady_clock;
   auto lap = [last = Clock::now()](double& into) mutable {
@@ -121,7 +141,8 @@ void Coupling::advance(DemSolver& dem) {
                   eps(i, j, k), i, j, k, (long long)interval_, settings_.min_void_fraction);
     throw SimulationError(msg);
   }
-  fluid_.set_void_fraction(eps, has_previous_void_fraction_ ? dt : 0.0, changed);
+  // (without the rate, ∂ε/∂t = 0 and the projection enforces ∇·(εu) = 0, CFDEMcoupling's default)
+  fluid_.set_void_fraction(eps, has_previous_void_fraction_ && settings_.void_fraction_rate ? dt : 0.0, changed);
   has_previous_void_fraction_ = true;
   lap(times_.void_fraction);
 
@@ -135,12 +156,12 @@ void Coupling::advance(DemSolver& dem) {
 #pragma omp parallel for schedule(static) reduction(min : r_lo0, r_lo1, r_lo2) reduction(max : r_hi0, r_hi1, r_hi2)
   for (size_t i = 0; i < n; ++i) {
     for (int c = 0; c < 3; ++c) {
-      const GridStencil s = face_stencil(g, p.position[i], c, open);
+      const GridStencil s = face_stencil_at(p.position[i], c);
       faces[i][size_t(c)] = s;
       r_lo0 = std::min(r_lo0, s.i[0]), r_lo1 = std::min(r_lo1, s.j[0]), r_lo2 = std::min(r_lo2, s.k[0]);
       r_hi0 = std::max(r_hi0, s.i[2] + 1), r_hi1 = std::max(r_hi1, s.j[2] + 1), r_hi2 = std::max(r_hi2, s.k[2] + 1);
     }
-    cells[i] = cell_stencil(g, p.position[i]);
+    cells[i] = cell_stencil_at(p.position[i]);
     if (drag_) {
       const ParticleFlow f = flow_at(p.position[i], faces[i].data(), cells[i], false);
       beta[i] = drag_->coefficient({p.radius[i], p.mass[i], p.velocity[i]}, f, liquid_);
@@ -179,7 +200,10 @@ void Coupling::advance(DemSolver& dem) {
 
   lap(times_.drag);
 
-  // 3. The liquid.
+  // 3. The liquid, and 4. the forces on the particles from it and the mass it adds to them: from the liquid
+  // just computed, or (lagged_forces) from the liquid before its step, as CFDEMcoupling's cfdemCloud::evolve
+  // sets the forces before the solver advances U.
+  if (settings_.lagged_forces) forces_on_particles(dem), lap(times_.forces);
   last_step_ = fluid_.step(dt);
   last_cfl_ = fluid_.check_health(settings_.max_speed, dt).cfl;
   if (last_cfl_ > settings_.max_cfl) {
@@ -190,7 +214,23 @@ void Coupling::advance(DemSolver& dem) {
   }
   lap(times_.fluid);
 
-  // 4. The forces on the particles from the new liquid, and the mass it adds to them.
+  if (!settings_.lagged_forces) forces_on_particles(dem), lap(times_.forces);
+
+  // 5. The particles.
+  if (adds_mass_) dem.set_added_mass(added_mass_by_id_);
+  dem.advance(settings_.dem_steps);
+  check_particle_health(dem.particles(), settings_.max_speed, dem.step(), settings_.dem_dt);
+  lap(times_.dem);
+  ++interval_;
+}
+
+void Coupling::forces_on_particles(const DemSolver& dem) {
+  const Particles& p = dem.particles();
+  const size_t n = p.size();
+  const double dt = cfd_dt();
+  auto& faces = faces_;
+  auto& cells = cells_;
+  auto& beta = beta_;
   held_by_id_.assign(n, Vec3{});
   held_in_order_.resize(n);
   held_order_ = p.permutations;
@@ -224,14 +264,6 @@ void Coupling::advance(DemSolver& dem) {
     for (size_t i = 0; i < n; ++i) added_mass_by_id_[p.id[i]] = added_in_order_[i];
   drag_sum_ = {};
   for (const Vec3& d : drag) drag_sum_ += d;
-  lap(times_.forces);
-
-  // 5. The particles.
-  if (adds_mass) dem.set_added_mass(added_mass_by_id_);
-  dem.advance(settings_.dem_steps);
-  check_particle_health(dem.particles(), settings_.max_speed, dem.step(), settings_.dem_dt);
-  lap(times_.dem);
-  ++interval_;
 }
 
 Vec3 Coupling::vorticity_at(const Vec3& x) const {

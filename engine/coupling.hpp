@@ -5,7 +5,9 @@
 //      as K = Σ wβ/V and K u_s = Σ wβ u_p/V for the liquid's implicit drag;
 //   3. the liquid step;
 //   4. the forces on the particles from the new liquid: β(u_f − u_p), and the explicit forces of the
-//      registry (pressure gradient, viscous, buoyancy, ...);
+//      registry (pressure gradient, viscous, buoyancy, ...); with lagged_forces, before 3, from the liquid
+//      of the last step (CFDEMcoupling's order; the liquid's implicit drag then sees the new u, so the
+//      exchange balances only as u settles);
 //   5. `dem_steps` DEM steps with these forces held (or the drag re-evaluated each step against the
 //      frozen liquid, coupling.drag_every_dem_step).
 // The spreading in 2 is the transpose of the interpolation in 4 (grid_interpolation.hpp), so with held
@@ -34,6 +36,10 @@ struct CouplingSettings {
   double smoothing_length = 1e-3;  // m
   double min_void_fraction = 0.25;
   bool drag_every_dem_step = false;
+  bool void_fraction_rate = true;   // ∂ε/∂t in the continuity equation
+  bool cell_sampling = false;       // the liquid at a particle from its own cell, not the B-spline
+  bool cell_deposit = false;        // each volume point into its own cell, not the 8 nearest
+  bool lagged_forces = false;       // forces from the liquid before its step
   double max_speed = 10.0;  // m/s, beyond which the run is stopped as a blow-up
   double max_cfl = 0.8;
 };
@@ -51,7 +57,7 @@ class Coupling {
 
   // The force model the DEM solver applies every step (the liquid's forces on the particles). The DEM
   // solver owns it; it reads the forces this coupling computes.
-  std::unique_ptr<ForceModel> make_particle_forces();
+  std::unique_ptr<ForceModel> make_particle_forces() const;
 
   // One coupling interval (see above). Throws SimulationError on a void fraction below the floor, a CFL
   // number above the limit, or a blow-up, naming the cell or particle.
@@ -65,6 +71,8 @@ class Coupling {
   const FluidStepStats& last_step() const { return last_step_; }
   const CouplingTimes& times() const { return times_; }
   double last_cfl() const { return last_cfl_; }
+  const LiquidProperties& liquid() const { return liquid_; }
+  bool has_force(const std::string& name) const;  // a liquid force of the registry (or an effect) by name
   // The drag of the last step: Σ F_drag on the particles, what the liquid received (a sum over the
   // grid's faces), and |sum of both| / |Σ F_drag|.
   Vec3 drag_on_particles() const { return drag_sum_; }
@@ -76,6 +84,11 @@ class Coupling {
 
  private:
   friend class LiquidForcesOnParticles;
+  // The stencils of the liquid at a particle (coupling sampling: B-spline or the particle's own cell).
+  GridStencil face_stencil_at(const Vec3& x, int c) const;
+  GridStencil cell_stencil_at(const Vec3& x) const;
+  // Step 4 of the interval: the forces held over the DEM steps, from the liquid as it is now.
+  void forces_on_particles(const DemSolver& dem);
   ParticleFlow flow_at(const Vec3& x, const GridStencil stencils[3], const GridStencil& cell, bool gradients) const;
   Vec3 vorticity_at(const Vec3& x) const;
 

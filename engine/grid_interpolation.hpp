@@ -75,6 +75,24 @@ inline void linear_weights(double x, double h, double offset, int first, int las
   w[0] = 1.0 - f, w[1] = f, w[2] = 0.0;
 }
 
+// The one sample of the cell holding x (CFDEMcoupling's `interpolation off`: a particle sees the values of
+// the cell its centre is in). Cell-centred samples (offset ½): weight 1 on that cell. Face samples (offset
+// 0): ½ on each of the cell's two faces, a wall face passing its half to the other, so the weights still sum
+// to one (the cell-centre velocity of finite volumes, u_c = (u_i + u_{i+1})/2).
+inline void own_cell_weights(double x, double h, double offset, int first, int last, int idx[3], double w[3]) {
+  const int cell = int(std::floor(x / h));
+  if (offset > 0.0) {
+    idx[0] = idx[1] = idx[2] = std::clamp(cell, first, last);
+    w[0] = 1.0, w[1] = 0.0, w[2] = 0.0;
+    return;
+  }
+  idx[0] = cell, idx[1] = cell + 1, w[0] = 0.5, w[1] = 0.5;
+  if (idx[0] < first) w[1] += w[0], w[0] = 0.0, idx[0] = idx[1];
+  if (idx[1] > last) w[0] += w[1], w[1] = 0.0, idx[1] = idx[0];
+  idx[0] = std::clamp(idx[0], first, last), idx[1] = std::clamp(idx[1], first, last);
+  idx[2] = idx[1], w[2] = 0.0;  // (the last index is the highest: the scatters take [idx[0], idx[2]] as reach)
+}
+
 using Weights = void (*)(double, double, double, int, int, int*, double*);
 
 // Samples of a velocity component c along axis a sit on faces (a == c; walls are no degree of freedom,
@@ -105,6 +123,14 @@ inline GridStencil cell_stencil(const Grid& g, const Vec3& x) {
 // Velocity component `c` on its faces: drag (interpolation and spreading).
 inline GridStencil face_stencil(const Grid& g, const Vec3& x, int c, bool open_top) {
   return detail::make_stencil(g, x, c, open_top, detail::spline_weights);
+}
+
+// The same, from the cell holding x only (own_cell_weights).
+inline GridStencil own_cell_stencil(const Grid& g, const Vec3& x) {
+  return detail::make_stencil(g, x, -1, false, detail::own_cell_weights);
+}
+inline GridStencil own_cell_face_stencil(const Grid& g, const Vec3& x, int c, bool open_top) {
+  return detail::make_stencil(g, x, c, open_top, detail::own_cell_weights);
 }
 
 // Velocity component `c`, linear weights: for the pressure-gradient and viscous forces, which are small and

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace cohesim {
 
@@ -42,10 +43,19 @@ MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow
     row.centroid_z = mz / m_sum;
     row.centroid_vz = mvz / m_sum;
     row.front_z = quantile(bottoms, 0.01);
+    row.highest_bottom_z = *std::max_element(bottoms.begin(), bottoms.end());
     const double r_mean = r_sum / double(n);
     row.width = quantile(xs, 0.99) - quantile(xs, 0.01) + 2.0 * r_mean;
     row.height = quantile(zs, 0.99) - quantile(zs, 0.01) + 2.0 * r_mean;
     row.mean_hydro_force = hydro / double(n);
+    // Without the buoyancy −ρ_f V_p g: drag, pressure gradient and viscous force (and any effect's force),
+    // the hydrodynamic force of a model that has no buoyancy (CFDEMcoupling's model A without Archimedes).
+    double buoyancy = 0.0;
+    if (liquid && liquid->has_force("buoyancy"))
+      for (size_t i = 0; i < n; ++i)
+        buoyancy += -liquid->liquid().density * liquid->liquid().gravity.z * 4.0 / 3.0 * std::numbers::pi *
+                    p.radius[i] * p.radius[i] * p.radius[i];
+    row.mean_hydro_force_no_buoyancy = (hydro - buoyancy) / double(n);
   }
   if (previous && time_s > previous->time_s)
     row.front_vz = (row.front_z - previous->front_z) / (time_s - previous->time_s);
@@ -74,6 +84,7 @@ std::vector<std::pair<std::string, double>> metrics_columns(const MetricsRow& r)
       {"centroid_vz_m_s", r.centroid_vz},
       {"front_z_m", r.front_z},
       {"front_vz_m_s", r.front_vz},
+      {"highest_bottom_z_m", r.highest_bottom_z},
       {"width_m", r.width},
       {"height_m", r.height},
       {"coordination", r.coordination},
@@ -81,6 +92,7 @@ std::vector<std::pair<std::string, double>> metrics_columns(const MetricsRow& r)
       {"max_overlap_m", r.max_overlap},
       {"mean_cohesive_force_N", r.mean_cohesive_force},
       {"mean_hydro_force_N", r.mean_hydro_force},
+      {"mean_hydro_force_no_buoyancy_N", r.mean_hydro_force_no_buoyancy},
       {"kinetic_energy_J", r.kinetic_energy},
       {"fluid_kinetic_energy_J", r.fluid_kinetic_energy},
       {"max_fluid_speed_m_s", r.max_fluid_speed},

@@ -2,10 +2,12 @@
 //
 //   centroid_z_m, centroid_vz_m_s   mass-weighted mean z and z-velocity of all particles (the paper's u_p)
 //   front_z_m, front_vz_m_s         1st percentile of particle bottoms z − R; its backward difference in time
+//   highest_bottom_z_m              the highest particle's bottom z − R (all have settled when it nears the floor)
 //   width_m, height_m               silhouette in the front (x–z) view: 1st–99th percentile extent + 2R̄
 //   coordination                    particle–particle contacts per particle (each counted for both)
 //   mean_overlap_m, mean_cohesive_force_N   over particle–particle contacts: δ and k·A
 //   mean_hydro_force_N              mean upward component of the liquid force (or its stand-in) per particle
+//   mean_hydro_force_no_buoyancy_N  the same without the buoyancy −ρ_f V_p g: drag, pressure gradient, viscous
 //   kinetic_energy_J                particles, translation + rotation
 //   fluid_kinetic_energy_J, max_fluid_speed_m_s   the liquid (0 while it is off): Σ ½ρε|u|²V, max |u|
 //   divergence_norm                 1/s, RMS over cells of ∇·(εu) + ∂ε/∂t after the last projection
@@ -27,10 +29,10 @@ struct MetricsRow {
   double time_s = 0.0;
   int64_t step = 0;
   double centroid_z = 0.0, centroid_vz = 0.0;
-  double front_z = 0.0, front_vz = 0.0;
+  double front_z = 0.0, front_vz = 0.0, highest_bottom_z = 0.0;
   double width = 0.0, height = 0.0;
   double coordination = 0.0, mean_overlap = 0.0, max_overlap = 0.0, mean_cohesive_force = 0.0;
-  double mean_hydro_force = 0.0;
+  double mean_hydro_force = 0.0, mean_hydro_force_no_buoyancy = 0.0;
   double kinetic_energy = 0.0;
   double fluid_kinetic_energy = 0.0, max_fluid_speed = 0.0, divergence_norm = 0.0, cfl = 0.0;
   int64_t pressure_iterations = 0;

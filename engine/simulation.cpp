@@ -170,6 +170,10 @@ std::unique_ptr<Coupling> Simulation::make_coupling(const Case& c) {
   cs.smoothing_length = c.coupling.smoothing_length;
   cs.min_void_fraction = c.fluid.min_void_fraction;
   cs.drag_every_dem_step = c.coupling.drag_every_dem_step;
+  cs.void_fraction_rate = c.fluid.void_fraction_rate;
+  cs.cell_sampling = c.coupling.sampling == "cell";
+  cs.cell_deposit = c.coupling.void_fraction_deposit == "cell";
+  cs.lagged_forces = c.coupling.lagged_forces;
   cs.max_speed = max_particle_speed(c);
   LiquidProperties liquid{c.fluid.density, c.fluid.viscosity, {c.gravity[0], c.gravity[1], c.gravity[2]}};
   return std::make_unique<Coupling>(grid_from_case(c), fluid, cs, liquid,

@@ -51,8 +51,8 @@ void mirror_walls(ScalarField& f, const CellBox& b) {
 
 }  // namespace
 
-VoidFraction::VoidFraction(const Grid& g, double smoothing_length)
-    : g_(g), solid_(g.extent(-1), 1, 0.0), next_(g.extent(-1), 1, 0.0), eps_(g.extent(-1), 1, 1.0) {
+VoidFraction::VoidFraction(const Grid& g, double smoothing_length, bool own_cell)
+    : g_(g), own_cell_(own_cell), solid_(g.extent(-1), 1, 0.0), next_(g.extent(-1), 1, 0.0), eps_(g.extent(-1), 1, 1.0) {
   // n explicit steps of φ += τ Σ_d (φ_{+d} − 2φ + φ_{−d})/h_d², τ n = L², τ Σ 2/h_d² ≤ 1/2 for stability.
   const double sum_inv_h2 = 1 / (g.dx * g.dx) + 1 / (g.dy * g.dy) + 1 / (g.dz * g.dz);
   const double l2 = smoothing_length * smoothing_length;
@@ -113,6 +113,15 @@ CellBox VoidFraction::update(const Particles& p) {
       [&](size_t i, int k0, int k1) {
         const double r = p.radius[i];
         const double share = 4.0 / 3.0 * std::numbers::pi * r * r * r / 29.0 * inv_cell;
+        if (own_cell_) {
+          for (const Vec3& q : points) {
+            const Vec3 x = p.position[i] + q * r;
+            const int kz = clamp_cell(x.z, g.dz, g.nz);
+            if (kz < k0 || kz >= k1) continue;
+            solid_(clamp_cell(x.x, g.dx, g.nx), clamp_cell(x.y, g.dy, g.ny), kz) += share;
+          }
+          return;
+        }
         for (const Vec3& q : points) {
           const Vec3 x = p.position[i] + q * r;
           int ix[2], iy[2], iz[2];

@@ -2,8 +2,9 @@
 //
 // CFDEMcoupling's "divided" model: each particle's volume is split over 29 points, its centre and two
 // shells of 14 points (the 6 axis and 8 diagonal directions) at 0.6239 R and 0.9179 R, each carrying V/29
-// (here to the 8 nearest cell centres with linear weights, where CFDEMcoupling puts it in the one cell that
-// holds it, so that ε, and the pressure through ∂ε/∂t, vary smoothly in time). A 0.53 mm particle is 7% of
+// (by default to the 8 nearest cell centres with linear weights, where CFDEMcoupling puts it in the one cell
+// that holds it, so that ε, and the pressure through ∂ε/∂t, vary smoothly in time; own_cell gives
+// CFDEMcoupling's deposit). A 0.53 mm particle is 7% of
 // a 1 mm cell, so the field is then smoothed:
 // explicit diffusion with no flux through the walls, to a smoothing length L (diffusivity × time = L²),
 // which leaves the total solid volume unchanged to round-off.
@@ -20,7 +21,9 @@ namespace cohesim {
 
 class VoidFraction {
  public:
-  VoidFraction(const Grid& g, double smoothing_length);
+  // own_cell: each point's share into the one cell holding it (CFDEMcoupling's dividedVoidFraction,
+  // setWeightedSource.H), not spread linearly to the 8 nearest cell centres.
+  VoidFraction(const Grid& g, double smoothing_length, bool own_cell = false);
 
   // Recomputes ε from the particles. Returns the cells that can have changed since the last call (those
   // of this box and the previous one); ε is 1 everywhere else.
@@ -29,6 +32,7 @@ class VoidFraction {
 
  private:
   Grid g_;
+  bool own_cell_ = false;
   int steps_ = 0;
   double tau_ = 0.0;
   ScalarField solid_, next_, eps_;

@@ -14,6 +14,7 @@ add_executable(engine_tests
   engine/test_effects.cpp
   engine/test_effect_physics.cpp
   engine/test_case.cpp
+  engine/test_cfdem_options.cpp
   engine/test_checked_files.cpp
   engine/test_clusters.cpp
   engine/test_contact_pair.cpp

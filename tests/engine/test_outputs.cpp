@@ -118,6 +118,9 @@ TEST(Metrics, CentroidFrontAndSilhouetteFollowTheDefinitions) {
   };
   EXPECT_NEAR(row.centroid_z, mz / m, 1e-15);
   EXPECT_DOUBLE_EQ(row.front_z, percentile(bottoms, 0.01));
+  EXPECT_DOUBLE_EQ(row.highest_bottom_z, percentile(bottoms, 1.0));
+  // the packed blob's top layer sits about its height above its front (within a diameter at each end)
+  EXPECT_GT(row.highest_bottom_z - row.front_z, c.particles.blob_height - 4.0 * p.radius[0]);
   const double d = 2.0 * p.radius[0];
   EXPECT_DOUBLE_EQ(row.width, percentile(xs, 0.99) - percentile(xs, 0.01) + d);
   EXPECT_DOUBLE_EQ(row.height, percentile(zs, 0.99) - percentile(zs, 0.01) + d);
