@@ -241,6 +241,14 @@ int compare(const CompareOptions& o) {
   const fs::path out = output_folder(o);
   const Metrics m = read_metrics(dir / "metrics.csv");
   const VelocityTable t = read_table(o.table);
+  const double end = m.rows.empty() ? 0.0 : m.rows.back()[0];
+  for (size_t i = 0; i < t.time.size(); ++i)
+    if (t.time[i] > end + 1e-9) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, ":%d: t = %g s lies beyond the run's end at %g s (run.duration)", t.line[i],
+                    t.time[i], end);
+      throw InputError(o.table + msg);
+    }
   const std::vector<double> simulated = table_reading(m, t);
   std::ostringstream csv;
   csv.precision(6);

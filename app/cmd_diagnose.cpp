@@ -57,7 +57,8 @@ void on_signal(int) {
 std::vector<const EffectInfo*> candidate_effects(const std::string& list) {
   std::vector<const EffectInfo*> out;
   if (list == "all") {
-    for (const auto& e : effect_registry()) out.push_back(&e);
+    for (const auto& e : effect_registry())
+      if (!e.named_only) out.push_back(&e);
     return out;
   }
   std::stringstream in(list);

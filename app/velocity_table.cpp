@@ -58,7 +58,7 @@ VelocityTable parse_table(const std::string& text, const std::string& path) {
     if (!(std::fabs(b) <= kTableSpeedMax))
       throw InputError(at + "velocity " + number(b) + " m/s is not a speed within 10 m/s");
     if (!t.time.empty() && a <= t.time.back()) throw InputError(at + "times must increase");
-    t.time.push_back(a), t.velocity.push_back(b);
+    t.time.push_back(a), t.velocity.push_back(b), t.line.push_back(n);
   }
   if (t.time.empty()) throw InputError(path + ": no rows");
   if (t.quantity != "front_interval" && t.quantity != "front_cumulative" && t.quantity != "centroid")

@@ -11,6 +11,7 @@ namespace cohesim::app {
 struct VelocityTable {
   std::string quantity = "front_interval";
   std::vector<double> time, velocity;  // s; m/s, positive down
+  std::vector<int> line;               // each row's line in the file, for messages
 };
 
 // The bounds of a row: a time after the release (the first interval starts there) and a sedimentation speed.

@@ -4,6 +4,7 @@ add_library(cohesim_engine STATIC
   effects.cpp
   effect_rolling_resistance.cpp
   effect_added_mass.cpp
+  effect_buoyancy_deficit.cpp
   effect_basset.cpp
   effect_lift.cpp
   effect_lubrication.cpp

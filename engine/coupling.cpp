@@ -57,10 +57,10 @@ std::unique_ptr<ForceModel> Coupling::make_particle_forces() const {
   return std::make_unique<LiquidForcesOnParticles>(*this);
 }
 
-bool Coupling::has_force(const std::string& name) const {
-  for (const auto& f : forces_)
-    if (f->name() == name) return true;
-  return false;
+double Coupling::archimedes_share() const {
+  double share = 0.0;
+  for (const auto& f : forces_) share += f->archimedes_share();
+  return share;
 }
 
 GridStencil Coupling::face_stencil_at(const Vec3& x, int c) const {

@@ -72,7 +72,8 @@ class Coupling {
   const CouplingTimes& times() const { return times_; }
   double last_cfl() const { return last_cfl_; }
   const LiquidProperties& liquid() const { return liquid_; }
-  bool has_force(const std::string& name) const;  // a liquid force of the registry (or an effect) by name
+  // The multiple of the Archimedes force −ρ_f V_p g in the particles' liquid forces (1 with buoyancy).
+  double archimedes_share() const;
   // The drag of the last step: Σ F_drag on the particles, what the liquid received (a sum over the
   // grid's faces), and |sum of both| / |Σ F_drag|.
   Vec3 drag_on_particles() const { return drag_sum_; }

@@ -49,6 +49,9 @@ struct EffectInfo {
   // The largest physical strength, where the model has one (a blend weight, a multiplier of a force whose
   // full value the theory gives); 0: none, and a diagnosis fits up to 5 x the default.
   double max_strength = 0;
+  // A model error, not a physical effect (its realistic strength in an experiment is zero): a diagnosis's
+  // candidate only when named, never in `all`, never drawn by a withheld-effect benchmark.
+  bool named_only = false;
   std::vector<EffectOption> options = {};
 
   // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws

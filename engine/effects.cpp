@@ -26,6 +26,7 @@ EffectInfo threshold_bias_effect();
 EffectInfo time_origin_effect();
 EffectInfo frame_jitter_effect();
 EffectInfo velocity_window_effect();
+EffectInfo buoyancy_deficit_effect();
 
 const std::vector<EffectInfo>& effect_registry() {
   static const std::vector<EffectInfo> registry = {
@@ -40,6 +41,7 @@ const std::vector<EffectInfo>& effect_registry() {
       drag_closure_effect(),
       release_effect(),
       wall_friction_effect(),
+      buoyancy_deficit_effect(),
       camera_scale_effect(),
       camera_perspective_effect(),
       threshold_bias_effect(),

@@ -59,6 +59,9 @@ class FluidForce {
   virtual bool adds_mass() const { return false; }
   virtual double added_mass(const ParticleState&, const ParticleFlow&, const LiquidProperties&) const { return 0.0; }
   virtual bool needs_vorticity() const { return false; }
+  // The multiple of the Archimedes force −ρ_f V_p g this force is (buoyancy 1, buoyancy_deficit −s; others 0):
+  // metrics.csv reports the liquid's force without it.
+  virtual double archimedes_share() const { return 0.0; }
   // The memory, for checkpoints.
   virtual void save(class BinaryWriter&) const {}
   virtual void load(class BinaryReader&) {}

@@ -11,6 +11,7 @@ namespace {
 class Buoyancy final : public FluidForce {
  public:
   std::string name() const override { return "buoyancy"; }
+  double archimedes_share() const override { return 1.0; }
   Vec3 force(const ParticleState& p, const ParticleFlow&, const LiquidProperties& l) override {
     return l.gravity * (-l.density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius);
   }

@@ -51,9 +51,10 @@ MetricsRow measure_metrics(const DemSolver& dem, double time_s, const MetricsRow
     // Without the buoyancy −ρ_f V_p g: drag, pressure gradient and viscous force (and any effect's force),
     // the hydrodynamic force of a model that has no buoyancy (CFDEMcoupling's model A without Archimedes).
     double buoyancy = 0.0;
-    if (liquid && liquid->has_force("buoyancy"))
+    const double share = liquid ? liquid->archimedes_share() : 0.0;
+    if (share != 0.0)
       for (size_t i = 0; i < n; ++i)
-        buoyancy += -liquid->liquid().density * liquid->liquid().gravity.z * 4.0 / 3.0 * std::numbers::pi *
+        buoyancy += -share * liquid->liquid().density * liquid->liquid().gravity.z * 4.0 / 3.0 * std::numbers::pi *
                     p.radius[i] * p.radius[i] * p.radius[i];
     row.mean_hydro_force_no_buoyancy = (hydro - buoyancy) / double(n);
   }

@@ -41,8 +41,19 @@ const double kSpeedLimits[] = {0.0, 0.1, 0.01, 0.001};
 const ImU32 kRunColours[] = {IM_COL32(40, 110, 220, 255), IM_COL32(230, 120, 20, 255), IM_COL32(30, 160, 80, 255)};
 const ImU32 kClipColour = IM_COL32(20, 20, 20, 255), kTableColour = IM_COL32(200, 30, 30, 255);
 
-std::string preset_path(int temperature_c, bool paper) {
-  return std::string(COHESIM_ASSETS) + "/cases/paper-" + std::to_string(temperature_c) + "C" + (paper ? "" : "-quick") + ".toml";
+std::string preset_path(int temperature_c, bool paper, bool as_published) {
+  return std::string(COHESIM_ASSETS) + "/cases/paper-" + std::to_string(temperature_c) + "C" +
+         (as_published ? "-as-published" : "") + (paper ? "" : "-quick") + ".toml";
+}
+
+// The keys that turn one preset into the other: the values of `to` where it differs from `from` (the name
+// aside).
+std::vector<CaseOverride> preset_change(const std::string& from, const std::string& to) {
+  const Case a = load_case(from), b = load_case(to);
+  std::vector<CaseOverride> out;
+  for (const std::string& key : differing_keys(a, b))
+    if (key != "name") out.push_back({key, key_value_text(b, key)});
+  return out;
 }
 
 void tooltip(const char* text) {
@@ -94,7 +105,7 @@ Desktop::Desktop(render::GlContext& window, const std::string& case_file, bool p
   ImGui_ImplOpenGL3_Init("#version 330 core");
   const VelocityTable t3 = read_table(std::string(COHESIM_ASSETS) + "/paper/table3.csv");
   table_time_ = t3.time, table_velocity_ = t3.velocity;
-  open_case(case_file.empty() ? preset_path(85, false) : case_file);
+  open_case(case_file.empty() ? preset_path(85, false, false) : case_file);
 }
 
 Desktop::~Desktop() {
@@ -217,12 +228,12 @@ void Desktop::set_key(const std::string& key, const std::string& value) {
   rebase(c);
 }
 
-void Desktop::set_preset(int temperature_c, bool paper_resolution) {
+void Desktop::set_preset(int temperature_c, bool paper_resolution, bool as_published) {
   if (temperature_c != 75 && temperature_c != 80 && temperature_c != 85) throw InputError("temperature presets: 75, 80, 85 (C, Table 1)");
-  Case c = load_case(preset_path(temperature_c, paper_resolution));
+  Case c = load_case(preset_path(temperature_c, paper_resolution, as_published));
   c.run.seed = base_.run.seed;
   rebase(c);
-  temperature_ = temperature_c, paper_resolution_ = paper_resolution;
+  temperature_ = temperature_c, paper_resolution_ = paper_resolution, as_published_ = as_published;
 }
 
 void Desktop::set_seed(int64_t seed) {
@@ -247,7 +258,14 @@ void Desktop::start_lesson(const Lesson& lesson) {
   for (const auto& r : lesson.runs) {
     Slot& s = next.emplace_back();
     s.k = base_.cohesion.k;
-    for (const auto& o : r.overrides)
+    std::vector<CaseOverride> overrides;
+    if (!r.model.empty()) {  // the keys of that model's preset, on the current case
+      const bool published = r.model == "as-published";
+      overrides = preset_change(preset_path(temperature_, paper_resolution_, !published),
+                                preset_path(temperature_, paper_resolution_, published));
+    }
+    overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
+    for (const auto& o : overrides)
       if (o.key == "cohesion.k")
         s.k = number(o.value, "cohesion.k");
       else
@@ -293,7 +311,12 @@ void Desktop::write_screenshot(const std::string& png) {
   nlohmann::json j;
   for (const auto& [name, r] : panels_) j["panels"][name] = {r.x, r.y, r.w, r.h};
   j["view"] = kViews[view_];
-  for (const auto& s : slots_) j["runs"].push_back({{"k", s.k}, {"time_s", s.run->time()}});
+  for (const auto& s : slots_) {
+    MetricsRow m;
+    const bool measured = s.run->latest(m);
+    j["runs"].push_back({{"k", s.k}, {"time_s", s.run->time()}, {"buoyancy", case_of(s).coupling.buoyancy},
+                         {"u_p", measured ? -m.centroid_vz : 0.0}});
+  }
   if (footage_) j["footage_frame"] = footage_->frame_at(shown_time());
   write_file_atomically(png + ".panels.json", j.dump(2) + "\n");
 }
@@ -371,8 +394,10 @@ void Desktop::readouts(const Slot& s) const {
   tooltip("t: simulated time since the release (s); u_p: the mass-weighted mean downward particle velocity (m/s), the paper's u_p");
   ImGui::Text("front %.1f mm deep, %.2f contacts", (base_.domain.size[2] - m.front_z) * 1e3, m.coordination);
   tooltip("front: depth below the surface of the blob's lowest 1% of particle bottoms (mm); particle-particle contacts per particle");
-  ImGui::Text("liquid %.3f uN, weight %.3f uN", m.mean_hydro_force * 1e6, weight * 1e6);
-  tooltip("mean upward liquid force per particle (drag + pressure gradient + viscous + buoyancy, uN); it equals the weight m g at steady settling (Table 4)");
+  ImGui::Text("liquid %.3f uN (%.3f without buoyancy), weight %.3f uN", m.mean_hydro_force * 1e6,
+              m.mean_hydro_force_no_buoyancy * 1e6, weight * 1e6);
+  tooltip("mean upward liquid force per particle (drag + pressure gradient + viscous + buoyancy, uN), and the same without "
+          "the buoyancy (Table 4's hydrodynamic force in the paper's model); it equals the weight m g at steady settling");
   if (e.empty()) {
     ImGui::Text("cohesion %.2f uN per contact", m.mean_cohesive_force * 1e6);
     tooltip("mean cohesive force k A per particle-particle contact (uN); Table 4 has 2.81 uN at k = 4000 J/m^3");
@@ -557,11 +582,11 @@ void Desktop::controls_panel(const Rect& r) {
   if (ImGui::CollapsingHeader("Case", ImGuiTreeNodeFlags_DefaultOpen)) {
     static const char* kTemperatures[] = {"75 C", "80 C", "85 C"};
     int t = (temperature_ - 75) / 5;
-    if (ImGui::Combo("temperature", &t, kTemperatures, 3)) attempt([&] { set_preset(75 + 5 * t, paper_resolution_); });
+    if (ImGui::Combo("temperature", &t, kTemperatures, 3)) attempt([&] { set_preset(75 + 5 * t, paper_resolution_, as_published_); });
     tooltip("the paper's Table 1 at 75, 80 or 85 C: particle diameter (m) and density (kg/m^3), dodecane density (kg/m^3) and viscosity (Pa s)");
     static const char* kResolutions[] = {"quick (2 mm cells)", "paper (1 mm cells)"};
     int res = paper_resolution_ ? 1 : 0;
-    if (ImGui::Combo("resolution", &res, kResolutions, 2)) attempt([&] { set_preset(temperature_, res == 1); });
+    if (ImGui::Combo("resolution", &res, kResolutions, 2)) attempt([&] { set_preset(temperature_, res == 1, as_published_); });
     tooltip("quick: 30 x 30 x 100 liquid cells of 2 mm, 1.5 s; paper: 60 x 60 x 200 cells of 1 mm (Table 1), 5 s - slower");
     int seed = int(base_.run.seed);
     if (ImGui::InputInt("seed", &seed)) attempt([&] { set_seed(seed); });
@@ -578,6 +603,12 @@ void Desktop::controls_panel(const Rect& r) {
   }
 
   if (ImGui::CollapsingHeader("Runs", ImGuiTreeNodeFlags_DefaultOpen)) {
+    static const char* kModels[] = {"physical (with buoyancy)", "as published (the paper's runs: no buoyancy)"};
+    int model = as_published_ ? 1 : 0;
+    if (ImGui::Combo("model", &model, kModels, 2)) attempt([&] { set_preset(temperature_, paper_resolution_, model == 1); });
+    tooltip("physical: the liquid's buoyancy on the particles (the experiment); as published: the paper's CFDEMcoupling "
+            "model A without Archimedes and its defaults (assets/cases/paper-*-as-published.toml), whose particles fall "
+            "with their full weight");
     for (size_t i = 0; i < slots_.size(); ++i) {
       ImGui::PushID(int(i));
       float k = float(slots_[i].k);
@@ -808,12 +839,15 @@ bool Desktop::run_script(const std::vector<ScriptAction>& actions, const std::st
       } else if (v == "set") set_key(a.args[0], a.args[1]);
       else if (v == "lesson") {
         const Lesson* l = find_lesson(arg);
-        if (!l) throw InputError("unknown lesson '" + arg + "' (what-k-does, ring, drag)");
+        if (!l) throw InputError("unknown lesson '" + arg + "' (what-k-does, ring, drag, why-so-fast)");
         start_lesson(*l);
-      } else if (v == "temperature") set_preset(int(number(arg, "temperature")), paper_resolution_);
+      } else if (v == "temperature") set_preset(int(number(arg, "temperature")), paper_resolution_, as_published_);
       else if (v == "resolution") {
         if (arg != "quick" && arg != "paper") throw InputError("resolution quick or paper");
-        set_preset(temperature_, arg == "paper");
+        set_preset(temperature_, arg == "paper", as_published_);
+      } else if (v == "model") {
+        if (arg != "physical" && arg != "as-published") throw InputError("model physical or as-published");
+        set_preset(temperature_, paper_resolution_, arg == "as-published");
       } else if (v == "seed") set_seed(int64_t(number(arg, "seed")));
       else if (v == "view") set_view(arg);
       else if (v == "colour") set_colour(arg);

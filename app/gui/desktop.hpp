@@ -49,7 +49,9 @@ class Desktop {
   void set_runs(const std::vector<double>& k);
   void set_k(size_t run, double k);
   void set_key(const std::string& key, const std::string& value);
-  void set_preset(int temperature_c, bool paper_resolution);
+  // The paper's case at a temperature and resolution, in the physical model or as published (its runs: no
+  // buoyancy, CFDEMcoupling's defaults: assets/cases/paper-*-as-published*.toml).
+  void set_preset(int temperature_c, bool paper_resolution, bool as_published);
   void set_seed(int64_t seed);
   void set_view(const std::string& name);
   void set_colour(const std::string& name);
@@ -108,7 +110,7 @@ class Desktop {
   std::map<std::string, Particles> packings_;  // by the inputs of the packing
   bool playing_;
   int temperature_ = 85;
-  bool paper_resolution_ = false;
+  bool paper_resolution_ = false, as_published_ = false;
   int view_ = 0, colour_ = 0, speed_ = 0;
   double field_mm_ = 120.0;  // height of the front and slice views' field (0: the whole tank)
   double azimuth_ = -60.0, elevation_ = 20.0;

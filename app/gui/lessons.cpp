@@ -48,6 +48,18 @@ const std::vector<Lesson>& lessons() {
        "it equals only the weight less the buoyancy, which gravity here already leaves out.",
        "slice", "speed", 120.0,
        {{"liquid simulated", {{"cohesion.k", "4000.0"}}}, {"drag of a lone particle", lone_particle_drag()}}},
+      {"why-so-fast", "Why did the paper's blob fall so fast?",
+       "The paper ran CFDEMcoupling's model A with drag, pressure-gradient and viscous forces. In that model the "
+       "liquid carries only the pressure its flow makes, not its own weight, so a particle feels buoyancy only "
+       "through the Archimedes force model, which the paper does not list. Without it every particle falls with "
+       "its full weight, 0.65 uN at 85 C, instead of its weight less the buoyancy, 0.12 uN: 5.6 times too heavy. "
+       "Left, the physical model; right, the paper's (as published). The readouts give each run's liquid force "
+       "per particle with and without the buoyancy: as published, drag, pressure gradient and viscous force "
+       "carry the whole weight. The paper's blob reaches about 0.2 m/s within 0.1 s and settles near the "
+       "paper's 0.08 m/s; the physical one falls at about half that. So the paper's k = 4000-5000 J/m^3 is the k "
+       "of its model, not of the experiment.",
+       "front", "speed", 120.0,
+       {{"physical (buoyancy)", {}, "physical"}, {"as published (no buoyancy)", {}, "as-published"}}},
   };
   return all;
 }

@@ -12,6 +12,7 @@ namespace cohesim::app::gui {
 struct LessonRun {
   std::string label;                    // above its view
   std::vector<CaseOverride> overrides;  // on the current case
+  std::string model = {};               // "physical" or "as-published": that preset's keys first; "": as it is
 };
 
 struct Lesson {

@@ -16,7 +16,7 @@ std::vector<ScriptAction> read_script(const std::string& path) {
       {"colour", {1, 1}},   {"play", {0, 0}},     {"pause", {0, 0}},      {"step", {0, 1}},  {"until", {1, 1}},
       {"scrub", {1, 1}},    {"overlay", {1, 1}},  {"frames", {1, 1}},     {"fps", {1, 2}},   {"screenshot", {1, 1}},
       {"record", {1, 1}},   {"stop", {0, 0}},     {"save", {1, 1}},       {"quit", {0, 0}},   {"diagnosis", {1, 1}},
-      {"diagnose", {1, 20}},
+      {"diagnose", {1, 20}}, {"model", {1, 1}},
   };
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the script");

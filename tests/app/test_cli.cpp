@@ -573,7 +573,7 @@ TEST(Cli, CompareReadsTheTableAsItWasMeasured) {
   EXPECT_NEAR(nlohmann::json::parse(cohesim::read_file((s.dir / "c" / "summary.json").string()))["rms_difference_m_s"].get<double>(), 0.0, 1e-9);
   expect_one_line_error(run_cli("compare " + run.string() + " --table " + s.write("bad.csv", "time_s,velocity_m_s\n0.2\n")), "bad.csv:2:");
   expect_one_line_error(run_cli("compare " + run.string() + " --table " + s.write("late.csv", "time_s,velocity_m_s\n2.0,0.05\n")),
-                        "does not cover t = 2");
+                        "late.csv:2: t = 2 s lies beyond the run's end");
   expect_one_line_error(run_cli("compare " + (s.dir / "nope").string() + " --table " + front), "does not exist");
 }
 
@@ -883,6 +883,37 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
   };
   EXPECT_GT(orange(fb), 20);
   EXPECT_EQ(orange(read_png(s.dir / "c.png")), 0);
+}
+
+TEST(Cli, GuiLessonShowsThePapersModelBesideThePhysicalOne) {
+  // "Why did the paper's blob fall so fast?": the physical run beside one with the as-published preset's keys
+  // (no buoyancy), which falls faster; the model switch turns the base case into the as-published preset.
+  Scratch s("gui-lesson");
+  const std::string c = s.write("coupled.toml", R"(
+[particles]
+count = 300
+blob_diameter = 0.004
+blob_height = 0.004
+blob_top_depth = 0.003
+[domain]
+size = [0.02, 0.02, 0.06]
+[grid]
+cells = [10, 10, 30]
+)");
+  const fs::path shot = s.dir / "lesson.png", saved = s.dir / "published.toml";
+  const std::string script = s.write("l.txt", "open " + c + "\nmodel as-published\nsave " + saved.string() +
+                                              "\nopen " + c + "\nlesson why-so-fast\nstep 40\nscreenshot " + shot.string() +
+                                              "\nframes 2\n");
+  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
+  const auto runs = nlohmann::json::parse(cohesim::read_file(shot.string() + ".panels.json"))["runs"];
+  ASSERT_EQ(runs.size(), 2u) << runs.dump();
+  EXPECT_TRUE(runs[0]["buoyancy"].get<bool>());
+  EXPECT_FALSE(runs[1]["buoyancy"].get<bool>());
+  EXPECT_GT(runs[1]["u_p"].get<double>(), 1.5 * runs[0]["u_p"].get<double>()) << runs.dump();
+  const std::string text = cohesim::read_file(saved.string());
+  EXPECT_NE(text.find("\nbuoyancy = false"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nsampling = \"cell\""), std::string::npos) << text;
 }
 
 TEST(Cli, GuiSwitchesAnEffectAndSavesItInTheCase) {

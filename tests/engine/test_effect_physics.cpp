@@ -14,6 +14,7 @@
 #include "engine/case.hpp"
 #include "engine/contact_law.hpp"
 #include "engine/effect.hpp"
+#include "engine/errors.hpp"
 #include "engine/fluid_force.hpp"
 #include "engine/near_pair.hpp"
 #include "engine/packing.hpp"
@@ -102,6 +103,30 @@ TEST(EffectPhysics, AddedMassStretchesTheRelaxationOfAReleasedSphereByTheLiquidI
     std::printf("added mass C_m = %g: tau = %.4g s, worst |v - exact| = %.3g of v_t\n", cm, tau, worst / vt);
     EXPECT_LT(worst, 0.003 * vt) << "C_m = " << cm << ", tau = " << tau;
     // The effect is far larger than that: at t = 20 ms, C_m = 0.5 is 12% slower than none.
+  }
+}
+
+TEST(EffectPhysics, BuoyancyDeficitTakesItsFractionOfTheArchimedesForceAway) {
+  // A Stokes sphere released from rest: v(t) = v_t (1 − exp(−t/τ)), τ = m/c, v_t = (m − (1 − s) ρ_f V) g / c.
+  const Sphere s;
+  for (double deficit : {0.0, 0.4, 1.0, -0.5}) {
+    const std::string on = deficit != 0 ? "effects.buoyancy_deficit.enabled = true\neffects.buoyancy_deficit.strength = " +
+                                              exact(deficit) + "\n"
+                                        : "";
+    const auto v = fall(single_sphere_case(on), 0.1);
+    const double tau = s.mass() / s.stokes();
+    const double vt = (s.mass() - (1.0 - deficit) * s.rho_f * s.volume()) * s.g / s.stokes();
+    double worst = 0.0;
+    for (const auto& [t, vz] : v) worst = std::max(worst, std::abs(-vz - vt * (1.0 - std::exp(-t / tau))));
+    EXPECT_LT(worst, 0.003 * std::abs(vt)) << "deficit " << deficit << ", v_t = " << vt;  // (s < 0: it rises)
+  }
+  // A case without buoyancy has none to take away: refused, naming the key.
+  try {
+    const Case c = single_sphere_case("coupling.buoyancy = false\neffects.buoyancy_deficit.enabled = true\n");
+    check_effects(c);
+    ADD_FAILURE() << "a deficit on a case without buoyancy was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("effects.buoyancy_deficit"), std::string::npos) << e.what();
   }
 }
 
