@@ -327,7 +327,7 @@ int diagnose_main(const DiagnoseOptions& o) {
     };
     for (const auto& [eff, first] : physical) {
       DiagnosisData::Candidate c;
-      c.effect = eff->name, c.grid_index = at, c.max_strength = eff->max_strength;
+      c.effect = eff->name, c.grid_index = at, c.max_strength = eff->max_strength, c.acts_through = eff->acts_through;
       c.top_is_physical = eff->max_strength > 0;
       c.scalar_response = true;
       // The level nearest the default is the candidate's own (its signature per unit strength is reported and
@@ -343,11 +343,14 @@ int diagnose_main(const DiagnoseOptions& o) {
         if (q == own) c.strength = level.strength, c.runs = std::move(level.runs);
         else c.more.push_back(std::move(level));
       }
+      // A physical effect of either sign (buoyancy_deficit): the fit reaches as far the other way.
+      if (eff->two_sided) c.min_strength = -(c.max_strength > 0 ? c.max_strength : 5 * c.strength);
       d.candidates.push_back(c);
     }
     for (size_t u = 0; u < user.size(); ++u) {
       DiagnosisData::Candidate c;
       c.effect = user[u].name, c.strength = 1, c.grid_index = at, c.min_strength = -5, c.max_strength = 5;
+      for (const CaseOverride& change : user[u].changes) c.acts_through.push_back(change.key);
       read_signature(c, user_first[u]);
       d.candidates.push_back(c);
     }

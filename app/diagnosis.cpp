@@ -1058,6 +1058,29 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
           if (const double z = std::abs(fa.mean[j] - fc.mean[j]) / std::hypot(fa.sd[j], fc.sd[j]); z > most) most = z, at = j;
         r.alike.push_back({fa.effect, fc.effect, observable_name(at), cosine, std::abs(fa.criterion - fc.criterion), true});
       }
+    // Two that act through a case key in common (a buoyancy deficit and a particle density error both change the
+    // net weight) are alike by construction, whatever their signatures' angle on this experiment.
+    auto flagged = [&](const std::string& a, const std::string& b) {
+      for (const auto& x : r.alike)
+        if ((x.a == a && x.b == b) || (x.a == b && x.b == a)) return true;
+      return false;
+    };
+    for (size_t a = 0; a < w.size(); ++a)
+      for (size_t c = a + 1; c < w.size(); ++c) {
+        const auto& ka = d.candidates[a].acts_through;
+        bool shared = false;
+        for (const std::string& key : d.candidates[c].acts_through)
+          shared = shared || std::find(ka.begin(), ka.end(), key) != ka.end();
+        if (!shared || flagged(d.candidates[a].effect, d.candidates[c].effect)) continue;
+        const double cosine = w[a].dot(w[c]);
+        Eigen::Index at = 0;
+        const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
+        const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
+        const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
+        diff.cwiseAbs().maxCoeff(&at);
+        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, observable_name(size_t(at)), cosine,
+                           std::abs(r.which[a].criterion - r.which[c].criterion), false, true});
+      }
   }
 
   std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });

@@ -55,6 +55,10 @@ struct DiagnosisData {
       std::vector<std::vector<double>> runs;  // [seed][observable], paired as `runs`
     };
     std::vector<Level> more;
+    // The case keys through which it acts: a candidate of the user's own, the keys it changes; a library
+    // effect, the keys whose error acts alike (EffectInfo::acts_through). Two candidates sharing one are
+    // flagged alike whatever their signatures.
+    std::vector<std::string> acts_through;
     // A physical effect's weaker strengths give only the size of its response, not its pattern: the response
     // at s is the pattern read at `strength` times a scalar h(s), piecewise linear through h(0) = 0,
     // h(strength) = 1 and each weaker strength's projection on that pattern (whitened by the predictive sd).
@@ -178,6 +182,7 @@ struct DiagnosisResult {
     double cosine = 0;           // of their whitened signatures, k projected out
     double delta_criterion = 0;  // |criterion(a) − criterion(b)|
     bool by_fits = false;
+    bool by_keys = false;  // they act through a case key in common (Candidate::acts_through)
   };
   std::vector<Alike> alike;
   std::optional<MixtureFit> mixture;  // a pair that passed the screen (there is a gap, two candidates or more)

@@ -132,7 +132,8 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   nlohmann::json alike = nlohmann::json::array();
   for (const auto& a : r.alike)
     alike.push_back({{"a", a.a}, {"b", a.b}, {"cosine", a.cosine}, {"delta_criterion", a.delta_criterion},
-                     {"because", a.by_fits ? "fits within 2 of each other's criterion" : "parallel signatures"}, {"separated_by", a.separating}});
+                     {"because", a.by_keys ? "they act through a case key in common" : a.by_fits ? "fits within 2 of each other's criterion" : "parallel signatures"},
+                     {"separated_by", a.separating}});
   nlohmann::json user = nlohmann::json::array();
   for (const auto& [name, changes] : in.user_candidates) user.push_back({{"name", name}, {"changes", changes}});
   nlohmann::json j = {{"case", in.case_file}, {"against", in.against.size() == 1 ? nlohmann::json(in.against.front()) : nlohmann::json(in.against)}, {"drops", e.drops}, {"kind", e.kind}, {"k", r.k}, {"k_interval", {r.k_low, r.k_high}}, {"k_packing_sd", r.k_packing_sd}, {"k_at_grid_end", r.k_at_grid_end}, {"chi2", r.chi2}, {"chi2_scale", r.chi2_scale}, {"p", r.p}, {"gap", r.gap},
@@ -187,8 +188,9 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << ".\n";
   for (const auto& a : r.alike)
     md << "\n" << a.a << " and " << a.b
-       << (a.by_fits ? " explain the gap as well as each other (criteria " + number(a.delta_criterion) + " apart; cos " + number(a.cosine) + ")"
-                     : " look alike (cos " + number(a.cosine) + ")")
+       << (a.by_keys  ? " act through a case key in common, so the data cannot tell them apart by cause (cos " + number(a.cosine) + ")"
+           : a.by_fits ? " explain the gap as well as each other (criteria " + number(a.delta_criterion) + " apart; cos " + number(a.cosine) + ")"
+                       : " look alike (cos " + number(a.cosine) + ")")
        << "; " << a.separating << " separates them best.\n";
   for (const auto& [name, changes] : in.user_candidates) md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";
   for (const auto& s : in.read_again) md << "\n" << s << " (the diagnosis above reads it there too).\n";

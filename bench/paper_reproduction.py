@@ -30,7 +30,9 @@ PAPER_WEIGHT = {75: 0.59, 80: 0.62, 85: 0.65}
 # "when k = 6000 all of the particles have fallen to the bottom of the bed at 2.5 s, while for k = 4000
 # some are still falling": read as the highest particle's bottom within two diameters of the floor.
 PAPER_ALL_DOWN = {6000: True, 4000: False}
-STEADY = (1.0, 2.5)  # s, the quasi-steady window over which Table 4's forces are averaged here
+# Table 4's quasi-steady state, read as the steady fall: from 1.0 s (after the deceleration) until the blob's
+# front comes within two diameters of the floor (then the floor, not the liquid, carries the weight), or 2.5 s.
+STEADY_FROM, RUN_END = 1.0, 2.5
 DIAMETER = {75: 510e-6, 80: 520e-6, 85: 530e-6}  # m, Table 1
 TARGET_VELOCITY, TARGET_FORCE = 0.10, 0.05  # the as-published model's targets (relative error)
 
@@ -75,11 +77,13 @@ def run_quantities(m, temperature):
     up = [-v for v in m["centroid_vz_m_s"]]
     peak = max(range(len(up)), key=lambda i: up[i])
     q = {f"up_{t}": -at(m, "centroid_vz_m_s", t) for t in (0.2, 0.4, 0.6, 0.8, 1.0)}
+    landed = [t for t, z in zip(m["time_s"], m["front_z_m"]) if t >= STEADY_FROM and z <= 2 * DIAMETER[temperature]]
+    steady = (STEADY_FROM, landed[0] if landed else RUN_END)
     q.update({
-        "peak_up": up[peak], "peak_time": m["time_s"][peak],
-        "cohesive_uN": 1e6 * mean_over(m, "mean_cohesive_force_N", *STEADY),
-        "hydro_no_buoyancy_uN": 1e6 * mean_over(m, "mean_hydro_force_no_buoyancy_N", *STEADY),
-        "hydro_uN": 1e6 * mean_over(m, "mean_hydro_force_N", *STEADY),
+        "peak_up": up[peak], "peak_time": m["time_s"][peak], "steady_until": steady[1],
+        "cohesive_uN": 1e6 * mean_over(m, "mean_cohesive_force_N", *steady),
+        "hydro_no_buoyancy_uN": 1e6 * mean_over(m, "mean_hydro_force_no_buoyancy_N", *steady),
+        "hydro_uN": 1e6 * mean_over(m, "mean_hydro_force_N", *steady),
         "width_1.0_mm": 1e3 * at(m, "width_m", 1.0),
         "highest_bottom_2.5_mm": 1e3 * at(m, "highest_bottom_z_m", 2.5),
     })
@@ -175,11 +179,12 @@ def main():
     out += [line, ""]
     # 2. Table 4.
     out += ["## Table 4: forces in the quasi-steady state (µN)", "",
-            f"Means over {STEADY[0]}-{STEADY[1]} s. The hydrodynamic force is drag + pressure gradient + viscous "
-            "force, without buoyancy (`mean_hydro_force_no_buoyancy_N`); with buoyancy, the physical model's total "
-            "liquid force (`mean_hydro_force_N`) beside it.", "",
-            "| T, k | model | cohesive force per contact | paper | hydrodynamic force | paper | total liquid force | weight |",
-            "|---|---|---|---|---|---|---|---|"]
+            f"Means over the steady fall: from {STEADY_FROM} s until the blob's front comes within two diameters of "
+            f"the floor (or {RUN_END} s; the last column). The hydrodynamic force is drag + pressure gradient + "
+            "viscous force, without buoyancy (`mean_hydro_force_no_buoyancy_N`), the total liquid force "
+            "(`mean_hydro_force_N`, buoyancy included) beside it.", "",
+            "| T, k | model | cohesive force per contact | paper | hydrodynamic force | paper | total liquid force | weight | steady fall until (s) |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for (T, k) in sorted({(r["T"], r["k"]) for r in runs}):
         coh, hyd = PAPER_TABLE4[(T, k)]
         for m in models:
@@ -188,7 +193,8 @@ def main():
                 continue
             out.append(f"| {T} °C, {k} | {m} | {cell([r['cohesive_uN'] for r in g], 2, coh)} | {coh} | "
                        f"{cell([r['hydro_no_buoyancy_uN'] for r in g], 3, hyd)} | {hyd} | "
-                       f"{cell([r['hydro_uN'] for r in g], 3)} | {PAPER_WEIGHT[T]} |")
+                       f"{cell([r['hydro_uN'] for r in g], 3)} | {PAPER_WEIGHT[T]} | "
+                       f"{cell([r['steady_until'] for r in g], 2)} |")
     out.append("")
     # 3. The 2.5-s statement.
     out += ["## At 2.5 s: have all particles reached the floor? (85 °C)", "",

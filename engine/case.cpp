@@ -92,6 +92,9 @@ const std::vector<CaseKey>& keys() {
           "of the blob's wake"),
       key("fluid.min_void_fraction", &C::fluid, &C::Fluid::min_void_fraction, "",
           "a cell whose void fraction falls below this stops the run (random close packing leaves 0.36)"),
+      key("fluid.dev2_stress", &C::fluid, &C::Fluid::dev2_stress, "",
+          "keep the viscous stress's div(eps nu dev2(grad u^T)) part, as CFDEMcoupling's divVoidfractionTau; "
+          "off: div(eps nu grad u) only, the same where eps is uniform and div u = 0"),
       key("fluid.void_fraction_rate", &C::fluid, &C::Fluid::void_fraction_rate, "",
           "continuity with the particles' volume, d eps/dt + div(eps u) = 0; false: div(eps u) = 0, "
           "CFDEMcoupling's default (useDDTvoidfraction off, cfdemCloud.C)"),

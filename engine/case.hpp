@@ -52,6 +52,7 @@ struct Case {
     bool free_slip_walls = false; // walls without friction for the liquid (validation: an unbounded suspension)
     double divergence_tolerance = 1e-4;  // 1/s, RMS divergence left by the pressure solver
     double min_void_fraction = 0.25;     // a cell below this stops the run
+    bool dev2_stress = false;            // the viscous stress's ∇·(εν dev2(∇uᵀ)) part, as CFDEMcoupling
     bool void_fraction_rate = true;      // continuity ∂ε/∂t + ∇·(εu) = 0; false: ∇·(εu) = 0 (CFDEMcoupling's default)
   } fluid;
 

@@ -52,6 +52,9 @@ struct EffectInfo {
   // A model error, not a physical effect (its realistic strength in an experiment is zero): a diagnosis's
   // candidate only when named, never in `all`, never drawn by a withheld-effect benchmark.
   bool named_only = false;
+  // Case keys whose error acts as this effect does: a diagnosis flags it alike with a candidate of the user's
+  // own that changes one of them.
+  std::vector<std::string> acts_through = {};
   std::vector<EffectOption> options = {};
 
   // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws

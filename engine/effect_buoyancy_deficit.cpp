@@ -36,6 +36,8 @@ EffectInfo buoyancy_deficit_effect() {
   e.two_sided = true;
   e.max_strength = 1.0;  // all of the buoyancy taken away
   e.named_only = true;
+  // (a particle or liquid density error changes the net weight (ρ_p − ρ_f) V g the same way)
+  e.acts_through = {"particles.density", "fluid.density", "coupling.buoyancy"};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (!std::isfinite(s.strength) || s.strength < -1.0 || s.strength > 1.0 || s.strength == 0.0)
       throw InputError("key 'effects.buoyancy_deficit.strength' must be in [-1, 1] and not 0 (the fraction of the "

@@ -12,6 +12,7 @@
 #include "engine/balanced_rows.hpp"
 #include "engine/binary_io.hpp"
 #include "engine/errors.hpp"
+#include "engine/stress_dev2.hpp"
 
 namespace cohesim {
 namespace {
@@ -83,6 +84,7 @@ FluidSolver::FluidSolver(const Grid& grid, const FluidSettings& settings) : grid
     k_[c] = ScalarField(grid.extent(c), 0);
     ks_[c] = ScalarField(grid.extent(c), 0);
     hat_[c] = ScalarField(grid.extent(c), 0);
+    if (settings.dev2_stress) dev2_[c] = ScalarField(grid.extent(c), 0);
     beta_[c] = ScalarField(grid.extent(c), 0);
     epsf_[c] = ScalarField(grid.extent(c), 0, 1.0);
   }
@@ -280,8 +282,9 @@ void FluidSolver::predict(double dt) {
     const double* kd = k_[C].data() + f0;
     const double* ks = ks_[C].data() + f0;
     const double* ef = epsf_[C].data() + f0;
+    const double* dv = settings_.dev2_stress ? dev2_[C].data() + f0 : nullptr;
     const int len = hi[0] - lo[0];
-    auto row = [&]<bool Uniform>() {
+    auto row = [&]<bool Uniform, bool Dev2 = false>() {
 #pragma GCC ivdep
       for (int i = 0; i < len; ++i) {
         const double* u = p + i;
@@ -312,7 +315,8 @@ void FluidSolver::predict(double dt) {
           hat[i] = u[0] + dt * combined;
         } else {
           const double eps_f = ef[i];
-          const double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
+          double explicit_now = -adv + nu * (lap + grad / eps_f) + body;
+          if constexpr (Dev2) explicit_now += dv[i];
           const double combined = ab_new * explicit_now - ab_old * prev[i];
           prev[i] = explicit_now;
           const double drag = dt / (rho * eps_f);
@@ -323,7 +327,10 @@ void FluidSolver::predict(double dt) {
       }
     };
     if (reached.meets_row(j, k)) {
-      row.template operator()<false>();
+      if (dv)
+        row.template operator()<false, true>();
+      else
+        row.template operator()<false>();
     } else {
       row.template operator()<true>();
       if (fresh_beta) std::fill(beta, beta + len, uniform_beta);
@@ -343,6 +350,26 @@ FluidStepStats FluidSolver::step(double dt) {
   find_drag_faces();
   // β = εΔt/(ρa) changes where ε or K did (or everywhere with a new Δt).
   if (dt != last_dt_) changed_ = CellBox::everything(g);
+  if (settings_.dev2_stress) {
+    // ν S_C on the faces whose stencils read a cell where ε ≠ 1 (elsewhere it is ⅓ν∂(∇·u), zero to the
+    // projection's tolerance), from the velocity at the start of the step.
+    const double nu = settings_.viscosity / settings_.density;
+    for (int c = 0; c < 3; ++c) {
+      const CellBox r = faces_reached(c, 1);
+      ScalarField& out = dev2_[c];
+      std::fill(out.storage().begin(), out.storage().end(), 0.0);
+      const auto n = out.extent();
+      const int lo_c = 1, hi_c = n[c] - ((c == 2 && settings_.open_top) ? 0 : 1);
+#pragma omp parallel for schedule(static) collapse(2)
+      for (int k = std::max(r.lo[2], 0); k < std::min(r.hi[2], n[2]); ++k)
+        for (int j = std::max(r.lo[1], 0); j < std::min(r.hi[1], n[1]); ++j)
+          for (int i = std::max(r.lo[0], 0); i < std::min(r.hi[0], n[0]); ++i) {
+            const int idx[3] = {i, j, k};
+            if (idx[c] < lo_c || idx[c] >= hi_c) continue;
+            out(i, j, k) = nu * dev2_stress(g, vel_, eps_, epsf_[c](i, j, k), c, i, j, k);
+          }
+    }
+  }
   predict<0>(dt);
   predict<1>(dt);
   predict<2>(dt);

@@ -37,6 +37,7 @@ struct FluidSettings {
   bool free_slip = false;       // walls without friction (tests: the Taylor–Green vortex); false: no slip
   double divergence_tolerance = 1e-4;  // 1/s, RMS of ∇·(εu) + ∂ε/∂t after the projection
   Vec3 body_acceleration{};     // m/s², a uniform driving acceleration (tests: Poiseuille flow)
+  bool dev2_stress = false;     // the stress's ∇·(εν dev2(∇uᵀ)) part (CFDEMcoupling; stress_dev2.hpp)
 };
 
 struct FluidStepStats {
@@ -138,6 +139,7 @@ class FluidSolver {
   Grid grid_;
   FluidSettings settings_;
   ScalarField vel_[3], explicit_prev_[3], k_[3], ks_[3], hat_[3], beta_[3];
+  ScalarField dev2_[3];  // ν S_C of stress_dev2.hpp on the faces where ε varies (dev2_stress only)
   ScalarField epsf_[3];  // the void fraction on the faces of each component (mean of the two cells)
   ScalarField p_, eps_, deps_dt_, rhs_;
   bool has_prev_ = false;

@@ -164,6 +164,7 @@ std::unique_ptr<Coupling> Simulation::make_coupling(const Case& c) {
   fluid.open_top = c.fluid.open_top;
   fluid.free_slip = c.fluid.free_slip_walls;
   fluid.divergence_tolerance = c.fluid.divergence_tolerance;
+  fluid.dev2_stress = c.fluid.dev2_stress;
   CouplingSettings cs;
   cs.dem_dt = c.time.dem_dt;
   cs.dem_steps = std::llround(c.time.cfd_dt / c.time.dem_dt);

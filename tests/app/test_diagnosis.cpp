@@ -474,6 +474,25 @@ TEST(Diagnosis, ParallelSignaturesAreFlaggedAsAlike) {
   for (const auto& a : r.alike) EXPECT_FALSE(a.a == "effect2" || a.b == "effect2") << "a constant offset is not a slope";
 }
 
+TEST(Diagnosis, CandidatesActingThroughOneKeyAreFlaggedAlikeWhateverTheirSignatures) {
+  // A library effect that acts as a density error does (buoyancy_deficit's acts_through) and a candidate of
+  // the user's own that changes the density: flagged alike although their signatures (a bump and a slope
+  // here) are far from parallel; the same pair without the key in common is not.
+  World w(9);
+  for (bool shared : {true, false}) {
+    DiagnosisData d = w.data(w.experiment(4000, 1, 1.0), {0, 1});
+    d.candidates[0].acts_through = {"particles.density", "fluid.density"};
+    d.candidates[1].acts_through = {shared ? "particles.density" : "contact.friction"};
+    const DiagnosisResult r = diagnose(d);
+    bool by_keys = false;
+    for (const auto& a : r.alike) by_keys = by_keys || a.by_keys;
+    EXPECT_EQ(by_keys, shared);
+    if (shared) {
+      EXPECT_EQ(r.alike.size(), 1u);
+    }
+  }
+}
+
 TEST(Diagnosis, TwoFitsAsGoodAreFlaggedWithWhereTheyDiffer) {
   // The early bump withheld at 3, the candidates the bump, the late slope and a cousin: a bump as wide,
   // `shift` s later (cos 0.90-0.95 after k is projected out, below the signatures' 0.95). Where both explain

@@ -11,6 +11,7 @@
 #include "engine/grid_interpolation.hpp"
 #include "engine/metrics.hpp"
 #include "engine/simulation.hpp"
+#include "engine/stress_dev2.hpp"
 #include "engine/void_fraction.hpp"
 
 using namespace cohesim;
@@ -160,4 +161,95 @@ TEST(Metrics, HydrodynamicForceWithoutBuoyancyTakesAwayExactlyTheArchimedesForce
     EXPECT_NEAR(row.mean_hydro_force - row.mean_hydro_force_no_buoyancy, buoyancy ? archimedes : 0.0,
                 1e-12 * archimedes);
   }
+}
+
+TEST(Dev2Stress, ConvergesAtSecondOrderToTheContinuousTerm) {
+  // Smooth periodic ε and u (not divergence-free, so every part of the term counts), on grids of 12 and 24
+  // cells per side with unequal spacings: S_C = (1/ε)[Σ_i ∂_i(ε ∂_C u_i) − ⅔ ∂_C(ε ∇·u)] against the same
+  // written with derivatives of the continuous fields (nested centred differences, step 1e-4).
+  const double pi2 = 2.0 * std::numbers::pi, L[3] = {1.0, 0.8, 1.2};
+  auto eps_of = [&](const double* x) {
+    return 0.7 + 0.15 * std::sin(pi2 * x[0] / L[0] + 0.3) * std::cos(pi2 * x[1] / L[1]) + 0.1 * std::sin(pi2 * x[2] / L[2]);
+  };
+  auto u_of = [&](int c, const double* x) {
+    const double a = pi2 * x[0] / L[0], b = pi2 * x[1] / L[1], z = pi2 * x[2] / L[2];
+    return c == 0 ? std::sin(b) * std::cos(z) + 0.3 * std::sin(a)
+         : c == 1 ? std::cos(a) * std::sin(z + 0.5) + 0.2 * std::cos(b)
+                  : std::sin(a + 1.0) * std::sin(b) + 0.25 * std::sin(z);
+  };
+  const double d = 1e-4;
+  auto derivative = [&](auto&& f, const double* x, int axis) {
+    double p[3] = {x[0], x[1], x[2]}, m[3] = {x[0], x[1], x[2]};
+    p[axis] += d, m[axis] -= d;
+    return (f(p) - f(m)) / (2 * d);
+  };
+  auto exact = [&](int C, const double* x) {
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i)
+      sum += derivative([&](const double* y) { return eps_of(y) * derivative([&](const double* z) { return u_of(i, z); }, y, C); }, x, i);
+    auto eps_div = [&](const double* y) {
+      double div = 0.0;
+      for (int a = 0; a < 3; ++a) div += derivative([&](const double* z) { return u_of(a, z); }, y, a);
+      return eps_of(y) * div;
+    };
+    sum -= 2.0 / 3.0 * derivative(eps_div, x, C);
+    return sum / eps_of(x);
+  };
+  auto worst_error = [&](int n, double& scale) {
+    Grid g;
+    g.nx = g.ny = g.nz = n, g.dx = L[0] / n, g.dy = L[1] / n, g.dz = L[2] / n;
+    const double h[3] = {g.dx, g.dy, g.dz};
+    ScalarField u[3] = {ScalarField(g.extent(0), 2), ScalarField(g.extent(1), 2), ScalarField(g.extent(2), 2)};
+    ScalarField eps(g.extent(-1), 1);
+    for (int c = -1; c < 3; ++c) {
+      ScalarField& f = c < 0 ? eps : u[c];
+      const int ghost = c < 0 ? 1 : 2;
+      const auto e = f.extent();
+      for (int k = -ghost; k < e[2] + ghost; ++k)
+        for (int j = -ghost; j < e[1] + ghost; ++j)
+          for (int i = -ghost; i < e[0] + ghost; ++i) {
+            const int idx[3] = {i, j, k};
+            double x[3];
+            for (int a = 0; a < 3; ++a) x[a] = (idx[a] + (a == c ? 0.0 : 0.5)) * h[a];
+            f(i, j, k) = c < 0 ? eps_of(x) : u_of(c, x);
+          }
+    }
+    double worst = 0.0;
+    scale = 0.0;
+    for (int C = 0; C < 3; ++C)
+      for (int k = 2; k < n - 2; k += 3)
+        for (int j = 2; j < n - 2; j += 2)
+          for (int i = 2; i < n - 2; ++i) {
+            const int idx[3] = {i, j, k};
+            double x[3];
+            for (int a = 0; a < 3; ++a) x[a] = (idx[a] + (a == C ? 0.0 : 0.5)) * h[a];
+            const int below[3] = {i - (C == 0), j - (C == 1), k - (C == 2)};
+            const double ef = 0.5 * (eps(i, j, k) + eps(below[0], below[1], below[2]));
+            const double s = exact(C, x);
+            worst = std::max(worst, std::abs(dev2_stress(g, u, eps, ef, C, i, j, k) - s));
+            scale = std::max(scale, std::abs(s));
+          }
+    return worst;
+  };
+  double scale12 = 0, scale24 = 0;
+  const double e12 = worst_error(12, scale12), e24 = worst_error(24, scale24);
+  std::printf("dev2 term: max %.3g; worst error %.3g (12 cells), %.3g (24 cells)\n", scale24, e12, e24);
+  EXPECT_GT(scale24, 1.0);  // the term is not trivially small here
+  EXPECT_LT(e24, 0.05 * scale24);
+  EXPECT_NEAR(e12 / e24, 4.0, 1.0) << e12 << " " << e24;  // second order
+}
+
+TEST(Dev2Stress, ActsOnTheLiquidOnlyWhereTheParticlesAre) {
+  // Switched on, the term changes the falling blob's liquid (it is wired into the step), by little: it is of
+  // the order of ν u |∇ε| / Δx against the blob's buoyancy-driven accelerations.
+  auto liquid_energy = [](bool dev2) {
+    Case c = falling_blob("");
+    c.fluid.dev2_stress = dev2;
+    Simulation sim(c, initial_particles(c));
+    sim.advance(100 * 20);
+    return sim.coupling()->fluid().kinetic_energy();
+  };
+  const double without = liquid_energy(false), with = liquid_energy(true);
+  EXPECT_NE(with, without);
+  EXPECT_NEAR(with, without, 0.05 * without);
 }
