@@ -3,8 +3,8 @@
 //
 // Usage: bench_chart_csv SERIES.csv OUT.png TITLE X_LABEL Y_LABEL [WIDTH HEIGHT]
 // SERIES.csv: a header line, then rows `label,colour,style,x,y,lo,hi`; rows of one label form one series, in
-// file order (labels hold no comma). colour: #rrggbb; style: line, thin (a 1-px line left out of the legend) or markers; lo and hi:
-// a band under the line, or empty.
+// file order (labels hold no comma). colour: #rrggbb; style: line, thin (a 1-px line left out of the legend) or
+// markers; lo and hi: a band under the line, or empty.
 #include <cstdio>
 #include <fstream>
 #include <map>

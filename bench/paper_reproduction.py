@@ -183,7 +183,8 @@ def main():
             f"the floor (or {RUN_END} s; the last column). The hydrodynamic force is drag + pressure gradient + "
             "viscous force, without buoyancy (`mean_hydro_force_no_buoyancy_N`), the total liquid force "
             "(`mean_hydro_force_N`, buoyancy included) beside it.", "",
-            "| T, k | model | cohesive force per contact | paper | hydrodynamic force | paper | total liquid force | weight | steady fall until (s) |",
+            "| T, k | model | cohesive force per contact | paper | hydrodynamic force | paper | total liquid force "
+            "| weight | steady fall until (s) |",
             "|---|---|---|---|---|---|---|---|---|"]
     for (T, k) in sorted({(r["T"], r["k"]) for r in runs}):
         coh, hyd = PAPER_TABLE4[(T, k)]
@@ -206,7 +207,8 @@ def main():
         for m in models:
             g = [r for r in group(m, 85, k) if r["all_down_2.5"] is not None]
             down = sum(r["all_down_2.5"] for r in g)
-            cells.append(f"{cell([r['highest_bottom_2.5_mm'] for r in g], 1)}: all down in {down} of {len(g)}" if g else "–")
+            bottoms = cell([r["highest_bottom_2.5_mm"] for r in g], 1)
+            cells.append(f"{bottoms}: all down in {down} of {len(g)}" if g else "–")
         out.append(f"| {k} | {paper} | " + " | ".join(cells) + " |")
     out.append("")
     # 4. The targets of the as-published model.

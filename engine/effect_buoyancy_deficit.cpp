@@ -40,11 +40,13 @@ EffectInfo buoyancy_deficit_effect() {
   e.acts_through = {"particles.density", "fluid.density", "coupling.buoyancy"};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (!std::isfinite(s.strength) || s.strength < -1.0 || s.strength > 1.0 || s.strength == 0.0)
-      throw InputError("key 'effects.buoyancy_deficit.strength' must be in [-1, 1] and not 0 (the fraction of the "
-                       "buoyancy taken away)");
+      throw InputError(
+          "key 'effects.buoyancy_deficit.strength' must be in [-1, 1] and not 0 (the fraction of the "
+          "buoyancy taken away)");
     if (!c.fluid.enabled || !c.coupling.buoyancy)
-      throw InputError("key 'effects.buoyancy_deficit.enabled': the case has no buoyancy to take away "
-                       "(coupling.buoyancy = false or fluid.enabled = false)");
+      throw InputError(
+          "key 'effects.buoyancy_deficit.enabled': the case has no buoyancy to take away "
+          "(coupling.buoyancy = false or fluid.enabled = false)");
   };
   e.fluid_force = [](const EffectSetting& s, const Case&) -> std::unique_ptr<FluidForce> {
     return std::make_unique<BuoyancyDeficit>(s.strength);

@@ -15,8 +15,8 @@ namespace cohesim {
 
 // S_C at face (i, j, k) of component C. u: the three components with at least one ghost layer (boundary
 // values applied); eps: cells with one ghost layer; eps_face: ε on that face.
-inline double dev2_stress(const Grid& g, const ScalarField u[3], const ScalarField& eps, double eps_face, int C,
-                          int i, int j, int k) {
+inline double dev2_stress(const Grid& g, const ScalarField u[3], const ScalarField& eps, double eps_face, int C, int i,
+                          int j, int k) {
   const double h[3] = {g.dx, g.dy, g.dz};
   auto shifted = [](int i, int j, int k, int axis, int by, int out[3]) {
     out[0] = i + (axis == 0) * by, out[1] = j + (axis == 1) * by, out[2] = k + (axis == 2) * by;

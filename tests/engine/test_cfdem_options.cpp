@@ -169,13 +169,14 @@ TEST(Dev2Stress, ConvergesAtSecondOrderToTheContinuousTerm) {
   // written with derivatives of the continuous fields (nested centred differences, step 1e-4).
   const double pi2 = 2.0 * std::numbers::pi, L[3] = {1.0, 0.8, 1.2};
   auto eps_of = [&](const double* x) {
-    return 0.7 + 0.15 * std::sin(pi2 * x[0] / L[0] + 0.3) * std::cos(pi2 * x[1] / L[1]) + 0.1 * std::sin(pi2 * x[2] / L[2]);
+    return 0.7 + 0.15 * std::sin(pi2 * x[0] / L[0] + 0.3) * std::cos(pi2 * x[1] / L[1]) +
+           0.1 * std::sin(pi2 * x[2] / L[2]);
   };
   auto u_of = [&](int c, const double* x) {
     const double a = pi2 * x[0] / L[0], b = pi2 * x[1] / L[1], z = pi2 * x[2] / L[2];
-    return c == 0 ? std::sin(b) * std::cos(z) + 0.3 * std::sin(a)
-         : c == 1 ? std::cos(a) * std::sin(z + 0.5) + 0.2 * std::cos(b)
-                  : std::sin(a + 1.0) * std::sin(b) + 0.25 * std::sin(z);
+    return c == 0   ? std::sin(b) * std::cos(z) + 0.3 * std::sin(a)
+           : c == 1 ? std::cos(a) * std::sin(z + 0.5) + 0.2 * std::cos(b)
+                    : std::sin(a + 1.0) * std::sin(b) + 0.25 * std::sin(z);
   };
   const double d = 1e-4;
   auto derivative = [&](auto&& f, const double* x, int axis) {
@@ -186,7 +187,9 @@ TEST(Dev2Stress, ConvergesAtSecondOrderToTheContinuousTerm) {
   auto exact = [&](int C, const double* x) {
     double sum = 0.0;
     for (int i = 0; i < 3; ++i)
-      sum += derivative([&](const double* y) { return eps_of(y) * derivative([&](const double* z) { return u_of(i, z); }, y, C); }, x, i);
+      sum += derivative(
+          [&](const double* y) { return eps_of(y) * derivative([&](const double* z) { return u_of(i, z); }, y, C); }, x,
+          i);
     auto eps_div = [&](const double* y) {
       double div = 0.0;
       for (int a = 0; a < 3; ++a) div += derivative([&](const double* z) { return u_of(a, z); }, y, a);
