@@ -251,7 +251,7 @@ def main():
                 g = group(m, 85, k)
                 if not g:
                     continue
-                label = f"{m} k = {k} ({len(g)} packings)"
+                label = f"{m} k = {k} ({len(g)} packing{'s' if len(g) > 1 else ''})"
                 times = g[0]["metrics"]["time_s"]
                 for i, t in enumerate(times):
                     values = [-r["metrics"]["centroid_vz_m_s"][i] for r in g if i < len(r["metrics"]["time_s"])]

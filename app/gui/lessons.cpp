@@ -25,9 +25,12 @@ const std::vector<Lesson>& lessons() {
       {"what-k-does", "What does k do?",
        "k, the cohesion energy density (J/m^3), sets how hard touching particles pull on each other: "
        "SJKR2 gives F = k A with A = 4 pi R* delta, the area of the overlap. At k = 0 nothing holds the blob "
-       "together: it spreads and sheds particles. At the paper's k = 4000 to 5000 the particles stay in "
-       "touching clusters (colours), and at a large k the blob falls as one body. A compact body has less "
-       "surface per weight, so it falls faster: this is how the paper matched k to the filmed velocity.",
+       "together: it spreads and sheds particles. The runs are k = 0, 4000 and 12000 because, with the "
+       "liquid's buoyancy, k = 4000 (the paper's) hardly changes the fall: the liquid's pull on a particle "
+       "at the blob's surface is larger than the pull-off force of its contacts, so the blob opens into a "
+       "ring as at k = 0, only its clusters (colours) differ. Around k = 8000 the pull-off force wins (it "
+       "grows as k^3): the blob falls as one compact body, with less surface per weight, about three times "
+       "faster. That is the range in which k can be read from a filmed velocity.",
        "front", "cluster", 120.0,
        {{"k = 0", {{"cohesion.k", "0.0"}}}, {"k = 4000", {{"cohesion.k", "4000.0"}}}, {"k = 12000", {{"cohesion.k", "12000.0"}}}}},
       {"ring", "Why does the blob turn into a ring?",

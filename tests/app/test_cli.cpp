@@ -993,7 +993,7 @@ TEST(Cli, EffectsListsTheRegistryWithItsKeys) {
   const Result r = run_cli("effects");
   EXPECT_EQ(r.status, 0);
   const Result keys = run_cli("keys");
-  ASSERT_EQ(cohesim::effect_registry().size(), 17u);
+  ASSERT_EQ(cohesim::effect_registry().size(), 18u);
   for (const auto& e : cohesim::effect_registry()) {
     EXPECT_NE(r.output.find("effects." + e.name + ".enabled, effects." + e.name + ".strength"), std::string::npos) << e.name;
     EXPECT_NE(keys.output.find("effects." + e.name + ".strength"), std::string::npos) << e.name;

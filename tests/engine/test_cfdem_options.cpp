@@ -8,6 +8,7 @@
 #include <random>
 
 #include "engine/case.hpp"
+#include "engine/errors.hpp"
 #include "engine/grid_interpolation.hpp"
 #include "engine/metrics.hpp"
 #include "engine/simulation.hpp"
@@ -255,4 +256,17 @@ TEST(Dev2Stress, ActsOnTheLiquidOnlyWhereTheParticlesAre) {
   const double without = liquid_energy(false), with = liquid_energy(true);
   EXPECT_NE(with, without);
   EXPECT_NEAR(with, without, 0.05 * without);
+}
+
+TEST(CaseErrors, CouplingChoicesOutsideTheirWordsAreRefusedByKey) {
+  for (const char* text : {"coupling.sampling = \"nearest\"\n", "coupling.void_fraction_deposit = \"spread\"\n"}) {
+    try {
+      case_from_toml_text(text, "bad.toml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      const std::string key = std::string(text).substr(0, std::string(text).find(' '));
+      EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
 }
