@@ -1029,17 +1029,20 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       v -= wk * wk.dot(v);
       w.push_back(v.norm() > 0 ? Eigen::VectorXd(v.normalized()) : v);
     }
+    // Where two candidates' (standardised) signatures differ most: the measurement that would separate them.
+    auto separating = [&](size_t a, size_t c, double cosine) {
+      Eigen::Index at = 0;
+      const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
+      const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
+      const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
+      diff.cwiseAbs().maxCoeff(&at);
+      return observable_name(size_t(at));
+    };
     for (size_t a = 0; a < w.size(); ++a)
       for (size_t c = a + 1; c < w.size(); ++c) {
         const double cosine = w[a].dot(w[c]);
         if (std::abs(cosine) <= 0.95) continue;
-        // Where their (standardised) signatures differ most: the measurement that would separate them.
-        Eigen::Index at = 0;
-        const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
-        const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
-        const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
-        diff.cwiseAbs().maxCoeff(&at);
-        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, observable_name(size_t(at)), cosine,
+        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, separating(a, c, cosine), cosine,
                            std::abs(r.which[a].criterion - r.which[c].criterion), false});
       }
     // Two that both explain the gap, their criteria less than 2 apart, are as good an answer as each other
@@ -1073,12 +1076,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
           shared = shared || std::find(ka.begin(), ka.end(), key) != ka.end();
         if (!shared || flagged(d.candidates[a].effect, d.candidates[c].effect)) continue;
         const double cosine = w[a].dot(w[c]);
-        Eigen::Index at = 0;
-        const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
-        const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
-        const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
-        diff.cwiseAbs().maxCoeff(&at);
-        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, observable_name(size_t(at)), cosine,
+        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, separating(a, c, cosine), cosine,
                            std::abs(r.which[a].criterion - r.which[c].criterion), false, true});
       }
   }
