@@ -56,6 +56,12 @@ struct EffectInfo {
   // own that changes one of them.
   std::vector<std::string> acts_through = {};
   std::vector<EffectOption> options = {};
+  // What a measurement effect can be fitted on:
+  bool shifts_mean = true;                 // false: it only scatters the readings, leaving no shift to fit
+  bool needs_frames = false;               // it acts on the images, which a velocity table does not have
+  bool velocity_reading = false;           // it acts on a v = s/t reading, which a clip's depths and sizes are not
+  bool bounded_by_table_spacing = false;   // a time that cannot exceed the table's shortest interval (the
+                                           // window would reach past the reading before)
 
   // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws
   // InputError naming the key when the strength or an option is out of range for the case.

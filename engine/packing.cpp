@@ -141,7 +141,7 @@ PackingReport measure(const BlobSpec& s, const Particles& p) {
   return rep;
 }
 
-Particles pack(const BlobSpec& s) {
+Particles pack(const BlobSpec& s, const StopToken& stop) {
   std::mt19937_64 rng(s.seed);
   const double rc = 0.5 * s.cylinder_diameter;
   const ParticleSizes sizes = draw_particle_sizes(s);
@@ -176,8 +176,8 @@ Particles pack(const BlobSpec& s) {
   const auto chunk = int64_t(std::ceil(0.002 / dt));
   const auto max_steps = int64_t(std::ceil(1.0 / dt));
   // A stop asked for while packing ends it: the packing is neither used nor cached.
-  auto stop_if_asked = [] {
-    if (stop_requested()) throw Interrupted("interrupted while packing the blob: nothing was written");
+  auto stop_if_asked = [&stop] {
+    if (stop.requested()) throw Interrupted("interrupted while packing the blob: nothing was written");
   };
   for (int64_t done = 0; done < max_steps; done += chunk) {
     dem.advance(chunk);
@@ -277,7 +277,7 @@ std::string cache_directory() {
   return ".cohesim-cache";
 }
 
-Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache) {
+Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache, const StopToken& stop) {
   check_blob_fits(s.count, s.diameter, s.cylinder_diameter, s.cylinder_height);
   const auto start = std::chrono::steady_clock::now();
   const std::string key = packing_cache_key(s);
@@ -326,7 +326,7 @@ Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache)
     if (!hit) std::fprintf(stderr, "cache: %s: %s; packing the blob again\n", file.c_str(), why.c_str());
   }
   if (!hit) {
-    p = pack(s);
+    p = pack(s, stop);
     fits(measure(s, p));
     if (use_cache) {
       std::error_code ec;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/particles.hpp"
+#include "engine/stop_request.hpp"
 
 namespace cohesim {
 
@@ -59,8 +60,8 @@ constexpr double kMaxBlobSolidFraction = 0.625;
 // What a packing depends on, as text: the key of its cache entry (runs with equal keys share a packing).
 std::string packing_cache_key(const BlobSpec& spec);
 
-// Prepares (or loads from the cache) the packed blob.
-Particles prepare_blob(const BlobSpec& spec, PackingReport* report = nullptr, bool use_cache = true);
+// Prepares (or loads from the cache) the packed blob; a stop asked of it while packing throws Interrupted.
+Particles prepare_blob(const BlobSpec& spec, PackingReport* report = nullptr, bool use_cache = true, const StopToken& stop = {});
 
 // The folder of cached packings: $COHESIM_CACHE_DIR, else $XDG_CACHE_HOME/cohesim, else ~/.cache/cohesim.
 std::string cache_directory();

@@ -252,7 +252,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     if (!c.init_from_csv() && options.progress)
       std::fprintf(stderr, "preparing the blob: %lld particles in a %.4g x %.4g m cylinder...\n",
                    (long long)c.particles.count, c.particles.blob_diameter, c.particles.blob_height);
-    Particles initial = initial_particles(c, &rep);
+    Particles initial = initial_particles(c, &rep, options.stop);
     if (c.init_from_csv()) check_run_memory(c, double(initial.size()));
     if (!c.init_from_csv()) {
       packing_json = {{"solid_fraction", rep.solid_fraction}, {"bed_height_m", rep.bed_height},
@@ -415,7 +415,7 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     if (frame_every && next % frame_every == 0) options.on_frame(*sim, double(next) * dt);
     if (next % checkpoint_every == 0 && next < total) checkpoint();
     progress.update(next, next - start_step, wall());
-    if (stop_requested()) {
+    if (options.stop.requested()) {
       checkpoint();
       summary("interrupted");
       progress.update(next, next - start_step, wall(), true);

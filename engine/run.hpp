@@ -34,6 +34,7 @@ struct RunOptions {
   // being stored. 0: never.
   double frame_every = 0.0;
   std::function<void(const Simulation&, double time)> on_frame;
+  StopToken stop;  // asked: the run ends at its next chunk with a checkpoint, its packing with Interrupted
 };
 
 RunStatus run_case(const Case& c, const std::string& dir, const RunOptions& options);

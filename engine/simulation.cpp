@@ -140,8 +140,8 @@ void check_start_particles(const Case& c, const Particles& p, const std::string&
   check_start_overlaps(p, path);
 }
 
-Particles initial_particles(const Case& c, PackingReport* report) {
-  if (!c.init_from_csv()) return prepare_blob(blob_spec_from_case(c), report);
+Particles initial_particles(const Case& c, PackingReport* report, const StopToken& stop) {
+  if (!c.init_from_csv()) return prepare_blob(blob_spec_from_case(c), report, true, stop);
   const std::string path = c.init_csv_path();
   Particles p = read_particle_csv(path, c.particles.density);
   check_start_particles(c, p, path);

@@ -30,7 +30,7 @@ Grid grid_from_case(const Case& c);
 
 // The particles at the release (t = 0): packed in the blob cylinder (cached) or read from the case's file,
 // checked against the tank, the time step and deep overlaps.
-Particles initial_particles(const Case& c, PackingReport* report = nullptr);
+Particles initial_particles(const Case& c, PackingReport* report = nullptr, const StopToken& stop = {});
 // Throws InputError for particles (read from `path`) that do not fit the case: one outside the tank, one
 // too small for time.dem_dt, a pair overlapping by more than a quarter of the smaller radius.
 void check_start_particles(const Case& c, const Particles& p, const std::string& path);

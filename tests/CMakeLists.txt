@@ -58,13 +58,13 @@ gtest_discover_tests(video_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVER
 
 # Across libraries: simulation state → render → image metrics.
 add_executable(pipeline_tests pipeline/test_image_route.cpp pipeline/test_measurement_effects.cpp pipeline/test_blob_map.cpp)
-target_link_libraries(pipeline_tests PRIVATE cohesim_filming cohesim_render cohesim_video GTest::gtest_main)
+target_link_libraries(pipeline_tests PRIVATE cohesim_film cohesim_render cohesim_video GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 add_executable(app_tests app/test_cli.cpp app/test_run_directory.cpp app/test_calibration.cpp app/test_calibrate.cpp
-                         app/test_diagnosis.cpp app/test_diagnose.cpp app/test_fuzz_footage_inputs.cpp)
-target_link_libraries(app_tests PRIVATE cohesim_filming cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
+                         app/test_diagnosis.cpp app/test_diagnose.cpp app/test_fuzz_footage_inputs.cpp app/test_workflows.cpp)
+target_link_libraries(app_tests PRIVATE cohesim_workflows cohesim_film cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"
                                              COHESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FFMPEG="${FFMPEG}")

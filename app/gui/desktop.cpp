@@ -3,6 +3,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_stdlib.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
@@ -16,7 +17,7 @@
 
 #include "app/gui/lessons.hpp"
 #include "app/gui/plot.hpp"
-#include "app/view_set.hpp"
+#include "app/film/view_set.hpp"
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
@@ -591,9 +592,7 @@ void Desktop::controls_panel(const Rect& r) {
     int seed = int(base_.run.seed);
     if (ImGui::InputInt("seed", &seed)) attempt([&] { set_seed(seed); });
     tooltip("the random packing of the blob (dimensionless); runs at the same seed start from the same packing");
-    static char path[512];
-    std::snprintf(path, sizeof path, "%s", save_path_.c_str());
-    if (ImGui::InputText("file", path, sizeof path)) save_path_ = path;
+    ImGui::InputText("file", &save_path_);
     tooltip("a case file (.toml): every key of `cohesim keys`, SI units");
     if (ImGui::Button("Open")) attempt([&] { open_case(save_path_); });
     tooltip("load the case file named above (one run, at its k)");
@@ -723,9 +722,7 @@ void Desktop::controls_panel(const Rect& r) {
   }
 
   if (ImGui::CollapsingHeader("Footage", ImGuiTreeNodeFlags_DefaultOpen)) {
-    static char clip[512];
-    std::snprintf(clip, sizeof clip, "%s", footage_path_.c_str());
-    if (ImGui::InputText("clip", clip, sizeof clip)) footage_path_ = clip;
+    ImGui::InputText("clip", &footage_path_);
     tooltip("a clip of the experiment (.mp4, ...) with its calibration CLIP.calib.toml beside it (mm per pixel, surface row)");
     if (ImGui::Button("Load clip")) attempt([&] { load_footage(footage_path_); });
     if (footage_) {
@@ -735,33 +732,31 @@ void Desktop::controls_panel(const Rect& r) {
   }
 
   if (ImGui::CollapsingHeader("Diagnose")) {
-    static char json[512], out[512], args[512];
-    std::snprintf(out, sizeof out, "%s", diagnosis_out_.c_str());
-    if (ImGui::InputText("into", out, sizeof out)) diagnosis_out_ = out;
+    ImGui::InputText("into", &diagnosis_out_);
     tooltip("the diagnosis's folder: diagnosis.json, report.md and its plots (the case is saved beside it as FOLDER.case.toml)");
-    std::snprintf(args, sizeof args, "%s", diagnosis_args_.c_str());
-    if (ImGui::InputText("options", args, sizeof args)) diagnosis_args_ = args;
+    ImGui::InputText("options", &diagnosis_args_);
     tooltip("cohesim diagnose's options: --k FIRST:LAST:STEP, --seeds N, --effects all|LIST, --cache DIR, --signature-k K ...");
     ImGui::BeginDisabled(!footage_ || diagnosis_.running());
     if (ImGui::Button("Diagnose against the clip")) attempt([&] { start_diagnosis(diagnosis_out_, diagnosis_args_); });
     ImGui::EndDisabled();
+    if (diagnosis_.running()) {
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) diagnosis_.cancel();
+      tooltip("stops the diagnosis: its runs under way checkpoint, and the same diagnosis again resumes from the cache");
+    }
     tooltip("runs the case on the k grid and the candidate effects' signatures (through the run cache), then where, which and how far");
-    std::snprintf(json, sizeof json, "%s", diagnosis_path_.c_str());
-    if (ImGui::InputText("diagnosis", json, sizeof json)) diagnosis_path_ = json;
+    ImGui::InputText("diagnosis", &diagnosis_path_);
     tooltip("a diagnosis.json written by cohesim diagnose");
     ImGui::SameLine();
     if (ImGui::Button("Open")) attempt([&] { open_diagnosis(diagnosis_path_); });
   }
 
   if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
-    static char png[512], mp4[512];
-    std::snprintf(png, sizeof png, "%s", frame_path_.c_str());
-    if (ImGui::InputText("png", png, sizeof png)) frame_path_ = png;
+    ImGui::InputText("png", &frame_path_);
     tooltip("file for the window's picture (.png)");
     ImGui::SameLine();
     if (ImGui::Button("Save frame")) screenshot(frame_path_);
-    std::snprintf(mp4, sizeof mp4, "%s", video_path_.c_str());
-    if (ImGui::InputText("video", mp4, sizeof mp4)) video_path_ = mp4;
+    ImGui::InputText("video", &video_path_);
     tooltip("file for a video of the window (.mp4, H.264, one frame per 0.04 s of simulated time: the camera's 25 Hz)");
     ImGui::SameLine();
     if (ImGui::Button(recording_ ? "Stop" : "Record")) attempt([&] { recording_ ? stop_recording() : start_recording(video_path_); });

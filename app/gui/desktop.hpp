@@ -16,7 +16,7 @@
 #include "app/gui/footage_view.hpp"
 #include "app/gui/live_run.hpp"
 #include "app/gui/script.hpp"
-#include "app/velocity_table.hpp"
+#include "app/film/velocity_table.hpp"
 #include "engine/case.hpp"
 #include "render/gl_context.hpp"
 #include "render/render_target.hpp"

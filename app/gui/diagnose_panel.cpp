@@ -1,7 +1,6 @@
 #include "app/gui/diagnose_panel.hpp"
 
 #include <imgui.h>
-#include <signal.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +10,8 @@
 #include <map>
 
 #include "app/gui/plot.hpp"
+#include "app/study/mpi_world.hpp"
+#include "app/workflows/diagnose.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "video/image_io.hpp"
@@ -29,17 +30,13 @@ ImU32 residual_colour(double z) {
                : IM_COL32(int(255 * (1 - 0.8f * a)), int(255 * (1 - 0.6f * a)), 255, 255);
 }
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+// A path as one argument of an option line (CLI11 splits at spaces outside quotes).
+std::string quote(const std::string& s) { return "\"" + s + "\""; }
 
 }  // namespace
 
 DiagnosePanel::~DiagnosePanel() {
-  // A diagnosis still running is interrupted (SIGTERM: it stops at its runs' next steps, leaving them to
-  // resume from the cache), not waited for.
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (busy_ && child_ > 0) ::kill(child_, SIGTERM);
-  }
+  cancel();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -63,32 +60,34 @@ void DiagnosePanel::open(const std::string& file) {
 void DiagnosePanel::start(const std::string& case_file, const std::string& against, const std::string& out, const std::string& args) {
   if (running()) throw InputError("a diagnosis is already running");
   if (worker_.joinable()) worker_.join();
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
-  // The shell says its pid, then becomes the diagnosis (exec), so that the pid is the child's.
-  const std::string command = "echo cohesim-pid $$; exec " + quote(self) + " diagnose " + quote(case_file) + " --against " + quote(against) + " --out " +
-                              quote(out) + " " + args + " 2>&1";
+  const DiagnoseOptions o = parse_diagnose_arguments(quote(case_file) + " --against " + quote(against) + " --out " + quote(out) + " " + args);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    busy_ = true, done_ = false, exit_status_ = 0, child_ = 0, last_line_ = "starting cohesim diagnose", result_ = (fs::path(out) / "diagnosis.json").string();
+    busy_ = true, done_ = false, failure_.clear(), last_line_ = "starting the diagnosis", result_ = (fs::path(out) / "diagnosis.json").string();
   }
-  worker_ = std::thread([this, command] {
-    FILE* pipe = ::popen(command.c_str(), "r");
-    int status = -1;
-    if (pipe) {
-      char line[512];
-      while (std::fgets(line, sizeof line, pipe)) {
-        std::string l(line);
-        while (!l.empty() && (l.back() == '\n' || l.back() == '\r')) l.pop_back();
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (child_ == 0 && l.rfind("cohesim-pid ", 0) == 0) child_ = std::atoi(l.c_str() + 12);
-        else if (!l.empty()) last_line_ = l;
-      }
-      status = ::pclose(pipe);
+  cancel_ = false;
+  worker_ = std::thread([this, o] {
+    WorkflowControl control;
+    control.stop = StopToken(&cancel_);
+    control.log = [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_line_ = line;
+    };
+    std::string failure;
+    try {
+      const MpiWorld alone{MpiWorld::Alone{}};
+      run_diagnosis(o, alone, control);
+    } catch (const Interrupted&) {
+      failure = "cancelled (its finished runs are cached: the same diagnosis again resumes)";
+    } catch (const std::exception& e) {
+      failure = one_line(e.what());
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    busy_ = false, done_ = true, exit_status_ = status, child_ = 0;
+    busy_ = false, done_ = true, failure_ = failure;
   });
 }
+
+void DiagnosePanel::cancel() { cancel_ = true; }
 
 bool DiagnosePanel::running() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -96,15 +95,14 @@ bool DiagnosePanel::running() const {
 }
 
 void DiagnosePanel::finish_if_done() {
-  std::string result, last;
-  int status;
+  std::string result, failure;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!done_) return;
-    done_ = false, result = result_, last = last_line_, status = exit_status_;
+    done_ = false, result = result_, failure = failure_;
   }
   if (worker_.joinable()) worker_.join();
-  if (status != 0) throw InputError("cohesim diagnose failed: " + last);
+  if (!failure.empty()) throw InputError("diagnose: " + failure);
   open(result);
 }
 

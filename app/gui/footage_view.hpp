@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "app/footage_calibration.hpp"
-#include "app/footage_series.hpp"
+#include "app/film/footage_calibration.hpp"
+#include "app/film/footage_series.hpp"
 #include "render/gl_context.hpp"
 #include "video/footage.hpp"
 

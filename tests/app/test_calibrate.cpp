@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "app/cli_helpers.hpp"
-#include "app/ensemble.hpp"
+#include "app/study/ensemble.hpp"
 #include "engine/case.hpp"
 #include "engine/file_util.hpp"
 #include "fixtures/tiny_liquid.hpp"

@@ -1,4 +1,4 @@
-// The calibration statistics (app/calibration.hpp) against analytic answers, and the run cache's keys.
+// The calibration statistics (app/study/calibration.hpp) against analytic answers, and the run cache's keys.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <random>
 
-#include "app/calibration.hpp"
-#include "app/ensemble.hpp"
+#include "app/study/calibration.hpp"
+#include "app/study/ensemble.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"

@@ -21,7 +21,7 @@
 #include "video/image_io.hpp"
 #include "video/video_file.hpp"
 #include "app/cli_helpers.hpp"
-#include "app/footage_calibration.hpp"
+#include "app/film/footage_calibration.hpp"
 #include "fixtures/small_blob.hpp"
 #include "fixtures/tiny_liquid.hpp"
 

@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "app/cli_helpers.hpp"
-#include "app/experiment_reading.hpp"
-#include "app/footage_series.hpp"
-#include "app/snapshot_readings.hpp"
+#include "app/film/experiment_reading.hpp"
+#include "app/film/footage_series.hpp"
+#include "app/film/snapshot_readings.hpp"
 #include "app/synthetic_table.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"

@@ -12,8 +12,8 @@
 #include <map>
 #include <random>
 
-#include "app/diagnosis.hpp"
-#include "app/read_again.hpp"
+#include "app/study/diagnosis.hpp"
+#include "app/study/read_again.hpp"
 #include "engine/errors.hpp"
 
 using namespace cohesim::app;

@@ -1,5 +1,5 @@
-// The readers of a clip's calibration sidecar (app/footage_calibration.hpp) and of a velocity table
-// (app/velocity_table.hpp) under random mutations of valid files: byte flips, insertions, deletions,
+// The readers of a clip's calibration sidecar (app/film/footage_calibration.hpp) and of a velocity table
+// (app/film/velocity_table.hpp) under random mutations of valid files: byte flips, insertions, deletions,
 // duplicated lines, numbers replaced by nan, inf, 1e308, -0 or huge integers. Each input either throws
 // InputError with a one-line message or gives values inside the bounds the readers promise; never a crash,
 // a hang or another exception. Seeded (COHESIM_TEST_SEED overrides), a few seconds in all.
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "app/footage_calibration.hpp"
-#include "app/velocity_table.hpp"
+#include "app/film/footage_calibration.hpp"
+#include "app/film/velocity_table.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 

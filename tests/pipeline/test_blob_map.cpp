@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "app/blob_map.hpp"
+#include "app/film/blob_map.hpp"
 
 using cohesim::app::blob_mask;
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <random>
 
-#include "app/filmed_run.hpp"
+#include "app/film/filmed_run.hpp"
 #include "render/camera.hpp"
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"

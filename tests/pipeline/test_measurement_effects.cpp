@@ -9,9 +9,9 @@
 #include <numbers>
 #include <random>
 
-#include "app/filmed_run.hpp"
-#include "app/measurement_model.hpp"
-#include "app/synthetic_experiment.hpp"
+#include "app/film/filmed_run.hpp"
+#include "app/film/measurement_model.hpp"
+#include "app/film/synthetic_experiment.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
 #include "render/gl_context.hpp"

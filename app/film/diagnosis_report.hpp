@@ -1,0 +1,39 @@
+// The files of a gap diagnosis (cohesim diagnose): DIR/diagnosis.json (where, which ranked, how_far,
+// alike, skipped, verdict), DIR/report.md for a reader, and its plots: DIR/residuals.png (every observable's
+// standardised residual before and after the leading candidate, against the ±2 band) and
+// DIR/curves-<metric>.png (the measurement, the base prediction at its k, the leading candidate's, each with
+// its sd band); for a clip, DIR/blob_map.png (app/film/blob_map.hpp).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/film/blob_map.hpp"
+#include "app/study/diagnosis.hpp"
+#include "app/film/experiment_reading.hpp"
+
+namespace cohesim::app {
+
+struct DiagnosisReport {
+  std::string case_file;
+  std::vector<std::string> against;  // the experiment, or each of its repeated drops
+  const Experiment& experiment;
+  const DiagnosisData& data;
+  const DiagnosisResult& result;
+  std::vector<std::string> skipped;  // "effect: why it is not a candidate here"
+  // The user's own candidates (--candidate): name and the change of the case that is its strength 1.
+  std::vector<std::pair<std::string, std::string>> user_candidates;
+  // Physical signatures run again near their fit, which lay beyond the strengths read: "effect run again at ...".
+  std::vector<std::string> read_again;
+  double signature_k = 0;
+  int seeds = 0, signature_seeds = 0;
+  const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)
+};
+
+// The plots are drawn before any file is written (InputError when no off-screen context can be made); each
+// file is written atomically.
+void write_diagnosis_report(const std::filesystem::path& out, const DiagnosisReport& report);
+
+}  // namespace cohesim::app

@@ -1,0 +1,296 @@
+#include "app/study/calibration.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "engine/errors.hpp"
+
+namespace cohesim::app {
+namespace {
+
+struct Moments {
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd cov;  // sample covariance over seeds (n − 1 in the denominator; zero for one seed)
+};
+
+Moments moments(const std::vector<std::vector<double>>& seeds, size_t m) {
+  const size_t n = seeds.size();
+  Moments r{Eigen::VectorXd::Zero(Eigen::Index(m)), Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m))};
+  for (const auto& s : seeds) r.mean += Eigen::Map<const Eigen::VectorXd>(s.data(), Eigen::Index(m));
+  r.mean /= double(n);
+  if (n < 2) return r;
+  for (const auto& s : seeds) {
+    const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(s.data(), Eigen::Index(m)) - r.mean;
+    r.cov += d * d.transpose();
+  }
+  r.cov /= double(n - 1);
+  return r;
+}
+
+// The seed covariance with each observable's variance replaced by its mean over the observable and its
+// neighbours in time within its metric (the one before and the one after: the mean of a variance that changes
+// linearly in time is its value at the middle). The correlations are kept: the rows and columns are scaled by
+// the ratio of the sds. A variance of 0 has no correlations to keep and takes the mean alone.
+Eigen::MatrixXd pooled_in_time(const Eigen::MatrixXd& c, const std::vector<std::string>& series) {
+  const Eigen::Index m = c.rows();
+  Eigen::VectorXd v(m), scale = Eigen::VectorXd::Ones(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    double sum = c(j, j);
+    int count = 1;
+    for (int dir : {-1, 1})
+      for (Eigen::Index q = j + dir; q >= 0 && q < m; q += dir)
+        if (series[size_t(q)] == series[size_t(j)]) {
+          sum += c(q, q), ++count;
+          break;
+        }
+    v[j] = sum / count;
+    if (c(j, j) > 0) scale[j] = std::sqrt(v[j] / c(j, j));
+  }
+  Eigen::MatrixXd r = scale.asDiagonal() * c * scale.asDiagonal();
+  for (Eigen::Index j = 0; j < m; ++j) r(j, j) = v[j];
+  return r;
+}
+
+}  // namespace
+
+Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
+  const size_t g = d.k.size(), m = d.measured.size();
+  if (g < 2) throw InputError("calibration needs at least 2 values of k");
+  if (d.runs.size() != g) throw InputError("calibration: runs for " + std::to_string(d.runs.size()) + " of " + std::to_string(g) + " values of k");
+  if (m == 0 || d.noise.size() != m) throw InputError("calibration: no observables, or their noise is missing");
+  for (double s : d.noise)
+    if (!(s > 0)) throw InputError("calibration: a measurement noise must be > 0");
+  for (size_t i = 1; i < g; ++i)
+    if (!(d.k[i] > d.k[i - 1])) throw InputError("calibration: the values of k must increase");
+  std::vector<Moments> mom;
+  for (const auto& at_k : d.runs) {
+    if (at_k.empty()) throw InputError("calibration: a value of k without runs");
+    for (const auto& r : at_k)
+      if (r.size() != m) throw InputError("calibration: a run gives " + std::to_string(r.size()) + " observables, not " + std::to_string(m));
+    mom.push_back(moments(at_k, m));
+    mean_.push_back(mom.back().mean);
+    seeds_ = at_k.size();
+  }
+  // The seed covariance from a handful of seeds is itself uncertain (2 degrees of freedom for 3 seeds), which
+  // would make the likelihood overconfident: it is pooled over each grid point and its neighbours (the
+  // spread changes slowly with k), tripling the degrees of freedom; and scaled by 1/m + 1/n: the scatter of
+  // the mean of the experiment's m drops, and the uncertainty of the seed mean.
+  if (!d.series.empty() && d.series.size() != m)
+    throw InputError("calibration: " + std::to_string(d.series.size()) + " metric names for " + std::to_string(m) + " observables");
+  if (!d.shared_noise.empty() && d.shared_noise.size() != m)
+    throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
+  if (d.drops < 1) throw InputError("calibration: an experiment of " + std::to_string(d.drops) + " drops");
+  const double inflate = 1.0 / double(d.drops) + 1.0 / double(std::max<size_t>(seeds_, 1));
+  for (size_t i = 0; i < g; ++i) {
+    const size_t lo = i ? i - 1 : 0, hi = std::min(g - 1, i + 1);
+    Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+    for (size_t q = lo; q <= hi; ++q) pooled += mom[q].cov / double(hi - lo + 1);
+    if (!d.series.empty()) pooled = pooled_in_time(pooled, d.series);
+    if (shrinkage > 0) pooled = (1 - shrinkage) * pooled + shrinkage * Eigen::MatrixXd(pooled.diagonal().asDiagonal());
+    pooled_.push_back(inflate * pooled);
+    // A noise the runs share is in the scatter already, or its floor where the runs agree closer than it.
+    Eigen::VectorXd estimated = pooled_.back().diagonal();  // 0 where the floor, a known variance, stands instead
+    for (size_t j = 0; j < d.shared_noise.size(); ++j) {
+      double& v = pooled_.back()(Eigen::Index(j), Eigen::Index(j));
+      const double floor = d.shared_noise[j] * d.shared_noise[j];
+      if (v <= floor) v = floor, estimated[Eigen::Index(j)] = 0;
+    }
+    pooled_diagonal_.push_back(pooled_.back().diagonal());
+    estimated_diagonal_.push_back(estimated);
+    dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
+  }
+  noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+  for (size_t j = 0; j < m; ++j) noise_(Eigen::Index(j), Eigen::Index(j)) = std::pow(d.own_noise(j), 2);
+  noise_diagonal_ = noise_.diagonal();
+  diagonal_ = shrinkage >= 1;
+}
+
+double CalibrationData::own_noise(size_t j) const {
+  const double shared = shared_noise.empty() ? 0.0 : std::min(shared_noise[j], noise[j]);
+  return std::sqrt(std::max(0.0, noise[j] * noise[j] - shared * shared));  // >= 0 under a fused multiply-add too
+}
+
+Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) const {
+  const auto [i, f] = locate(k);
+  Eigen::VectorXd v = noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1];
+  if (extra.size()) v += extra;
+  return v;
+}
+
+std::pair<size_t, double> Predictive::locate(double k) const {
+  const size_t i = std::min<size_t>(size_t(std::upper_bound(k_.begin(), k_.end(), k) - k_.begin()), k_.size() - 1);
+  const size_t lo = i ? i - 1 : 0;
+  return {lo, std::clamp((k - k_[lo]) / (k_[lo + 1] - k_[lo]), 0.0, 1.0)};
+}
+
+Eigen::VectorXd Predictive::mean(double k) const {
+  const auto [i, f] = locate(k);
+  return (1 - f) * mean_[i] + f * mean_[i + 1];
+}
+
+Eigen::MatrixXd Predictive::covariance(double k) const {
+  const auto [i, f] = locate(k);
+  return noise_ + (1 - f) * pooled_[i] + f * pooled_[i + 1];
+}
+
+Eigen::VectorXd Predictive::whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+                                     const Eigen::VectorXd& extra) const {
+  if (diagonal_) return (y - mean(k) - shift).cwiseQuotient(variance(k, extra).cwiseSqrt());
+  Eigen::MatrixXd sigma = covariance(k);
+  if (extra.size()) sigma.diagonal() += extra;
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  return llt.matrixL().solve(y - mean(k) - shift);
+}
+
+double Predictive::dof(double k) const {
+  // With the scatter estimated from nu degrees of freedom the predictive is a multivariate Student t
+  // (heavier tails than the Gaussian it tends to as nu grows). The known measurement noise adds degrees
+  // of freedom as in Welch-Satterthwaite, nu_eff = nu (tr Sigma / tr scatter)^2: without seed scatter the
+  // likelihood is the Gaussian (infinite nu).
+  const auto [i, f] = locate(k);
+  const double scatter = (1 - f) * pooled_diagonal_[i].sum() + f * pooled_diagonal_[i + 1].sum();
+  const double share = scatter / (noise_diagonal_.sum() + scatter);
+  if (seeds_ < 2) return std::numeric_limits<double>::infinity();
+  return ((1 - f) * dof_[i] + f * dof_[i + 1]) / std::max(share * share, 1e-12);
+}
+
+double Predictive::dof(double k, const std::vector<Eigen::Index>& subset) const {
+  // Welch-Satterthwaite over the subset's variances alone, a variance at its shared noise's floor known as
+  // the measurement noise is: nu_eff = nu (sum Sigma_jj / sum estimated_jj)^2.
+  const auto [i, f] = locate(k);
+  double total = 0, estimated = 0;
+  for (Eigen::Index j : subset) {
+    total += noise_diagonal_[j] + (1 - f) * pooled_diagonal_[i][j] + f * pooled_diagonal_[i + 1][j];
+    estimated += (1 - f) * estimated_diagonal_[i][j] + f * estimated_diagonal_[i + 1][j];
+  }
+  if (seeds_ < 2 || !(estimated > 0)) return std::numeric_limits<double>::infinity();
+  return ((1 - f) * dof_[i] + f * dof_[i + 1]) * std::pow(total / estimated, 2);
+}
+
+double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+                                  const Eigen::VectorXd& extra) const {
+  Eigen::VectorXd z;
+  double log_det = 0;
+  if (diagonal_) {
+    const Eigen::VectorXd v = variance(k, extra);
+    z = (y - mean(k) - shift).cwiseQuotient(v.cwiseSqrt());
+    log_det = v.array().log().sum();
+  } else {
+    Eigen::MatrixXd sigma = covariance(k);
+    if (extra.size()) sigma.diagonal() += extra;
+    const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+    z = llt.matrixL().solve(y - mean(k) - shift);
+    for (Eigen::Index j = 0; j < sigma.rows(); ++j) log_det += 2 * std::log(llt.matrixL()(j, j));
+  }
+  return student_log_density(log_det, z.squaredNorm(), dof(k), double(z.size()));
+}
+
+CalibrationResult calibrate(const CalibrationData& d, double shrinkage) { return calibrate(d, shrinkage, leave_one_seed_out(d, shrinkage)); }
+
+CalibrationResult calibrate(const CalibrationData& d, double shrinkage, const LeaveOneSeedOut& pseudo) {
+  const Predictive predictive(d, shrinkage);
+  const size_t g = d.k.size(), m = d.measured.size();
+  const Eigen::Map<const Eigen::VectorXd> y(d.measured.data(), Eigen::Index(m));
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(Eigen::Index(m));
+  CalibrationResult r;
+  // The correlation method.
+  for (size_t i = 0; i < g; ++i) {
+    const Moments mom = moments(d.runs[i], m);
+    r.misfit.push_back(std::sqrt((mom.mean - y).squaredNorm() / double(m)));
+    r.spread.push_back(std::sqrt(std::max(0.0, mom.cov.diagonal().mean())));
+  }
+  const size_t best = size_t(std::min_element(r.misfit.begin(), r.misfit.end()) - r.misfit.begin());
+  r.k_correlation = d.k[best];
+  if (best > 0 && best + 1 < g) {  // the vertex of the parabola through the minimum and its neighbours
+    const double x0 = d.k[best - 1], x1 = d.k[best], x2 = d.k[best + 1];
+    const double f0 = r.misfit[best - 1], f1 = r.misfit[best], f2 = r.misfit[best + 1];
+    const double den = (x0 - x1) * (x0 - x2) * (x1 - x2);
+    const double a = (x2 * (f1 - f0) + x1 * (f0 - f2) + x0 * (f2 - f1)) / den;
+    const double b = (x2 * x2 * (f0 - f1) + x1 * x1 * (f2 - f0) + x0 * x0 * (f1 - f2)) / den;
+    if (a > 0) r.k_correlation = std::clamp(-b / (2 * a), x0, x2);
+  }
+  // The likelihood on a fine grid: 20 points per grid interval.
+  const int per = 20;
+  std::vector<double> log_l;
+  for (size_t i = 0; i + 1 < g; ++i)
+    for (int s = 0; s < per + (i + 2 == g ? 1 : 0); ++s) {
+      const double f = double(s) / per;
+      r.k_fine.push_back((1 - f) * d.k[i] + f * d.k[i + 1]);
+      log_l.push_back(predictive.log_likelihood(r.k_fine.back(), y, none));
+    }
+  const double top = *std::max_element(log_l.begin(), log_l.end());
+  std::vector<double> cdf(log_l.size(), 0.0);
+  r.posterior.resize(log_l.size());
+  for (size_t i = 0; i < log_l.size(); ++i) r.posterior[i] = std::exp(log_l[i] - top);
+  for (size_t i = 1; i < log_l.size(); ++i)  // trapezoids
+    cdf[i] = cdf[i - 1] + 0.5 * (r.posterior[i - 1] + r.posterior[i]) * (r.k_fine[i] - r.k_fine[i - 1]);
+  const double total = cdf.back();
+  for (auto& p : r.posterior) p /= total;
+  for (auto& c : cdf) c /= total;
+  auto quantile = [&](double q) {
+    const size_t i = size_t(std::lower_bound(cdf.begin(), cdf.end(), q) - cdf.begin());
+    if (i == 0) return r.k_fine.front();
+    const double f = (q - cdf[i - 1]) / std::max(cdf[i] - cdf[i - 1], 1e-300);
+    return r.k_fine[i - 1] + f * (r.k_fine[i] - r.k_fine[i - 1]);
+  };
+  r.k_best = r.k_fine[size_t(std::max_element(log_l.begin(), log_l.end()) - log_l.begin())];
+  r.k_low = r.posterior_low = quantile(0.05), r.k_high = r.posterior_high = quantile(0.95);
+  double mean = 0, second = 0;
+  for (size_t i = 1; i < r.k_fine.size(); ++i) {
+    const double w = 0.5 * (r.posterior[i - 1] + r.posterior[i]) * (r.k_fine[i] - r.k_fine[i - 1]);
+    const double k = 0.5 * (r.k_fine[i - 1] + r.k_fine[i]);
+    mean += w * k, second += w * k * k;
+  }
+  r.k_mean = mean, r.k_sd = std::sqrt(std::max(0.0, second - mean * mean));
+  // The packing sd of the mode, and the interval widened to 1.645 of it on each side (within the grid).
+  if (!pseudo.experiments.empty()) {
+    double sum = 0;
+    for (const auto& e : pseudo.experiments) {
+      size_t best = 0;
+      double top_l = -std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < r.k_fine.size(); ++i)
+        if (const double l = e.base->log_likelihood(r.k_fine[i], e.y, none); l > top_l) top_l = l, best = i;
+      sum += std::pow(r.k_fine[best] - d.k[e.grid_index], 2);
+    }
+    r.k_packing_sd = std::sqrt(sum / double(pseudo.experiments.size())) * pseudo.to_full_base;
+    r.k_low = std::max(d.k.front(), std::min(r.k_low, r.k_best - 1.645 * r.k_packing_sd));
+    r.k_high = std::min(d.k.back(), std::max(r.k_high, r.k_best + 1.645 * r.k_packing_sd));
+  }
+  // The posterior has not fallen off at an end of the grid: the grid cuts the interval.
+  const double peak = *std::max_element(r.posterior.begin(), r.posterior.end());
+  r.at_edge = r.posterior.front() > 0.1 * peak || r.posterior.back() > 0.1 * peak;
+  return r;
+}
+
+LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage) {
+  LeaveOneSeedOut r;
+  size_t n = data.runs.front().size();
+  for (const auto& at : data.runs) n = std::min(n, at.size());
+  if (n < 3) return r;
+  r.to_full_base = std::sqrt((1.0 / double(data.drops) + 1.0 / double(n)) / (1 + 1.0 / double(n - 1)));
+  std::mt19937_64 stream(20190611);
+  std::normal_distribution<double> normal;
+  // One drop's data: its noise sqrt(m) times the mean's.
+  CalibrationData one = data;
+  one.drops = 1;
+  const double per_drop = std::sqrt(double(data.drops));
+  for (double& s : one.noise) s *= per_drop;
+  for (double& s : one.shared_noise) s *= per_drop;
+  for (size_t left = 0; left < n; ++left) {
+    CalibrationData rest = one;
+    for (auto& at : rest.runs) at.erase(at.begin() + std::ptrdiff_t(left));
+    const auto base = std::make_shared<const Predictive>(rest, shrinkage);
+    for (size_t i = 0; i < data.runs.size(); ++i) {
+      const auto& run = data.runs[i][left];
+      Eigen::VectorXd y(Eigen::Index(run.size()));
+      for (size_t j = 0; j < run.size(); ++j) y[Eigen::Index(j)] = run[j] + one.own_noise(j) * normal(stream);
+      r.experiments.push_back({base, y, i, left});
+    }
+  }
+  return r;
+}
+
+}  // namespace cohesim::app
