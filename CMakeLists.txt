@@ -59,6 +59,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): the diagnosis's distributions
 find_package(ZLIB REQUIRED)  # CRC-32 of the files cohesim reads back
 
 enable_testing()

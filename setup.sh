@@ -8,6 +8,7 @@ cd "$(dirname "$0")"
 PACKAGES=(
   build-essential cmake pkg-config git          # toolchain
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libgtest-dev   # engine, app, tests
+  libboost-math-dev clang-format                 # the diagnosis's distributions (Boost.Math); the tree's format, checked by a test
   liggghts                                       # the DEM peer in cross-checks and benchmarks
   openmpi-bin libopenmpi-dev                     # mpirun and MPI: calibration ensembles across ranks, LIGGGHTS on 2 ranks
   python3-vtk9 python3-numpy                     # VTK's own reader opens the .vtu snapshots in a test (its numpy_support needs numpy)

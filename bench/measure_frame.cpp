@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   std::normal_distribution<double> noise(0.0, 3.0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) bg[(size_t(y) * w + x) * 3 + c] = uint8_t(170 + 50 * std::exp(-((x - 960.0) * (x - 960.0)) / 8e5));
+      for (int c = 0; c < 3; ++c)
+        bg[(size_t(y) * w + x) * 3 + c] = uint8_t(170 + 50 * std::exp(-((x - 960.0) * (x - 960.0)) / 8e5));
   img = bg;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

@@ -48,8 +48,9 @@ int main(int argc, char** argv) {
     const auto t1 = Clock::now();
     const Image img = ctx->read_frame();
     const auto t2 = Clock::now();
-    if (f > 0) draw += std::chrono::duration<double, std::milli>(t1 - t0).count(),
-               read += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    if (f > 0)
+      draw += std::chrono::duration<double, std::milli>(t1 - t0).count(),
+          read += std::chrono::duration<double, std::milli>(t2 - t1).count();
     if (img.rgb.empty()) return 1;
   }
   const int timed = std::max(1, frames - 1);

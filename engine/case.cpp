@@ -86,7 +86,8 @@ const std::vector<CaseKey>& keys() {
       key("fluid.open_top", &C::fluid, &C::Fluid::open_top, "",
           "the top is the liquid surface at atmospheric pressure (the paper); false: a closed lid"),
       key("fluid.free_slip_walls", &C::fluid, &C::Fluid::free_slip_walls, "",
-          "walls without friction for the liquid (mirror images: an unbounded suspension); false: no slip, the glass tank"),
+          "walls without friction for the liquid (mirror images: an unbounded suspension); false: no slip, the glass "
+          "tank"),
       key("fluid.divergence_tolerance", &C::fluid, &C::Fluid::divergence_tolerance, "1/s",
           "RMS of div(eps u) + d eps/dt left by the pressure solver; 1e-4 = 1e-6 of the 100/s velocity gradients "
           "of the blob's wake"),
@@ -104,8 +105,7 @@ const std::vector<CaseKey>& keys() {
       key("fluid.convection", &C::fluid, &C::Fluid::convection, "",
           "convection scheme of the momentum equation: upwind3 (third-order upwind-biased) or limited-linear "
           "(TVD, OpenFOAM's limitedLinear 1, per velocity component)"),
-      key("coupling.drag", &C::coupling, &C::Coupling::drag, "",
-          "drag closure: difelice (the paper's) or none"),
+      key("coupling.drag", &C::coupling, &C::Coupling::drag, "", "drag closure: difelice (the paper's) or none"),
       key("coupling.pressure_gradient", &C::coupling, &C::Coupling::pressure_gradient, "",
           "pressure-gradient force -V_p grad p (model A)"),
       key("coupling.viscous", &C::coupling, &C::Coupling::viscous, "", "viscous force V_p mu laplacian(u)"),
@@ -158,13 +158,15 @@ const std::vector<CaseKey>& keys() {
           for (const EffectOption& o : e.options) it->second.options.emplace_back(o.name, o.default_value);
         return it->second;
       };
-      all.push_back({"effects." + e.name + ".enabled", "", std::string(e.measurement ? "measurement: " : "") + e.what + "; off by default",
+      all.push_back({"effects." + e.name + ".enabled", "",
+                     std::string(e.measurement ? "measurement: " : "") + e.what + "; off by default",
                      std::function<bool&(Case&)>([entry](Case& c) -> bool& { return entry(c).enabled; })});
       all.push_back({"effects." + e.name + ".strength", e.unit, "strength of " + e.name + " when enabled",
                      std::function<double&(Case&)>([entry](Case& c) -> double& { return entry(c).strength; })});
       for (size_t i = 0; i < e.options.size(); ++i)
-        all.push_back({"effects." + e.name + "." + e.options[i].name, e.options[i].unit, e.options[i].doc,
-                       std::function<double&(Case&)>([entry, i](Case& c) -> double& { return entry(c).options[i].second; })});
+        all.push_back(
+            {"effects." + e.name + "." + e.options[i].name, e.options[i].unit, e.options[i].doc,
+             std::function<double&(Case&)>([entry, i](Case& c) -> double& { return entry(c).options[i].second; })});
     }
     return all;
   }();

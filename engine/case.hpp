@@ -46,14 +46,14 @@ struct Case {
 
   struct Fluid {
     bool enabled = true;
-    double density = 700.0;       // kg/m³, Table 1 (85 °C)
-    double viscosity = 0.591e-3;  // Pa·s (dynamic), Table 1 (85 °C)
-    bool open_top = true;         // the surface at atmospheric pressure; false: a closed lid
-    bool free_slip_walls = false; // walls without friction for the liquid (validation: an unbounded suspension)
+    double density = 700.0;              // kg/m³, Table 1 (85 °C)
+    double viscosity = 0.591e-3;         // Pa·s (dynamic), Table 1 (85 °C)
+    bool open_top = true;                // the surface at atmospheric pressure; false: a closed lid
+    bool free_slip_walls = false;        // walls without friction for the liquid (validation: an unbounded suspension)
     double divergence_tolerance = 1e-4;  // 1/s, RMS divergence left by the pressure solver
     double min_void_fraction = 0.25;     // a cell below this stops the run
     bool dev2_stress = false;            // the viscous stress's ∇·(εν dev2(∇uᵀ)) part, as CFDEMcoupling
-    bool void_fraction_rate = true;      // continuity ∂ε/∂t + ∇·(εu) = 0; false: ∇·(εu) = 0 (CFDEMcoupling's default)
+    bool void_fraction_rate = true;  // continuity ∂ε/∂t + ∇·(εu) = 0; false: ∇·(εu) = 0 (CFDEMcoupling's default)
     std::string time_scheme = "adams-bashforth";  // the momentum equation's: adams-bashforth | euler (implicit)
     std::string convection = "upwind3";           // upwind3 | limited-linear (OpenFOAM's limitedLinearV 1)
   } fluid;
@@ -67,7 +67,7 @@ struct Case {
     double smoothing_length = 1e-3;    // m, of the void fraction
     std::string sampling = "spline";   // liquid at a particle: "spline" (3 × 3 × 3) or "cell" (its own cell)
     std::string void_fraction_deposit = "linear";  // a point's volume: "linear" (8 cells) or "cell" (its own)
-    bool lagged_forces = false;        // forces from the liquid before its step (CFDEMcoupling's order)
+    bool lagged_forces = false;                    // forces from the liquid before its step (CFDEMcoupling's order)
   } coupling;
 
   struct Grid {

@@ -154,8 +154,10 @@ void validate_case(const Case& c) {
     const double nu = c.fluid.viscosity / c.fluid.density;
     const double sum = 1 / (h[0] * h[0]) + 1 / (h[1] * h[1]) + 1 / (h[2] * h[2]);
     if (nu * c.time.cfd_dt * sum > 0.25)
-      throw InputError("key 'time.cfd_dt' = " + num(c.time.cfd_dt) + " s violates the diffusion limit of the liquid "
-                       "(nu dt sum 1/h^2 <= 1/4): at most " + num(0.25 / (nu * sum)) + " s on this grid");
+      throw InputError("key 'time.cfd_dt' = " + num(c.time.cfd_dt) +
+                       " s violates the diffusion limit of the liquid "
+                       "(nu dt sum 1/h^2 <= 1/4): at most " +
+                       num(0.25 / (nu * sum)) + " s on this grid");
     const double intervals[] = {c.output.metrics_every, c.output.snapshot_every, c.output.slice_every,
                                 c.output.field_every, c.output.checkpoint_every};
     for (double v : intervals)
@@ -164,8 +166,9 @@ void validate_case(const Case& c) {
     require(c.run.duration >= c.time.cfd_dt * (1 - 1e-12), "run.duration", c.run.duration,
             "must be at least one CFD step (time.cfd_dt) with the liquid on");
     if (!c.init_from_csv() && std::min({h[0], h[1], h[2]}) < p.diameter)
-      throw InputError("grid cells of " + num(std::min({h[0], h[1], h[2]})) + " m are smaller than a particle diameter (" +
-                       num(p.diameter) + " m): the void fraction model needs cells of at least one diameter");
+      throw InputError("grid cells of " + num(std::min({h[0], h[1], h[2]})) +
+                       " m are smaller than a particle diameter (" + num(p.diameter) +
+                       " m): the void fraction model needs cells of at least one diameter");
   }
 
   if (c.init_from_csv()) {

@@ -43,14 +43,16 @@ std::string checkpoint_body(const std::string& data, const std::string& path) {
     throw InputError(path + ": not a cohesim checkpoint");
   const auto version = read_at<uint32_t>(data, sizeof kMagic);
   if (version != kVersion)
-    throw InputError(path + ": checkpoint format " + std::to_string(version) + (version < kVersion ? " (written before checksums)" : "") +
-                     " is not read by this build (format " + std::to_string(kVersion) + "): run the case again");
-  if (data.size() < kHeaderBytes) throw InputError(path + ": checkpoint truncated (" + std::to_string(data.size()) + " bytes)");
+    throw InputError(path + ": checkpoint format " + std::to_string(version) +
+                     (version < kVersion ? " (written before checksums)" : "") + " is not read by this build (format " +
+                     std::to_string(kVersion) + "): run the case again");
+  if (data.size() < kHeaderBytes)
+    throw InputError(path + ": checkpoint truncated (" + std::to_string(data.size()) + " bytes)");
   const auto length = read_at<uint64_t>(data, sizeof kMagic + 4);
   const auto crc = read_at<uint32_t>(data, sizeof kMagic + 12);
   if (length != data.size() - kHeaderBytes)
-    throw InputError(path + ": checkpoint damaged (" + std::to_string(data.size() - kHeaderBytes) + " bytes of body, its header says " +
-                     std::to_string(length) + ")");
+    throw InputError(path + ": checkpoint damaged (" + std::to_string(data.size() - kHeaderBytes) +
+                     " bytes of body, its header says " + std::to_string(length) + ")");
   std::string body = data.substr(kHeaderBytes);
   if (crc32_of(body) != crc) throw InputError(path + ": checkpoint damaged (its CRC-32 does not match its content)");
   return body;
@@ -96,8 +98,7 @@ Checkpoint restore_checkpoint(const std::string& body, const Case& c, const std:
   state.wall_seconds = in.scalar<double>();
   state.steps_timed = in.scalar<int64_t>();
   auto sim = std::make_unique<Simulation>(c, in);
-  if (stream.peek() != std::char_traits<char>::eof())
-    throw InputError(path + ": checkpoint has bytes after its state");
+  if (stream.peek() != std::char_traits<char>::eof()) throw InputError(path + ": checkpoint has bytes after its state");
   return {std::move(case_toml), state, std::move(sim)};
 }
 

@@ -45,8 +45,8 @@ inline LineCoefficients limited_linear_coefficients(const LineValues& phi, doubl
     c[2] += 1.0 - 0.5 * hi, c[3] += 0.5 * hi;
     c[1] -= 1.0 - 0.5 * lo, c[2] -= 0.5 * lo;
   } else {
-    const double hi = limited_linear_limiter(p[2], p[1], p[0]);    // face +½: U = 2, C = 1, D = 0
-    const double lo = limited_linear_limiter(p[1], p[0], p[-1]);   // face −½: U = 1, C = 0, D = −1
+    const double hi = limited_linear_limiter(p[2], p[1], p[0]);   // face +½: U = 2, C = 1, D = 0
+    const double lo = limited_linear_limiter(p[1], p[0], p[-1]);  // face −½: U = 1, C = 0, D = −1
     c[3] += 1.0 - 0.5 * hi, c[2] += 0.5 * hi;
     c[2] -= 1.0 - 0.5 * lo, c[1] -= 0.5 * lo;
   }

@@ -36,11 +36,11 @@ struct CouplingSettings {
   double smoothing_length = 1e-3;  // m
   double min_void_fraction = 0.25;
   bool drag_every_dem_step = false;
-  bool void_fraction_rate = true;   // ∂ε/∂t in the continuity equation
-  bool cell_sampling = false;       // the liquid at a particle from its own cell, not the B-spline
-  bool cell_deposit = false;        // each volume point into its own cell, not the 8 nearest
-  bool lagged_forces = false;       // forces from the liquid before its step
-  double max_speed = 10.0;  // m/s, beyond which the run is stopped as a blow-up
+  bool void_fraction_rate = true;  // ∂ε/∂t in the continuity equation
+  bool cell_sampling = false;      // the liquid at a particle from its own cell, not the B-spline
+  bool cell_deposit = false;       // each volume point into its own cell, not the 8 nearest
+  bool lagged_forces = false;      // forces from the liquid before its step
+  double max_speed = 10.0;         // m/s, beyond which the run is stopped as a blow-up
   double max_cfl = 0.8;
 };
 

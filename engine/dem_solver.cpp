@@ -157,8 +157,10 @@ void DemSolver::pair_forces(bool update_history) {
     int64_t lo = 0, hi = blocks;  // the first block that starts at or beyond the target slot
     while (lo < hi) {
       const int64_t mid = (lo + hi) / 2;
-      if (off[size_t(mid) * kBlock] < target) lo = mid + 1;
-      else hi = mid;
+      if (off[size_t(mid) * kBlock] < target)
+        lo = mid + 1;
+      else
+        hi = mid;
     }
     return lo;
   };
@@ -462,7 +464,7 @@ void DemSolver::advance(int64_t steps) {
       double* __restrict w = &p.angular_velocity[0].x + 3 * begin;
       const double* __restrict f = &p.force[0].x + 3 * begin;
       const double* __restrict t = &p.torque[0].x + 3 * begin;
-      const double *__restrict kv = kick_v.data(), *__restrict kw = kick_w.data();
+      const double* __restrict kv = kick_v.data(), * __restrict kw = kick_w.data();
       for (size_t k = 0; k < 3 * (end - begin); ++k) v[k] += f[k] * kv[k], w[k] += t[k] * kw[k];
     };
     for (int64_t s = 0; s < steps; ++s) {
@@ -618,7 +620,8 @@ DemSolver DemSolver::load(BinaryReader& in, DemSettings settings, std::vector<st
     if (!(p.radius[i] > 0.0 && p.radius[i] < 1.0) || !(p.density[i] > 0.0 && std::isfinite(p.density[i])) ||
         !(p.mass[i] > 0.0 && std::isfinite(p.mass[i])))
       throw InputError("checkpoint: particle " + std::to_string(i) + " has a radius, density or mass out of range");
-    if (p.id[i] >= n || seen[p.id[i]]++) throw InputError("checkpoint: particle ids are not 0.." + std::to_string(n - 1));
+    if (p.id[i] >= n || seen[p.id[i]]++)
+      throw InputError("checkpoint: particle ids are not 0.." + std::to_string(n - 1));
   }
   p.derive();
   DemSolver dem(std::move(settings), std::move(p), std::move(forces));

@@ -44,7 +44,7 @@ struct EffectInfo {
   std::string what;  // what it models, one line
   std::string unit;  // of the strength
   double default_strength;
-  bool measurement;  // acts on the camera and the reading, not on the simulation
+  bool measurement;        // acts on the camera and the reading, not on the simulation
   bool two_sided = false;  // a strength of either sign is physical (an error of the camera or the reading)
   // The largest physical strength, where the model has one (a blend weight, a multiplier of a force whose
   // full value the theory gives); 0: none, and a diagnosis fits up to 5 x the default.
@@ -57,11 +57,11 @@ struct EffectInfo {
   std::vector<std::string> acts_through = {};
   std::vector<EffectOption> options = {};
   // What a measurement effect can be fitted on:
-  bool shifts_mean = true;                 // false: it only scatters the readings, leaving no shift to fit
-  bool needs_frames = false;               // it acts on the images, which a velocity table does not have
-  bool velocity_reading = false;           // it acts on a v = s/t reading, which a clip's depths and sizes are not
-  bool bounded_by_table_spacing = false;   // a time that cannot exceed the table's shortest interval (the
-                                           // window would reach past the reading before)
+  bool shifts_mean = true;                // false: it only scatters the readings, leaving no shift to fit
+  bool needs_frames = false;              // it acts on the images, which a velocity table does not have
+  bool velocity_reading = false;          // it acts on a v = s/t reading, which a clip's depths and sizes are not
+  bool bounded_by_table_spacing = false;  // a time that cannot exceed the table's shortest interval (the
+                                          // window would reach past the reading before)
 
   // Hooks, called only for an effect that is on; an effect fills those where it acts. `check` throws
   // InputError naming the key when the strength or an option is out of range for the case.

@@ -53,13 +53,17 @@ class AddedMass final : public FluidForce {
 }  // namespace
 
 EffectInfo added_mass_effect() {
-  EffectInfo e{"added_mass", "added mass of the liquid a particle accelerates, (m + C_m rho_f V) dv/dt", "", 0.5, false};
-  e.options = {{"concentration", "", "1: Zuber's correction C_m (1 + 2 phi)/(1 - phi) for the local solid fraction; 0: dilute", 0.0}};
+  EffectInfo e{"added_mass", "added mass of the liquid a particle accelerates, (m + C_m rho_f V) dv/dt", "", 0.5,
+               false};
+  e.options = {{"concentration", "",
+                "1: Zuber's correction C_m (1 + 2 phi)/(1 - phi) for the local solid fraction; 0: dilute", 0.0}};
   e.check = [](const EffectSetting& s, const Case& c) {
-    if (s.strength <= 0.0 || s.strength > 5.0) throw InputError("key 'effects.added_mass.strength' must be in (0, 5] (C_m)");
+    if (s.strength <= 0.0 || s.strength > 5.0)
+      throw InputError("key 'effects.added_mass.strength' must be in (0, 5] (C_m)");
     const double z = s.option("concentration");
     if (z != 0.0 && z != 1.0) throw InputError("key 'effects.added_mass.concentration' must be 0 or 1");
-    if (!c.fluid.enabled) throw InputError("key 'effects.added_mass.enabled': added mass needs the liquid (fluid.enabled = true)");
+    if (!c.fluid.enabled)
+      throw InputError("key 'effects.added_mass.enabled': added mass needs the liquid (fluid.enabled = true)");
   };
   e.fluid_force = [](const EffectSetting& s, const Case&) -> std::unique_ptr<FluidForce> {
     return std::make_unique<AddedMass>(s.strength, s.option("concentration") == 1.0);

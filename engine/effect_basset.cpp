@@ -52,7 +52,8 @@ class BassetForce final : public FluidForce {
       const double age = double(samples - 1) * dt_;
       if (age > 0.0) integral += h[0] * (1.0 / std::sqrt(age));
     }
-    const double coefficient = multiplier_ * 6.0 * p.radius * p.radius * std::sqrt(std::numbers::pi * l.density * l.viscosity);
+    const double coefficient =
+        multiplier_ * 6.0 * p.radius * p.radius * std::sqrt(std::numbers::pi * l.density * l.viscosity);
     return integral * coefficient;
   }
   void save(BinaryWriter& out) const override { out.array(history_), out.array(count_); }
@@ -65,21 +66,24 @@ class BassetForce final : public FluidForce {
   double multiplier_, window_, dt_ = 0.0;
   size_t depth_ = 1;
   std::vector<double> weight_;
-  std::vector<Vec3> history_;     // [particle id × (depth + 1)], w samples, a ring each
-  std::vector<uint64_t> count_;   // samples taken, by id
+  std::vector<Vec3> history_;    // [particle id × (depth + 1)], w samples, a ring each
+  std::vector<uint64_t> count_;  // samples taken, by id
 };
 
 }  // namespace
 
 EffectInfo basset_effect() {
-  EffectInfo e{"basset", "Basset history force 6 R^2 sqrt(pi rho_f mu) int dw/dtau / sqrt(t - tau), windowed", "", 1.0, false};
+  EffectInfo e{"basset", "Basset history force 6 R^2 sqrt(pi rho_f mu) int dw/dtau / sqrt(t - tau), windowed", "", 1.0,
+               false};
   e.max_strength = 1.0;  // the multiplier of the Basset-Boussinesq-Oseen history force: 1 is its full value
   e.options = {{"window", "s", "history window of the Basset kernel (the tail beyond it is cut)", 0.05}};
   e.check = [](const EffectSetting& s, const Case& c) {
-    if (s.strength <= 0.0 || s.strength > 10.0) throw InputError("key 'effects.basset.strength' must be in (0, 10] (a multiplier of Basset's coefficient)");
+    if (s.strength <= 0.0 || s.strength > 10.0)
+      throw InputError("key 'effects.basset.strength' must be in (0, 10] (a multiplier of Basset's coefficient)");
     if (s.option("window") < c.time.cfd_dt || s.option("window") > 2.0)
       throw InputError("key 'effects.basset.window' must be between time.cfd_dt and 2 s");
-    if (!c.fluid.enabled) throw InputError("key 'effects.basset.enabled': the Basset force needs the liquid (fluid.enabled = true)");
+    if (!c.fluid.enabled)
+      throw InputError("key 'effects.basset.enabled': the Basset force needs the liquid (fluid.enabled = true)");
   };
   e.fluid_force = [](const EffectSetting& s, const Case&) -> std::unique_ptr<FluidForce> {
     return std::make_unique<BassetForce>(s.strength, s.option("window"));

@@ -10,10 +10,15 @@
 namespace cohesim {
 
 EffectInfo camera_perspective_effect() {
-  EffectInfo e{"camera_perspective", "perspective of a pinhole camera at distance 1/s (refraction folded in) behind an orthographic calibration", "1/m", 2.0, true};
+  EffectInfo e{
+      "camera_perspective",
+      "perspective of a pinhole camera at distance 1/s (refraction folded in) behind an orthographic calibration",
+      "1/m", 2.0, true};
   e.needs_frames = true;
   e.check = [](const EffectSetting& s, const Case&) {
-    if (!(s.strength >= 0.0 && s.strength < 10.0)) throw InputError("key 'effects.camera_perspective.strength' must be in [0, 10) 1/m (one over the camera's distance)");
+    if (!(s.strength >= 0.0 && s.strength < 10.0))
+      throw InputError(
+          "key 'effects.camera_perspective.strength' must be in [0, 10) 1/m (one over the camera's distance)");
   };
   e.reading = [](const EffectSetting& s, Measurement& m) { m.inverse_distance = s.strength; };
   return e;

@@ -8,10 +8,12 @@
 namespace cohesim {
 
 EffectInfo camera_scale_effect() {
-  EffectInfo e{"camera_scale", "image scale error: the camera's true scale is (1 + s) times the calibrated one", "", 0.02, true};
+  EffectInfo e{"camera_scale", "image scale error: the camera's true scale is (1 + s) times the calibrated one", "",
+               0.02, true};
   e.two_sided = true;
   e.check = [](const EffectSetting& s, const Case&) {
-    if (!(s.strength > -0.5 && s.strength < 0.5)) throw InputError("key 'effects.camera_scale.strength' must be in (-0.5, 0.5) (a relative scale error)");
+    if (!(s.strength > -0.5 && s.strength < 0.5))
+      throw InputError("key 'effects.camera_scale.strength' must be in (-0.5, 0.5) (a relative scale error)");
   };
   e.reading = [](const EffectSetting& s, Measurement& m) { m.scale = 1.0 + s.strength; };
   return e;

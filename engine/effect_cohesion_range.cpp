@@ -10,12 +10,17 @@
 namespace cohesim {
 
 EffectInfo cohesion_range_effect() {
-  EffectInfo e{"cohesion_range", "cohesion k acting across gaps up to a range D (liquid-bridge-like), F = 2 pi k R* (D - h)", "m", 1e-6, false};
+  EffectInfo e{"cohesion_range",
+               "cohesion k acting across gaps up to a range D (liquid-bridge-like), F = 2 pi k R* (D - h)", "m", 1e-6,
+               false};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 0.5 * c.dem.neighbor_skin)
-      throw InputError("key 'effects.cohesion_range.strength' must be in (0, dem.neighbor_skin/2]: the neighbour list holds pairs only that near");
+      throw InputError(
+          "key 'effects.cohesion_range.strength' must be in (0, dem.neighbor_skin/2]: the neighbour list holds pairs "
+          "only that near");
     if (c.cohesion.model == "none")
-      throw InputError("key 'effects.cohesion_range.enabled': the cohesion range needs a cohesion model (cohesion.model)");
+      throw InputError(
+          "key 'effects.cohesion_range.enabled': the cohesion range needs a cohesion model (cohesion.model)");
   };
   e.contact = [](const EffectSetting& s, const Case&, ContactLaw& law) { law.cohesion_range = s.strength; };
   return e;

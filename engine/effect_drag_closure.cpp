@@ -45,11 +45,15 @@ class BlendedBeetstra final : public DragModel {
 }  // namespace
 
 EffectInfo drag_closure_effect() {
-  EffectInfo e{"drag_closure", "Beetstra et al. (2007) dense drag closure, blended with the case's: (1 - w) beta + w beta_Beetstra", "", 1.0, false};
+  EffectInfo e{"drag_closure",
+               "Beetstra et al. (2007) dense drag closure, blended with the case's: (1 - w) beta + w beta_Beetstra", "",
+               1.0, false};
   e.max_strength = 1.0;  // a blend weight: 1 is Beetstra's closure alone
   e.check = [](const EffectSetting& s, const Case& c) {
-    if (s.strength <= 0.0 || s.strength > 1.0) throw InputError("key 'effects.drag_closure.strength' must be in (0, 1] (the weight of Beetstra's closure)");
-    if (!c.fluid.enabled) throw InputError("key 'effects.drag_closure.enabled': a drag closure needs the liquid (fluid.enabled = true)");
+    if (s.strength <= 0.0 || s.strength > 1.0)
+      throw InputError("key 'effects.drag_closure.strength' must be in (0, 1] (the weight of Beetstra's closure)");
+    if (!c.fluid.enabled)
+      throw InputError("key 'effects.drag_closure.enabled': a drag closure needs the liquid (fluid.enabled = true)");
   };
   e.drag = [](const EffectSetting& s, const Case&, std::unique_ptr<DragModel> base) -> std::unique_ptr<DragModel> {
     return std::make_unique<BlendedBeetstra>(s.strength, std::move(base));

@@ -8,10 +8,12 @@
 namespace cohesim {
 
 EffectInfo frame_jitter_effect() {
-  EffectInfo e{"frame_jitter", "standard deviation of the frames' true times about their nominal ones", "s", 0.004, true};
+  EffectInfo e{"frame_jitter", "standard deviation of the frames' true times about their nominal ones", "s", 0.004,
+               true};
   e.shifts_mean = false;
   e.check = [](const EffectSetting& s, const Case&) {
-    if (!(s.strength >= 0.0 && s.strength < 0.1)) throw InputError("key 'effects.frame_jitter.strength' must be in [0, 0.1) s");
+    if (!(s.strength >= 0.0 && s.strength < 0.1))
+      throw InputError("key 'effects.frame_jitter.strength' must be in [0, 0.1) s");
   };
   e.reading = [](const EffectSetting& s, Measurement& m) { m.frame_jitter = s.strength; };
   return e;

@@ -25,8 +25,9 @@ class MeiLift final : public FluidForce {
     if (w <= 0.0 || slip <= 0.0) return {};
     const double d = 2.0 * p.radius, nu = l.viscosity / l.density;
     const double re_p = d * slip / nu, re_w = w * d * d / nu, beta = 0.5 * re_w / re_p;
-    const double correction = re_p <= 40.0 ? (1.0 - 0.3314 * std::sqrt(beta)) * std::exp(-0.1 * re_p) + 0.3314 * std::sqrt(beta)
-                                           : 0.0524 * std::sqrt(beta * re_p);
+    const double correction = re_p <= 40.0
+                                  ? (1.0 - 0.3314 * std::sqrt(beta)) * std::exp(-0.1 * re_p) + 0.3314 * std::sqrt(beta)
+                                  : 0.0524 * std::sqrt(beta * re_p);
     return cross(ur, f.vorticity) * (multiplier_ * 1.615 * d * d * std::sqrt(l.density * l.viscosity / w) * correction);
   }
 
@@ -39,10 +40,12 @@ class MeiLift final : public FluidForce {
 std::unique_ptr<FluidForce> make_mei_lift(double multiplier) { return std::make_unique<MeiLift>(multiplier); }
 
 EffectInfo lift_effect() {
-  EffectInfo e{"lift", "Saffman shear lift with Mei's finite-Re correction, 1.615 d^2 sqrt(rho mu/|w|) f (u_r x w)", "", 1.0, false};
+  EffectInfo e{"lift", "Saffman shear lift with Mei's finite-Re correction, 1.615 d^2 sqrt(rho mu/|w|) f (u_r x w)", "",
+               1.0, false};
   e.max_strength = 1.0;  // the multiplier of Saffman-Mei's lift: 1 is its full value
   e.check = [](const EffectSetting& s, const Case& c) {
-    if (s.strength <= 0.0 || s.strength > 10.0) throw InputError("key 'effects.lift.strength' must be in (0, 10] (a multiplier of the lift)");
+    if (s.strength <= 0.0 || s.strength > 10.0)
+      throw InputError("key 'effects.lift.strength' must be in (0, 10] (a multiplier of the lift)");
     if (!c.fluid.enabled) throw InputError("key 'effects.lift.enabled': lift needs the liquid (fluid.enabled = true)");
   };
   e.fluid_force = [](const EffectSetting& s, const Case&) { return make_mei_lift(s.strength); };

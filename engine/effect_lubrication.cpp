@@ -10,13 +10,18 @@
 namespace cohesim {
 
 EffectInfo lubrication_effect() {
-  EffectInfo e{"lubrication", "normal lubrication 6 pi mu R*^2 v_n / h between near particles, up to a cut-off gap", "m", 2.5e-5, false};
-  e.options = {{"min_gap", "m", "gap at which the lubrication force stops growing (surface roughness; also used in contact)", 2.5e-6}};
+  EffectInfo e{"lubrication", "normal lubrication 6 pi mu R*^2 v_n / h between near particles, up to a cut-off gap",
+               "m", 2.5e-5, false};
+  e.options = {{"min_gap", "m",
+                "gap at which the lubrication force stops growing (surface roughness; also used in contact)", 2.5e-6}};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 0.5 * c.dem.neighbor_skin)
-      throw InputError("key 'effects.lubrication.strength' must be in (0, dem.neighbor_skin/2]: the neighbour list holds pairs only that near");
+      throw InputError(
+          "key 'effects.lubrication.strength' must be in (0, dem.neighbor_skin/2]: the neighbour list holds pairs only "
+          "that near");
     if (s.option("min_gap") <= 0.0 || s.option("min_gap") >= s.strength)
-      throw InputError("key 'effects.lubrication.min_gap' must be > 0 and below the cut-off gap (effects.lubrication.strength)");
+      throw InputError(
+          "key 'effects.lubrication.min_gap' must be > 0 and below the cut-off gap (effects.lubrication.strength)");
   };
   e.contact = [](const EffectSetting& s, const Case& c, ContactLaw& law) {
     law.lubrication_viscosity = c.fluid.viscosity;

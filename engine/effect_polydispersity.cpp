@@ -13,16 +13,19 @@
 namespace cohesim {
 
 EffectInfo polydispersity_effect() {
-  EffectInfo e{"polydispersity", "spread of particle diameter and density (uniform, relative standard deviations)", "", 0.011, false};
+  EffectInfo e{"polydispersity", "spread of particle diameter and density (uniform, relative standard deviations)", "",
+               0.011, false};
   e.options = {{"density_spread", "", "relative standard deviation of the particle density", 0.0047}};
   e.check = [](const EffectSetting& s, const Case& c) {
-    if (s.strength < 0.0 || s.strength > 0.2) throw InputError("key 'effects.polydispersity.strength' must be in [0, 0.2] (relative sd of the diameter)");
+    if (s.strength < 0.0 || s.strength > 0.2)
+      throw InputError("key 'effects.polydispersity.strength' must be in [0, 0.2] (relative sd of the diameter)");
     const double rho = s.option("density_spread");
     if (rho < 0.0 || rho > 0.2) throw InputError("key 'effects.polydispersity.density_spread' must be in [0, 0.2]");
-    if (c.init_from_csv()) throw InputError("key 'effects.polydispersity.enabled': a particle file (particles.init) sets its own sizes");
+    if (c.init_from_csv())
+      throw InputError("key 'effects.polydispersity.enabled': a particle file (particles.init) sets its own sizes");
     const double a = std::sqrt(3.0);
-    check_dem_time_step(c.time.dem_dt, 0.5 * c.particles.diameter * (1.0 - a * s.strength), c.particles.density * (1.0 + a * rho),
-                        c.contact.youngs_modulus, c.contact.poisson);
+    check_dem_time_step(c.time.dem_dt, 0.5 * c.particles.diameter * (1.0 - a * s.strength),
+                        c.particles.density * (1.0 + a * rho), c.contact.youngs_modulus, c.contact.poisson);
   };
   e.blob = [](const EffectSetting& s, const Case&, BlobSpec& blob) {
     blob.diameter_spread = s.strength;

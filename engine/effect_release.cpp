@@ -27,10 +27,13 @@ double withdrawal_speed(const BlobSpec& b, double speed, double layer, double x,
 }  // namespace
 
 EffectInfo release_effect() {
-  EffectInfo e{"release", "liquid motion left by the sampler's withdrawal: an upward wall layer U (1 - |r - R_s|/l) at t = 0", "m/s", 0.05, false};
+  EffectInfo e{"release",
+               "liquid motion left by the sampler's withdrawal: an upward wall layer U (1 - |r - R_s|/l) at t = 0",
+               "m/s", 0.05, false};
   e.options = {{"layer", "m", "thickness of the layer the withdrawal leaves on each side of the sampler's wall", 1e-3}};
   e.check = [](const EffectSetting& s, const Case& c) {
-    if (s.strength < -1.0 || s.strength > 1.0) throw InputError("key 'effects.release.strength' must be in [-1, 1] m/s (the withdrawal speed)");
+    if (s.strength < -1.0 || s.strength > 1.0)
+      throw InputError("key 'effects.release.strength' must be in [-1, 1] m/s (the withdrawal speed)");
     if (s.option("layer") <= 0.0 || s.option("layer") > 0.5 * c.particles.blob_diameter)
       throw InputError("key 'effects.release.layer' must be in (0, particles.blob_diameter/2]");
   };

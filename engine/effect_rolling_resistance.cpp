@@ -10,7 +10,8 @@
 namespace cohesim {
 
 EffectInfo rolling_resistance_effect() {
-  EffectInfo e{"rolling_resistance", "rolling resistance of the contacts (EPSD2, torque capped at mu_r R* F_n)", "", 0.05, false};
+  EffectInfo e{"rolling_resistance", "rolling resistance of the contacts (EPSD2, torque capped at mu_r R* F_n)", "",
+               0.05, false};
   e.check = [](const EffectSetting& s, const Case&) {
     if (s.strength < 0.0) throw InputError("key 'effects.rolling_resistance.strength' must be >= 0 (mu_r)");
   };

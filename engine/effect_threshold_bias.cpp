@@ -12,11 +12,14 @@
 namespace cohesim {
 
 EffectInfo threshold_bias_effect() {
-  EffectInfo e{"threshold_bias", "grey levels the experiment's reading raised its blob threshold by (b > 0: a smaller blob)", "grey", 10.0, true};
+  EffectInfo e{"threshold_bias",
+               "grey levels the experiment's reading raised its blob threshold by (b > 0: a smaller blob)", "grey",
+               10.0, true};
   e.two_sided = true;
   e.needs_frames = true;
   e.check = [](const EffectSetting& s, const Case&) {
-    if (!(s.strength > -100.0 && s.strength < 100.0)) throw InputError("key 'effects.threshold_bias.strength' must be in (-100, 100) grey levels");
+    if (!(s.strength > -100.0 && s.strength < 100.0))
+      throw InputError("key 'effects.threshold_bias.strength' must be in (-100, 100) grey levels");
   };
   e.reading = [](const EffectSetting& s, Measurement& m) { m.threshold_bias = s.strength; };
   return e;

@@ -11,7 +11,8 @@ EffectInfo time_origin_effect() {
   EffectInfo e{"time_origin", "offset of the reading's time origin from the true release", "s", 0.02, true};
   e.two_sided = true;
   e.check = [](const EffectSetting& s, const Case&) {
-    if (!(s.strength > -0.5 && s.strength < 0.5)) throw InputError("key 'effects.time_origin.strength' must be in (-0.5, 0.5) s");
+    if (!(s.strength > -0.5 && s.strength < 0.5))
+      throw InputError("key 'effects.time_origin.strength' must be in (-0.5, 0.5) s");
   };
   e.reading = [](const EffectSetting& s, Measurement& m) { m.time_origin = s.strength; };
   return e;

@@ -8,10 +8,13 @@
 namespace cohesim {
 
 EffectInfo velocity_window_effect() {
-  EffectInfo e{"velocity_window", "window of the v = s/t reading: v over the last W seconds instead of the table's own quantity", "s", 0.1, true};
+  EffectInfo e{"velocity_window",
+               "window of the v = s/t reading: v over the last W seconds instead of the table's own quantity", "s", 0.1,
+               true};
   e.velocity_reading = true, e.bounded_by_table_spacing = true;
   e.check = [](const EffectSetting& s, const Case&) {
-    if (!(s.strength >= 0.0 && s.strength <= 1.0)) throw InputError("key 'effects.velocity_window.strength' must be in [0, 1] s");
+    if (!(s.strength >= 0.0 && s.strength <= 1.0))
+      throw InputError("key 'effects.velocity_window.strength' must be in [0, 1] s");
   };
   e.reading = [](const EffectSetting& s, Measurement& m) { m.velocity_window = s.strength; };
   return e;

@@ -10,7 +10,8 @@
 namespace cohesim {
 
 EffectInfo wall_friction_effect() {
-  EffectInfo e{"wall_friction", "friction coefficient of particle-wall contacts (rough or sticky walls)", "", 0.6, false};
+  EffectInfo e{"wall_friction", "friction coefficient of particle-wall contacts (rough or sticky walls)", "", 0.6,
+               false};
   e.check = [](const EffectSetting& s, const Case&) {
     if (s.strength < 0.0) throw InputError("key 'effects.wall_friction.strength' must be >= 0 (mu against the walls)");
   };

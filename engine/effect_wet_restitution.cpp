@@ -11,10 +11,12 @@
 namespace cohesim {
 
 EffectInfo wet_restitution_effect() {
-  EffectInfo e{"wet_restitution", "restitution falling with the collision Stokes number, e = e_dry exp(-St_c/St)", "", 35.0, false};
+  EffectInfo e{"wet_restitution", "restitution falling with the collision Stokes number, e = e_dry exp(-St_c/St)", "",
+               35.0, false};
   e.options = {{"dry_restitution", "", "restitution of the same impact in air, e_dry in (0, 1]", 0.9}};
   e.check = [](const EffectSetting& s, const Case&) {
-    if (s.strength <= 0.0) throw InputError("key 'effects.wet_restitution.strength' must be > 0 (the critical Stokes number)");
+    if (s.strength <= 0.0)
+      throw InputError("key 'effects.wet_restitution.strength' must be > 0 (the critical Stokes number)");
     const double e = s.option("dry_restitution");
     if (e <= 0.0 || e > 1.0) throw InputError("key 'effects.wet_restitution.dry_restitution' must be in (0, 1]");
   };

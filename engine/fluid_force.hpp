@@ -24,7 +24,7 @@ struct LiquidProperties {
 
 // The liquid at one particle, interpolated from the grid.
 struct ParticleFlow {
-  Vec3 velocity;            // m/s, u_f
+  Vec3 velocity;  // m/s, u_f
   double void_fraction = 1.0;
   Vec3 pressure_gradient;   // Pa/m, of the dynamic pressure
   Vec3 velocity_laplacian;  // 1/(m·s), ∇²u

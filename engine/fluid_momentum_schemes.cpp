@@ -141,8 +141,7 @@ void FluidSolver::predict_reference(double dt) {
             biggest = std::max(biggest, std::fabs(next));
           }
     }
-    for (int c = 0; c < 3; ++c)
-      for_faces(c, [&](int i, int j, int k) { iterate_[c](i, j, k) = hat_[c](i, j, k); });
+    for (int c = 0; c < 3; ++c) for_faces(c, [&](int i, int j, int k) { iterate_[c](i, j, k) = hat_[c](i, j, k); });
     apply_velocity_boundaries(iterate_);
     scale = std::max(scale, biggest);
     if (!(change > 1e-9 * scale)) {

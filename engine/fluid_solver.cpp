@@ -571,8 +571,8 @@ void FluidSolver::load(BinaryReader& in) {
   };
   for (int c = 0; c < 3; ++c) read(vel_[c]), read(explicit_prev_[c]);
   read(p_), read(eps_), read(deps_dt_);
-  for (const ScalarField* f : {&vel_[0], &vel_[1], &vel_[2], &explicit_prev_[0], &explicit_prev_[1],
-                               &explicit_prev_[2], &p_, &deps_dt_})
+  for (const ScalarField* f :
+       {&vel_[0], &vel_[1], &vel_[2], &explicit_prev_[0], &explicit_prev_[1], &explicit_prev_[2], &p_, &deps_dt_})
     for (double v : f->storage())
       if (!std::isfinite(v)) throw InputError("checkpoint: the liquid's fields are not finite");
   for (double e : eps_.storage())

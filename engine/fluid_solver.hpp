@@ -41,13 +41,13 @@ enum class Convection {
 };
 
 struct FluidSettings {
-  double density = 700.0;       // kg/m³
-  double viscosity = 0.591e-3;  // Pa·s
-  bool open_top = true;         // the liquid surface at atmospheric pressure; false: a closed lid
-  bool free_slip = false;       // walls without friction (tests: the Taylor–Green vortex); false: no slip
+  double density = 700.0;              // kg/m³
+  double viscosity = 0.591e-3;         // Pa·s
+  bool open_top = true;                // the liquid surface at atmospheric pressure; false: a closed lid
+  bool free_slip = false;              // walls without friction (tests: the Taylor–Green vortex); false: no slip
   double divergence_tolerance = 1e-4;  // 1/s, RMS of ∇·(εu) + ∂ε/∂t after the projection
-  Vec3 body_acceleration{};     // m/s², a uniform driving acceleration (tests: Poiseuille flow)
-  bool dev2_stress = false;     // the stress's ∇·(εν dev2(∇uᵀ)) part (CFDEMcoupling; stress_dev2.hpp)
+  Vec3 body_acceleration{};            // m/s², a uniform driving acceleration (tests: Poiseuille flow)
+  bool dev2_stress = false;            // the stress's ∇·(εν dev2(∇uᵀ)) part (CFDEMcoupling; stress_dev2.hpp)
   TimeScheme time_scheme = TimeScheme::AdamsBashforth2;
   Convection convection = Convection::Upwind3;
   // The reference predictor for every scheme, also for the defaults, which otherwise take the fast one
@@ -110,8 +110,8 @@ class FluidSolver {
   const FluidStepTimes& times() const { return times_; }
 
   // Diagnostics.
-  double kinetic_energy() const;    // J, Σ ½ ρ ε |u|² V over cells (cell-centred velocity)
-  double max_speed() const;         // m/s, of the cell-centred velocity
+  double kinetic_energy() const;  // J, Σ ½ ρ ε |u|² V over cells (cell-centred velocity)
+  double max_speed() const;       // m/s, of the cell-centred velocity
   double divergence_rms() const { return last_divergence_; }  // 1/s, after the last projection
   // ∇·(εu) + ∂ε/∂t recomputed from the velocity: RMS and mean of the absolute value, 1/s.
   struct Divergence {
@@ -153,21 +153,20 @@ class FluidSolver {
   void divergence(const ScalarField* faces, ScalarField& out) const;
   double face_void_fraction(int axis, int i, int j, int k) const;
 
-
   Grid grid_;
   FluidSettings settings_;
   ScalarField vel_[3], explicit_prev_[3], k_[3], ks_[3], hat_[3], beta_[3];
-  ScalarField dev2_[3];  // ν S_C of stress_dev2.hpp on the faces where ε varies (dev2_stress only)
+  ScalarField dev2_[3];     // ν S_C of stress_dev2.hpp on the faces where ε varies (dev2_stress only)
   ScalarField iterate_[3];  // the implicit predictor's iterate, with ghosts (ImplicitEuler only)
-  ScalarField epsf_[3];  // the void fraction on the faces of each component (mean of the two cells)
+  ScalarField epsf_[3];     // the void fraction on the faces of each component (mean of the two cells)
   ScalarField p_, eps_, deps_dt_, rhs_;
   bool has_prev_ = false;
   bool ghosts_valid_ = false;  // the velocity's ghost faces hold its boundary conditions
-  CellBox changed_;          // cells whose faces' ε or K changed since the last step (pressure operator)
-  CellBox eps_box_;          // holds every cell where ε ≠ 1 or ∂ε/∂t ≠ 0
-  CellBox drag_box_[3];      // holds every face of each component where K ≠ 0 or K u_s ≠ 0
-  CellBox drag_named_[3];    // the faces writers named since the last step
-  double last_dt_ = -1.0;    // the step of the last pressure operator
+  CellBox changed_;            // cells whose faces' ε or K changed since the last step (pressure operator)
+  CellBox eps_box_;            // holds every cell where ε ≠ 1 or ∂ε/∂t ≠ 0
+  CellBox drag_box_[3];        // holds every face of each component where K ≠ 0 or K u_s ≠ 0
+  CellBox drag_named_[3];      // the faces writers named since the last step
+  double last_dt_ = -1.0;      // the step of the last pressure operator
   double last_divergence_ = 0.0;
   FluidStepTimes times_;
 

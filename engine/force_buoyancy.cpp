@@ -20,7 +20,8 @@ class Buoyancy final : public FluidForce {
 }  // namespace
 
 FluidForceInfo buoyancy_info() {
-  return {"buoyancy", "coupling.buoyancy", "F = -rho_f V_p g (Archimedes)", [](const Case& c) -> std::unique_ptr<FluidForce> {
+  return {"buoyancy", "coupling.buoyancy", "F = -rho_f V_p g (Archimedes)",
+          [](const Case& c) -> std::unique_ptr<FluidForce> {
             if (!c.coupling.buoyancy) return nullptr;
             return std::make_unique<Buoyancy>();
           }};

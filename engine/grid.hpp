@@ -27,9 +27,7 @@ struct Grid {
   double spacing(int axis) const { return axis == 0 ? dx : axis == 1 ? dy : dz; }
   int count(int axis) const { return axis == 0 ? nx : axis == 1 ? ny : nz; }
   // Extent of a field on cells (axis = -1) or on the faces normal to `axis`.
-  std::array<int, 3> extent(int axis) const {
-    return {nx + (axis == 0), ny + (axis == 1), nz + (axis == 2)};
-  }
+  std::array<int, 3> extent(int axis) const { return {nx + (axis == 0), ny + (axis == 1), nz + (axis == 2)}; }
 };
 
 // A box of cell indices [lo, hi) (empty when some hi ≤ lo).
@@ -42,7 +40,9 @@ struct CellBox {
     if (empty()) return b;
     if (b.empty()) return *this;
     CellBox u;
-    for (int a = 0; a < 3; ++a) u.lo[size_t(a)] = std::min(lo[size_t(a)], b.lo[size_t(a)]), u.hi[size_t(a)] = std::max(hi[size_t(a)], b.hi[size_t(a)]);
+    for (int a = 0; a < 3; ++a)
+      u.lo[size_t(a)] = std::min(lo[size_t(a)], b.lo[size_t(a)]),
+      u.hi[size_t(a)] = std::max(hi[size_t(a)], b.hi[size_t(a)]);
     return u;
   }
   bool contains(int i, int j, int k) const {

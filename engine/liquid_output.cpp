@@ -39,7 +39,9 @@ std::vector<CellArray> liquid_arrays(const FluidSolver& f, int j0, int j1, bool 
 
 // The cells [j0, j1) whose mean is the central slice: y = Ly/2 is a face for an even ny (the two cells
 // beside it), else the middle cell.
-static std::pair<int, int> central_cells(const Grid& g) { return {g.ny % 2 == 0 ? g.ny / 2 - 1 : g.ny / 2, g.ny / 2 + 1}; }
+static std::pair<int, int> central_cells(const Grid& g) {
+  return {g.ny % 2 == 0 ? g.ny / 2 - 1 : g.ny / 2, g.ny / 2 + 1};
+}
 
 void write_liquid_slice(const std::string& path, const FluidSolver& f, double time) {
   const Grid& g = f.grid();

@@ -24,8 +24,10 @@ namespace cohesim {
 inline double near_pair_force(const ContactLaw& law, double gap, double vn, double r_eff) {
   double f = 0.0;
   if (law.lubrication_cutoff > 0.0 && gap < law.lubrication_cutoff)
-    f -= 6.0 * std::numbers::pi * law.lubrication_viscosity * r_eff * r_eff * vn / std::max(gap, law.lubrication_min_gap);
-  if (law.cohesion_range > 0.0 && gap < law.cohesion_range) f -= 2.0 * std::numbers::pi * law.cohesion_k * r_eff * (law.cohesion_range - std::max(gap, 0.0));
+    f -= 6.0 * std::numbers::pi * law.lubrication_viscosity * r_eff * r_eff * vn /
+         std::max(gap, law.lubrication_min_gap);
+  if (law.cohesion_range > 0.0 && gap < law.cohesion_range)
+    f -= 2.0 * std::numbers::pi * law.cohesion_k * r_eff * (law.cohesion_range - std::max(gap, 0.0));
   return f;
 }
 

@@ -73,7 +73,8 @@ const std::vector<uint32_t>& NeighborList::spatial_order(const Particles& p) {
   return order_;
 }
 
-void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order, bool with_rolling, bool with_wet_damping) {
+void NeighborList::build(const Particles& p, const std::vector<uint32_t>& order, bool with_rolling,
+                         bool with_wet_damping) {
   const auto n = int64_t(p.size());
   const double skin = skin_;
 #pragma omp single
@@ -204,8 +205,7 @@ void NeighborList::load(BinaryReader& in, size_t n, bool with_wet_damping) {
   in.array(reference_position_);
   if (offset.size() != n + 1 || offset.back() != partner.size() || shear.size() != partner.size() ||
       touching.size() != partner.size() || (!rolling.empty() && rolling.size() != partner.size()) ||
-      (with_wet_damping && wet_damping.size() != partner.size()) ||
-      reference_position_.size() != n)
+      (with_wet_damping && wet_damping.size() != partner.size()) || reference_position_.size() != n)
     throw InputError("checkpoint: neighbour list does not match the particles");
   for (uint32_t j : partner)
     if (j >= n) throw InputError("checkpoint: neighbour list does not match the particles");

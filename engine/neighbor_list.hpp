@@ -48,10 +48,10 @@ class NeighborList {
 
   // CSR half list and per-slot data.
   std::vector<uint32_t> offset, partner;
-  std::vector<Vec3> shear;        // m, tangential spring elongation ξ of the pair (i, j)
-  std::vector<Vec3> rolling;      // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
+  std::vector<Vec3> shear;          // m, tangential spring elongation ξ of the pair (i, j)
+  std::vector<Vec3> rolling;        // N·m, EPSD2 rolling torque of the pair; empty when rolling is off
   std::vector<double> wet_damping;  // the contact's damping factor from its impact speed; empty unless wet
-  std::vector<uint8_t> touching;  // the pair touched at the last evaluation; histories count only then
+  std::vector<uint8_t> touching;    // the pair touched at the last evaluation; histories count only then
   std::vector<Vec3> partner_force, partner_torque;  // on j, from the last force evaluation
   std::vector<Vec3> near_force;  // on j, from the near-pair forces (near_pair.hpp) of the last evaluation
   std::vector<uint8_t> near;     // the pair was within their reach then (near_force holds its force)

@@ -13,10 +13,10 @@
 #include "engine/checked_file.hpp"
 #include "engine/dem_solver.hpp"
 #include "engine/errors.hpp"
-#include "engine/stop_request.hpp"
 #include "engine/file_util.hpp"
 #include "engine/material.hpp"
 #include "engine/particle_csv.hpp"
+#include "engine/stop_request.hpp"
 #include "engine/text_hash.hpp"
 #include "engine/version.hpp"
 
@@ -44,11 +44,13 @@ double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53;
 
 // The smallest radius a spec can draw and the largest density it may have with it (the time-step limit).
 std::pair<double, double> smallest_particle(const BlobSpec& s) {
-  return {0.5 * s.diameter * (1.0 - std::sqrt(3.0) * s.diameter_spread), s.density * (1.0 + std::sqrt(3.0) * s.density_spread)};
+  return {0.5 * s.diameter * (1.0 - std::sqrt(3.0) * s.diameter_spread),
+          s.density * (1.0 + std::sqrt(3.0) * s.density_spread)};
 }
 
 // Random sequential insertion of non-overlapping spheres of the given radii in a cylinder of the given height.
-std::vector<Vec3> insert_random(const BlobSpec& s, const std::vector<double>& radius, double height, std::mt19937_64& rng) {
+std::vector<Vec3> insert_random(const BlobSpec& s, const std::vector<double>& radius, double height,
+                                std::mt19937_64& rng) {
   const double r_max = *std::max_element(radius.begin(), radius.end());
   // Cells of at least a diameter, widened so that there are never many more cells than particles (tiny
   // particles in a wide cylinder); which places are free does not depend on the cell size.
@@ -104,7 +106,6 @@ double bed_top(const Particles& p) {
   for (size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
   return top;
 }
-
 
 DemSettings prep_settings(const BlobSpec& s, std::vector<Wall> walls) {
   DemSettings set;
@@ -316,9 +317,12 @@ Particles prepare_blob(const BlobSpec& s, PackingReport* report, bool use_cache,
         why = text.detail;
       } else {
         p = parse_particle_csv(text.body, file, s.density);
-        if (int64_t(p.size()) != s.count) why = std::to_string(p.size()) + " particles, not " + std::to_string(s.count);
-        else if (!fits_report(measure(s, p))) why = "its particles do not fit the cylinder";
-        else hit = true;
+        if (int64_t(p.size()) != s.count)
+          why = std::to_string(p.size()) + " particles, not " + std::to_string(s.count);
+        else if (!fits_report(measure(s, p)))
+          why = "its particles do not fit the cylinder";
+        else
+          hit = true;
       }
     } catch (const InputError& e) {
       why = e.what();

@@ -61,7 +61,8 @@ constexpr double kMaxBlobSolidFraction = 0.625;
 std::string packing_cache_key(const BlobSpec& spec);
 
 // Prepares (or loads from the cache) the packed blob; a stop asked of it while packing throws Interrupted.
-Particles prepare_blob(const BlobSpec& spec, PackingReport* report = nullptr, bool use_cache = true, const StopToken& stop = {});
+Particles prepare_blob(const BlobSpec& spec, PackingReport* report = nullptr, bool use_cache = true,
+                       const StopToken& stop = {});
 
 // The folder of cached packings: $COHESIM_CACHE_DIR, else $XDG_CACHE_HOME/cohesim, else ~/.cache/cohesim.
 std::string cache_directory();

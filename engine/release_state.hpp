@@ -13,7 +13,8 @@ class FluidSolver;
 
 class ReleaseState {
  public:
-  ReleaseState(const std::vector<Vec3>& position, std::vector<Vec3>& velocity, FluidSolver* liquid, const BlobSpec& blob)
+  ReleaseState(const std::vector<Vec3>& position, std::vector<Vec3>& velocity, FluidSolver* liquid,
+               const BlobSpec& blob)
       : position(position), velocity(velocity), liquid(liquid), blob(blob) {}
   const std::vector<Vec3>& position;  // storage order
   std::vector<Vec3>& velocity;        // m/s, storage order

@@ -34,7 +34,6 @@ namespace fs = std::filesystem;
 namespace cohesim {
 namespace {
 
-
 using Clock = std::chrono::steady_clock;
 
 // Whole multiples of the coupling interval (one DEM step without the liquid).
@@ -118,8 +117,10 @@ void remove_run_files(const fs::path& dir) {
   std::vector<fs::path> folders;
   for (const auto& name : names) {
     const fs::path p = dir / name;
-    if (fs::is_directory(p)) folders.push_back(p);
-    else fs::remove(p);
+    if (fs::is_directory(p))
+      folders.push_back(p);
+    else
+      fs::remove(p);
     for (fs::path up = fs::path(name).parent_path(); !up.empty(); up = up.parent_path()) folders.push_back(dir / up);
   }
   std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {
@@ -202,7 +203,6 @@ std::string truncated_metrics(const fs::path& file, int64_t step) {
 
 }  // namespace
 
-
 RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions& options) {
   const fs::path dir(dir_text);
   check_thread_count("key 'run.threads'", c.run.threads);
@@ -215,7 +215,8 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   const int64_t checkpoint_every = steps_of(c.output.checkpoint_every, dt, coupling);
   const int64_t slice_every = c.fluid.enabled ? steps_of(c.output.slice_every, dt, coupling) : 0;
   const int64_t field_every = c.fluid.enabled ? steps_of(c.output.field_every, dt, coupling) : 0;
-  const int64_t frame_every = options.on_frame && options.frame_every > 0 ? steps_of(options.frame_every, dt, coupling) : 0;
+  const int64_t frame_every =
+      options.on_frame && options.frame_every > 0 ? steps_of(options.frame_every, dt, coupling) : 0;
   const bool resume = options.mode == DirectoryMode::resume;
 
   // Everything that can fail on bad input happens before anything in DIR is touched.
@@ -316,9 +317,8 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
 
   auto outputs_at = [&](int64_t step) {
     if (step % metrics_every == 0) {
-      const MetricsRow row =
-          measure_metrics(sim->dem(), double(step) * dt, state.has_last_metrics ? &state.last_metrics : nullptr,
-                          sim->coupling());
+      const MetricsRow row = measure_metrics(sim->dem(), double(step) * dt,
+                                             state.has_last_metrics ? &state.last_metrics : nullptr, sim->coupling());
       metrics << metrics_csv_line(row) << std::flush;
       manifest->touch("metrics.csv", "run");
       state.last_metrics = row;
@@ -331,9 +331,12 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
       const std::string pvd = std::string(s.stem) + ".pvd";
       manifest->touch(name, "run");
       manifest->touch(pvd, "run");
-      if (s.ext == std::string("vtu")) write_particles_vtu((dir / name).string(), sim->dem());
-      else if (s.stem == std::string("liquid_slice")) write_liquid_slice((dir / name).string(), sim->coupling()->fluid(), t);
-      else write_liquid_field((dir / name).string(), sim->coupling()->fluid(), t);
+      if (s.ext == std::string("vtu"))
+        write_particles_vtu((dir / name).string(), sim->dem());
+      else if (s.stem == std::string("liquid_slice"))
+        write_liquid_slice((dir / name).string(), sim->coupling()->fluid(), t);
+      else
+        write_liquid_field((dir / name).string(), sim->coupling()->fluid(), t);
       s.entries.emplace_back(t, name);
       write_pvd((dir / pvd).string(), s.entries);
     }
@@ -357,14 +360,20 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
     j["packing"] = packing_json;
     if (const Coupling* cp = sim->coupling()) {
       const CouplingTimes& t = cp->times();
-      j["time_split_s"] = {{"dem", t.dem}, {"fluid", t.fluid}, {"void_fraction", t.void_fraction},
-                           {"drag_to_grid", t.drag}, {"forces_on_particles", t.forces}};
+      j["time_split_s"] = {{"dem", t.dem},
+                           {"fluid", t.fluid},
+                           {"void_fraction", t.void_fraction},
+                           {"drag_to_grid", t.drag},
+                           {"forces_on_particles", t.forces}};
       // The liquid step's own parts; "health" is the survey for NaN, runaway speed and the CFL number.
       const FluidStepTimes& f = cp->fluid().times();
       const double parts = f.predict + f.divergence + f.pressure_operator + f.pressure_solve + f.correct;
-      j["liquid_step_s"] = {{"predict", f.predict}, {"divergence", f.divergence},
-                            {"pressure_operator", f.pressure_operator}, {"pressure_solve", f.pressure_solve},
-                            {"correct", f.correct}, {"health", t.fluid - parts}};
+      j["liquid_step_s"] = {{"predict", f.predict},
+                            {"divergence", f.divergence},
+                            {"pressure_operator", f.pressure_operator},
+                            {"pressure_solve", f.pressure_solve},
+                            {"correct", f.correct},
+                            {"health", t.fluid - parts}};
       j["cfd_steps"] = sim->step() / cp->dem_steps();
       j["fluid_cells"] = cp->grid().cells();
     }
@@ -399,9 +408,9 @@ RunStatus run_case(const Case& c, const std::string& dir_text, const RunOptions&
   while (sim->step() < total) {
     const int64_t step = sim->step();
     auto next_multiple = [&](int64_t every) { return every > 0 ? (step / every + 1) * every : total; };
-    const int64_t next = std::min({total, next_multiple(metrics_every), next_multiple(snapshot_every),
-                                   next_multiple(checkpoint_every), next_multiple(slice_every),
-                                   next_multiple(field_every), next_multiple(frame_every), step + chunk});
+    const int64_t next =
+        std::min({total, next_multiple(metrics_every), next_multiple(snapshot_every), next_multiple(checkpoint_every),
+                  next_multiple(slice_every), next_multiple(field_every), next_multiple(frame_every), step + chunk});
     try {
       sim->advance(next - step);
     } catch (const SimulationError& e) {

@@ -39,5 +39,4 @@ struct RunOptions {
 
 RunStatus run_case(const Case& c, const std::string& dir, const RunOptions& options);
 
-
 }  // namespace cohesim

@@ -99,8 +99,8 @@ void RunManifest::save() const {
     if (e.sealed) j["bytes"] = e.bytes, j["crc32"] = hex32(e.crc32);
     files[name] = j;
   }
-  const nlohmann::json doc = {{"format", kFormat}, {"version", kVersion}, {"files", files},
-                              {"crc32", hex32(crc32_of(files.dump()))}};
+  const nlohmann::json doc = {
+      {"format", kFormat}, {"version", kVersion}, {"files", files}, {"crc32", hex32(crc32_of(files.dump()))}};
   write_file_atomically((dir_ / kFileName).string(), doc.dump(1) + "\n");
 }
 
@@ -157,12 +157,22 @@ void check_run_file(const fs::path& file) {
 bool is_documented_run_file(const std::string& name_in) {
   std::string name = name_in;
   // An atomic write's temporary: NAME.tmpPID.
-  if (const size_t t = name.rfind(".tmp"); t != std::string::npos && t + 4 < name.size() &&
-      name.find_first_not_of("0123456789", t + 4) == std::string::npos)
+  if (const size_t t = name.rfind(".tmp");
+      t != std::string::npos && t + 4 < name.size() && name.find_first_not_of("0123456789", t + 4) == std::string::npos)
     name.resize(t);
-  static const std::set<std::string> files = {
-      "case.toml",     "metrics.csv", "summary.json", "checkpoint.bin", "initial_particles.csv", "render.mp4",
-      "particles.pvd", "liquid_slice.pvd", "liquid.pvd", "manifest.json", "snapshots", "comparison", "frames"};
+  static const std::set<std::string> files = {"case.toml",
+                                              "metrics.csv",
+                                              "summary.json",
+                                              "checkpoint.bin",
+                                              "initial_particles.csv",
+                                              "render.mp4",
+                                              "particles.pvd",
+                                              "liquid_slice.pvd",
+                                              "liquid.pvd",
+                                              "manifest.json",
+                                              "snapshots",
+                                              "comparison",
+                                              "frames"};
   if (files.count(name)) return true;
   const size_t slash = name.find('/');
   if (slash == std::string::npos || name.find('/', slash + 1) != std::string::npos) return false;

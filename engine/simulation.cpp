@@ -85,8 +85,8 @@ DemSettings dem_settings_from_case(const Case& c) {
   if (c.cohesion.model == "sjkr") model = CohesionModel::sjkr;
   if (c.cohesion.model == "sjkr2") model = CohesionModel::sjkr2;
   const auto& ct = c.contact;
-  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction,
-                                        ct.rolling_friction, model, c.cohesion.k, c.cohesion.walls);
+  s.contact = ContactLaw::from_material(ct.youngs_modulus, ct.poisson, ct.restitution, ct.friction, ct.rolling_friction,
+                                        model, c.cohesion.k, c.cohesion.walls);
   apply_contact_effects(c, s.contact);  // rolling resistance, lubrication, wet restitution, ...
   s.walls = tank_walls({c.domain.size[0], c.domain.size[1], c.domain.size[2]});
   s.dt = c.time.dem_dt;
@@ -192,8 +192,10 @@ std::vector<std::unique_ptr<ForceModel>> Simulation::force_models(const Case& c,
 Simulation::Simulation(const Case& c, std::unique_ptr<Coupling> coupling, DemSolver dem)
     : case_(c), coupling_(std::move(coupling)), dem_(std::move(dem)) {}
 
-Simulation::Simulation(const Case& c, Particles initial) : case_(c), coupling_(make_coupling(c)),
-    dem_(dem_settings_from_case(c), std::move(initial), force_models(c, coupling_.get())) {
+Simulation::Simulation(const Case& c, Particles initial)
+    : case_(c),
+      coupling_(make_coupling(c)),
+      dem_(dem_settings_from_case(c), std::move(initial), force_models(c, coupling_.get())) {
   // Effects on the state at the release (the sampler's withdrawal), before the forces of that state.
   std::vector<Vec3> velocity = dem_.particles().velocity;
   const BlobSpec blob = blob_spec_from_case(c);
@@ -203,8 +205,10 @@ Simulation::Simulation(const Case& c, Particles initial) : case_(c), coupling_(m
   dem_.advance(0);  // the forces at t = 0 (LIGGGHTS's setup), so the state at the release is complete
 }
 
-Simulation::Simulation(const Case& c, BinaryReader& in) : case_(c), coupling_(make_coupling(c)),
-    dem_(DemSolver::load(in, dem_settings_from_case(c), force_models(c, coupling_.get()))) {
+Simulation::Simulation(const Case& c, BinaryReader& in)
+    : case_(c),
+      coupling_(make_coupling(c)),
+      dem_(DemSolver::load(in, dem_settings_from_case(c), force_models(c, coupling_.get()))) {
   // A restored particle lies in the tank, give or take the overlap a wall contact allows.
   const Particles& p = dem_.particles();
   for (size_t i = 0; i < p.size(); ++i)

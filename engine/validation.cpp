@@ -33,7 +33,8 @@ double difelice_terminal_velocity(double d, double rho_p, double rho_f, double m
 }
 
 double schiller_naumann_terminal_velocity(double d, double rho_p, double rho_f, double mu, double g) {
-  return terminal_velocity(d, rho_p, rho_f, mu, g, [](double re) { return 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687)); });
+  return terminal_velocity(d, rho_p, rho_f, mu, g,
+                           [](double re) { return 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687)); });
 }
 
 TaylorGreenResult taylor_green(int n, double U, TimeScheme time_scheme, Convection convection) {
@@ -74,8 +75,8 @@ TaylorGreenResult taylor_green(int n, double U, TimeScheme time_scheme, Convecti
 double lone_particle_speed(const Case& c, double time) {
   Particles p;
   // Off the grid's planes of symmetry, 30 mm below the surface.
-  p.add({0.5 * c.domain.size[0] + 1e-3, 0.5 * c.domain.size[1] + 1e-3, c.domain.size[2] - 0.03}, 0.5 * c.particles.diameter,
-        c.particles.density);
+  p.add({0.5 * c.domain.size[0] + 1e-3, 0.5 * c.domain.size[1] + 1e-3, c.domain.size[2] - 0.03},
+        0.5 * c.particles.diameter, c.particles.density);
   Simulation sim(c, p);
   const int64_t interval = sim.coupling_interval();
   sim.advance(std::llround(time / (c.time.dem_dt * double(interval))) * interval);
@@ -109,7 +110,8 @@ BatchSettlingResult batch_settling(const Case& base, double phi, double t_fit, d
   out.particles = p.size();
   out.solid_fraction = double(p.size()) * kPi / 6.0 * d * d * d / (0.01 * 0.01 * fill);
   Simulation sim(c, std::move(p));
-  const int64_t interval = sim.coupling_interval(), per_sample = std::llround(0.01 / (c.time.dem_dt * double(interval)));
+  const int64_t interval = sim.coupling_interval(),
+                per_sample = std::llround(0.01 / (c.time.dem_dt * double(interval)));
   std::vector<double> t, z;
   double bulk = 0.0;
   size_t bulk_samples = 0;

@@ -52,7 +52,11 @@ void mirror_walls(ScalarField& f, const CellBox& b) {
 }  // namespace
 
 VoidFraction::VoidFraction(const Grid& g, double smoothing_length, bool own_cell)
-    : g_(g), own_cell_(own_cell), solid_(g.extent(-1), 1, 0.0), next_(g.extent(-1), 1, 0.0), eps_(g.extent(-1), 1, 1.0) {
+    : g_(g),
+      own_cell_(own_cell),
+      solid_(g.extent(-1), 1, 0.0),
+      next_(g.extent(-1), 1, 0.0),
+      eps_(g.extent(-1), 1, 1.0) {
   // n explicit steps of φ += τ Σ_d (φ_{+d} − 2φ + φ_{−d})/h_d², τ n = L², τ Σ 2/h_d² ≤ 1/2 for stability.
   const double sum_inv_h2 = 1 / (g.dx * g.dx) + 1 / (g.dy * g.dy) + 1 / (g.dz * g.dz);
   const double l2 = smoothing_length * smoothing_length;

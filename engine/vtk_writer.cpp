@@ -232,7 +232,8 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file");
   check_run_file(path);
   const std::string text = read_file(path);
-  if (text.find("<VTKFile type=\"Collection\"") == std::string::npos) throw InputError(path + ": not a .pvd collection");
+  if (text.find("<VTKFile type=\"Collection\"") == std::string::npos)
+    throw InputError(path + ": not a .pvd collection");
   std::vector<std::pair<double, std::string>> entries;
   for (size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
     const std::string tag = text.substr(at, text.find('>', at) - at);
@@ -266,7 +267,8 @@ CellImage read_cell_image(const std::string& path) {
   CellImage img;
   int e[6] = {0, 0, 0, 0, 0, 0};
   double o[3] = {0, 0, 0}, s[3] = {0, 0, 0};
-  if (std::sscanf(xml_attribute(tag, "WholeExtent").c_str(), "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4], &e[5]) != 6 ||
+  if (std::sscanf(xml_attribute(tag, "WholeExtent").c_str(), "%d %d %d %d %d %d", &e[0], &e[1], &e[2], &e[3], &e[4],
+                  &e[5]) != 6 ||
       std::sscanf(xml_attribute(tag, "Origin").c_str(), "%lf %lf %lf", &o[0], &o[1], &o[2]) != 3 ||
       std::sscanf(xml_attribute(tag, "Spacing").c_str(), "%lf %lf %lf", &s[0], &s[1], &s[2]) != 3)
     throw InputError(path + ": ImageData without extent, origin or spacing");

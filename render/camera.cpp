@@ -88,8 +88,8 @@ Camera calibrated_front_camera(const Vec3& box, int width, int height, double m_
 
 Camera calibrated_perspective_camera(const Vec3& box, int width, int height, double distance, double focal_px,
                                      double surface_row) {
-  const double s = distance / focal_px;                            // m a pixel on the mid-plane
-  const double z_mid = box.z - (0.5 * height - surface_row) * s;   // the middle row's height there
+  const double s = distance / focal_px;                           // m a pixel on the mid-plane
+  const double z_mid = box.z - (0.5 * height - surface_row) * s;  // the middle row's height there
   const double fov = 2.0 * std::atan(0.5 * height / focal_px) * 180.0 / std::numbers::pi;
   return look_at_camera({0.5 * box.x, 0.5 * box.y - distance, z_mid}, {0.5 * box.x, 0.5 * box.y, z_mid}, {0, 0, 1}, fov,
                         width, height);

@@ -39,7 +39,8 @@ Image draw_chart(const Chart& chart, int width, int height) {
     y_min -= pad, y_max += pad;
   }
   const float text = std::max(11.0f, 0.028f * float(height));
-  const float x0 = 0.13f * float(width), x1 = 0.97f * float(width), y0 = 0.10f * float(height), y1 = 0.85f * float(height);
+  const float x0 = 0.13f * float(width), x1 = 0.97f * float(width), y0 = 0.10f * float(height),
+              y1 = 0.85f * float(height);
   auto px = [&](double x) { return float(x0 + (x1 - x0) * (x - x_min) / (x_max - x_min)); };
   auto py = [&](double y) { return float(y1 - (y1 - y0) * (y - y_min) / (y_max - y_min)); };
   const Rgb ink{0.1f, 0.1f, 0.1f}, grid{0.85f, 0.85f, 0.85f};

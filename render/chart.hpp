@@ -14,7 +14,7 @@ namespace cohesim::render {
 struct ChartSeries {
   std::string label;  // empty: not in the legend
   Rgb colour{0.1f, 0.1f, 0.1f};
-  std::vector<double> x, y;   // NaN y: a gap
+  std::vector<double> x, y;    // NaN y: a gap
   std::vector<double> lo, hi;  // a band under the line (same length as x), or empty
   bool markers = false;        // points instead of a line
   float width = 2.0f;

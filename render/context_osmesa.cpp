@@ -16,10 +16,17 @@ class OsMesaContext final : public GlContext {
  public:
   OsMesaContext(int w, int h) : w_(w), h_(h) {
     if (w <= 0 || h <= 0) throw RenderError("image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
-    const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA,          OSMESA_DEPTH_BITS,
-                           24,                   OSMESA_PROFILE,       OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3,            OSMESA_CONTEXT_MINOR_VERSION,
-                           3,                    0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
+                           0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) throw RenderError("OSMesa could not create an OpenGL 3.3 core context");
     int max_w = 0, max_h = 0;
@@ -45,7 +52,8 @@ class OsMesaContext final : public GlContext {
     for (int y = 0; y < h_; ++y) {
       const unsigned char* src = &buffer_[size_t(h_ - 1 - y) * size_t(w_) * 4];
       uint8_t* dst = &img.rgb[size_t(y) * size_t(w_) * 3];
-      for (int x = 0; x < w_; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
+      for (int x = 0; x < w_; ++x)
+        dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
     }
     return img;
   }

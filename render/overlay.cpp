@@ -71,7 +71,8 @@ void Overlay::line(float x0, float y0, float x1, float y1, const Rgb& c, float w
 }
 
 void Overlay::triangle(float x0, float y0, float x1, float y1, float x2, float y2, const Rgb& c) {
-  triangles_.insert(triangles_.end(), {Vertex{x0, y0, c[0], c[1], c[2]}, Vertex{x1, y1, c[0], c[1], c[2]}, Vertex{x2, y2, c[0], c[1], c[2]}});
+  triangles_.insert(triangles_.end(), {Vertex{x0, y0, c[0], c[1], c[2]}, Vertex{x1, y1, c[0], c[1], c[2]},
+                                       Vertex{x2, y2, c[0], c[1], c[2]}});
 }
 
 void Overlay::text(float x, float y, const std::string& s, float height, const Rgb& c) {

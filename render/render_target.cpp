@@ -16,7 +16,8 @@ RenderTarget::~RenderTarget() {
 }
 
 void RenderTarget::allocate() {
-  if (width_ < 1 || height_ < 1) throw RenderError("render target of " + std::to_string(width_) + "x" + std::to_string(height_) + " pixels");
+  if (width_ < 1 || height_ < 1)
+    throw RenderError("render target of " + std::to_string(width_) + "x" + std::to_string(height_) + " pixels");
   if (!framebuffer_) glGenFramebuffers(1, &framebuffer_), glGenTextures(1, &colour_), glGenRenderbuffers(1, &depth_);
   glBindTexture(GL_TEXTURE_2D, colour_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, width_, height_, 0, GL_RGB, GL_UNSIGNED_BYTE, nullptr);
@@ -55,7 +56,8 @@ Image RenderTarget::read() const {
   unbind();
   img.rgb.resize(rows.size());
   const size_t stride = size_t(width_) * 3;
-  for (int y = 0; y < height_; ++y) std::copy_n(&rows[size_t(height_ - 1 - y) * stride], stride, &img.rgb[size_t(y) * stride]);
+  for (int y = 0; y < height_; ++y)
+    std::copy_n(&rows[size_t(height_ - 1 - y) * stride], stride, &img.rgb[size_t(y) * stride]);
   return img;
 }
 

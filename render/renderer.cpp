@@ -212,7 +212,8 @@ Renderer::~Renderer() {
   glDeleteTextures(1, &image_texture_);
 }
 
-void Renderer::draw_image(const Image& image, float x0, float y0, float x1, float y1, int width, int height, bool linear) {
+void Renderer::draw_image(const Image& image, float x0, float y0, float x1, float y1, int width, int height,
+                          bool linear) {
   if (image.width <= 0 || image.height <= 0) return;
   glBindTexture(GL_TEXTURE_2D, image_texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -275,7 +276,8 @@ void Renderer::draw_particles(const Scene& scene, const Camera& camera, const St
 void Renderer::draw_tank(const Scene& scene, const Camera& camera, const Style& style) {
   const float x = float(scene.box.x), y = float(scene.box.y), z = float(scene.box.z);
   const float c[8][3] = {{0, 0, 0}, {x, 0, 0}, {x, y, 0}, {0, y, 0}, {0, 0, z}, {x, 0, z}, {x, y, z}, {0, y, z}};
-  const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  const int edges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                            {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   std::vector<float> v;
   for (const auto& e : edges)
     for (int end : e) v.insert(v.end(), c[end], c[end] + 3);
@@ -337,9 +339,15 @@ void Renderer::draw_slice(const LiquidSlice& s, const Camera& camera, const Styl
         const double bx = ax + u.x * scale, bz = az + u.z * scale;
         const double hx = (ax - bx) * 0.3, hz = (az - bz) * 0.3;  // the head: two strokes back at ±30°
         const double c30 = 0.866, s30 = 0.5;
-        const float pts[] = {float(ax), y, float(az), float(bx), y, float(bz),
-                             float(bx), y, float(bz), float(bx + c30 * hx - s30 * hz), y, float(bz + s30 * hx + c30 * hz),
-                             float(bx), y, float(bz), float(bx + c30 * hx + s30 * hz), y, float(bz - s30 * hx + c30 * hz)};
+        const float pts[] = {float(ax), y,
+                             float(az), float(bx),
+                             y,         float(bz),
+                             float(bx), y,
+                             float(bz), float(bx + c30 * hx - s30 * hz),
+                             y,         float(bz + s30 * hx + c30 * hz),
+                             float(bx), y,
+                             float(bz), float(bx + c30 * hx + s30 * hz),
+                             y,         float(bz - s30 * hx + c30 * hz)};
         if (u.x * u.x + u.z * u.z > 1e-4 * r.hi * r.hi) v.insert(v.end(), pts, pts + 18);
       }
     draw_lines(v, camera, style.ink);
@@ -386,7 +394,9 @@ void Renderer::draw_annotations(const Scene& scene, const Camera& camera, const 
   } else if (scene.colour != ColourMode::uniform && scene.colour != ColourMode::cluster) {
     Range r;
     particle_colours(scene, style, &r);
-    const char* label = scene.colour == ColourMode::speed ? "|v| (m/s)" : scene.colour == ColourMode::height ? "z (m)" : "F_coh (N)";
+    const char* label = scene.colour == ColourMode::speed    ? "|v| (m/s)"
+                        : scene.colour == ColourMode::height ? "z (m)"
+                                                             : "F_coh (N)";
     legend(r, label, camera, style);
   }
   overlay_->flush(camera.width, camera.height);

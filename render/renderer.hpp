@@ -17,12 +17,12 @@ namespace cohesim::render {
 
 struct Style {
   Rgb background{1.0f, 1.0f, 1.0f};
-  Rgb particle{0.12f, 0.12f, 0.14f};   // colour mode "uniform"
+  Rgb particle{0.12f, 0.12f, 0.14f};  // colour mode "uniform"
   Rgb outline{0.35f, 0.35f, 0.35f};
-  Rgb ink{0.05f, 0.05f, 0.05f};        // text, scale bar, arrows
+  Rgb ink{0.05f, 0.05f, 0.05f};  // text, scale bar, arrows
   bool tank = true;
-  bool annotations = true;             // caption, scale bar (orthographic views), colour legend
-  int arrows_across = 15;              // velocity arrows along the slice's width (0: none)
+  bool annotations = true;  // caption, scale bar (orthographic views), colour legend
+  int arrows_across = 15;   // velocity arrows along the slice's width (0: none)
 };
 
 // The speeds of a slice's cells, |u| in m/s, x fastest.
@@ -42,7 +42,8 @@ class Renderer {
   void draw(const Scene& scene, const Camera& camera, const Style& style = {});
   // A footage frame (or any image) on a textured quad over the pixels [x0, x1) × [y0, y1) of a
   // width × height framebuffer (origin top-left); `linear` filters it when scaled, else nearest.
-  void draw_image(const Image& image, float x0, float y0, float x1, float y1, int width, int height, bool linear = true);
+  void draw_image(const Image& image, float x0, float y0, float x1, float y1, int width, int height,
+                  bool linear = true);
 
  private:
   void draw_particles(const Scene& scene, const Camera& camera, const Style& style);
@@ -55,7 +56,8 @@ class Renderer {
 
   std::unique_ptr<GlProgram> spheres_, lines_, textured_, screen_;
   std::unique_ptr<Overlay> overlay_;
-  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0, tex_vao_ = 0, tex_vbo_ = 0, texture_ = 0, image_texture_ = 0;
+  unsigned vao_ = 0, quad_ = 0, instances_ = 0, line_vao_ = 0, line_vbo_ = 0, tex_vao_ = 0, tex_vbo_ = 0, texture_ = 0,
+           image_texture_ = 0;
 };
 
 }  // namespace cohesim::render

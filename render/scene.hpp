@@ -13,9 +13,9 @@ namespace cohesim::render {
 enum class ColourMode { uniform, speed, height, cluster, cohesive_force };
 
 struct ParticleCloud {
-  std::vector<Vec3> position;   // m
-  std::vector<double> radius;   // m
-  std::vector<Vec3> velocity;   // m/s (colour by speed)
+  std::vector<Vec3> position;          // m
+  std::vector<double> radius;          // m
+  std::vector<Vec3> velocity;          // m/s (colour by speed)
   std::vector<double> cohesive_force;  // N, summed over each particle's contacts (colour by it); may be empty
   size_t size() const { return position.size(); }
 };
@@ -34,9 +34,9 @@ struct Scene {
   Vec3 box{0.06, 0.06, 0.2};  // the tank, m: [0, box]
   ParticleCloud particles;
   std::optional<LiquidSlice> slice;
-  double time = 0.0;          // s
+  double time = 0.0;  // s
   ColourMode colour = ColourMode::uniform;
-  std::string caption;        // e.g. "85 °C, k = 4000 J/m³"; the time is added
+  std::string caption;  // e.g. "85 °C, k = 4000 J/m³"; the time is added
 };
 
 }  // namespace cohesim::render

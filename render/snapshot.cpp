@@ -33,8 +33,10 @@ Scene scene_from_vtu(const VtuData& d, const Vec3& box, double time) {
   if (!r || r->size() != d.points.size()) throw InputError("snapshot without a radius per particle");
   s.particles.radius = *r;
   if (const std::vector<double>* v = d.find("velocity"); v && v->size() == 3 * d.points.size())
-    for (size_t i = 0; i < d.points.size(); ++i) s.particles.velocity.push_back({(*v)[3 * i], (*v)[3 * i + 1], (*v)[3 * i + 2]});
-  if (const std::vector<double>* f = d.find("cohesive_force"); f && f->size() == d.points.size()) s.particles.cohesive_force = *f;
+    for (size_t i = 0; i < d.points.size(); ++i)
+      s.particles.velocity.push_back({(*v)[3 * i], (*v)[3 * i + 1], (*v)[3 * i + 2]});
+  if (const std::vector<double>* f = d.find("cohesive_force"); f && f->size() == d.points.size())
+    s.particles.cohesive_force = *f;
   return s;
 }
 

@@ -95,3 +95,9 @@ add_test(NAME Liggghts.PairRestingOverlapAgrees
          COMMAND ${PROJECT_SOURCE_DIR}/bench/peers/liggghts/crosscheck.sh --pairs-only ${CMAKE_BINARY_DIR}/test-scratch/liggghts)
 set_tests_properties(Liggghts.PairRestingOverlapAgrees PROPERTIES
                      ENVIRONMENT "${COHESIM_TEST_ENV};COHESIM=$<TARGET_FILE:cohesim>")
+
+# The sources are as clang-format (the tree's .clang-format) writes them: drift fails the README's test command.
+find_program(CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
+add_test(NAME Format.TheSourcesAreAsClangFormatWritesThem
+         COMMAND bash -c "find engine app render video tests bench -name '*.cpp' -o -name '*.hpp' -o -name '*.h' | sort | xargs '${CLANG_FORMAT}' --dry-run --Werror"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

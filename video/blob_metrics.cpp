@@ -7,7 +7,8 @@
 
 namespace cohesim::video {
 
-BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const ImageScale& s, const uint8_t* background) {
+BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const ImageScale& s,
+                             const uint8_t* background) {
   BlobMeasurement m;
   const cv::Mat image(height, width, CV_8UC3, const_cast<uint8_t*>(rgb));
   cv::Rect roi(0, 0, width, height);
@@ -22,9 +23,10 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
     cv::Mat bg_grey;
     cv::cvtColor(cv::Mat(height, width, CV_8UC3, const_cast<uint8_t*>(background))(roi), bg_grey, cv::COLOR_RGB2GRAY);
     cv::Mat darker, brighter;
-    cv::subtract(bg_grey, grey, darker);   // saturates at 0
+    cv::subtract(bg_grey, grey, darker);  // saturates at 0
     cv::subtract(grey, bg_grey, brighter);
-    if (polarity == Polarity::detect) polarity = cv::sum(darker)[0] >= cv::sum(brighter)[0] ? Polarity::dark_on_bright : Polarity::bright_on_dark;
+    if (polarity == Polarity::detect)
+      polarity = cv::sum(darker)[0] >= cv::sum(brighter)[0] ? Polarity::dark_on_bright : Polarity::bright_on_dark;
     signal = polarity == Polarity::dark_on_bright ? darker : brighter;
   } else {
     if (polarity == Polarity::detect) {
@@ -49,7 +51,8 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
     threshold = n_above > 0 && n_above < n ? 0.5 * (sum_above / n_above + (sum_all - sum_above) / (n - n_above)) : otsu;
   }
   cv::threshold(signal, mask, threshold + s.threshold_offset, 255, cv::THRESH_BINARY);
-  if (s.open_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {s.open_px, s.open_px}));
+  if (s.open_px > 1)
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {s.open_px, s.open_px}));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   std::vector<char> keep(size_t(n), 0);

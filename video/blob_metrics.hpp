@@ -17,15 +17,15 @@ namespace cohesim::video {
 enum class Polarity { detect, dark_on_bright, bright_on_dark };
 
 struct ImageScale {
-  double m_per_px = 1e-4;   // metres per pixel
-  double surface_row = 0;   // image row (may be fractional) of the liquid surface
+  double m_per_px = 1e-4;                          // metres per pixel
+  double surface_row = 0;                          // image row (may be fractional) of the liquid surface
   int roi_x = 0, roi_y = 0, roi_w = 0, roi_h = 0;  // region of interest (0 width: the whole image)
   Polarity polarity = Polarity::detect;
-  double threshold = 0;     // grey levels (0: Otsu)
+  double threshold = 0;         // grey levels (0: Otsu)
   double threshold_offset = 0;  // grey levels added to the threshold (set or Otsu's): a biased reading
-  int min_fragment_px = 6;  // smaller components are noise
-  int open_px = 3;          // side of the opening against sensor noise (0: none; a lone particle narrower
-                            // than this is removed with the noise)
+  int min_fragment_px = 6;      // smaller components are noise
+  int open_px = 3;              // side of the opening against sensor noise (0: none; a lone particle narrower
+                                // than this is removed with the noise)
 };
 
 struct BlobMeasurement {
@@ -33,8 +33,8 @@ struct BlobMeasurement {
   double front_depth_m = 0, rear_depth_m = 0, centroid_depth_m = 0, centroid_x_m = 0;
   double width_m = 0, width_5_95_m = 0, height_m = 0, area_m2 = 0;
   int fragments = 0;
-  std::vector<double> width_profile_m;  // per image row from the rear to the front: extent of the blob
-  Polarity polarity = Polarity::detect; // as found
+  std::vector<double> width_profile_m;   // per image row from the rear to the front: extent of the blob
+  Polarity polarity = Polarity::detect;  // as found
 };
 
 // rgb: width × height × 3, rows top to bottom; background: an RGB image of the same size, or null.

@@ -26,8 +26,8 @@ struct Footage::Impl {
   int64_t start_pts = 0;
   double fps = 0.0;
   bool draining = false, finished = false;
-  int64_t skip_until = -1;  // after a seek: drop frames before this index
-  int64_t furthest = -1;    // the highest frame index decoded so far
+  int64_t skip_until = -1;     // after a seek: drop frames before this index
+  int64_t furthest = -1;       // the highest frame index decoded so far
   bool length_stated = false;  // the container states the stream's length (not an estimate from the bitrate)
   // swscale's SIMD writes whole vectors: rows 3 × width bytes long (width not a multiple of 16 or so) overrun
   // the row and the last one the buffer. It scales into rows padded to 64 bytes, then copies them out.
@@ -69,7 +69,8 @@ Footage::Footage(const std::string& path) : impl_(std::make_unique<Impl>()), pat
   if (m.stream < 0) throw FootageError(path + ": holds no video stream");
   AVStream* s = m.format->streams[m.stream];
   if (!decoder)
-    throw FootageError(path + ": no decoder for its video codec (" + std::string(avcodec_get_name(s->codecpar->codec_id)) + ")");
+    throw FootageError(path + ": no decoder for its video codec (" +
+                       std::string(avcodec_get_name(s->codecpar->codec_id)) + ")");
   m.codec = avcodec_alloc_context3(decoder);
   avcodec_parameters_to_context(m.codec, s->codecpar);
   if (int e = avcodec_open2(m.codec, decoder, nullptr); e < 0)
@@ -103,14 +104,15 @@ bool Footage::next(Frame& out) {
   while (!m.finished) {
     int e = avcodec_receive_frame(m.codec, m.decoded);
     if (e == 0) {
-      const int64_t pts = m.decoded->best_effort_timestamp != AV_NOPTS_VALUE ? m.decoded->best_effort_timestamp : m.decoded->pts;
+      const int64_t pts =
+          m.decoded->best_effort_timestamp != AV_NOPTS_VALUE ? m.decoded->best_effort_timestamp : m.decoded->pts;
       const int64_t index = m.index_of(pts);
       m.furthest = std::max(m.furthest, index);
       if (index < m.skip_until) continue;
       m.skip_until = -1;
       const int w = m.decoded->width, h = m.decoded->height;
-      m.sws = sws_getCachedContext(m.sws, w, h, AVPixelFormat(m.decoded->format), w, h, AV_PIX_FMT_RGB24,
-                                   SWS_BILINEAR, nullptr, nullptr, nullptr);
+      m.sws = sws_getCachedContext(m.sws, w, h, AVPixelFormat(m.decoded->format), w, h, AV_PIX_FMT_RGB24, SWS_BILINEAR,
+                                   nullptr, nullptr, nullptr);
       out.width = w, out.height = h, out.time = m.seconds(pts), out.index = index;
       const size_t row = size_t(w) * 3, padded_row = (row + 63) / 64 * 64;
       m.padded.resize(padded_row * size_t(h) + 64);
@@ -118,7 +120,8 @@ bool Footage::next(Frame& out) {
       const int stride[1] = {int(padded_row)};
       sws_scale(m.sws, m.decoded->data, m.decoded->linesize, 0, h, dst, stride);
       out.rgb.resize(row * size_t(h));
-      for (int y = 0; y < h; ++y) std::copy_n(m.padded.data() + size_t(y) * padded_row, row, out.rgb.data() + size_t(y) * row);
+      for (int y = 0; y < h; ++y)
+        std::copy_n(m.padded.data() + size_t(y) * padded_row, row, out.rgb.data() + size_t(y) * row);
       return true;
     }
     if (e == AVERROR_EOF) {

@@ -10,10 +10,10 @@
 namespace cohesim::video {
 
 struct OpticalModel {
-  double gradient = 0.15;   // relative brightness change from the left edge to the right
-  double vignette = 0.20;   // relative darkening in the corners
-  double blur_px = 1.0;     // Gaussian σ, pixels (0: none)
-  double noise = 4.0;       // σ of the sensor noise, grey levels
+  double gradient = 0.15;  // relative brightness change from the left edge to the right
+  double vignette = 0.20;  // relative darkening in the corners
+  double blur_px = 1.0;    // Gaussian σ, pixels (0: none)
+  double noise = 4.0;      // σ of the sensor noise, grey levels
   uint64_t seed = 1;
 };
 

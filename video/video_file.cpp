@@ -18,7 +18,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     throw std::runtime_error("video size " + std::to_string(width) + "x" + std::to_string(height) +
                              " must be positive and even (yuv420p)");
   if (!(fps > 0)) throw std::runtime_error("video frame rate must be positive");
-  impl_->writer.open(partial_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, cv::Size(width, height));
+  impl_->writer.open(partial_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps,
+                     cv::Size(width, height));
   if (!impl_->writer.isOpened()) {
     std::error_code ec;
     std::filesystem::remove(partial_, ec);

@@ -20,7 +20,9 @@ void on_signal(int) {
 }  // namespace
 
 Command add_calibrate_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("calibrate", "Find k from an experiment: run the case on a grid of k and seeds, set it against a velocity table or a clip");
+  auto* sub = app.add_subcommand(
+      "calibrate",
+      "Find k from an experiment: run the case on a grid of k and seeds, set it against a velocity table or a clip");
   auto o = std::make_shared<CalibrateOptions>();
   add_calibrate_options(*sub, *o);
   return [o] {

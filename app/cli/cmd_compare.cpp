@@ -17,6 +17,9 @@
 #include "app/film/velocity_table.hpp"
 #include "app/film/view_set.hpp"
 #include "engine/case.hpp"
+#include "engine/errors.hpp"
+#include "engine/file_util.hpp"
+#include "engine/run_manifest.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/camera.hpp"
 #include "render/gl_context.hpp"
@@ -24,9 +27,6 @@
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
 #include "video/video_file.hpp"
-#include "engine/errors.hpp"
-#include "engine/file_util.hpp"
-#include "engine/run_manifest.hpp"
 
 namespace fs = std::filesystem;
 
@@ -103,7 +103,8 @@ int compare_footage(const CompareOptions& o) {
   sim.fps = clip.fps;
   std::unique_ptr<video::VideoWriter> video;
   const int vw = 4 * w - (4 * w) % 2, vh = h - h % 2;
-  const size_t first_clip = size_t(std::find_if(clip.time.begin(), clip.time.end(), [](double t) { return t >= -1e-9; }) - clip.time.begin());
+  const size_t first_clip =
+      size_t(std::find_if(clip.time.begin(), clip.time.end(), [](double t) { return t >= -1e-9; }) - clip.time.begin());
   // The fourth panel: both front depths against time, drawn up to the current frame.
   render::Overlay plot;
   const double t_end = std::min(clip.time.back(), snapshots.back().first);
@@ -115,7 +116,9 @@ int compare_footage(const CompareOptions& o) {
     renderer.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, cam, look);  // a white page
     const float x0 = 0.16f * w, x1 = 0.95f * w, y0 = 0.08f * h, y1 = 0.88f * h, text = std::max(10.0f, 0.022f * h);
     const render::Rgb ink{0.1f, 0.1f, 0.1f}, footage_colour{0.0f, 0.0f, 0.0f}, sim_colour{0.13f, 0.4f, 0.85f};
-    auto px = [&](double t, double d) { return std::pair{float(x0 + (x1 - x0) * t / std::max(t_end, 1e-9)), float(y0 + (y1 - y0) * d / depth_max)}; };
+    auto px = [&](double t, double d) {
+      return std::pair{float(x0 + (x1 - x0) * t / std::max(t_end, 1e-9)), float(y0 + (y1 - y0) * d / depth_max)};
+    };
     plot.line(x0, y0, x0, y1, ink), plot.line(x0, y1, x1, y1, ink);
     char label[64];
     std::snprintf(label, sizeof label, "%.0f", depth_max * 1e3);
@@ -155,7 +158,8 @@ int compare_footage(const CompareOptions& o) {
     if (t < -1e-9 || t > snapshots.back().first + 1e-9) continue;
     const size_t n = nearest_entry(snapshots, t);
     if (n != shown) {
-      render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
+      render::Scene scene =
+          render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
       sim_img = camera.film(scene);
       if (!slices.empty()) {
         const std::string& f = slices[nearest_entry(slices, snapshots[n].first)].second;
@@ -172,11 +176,13 @@ int compare_footage(const CompareOptions& o) {
     // The video frame: the clip, the simulation, the slice.
     if (!video) video = std::make_unique<video::VideoWriter>((out / "compare.mp4").string(), vw, vh, clip.fps);
     const render::Image plot_img = draw_plot();
-    const std::vector<uint8_t>* panels[4] = {&fr.rgb, &sim_img.rgb, slice_img.rgb.empty() ? &sim_img.rgb : &slice_img.rgb, &plot_img.rgb};
+    const std::vector<uint8_t>* panels[4] = {&fr.rgb, &sim_img.rgb,
+                                             slice_img.rgb.empty() ? &sim_img.rgb : &slice_img.rgb, &plot_img.rgb};
     for (int y = 0; y < vh; ++y)
       for (int p = 0; p < 4; ++p) {
         const int cols = std::min(w, vw - p * w);
-        std::copy_n(&(*panels[p])[size_t(y) * size_t(w) * 3], size_t(cols) * 3, &composite[(size_t(y) * size_t(vw) + size_t(p * w)) * 3]);
+        std::copy_n(&(*panels[p])[size_t(y) * size_t(w) * 3], size_t(cols) * 3,
+                    &composite[(size_t(y) * size_t(vw) + size_t(p * w)) * 3]);
       }
     video->write(composite.data());
   }
@@ -184,12 +190,14 @@ int compare_footage(const CompareOptions& o) {
   // Both series on the clip's frame times from the release on.
   BlobSeries measured;
   measured.fps = clip.fps;
-  for (size_t i = 0; i < sim.time.size(); ++i) measured.time.push_back(clip.time[first_clip + i]), measured.blob.push_back(clip.blob[first_clip + i]);
+  for (size_t i = 0; i < sim.time.size(); ++i)
+    measured.time.push_back(clip.time[first_clip + i]), measured.blob.push_back(clip.blob[first_clip + i]);
   const std::vector<double> fd = measured.front_depth(), sd = sim.front_depth();
   const std::vector<double> fv = measured.interval_velocity(), sv = sim.interval_velocity();
   std::vector<double> fwid, swid;
-  for (size_t i = 0; i < sim.time.size(); ++i) fwid.push_back(measured.blob[i].found ? measured.blob[i].width_m : NAN),
-                                                 swid.push_back(sim.blob[i].found ? sim.blob[i].width_m : NAN);
+  for (size_t i = 0; i < sim.time.size(); ++i)
+    fwid.push_back(measured.blob[i].found ? measured.blob[i].width_m : NAN),
+        swid.push_back(sim.blob[i].found ? sim.blob[i].width_m : NAN);
   std::ostringstream csv;
   csv.precision(6);
   csv << "time_s,footage_front_depth_m,simulated_front_depth_m,footage_width_m,simulated_width_m,"
@@ -199,7 +207,8 @@ int compare_footage(const CompareOptions& o) {
     csv << sim.time[i] << "," << num(fd[i]) << "," << num(sd[i]) << "," << num(fwid[i]) << "," << num(swid[i]) << ","
         << num(fv[i]) << "," << num(sv[i]) << "\n";
   // Differences per metric: overall and per 0.5-s window.
-  nlohmann::json summary = {{"run", o.run_dir}, {"footage", o.footage}, {"frames", sim.time.size()}, {"release_s", clip.release}};
+  nlohmann::json summary = {
+      {"run", o.run_dir}, {"footage", o.footage}, {"frames", sim.time.size()}, {"release_s", clip.release}};
   const std::pair<const char*, std::pair<const std::vector<double>*, const std::vector<double>*>> metrics[] = {
       {"front_depth_m", {&fd, &sd}}, {"width_m", {&fwid, &swid}}, {"front_interval_velocity_m_s", {&fv, &sv}}};
   std::string report;
@@ -212,8 +221,12 @@ int compare_footage(const CompareOptions& o) {
         if (sim.time[i] < t0 - 1e-9 || sim.time[i] >= t1 - 1e-9 || !std::isfinite(f) || !std::isfinite(s)) continue;
         a += std::fabs(s - f), r += f != 0 ? std::fabs(s - f) / std::fabs(f) : 0, q += (s - f) * (s - f), ++n;
       }
-      return nlohmann::json{{"from_s", t0}, {"to_s", t1}, {"points", n}, {"mean_abs", n ? a / n : NAN},
-                            {"mean_relative", n ? r / n : NAN}, {"rms", n ? std::sqrt(q / n) : NAN}};
+      return nlohmann::json{{"from_s", t0},
+                            {"to_s", t1},
+                            {"points", n},
+                            {"mean_abs", n ? a / n : NAN},
+                            {"mean_relative", n ? r / n : NAN},
+                            {"rms", n ? std::sqrt(q / n) : NAN}};
     };
     nlohmann::json m = {{"overall", stats(0, 1e9)}, {"windows", nlohmann::json::array()}};
     for (double t0 = 0; t0 < sim.time.back() + 1e-9; t0 += 0.5) m["windows"].push_back(stats(t0, t0 + 0.5));
@@ -228,13 +241,14 @@ int compare_footage(const CompareOptions& o) {
   write_file_atomically((out / "comparison.csv").string(), csv.str());
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
   record_outputs_in_run(o.run_dir, out, {"comparison.csv", "summary.json", "compare.mp4"}, "compare");
-  std::printf("%s%zu frames compared; %s/{comparison.csv, summary.json, compare.mp4}\n", report.c_str(), sim.time.size(),
-              out.string().c_str());
+  std::printf("%s%zu frames compared; %s/{comparison.csv, summary.json, compare.mp4}\n", report.c_str(),
+              sim.time.size(), out.string().c_str());
   return 0;
 }
 
 int compare(const CompareOptions& o) {
-  if (o.table.empty() == o.footage.empty()) throw InputError("give one of --table FILE (a measured velocity table) or --footage CLIP");
+  if (o.table.empty() == o.footage.empty())
+    throw InputError("give one of --table FILE (a measured velocity table) or --footage CLIP");
   if (!o.footage.empty()) return compare_footage(o);
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir)) throw InputError("run directory " + o.run_dir + " does not exist");
@@ -266,8 +280,12 @@ int compare(const CompareOptions& o) {
     table += row;
   }
   const double n = double(t.time.size());
-  nlohmann::json j = {{"run", o.run_dir}, {"table", o.table}, {"quantity", t.quantity}, {"points", t.time.size()},
-                      {"mean_abs_difference_m_s", sum_abs / n}, {"mean_relative_difference", sum_rel / n},
+  nlohmann::json j = {{"run", o.run_dir},
+                      {"table", o.table},
+                      {"quantity", t.quantity},
+                      {"points", t.time.size()},
+                      {"mean_abs_difference_m_s", sum_abs / n},
+                      {"mean_relative_difference", sum_rel / n},
                       {"rms_difference_m_s", std::sqrt(sum_sq / n)}};
   // Everything computed: only now is anything written (or printed).
   std::error_code ec;
@@ -285,12 +303,15 @@ int compare(const CompareOptions& o) {
 }  // namespace
 
 Command add_compare_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("compare", "Compare a run with a clip of the experiment or a measured velocity table (e.g. the paper's Table 3)");
+  auto* sub = app.add_subcommand(
+      "compare", "Compare a run with a clip of the experiment or a measured velocity table (e.g. the paper's Table 3)");
   auto o = std::make_shared<CompareOptions>();
   sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
-  sub->add_option("--footage", o->footage, "A clip of the experiment, calibrated (its sidecar <clip>.calib.toml or --calib)");
+  sub->add_option("--footage", o->footage,
+                  "A clip of the experiment, calibrated (its sidecar <clip>.calib.toml or --calib)");
   sub->add_option("--calib", o->calib, "With --footage: the calibration TOML (default: the clip's sidecar)");
-  sub->add_option("--table", o->table, "Velocity table CSV: time_s,velocity_m_s and a '# quantity:' line (assets/paper/table3.csv)");
+  sub->add_option("--table", o->table,
+                  "Velocity table CSV: time_s,velocity_m_s and a '# quantity:' line (assets/paper/table3.csv)");
   sub->add_option(
       "--out", o->out,
       "Folder for comparison.csv and summary.json (default: RUN_DIR/comparison): new, empty, or one compare wrote");

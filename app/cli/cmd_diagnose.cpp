@@ -23,7 +23,9 @@ void on_signal(int) {
 }  // namespace
 
 Command add_diagnose_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("diagnose", "Where a case and an experiment disagree, which left-out effect explains it, how far the gap shrinks");
+  auto* sub = app.add_subcommand(
+      "diagnose",
+      "Where a case and an experiment disagree, which left-out effect explains it, how far the gap shrinks");
   auto o = std::make_shared<DiagnoseOptions>();
   add_diagnose_options(*sub, *o);
   return [o] {

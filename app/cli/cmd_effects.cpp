@@ -14,11 +14,14 @@ Command add_effects_command(CLI::App& app) {
     std::printf("%-22s %-9s %-10s %-8s %s\n", "effect", "acts on", "strength", "unit", "what it models");
     for (const auto& e : effect_registry()) {
       std::printf("%-22s %-9s %-10g %-8s %s\n  keys: effects.%s.enabled, effects.%s.strength\n", e.name.c_str(),
-                  e.measurement ? "camera" : e.named_only ? "model" : "physics", e.default_strength, e.unit.empty() ? "-" : e.unit.c_str(), e.what.c_str(),
-                  e.name.c_str(), e.name.c_str());
+                  e.measurement  ? "camera"
+                  : e.named_only ? "model"
+                                 : "physics",
+                  e.default_strength, e.unit.empty() ? "-" : e.unit.c_str(), e.what.c_str(), e.name.c_str(),
+                  e.name.c_str());
       for (const auto& o : e.options)
-        std::printf("  option: effects.%s.%s = %g %s (%s)\n", e.name.c_str(), o.name.c_str(), o.default_value, o.unit.c_str(),
-                    o.doc.c_str());
+        std::printf("  option: effects.%s.%s = %g %s (%s)\n", e.name.c_str(), o.name.c_str(), o.default_value,
+                    o.unit.c_str(), o.doc.c_str());
     }
     return 0;
   };

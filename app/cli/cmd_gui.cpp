@@ -28,7 +28,8 @@ struct GuiOptions {
 int gui_main(const GuiOptions& options) {
   GuiOptions o = options;
   // Without a case: the paper's 85 C case next to the sample experiment.
-  if (o.case_file.empty() && o.footage.empty() && fs::is_regular_file(std::string(COHESIM_ASSETS) + "/footage/synthetic-blob.mp4"))
+  if (o.case_file.empty() && o.footage.empty() &&
+      fs::is_regular_file(std::string(COHESIM_ASSETS) + "/footage/synthetic-blob.mp4"))
     o.footage = std::string(COHESIM_ASSETS) + "/footage/synthetic-blob.mp4";
   if (!o.screenshot.empty() && o.frames <= 0) throw InputError("--screenshot needs --frames N");
   if (o.frames > 0 && !o.script.empty()) throw InputError("give --frames or --script, not both");
@@ -42,7 +43,9 @@ int gui_main(const GuiOptions& options) {
     } catch (const video::FootageError& e) {
       throw InputError(e.what());
     }
-    if (sidecar_of(o.footage).empty()) throw InputError("no calibration beside " + o.footage + " (" + o.footage + ".calib.toml; see `cohesim measure --help`)");
+    if (sidecar_of(o.footage).empty())
+      throw InputError("no calibration beside " + o.footage + " (" + o.footage +
+                       ".calib.toml; see `cohesim measure --help`)");
   }
   const bool headless = o.frames > 0 || !o.script.empty();
   std::unique_ptr<render::GlContext> window;
@@ -75,13 +78,17 @@ int gui_main(const GuiOptions& options) {
 }  // namespace
 
 Command add_gui_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("gui", "The desktop app: explore k live next to the footage (needs a display; Xvfb works)");
+  auto* sub =
+      app.add_subcommand("gui", "The desktop app: explore k live next to the footage (needs a display; Xvfb works)");
   auto o = std::make_shared<GuiOptions>();
-  sub->add_option("case", o->case_file, "Case file (default: the paper's 85 C case on the quick grid, next to the sample clip)");
-  sub->add_option("--footage", o->footage, "A clip of the experiment, its .calib.toml beside it, shown next to the runs");
+  sub->add_option("case", o->case_file,
+                  "Case file (default: the paper's 85 C case on the quick grid, next to the sample clip)");
+  sub->add_option("--footage", o->footage,
+                  "A clip of the experiment, its .calib.toml beside it, shown next to the runs");
   sub->add_option("--frames", o->frames, "Run this many UI frames in a hidden window, then exit (tests)");
   sub->add_option("--screenshot", o->screenshot, "With --frames: save the last frame as PNG");
-  sub->add_option("--script", o->script, "Run the actions of FILE in a hidden window (open, footage, k, step, screenshot, ...), then exit");
+  sub->add_option("--script", o->script,
+                  "Run the actions of FILE in a hidden window (open, footage, k, step, screenshot, ...), then exit");
   return [o] { return gui_main(*o); };
 }
 

@@ -53,7 +53,8 @@ int measure(const MeasureOptions& o) {
 }  // namespace
 
 Command add_measure_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("measure", "Measure the blob in every frame of a clip (front, widths, area, fragments)");
+  auto* sub =
+      app.add_subcommand("measure", "Measure the blob in every frame of a clip (front, widths, area, fragments)");
   auto o = std::make_shared<MeasureOptions>();
   sub->add_option("footage", o->footage, "The clip (.mp4, .mov, .avi, ...)")->required();
   sub->add_option("--calib", o->calib, "Calibration TOML (default: the clip's sidecar <clip>.calib.toml)");

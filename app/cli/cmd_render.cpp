@@ -42,7 +42,8 @@ std::vector<double> parse_times(const std::string& list) {
   for (std::string t; std::getline(in, t, ',');) {
     char* end = nullptr;
     times.push_back(std::strtod(t.c_str(), &end));
-    if (t.empty() || *end != '\0' || times.back() < 0) throw InputError("--times " + list + ": not a list of times in s");
+    if (t.empty() || *end != '\0' || times.back() < 0)
+      throw InputError("--times " + list + ": not a list of times in s");
   }
   return times;
 }
@@ -63,7 +64,8 @@ int render_run(const RenderOptions& o) {
   if (o.plain) style.tank = false, style.annotations = false;
   const render::ColourMode colour = parse_colour(o.colour);
   if (!(o.fps > 0) || o.fps > 1000) throw InputError("--fps must be in (0, 1000]");
-  if (!o.video.empty() && fs::path(o.video).extension() != ".mp4") throw InputError("--video " + o.video + " must end in .mp4");
+  if (!o.video.empty() && fs::path(o.video).extension() != ".mp4")
+    throw InputError("--video " + o.video + " must end in .mp4");
   const auto [w, h] = parse_size(o.size);
   const std::vector<double> times = parse_times(o.times);
 
@@ -99,7 +101,8 @@ int render_run(const RenderOptions& o) {
   std::vector<std::string> written;
   auto record = [&] {
     record_outputs_in_run(dir, out, written, "render");
-    if (!o.video.empty()) record_outputs_in_run(dir, fs::path(o.video).parent_path(), {fs::path(o.video).filename().string()}, "render");
+    if (!o.video.empty())
+      record_outputs_in_run(dir, fs::path(o.video).parent_path(), {fs::path(o.video).filename().string()}, "render");
   };
   // One snapshot: every view drawn, each written as DIR/<view>_<snapshot>.png; the views side by side.
   const std::string caption = o.caption.empty() ? caption_of(c) : o.caption;
@@ -172,7 +175,8 @@ int render_run(const RenderOptions& o) {
 }  // namespace
 
 Command add_render_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("render", "Draw a run's snapshots off screen: PNG frames, a video, the paper's montages");
+  auto* sub =
+      app.add_subcommand("render", "Draw a run's snapshots off screen: PNG frames, a video, the paper's montages");
   auto o = std::make_shared<RenderOptions>();
   sub->add_option("run_dir", o->run_dir, "Run directory (from cohesim run)")->required();
   sub->add_option("--views", o->views,
@@ -180,18 +184,28 @@ Command add_render_command(CLI::App& app) {
                   "camera (a real camera's placement and lens)")
       ->capture_default_str();
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels (of each view)")->capture_default_str();
-  sub->add_option("--colour", o->colour, "Particle colour: uniform, speed, height, cluster (the blob and its fragments), cohesive_force")->capture_default_str();
+  sub->add_option("--colour", o->colour,
+                  "Particle colour: uniform, speed, height, cluster (the blob and its fragments), cohesive_force")
+      ->capture_default_str();
   sub->add_option("--out", o->out, "Folder for the frames (default: RUN_DIR/frames)");
-  sub->add_option("--calib", o->calib, "Front and slice views through a footage calibration's camera (scale, surface row)");
+  sub->add_option("--calib", o->calib,
+                  "Front and slice views through a footage calibration's camera (scale, surface row)");
   sub->add_flag("--plain", o->plain, "No tank outline, caption, scale bar or legend: frames as a camera sees them");
-  sub->add_option("--caption", o->caption, "Caption after the time (default: the case name and k, e.g. 'paper-85C   k = 4000 J/m^3')");
-  sub->add_option("--camera-position", o->camera_position, "View 'camera': where a real camera stands, x,y,z (m; default 0.03,-0.5,0.1)");
-  sub->add_option("--camera-target", o->camera_target, "View 'camera': the point it aims at, x,y,z (m; default 0.03,0.03,0.1)");
-  sub->add_option("--fov", o->fov, "View 'camera': vertical field of view (degrees); --size is its resolution")->capture_default_str();
-  sub->add_option("--video", o->video, "Also an H.264 .mp4: the views side by side, one frame per 1/fps of simulated time");
+  sub->add_option("--caption", o->caption,
+                  "Caption after the time (default: the case name and k, e.g. 'paper-85C   k = 4000 J/m^3')");
+  sub->add_option("--camera-position", o->camera_position,
+                  "View 'camera': where a real camera stands, x,y,z (m; default 0.03,-0.5,0.1)");
+  sub->add_option("--camera-target", o->camera_target,
+                  "View 'camera': the point it aims at, x,y,z (m; default 0.03,0.03,0.1)");
+  sub->add_option("--fov", o->fov, "View 'camera': vertical field of view (degrees); --size is its resolution")
+      ->capture_default_str();
+  sub->add_option("--video", o->video,
+                  "Also an H.264 .mp4: the views side by side, one frame per 1/fps of simulated time");
   sub->add_option("--fps", o->fps, "Video frames per second of simulated time")->capture_default_str();
-  sub->add_flag("--montage", o->montage, "The paper-style figures instead: each view at six instants in a row (montage_<view>.png)");
-  sub->add_option("--times", o->times, "With --montage: the instants, comma-separated (s); default six spread over the run");
+  sub->add_flag("--montage", o->montage,
+                "The paper-style figures instead: each view at six instants in a row (montage_<view>.png)");
+  sub->add_option("--times", o->times,
+                  "With --montage: the instants, comma-separated (s); default six spread over the run");
   return [o] { return render_run(*o); };
 }
 

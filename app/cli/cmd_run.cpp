@@ -33,7 +33,10 @@ class LiveVideo {
  public:
   LiveVideo(const RunArgs& a, const Case& c, const std::string& dir)
       : views_(parse_views(a.render_views), parse_size(a.render_size).first, parse_size(a.render_size).second, {}),
-        colour_(parse_colour(a.render_colour)), caption_(caption_of(c)), path_(dir + "/render.mp4"), fps_(a.render_fps) {
+        colour_(parse_colour(a.render_colour)),
+        caption_(caption_of(c)),
+        path_(dir + "/render.mp4"),
+        fps_(a.render_fps) {
     if (!(fps_ > 0) || fps_ > 1000) throw InputError("--render-fps must be in (0, 1000]");
   }
   void frame(const Simulation& sim) {
@@ -80,10 +83,15 @@ Command add_run_command(CLI::App& app) {
   sub->add_flag("--resume", args->resume, "Continue the run directory's checkpoint (run.duration may grow)");
   sub->add_flag("--quiet", args->quiet, "No progress line");
   sub->add_flag("--render", args->render, "Also draw the live state into DIR/render.mp4 (no DISPLAY needed)");
-  sub->add_option("--render-views", args->render_views, "With --render: front, top, 3d, slice, camera")->capture_default_str();
-  sub->add_option("--render-size", args->render_size, "With --render: WIDTHxHEIGHT of each view")->capture_default_str();
-  sub->add_option("--render-fps", args->render_fps, "With --render: frames per second of simulated time")->capture_default_str();
-  sub->add_option("--render-colour", args->render_colour, "With --render: uniform, speed, height, cluster, cohesive_force")->capture_default_str();
+  sub->add_option("--render-views", args->render_views, "With --render: front, top, 3d, slice, camera")
+      ->capture_default_str();
+  sub->add_option("--render-size", args->render_size, "With --render: WIDTHxHEIGHT of each view")
+      ->capture_default_str();
+  sub->add_option("--render-fps", args->render_fps, "With --render: frames per second of simulated time")
+      ->capture_default_str();
+  sub->add_option("--render-colour", args->render_colour,
+                  "With --render: uniform, speed, height, cluster, cohesive_force")
+      ->capture_default_str();
   sub->footer("Interrupting (Ctrl-C, SIGTERM) writes a checkpoint; --resume continues it bit for bit.");
   return [args] {
     if (args->force && args->resume) throw InputError("--force and --resume exclude each other");

@@ -57,8 +57,9 @@ int synth(const SynthOptions& o) {
     const double t = std::max(0.0, (f - lead) / o.fps);
     const size_t n = nearest_entry(snapshots, t);
     if (n != shown) {
-      render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()),
-                                                   {c.domain.size[0], c.domain.size[1], c.domain.size[2]}, snapshots[n].first);
+      render::Scene scene =
+          render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()),
+                                 {c.domain.size[0], c.domain.size[1], c.domain.size[2]}, snapshots[n].first);
       frame = view.draw(scene);
       shown = n;
     }
@@ -70,7 +71,8 @@ int synth(const SynthOptions& o) {
   // The sidecar: the calibration, with the lens's blur as the camera's calibration measured it; the truth
   // (the release among it), apart.
   const fs::path sidecar = fs::path(o.out).replace_extension(".calib.toml");
-  write_file_atomically(sidecar.string(), calibration_text_with(read_file(o.calib), "blur_px", o.optics.blur_px, "the lens's Gaussian sigma, px"));
+  write_file_atomically(sidecar.string(), calibration_text_with(read_file(o.calib), "blur_px", o.optics.blur_px,
+                                                                "the lens's Gaussian sigma, px"));
   std::ostringstream truth;
   truth << "# How " << fs::path(o.out).filename().string() << " was made. No analysis reads this file.\n"
         << "run = \"" << o.run_dir << "\"\nrelease_time = " << lead / o.fps << "  # s into the clip\n"
@@ -88,31 +90,42 @@ int synth(const SynthOptions& o) {
 
 Command add_synth_command(CLI::App& app) {
   auto* sub = app.add_subcommand(
-      "synth", "Make a synthetic experiment: from a case with withheld effects (--effect, --out DIR), or a clip from a run");
+      "synth",
+      "Make a synthetic experiment: from a case with withheld effects (--effect, --out DIR), or a clip from a run");
   auto o = std::make_shared<SynthOptions>();
   auto e = std::make_shared<ExperimentSpec>();
   auto input = std::make_shared<std::string>();
   auto effects = std::make_shared<std::vector<std::string>>();
   auto sets = std::make_shared<std::vector<std::string>>();
-  sub->add_option("input", *input, "A case file (a synthetic experiment, --out DIR) or a run directory (a clip, --out CLIP.mp4)")->required();
-  sub->add_option("--effect", *effects, "Case mode: switch an effect on, NAME or NAME=STRENGTH (cohesim effects lists them)")
+  sub->add_option("input", *input,
+                  "A case file (a synthetic experiment, --out DIR) or a run directory (a clip, --out CLIP.mp4)")
+      ->required();
+  sub->add_option("--effect", *effects,
+                  "Case mode: switch an effect on, NAME or NAME=STRENGTH (cohesim effects lists them)")
       ->type_name("NAME[=S]");
-  sub->add_option("--set", *sets, "Case mode: override a case key, dotted.key=value (after the synth defaults)")->type_name("KEY=VALUE");
-  sub->add_option("--camera", e->camera, "Case mode: the camera, a calibration TOML (default: 0.4 mm/px, surface row 20)");
+  sub->add_option("--set", *sets, "Case mode: override a case key, dotted.key=value (after the synth defaults)")
+      ->type_name("KEY=VALUE");
+  sub->add_option("--camera", e->camera,
+                  "Case mode: the camera, a calibration TOML (default: 0.4 mm/px, surface row 20)");
   sub->add_flag("--force", e->force, "Case mode: replace DIR");
   sub->add_flag("--quiet", e->quiet, "Case mode: no progress line");
-  sub->add_option("--calib", o->calib, "Run mode: the camera, a calibration TOML (scale, surface row); copied beside the clip");
+  sub->add_option("--calib", o->calib,
+                  "Run mode: the camera, a calibration TOML (scale, surface row); copied beside the clip");
   sub->add_option("--out", o->out, "Case mode: the experiment's directory; run mode: the clip, .mp4")->required();
   sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   sub->add_option("--fps", o->fps, "Frames per second")->capture_default_str();
   sub->add_option("--lead-in", o->lead_in, "Seconds of still blob before the release")->capture_default_str();
-  sub->add_option("--gradient", o->optics.gradient, "Backlight gradient, left to right (relative)")->capture_default_str();
-  sub->add_option("--vignette", o->optics.vignette, "Backlight fall-off in the corners (relative)")->capture_default_str();
+  sub->add_option("--gradient", o->optics.gradient, "Backlight gradient, left to right (relative)")
+      ->capture_default_str();
+  sub->add_option("--vignette", o->optics.vignette, "Backlight fall-off in the corners (relative)")
+      ->capture_default_str();
   sub->add_option("--blur", o->optics.blur_px, "Lens blur, Gaussian sigma in pixels")->capture_default_str();
   sub->add_option("--noise", o->optics.noise, "Sensor noise, sigma in grey levels")->capture_default_str();
-  auto* seed = sub->add_option("--seed", o->optics.seed, "Noise seed; case mode: also the packing's and the frame jitter's (default 101)");
-  sub->footer("Case mode: DIR/footage.mp4, DIR/footage.mp4.calib.toml, DIR/velocity.csv, and DIR.truth.toml beside DIR.\n"
-              "The run uses the paper's 1 mm grid (grid.cells = [60, 60, 200]) unless --set says otherwise.");
+  auto* seed = sub->add_option("--seed", o->optics.seed,
+                               "Noise seed; case mode: also the packing's and the frame jitter's (default 101)");
+  sub->footer(
+      "Case mode: DIR/footage.mp4, DIR/footage.mp4.calib.toml, DIR/velocity.csv, and DIR.truth.toml beside DIR.\n"
+      "The run uses the paper's 1 mm grid (grid.cells = [60, 60, 200]) unless --set says otherwise.");
   return [o, e, input, effects, sets, seed] {
     if (fs::is_directory(*input)) {
       if (!effects->empty() || !sets->empty() || !e->camera.empty())

@@ -59,8 +59,8 @@ void terminal_checks(Report& r) {
             "| cells | settling speed | against Di Felice's " + fmt("%.4f", vt) + " m/s | against Schiller–Naumann's " +
                 fmt("%.4f", sn) + " m/s |\n|---|---|---|---|");
   for (int cells : {30, 60}) {
-    const Case c = case_from_toml_text("[grid]\ncells = [" + std::to_string(cells) + ", " + std::to_string(cells) + ", " +
-                                           std::to_string(cells * 10 / 3) + "]\n",
+    const Case c = case_from_toml_text("[grid]\ncells = [" + std::to_string(cells) + ", " + std::to_string(cells) +
+                                           ", " + std::to_string(cells * 10 / 3) + "]\n",
                                        "lone.toml");
     const double v = lone_particle_speed(c, 0.3);
     r.row(fmt("| %.0f mm | %.5f m/s | %+.1f%% | %+.1f%% |", 60.0 / cells, v, 100 * (v / vt - 1), 100 * (v / sn - 1)));
@@ -70,7 +70,8 @@ void terminal_checks(Report& r) {
 // Di Felice's drag in model A at solid fraction φ: the pressure gradient carries φ of the buoyant weight W,
 // so β(ε, Re) u_slip = εW with u_slip = v/ε; v/v_t of a uniform suspension.
 double model_a_hindered_ratio(double phi) {
-  const double d = 530e-6, rho = 700, mu = 0.591e-3, nu = mu / rho, W = (853 - rho) * std::numbers::pi / 6 * d * d * d * 9.81;
+  const double d = 530e-6, rho = 700, mu = 0.591e-3, nu = mu / rho,
+               W = (853 - rho) * std::numbers::pi / 6 * d * d * d * 9.81;
   auto speed = [&](double eps) {
     double lo = 1e-9, hi = 1.0;
     for (int i = 0; i < 200; ++i) {
@@ -89,25 +90,29 @@ void batch_checks(Report& r, bool quick) {
   const double vt = difelice_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81);
   const double t_end = quick ? 0.3 : 0.5;
   r.section("Batch settling: a homogeneous suspension in a closed 10 x 10 x 40 mm column (2 mm cells, free-slip walls)",
-            "| solid fraction | particles | bulk settling speed v | v / v_t | model A's v / v_t | interface speed (99th percentile) |\n"
+            "| solid fraction | particles | bulk settling speed v | v / v_t | model A's v / v_t | interface speed "
+            "(99th percentile) |\n"
             "|---|---|---|---|---|---|");
   std::vector<BatchSettlingResult> runs;
   for (double phi : {0.1, 0.2, 0.3, 0.4}) {
     const BatchSettlingResult b = batch_settling(base, phi, 0.1, t_end);
     runs.push_back(b);
-    r.row(fmt("| %.3f | %.0f | %.5f m/s | %.3f | ", b.solid_fraction, double(b.particles), b.bulk_speed, b.bulk_speed / vt) +
+    r.row(fmt("| %.3f | %.0f | %.5f m/s | %.3f | ", b.solid_fraction, double(b.particles), b.bulk_speed,
+              b.bulk_speed / vt) +
           fmt("%.3f | %.5f m/s |", model_a_hindered_ratio(b.solid_fraction), b.interface_speed));
   }
   const double lone = lone_particle_speed(case_from_toml_text("[grid]\ncells = [30, 30, 100]\n", "lone.toml"), 0.3);
-  r.row(fmt("\nRichardson–Zaki exponent n (v = v_t (1 − φ)^n, least squares over φ = 0.1–0.4): %.2f with v_t = Di Felice's "
-            "%.4f m/s, %.2f with v_t = the lone particle on this grid (%.4f m/s); expected 3.2–3.9.",
-            richardson_zaki_exponent(runs, vt), vt, richardson_zaki_exponent(runs, lone), lone));
+  r.row(fmt(
+      "\nRichardson–Zaki exponent n (v = v_t (1 − φ)^n, least squares over φ = 0.1–0.4): %.2f with v_t = Di Felice's "
+      "%.4f m/s, %.2f with v_t = the lone particle on this grid (%.4f m/s); expected 3.2–3.9.",
+      richardson_zaki_exponent(runs, vt), vt, richardson_zaki_exponent(runs, lone), lone));
 }
 
 void momentum_checks(Report& r) {
   r.section("Momentum", "| check | result |\n|---|---|");
-  Case c = case_from_toml_text("[particles]\ncount = 1000\nblob_diameter = 0.006\nblob_height = 0.006\n[grid]\ncells = [30, 30, 100]\n",
-                               "exchange.toml");
+  Case c = case_from_toml_text(
+      "[particles]\ncount = 1000\nblob_diameter = 0.006\nblob_height = 0.006\n[grid]\ncells = [30, 30, 100]\n",
+      "exchange.toml");
   Simulation sim(c, initial_particles(c));
   double worst = 0.0;
   sim.advance(100);
@@ -115,9 +120,10 @@ void momentum_checks(Report& r) {
     sim.advance(100);
     worst = std::max(worst, sim.coupling()->momentum_exchange_error());
   }
-  r.row(fmt("| drag the liquid receives vs drag on the particles, 1000-particle blob, 200 coupling steps | largest "
-            "|sum| / |drag| = %.1e |",
-            worst));
+  r.row(
+      fmt("| drag the liquid receives vs drag on the particles, 1000-particle blob, 200 coupling steps | largest "
+          "|sum| / |drag| = %.1e |",
+          worst));
 }
 
 }  // namespace
@@ -129,7 +135,8 @@ Command add_validate_command(CLI::App& app) {
     bool quick = false;
   };
   auto a = std::make_shared<Args>();
-  auto* sub = app.add_subcommand("validate", "Run the long validations of the liquid and the coupling (a Markdown report)");
+  auto* sub =
+      app.add_subcommand("validate", "Run the long validations of the liquid and the coupling (a Markdown report)");
   sub->add_option("--out", a->out, "Folder for validation.md");
   sub->add_option("--only", a->only, "Some of: fluid, terminal, batch, momentum")->delimiter(',');
   sub->add_flag("--quick", a->quick, "Shorter batch-settling runs");

@@ -36,7 +36,8 @@ std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<u
   return mask;
 }
 
-BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const Vec3& box, const std::vector<double>& times) {
+BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const Vec3& box,
+                            const std::vector<double>& times) {
   const FootageCalibration cal = resolve_calibration(clip);
   video::FootageInfo info;
   const BlobSeries series = measure_footage(clip, cal, &info);
@@ -57,9 +58,11 @@ BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const 
     while (f->next(all))
       for (size_t p = 0; p < empty.size(); ++p) empty[p] = std::max(empty[p], all.rgb[p]);
     for (double t : times) {
-      const size_t i = size_t(std::min_element(series.time.begin(), series.time.end(), [&](double a, double b) { return std::abs(a - t) < std::abs(b - t); }) -
+      const size_t i = size_t(std::min_element(series.time.begin(), series.time.end(),
+                                               [&](double a, double b) { return std::abs(a - t) < std::abs(b - t); }) -
                               series.time.begin());
-      if (std::abs(series.time[i] - t) > 1.0 / info.fps) throw InputError(clip + ": no frame at " + std::to_string(t) + " s after the release");
+      if (std::abs(series.time[i] - t) > 1.0 / info.fps)
+        throw InputError(clip + ": no frame at " + std::to_string(t) + " s after the release");
       video::Frame fr;
       if (!f->seek(int64_t(i)) || !f->next(fr)) throw InputError(clip + ": cannot read frame " + std::to_string(i));
       filmed.push_back(blob_mask(fr.rgb, empty));
@@ -79,8 +82,10 @@ BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const 
     const auto& [at, file] = snapshots[nearest_entry(snapshots, t)];
     // The snapshot nearest the frame's time: a clip whose release falls between frames is read between the
     // run's snapshots (every frame from the release on), at most half a frame from one.
-    if (std::abs(at - t) > 0.5 / info.fps + 1e-6) throw InputError(run.string() + ": no snapshot within half a frame of t = " + std::to_string(t) + " s");
-    simulated.push_back(blob_mask(film.film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, at)).rgb, film.empty().rgb));
+    if (std::abs(at - t) > 0.5 / info.fps + 1e-6)
+      throw InputError(run.string() + ": no snapshot within half a frame of t = " + std::to_string(t) + " s");
+    simulated.push_back(blob_mask(
+        film.film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, at)).rgb, film.empty().rgb));
   }
 
   // The crop: every blob of either kind, with a margin.
@@ -88,10 +93,12 @@ BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const 
   for (size_t k = 0; k < times.size(); ++k)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        if (filmed[k][size_t(y * w + x)] || simulated[k][size_t(y * w + x)]) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        if (filmed[k][size_t(y * w + x)] || simulated[k][size_t(y * w + x)])
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   if (x1 < 0) throw InputError("blob map: no blob in the clip or the run at the times asked");
   const int margin = 10, gap = 6;
-  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin), x1 = std::min(w - 1, x1 + margin), y1 = std::min(h - 1, y1 + margin);
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin), x1 = std::min(w - 1, x1 + margin),
+  y1 = std::min(h - 1, y1 + margin);
   const int tw = x1 - x0 + 1, th = y1 - y0 + 1, n = int(times.size());
   BlobMap map;
   map.time = times;

@@ -20,7 +20,8 @@ struct BlobMap {
 };
 
 // `times` must be times of the run's snapshots and inside the clip (InputError otherwise).
-BlobMap blob_difference_map(const std::string& clip, const std::filesystem::path& run, const Vec3& box, const std::vector<double>& times);
+BlobMap blob_difference_map(const std::string& clip, const std::filesystem::path& run, const Vec3& box,
+                            const std::vector<double>& times);
 
 // A pixel's membership of a backlit (dark) blob: its grey level is below the background's by more than half
 // the largest such difference in the image (sensor noise stays far below the blob's contrast).

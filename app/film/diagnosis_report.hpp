@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "app/film/blob_map.hpp"
-#include "app/study/diagnosis.hpp"
 #include "app/film/experiment_reading.hpp"
+#include "app/study/diagnosis.hpp"
 
 namespace cohesim::app {
 

@@ -7,14 +7,14 @@
 #include <memory>
 #include <sstream>
 
-#include "app/study/ensemble.hpp"
 #include "app/film/filmed_run.hpp"
 #include "app/film/footage_calibration.hpp"
 #include "app/film/footage_series.hpp"
 #include "app/film/measurement_model.hpp"
-#include "app/film/snapshot_readings.hpp"
 #include "app/film/run_metrics.hpp"
+#include "app/film/snapshot_readings.hpp"
 #include "app/film/velocity_table.hpp"
+#include "app/study/ensemble.hpp"
 #include "engine/errors.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/gl_context.hpp"
@@ -37,7 +37,8 @@ std::vector<double> parse_grid(const std::string& text) {
     throw InputError("--k '" + text + "': " + points + " points, at most " + std::to_string(kMaxGridPoints) +
                      " (each point is --seeds runs)");
   }
-  if (std::abs(n - std::round(n)) > 1e-6) throw InputError("--k '" + text + "': (LAST - FIRST) is not a whole number of steps (both ends are included)");
+  if (std::abs(n - std::round(n)) > 1e-6)
+    throw InputError("--k '" + text + "': (LAST - FIRST) is not a whole number of steps (both ends are included)");
   std::vector<double> k;
   for (long i = 0; i <= std::lround(n); ++i) k.push_back(a + double(i) * c);
   return k;
@@ -93,7 +94,8 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
   for (size_t i = 0; i < t.time.size(); ++i) {
     char name[64];
     std::snprintf(name, sizeof name, "%s_velocity_at_%.3g_s", t.quantity.c_str(), t.time[i]);
-    e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]), e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
+    e.names.push_back(name), e.metric.push_back("velocity"), e.time.push_back(t.time[i]),
+        e.measured.push_back(t.velocity[i]), e.noise.push_back(noise);
   }
   e.last_time = e.runs_until = t.time.back();
   // A table reads only metrics.csv, but its runs keep a snapshot at every frame of the film it was read from,
@@ -102,7 +104,9 @@ Experiment table_experiment(const std::string& path, double noise, const std::st
   // The snapshots cost disk: 35 MB a quick-preset run.
   e.snapshot_every = clip_snapshot_every(kTableFilmFps);
   e.read = [t](const fs::path& run) { return table_reading(read_metrics(run / "metrics.csv"), t); };
-  e.read_as = [t](const fs::path& run, const Measurement& m) { return table_reading(read_metrics(run / "metrics.csv"), t, m); };
+  e.read_as = [t](const fs::path& run, const Measurement& m) {
+    return table_reading(read_metrics(run / "metrics.csv"), t, m);
+  };
   return e;
 }
 
@@ -113,9 +117,12 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
   const size_t n = first.names.size(), m = drops.size();
   for (size_t q = 1; q < m; ++q) {
     const Experiment& e = drops[q];
-    if (e.kind != first.kind) throw InputError(paths[q] + ": a " + e.kind + ", where " + paths[0] + " is a " + first.kind + " (repeated drops are read alike)");
+    if (e.kind != first.kind)
+      throw InputError(paths[q] + ": a " + e.kind + ", where " + paths[0] + " is a " + first.kind +
+                       " (repeated drops are read alike)");
     if (e.metric != first.metric)
-      throw InputError(paths[q] + ": " + std::to_string(e.names.size()) + " observables that are not the " + std::to_string(n) + " of " + paths[0] +
+      throw InputError(paths[q] + ": " + std::to_string(e.names.size()) + " observables that are not the " +
+                       std::to_string(n) + " of " + paths[0] +
                        " (repeated drops are read at the same metrics and times)");
   }
   Experiment mean = first;
@@ -133,7 +140,9 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
   }
   for (const Experiment& e : drops) {
     mean.last_time = std::max(mean.last_time, e.last_time), mean.runs_until = std::max(mean.runs_until, e.runs_until);
-    if (e.snapshot_every > 0) mean.snapshot_every = mean.snapshot_every > 0 ? std::min(mean.snapshot_every, e.snapshot_every) : e.snapshot_every;
+    if (e.snapshot_every > 0)
+      mean.snapshot_every =
+          mean.snapshot_every > 0 ? std::min(mean.snapshot_every, e.snapshot_every) : e.snapshot_every;
   }
   // A run as each drop reads it, averaged.
   auto mean_of = [n](const auto& readings) {
@@ -180,8 +189,13 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     metrics.push_back(m);
   }
   auto value = [](const video::BlobMeasurement& b, const std::string& m) {
-    return m == "front_depth" ? b.front_depth_m : m == "rear_depth" ? b.rear_depth_m : m == "centroid_depth" ? b.centroid_depth_m
-         : m == "width" ? b.width_m : m == "height" ? b.height_m : m == "area" ? b.area_m2 : double(b.fragments);
+    return m == "front_depth"      ? b.front_depth_m
+           : m == "rear_depth"     ? b.rear_depth_m
+           : m == "centroid_depth" ? b.centroid_depth_m
+           : m == "width"          ? b.width_m
+           : m == "height"         ? b.height_m
+           : m == "area"           ? b.area_m2
+                                   : double(b.fragments);
   };
   // Each metric's reading noise from the clip's own frames (reading_noise), at least its rounding to pixels
   // (metric_rounding, for the blob's median area after the release): from the blob at rest before the release
@@ -209,7 +223,8 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   double last_frame_time = -1;
   // At the release too (t = 0, the blob as the sampler left it: only the camera and the reading can differ
   // there), when the background is clear of the resting blob.
-  const size_t release_frame = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), -half_frame) - clip.time.begin());
+  const size_t release_frame =
+      size_t(std::lower_bound(clip.time.begin(), clip.time.end(), -half_frame) - clip.time.begin());
   const bool at_release = release_frame < clip.time.size() && std::abs(clip.time[release_frame]) <= half_frame &&
                           background_clear_of_the_resting_blob(clip, cal.background, release_frame);
   // The frames read, in time: the release's, every frame up to every_frame_until, then the first frame from
@@ -220,7 +235,8 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     if (clip.time[i] > half_frame) frames.push_back(i);
   for (int step = 1; 0.1 * step <= std::min(clip.time.back(), until) + half_frame + 1e-9; ++step) {
     const double nominal = 0.1 * step;
-    const size_t i = size_t(std::lower_bound(clip.time.begin(), clip.time.end(), nominal - half_frame - 1e-9) - clip.time.begin());
+    const size_t i =
+        size_t(std::lower_bound(clip.time.begin(), clip.time.end(), nominal - half_frame - 1e-9) - clip.time.begin());
     if (i >= clip.time.size() || clip.time[i] > nominal + half_frame + 1e-9 || clip.time[i] > until + 1e-9) continue;
     frames.push_back(i);
   }
@@ -265,7 +281,9 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
         renderer = std::make_unique<render::Renderer>();
         film = std::make_unique<FilmedRun>(*context, *renderer, filming, reading, box);
       }
-      return kept.add(i, file, when, film->measure(film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, when))));
+      return kept.add(
+          i, file, when,
+          film->measure(film->film(render::scene_from_vtu(read_particles_vtu((run / file).string()), box, when))));
     };
     std::vector<double> v;
     for (size_t j = 0; j < metric.size(); ++j) {
@@ -291,8 +309,8 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   return e;
 }
 
-Experiment read_experiment(const std::string& path, const std::string& metrics, const Vec3& box, double until, double noise,
-                           double every_frame_until) {
+Experiment read_experiment(const std::string& path, const std::string& metrics, const Vec3& box, double until,
+                           double noise, double every_frame_until) {
   if (!(every_frame_until >= 0)) throw InputError("--every-frame-until must be >= 0 (s)");
   if (!is_clip(path)) {
     if (every_frame_until > 0) throw InputError("--every-frame-until: " + path + " is a table, not a clip");
@@ -302,10 +320,13 @@ Experiment read_experiment(const std::string& path, const std::string& metrics, 
 }
 
 size_t nearest_grid_point(const std::vector<double>& grid, double k) {
-  return size_t(std::min_element(grid.begin(), grid.end(), [&](double a, double b) { return std::abs(a - k) < std::abs(b - k); }) - grid.begin());
+  return size_t(std::min_element(grid.begin(), grid.end(),
+                                 [&](double a, double b) { return std::abs(a - k) < std::abs(b - k); }) -
+                grid.begin());
 }
 
-std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e) {
+std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base,
+                                 const Experiment& e) {
   std::vector<Member> members;
   // Past the last measured time by 0.1 s: room for a reading whose time origin is shifted (a diagnosis fits
   // shifts up to 5 x the time_origin effect's default 0.02 s). Kept snapshots end the run on one, so that

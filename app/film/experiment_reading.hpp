@@ -31,7 +31,7 @@ bool is_clip(const std::string& path);
 
 // What is measured: named observables at times, with their values and noise, and how to read them off a run.
 struct Experiment {
-  std::string kind;  // "table" or "footage"
+  std::string kind;                        // "table" or "footage"
   std::vector<std::string> names, metric;  // per observable: its name, and what it measures ("velocity", "width"...)
   std::vector<double> time, measured, noise;
   std::vector<double> shared_noise;  // per observable, or empty: the noise's part the runs share (CalibrationData)
@@ -47,7 +47,7 @@ struct Experiment {
   // differ by under 0.05 s (a late origin ends a clip 0.04 s early) then share every run.
   double runs_until = 0;
   double snapshot_every = 0;  // > 0: the runs keep particle snapshots this often (the footage's frames; a table's film)
-  int drops = 1;               // the repeated drops of one case it is the mean of (repeated_drops)
+  int drops = 1;              // the repeated drops of one case it is the mean of (repeated_drops)
   std::function<std::vector<double>(const std::filesystem::path& run_dir)> read;
   // The reading as the experiment would have made it with measurement effects (nullptr: not supported for
   // this kind of experiment).
@@ -56,7 +56,8 @@ struct Experiment {
 
 // The members of a study: the base case at every k of the grid with `seeds` seeds from `seed_base`, run to
 // the experiment's runs_until plus 0.1 s, keeping what its reading needs and a checkpoint every 0.1 s.
-std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base, const Experiment& e);
+std::vector<Member> grid_members(const Case& base, const std::vector<double>& grid, int seeds, int seed_base,
+                                 const Experiment& e);
 
 Experiment table_experiment(const std::string& path, double noise, const std::string& metrics);
 // Repeated drops of one case, each read as it was measured (its own camera, frame times and noise): their
@@ -69,10 +70,12 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
 // moves more than the other two (the withheld-effect benchmark, docs/diagnosis.md).
 inline constexpr const char* kClipMetrics = "front_depth,width,height";
 // The help of calibrate's and diagnose's --every-frame-until (read_experiment).
-inline constexpr const char* kEveryFrameHelp = "A clip read at every frame up to this time (s; e.g. 0.2, the acceleration window), every 0.1 s after";
+inline constexpr const char* kEveryFrameHelp =
+    "A clip read at every frame up to this time (s; e.g. 0.2, the acceleration window), every 0.1 s after";
 // Every metric a clip can be read for (`--metrics`): the blob's front, rear and centroid depth below the
 // surface (m), its width and height (m), its area in the image (m²) and the number of its fragments.
-inline constexpr std::array<std::string_view, 7> kClipMetricNames{"front_depth", "rear_depth", "centroid_depth", "width", "height", "area", "fragments"};
+inline constexpr std::array<std::string_view, 7> kClipMetricNames{
+    "front_depth", "rear_depth", "centroid_depth", "width", "height", "area", "fragments"};
 // kClipMetricNames joined by `separator`, for help texts and errors.
 std::string clip_metric_list(const std::string& separator = ",");
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
@@ -86,7 +89,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
                               double every_frame_until = 0);
 // The experiment at `path` as calibrate and diagnose read it: a clip (footage_experiment) or a velocity table
 // (table_experiment, `noise` its sd). InputError when `every_frame_until` is negative, or above 0 for a table.
-Experiment read_experiment(const std::string& path, const std::string& metrics, const Vec3& box, double until, double noise,
-                           double every_frame_until);
+Experiment read_experiment(const std::string& path, const std::string& metrics, const Vec3& box, double until,
+                           double noise, double every_frame_until);
 
 }  // namespace cohesim::app

@@ -5,8 +5,8 @@
 
 namespace cohesim::app {
 
-FilmedRun::FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& filming, const FootageCalibration& reading,
-                     const Vec3& box)
+FilmedRun::FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& filming,
+                     const FootageCalibration& reading, const Vec3& box)
     : context_(context),
       renderer_(renderer),
       calibration_(reading),

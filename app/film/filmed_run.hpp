@@ -19,12 +19,13 @@ namespace cohesim::app {
 class FilmedRun {
  public:
   // `context` is current and of the clip's size; `renderer` draws into it.
-  FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& calibration, const Vec3& box)
+  FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& calibration,
+            const Vec3& box)
       : FilmedRun(context, renderer, calibration, calibration, box) {}
   // Filmed through one camera, read with another calibration (measurement_model.hpp: a camera that is not
   // the one its calibration claims, a reading with its own threshold).
-  FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& filming, const FootageCalibration& reading,
-            const Vec3& box);
+  FilmedRun(render::GlContext& context, render::Renderer& renderer, const FootageCalibration& filming,
+            const FootageCalibration& reading, const Vec3& box);
   // The frame the camera would record of this state.
   const render::Image& film(const render::Scene& scene);
   // The clip's metrics of a filmed frame.

@@ -1,5 +1,6 @@
 #include "app/film/footage_calibration.hpp"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <limits>
 #include <optional>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
@@ -110,11 +110,14 @@ FootageCalibration parse_calibration(const std::string& text, const std::string&
   const Values v(t, path);
   FootageCalibration c;
   c.file = path;
-  static const char* known[] = {"mm_per_px", "surface_row", "roi", "polarity", "threshold", "background", "release_time",
-                                "open_px", "min_fragment_px", "scale_points", "scale_distance_mm", "tank_width_px",
-                                "tank_width_mm", "camera", "distance_mm", "focal_length_px", "blur_px"};
+  static const char* known[] = {
+      "mm_per_px",         "surface_row",   "roi",           "polarity",        "threshold",
+      "background",        "release_time",  "open_px",       "min_fragment_px", "scale_points",
+      "scale_distance_mm", "tank_width_px", "tank_width_mm", "camera",          "distance_mm",
+      "focal_length_px",   "blur_px"};
   for (const auto& [key, value] : t) {
-    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) == std::end(known))
+    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key.str() == k; }) ==
+        std::end(known))
       v.fail("unknown key '" + printable(key.str()) + "'");
     (void)value;
   }
@@ -196,13 +199,15 @@ std::string FootageCalibration::source_of(const std::string& key, const std::str
   return file.empty() ? what + " (the default)" : file + ": " + what;
 }
 
-std::string calibration_text_with(const std::string& text, const std::string& key, double value, const std::string& comment) {
+std::string calibration_text_with(const std::string& text, const std::string& key, double value,
+                                  const std::string& comment) {
   std::istringstream in(text);
   std::string out, line;
   while (std::getline(in, line)) {
     const size_t first = line.find_first_not_of(" \t");
     if (first != std::string::npos && line.compare(first, key.size(), key) == 0 &&
-        line.find_first_not_of(" \t", first + key.size()) == line.find('=', first)) continue;
+        line.find_first_not_of(" \t", first + key.size()) == line.find('=', first))
+      continue;
     out += line + "\n";
   }
   return out + key + " = " + number_text(value) + "  # " + comment + "\n";
@@ -211,8 +216,8 @@ std::string calibration_text_with(const std::string& text, const std::string& ke
 std::string sidecar_of(const std::string& footage) {
   // clip.calib.toml beside clip.mp4, or clip.mp4.calib.toml.
   const std::filesystem::path f(footage);
-  for (const std::filesystem::path& s : {std::filesystem::path(f).replace_extension(".calib.toml"),
-                                         std::filesystem::path(footage + ".calib.toml")})
+  for (const std::filesystem::path& s :
+       {std::filesystem::path(f).replace_extension(".calib.toml"), std::filesystem::path(footage + ".calib.toml")})
     if (std::filesystem::is_regular_file(s)) return s.string();
   return "";
 }

@@ -53,7 +53,8 @@ FootageCalibration read_calibration(const std::string& path);
 FootageCalibration parse_calibration(const std::string& text, const std::string& path);
 // A calibration file's text with KEY set to VALUE: its own KEY lines dropped, `KEY = VALUE  # COMMENT`
 // appended (a synthetic clip's sidecar states its release and its lens's blur).
-std::string calibration_text_with(const std::string& text, const std::string& key, double value, const std::string& comment);
+std::string calibration_text_with(const std::string& text, const std::string& key, double value,
+                                  const std::string& comment);
 // The sidecar calibration of a clip if there is one ("" otherwise).
 std::string sidecar_of(const std::string& footage);
 

@@ -115,7 +115,8 @@ BlobSeries measure_footage(const std::string& path, const FootageCalibration& ca
 }
 
 double metric_rounding(const std::string& metric, double px, double area_m2) {
-  if (metric == "front_depth" || metric == "rear_depth" || metric == "width" || metric == "height") return pixel_rounding(px);
+  if (metric == "front_depth" || metric == "rear_depth" || metric == "width" || metric == "height")
+    return pixel_rounding(px);
   const double radius = std::sqrt(std::max(area_m2, px * px) / std::numbers::pi);  // at least a pixel
   if (metric == "centroid_depth") return pixel_rounding(px) * std::sqrt(px / (std::numbers::pi * radius));
   if (metric == "area") return pixel_rounding(px) * px * std::sqrt(2 * std::numbers::pi * radius / px);

@@ -16,7 +16,7 @@ struct BlobSeries {
   std::vector<double> time;  // s since the release
   std::vector<video::BlobMeasurement> blob;
   double fps = 25.0;
-  double release = 0.0;      // s into the clip
+  double release = 0.0;  // s into the clip
   // The frames (indices into blob) whose per-pixel median is the background; empty when there is none.
   std::vector<size_t> background_frames;
   // Front depth per frame (NaN where no blob), the paper's s/t over 5 frames and a smoothed velocity.
@@ -27,7 +27,8 @@ struct BlobSeries {
 
 // Measures every frame of the clip (InputError for a file FFmpeg cannot read, a clip cut short or a still
 // image, and a calibration that does not fit the clip: check_calibration).
-BlobSeries measure_footage(const std::string& path, const FootageCalibration& calibration, video::FootageInfo* info = nullptr);
+BlobSeries measure_footage(const std::string& path, const FootageCalibration& calibration,
+                           video::FootageInfo* info = nullptr);
 
 // The release: the frame before the front first moves down by more than 2 px and keeps moving for the
 // next 5 frames (the first frame's time when it never does).

@@ -5,8 +5,8 @@
 
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
-#include "engine/run_manifest.hpp"
 #include "engine/measurement.hpp"
+#include "engine/run_manifest.hpp"
 
 namespace fs = std::filesystem;
 
@@ -69,8 +69,9 @@ std::vector<double> table_reading(const Metrics& m, const VelocityTable& t, cons
       v[i] = -e.scale * m.at(state(ti), "centroid_vz_m_s");
       continue;
     }
-    const double from = e.velocity_window > 0 ? std::max(0.0, ti - e.velocity_window)
-                        : t.quantity == "front_interval" ? (i ? t.time[i - 1] : 0.0) : 0.0;
+    const double from = e.velocity_window > 0            ? std::max(0.0, ti - e.velocity_window)
+                        : t.quantity == "front_interval" ? (i ? t.time[i - 1] : 0.0)
+                                                         : 0.0;
     v[i] = e.scale * (m.at(state(from), "front_z_m") - m.at(state(ti), "front_z_m")) / (ti - from);
   }
   return v;

@@ -28,20 +28,23 @@ const std::string& program_hash() {
 void append_calibration(std::string& key, const char* what, const FootageCalibration& c) {
   const video::ImageScale& s = c.scale;
   char line[512];
-  std::snprintf(line, sizeof line,
-                "%s: m_per_px=%.17g surface_row=%.17g roi=%d,%d,%d,%d polarity=%d threshold=%.17g threshold_offset=%.17g "
-                "min_fragment_px=%d open_px=%d perspective=%d distance_m=%.17g focal_px=%.17g blur_px=%.17g background=",
-                what, s.m_per_px, s.surface_row, s.roi_x, s.roi_y, s.roi_w, s.roi_h, int(s.polarity), s.threshold, s.threshold_offset,
-                s.min_fragment_px, s.open_px, int(c.perspective), c.distance_m, c.focal_px, c.blur_px);
+  std::snprintf(
+      line, sizeof line,
+      "%s: m_per_px=%.17g surface_row=%.17g roi=%d,%d,%d,%d polarity=%d threshold=%.17g threshold_offset=%.17g "
+      "min_fragment_px=%d open_px=%d perspective=%d distance_m=%.17g focal_px=%.17g blur_px=%.17g background=",
+      what, s.m_per_px, s.surface_row, s.roi_x, s.roi_y, s.roi_w, s.roi_h, int(s.polarity), s.threshold,
+      s.threshold_offset, s.min_fragment_px, s.open_px, int(c.perspective), c.distance_m, c.focal_px, c.blur_px);
   key += line + c.background + "\n";
 }
 
 constexpr const char* kHeader =
-    "index,file,time,found,front_depth_m,rear_depth_m,centroid_depth_m,centroid_x_m,width_m,width_5_95_m,height_m,area_m2,fragments,polarity";
+    "index,file,time,found,front_depth_m,rear_depth_m,centroid_depth_m,centroid_x_m,width_m,width_5_95_m,height_m,area_"
+    "m2,fragments,polarity";
 
 }  // namespace
 
-std::string filming_key(const FootageCalibration& filming, const FootageCalibration& reading, int width, int height, const Vec3& box) {
+std::string filming_key(const FootageCalibration& filming, const FootageCalibration& reading, int width, int height,
+                        const Vec3& box) {
   if (program_hash().empty()) return "";
   // The release time is the clip's, not the camera's: the runs are filmed at their own times.
   std::string key = "program " + program_hash() + "\n";
@@ -70,7 +73,8 @@ SnapshotReadings::SnapshotReadings(const fs::path& run, const std::string& key) 
       e.time = std::stod(cells[2]);
       video::BlobMeasurement& b = e.blob;
       b.found = cells[3] == "1";
-      b.front_depth_m = std::stod(cells[4]), b.rear_depth_m = std::stod(cells[5]), b.centroid_depth_m = std::stod(cells[6]);
+      b.front_depth_m = std::stod(cells[4]), b.rear_depth_m = std::stod(cells[5]),
+      b.centroid_depth_m = std::stod(cells[6]);
       b.centroid_x_m = std::stod(cells[7]), b.width_m = std::stod(cells[8]), b.width_5_95_m = std::stod(cells[9]);
       b.height_m = std::stod(cells[10]), b.area_m2 = std::stod(cells[11]), b.fragments = std::stoi(cells[12]);
       b.polarity = video::Polarity(std::stoi(cells[13]));
@@ -86,7 +90,8 @@ const video::BlobMeasurement* SnapshotReadings::find(size_t index, const std::st
   return &it->second.blob;
 }
 
-const video::BlobMeasurement& SnapshotReadings::add(size_t index, const std::string& file, double time, const video::BlobMeasurement& b) {
+const video::BlobMeasurement& SnapshotReadings::add(size_t index, const std::string& file, double time,
+                                                    const video::BlobMeasurement& b) {
   Entry& e = entries_[index] = Entry{file, time, b};
   e.blob.width_profile_m.clear();
   added_ = true;
@@ -100,9 +105,9 @@ void SnapshotReadings::save() const {
     if (e.file.find_first_of(",\n") != std::string::npos) continue;  // not a CSV cell: filmed again next time
     const video::BlobMeasurement& b = e.blob;
     char line[640];
-    std::snprintf(line, sizeof line, "%zu,%s,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", index, e.file.c_str(), e.time,
-                  int(b.found), b.front_depth_m, b.rear_depth_m, b.centroid_depth_m, b.centroid_x_m, b.width_m, b.width_5_95_m, b.height_m,
-                  b.area_m2, b.fragments, int(b.polarity));
+    std::snprintf(line, sizeof line, "%zu,%s,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", index,
+                  e.file.c_str(), e.time, int(b.found), b.front_depth_m, b.rear_depth_m, b.centroid_depth_m,
+                  b.centroid_x_m, b.width_m, b.width_5_95_m, b.height_m, b.area_m2, b.fragments, int(b.polarity));
     text += line;
   }
   // Only a saving: a cache that cannot be written costs the filming next time, not this reading.

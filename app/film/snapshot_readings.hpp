@@ -22,7 +22,8 @@
 namespace cohesim::app {
 
 // The key of a camera and a reading for RUN/readings/<key>.csv.
-std::string filming_key(const FootageCalibration& filming, const FootageCalibration& reading, int width, int height, const Vec3& box);
+std::string filming_key(const FootageCalibration& filming, const FootageCalibration& reading, int width, int height,
+                        const Vec3& box);
 
 class SnapshotReadings {
  public:
@@ -32,7 +33,8 @@ class SnapshotReadings {
   // The measurement of snapshot `index` (file `file` at time `time`), or null when none is kept.
   const video::BlobMeasurement* find(size_t index, const std::string& file, double time) const;
   // Keeps a measurement (its scalars) and returns it as kept.
-  const video::BlobMeasurement& add(size_t index, const std::string& file, double time, const video::BlobMeasurement& b);
+  const video::BlobMeasurement& add(size_t index, const std::string& file, double time,
+                                    const video::BlobMeasurement& b);
   // Writes the file again when something was added: a new file renamed over the old, so that a reading
   // interrupted or run beside another leaves a whole file (the last writer's).
   void save() const;

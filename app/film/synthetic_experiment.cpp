@@ -48,12 +48,14 @@ std::vector<double> table_times(double duration) {
 std::pair<std::string, std::optional<double>> parse_effect(const std::string& text) {
   const size_t eq = text.find('=');
   const std::string name = text.substr(0, eq);
-  if (!find_effect(name)) throw InputError("--effect " + text + ": unknown effect '" + name + "' (cohesim effects lists them)");
+  if (!find_effect(name))
+    throw InputError("--effect " + text + ": unknown effect '" + name + "' (cohesim effects lists them)");
   if (eq == std::string::npos) return {name, std::nullopt};
   const std::string value = text.substr(eq + 1);
   char* end = nullptr;
   const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != '\0' || !std::isfinite(v)) throw InputError("--effect " + text + ": the strength '" + value + "' is not a number");
+  if (value.empty() || *end != '\0' || !std::isfinite(v))
+    throw InputError("--effect " + text + ": the strength '" + value + "' is not a number");
   return {name, v};
 }
 
@@ -73,7 +75,8 @@ Case experiment_case(const ExperimentSpec& spec) {
 int make_synthetic_experiment(const ExperimentSpec& spec) {
   // Everything is checked before anything is written.
   if (!(spec.fps > 0.0) || spec.fps > 1000.0) throw InputError("--fps must be in (0, 1000]");
-  if (spec.width % 2 || spec.height % 2 || spec.width < 16 || spec.height < 16) throw InputError("--size must be even and at least 16x16");
+  if (spec.width % 2 || spec.height % 2 || spec.width < 16 || spec.height < 16)
+    throw InputError("--size must be even and at least 16x16");
   if (!(spec.lead_in >= 0.0)) throw InputError("--lead-in must be >= 0");
   const Case c = experiment_case(spec);
   Measurement m = measurement_of(c);
@@ -109,7 +112,8 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
   const fs::path staging = dir.string() + ".making";
   fs::remove_all(staging);
   make_directories(staging.string());
-  const fs::path run_dir = fs::path(cache_directory()) / "synth-runs" / (std::to_string(::getpid()) + "-" + std::to_string(std::time(nullptr)));
+  const fs::path run_dir = fs::path(cache_directory()) / "synth-runs" /
+                           (std::to_string(::getpid()) + "-" + std::to_string(std::time(nullptr)));
   std::map<int, std::vector<uint8_t>> ready;
   int written = 0;
   {
@@ -127,7 +131,8 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
         video::apply_optics(seen, spec.width, spec.height, spec.optics, it->second);
         ready[it->second] = std::move(seen);
       }
-      while (!ready.empty() && ready.begin()->first == written) writer.write(ready.begin()->second.data()), ready.erase(ready.begin()), ++written;
+      while (!ready.empty() && ready.begin()->first == written)
+        writer.write(ready.begin()->second.data()), ready.erase(ready.begin()), ++written;
     };
     const RunStatus status = run_case(c, run_dir.string(), options);
     fs::remove_all(run_dir);
@@ -136,28 +141,35 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
       std::fprintf(stderr, "cohesim: interrupted; nothing written\n");
       return 130;
     }
-    if (written != frames) throw SimulationError("synth: " + std::to_string(written) + " of " + std::to_string(frames) + " frames were filmed");
+    if (written != frames)
+      throw SimulationError("synth: " + std::to_string(written) + " of " + std::to_string(frames) +
+                            " frames were filmed");
     writer.finish();
   }
 
   // The sidecar: what the experiment claims, with the release where its reading put it (time origin), and
   // the lens's blur as its camera's calibration measured it (the optics are the camera's, not an effect).
   const double release = lead / spec.fps + m.time_origin;
-  const std::string claimed = spec.camera.empty() ? "# The camera of a synthetic experiment: orthographic, the liquid surface on image row 20.\n"
-                                                    "mm_per_px = 0.4\nsurface_row = 20\n"
-                                                  : read_file(spec.camera);
-  const std::string calib = calibration_text_with(calibration_text_with(claimed, "release_time", release, "s into the clip"), "blur_px",
-                                                  spec.optics.blur_px, "the lens's Gaussian sigma, px");
+  const std::string claimed =
+      spec.camera.empty()
+          ? "# The camera of a synthetic experiment: orthographic, the liquid surface on image row 20.\n"
+            "mm_per_px = 0.4\nsurface_row = 20\n"
+          : read_file(spec.camera);
+  const std::string calib =
+      calibration_text_with(calibration_text_with(claimed, "release_time", release, "s into the clip"), "blur_px",
+                            spec.optics.blur_px, "the lens's Gaussian sigma, px");
   const fs::path clip = staging / "footage.mp4";
   write_file_atomically((staging / "footage.mp4.calib.toml").string(), calib);
 
   // velocity.csv: the clip read as the experiment read it.
-  const FootageCalibration reading = reading_calibration(read_calibration((staging / "footage.mp4.calib.toml").string()), m);
+  const FootageCalibration reading =
+      reading_calibration(read_calibration((staging / "footage.mp4.calib.toml").string()), m);
   const BlobSeries series = measure_footage(clip.string(), reading);
   const VelocityTable table = read_front_velocity(series, table_times(c.run.duration), m);
   std::ostringstream csv;
   csv << "# A synthetic experiment (cohesim synth): the front velocity read from footage.mp4 as the paper's Table 3,\n"
-         "# v = s/t per 0.2-s interval at 25 frames/s, positive downward.\n# quantity: front_interval\ntime_s,velocity_m_s\n";
+         "# v = s/t per 0.2-s interval at 25 frames/s, positive downward.\n# quantity: "
+         "front_interval\ntime_s,velocity_m_s\n";
   char row[64];
   for (size_t i = 0; i < table.time.size(); ++i) {
     std::snprintf(row, sizeof row, "%g,%.4g\n", table.time[i], table.velocity[i]);  // 0.1 mm/s, as a reading
@@ -167,9 +179,12 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
 
   // The truth, beside DIR.
   std::ostringstream truth;
-  truth << "# How " << dir.filename().string() << "/ was made. No analysis reads this file: it is the answer a diagnosis should find.\n"
-        << "case_file = \"" << spec.case_file << "\"\nseed = " << spec.seed << "\nrelease_time = " << number(lead / spec.fps)
-        << "  # s into the clip: the true release\nfps = " << number(spec.fps) << "\ncamera = \"" << spec.camera << "\"\n";
+  truth << "# How " << dir.filename().string()
+        << "/ was made. No analysis reads this file: it is the answer a diagnosis should find.\n"
+        << "case_file = \"" << spec.case_file << "\"\nseed = " << spec.seed
+        << "\nrelease_time = " << number(lead / spec.fps)
+        << "  # s into the clip: the true release\nfps = " << number(spec.fps) << "\ncamera = \"" << spec.camera
+        << "\"\n";
   truth << "effects = [";
   const auto active = active_effects(c);
   for (size_t i = 0; i < active.size(); ++i) truth << (i ? ", " : "") << '"' << active[i].info->name << '"';
@@ -183,7 +198,8 @@ int make_synthetic_experiment(const ExperimentSpec& spec) {
         << "\nframe_jitter = " << number(m.frame_jitter) << "\nvelocity_window = " << number(m.velocity_window) << "\n"
         << "[optics]\ngradient = " << number(spec.optics.gradient) << "\nvignette = " << number(spec.optics.vignette)
         << "\nblur_px = " << number(spec.optics.blur_px) << "\nnoise = " << number(spec.optics.noise)
-        << "\nseed = " << spec.optics.seed << "\n[run]\ncase = '''\n" << case_to_toml(c) << "'''\n";
+        << "\nseed = " << spec.optics.seed << "\n[run]\ncase = '''\n"
+        << case_to_toml(c) << "'''\n";
 
   // Into place: DIR replaced only now that everything is made.
   fs::remove_all(dir);

@@ -25,8 +25,8 @@ namespace cohesim::app {
 
 struct ExperimentSpec {
   std::string case_file;
-  std::vector<CaseOverride> sets;                                     // after the synth defaults
-  std::vector<std::pair<std::string, std::optional<double>>> effects; // name, strength (default: the registry's)
+  std::vector<CaseOverride> sets;                                      // after the synth defaults
+  std::vector<std::pair<std::string, std::optional<double>>> effects;  // name, strength (default: the registry's)
   std::string camera;  // a calibration TOML; "" the sample experiment's camera (0.4 mm/px, surface row 20)
   std::string out;
   int width = 960, height = 540;

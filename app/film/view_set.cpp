@@ -1,8 +1,8 @@
 #include "app/film/view_set.hpp"
 
 #include <algorithm>
-#include <map>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "app/film/footage_calibration.hpp"
@@ -33,7 +33,8 @@ CameraPlacement placement_of(const FootageCalibration& cal) {
 }
 
 render::Camera footage_camera(const CameraPlacement& p, const Vec3& box, int w, int h) {
-  if (p.distance_m > 0 && p.focal_px > 0) return render::calibrated_perspective_camera(box, w, h, p.distance_m, p.focal_px, p.surface_row);
+  if (p.distance_m > 0 && p.focal_px > 0)
+    return render::calibrated_perspective_camera(box, w, h, p.distance_m, p.focal_px, p.surface_row);
   return render::calibrated_front_camera(box, w, h, p.m_per_px, p.surface_row);
 }
 
@@ -68,9 +69,11 @@ Vec3 parse_point(const std::string& option, const std::string& text) {
 
 namespace {
 const std::map<std::string, render::ColourMode>& colour_modes() {
-  static const std::map<std::string, render::ColourMode> m = {
-      {"uniform", render::ColourMode::uniform}, {"speed", render::ColourMode::speed}, {"height", render::ColourMode::height},
-      {"cluster", render::ColourMode::cluster}, {"cohesive_force", render::ColourMode::cohesive_force}};
+  static const std::map<std::string, render::ColourMode> m = {{"uniform", render::ColourMode::uniform},
+                                                              {"speed", render::ColourMode::speed},
+                                                              {"height", render::ColourMode::height},
+                                                              {"cluster", render::ColourMode::cluster},
+                                                              {"cohesive_force", render::ColourMode::cohesive_force}};
   return m;
 }
 
@@ -78,7 +81,8 @@ const std::map<std::string, render::ColourMode>& colour_modes() {
 
 render::ColourMode parse_colour(const std::string& name) {
   const auto it = colour_modes().find(name);
-  if (it == colour_modes().end()) throw InputError("unknown colour mode '" + name + "' (uniform, speed, height, cluster, cohesive_force)");
+  if (it == colour_modes().end())
+    throw InputError("unknown colour mode '" + name + "' (uniform, speed, height, cluster, cohesive_force)");
   return it->second;
 }
 
@@ -120,7 +124,8 @@ const std::vector<uint8_t>& ViewSet::draw(const render::Scene& scene,
     renderer_->draw(s, camera_for(views_[v], scene.box, width_, height_, camera_), style_);
     const render::Image img = context_->read_frame();
     if (each) each(views_[v], img);
-    for (int y = 0; y < height_; ++y) std::copy_n(&img.rgb[size_t(y) * row], row, &composite_[size_t(y) * wide + v * row]);
+    for (int y = 0; y < height_; ++y)
+      std::copy_n(&img.rgb[size_t(y) * row], row, &composite_[size_t(y) * wide + v * row]);
   }
   return composite_;
 }

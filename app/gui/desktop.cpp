@@ -3,21 +3,21 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
-#include <imgui_stdlib.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <imgui_stdlib.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <utility>
 #include <nlohmann/json.hpp>
+#include <utility>
 
+#include "app/film/view_set.hpp"
 #include "app/gui/lessons.hpp"
 #include "app/gui/plot.hpp"
-#include "app/film/view_set.hpp"
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
@@ -35,8 +35,9 @@ namespace {
 
 const char* kViews[] = {"front", "top", "3d", "slice"};
 const char* kColours[] = {"uniform", "speed", "height", "cluster", "cohesive_force"};
-const render::ColourMode kColourModes[] = {render::ColourMode::uniform, render::ColourMode::speed, render::ColourMode::height,
-                                           render::ColourMode::cluster, render::ColourMode::cohesive_force};
+const render::ColourMode kColourModes[] = {render::ColourMode::uniform, render::ColourMode::speed,
+                                           render::ColourMode::height, render::ColourMode::cluster,
+                                           render::ColourMode::cohesive_force};
 const char* kSpeeds[] = {"as fast as it computes", "1/10 of real time", "1/100 of real time", "1/1000 of real time"};
 const double kSpeedLimits[] = {0.0, 0.1, 0.01, 0.001};
 const ImU32 kRunColours[] = {IM_COL32(40, 110, 220, 255), IM_COL32(230, 120, 20, 255), IM_COL32(30, 160, 80, 255)};
@@ -77,7 +78,9 @@ double number(const std::string& text, const std::string& what) {
 }
 
 // Runs that share a packing's inputs (the engine's packing cache key) start from the same packing.
-std::string packing_key(const Case& c) { return c.init_from_csv() ? c.init_csv_path() : packing_cache_key(blob_spec_from_case(c)); }
+std::string packing_key(const Case& c) {
+  return c.init_from_csv() ? c.init_csv_path() : packing_cache_key(blob_spec_from_case(c));
+}
 
 // The front projection of a `field` m tall window following the blob, or the whole tank.
 render::Camera front_view(const render::Scene& s, double field, int w, int h) {
@@ -97,7 +100,8 @@ ImTextureID texture_id(unsigned name) { return reinterpret_cast<ImTextureID>(sta
 
 }  // namespace
 
-Desktop::Desktop(render::GlContext& window, const std::string& case_file, bool playing) : window_(window), playing_(playing) {
+Desktop::Desktop(render::GlContext& window, const std::string& case_file, bool playing)
+    : window_(window), playing_(playing) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
@@ -150,7 +154,7 @@ void Desktop::restart(Slot& s) {
 
 void Desktop::restart_all() {
   for (const auto& s : slots_) packing_for(case_of(s));  // throws before any run is touched
-  for (auto& s : slots_) s.run.reset();                   // free the cores before the new runs start
+  for (auto& s : slots_) s.run.reset();                  // free the cores before the new runs start
   for (auto& s : slots_) restart(s);
   clip_key_.clear();
 }
@@ -230,7 +234,8 @@ void Desktop::set_key(const std::string& key, const std::string& value) {
 }
 
 void Desktop::set_preset(int temperature_c, bool paper_resolution, bool as_published) {
-  if (temperature_c != 75 && temperature_c != 80 && temperature_c != 85) throw InputError("temperature presets: 75, 80, 85 (C, Table 1)");
+  if (temperature_c != 75 && temperature_c != 80 && temperature_c != 85)
+    throw InputError("temperature presets: 75, 80, 85 (C, Table 1)");
   Case c = load_case(preset_path(temperature_c, paper_resolution, as_published));
   c.run.seed = base_.run.seed;
   rebase(c);
@@ -315,7 +320,9 @@ void Desktop::write_screenshot(const std::string& png) {
   for (const auto& s : slots_) {
     MetricsRow m;
     const bool measured = s.run->latest(m);
-    j["runs"].push_back({{"k", s.k}, {"time_s", s.run->time()}, {"buoyancy", case_of(s).coupling.buoyancy},
+    j["runs"].push_back({{"k", s.k},
+                         {"time_s", s.run->time()},
+                         {"buoyancy", case_of(s).coupling.buoyancy},
                          {"u_p", measured ? -m.centroid_vz : 0.0}});
   }
   if (footage_) j["footage_frame"] = footage_->frame_at(shown_time());
@@ -359,7 +366,8 @@ void Desktop::record_frame() {
 
 void Desktop::draw_view(Slot& s, int width, int height) {
   if (!s.target) s.target = std::make_unique<render::RenderTarget>(width, height);
-  if (s.target->width() != width || s.target->height() != height) s.target->resize(width, height), s.drawn = ~uint64_t(0);
+  if (s.target->width() != width || s.target->height() != height)
+    s.target->resize(width, height), s.drawn = ~uint64_t(0);
   if (s.drawn == s.run->version() && !views_dirty_) return;
   render::Scene scene = s.run->scene();
   if (view_ != 3) scene.slice.reset();  // the liquid only in the slice view
@@ -392,13 +400,18 @@ void Desktop::readouts(const Slot& s) const {
   }
   const double weight = base_.particles.density * M_PI / 6.0 * std::pow(base_.particles.diameter, 3) * 9.81;
   ImGui::Text("t = %.3f s   u_p = %.4f m/s", m.time_s, -m.centroid_vz);
-  tooltip("t: simulated time since the release (s); u_p: the mass-weighted mean downward particle velocity (m/s), the paper's u_p");
+  tooltip(
+      "t: simulated time since the release (s); u_p: the mass-weighted mean downward particle velocity (m/s), the "
+      "paper's u_p");
   ImGui::Text("front %.1f mm deep, %.2f contacts", (base_.domain.size[2] - m.front_z) * 1e3, m.coordination);
-  tooltip("front: depth below the surface of the blob's lowest 1% of particle bottoms (mm); particle-particle contacts per particle");
+  tooltip(
+      "front: depth below the surface of the blob's lowest 1% of particle bottoms (mm); particle-particle contacts per "
+      "particle");
   ImGui::Text("liquid %.3f uN (%.3f without buoyancy), weight %.3f uN", m.mean_hydro_force * 1e6,
               m.mean_hydro_force_no_buoyancy * 1e6, weight * 1e6);
-  tooltip("mean upward liquid force per particle (drag + pressure gradient + viscous + buoyancy, uN), and the same without "
-          "the buoyancy (Table 4's hydrodynamic force in the paper's model); it equals the weight m g at steady settling");
+  tooltip(
+      "mean upward liquid force per particle (drag + pressure gradient + viscous + buoyancy, uN), and the same without "
+      "the buoyancy (Table 4's hydrodynamic force in the paper's model); it equals the weight m g at steady settling");
   if (e.empty()) {
     ImGui::Text("cohesion %.2f uN per contact", m.mean_cohesive_force * 1e6);
     tooltip("mean cohesive force k A per particle-particle contact (uN); Table 4 has 2.81 uN at k = 4000 J/m^3");
@@ -412,7 +425,8 @@ void Desktop::views_panel(const Rect& r) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float line = ImGui::GetTextLineHeightWithSpacing();
   const int n = int(slots_.size());
-  const int w = std::max(16, int((avail.x - 8.0f * float(n - 1)) / float(n))), h = std::max(16, int(avail.y - 5.0f * line));
+  const int w = std::max(16, int((avail.x - 8.0f * float(n - 1)) / float(n))),
+            h = std::max(16, int(avail.y - 5.0f * line));
   for (int i = 0; i < n; ++i) {
     Slot& s = slots_[size_t(i)];
     draw_view(s, w, h);
@@ -437,7 +451,8 @@ void Desktop::update_footage_image() {
   const double t = footage_->series().time[size_t(index)];
   // The silhouette of the first run at the frame's time, when the run has got there.
   const bool silhouette = overlay_ && t >= 0 && first.run->time() + 1e-9 >= t;
-  const std::string key = std::to_string(index) + (silhouette ? "/" + std::to_string(first.run->version() / 8) : "") + footage_path_;
+  const std::string key =
+      std::to_string(index) + (silhouette ? "/" + std::to_string(first.run->version() / 8) : "") + footage_path_;
   if (key == clip_key_) return;
   const video::Frame& fr = footage_->frame(index);
   const render::Scene scene = first.run->scene_at(t);
@@ -456,7 +471,8 @@ void Desktop::update_footage_image() {
   }
   // The tank and a margin of a third of its width each side.
   const double lx = scene.box.x;
-  const int x0 = int(cam.project({-lx / 3, scene.box.y / 2, scene.box.z}).x()), x1 = int(cam.project({lx * 4 / 3, scene.box.y / 2, scene.box.z}).x());
+  const int x0 = int(cam.project({-lx / 3, scene.box.y / 2, scene.box.z}).x()),
+            x1 = int(cam.project({lx * 4 / 3, scene.box.y / 2, scene.box.z}).x());
   clip_texture_.upload(crop_columns(shown, x0, x1));
   clip_key_ = key;
 }
@@ -473,15 +489,19 @@ void Desktop::footage_panel(const Rect& r) {
   update_footage_image();
   float t = float(shown_time());
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::SliderFloat("##scrub", &t, float(footage_->first_time()), float(footage_->last_time()), "t = %.2f s")) scrub(t);
+  if (ImGui::SliderFloat("##scrub", &t, float(footage_->first_time()), float(footage_->last_time()), "t = %.2f s"))
+    scrub(t);
   tooltip("the clip's time since the release (s); dragging stops following the first run");
   ImGui::Checkbox("follow run 1", &follow_);
   tooltip("show the clip at the first run's simulated time");
   ImGui::SameLine();
   if (ImGui::Checkbox("silhouette", &overlay_)) clip_key_.clear();
-  tooltip("the first run drawn in orange through the clip's calibrated camera, over the clip (once the run has reached the clip's time)");
+  tooltip(
+      "the first run drawn in orange through the clip's calibrated camera, over the clip (once the run has reached the "
+      "clip's time)");
   const int64_t index = footage_->frame_at(shown_time());
-  ImGui::Text("frame %lld, %.3f s into the clip", static_cast<long long>(index), footage_->series().time[size_t(index)] + footage_->series().release);
+  ImGui::Text("frame %lld, %.3f s into the clip", static_cast<long long>(index),
+              footage_->series().time[size_t(index)] + footage_->series().release);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float aspect = float(clip_texture_.width()) / float(std::max(1, clip_texture_.height()));
   const float h = std::min(avail.y, avail.x / aspect), w = h * aspect;
@@ -500,7 +520,8 @@ void Desktop::plots_panel(const Rect& r) {
     const std::vector<MetricsRow> h = slots_[i].run->history();
     const double lz = base_.domain.size[2];
     PlotSeries d{"run " + std::to_string(i + 1), kRunColours[i], {}, {}};
-    PlotSeries up{"run " + std::to_string(i + 1) + " u_p", (kRunColours[i] & 0x00FFFFFF) | 0x90000000, {}, {}, false, 1.0f};
+    PlotSeries up{
+        "run " + std::to_string(i + 1) + " u_p", (kRunColours[i] & 0x00FFFFFF) | 0x90000000, {}, {}, false, 1.0f};
     PlotSeries front{"run " + std::to_string(i + 1) + " front s/t", kRunColours[i], {}, {}};
     for (const auto& m : h) {
       d.x.push_back(m.time_s), d.y.push_back((lz - m.front_z) * 1e3);
@@ -508,7 +529,8 @@ void Desktop::plots_panel(const Rect& r) {
     }
     // The paper's reading of the film: the front's mean speed over the 0.2 s before (Table 3).
     const size_t lag = size_t(std::lround(0.2 / LiveRun::kPublishInterval));
-    for (size_t j = lag; j < h.size(); ++j) front.x.push_back(h[j].time_s), front.y.push_back((h[j - lag].front_z - h[j].front_z) / 0.2);
+    for (size_t j = lag; j < h.size(); ++j)
+      front.x.push_back(h[j].time_s), front.y.push_back((h[j - lag].front_z - h[j].front_z) / 0.2);
     depth.push_back(std::move(d));
     velocity.push_back(std::move(up)), velocity.push_back(std::move(front));
   }
@@ -578,17 +600,23 @@ void Desktop::controls_panel(const Rect& r) {
   };
   if (!screenshot_error_.empty()) status_ = std::exchange(screenshot_error_, ""), status_error_ = true;
   // The status line, always one line high so that the controls below never move.
-  ImGui::TextColored(status_error_ ? ImVec4(1.0f, 0.45f, 0.35f, 1.0f) : ImVec4(0.5f, 0.85f, 0.5f, 1.0f), "%s", status_.empty() ? " " : status_.c_str());
+  ImGui::TextColored(status_error_ ? ImVec4(1.0f, 0.45f, 0.35f, 1.0f) : ImVec4(0.5f, 0.85f, 0.5f, 1.0f), "%s",
+                     status_.empty() ? " " : status_.c_str());
 
   if (ImGui::CollapsingHeader("Case", ImGuiTreeNodeFlags_DefaultOpen)) {
     static const char* kTemperatures[] = {"75 C", "80 C", "85 C"};
     int t = (temperature_ - 75) / 5;
-    if (ImGui::Combo("temperature", &t, kTemperatures, 3)) attempt([&] { set_preset(75 + 5 * t, paper_resolution_, as_published_); });
-    tooltip("the paper's Table 1 at 75, 80 or 85 C: particle diameter (m) and density (kg/m^3), dodecane density (kg/m^3) and viscosity (Pa s)");
+    if (ImGui::Combo("temperature", &t, kTemperatures, 3))
+      attempt([&] { set_preset(75 + 5 * t, paper_resolution_, as_published_); });
+    tooltip(
+        "the paper's Table 1 at 75, 80 or 85 C: particle diameter (m) and density (kg/m^3), dodecane density (kg/m^3) "
+        "and viscosity (Pa s)");
     static const char* kResolutions[] = {"quick (2 mm cells)", "paper (1 mm cells)"};
     int res = paper_resolution_ ? 1 : 0;
-    if (ImGui::Combo("resolution", &res, kResolutions, 2)) attempt([&] { set_preset(temperature_, res == 1, as_published_); });
-    tooltip("quick: 30 x 30 x 100 liquid cells of 2 mm, 1.5 s; paper: 60 x 60 x 200 cells of 1 mm (Table 1), 5 s - slower");
+    if (ImGui::Combo("resolution", &res, kResolutions, 2))
+      attempt([&] { set_preset(temperature_, res == 1, as_published_); });
+    tooltip(
+        "quick: 30 x 30 x 100 liquid cells of 2 mm, 1.5 s; paper: 60 x 60 x 200 cells of 1 mm (Table 1), 5 s - slower");
     int seed = int(base_.run.seed);
     if (ImGui::InputInt("seed", &seed)) attempt([&] { set_seed(seed); });
     tooltip("the random packing of the blob (dimensionless); runs at the same seed start from the same packing");
@@ -604,20 +632,25 @@ void Desktop::controls_panel(const Rect& r) {
   if (ImGui::CollapsingHeader("Runs", ImGuiTreeNodeFlags_DefaultOpen)) {
     static const char* kModels[] = {"physical (with buoyancy)", "as published (the paper's runs: no buoyancy)"};
     int model = as_published_ ? 1 : 0;
-    if (ImGui::Combo("model", &model, kModels, 2)) attempt([&] { set_preset(temperature_, paper_resolution_, model == 1); });
-    tooltip("physical: the liquid's buoyancy on the particles (the experiment); as published: the paper's CFDEMcoupling "
-            "model A without Archimedes and its defaults (assets/cases/paper-*-as-published.toml), whose particles fall "
-            "with their full weight");
+    if (ImGui::Combo("model", &model, kModels, 2))
+      attempt([&] { set_preset(temperature_, paper_resolution_, model == 1); });
+    tooltip(
+        "physical: the liquid's buoyancy on the particles (the experiment); as published: the paper's CFDEMcoupling "
+        "model A without Archimedes and its defaults (assets/cases/paper-*-as-published.toml), whose particles fall "
+        "with their full weight");
     for (size_t i = 0; i < slots_.size(); ++i) {
       ImGui::PushID(int(i));
       float k = float(slots_[i].k);
       ImGui::TextColored(ImColor(kRunColours[i]).Value, "run %zu", i + 1);
       ImGui::SameLine();
       if (ImGui::SliderFloat("k (J/m^3)", &k, 0.0f, 12000.0f, "%.0f")) attempt([&] { set_k(i, k); });
-      tooltip("cohesion energy density k (J/m^3) of SJKR2, F = k A; the run restarts from the same packing. Ctrl+click to type a value");
+      tooltip(
+          "cohesion energy density k (J/m^3) of SJKR2, F = k A; the run restarts from the same packing. Ctrl+click to "
+          "type a value");
       double typed = slots_[i].k;
       ImGui::SetNextItemWidth(140);
-      if (ImGui::InputDouble("##typed", &typed, 500.0, 1000.0, "%.0f", ImGuiInputTextFlags_EnterReturnsTrue)) attempt([&] { set_k(i, typed); });
+      if (ImGui::InputDouble("##typed", &typed, 500.0, 1000.0, "%.0f", ImGuiInputTextFlags_EnterReturnsTrue))
+        attempt([&] { set_k(i, typed); });
       tooltip("k typed in (J/m^3); Enter applies it, +/- steps by 500");
       if (slots_.size() > 1) {
         ImGui::SameLine();
@@ -650,16 +683,23 @@ void Desktop::controls_panel(const Rect& r) {
     tooltip("restart every run from the release, t = 0 s, from the same packing");
     if (ImGui::Combo("speed", &speed_, kSpeeds, 4))
       for (auto& s : slots_) s.run->set_speed_limit(kSpeedLimits[speed_]);
-    tooltip("at most this much simulated time per second of wall time (s/s); the quick case computes at about 1/100 of real time here");
+    tooltip(
+        "at most this much simulated time per second of wall time (s/s); the quick case computes at about 1/100 of "
+        "real time here");
   }
 
   if (ImGui::CollapsingHeader("Views", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::Combo("view", &view_, kViews, 4)) views_dirty_ = true;
-    tooltip("front: the x-z projection, as the camera films; top: x-y; 3d: an orbit (drag to turn); slice: the liquid speed (m/s) on the central x-z plane, particles over it");
+    tooltip(
+        "front: the x-z projection, as the camera films; top: x-y; 3d: an orbit (drag to turn); slice: the liquid "
+        "speed (m/s) on the central x-z plane, particles over it");
     if (ImGui::Combo("colour", &colour_, kColours, 5)) views_dirty_ = true;
-    tooltip("particle colour: uniform, speed (m/s), height (m), cluster (touching particles), cohesive force (N, summed over contacts)");
+    tooltip(
+        "particle colour: uniform, speed (m/s), height (m), cluster (touching particles), cohesive force (N, summed "
+        "over contacts)");
     float field = float(field_mm_);
-    if (ImGui::SliderFloat("field (mm)", &field, 0.0f, 200.0f, field <= 0 ? "whole tank" : "%.0f mm")) field_mm_ = field, views_dirty_ = true;
+    if (ImGui::SliderFloat("field (mm)", &field, 0.0f, 200.0f, field <= 0 ? "whole tank" : "%.0f mm"))
+      field_mm_ = field, views_dirty_ = true;
     tooltip("height of the front and slice views' window (mm), which follows the blob; 0: the whole tank");
   }
 
@@ -680,8 +720,10 @@ void Desktop::controls_panel(const Rect& r) {
     int drag = 0;
     for (size_t i = 1; i < drags.size(); ++i)
       if (base_.coupling.drag == drags[i]) drag = int(i);
-    if (ImGui::Combo("drag", &drag, drags.data(), int(drags.size()))) attempt([&] { set_key("coupling.drag", std::string("\"") + drags[size_t(drag)] + "\""); });
-    tooltip(drag ? drag_model_registry()[size_t(drag - 1)].doc.c_str() : "no drag: the particles do not feel the liquid's velocity");
+    if (ImGui::Combo("drag", &drag, drags.data(), int(drags.size())))
+      attempt([&] { set_key("coupling.drag", std::string("\"") + drags[size_t(drag)] + "\""); });
+    tooltip(drag ? drag_model_registry()[size_t(drag - 1)].doc.c_str()
+                 : "no drag: the particles do not feel the liquid's velocity");
     auto switch_of = [&](const std::string& key, const std::string& name, const std::string& doc) {
       const std::string v = key_value_text(base_, key);
       if (v == "true" || v == "false") {
@@ -716,14 +758,17 @@ void Desktop::controls_panel(const Rect& r) {
       switch_of("effects." + e.name + ".enabled", e.name, e.what);
       ImGui::SameLine();
       ImGui::SetNextItemWidth(90);
-      switch_of("effects." + e.name + ".strength", "##strength", "strength of " + e.name + (e.unit.empty() ? "" : " (" + e.unit + ")"));
+      switch_of("effects." + e.name + ".strength", "##strength",
+                "strength of " + e.name + (e.unit.empty() ? "" : " (" + e.unit + ")"));
       ImGui::PopID();
     }
   }
 
   if (ImGui::CollapsingHeader("Footage", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::InputText("clip", &footage_path_);
-    tooltip("a clip of the experiment (.mp4, ...) with its calibration CLIP.calib.toml beside it (mm per pixel, surface row)");
+    tooltip(
+        "a clip of the experiment (.mp4, ...) with its calibration CLIP.calib.toml beside it (mm per pixel, surface "
+        "row)");
     if (ImGui::Button("Load clip")) attempt([&] { load_footage(footage_path_); });
     if (footage_) {
       ImGui::SameLine();
@@ -733,18 +778,25 @@ void Desktop::controls_panel(const Rect& r) {
 
   if (ImGui::CollapsingHeader("Diagnose")) {
     ImGui::InputText("into", &diagnosis_out_);
-    tooltip("the diagnosis's folder: diagnosis.json, report.md and its plots (the case is saved beside it as FOLDER.case.toml)");
+    tooltip(
+        "the diagnosis's folder: diagnosis.json, report.md and its plots (the case is saved beside it as "
+        "FOLDER.case.toml)");
     ImGui::InputText("options", &diagnosis_args_);
-    tooltip("cohesim diagnose's options: --k FIRST:LAST:STEP, --seeds N, --effects all|LIST, --cache DIR, --signature-k K ...");
+    tooltip(
+        "cohesim diagnose's options: --k FIRST:LAST:STEP, --seeds N, --effects all|LIST, --cache DIR, --signature-k K "
+        "...");
     ImGui::BeginDisabled(!footage_ || diagnosis_.running());
     if (ImGui::Button("Diagnose against the clip")) attempt([&] { start_diagnosis(diagnosis_out_, diagnosis_args_); });
     ImGui::EndDisabled();
     if (diagnosis_.running()) {
       ImGui::SameLine();
       if (ImGui::Button("Cancel")) diagnosis_.cancel();
-      tooltip("stops the diagnosis: its runs under way checkpoint, and the same diagnosis again resumes from the cache");
+      tooltip(
+          "stops the diagnosis: its runs under way checkpoint, and the same diagnosis again resumes from the cache");
     }
-    tooltip("runs the case on the k grid and the candidate effects' signatures (through the run cache), then where, which and how far");
+    tooltip(
+        "runs the case on the k grid and the candidate effects' signatures (through the run cache), then where, which "
+        "and how far");
     ImGui::InputText("diagnosis", &diagnosis_path_);
     tooltip("a diagnosis.json written by cohesim diagnose");
     ImGui::SameLine();
@@ -759,7 +811,8 @@ void Desktop::controls_panel(const Rect& r) {
     ImGui::InputText("video", &video_path_);
     tooltip("file for a video of the window (.mp4, H.264, one frame per 0.04 s of simulated time: the camera's 25 Hz)");
     ImGui::SameLine();
-    if (ImGui::Button(recording_ ? "Stop" : "Record")) attempt([&] { recording_ ? stop_recording() : start_recording(video_path_); });
+    if (ImGui::Button(recording_ ? "Stop" : "Record"))
+      attempt([&] { recording_ ? stop_recording() : start_recording(video_path_); });
   }
 
   ImGui::PopItemWidth();
@@ -816,43 +869,52 @@ bool Desktop::run_script(const std::vector<ScriptAction>& actions, const std::st
     try {
       const std::string& v = a.verb;
       const std::string arg = a.args.empty() ? "" : a.args[0];
-      if (v == "open") open_case(arg);
-      else if (v == "footage") load_footage(arg);
-      else if (v == "diagnosis") open_diagnosis(arg);
+      if (v == "open")
+        open_case(arg);
+      else if (v == "footage")
+        load_footage(arg);
+      else if (v == "diagnosis")
+        open_diagnosis(arg);
       else if (v == "diagnose") {
         std::string args;
         for (size_t i = 1; i < a.args.size(); ++i) args += (i > 1 ? " " : "") + a.args[i];
         start_diagnosis(arg, args);
         while (diagnosis_.running()) pump(1);
         wait_for_diagnosis();
-      }
-      else if (v == "k") set_k(0, number(arg, "k"));
+      } else if (v == "k")
+        set_k(0, number(arg, "k"));
       else if (v == "runs") {
         std::vector<double> k;
         for (const auto& s : a.args) k.push_back(number(s, "k"));
         set_runs(k);
-      } else if (v == "set") set_key(a.args[0], a.args[1]);
+      } else if (v == "set")
+        set_key(a.args[0], a.args[1]);
       else if (v == "lesson") {
         const Lesson* l = find_lesson(arg);
         if (!l) throw InputError("unknown lesson '" + arg + "' (what-k-does, ring, drag, why-so-fast)");
         start_lesson(*l);
-      } else if (v == "temperature") set_preset(int(number(arg, "temperature")), paper_resolution_, as_published_);
+      } else if (v == "temperature")
+        set_preset(int(number(arg, "temperature")), paper_resolution_, as_published_);
       else if (v == "resolution") {
         if (arg != "quick" && arg != "paper") throw InputError("resolution quick or paper");
         set_preset(temperature_, arg == "paper", as_published_);
       } else if (v == "model") {
         if (arg != "physical" && arg != "as-published") throw InputError("model physical or as-published");
         set_preset(temperature_, paper_resolution_, arg == "as-published");
-      } else if (v == "seed") set_seed(int64_t(number(arg, "seed")));
-      else if (v == "view") set_view(arg);
-      else if (v == "colour") set_colour(arg);
-      else if (v == "play") play(true);
-      else if (v == "pause") play(false), wait_for_runs();
+      } else if (v == "seed")
+        set_seed(int64_t(number(arg, "seed")));
+      else if (v == "view")
+        set_view(arg);
+      else if (v == "colour")
+        set_colour(arg);
+      else if (v == "play")
+        play(true);
+      else if (v == "pause")
+        play(false), wait_for_runs();
       else if (v == "step") {
         const int n = arg.empty() ? 1 : int(number(arg, "step"));
         for (int i = 0; i < n; ++i) step(1), pump(1);  // a frame each interval, as a user would see it
-      }
-      else if (v == "until") {
+      } else if (v == "until") {
         const double t = number(arg, "until");
         play(true);
         auto reached = [&] {
@@ -862,9 +924,12 @@ bool Desktop::run_script(const std::vector<ScriptAction>& actions, const std::st
         };
         while (!reached()) pump(1);
         play(false), wait_for_runs();
-      } else if (v == "scrub") scrub(number(arg, "scrub"));
-      else if (v == "overlay") overlay_ = arg == "on", clip_key_.clear();
-      else if (v == "frames") pump(int(number(arg, "frames")));
+      } else if (v == "scrub")
+        scrub(number(arg, "scrub"));
+      else if (v == "overlay")
+        overlay_ = arg == "on", clip_key_.clear();
+      else if (v == "frames")
+        pump(int(number(arg, "frames")));
       else if (v == "fps") {
         const int n = int(number(arg, "fps"));
         const bool computing = a.args.size() < 2;
@@ -875,18 +940,23 @@ bool Desktop::run_script(const std::vector<ScriptAction>& actions, const std::st
         const double sim0 = slots_.front().run->time();
         pump(n);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("gui: %-6s %d frames in %.2f s = %5.1f frames/s at %dx%d, %zu run(s) %s (%.3f s simulated meanwhile)\n", kViews[view_], n,
-                    wall, n / wall, window_.width(), window_.height(), slots_.size(), computing ? "computing" : "paused",
-                    slots_.front().run->time() - sim0);
+        std::printf(
+            "gui: %-6s %d frames in %.2f s = %5.1f frames/s at %dx%d, %zu run(s) %s (%.3f s simulated meanwhile)\n",
+            kViews[view_], n, wall, n / wall, window_.width(), window_.height(), slots_.size(),
+            computing ? "computing" : "paused", slots_.front().run->time() - sim0);
         std::fflush(stdout);
       } else if (v == "screenshot") {
         screenshot(arg);
         pump(1);
         if (!screenshot_error_.empty()) throw InputError(std::exchange(screenshot_error_, ""));
-      } else if (v == "record") start_recording(arg);
-      else if (v == "stop") stop_recording();
-      else if (v == "save") save_case(arg);
-      else if (v == "quit") return false;
+      } else if (v == "record")
+        start_recording(arg);
+      else if (v == "stop")
+        stop_recording();
+      else if (v == "save")
+        save_case(arg);
+      else if (v == "quit")
+        return false;
     } catch (const std::exception& e) {
       throw InputError(where + e.what());
     }

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "app/film/velocity_table.hpp"
 #include "app/gui/diagnose_panel.hpp"
 #include "app/gui/footage_view.hpp"
 #include "app/gui/live_run.hpp"
 #include "app/gui/script.hpp"
-#include "app/film/velocity_table.hpp"
 #include "engine/case.hpp"
 #include "render/gl_context.hpp"
 #include "render/render_target.hpp"
@@ -85,7 +85,8 @@ class Desktop {
   void restart(Slot& s);
   void restart_all();
   void rebase(const Case& c);
-  void replace_runs(std::vector<Slot> next);  // new runs; the old ones kept when the new cannot start  // a new base case for every run (the old one kept when the runs cannot start)
+  void replace_runs(std::vector<Slot> next);  // new runs; the old ones kept when the new cannot start  // a new base
+                                              // case for every run (the old one kept when the runs cannot start)
   const Particles& packing_for(const Case& c);
   void wait_for_runs();
   double shown_time() const;  // the clip's time: the first run's, or the scrubber's
@@ -121,12 +122,13 @@ class Desktop {
 
   std::unique_ptr<FootageView> footage_;
   DiagnosePanel diagnosis_;
-  std::string diagnosis_path_ = "runs/diagnose/diagnosis.json", diagnosis_out_ = "runs/diagnose-gui", diagnosis_args_ = "--k 2000:8000:1000 --seeds 3";
+  std::string diagnosis_path_ = "runs/diagnose/diagnosis.json", diagnosis_out_ = "runs/diagnose-gui",
+              diagnosis_args_ = "--k 2000:8000:1000 --seeds 3";
   bool follow_ = true, overlay_ = true;
   double scrub_t_ = 0.0;
   std::unique_ptr<render::RenderTarget> clip_target_;  // the silhouette, at the clip's size
   render::Texture clip_texture_;
-  std::string clip_key_;  // what the texture shows
+  std::string clip_key_;                             // what the texture shows
   std::vector<double> table_time_, table_velocity_;  // the paper's Table 3
 
   std::unique_ptr<video::VideoWriter> recording_;

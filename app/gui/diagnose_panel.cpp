@@ -57,13 +57,16 @@ void DiagnosePanel::open(const std::string& file) {
   }
 }
 
-void DiagnosePanel::start(const std::string& case_file, const std::string& against, const std::string& out, const std::string& args) {
+void DiagnosePanel::start(const std::string& case_file, const std::string& against, const std::string& out,
+                          const std::string& args) {
   if (running()) throw InputError("a diagnosis is already running");
   if (worker_.joinable()) worker_.join();
-  const DiagnoseOptions o = parse_diagnose_arguments(quote(case_file) + " --against " + quote(against) + " --out " + quote(out) + " " + args);
+  const DiagnoseOptions o =
+      parse_diagnose_arguments(quote(case_file) + " --against " + quote(against) + " --out " + quote(out) + " " + args);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    busy_ = true, done_ = false, failure_.clear(), last_line_ = "starting the diagnosis", result_ = (fs::path(out) / "diagnosis.json").string();
+    busy_ = true, done_ = false, failure_.clear(), last_line_ = "starting the diagnosis",
+    result_ = (fs::path(out) / "diagnosis.json").string();
   }
   cancel_ = false;
   worker_ = std::thread([this, o] {
@@ -118,20 +121,22 @@ std::string DiagnosePanel::summary() const {
   }
   if (d_.is_null()) return "no diagnosis";
   char s[256];
-  std::snprintf(s, sizeof s, "verdict: %s (k = %.0f J/m^3, p = %.3g); %zu candidates ranked", d_["verdict"].get<std::string>().c_str(), d_.value("k", 0.0),
-                d_.value("p", 1.0), d_["which"].size());
+  std::snprintf(s, sizeof s, "verdict: %s (k = %.0f J/m^3, p = %.3g); %zu candidates ranked",
+                d_["verdict"].get<std::string>().c_str(), d_.value("k", 0.0), d_.value("p", 1.0), d_["which"].size());
   std::string out = s;
   if (!d_["which"].empty()) {
     const auto& top = d_["which"][0];
-    std::snprintf(s, sizeof s, "; leading: %s %.3g [%.3g, %.3g]", top["effect"].get<std::string>().c_str(), top["strength"].get<double>(),
-                  top["interval"][0].get<double>(), top["interval"][1].get<double>());
+    std::snprintf(s, sizeof s, "; leading: %s %.3g [%.3g, %.3g]", top["effect"].get<std::string>().c_str(),
+                  top["strength"].get<double>(), top["interval"][0].get<double>(), top["interval"][1].get<double>());
     out += s;
   }
   if (const auto it = d_.find("mixture"); it != d_.end() && it->is_object()) {  // two effects at once
     const auto& m = *it;
-    std::snprintf(s, sizeof s, "; two at once: %s %.3g [%.3g, %.3g] + %s %.3g [%.3g, %.3g]%s", m["effects"][0].get<std::string>().c_str(),
-                  m["strength"][0].get<double>(), m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(), m["effects"][1].get<std::string>().c_str(),
-                  m["strength"][1].get<double>(), m["interval"][1][0].get<double>(), m["interval"][1][1].get<double>(),
+    std::snprintf(s, sizeof s, "; two at once: %s %.3g [%.3g, %.3g] + %s %.3g [%.3g, %.3g]%s",
+                  m["effects"][0].get<std::string>().c_str(), m["strength"][0].get<double>(),
+                  m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(),
+                  m["effects"][1].get<std::string>().c_str(), m["strength"][1].get<double>(),
+                  m["interval"][1][0].get<double>(), m["interval"][1][1].get<double>(),
                   m.value("explains", false) ? "" : " (does not explain the gap)");
     out += s;
   }
@@ -148,23 +153,26 @@ void DiagnosePanel::draw() {
     // One cell per observable; the top row before, the bottom row after the leading candidate.
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const float line = ImGui::GetTextLineHeight(), label = 4.0f * line;
-    const float cell = std::min(3.0f * line, (ImGui::GetContentRegionAvail().x - label) / float(std::max<size_t>(1, how.size())));
+    const float cell =
+        std::min(3.0f * line, (ImGui::GetContentRegionAvail().x - label) / float(std::max<size_t>(1, how.size())));
     const ImVec2 at = ImGui::GetCursorScreenPos();
     const char* rows[] = {"k alone", "with it"};
     for (int row = 0; row < 2; ++row) {
       dl->AddText(ImVec2(at.x, at.y + float(row) * (line + 4)), ImGui::GetColorU32(ImGuiCol_Text), rows[row]);
       for (size_t j = 0; j < how.size(); ++j) {
         const double z = how[j].value(row ? "after" : "before", 0.0);
-        const ImVec2 lo(at.x + label + float(j) * cell, at.y + float(row) * (line + 4)), hi(lo.x + cell - 2, lo.y + line + 2);
+        const ImVec2 lo(at.x + label + float(j) * cell, at.y + float(row) * (line + 4)),
+            hi(lo.x + cell - 2, lo.y + line + 2);
         dl->AddRectFilled(lo, hi, residual_colour(z));
         if (ImGui::IsMouseHoveringRect(lo, hi))
-          ImGui::SetTooltip("%s (%s): %+.2f sd", how[j].value("observable", "").c_str(), how[j].value("window", "").c_str(), z);
+          ImGui::SetTooltip("%s (%s): %+.2f sd", how[j].value("observable", "").c_str(),
+                            how[j].value("window", "").c_str(), z);
       }
     }
     ImGui::Dummy(ImVec2(label + cell * float(how.size()), 2 * (line + 4)));
     for (const auto& w : d_["where"])
-      ImGui::Text("%s, %s: %d observables, p = %.3g%s", w.value("metric", "").c_str(), w.value("window", "").c_str(), w.value("observables", 0),
-                  w.value("p", 1.0), w.value("significant", false) ? "  (significant)" : "");
+      ImGui::Text("%s, %s: %d observables, p = %.3g%s", w.value("metric", "").c_str(), w.value("window", "").c_str(),
+                  w.value("observables", 0), w.value("p", 1.0), w.value("significant", false) ? "  (significant)" : "");
     if (has_map_) {
       ImGui::TextWrapped("In the image: grey both, red the experiment only, blue the simulation only.");
       const float aspect = float(map_.width()) / float(std::max(1, map_.height()));
@@ -173,22 +181,31 @@ void DiagnosePanel::draw() {
     }
   }
   if (ImGui::CollapsingHeader("Which: the candidates, ranked", ImGuiTreeNodeFlags_DefaultOpen) &&
-      ImGui::BeginTable("which", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp)) {
-    for (const char* h : {"effect", "strength [90%]", "gap reduction", "AIC vs k alone", "explains", "detectable from"}) ImGui::TableSetupColumn(h);
+      ImGui::BeginTable("which", 6,
+                        ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp)) {
+    for (const char* h : {"effect", "strength [90%]", "gap reduction", "AIC vs k alone", "explains", "detectable from"})
+      ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const auto& f : d_["which"]) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn(), ImGui::TextUnformatted(f.value("effect", "").c_str());
-      ImGui::TableNextColumn(), ImGui::Text("%.3g [%.3g, %.3g]%s", f.value("strength", 0.0), f["interval"][0].get<double>(), f["interval"][1].get<double>(),
-                                            f.value("at_range_end", false) ? " (range's end)" : "");
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("the strength's scatter over the base's packings: %.3g", f.value("packing_sd", 0.0));
+      ImGui::TableNextColumn(),
+          ImGui::Text("%.3g [%.3g, %.3g]%s", f.value("strength", 0.0), f["interval"][0].get<double>(),
+                      f["interval"][1].get<double>(), f.value("at_range_end", false) ? " (range's end)" : "");
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the strength's scatter over the base's packings: %.3g", f.value("packing_sd", 0.0));
       ImGui::TableNextColumn(), ImGui::Text("%.0f%%", 100 * f.value("gap_reduction", 0.0));
       ImGui::TableNextColumn(), ImGui::Text("%+.1f", f.value("criterion", 0.0));
       ImGui::TableNextColumn(), ImGui::TextUnformatted(f.value("explains", false) ? "yes" : "no");
       ImGui::TableNextColumn();
-      if (f.contains("detectable") && f["detectable"].is_number()) ImGui::Text("%.3g", f["detectable"].get<double>());
-      else ImGui::TextUnformatted(f.contains("detectable") ? "never" : "-");  // null: k absorbs it; absent: an older diagnosis
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("the strength these data would name with 80%% probability; weaker, \"no gap\" does not rule it out");
+      if (f.contains("detectable") && f["detectable"].is_number())
+        ImGui::Text("%.3g", f["detectable"].get<double>());
+      else
+        ImGui::TextUnformatted(f.contains("detectable") ? "never"
+                                                        : "-");  // null: k absorbs it; absent: an older diagnosis
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "the strength these data would name with 80%% probability; weaker, \"no gap\" does not rule it out");
     }
     ImGui::EndTable();
   }
@@ -198,7 +215,9 @@ void DiagnosePanel::draw() {
     for (const auto& h : how) {
       auto& s = by_metric[h.value("metric", "value")];
       if (s.empty())
-        s = {{"measured", IM_COL32(20, 20, 20, 255), {}, {}, true}, {"k alone", IM_COL32(40, 110, 220, 255), {}, {}}, {"with " + leading, IM_COL32(230, 120, 20, 255), {}, {}}};
+        s = {{"measured", IM_COL32(20, 20, 20, 255), {}, {}, true},
+             {"k alone", IM_COL32(40, 110, 220, 255), {}, {}},
+             {"with " + leading, IM_COL32(230, 120, 20, 255), {}, {}}};
       const double t = h.value("time", 0.0);
       s[0].x.push_back(t), s[0].y.push_back(h.value("measured", 0.0));
       s[1].x.push_back(t), s[1].y.push_back(h.value("predicted_before", 0.0));

@@ -7,7 +7,9 @@
 
 namespace cohesim::app::gui {
 FootageView::FootageView(const std::string& path)
-    : path_(path), calibration_(resolve_calibration(path)), series_(measure_footage(path, calibration_)),
+    : path_(path),
+      calibration_(resolve_calibration(path)),
+      series_(measure_footage(path, calibration_)),
       reader_(path) {
   if (series_.time.empty()) throw InputError(path + ": the clip has no frames");
 }
@@ -19,13 +21,15 @@ int64_t FootageView::frame_at(double t) const {
 
 const video::Frame& FootageView::frame(int64_t index) {
   if (index == decoded_) return frame_;
-  if (index != decoded_ + 1 && !reader_.seek(index)) throw InputError(path_ + ": cannot seek to frame " + std::to_string(index));
+  if (index != decoded_ + 1 && !reader_.seek(index))
+    throw InputError(path_ + ": cannot seek to frame " + std::to_string(index));
   if (!reader_.next(frame_)) throw InputError(path_ + ": frame " + std::to_string(index) + " cannot be read");
   decoded_ = index;
   return frame_;
 }
 
-render::Image overlay_silhouette(const video::Frame& clip, const render::Image& silhouette, const uint8_t colour[3], double alpha) {
+render::Image overlay_silhouette(const video::Frame& clip, const render::Image& silhouette, const uint8_t colour[3],
+                                 double alpha) {
   render::Image out;
   out.width = clip.width, out.height = clip.height;
   out.rgb = clip.rgb;
@@ -34,7 +38,8 @@ render::Image overlay_silhouette(const video::Frame& clip, const render::Image& 
   for (size_t i = 0; i < out.rgb.size(); i += 3) {
     const int grey = (silhouette.rgb[i] + silhouette.rgb[i + 1] + silhouette.rgb[i + 2]) / 3;
     if (grey >= 128) continue;
-    for (int c = 0; c < 3; ++c) out.rgb[i + size_t(c)] = uint8_t((out.rgb[i + size_t(c)] * (256 - a) + colour[c] * a) >> 8);
+    for (int c = 0; c < 3; ++c)
+      out.rgb[i + size_t(c)] = uint8_t((out.rgb[i + size_t(c)] * (256 - a) + colour[c] * a) >> 8);
   }
   return out;
 }

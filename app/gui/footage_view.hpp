@@ -39,7 +39,8 @@ class FootageView {
 // The clip with the simulated silhouette over it: pixels where `silhouette` (the simulation drawn through
 // the clip's camera, dark particles on white, the clip's size) is darker than mid-grey are blended with
 // `colour` by `alpha`.
-render::Image overlay_silhouette(const video::Frame& clip, const render::Image& silhouette, const uint8_t colour[3], double alpha);
+render::Image overlay_silhouette(const video::Frame& clip, const render::Image& silhouette, const uint8_t colour[3],
+                                 double alpha);
 // Columns [x0, x1) of an image.
 render::Image crop_columns(const render::Image& image, int x0, int x1);
 

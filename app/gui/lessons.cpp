@@ -22,7 +22,8 @@ std::vector<CaseOverride> lone_particle_drag() {
 
 const std::vector<Lesson>& lessons() {
   static const std::vector<Lesson> all = {
-      {"what-k-does", "What does k do?",
+      {"what-k-does",
+       "What does k do?",
        "k, the cohesion energy density (J/m^3), sets how hard touching particles pull on each other: "
        "SJKR2 gives F = k A with A = 4 pi R* delta, the area of the overlap. At k = 0 nothing holds the blob "
        "together: it spreads and sheds particles. The runs are k = 0, 4000 and 12000 because, with the "
@@ -31,17 +32,26 @@ const std::vector<Lesson>& lessons() {
        "ring as at k = 0, only its clusters (colours) differ. Around k = 8000 the pull-off force wins (it "
        "grows as k^3): the blob falls as one compact body, with less surface per weight, about three times "
        "faster. That is the range in which k can be read from a filmed velocity.",
-       "front", "cluster", 120.0,
-       {{"k = 0", {{"cohesion.k", "0.0"}}}, {"k = 4000", {{"cohesion.k", "4000.0"}}}, {"k = 12000", {{"cohesion.k", "12000.0"}}}}},
-      {"ring", "Why does the blob turn into a ring?",
+       "front",
+       "cluster",
+       120.0,
+       {{"k = 0", {{"cohesion.k", "0.0"}}},
+        {"k = 4000", {{"cohesion.k", "4000.0"}}},
+        {"k = 12000", {{"cohesion.k", "12000.0"}}}}},
+      {"ring",
+       "Why does the blob turn into a ring?",
        "A falling cloud of particles drags the liquid inside it along, and the liquid circulates: down "
        "through the middle, out at the bottom, up around the sides and back in at the top (the slice shows "
        "this circulation). The circulation carries particles from the axis outwards, so the blob flattens "
        "into a cap, then a ring (a torus) which leaks particles into a tail and can break into pieces - what "
        "suspension drops do in viscous liquids. Cohesion resists it: the higher k, the longer the blob stays "
        "whole.",
-       "slice", "speed", 120.0, {{"k = 4000", {{"cohesion.k", "4000.0"}}}}},
-      {"drag", "Where does the drag come from?",
+       "slice",
+       "speed",
+       120.0,
+       {{"k = 4000", {{"cohesion.k", "4000.0"}}}}},
+      {"drag",
+       "Where does the drag come from?",
        "The liquid pulls on each particle in proportion to the velocity of the particle relative to the "
        "liquid around it (Di Felice drag, corrected for the crowding of the particles). Alone, a particle "
        "settles at about 0.02 m/s. In the blob, the liquid moves down with the particles, the relative "
@@ -49,9 +59,12 @@ const std::vector<Lesson>& lessons() {
        "each particle's own drag in still liquid: the blob falls slowly and evenly. The mean liquid force "
        "on a particle equals its weight once the blob settles steadily (Table 4); with the lone-particle drag "
        "it equals only the weight less the buoyancy, which gravity here already leaves out.",
-       "slice", "speed", 120.0,
+       "slice",
+       "speed",
+       120.0,
        {{"liquid simulated", {{"cohesion.k", "4000.0"}}}, {"drag of a lone particle", lone_particle_drag()}}},
-      {"why-so-fast", "Why did the paper's blob fall so fast?",
+      {"why-so-fast",
+       "Why did the paper's blob fall so fast?",
        "The paper ran CFDEMcoupling's model A with drag, pressure-gradient and viscous forces. In that model the "
        "liquid carries only the pressure its flow makes, not its own weight, so a particle feels buoyancy only "
        "through the Archimedes force model, which the paper does not list. Without it every particle falls with "
@@ -61,7 +74,9 @@ const std::vector<Lesson>& lessons() {
        "carry the whole weight. The paper's blob reaches about 0.2 m/s within 0.1 s and settles near the "
        "paper's 0.08 m/s; the physical one falls at about half that. So the paper's k = 4000-5000 J/m^3 is the k "
        "of its model, not of the experiment.",
-       "front", "speed", 120.0,
+       "front",
+       "speed",
+       120.0,
        {{"physical (buoyancy)", {}, "physical"}, {"as published (no buoyancy)", {}, "as-published"}}},
   };
   return all;

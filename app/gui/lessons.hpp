@@ -16,12 +16,12 @@ struct LessonRun {
 };
 
 struct Lesson {
-  std::string name;   // for scripts: "what-k-does"
-  std::string title;  // "What does k do?"
-  std::string text;   // the explanation, a few sentences
-  std::string view;   // front | top | 3d | slice
-  std::string colour; // uniform | speed | height | cluster | cohesive_force
-  double field_mm;    // height of the field of view (0: the whole tank)
+  std::string name;    // for scripts: "what-k-does"
+  std::string title;   // "What does k do?"
+  std::string text;    // the explanation, a few sentences
+  std::string view;    // front | top | 3d | slice
+  std::string colour;  // uniform | speed | height | cluster | cohesive_force
+  double field_mm;     // height of the field of view (0: the whole tank)
   std::vector<LessonRun> runs;
 };
 

@@ -32,7 +32,8 @@ void LiveRun::step() {
 void LiveRun::wait_idle() {
   std::unique_lock<std::mutex> lock(mutex_);
   // Polled as well as notified: the worker signals without holding the lock.
-  while (!changed_.wait_for(lock, std::chrono::milliseconds(20), [this] { return (steps_pending_ == 0 && !busy_) || !error_.empty() || stop_; })) {
+  while (!changed_.wait_for(lock, std::chrono::milliseconds(20),
+                            [this] { return (steps_pending_ == 0 && !busy_) || !error_.empty() || stop_; })) {
   }
 }
 
@@ -106,7 +107,8 @@ void LiveRun::loop() {
   while (!stop_ && sim) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait_for(lock, std::chrono::milliseconds(50), [this] { return stop_ || playing_ || steps_pending_ > 0; });
+      changed_.wait_for(lock, std::chrono::milliseconds(50),
+                        [this] { return stop_ || playing_ || steps_pending_ > 0; });
       if (!error_.empty()) break;
     }
     if (stop_) break;
@@ -132,7 +134,8 @@ void LiveRun::loop() {
     const double limit = speed_limit_;
     if (limit > 0 && playing_) {
       const auto due = last + std::chrono::duration<double>(double(chunk) * case_.time.dem_dt / limit);
-      while (!stop_ && std::chrono::steady_clock::now() < due) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      while (!stop_ && std::chrono::steady_clock::now() < due)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     last = std::chrono::steady_clock::now();
   }

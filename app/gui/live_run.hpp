@@ -40,7 +40,7 @@ class LiveRun {
 
   render::Scene scene() const;
   std::vector<MetricsRow> history() const;  // one row per publish interval, from t = 0
-  bool latest(MetricsRow& row) const;        // the last row (false before the first publish)
+  bool latest(MetricsRow& row) const;       // the last row (false before the first publish)
   // The particles as they were at about `t` (kept every kFrameInterval, the camera's 25 Hz; no liquid slice).
   render::Scene scene_at(double t) const;
   static constexpr double kFrameInterval = 0.04;  // s

@@ -12,13 +12,15 @@ void plot(const char* id, const PlotAxes& axes, const std::vector<PlotSeries>& s
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const float line = ImGui::GetTextLineHeight();
-  const ImVec2 lo(origin.x + 4.5f * line, origin.y + 1.6f * line), hi(origin.x + size.x - 0.8f * line, origin.y + size.y - 2.4f * line);
+  const ImVec2 lo(origin.x + 4.5f * line, origin.y + 1.6f * line),
+      hi(origin.x + size.x - 0.8f * line, origin.y + size.y - 2.4f * line);
   double y_min = axes.y_min, y_max = axes.y_max;
   if (y_max <= y_min) {
     y_min = 0, y_max = 0;
     for (const auto& s : series)
       for (size_t i = 0; i < s.y.size(); ++i)
-        if (std::isfinite(s.y[i]) && s.x[i] >= axes.x_min && s.x[i] <= axes.x_max) y_min = std::min(y_min, s.y[i]), y_max = std::max(y_max, s.y[i]);
+        if (std::isfinite(s.y[i]) && s.x[i] >= axes.x_min && s.x[i] <= axes.x_max)
+          y_min = std::min(y_min, s.y[i]), y_max = std::max(y_max, s.y[i]);
     if (y_max <= y_min) y_max = y_min + 1;
     y_max += 0.08 * (y_max - y_min);
   }
@@ -43,7 +45,8 @@ void plot(const char* id, const PlotAxes& axes, const std::vector<PlotSeries>& s
     dl->AddText(ImVec2(lo.x - ImGui::CalcTextSize(label).x - 0.3f * line, p.y - 0.5f * line), ink, label);
   }
   dl->AddText(ImVec2(lo.x, origin.y), ink, axes.title.c_str());
-  dl->AddText(ImVec2(hi.x - ImGui::CalcTextSize(axes.x_label.c_str()).x, hi.y + 1.2f * line), ink, axes.x_label.c_str());
+  dl->AddText(ImVec2(hi.x - ImGui::CalcTextSize(axes.x_label.c_str()).x, hi.y + 1.2f * line), ink,
+              axes.x_label.c_str());
   dl->PushClipRect(lo, hi, true);
   for (const auto& s : series) {
     ImVec2 previous;
@@ -75,7 +78,8 @@ void plot(const char* id, const PlotAxes& axes, const std::vector<PlotSeries>& s
     if (s.markers)
       dl->AddCircleFilled(ImVec2(at.x - 1.2f * line, y + 0.5f * line), 4.0f, s.colour);
     else
-      dl->AddLine(ImVec2(at.x - 2.0f * line, y + 0.5f * line), ImVec2(at.x - 0.4f * line, y + 0.5f * line), s.colour, s.thickness);
+      dl->AddLine(ImVec2(at.x - 2.0f * line, y + 0.5f * line), ImVec2(at.x - 0.4f * line, y + 0.5f * line), s.colour,
+                  s.thickness);
     dl->AddText(at, ink, s.label.c_str());
     y += line;
   }

@@ -11,11 +11,11 @@ namespace cohesim::app::gui {
 std::vector<ScriptAction> read_script(const std::string& path) {
   // verb → {fewest, most} arguments
   static const std::map<std::string, std::pair<size_t, size_t>> kArity = {
-      {"open", {1, 1}},     {"footage", {1, 1}},  {"k", {1, 1}},          {"runs", {1, 3}},  {"set", {2, 2}},
-      {"lesson", {1, 1}},   {"temperature", {1, 1}}, {"resolution", {1, 1}}, {"seed", {1, 1}}, {"view", {1, 1}},
-      {"colour", {1, 1}},   {"play", {0, 0}},     {"pause", {0, 0}},      {"step", {0, 1}},  {"until", {1, 1}},
-      {"scrub", {1, 1}},    {"overlay", {1, 1}},  {"frames", {1, 1}},     {"fps", {1, 2}},   {"screenshot", {1, 1}},
-      {"record", {1, 1}},   {"stop", {0, 0}},     {"save", {1, 1}},       {"quit", {0, 0}},   {"diagnosis", {1, 1}},
+      {"open", {1, 1}},      {"footage", {1, 1}},     {"k", {1, 1}},          {"runs", {1, 3}}, {"set", {2, 2}},
+      {"lesson", {1, 1}},    {"temperature", {1, 1}}, {"resolution", {1, 1}}, {"seed", {1, 1}}, {"view", {1, 1}},
+      {"colour", {1, 1}},    {"play", {0, 0}},        {"pause", {0, 0}},      {"step", {0, 1}}, {"until", {1, 1}},
+      {"scrub", {1, 1}},     {"overlay", {1, 1}},     {"frames", {1, 1}},     {"fps", {1, 2}},  {"screenshot", {1, 1}},
+      {"record", {1, 1}},    {"stop", {0, 0}},        {"save", {1, 1}},       {"quit", {0, 0}}, {"diagnosis", {1, 1}},
       {"diagnose", {1, 20}}, {"model", {1, 1}},
   };
   std::ifstream in(path);
@@ -34,8 +34,8 @@ std::vector<ScriptAction> read_script(const std::string& path) {
     const auto [lo, hi] = it->second;
     if (a.args.size() < lo || a.args.size() > hi)
       throw InputError(path + ":" + std::to_string(line) + ": '" + a.verb + "' takes " +
-                       (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) + " argument(s), got " +
-                       std::to_string(a.args.size()));
+                       (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
+                       " argument(s), got " + std::to_string(a.args.size()));
     actions.push_back(std::move(a));
   }
   return actions;

@@ -11,4 +11,4 @@ add_library(cohesim_study STATIC
 )
 target_include_directories(cohesim_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohesim_study PUBLIC cohesim_engine Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE MPI::MPI_C OpenMP::OpenMP_CXX)
+                      PRIVATE Boost::headers MPI::MPI_C OpenMP::OpenMP_CXX)

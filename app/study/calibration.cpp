@@ -59,7 +59,9 @@ Eigen::MatrixXd pooled_in_time(const Eigen::MatrixXd& c, const std::vector<std::
 Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   const size_t g = d.k.size(), m = d.measured.size();
   if (g < 2) throw InputError("calibration needs at least 2 values of k");
-  if (d.runs.size() != g) throw InputError("calibration: runs for " + std::to_string(d.runs.size()) + " of " + std::to_string(g) + " values of k");
+  if (d.runs.size() != g)
+    throw InputError("calibration: runs for " + std::to_string(d.runs.size()) + " of " + std::to_string(g) +
+                     " values of k");
   if (m == 0 || d.noise.size() != m) throw InputError("calibration: no observables, or their noise is missing");
   for (double s : d.noise)
     if (!(s > 0)) throw InputError("calibration: a measurement noise must be > 0");
@@ -69,7 +71,9 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   for (const auto& at_k : d.runs) {
     if (at_k.empty()) throw InputError("calibration: a value of k without runs");
     for (const auto& r : at_k)
-      if (r.size() != m) throw InputError("calibration: a run gives " + std::to_string(r.size()) + " observables, not " + std::to_string(m));
+      if (r.size() != m)
+        throw InputError("calibration: a run gives " + std::to_string(r.size()) + " observables, not " +
+                         std::to_string(m));
     mom.push_back(moments(at_k, m));
     mean_.push_back(mom.back().mean);
     seeds_ = at_k.size();
@@ -79,9 +83,11 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   // spread changes slowly with k), tripling the degrees of freedom; and scaled by 1/m + 1/n: the scatter of
   // the mean of the experiment's m drops, and the uncertainty of the seed mean.
   if (!d.series.empty() && d.series.size() != m)
-    throw InputError("calibration: " + std::to_string(d.series.size()) + " metric names for " + std::to_string(m) + " observables");
+    throw InputError("calibration: " + std::to_string(d.series.size()) + " metric names for " + std::to_string(m) +
+                     " observables");
   if (!d.shared_noise.empty() && d.shared_noise.size() != m)
-    throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " + std::to_string(m) + " observables");
+    throw InputError("calibration: " + std::to_string(d.shared_noise.size()) + " shared noises for " +
+                     std::to_string(m) + " observables");
   if (d.drops < 1) throw InputError("calibration: an experiment of " + std::to_string(d.drops) + " drops");
   const double inflate = 1.0 / double(d.drops) + 1.0 / double(std::max<size_t>(seeds_, 1));
   for (size_t i = 0; i < g; ++i) {
@@ -188,7 +194,9 @@ double Predictive::log_likelihood(double k, const Eigen::VectorXd& y, const Eige
   return student_log_density(log_det, z.squaredNorm(), dof(k), double(z.size()));
 }
 
-CalibrationResult calibrate(const CalibrationData& d, double shrinkage) { return calibrate(d, shrinkage, leave_one_seed_out(d, shrinkage)); }
+CalibrationResult calibrate(const CalibrationData& d, double shrinkage) {
+  return calibrate(d, shrinkage, leave_one_seed_out(d, shrinkage));
+}
 
 CalibrationResult calibrate(const CalibrationData& d, double shrinkage, const LeaveOneSeedOut& pseudo) {
   const Predictive predictive(d, shrinkage);

@@ -40,17 +40,17 @@ struct CalibrationData {
 };
 
 struct CalibrationResult {
-  std::vector<double> misfit;  // [grid point] RMS of seed mean − measured
-  std::vector<double> spread;  // [grid point] RMS over observables of the seed-to-seed sd
-  double k_correlation = 0;    // the correlation method's best k
-  std::vector<double> k_fine, posterior;  // the posterior density on a fine grid (1/(J/m^3))
+  std::vector<double> misfit;                // [grid point] RMS of seed mean − measured
+  std::vector<double> spread;                // [grid point] RMS over observables of the seed-to-seed sd
+  double k_correlation = 0;                  // the correlation method's best k
+  std::vector<double> k_fine, posterior;     // the posterior density on a fine grid (1/(J/m^3))
   double k_best = 0, k_low = 0, k_high = 0;  // mode and 90% interval
   double k_mean = 0, k_sd = 0;
   // The scatter of the mode over packings: each seed in turn read as the experiment, against the other seeds
   // (leave_one_seed_out). 0 below 3 seeds.
   double k_packing_sd = 0;
   double posterior_low = 0, posterior_high = 0;  // the posterior's own 90% interval, before that floor
-  bool at_edge = false;  // the interval touches the grid's end: widen the grid
+  bool at_edge = false;                          // the interval touches the grid's end: widen the grid
 };
 
 // InputError when the shapes disagree, the grid has fewer than 2 points or a noise is not positive.

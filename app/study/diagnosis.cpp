@@ -2,6 +2,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/special_functions/beta.hpp>
+#include <boost/math/special_functions/gamma.hpp>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -16,59 +20,42 @@
 namespace cohesim::app {
 namespace {
 
-// The regularised incomplete beta function I_x(a, b), by its continued fraction (modified Lentz), with the
-// symmetry I_x(a, b) = 1 − I_{1−x}(b, a) where the fraction converges slowly.
-double incomplete_beta(double a, double b, double x) {
-  if (x <= 0) return 0;
-  if (x >= 1) return 1;
-  if (x > (a + 1) / (a + b + 2)) return 1 - incomplete_beta(b, a, 1 - x);
-  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x)) / a;
-  const double tiny = 1e-300;
-  double f = 1, c = 1, d = 0;
-  for (int i = 0; i <= 400; ++i) {
-    const int m = i / 2;
-    double num;
-    if (i == 0) num = 1;
-    else if (i % 2 == 0) num = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m));
-    else num = -((a + m) * (a + b + m) * x) / ((a + 2 * m) * (a + 2 * m + 1));
-    d = 1 + num * d;
-    d = std::abs(d) < tiny ? tiny : d;
-    d = 1 / d;
-    c = 1 + num / c;
-    c = std::abs(c) < tiny ? tiny : c;
-    const double cd = c * d;
-    f *= cd;
-    if (std::abs(1 - cd) < 1e-14) break;
-  }
-  return front * (f - 1);
-}
-
-// P(F > x) for F with (d1, d2) degrees of freedom; d2 = ∞ is the chi-square of d1 over d1.
+// P(F > x) for F with (d1, d2) degrees of freedom: I_{d2/(d2 + d1 x)}(d2/2, d1/2); d2 = ∞ is the chi-square of
+// d1 over d1.
 double f_survival(double x, double d1, double d2) {
   if (!std::isfinite(d2) || d2 > 1e6) return chi2_survival(x * d1, d1);
-  return incomplete_beta(0.5 * d2, 0.5 * d1, d2 / (d2 + d1 * x));
+  if (!(x > 0)) return 1;
+  return boost::math::ibeta(0.5 * d2, 0.5 * d1, d2 / (d2 + d1 * x));
 }
 
 // P(Σ z_j² > x) for n independent Student t's with ν degrees of freedom each (each observable's variance is
 // estimated on its own): a scaled chi-square c χ²_f with the sum's mean n ν/(ν − 2) and variance
 // n · 2ν²(ν − 1)/((ν − 2)²(ν − 4)) (Satterthwaite). For ν ≤ 4, where that variance is infinite, the
 // multivariate t's F(n, ν), which is heavier-tailed still.
-double t_squares_survival(double x, double n, double nu) {
-  if (!std::isfinite(nu) || nu > 1e6) return chi2_survival(x, n);
-  if (nu <= 4.5) return f_survival(x / n, n, nu);
+struct TSquares {
+  enum class Law { chi2, f, scaled_chi2 } law;
+  double scale = 1, dof = 0, dof2 = 0;  // x / scale follows χ²(dof), or F(dof, dof2)
+};
+
+TSquares t_squares(double n, double nu) {
+  if (!std::isfinite(nu) || nu > 1e6) return {TSquares::Law::chi2, 1, n};
+  if (nu <= 4.5) return {TSquares::Law::f, n, n, nu};
   const double mean = n * nu / (nu - 2), var = n * 2 * nu * nu * (nu - 1) / ((nu - 2) * (nu - 2) * (nu - 4));
-  const double c = var / (2 * mean), f = 2 * mean * mean / var;
-  return chi2_survival(x / c, f);
+  return {TSquares::Law::scaled_chi2, var / (2 * mean), 2 * mean * mean / var};
 }
 
-// The x at which a decreasing survival function falls to `tail`: its upper bound doubled until it is past it,
-// then bisection.
-template <class Survival>
-double upper_quantile(const Survival& survival, double tail) {
-  double lo = 0, hi = 1;
-  while (survival(hi) > tail) hi *= 2;
-  for (int i = 0; i < 100; ++i) (survival(0.5 * (lo + hi)) > tail ? lo : hi) = 0.5 * (lo + hi);
-  return 0.5 * (lo + hi);
+double t_squares_survival(double x, double n, double nu) {
+  const TSquares t = t_squares(n, nu);
+  return t.law == TSquares::Law::f ? f_survival(x / t.scale, t.dof, t.dof2) : chi2_survival(x / t.scale, t.dof);
+}
+
+// The x above which the sum lies with probability `tail`.
+double t_squares_upper_quantile(double tail, double n, double nu) {
+  namespace bm = boost::math;
+  const TSquares t = t_squares(n, nu);
+  if (t.law == TSquares::Law::f)
+    return t.scale * bm::quantile(bm::complement(bm::fisher_f_distribution<double>(t.dof, t.dof2), tail));
+  return t.scale * bm::quantile(bm::complement(bm::chi_squared_distribution<double>(t.dof), tail));
 }
 
 struct Fit {
@@ -80,8 +67,8 @@ struct Fit {
 // of such modes: on the grid alone, a strength the data fix to a fraction of a step lands on 0 or a step off
 // (a release's steps are 0.0017 m/s, three drops fix it to about 0.0003: its packing sd came out 0).
 template <class Response>
-Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const std::vector<double>& s_grid,
-                   const Response& response) {
+Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid,
+                   const std::vector<double>& s_grid, const Response& response) {
   Eigen::VectorXd shift, extra;
   Fit best;
   size_t bi = 0, bq = 0;
@@ -156,10 +143,12 @@ std::pair<double, double> highest_density_90(const std::vector<double>& grid, co
 // its ends land on grid points. The window to read it again over: the interval widened by its width on each
 // side (a normal's 90% interval so widened is ±4.9 sd, which holds all of it but 1e-6) and 2 steps more,
 // within [bottom, top]; none when the interval is wide enough.
-std::optional<std::pair<double, double>> read_again_window(std::pair<double, double> interval, double step, double bottom, double top) {
+std::optional<std::pair<double, double>> read_again_window(std::pair<double, double> interval, double step,
+                                                           double bottom, double top) {
   const double width = interval.second - interval.first;
   if (!(step > 0) || width >= 20 * step) return std::nullopt;
-  return std::pair{std::max(bottom, interval.first - width - 2 * step), std::min(top, interval.second + width + 2 * step)};
+  return std::pair{std::max(bottom, interval.first - width - 2 * step),
+                   std::min(top, interval.second + width + 2 * step)};
 }
 
 // n + 1 points evenly from `from` to `to`.
@@ -198,7 +187,8 @@ std::vector<double> mirrored_below_zero(const std::vector<double>& grid) {
 // With the observables' correlations left out the posterior is narrower than the packings' scatter of the
 // mode: each side of the interval reaches at least the 90% two-sided normal bound of that scatter (z = 1.645),
 // within the grid.
-std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, double packing_sd, const std::vector<double>& grid) {
+std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, double packing_sd,
+                                                const std::vector<double>& grid) {
   return {std::max(grid.front(), std::min(interval.first, mode - 1.645 * packing_sd)),
           std::min(grid.back(), std::max(interval.second, mode + 1.645 * packing_sd))};
 }
@@ -209,7 +199,8 @@ std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interv
 // is told apart from its flat part less well than from below it: the floor reaches further up than down.
 // With sd constant, mode ± 1.645 sd.
 template <class SdAt>
-std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, const SdAt& sd_at, const std::vector<double>& grid) {
+std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, const SdAt& sd_at,
+                                                const std::vector<double>& grid) {
   auto held = [&](double s) { return std::abs(mode - s) <= 1.645 * sd_at(s); };
   const int n = 10 * int(grid.size() - 1);
   const double ds = (grid.back() - grid.front()) / n;
@@ -223,13 +214,15 @@ std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interv
   };
   if (high + ds <= grid.back()) high = edge(high, high + ds);
   if (low - ds >= grid.front()) low = edge(low, low - ds);
-  return {std::max(grid.front(), std::min(interval.first, low)), std::min(grid.back(), std::max(interval.second, high))};
+  return {std::max(grid.front(), std::min(interval.first, low)),
+          std::min(grid.back(), std::max(interval.second, high))};
 }
 
 // The prediction at k with a shift of variance `extra`: per observable its mean, sd and y's standardised
 // residual.
-void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift, const Eigen::VectorXd& extra,
-             std::vector<double>& mean, std::vector<double>& sd, std::vector<double>& residual) {
+void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,
+             const Eigen::VectorXd& extra, std::vector<double>& mean, std::vector<double>& sd,
+             std::vector<double>& residual) {
   const Eigen::VectorXd mu = base.mean(k) + shift, v = base.covariance(k).diagonal() + extra;
   for (Eigen::Index j = 0; j < mu.size(); ++j) {
     const double s = std::sqrt(v[j]);
@@ -244,7 +237,8 @@ void predict(const Predictive& base, double k, const Eigen::VectorXd& y, const E
 // break up) has a small chi-square for its large variances, not for small residuals, and a fit at a k where
 // they scatter less would seem to widen the gap it closes. A fit that raises the likelihood only through a k
 // whose seeds scatter less, its residuals no smaller, shrinks nothing under either.
-double gap_reduction(const Predictive& base, const Eigen::VectorXd& y, double k0, double k, const Eigen::VectorXd& shift, const Eigen::VectorXd& extra) {
+double gap_reduction(const Predictive& base, const Eigen::VectorXd& y, double k0, double k,
+                     const Eigen::VectorXd& shift, const Eigen::VectorXd& extra) {
   const Eigen::VectorXd mu0 = base.mean(k0), mu = base.mean(k);
   // whitened(k, y, shift) reads y − mu(k) − shift: the other model's residual is a shift between the means.
   const double base_under_base = base.whitened(k0, y, Eigen::VectorXd::Zero(y.size())).squaredNorm();
@@ -276,8 +270,8 @@ struct Cross {
   std::vector<size_t> lo;     // [physical grid point] the segment of `at` it lies on
   std::vector<double> f;      // [physical grid point] the fraction along it
   // The pair's point (a, b), as the tables are indexed: the segment's two ends and their weights.
-  void weights(size_t a, size_t b, const double*& shift_lo, const double*& shift_hi, const double*& extra_lo, const double*& extra_hi, double& w_lo,
-               double& w_hi) const {
+  void weights(size_t a, size_t b, const double*& shift_lo, const double*& shift_hi, const double*& extra_lo,
+               const double*& extra_hi, double& w_lo, double& w_hi) const {
     const size_t p = physical_is_a ? a : b, q = physical_is_a ? b : a;
     shift_lo = at[lo[p]].shift[q].data(), shift_hi = at[lo[p] + 1].shift[q].data();
     extra_lo = at[lo[p]].extra[q].data(), extra_hi = at[lo[p] + 1].extra[q].data();
@@ -287,7 +281,8 @@ struct Cross {
     const double *sl, *sh, *el, *eh;
     double wl, wh;
     weights(a, b, sl, sh, el, eh, wl, wh);
-    for (Eigen::Index j = 0; j < shift.size(); ++j) shift[j] += wl * sl[j] + wh * sh[j], extra[j] += wl * wl * el[j] + wh * wh * eh[j];
+    for (Eigen::Index j = 0; j < shift.size(); ++j)
+      shift[j] += wl * sl[j] + wh * sh[j], extra[j] += wl * wl * el[j] + wh * wh * eh[j];
   }
 };
 
@@ -305,19 +300,21 @@ std::vector<const DiagnosisData::Joint*> joints_of(const DiagnosisData& d, size_
   return joints;
 }
 
-std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a, const std::vector<double>& grid_b,
-                                size_t left = kNoSeedLeft) {
+std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, const std::vector<double>& grid_a,
+                                const std::vector<double>& grid_b, size_t left = kNoSeedLeft) {
   const std::vector<const DiagnosisData::Joint*> joints = joints_of(d, a, b);
   if (joints.empty()) return std::nullopt;
   Cross x;
   x.physical_is_a = joints.front()->physical == a;
-  const DiagnosisData::Candidate &phys = d.candidates[joints.front()->physical], &meas = d.candidates[joints.front()->measurement];
+  const DiagnosisData::Candidate &phys = d.candidates[joints.front()->physical],
+                                 &meas = d.candidates[joints.front()->measurement];
   const std::vector<double>& grid_p = x.physical_is_a ? grid_a : grid_b;
   const std::vector<double>& grid_m = x.physical_is_a ? grid_b : grid_a;
   const auto& paired = d.base.runs[phys.grid_index];
   const Eigen::Index m = Eigen::Index(d.base.measured.size());
   auto row = [&](const std::vector<double>& v) {
-    if (Eigen::Index(v.size()) != m) throw InputError("diagnosis: a joint reading gives " + std::to_string(v.size()) + " observables");
+    if (Eigen::Index(v.size()) != m)
+      throw InputError("diagnosis: a joint reading gives " + std::to_string(v.size()) + " observables");
     return Eigen::Map<const Eigen::VectorXd>(v.data(), m);
   };
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m);
@@ -328,7 +325,8 @@ std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, cons
     for (const auto& level : j->levels) {
       const auto& measured = meas.runs_at(level.strength);
       const size_t runs = level.runs.size(), n = runs - (left < runs ? 1 : 0);
-      if (n < 1 || runs > alone.size() || runs > measured.size()) throw InputError("diagnosis: a joint reading of " + meas.effect + " has another number of runs");
+      if (n < 1 || runs > alone.size() || runs > measured.size())
+        throw InputError("diagnosis: a joint reading of " + meas.effect + " has another number of runs");
       Eigen::VectorXd sum = zero, sum2 = zero;
       for (size_t q = 0; q < runs; ++q) {
         if (q == left) continue;
@@ -336,7 +334,8 @@ std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, cons
         sum += one, sum2 += one.cwiseProduct(one);
       }
       const Eigen::VectorXd mean = sum / double(n);
-      const Eigen::VectorXd var = n > 1 ? Eigen::VectorXd(((sum2 / double(n) - mean.cwiseProduct(mean)) / double(n - 1)).cwiseMax(0.0)) : zero;
+      const Eigen::VectorXd var =
+          n > 1 ? Eigen::VectorXd(((sum2 / double(n) - mean.cwiseProduct(mean)) / double(n - 1)).cwiseMax(0.0)) : zero;
       reads.push_back({level.strength, mean, var.cwiseSqrt()});
     }
     std::sort(reads.begin(), reads.end(), [](const Read& p, const Read& q) { return p.s < q.s; });
@@ -362,7 +361,8 @@ struct PairMode {
 // residual and the variances at k computed once, nothing allocated per pair (a grid search's inner loop).
 class PairLikelihood {
  public:
-  PairLikelihood(const Predictive& base, const Eigen::VectorXd& y, double k) : residual_(y - base.mean(k)), variance_(base.variance(k)), nu_(base.dof(k)) {
+  PairLikelihood(const Predictive& base, const Eigen::VectorXd& y, double k)
+      : residual_(y - base.mean(k)), variance_(base.variance(k)), nu_(base.dof(k)) {
     if (!base.diagonal()) throw std::logic_error("diagnosis: a mixture's fit needs the diagonal predictive");
   }
   double operator()(const Tabulated& ta, size_t a, const Tabulated& tb, size_t b, const Cross* cross = nullptr) const {
@@ -373,7 +373,8 @@ class PairLikelihood {
       double wl, wh;
       cross->weights(a, b, sl, sh, el, eh, wl, wh);
       for (Eigen::Index j = 0; j < residual_.size(); ++j) {
-        const double v = variance_[j] + ea[j] + eb[j] + wl * wl * el[j] + wh * wh * eh[j], r = residual_[j] - sa[j] - sb[j] - wl * sl[j] - wh * sh[j];
+        const double v = variance_[j] + ea[j] + eb[j] + wl * wl * el[j] + wh * wh * eh[j],
+                     r = residual_[j] - sa[j] - sb[j] - wl * sl[j] - wh * sh[j];
         z2 += r * r / v, log_det += std::log(v);
       }
     } else {
@@ -392,8 +393,8 @@ class PairLikelihood {
 
 // The mode of (k, s_a, s_b), the two responses added (and their cross term where they were read together):
 // every `step`-th point of each grid, then every point around the best of those.
-PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid, const Tabulated& ta, const Tabulated& tb,
-                   const Cross* cross, size_t step = 4) {
+PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid,
+                   const Tabulated& ta, const Tabulated& tb, const Cross* cross, size_t step = 4) {
   PairMode best;
   size_t bi = 0;
   auto scan = [&](size_t i0, size_t i1, size_t a0, size_t a1, size_t b0, size_t b1, size_t by) {
@@ -407,7 +408,8 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
   scan(0, k_grid.size() - 1, 0, ta.s.size() - 1, 0, tb.s.size() - 1, step);
   auto from = [&](size_t c) { return c > step ? c - step : 0; };
   const size_t ci = bi, ca = best.a, cb = best.b;
-  scan(from(ci), std::min(k_grid.size() - 1, ci + step), from(ca), std::min(ta.s.size() - 1, ca + step), from(cb), std::min(tb.s.size() - 1, cb + step), 1);
+  scan(from(ci), std::min(k_grid.size() - 1, ci + step), from(ca), std::min(ta.s.size() - 1, ca + step), from(cb),
+       std::min(tb.s.size() - 1, cb + step), 1);
   return best;
 }
 
@@ -418,9 +420,10 @@ PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::
 struct PairPoint {
   double k = 0, a = 0, b = 0, log_l = -std::numeric_limits<double>::infinity();
 };
-PairPoint polished(const DiagnosisData& d, size_t ia, size_t ib, bool crossed, const Predictive& base, const Eigen::VectorXd& y,
-                   const std::vector<double>& k_fine, const Tabulated& ta, const Tabulated& tb, const std::vector<Read>& ra,
-                   const std::vector<Read>& rb, PairPoint mode, size_t left = kNoSeedLeft) {
+PairPoint polished(const DiagnosisData& d, size_t ia, size_t ib, bool crossed, const Predictive& base,
+                   const Eigen::VectorXd& y, const std::vector<double>& k_fine, const Tabulated& ta,
+                   const Tabulated& tb, const std::vector<Read>& ra, const std::vector<Read>& rb, PairPoint mode,
+                   size_t left = kNoSeedLeft) {
   auto around = [](const Tabulated& t, double at) {
     const double ds = t.s[1] - t.s[0];
     std::vector<double> near;
@@ -435,20 +438,24 @@ PairPoint polished(const DiagnosisData& d, size_t ia, size_t ib, bool crossed, c
     const PairLikelihood at(base, y, k_fine[i]);
     for (size_t qa = 0; qa < na.s.size(); ++qa)
       for (size_t qb = 0; qb < nb.s.size(); ++qb)
-        if (const double l = at(na, qa, nb, qb, nx ? &*nx : nullptr); l > mode.log_l) mode = {k_fine[i], na.s[qa], nb.s[qb], l};
+        if (const double l = at(na, qa, nb, qb, nx ? &*nx : nullptr); l > mode.log_l)
+          mode = {k_fine[i], na.s[qa], nb.s[qb], l};
   }
   return mode;
 }
 
 // Two effects at once: every pair of candidates, (k, s_a, s_b) fitted together, the two responses added (their
-// variances too, and their cross term where the two were read together: cross_term). The best pair is kept when it passes the screen: the likelihood ratio against the better of
-// its two alone below alpha / (pairs tried) at the chi-square's scale, and its criterion 2 below the leading
-// single candidate's; then its strengths' marginal posteriors, their packing sds and the tests a single
-// candidate's naming passes. `a` is the one of the two that fits better alone.
+// variances too, and their cross term where the two were read together: cross_term). The best pair is kept when it
+// passes the screen: the likelihood ratio against the better of its two alone below alpha / (pairs tried) at the
+// chi-square's scale, and its criterion 2 below the leading single candidate's; then its strengths' marginal
+// posteriors, their packing sds and the tests a single candidate's naming passes. `a` is the one of the two that fits
+// better alone.
 template <class PValue, class PRelease>
-std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_fine,
-                                      const LeaveOneSeedOut& pseudo, double chi2_scale, const DiagnosisResult& r,
-                                      const std::vector<std::vector<Read>>& responses, const std::vector<std::vector<std::vector<Read>>>& responses_without,
+std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& base, const Eigen::VectorXd& y,
+                                      const std::vector<double>& k_fine, const LeaveOneSeedOut& pseudo,
+                                      double chi2_scale, const DiagnosisResult& r,
+                                      const std::vector<std::vector<Read>>& responses,
+                                      const std::vector<std::vector<std::vector<Read>>>& responses_without,
                                       const std::vector<std::vector<double>>& s_grids, double aic0,
                                       const PValue& p_value, const PRelease& p_release_frame) {
   const size_t n = d.candidates.size();
@@ -480,7 +487,8 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   const Cross* x = cross ? &*cross : nullptr;
   MixtureFit mix;
   mix.joint = x != nullptr;
-  mix.a = d.candidates[ia].effect, mix.b = d.candidates[ib].effect, mix.k = best.k, mix.criterion = criterion, mix.p_improvement = p_ratio;
+  mix.a = d.candidates[ia].effect, mix.b = d.candidates[ib].effect, mix.k = best.k, mix.criterion = criterion,
+  mix.p_improvement = p_ratio;
   // The marginal posteriors of s_a and s_b (flat priors) and of k, on every `step_a`-th point of a's table,
   // every `step_b`-th of b's and every other point of k's grid; the most likely point met kept as the mode.
   struct Marginals {
@@ -509,15 +517,18 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   // A strength's marginal narrower than 20 of its points (read_again_window) is read again over the window on
   // 80 steps, the two together when both are so narrow (each integrated over the other), else the other on
   // every other point of its table.
-  std::pair<double, double> interval_a = highest_density_90(coarse.a, coarse.weight_a), interval_b = highest_density_90(coarse.b, coarse.weight_b);
-  auto finer = [&](const Tabulated& t, const std::vector<double>& every_other, std::pair<double, double> interval, const std::vector<Read>& reads, bool& narrow) {
+  std::pair<double, double> interval_a = highest_density_90(coarse.a, coarse.weight_a),
+                            interval_b = highest_density_90(coarse.b, coarse.weight_b);
+  auto finer = [&](const Tabulated& t, const std::vector<double>& every_other, std::pair<double, double> interval,
+                   const std::vector<Read>& reads, bool& narrow) {
     const double step = every_other.size() > 1 ? every_other[1] - every_other[0] : 0;
     const auto window = read_again_window(interval, step, t.s.front(), t.s.back());
     narrow = window.has_value();
     return tabulate(reads, narrow ? uniform_grid(window->first, window->second, 80) : every_other);
   };
   bool narrow_a = false, narrow_b = false;
-  const Tabulated fa = finer(ta, coarse.a, interval_a, responses[ia], narrow_a), fb = finer(tb, coarse.b, interval_b, responses[ib], narrow_b);
+  const Tabulated fa = finer(ta, coarse.a, interval_a, responses[ia], narrow_a),
+                  fb = finer(tb, coarse.b, interval_b, responses[ib], narrow_b);
   if (narrow_a || narrow_b) {
     const std::optional<Cross> xf = x ? cross_term(d, ia, ib, fa.s, fb.s) : std::nullopt;
     const Marginals g = marginals(fa, 1, fb, 1, xf ? &*xf : nullptr);
@@ -532,12 +543,14 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   // Each strength's scatter over the packings, as a single candidate's: each of the base's seeds read as an
   // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
   if (!pseudo.experiments.empty()) {
-    const Tabulated wa = tabulate(responses[ia], mirrored_below_zero(s_grids[ia])), wb = tabulate(responses[ib], mirrored_below_zero(s_grids[ib]));
+    const Tabulated wa = tabulate(responses[ia], mirrored_below_zero(s_grids[ia])),
+                    wb = tabulate(responses[ib], mirrored_below_zero(s_grids[ib]));
     const std::optional<Cross> wide = cross_term(d, ia, ib, wa.s, wb.s);
     for (const auto& e : pseudo.experiments) {
       const PairMode coarse_mode = pair_mode(*e.base, e.y, k_fine, wa, wb, wide ? &*wide : nullptr, 8);
-      const PairPoint m = polished(d, ia, ib, wide.has_value(), *e.base, e.y, k_fine, wa, wb, responses[ia], responses[ib],
-                                   {coarse_mode.k, wa.s[coarse_mode.a], wb.s[coarse_mode.b], coarse_mode.log_l});
+      const PairPoint m =
+          polished(d, ia, ib, wide.has_value(), *e.base, e.y, k_fine, wa, wb, responses[ia], responses[ib],
+                   {coarse_mode.k, wa.s[coarse_mode.a], wb.s[coarse_mode.b], coarse_mode.log_l});
       mix.packing_sd_a += std::pow(m.a, 2) / double(pseudo.experiments.size());
       mix.packing_sd_b += std::pow(m.b, 2) / double(pseudo.experiments.size());
       mix.k_packing_sd += std::pow(m.k - base.grid()[e.grid_index], 2) / double(pseudo.experiments.size());
@@ -556,29 +569,35 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   const bool read_by_two_seeds = std::all_of(joints.begin(), joints.end(), [](const DiagnosisData::Joint* j) {
     return std::all_of(j->levels.begin(), j->levels.end(), [](const auto& level) { return level.runs.size() >= 2; });
   });
-  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty() && read_by_two_seeds) {
+  if (x && !pseudo.experiments.empty() && !responses_without[ia].empty() && !responses_without[ib].empty() &&
+      read_by_two_seeds) {
     const size_t phys = x->physical_is_a ? ia : ib;
-    const double mode_p = x->physical_is_a ? mix.strength_a : mix.strength_b, mode_m = x->physical_is_a ? mix.strength_b : mix.strength_a;
+    const double mode_p = x->physical_is_a ? mix.strength_a : mix.strength_b,
+                 mode_m = x->physical_is_a ? mix.strength_b : mix.strength_a;
     const DiagnosisData::Joint* joint = joints.front();
     for (const DiagnosisData::Joint* j : joints)
       if (std::abs(j->physical_strength - mode_p) < std::abs(joint->physical_strength - mode_p)) joint = j;
     const DiagnosisData::Candidate::Level* level = nullptr;
     for (const auto& l : joint->levels)
       if (!level || std::abs(l.strength - mode_m) < std::abs(level->strength - mode_m)) level = &l;
-    const double read_a = x->physical_is_a ? joint->physical_strength : level->strength, read_b = x->physical_is_a ? level->strength : joint->physical_strength;
+    const double read_a = x->physical_is_a ? joint->physical_strength : level->strength,
+                 read_b = x->physical_is_a ? level->strength : joint->physical_strength;
     const auto& paired = d.base.runs[d.candidates[phys].grid_index];
     const Eigen::Index m = Eigen::Index(y.size());
     double sum2_a = 0, sum2_b = 0;
     int read = 0;
     for (const auto& e : pseudo.experiments) {
-      if (e.grid_index != d.candidates[phys].grid_index || e.seed >= level->runs.size() || e.seed >= responses_without[ia].size() ||
-          e.seed >= responses_without[ib].size())
+      if (e.grid_index != d.candidates[phys].grid_index || e.seed >= level->runs.size() ||
+          e.seed >= responses_without[ia].size() || e.seed >= responses_without[ib].size())
         continue;
-      const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(level->runs[e.seed].data(), m) - Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), m);
-      const Tabulated wa = tabulate(responses_without[ia][e.seed], ta.s), wb = tabulate(responses_without[ib][e.seed], tb.s);
+      const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(level->runs[e.seed].data(), m) -
+                                   Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), m);
+      const Tabulated wa = tabulate(responses_without[ia][e.seed], ta.s),
+                      wb = tabulate(responses_without[ib][e.seed], tb.s);
       const std::optional<Cross> its = cross_term(d, ia, ib, ta.s, tb.s, e.seed);
       const PairMode coarse_fit = pair_mode(*e.base, with, k_fine, wa, wb, its ? &*its : nullptr);
-      const PairPoint fit = polished(d, ia, ib, its.has_value(), *e.base, with, k_fine, wa, wb, responses_without[ia][e.seed], responses_without[ib][e.seed],
+      const PairPoint fit = polished(d, ia, ib, its.has_value(), *e.base, with, k_fine, wa, wb,
+                                     responses_without[ia][e.seed], responses_without[ib][e.seed],
                                      {coarse_fit.k, wa.s[coarse_fit.a], wb.s[coarse_fit.b], coarse_fit.log_l}, e.seed);
       sum2_a += std::pow(fit.a - read_a, 2), sum2_b += std::pow(fit.b - read_b, 2), ++read;
     }
@@ -587,7 +606,8 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
       mix.interval_sd_b = std::max(mix.packing_sd_b, std::sqrt(sum2_b / read) * pseudo.to_full_base);
     }
   }
-  std::tie(mix.k_low, mix.k_high) = floored_at_packing_sd(highest_density_90(coarse.k, coarse.weight_k), mix.k, mix.k_packing_sd, k_fine);
+  std::tie(mix.k_low, mix.k_high) =
+      floored_at_packing_sd(highest_density_90(coarse.k, coarse.weight_k), mix.k, mix.k_packing_sd, k_fine);
   std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(interval_a, mix.strength_a, mix.interval_sd_a, ta.s);
   std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(interval_b, mix.strength_b, mix.interval_sd_b, tb.s);
   // Pinned as a single candidate's mode is: within half a step of its table's top (not a physical end) or of
@@ -597,8 +617,10 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
     return (!c.top_is_physical && s >= t.s.back() - half) || (t.s.front() < 0 && s <= t.s.front() + half);
   };
   mix.at_range_end = pinned(d.candidates[ia], ta, mix.strength_a) || pinned(d.candidates[ib], tb, mix.strength_b);
-  if (mix.packing_sd_a > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_a / mix.packing_sd_a, 2), 1));
-  if (mix.packing_sd_b > 0) mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_b / mix.packing_sd_b, 2), 1));
+  if (mix.packing_sd_a > 0)
+    mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_a / mix.packing_sd_a, 2), 1));
+  if (mix.packing_sd_b > 0)
+    mix.p_improvement = std::max(mix.p_improvement, chi2_survival(std::pow(mix.strength_b / mix.packing_sd_b, 2), 1));
   // The prediction at the mode, the two responses (and their cross term) read at its strengths.
   const Tabulated at_a = tabulate(responses[ia], {mix.strength_a}), at_b = tabulate(responses[ib], {mix.strength_b});
   Eigen::VectorXd shift = at_a.shift[0] + at_b.shift[0], extra = at_a.extra[0] + at_b.extra[0];
@@ -608,8 +630,9 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
   mix.p = p_value(mix.k, z, 3);
   mix.p_release_frame = p_release_frame(mix.k, z);
   mix.gap_reduction = gap_reduction(base, y, r.k, mix.k, shift, extra);
-  mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) && (mix.low_b > 0 || mix.high_b < 0) &&
-                 !mix.at_range_end && mix.gap_reduction > 0 && mix.p_release_frame >= d.alpha;
+  mix.explains = mix.p_improvement < bonferroni && mix.p >= d.alpha && (mix.low_a > 0 || mix.high_a < 0) &&
+                 (mix.low_b > 0 || mix.high_b < 0) && !mix.at_range_end && mix.gap_reduction > 0 &&
+                 mix.p_release_frame >= d.alpha;
   if (!mix.explains) mix.not_named_because = not_named_because(true, mix.p_release_frame, mix.gap_reduction, d.alpha);
   predict(base, mix.k, y, shift, extra, mix.mean, mix.sd, mix.residual);
   return mix;
@@ -618,30 +641,9 @@ std::optional<MixtureFit> fit_mixture(const DiagnosisData& d, const Predictive& 
 }  // namespace
 
 double chi2_survival(double chi2, double dof) {
-  // Q(dof/2, chi2/2): the series of the lower gamma below a + 1, the continued fraction of the upper above.
-  const double a = 0.5 * dof, x = 0.5 * chi2;
-  if (x <= 0) return 1;
-  const double log_front = a * std::log(x) - x - std::lgamma(a);
-  if (x < a + 1) {
-    double term = 1 / a, sum = term;
-    for (int n = 1; n < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++n) sum += term *= x / (a + n);
-    return 1 - sum * std::exp(log_front);
-  }
-  const double tiny = 1e-300;
-  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
-  for (int i = 1; i < 1000; ++i) {
-    const double an = -i * (i - a);
-    b += 2;
-    d = an * d + b;
-    d = std::abs(d) < tiny ? tiny : d;
-    c = b + an / c;
-    c = std::abs(c) < tiny ? tiny : c;
-    d = 1 / d;
-    const double del = d * c;
-    h *= del;
-    if (std::abs(del - 1) < 1e-15) break;
-  }
-  return std::exp(log_front) * h;
+  // Q(dof/2, chi2/2), the regularised upper incomplete gamma function; no degrees of freedom, no evidence.
+  if (!(chi2 > 0) || !(dof > 0)) return 1;
+  return boost::math::gamma_q(0.5 * dof, 0.5 * chi2);
 }
 
 std::vector<double> DiagnosisData::Candidate::strengths_read() const {
@@ -673,13 +675,15 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   const Predictive base(d.base, 1.0);
   const size_t m = d.base.measured.size();
   if (d.metric.size() != m || d.window.size() != m || d.time.size() != m)
-    throw InputError("diagnosis: names, windows and times must be given for each of the " + std::to_string(m) + " observables");
+    throw InputError("diagnosis: names, windows and times must be given for each of the " + std::to_string(m) +
+                     " observables");
   const Eigen::Map<const Eigen::VectorXd> y(d.base.measured.data(), Eigen::Index(m));
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(Eigen::Index(m));
   const std::vector<double>& grid = base.grid();
   std::vector<double> k_fine;
   for (size_t i = 0; i + 1 < grid.size(); ++i)
-    for (int s = 0; s < 20 + (i + 2 == grid.size() ? 1 : 0); ++s) k_fine.push_back(grid[i] + (grid[i + 1] - grid[i]) * s / 20.0);
+    for (int s = 0; s < 20 + (i + 2 == grid.size() ? 1 : 0); ++s)
+      k_fine.push_back(grid[i] + (grid[i + 1] - grid[i]) * s / 20.0);
 
   // The best k alone for y under a predictive: the fit every test is measured from.
   auto fit_k = [&](const Predictive& p, const Eigen::VectorXd& at) {
@@ -701,7 +705,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   for (const auto& e : pseudo.experiments) {
     const Fit f = fit_k(*e.base, e.y);
     const double dof = double(m) - 1, nu = e.base->dof(f.k);
-    const double median = upper_quantile([&](double x) { return t_squares_survival(x, dof, nu); }, 0.5);
+    const double median = t_squares_upper_quantile(0.5, dof, nu);
     ratios.push_back(e.base->whitened(f.k, e.y, none).squaredNorm() / median);
   }
   double chi2_scale = 1;
@@ -747,7 +751,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   const Eigen::VectorXd mu0 = base.mean(b.k);
   for (size_t j = 0; j < m; ++j) {
     const double sd = std::sqrt(sigma0(Eigen::Index(j), Eigen::Index(j)));
-    r.mean.push_back(mu0[Eigen::Index(j)]), r.sd.push_back(sd), r.residual.push_back((y[Eigen::Index(j)] - mu0[Eigen::Index(j)]) / sd);
+    r.mean.push_back(mu0[Eigen::Index(j)]), r.sd.push_back(sd),
+        r.residual.push_back((y[Eigen::Index(j)] - mu0[Eigen::Index(j)]) / sd);
   }
   // Per metric and window: the marginal standardised residuals, each a t(ν) (correlations inside a window
   // are left out, which makes these summaries, not the verdict's test).
@@ -765,23 +770,27 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   const double aic0 = -2 * b.log_l + 2;
   std::vector<Eigen::VectorXd> signature;
   std::vector<std::vector<Read>> responses;  // [candidate] as given
-  std::vector<std::vector<std::vector<Read>>> responses_without;  // [candidate][seed] the response without that seed's runs
+  std::vector<std::vector<std::vector<Read>>>
+      responses_without;                     // [candidate][seed] the response without that seed's runs
   std::vector<std::vector<double>> s_grids;  // [candidate] its fit's strengths
   for (const auto& c : d.candidates) {
-    if (c.grid_index >= grid.size()) throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
+    if (c.grid_index >= grid.size())
+      throw InputError("diagnosis: candidate " + c.effect + " names a grid point beyond the grid");
     if (!(c.strength != 0)) throw InputError("diagnosis: candidate " + c.effect + " has no strength");
     const auto& paired = d.base.runs[c.grid_index];
     // Paired with the first seeds of its grid point: a signature may come from fewer packings than the base.
     if (c.runs.empty() || c.runs.size() > paired.size())
-      throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) + " runs, not 1 to " +
-                       std::to_string(paired.size()) + " (the seeds of its grid point)");
+      throw InputError("diagnosis: candidate " + c.effect + " has " + std::to_string(c.runs.size()) +
+                       " runs, not 1 to " + std::to_string(paired.size()) + " (the seeds of its grid point)");
     // The mean response and the sd of that mean at each strength read, 0 (the base itself) included; the seed
     // `left` out of it (none: kNoSeedLeft).
     auto read_at = [&](double strength, const std::vector<std::vector<double>>& runs, size_t left) {
       const double n = double(runs.size() - (left < runs.size() ? 1 : 0));
       Eigen::VectorXd sum = Eigen::VectorXd::Zero(Eigen::Index(m)), sum2 = Eigen::VectorXd::Zero(Eigen::Index(m));
       for (size_t q = 0; q < runs.size(); ++q) {
-        if (runs[q].size() != m) throw InputError("diagnosis: a run of " + c.effect + " gives " + std::to_string(runs[q].size()) + " observables");
+        if (runs[q].size() != m)
+          throw InputError("diagnosis: a run of " + c.effect + " gives " + std::to_string(runs[q].size()) +
+                           " observables");
         if (q == left) continue;
         const Eigen::VectorXd one = Eigen::Map<const Eigen::VectorXd>(runs[q].data(), Eigen::Index(m)) -
                                     Eigen::Map<const Eigen::VectorXd>(paired[q].data(), Eigen::Index(m));
@@ -789,13 +798,15 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       }
       const Eigen::VectorXd mean = sum / n;
       // The variance of the mean response (zero from a single seed: then trusted as it is).
-      const Eigen::VectorXd var = n > 1 ? Eigen::VectorXd(((sum2 / n - mean.cwiseProduct(mean)) * (n / (n - 1)) / n).cwiseMax(0.0))
-                                        : Eigen::VectorXd::Zero(Eigen::Index(m));
+      const Eigen::VectorXd var =
+          n > 1 ? Eigen::VectorXd(((sum2 / n - mean.cwiseProduct(mean)) * (n / (n - 1)) / n).cwiseMax(0.0))
+                : Eigen::VectorXd::Zero(Eigen::Index(m));
       return Read{strength, mean, var.cwiseSqrt()};
     };
     for (const auto& level : c.more)
       if (level.runs.size() != c.runs.size() || !(level.strength != 0))
-        throw InputError("diagnosis: candidate " + c.effect + " has a further strength without a strength or with another number of runs");
+        throw InputError("diagnosis: candidate " + c.effect +
+                         " has a further strength without a strength or with another number of runs");
     // Every strength read, in increasing strength: the response the fit interpolates.
     auto reads_without = [&](size_t left) {
       std::vector<Read> reads{{0.0, none, none}, read_at(c.strength, c.runs, left)};
@@ -819,7 +830,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // The signature per unit strength (what the report gives and the alike test compares): at `strength`.
     const Read& own = *std::find_if(reads.begin(), reads.end(), [&](const Read& r) { return r.s == c.strength; });
     const Eigen::VectorXd g = own.mean / c.strength, sd_g = own.sd / std::abs(c.strength);
-    auto response = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) { response_at(reads, s, shift, extra); };
+    auto response = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
+      response_at(reads, s, shift, extra);
+    };
     signature.push_back(g);
     responses.push_back(reads);
     const double top = c.highest(), bottom = c.lowest();
@@ -846,7 +859,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     auto equivalent = [&](double at) {
       double first = 0;  // the strength read nearest 0 on at's side (a one-sided range's below 0: its mirror)
       for (const Read& read : reads)
-        if (read.s != 0 && (read.s > 0) == (at > 0 || c.lowest() >= 0) && (first == 0 || std::abs(read.s) < std::abs(first))) first = read.s;
+        if (read.s != 0 && (read.s > 0) == (at > 0 || c.lowest() >= 0) &&
+            (first == 0 || std::abs(read.s) < std::abs(first)))
+          first = read.s;
       const double unit = first != 0 ? size_at(first) / std::abs(first) : 0;
       if (!(unit > 0) || std::abs(at) <= std::abs(first)) return at;
       return std::copysign(size_at(at) / unit, at);
@@ -866,7 +881,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // at the candidate's grid point plus that seed's response there), against the other seeds' base and the
     // other seeds' response; the RMS of the fitted strength about the one read. A strong effect moves each
     // packing by its own amount, which the scatter under no effect does not hold.
-    std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}};  // (strength, packing sd there)
+    std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}};             // (strength, packing sd there)
     std::vector<std::vector<Read>>& without = responses_without.emplace_back();  // [seed left out]
     if (!pseudo.experiments.empty() && c.runs.size() >= 2) {
       for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
@@ -878,7 +893,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
           if (e.grid_index != c.grid_index || e.seed >= c.runs.size()) continue;
           const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(runs[e.seed].data(), Eigen::Index(m)) -
                                        Eigen::Map<const Eigen::VectorXd>(paired[e.seed].data(), Eigen::Index(m));
-          auto its = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) { response_at(without[e.seed], s, shift, extra); };
+          auto its = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
+            response_at(without[e.seed], s, shift, extra);
+          };
           sum2 += std::pow(coarse_to_fine(*e.base, with, k_fine, s_grid, its).s - at, 2), ++n;
         }
         if (n) sd_at.emplace_back(at, std::sqrt(sum2 / n) * pseudo.to_full_base);
@@ -911,7 +928,9 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       return log_l;
     };
     // k's trapezoid weight at k_fine[i], twice over (its grid is not uniform).
-    auto dk = [&](size_t i) { return (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0); };
+    auto dk = [&](size_t i) {
+      return (i ? k_fine[i] - k_fine[i - 1] : 0) + (i + 1 < k_fine.size() ? k_fine[i + 1] - k_fine[i] : 0);
+    };
     const std::vector<std::vector<double>> log_l = log_likelihoods(s_grid);
     // The marginal posteriors of s and of k (flat priors on both), each integrated over the other by
     // trapezoids (the s grid is uniform).
@@ -931,7 +950,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       std::vector<double> fine_weight(fine.size(), 0.0);
       const std::vector<std::vector<double>> fine_log_l = log_likelihoods(fine);
       for (size_t i = 0; i < k_fine.size(); ++i)
-        for (int q = 0; q <= nf; ++q) fine_weight[size_t(q)] += 0.5 * dk(i) * std::exp(fine_log_l[i][size_t(q)] - best.log_l);
+        for (int q = 0; q <= nf; ++q)
+          fine_weight[size_t(q)] += 0.5 * dk(i) * std::exp(fine_log_l[i][size_t(q)] - best.log_l);
       s_interval = highest_density_90(fine, fine_weight);
     }
     CandidateFit fit;
@@ -939,7 +959,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
     fit.interval_sd = packing_sd_at(best.s);
     std::tie(fit.low, fit.high) = floored_at_packing_sd(s_interval, best.s, packing_sd_at, s_grid);
-    std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
+    std::tie(fit.k_low, fit.k_high) =
+        floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
     // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
     // would need more than the range allows, so it does not explain the gap, it only leans the same way.
     // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).
@@ -957,17 +978,22 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     // follow one another as independent evidence, and by more than the chi-square's scale (a null read three
     // times over gave ratios of 20 to 70); the packings' scatter of the strength is measured, not modelled.
     fit.p_improvement = chi2_survival(std::max(0.0, 2 * (best.log_l - b.log_l)) / chi2_scale, 1);
-    if (packing_sd > 0) fit.p_improvement = std::max(fit.p_improvement, chi2_survival(std::pow(equivalent(best.s) / packing_sd, 2), 1));
+    if (packing_sd > 0)
+      fit.p_improvement = std::max(fit.p_improvement, chi2_survival(std::pow(equivalent(best.s) / packing_sd, 2), 1));
     const double bonferroni = d.alpha / double(d.candidates.size());
     // Named only when it shrinks the gap itself: a likelihood raised by a k whose seeds scatter less (the
     // predictive's variances), the residuals' chi-square no smaller, explains nothing; and when it leaves the
     // release frame as the experiment shows it.
-    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 && (fit.low > 0 || fit.high < 0) &&
-                   !fit.at_range_end && fit.gap_reduction > 0 && fit.p_release_frame >= d.alpha;
-    if (!fit.explains) fit.not_named_because = not_named_because(fit.p_improvement < bonferroni, fit.p_release_frame, fit.gap_reduction, d.alpha);
+    fit.explains = fit.p_improvement < bonferroni && fit.p >= d.alpha && fit.criterion < -2 &&
+                   (fit.low > 0 || fit.high < 0) && !fit.at_range_end && fit.gap_reduction > 0 &&
+                   fit.p_release_frame >= d.alpha;
+    if (!fit.explains)
+      fit.not_named_because =
+          not_named_because(fit.p_improvement < bonferroni, fit.p_release_frame, fit.gap_reduction, d.alpha);
     if (fit.p_improvement < bonferroni) r.gap = true;
     predict(base, best.k, y, shift, extra, fit.mean, fit.sd, fit.residual);
-    for (size_t j = 0; j < m; ++j) fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(sd_g[Eigen::Index(j)]);
+    for (size_t j = 0; j < m; ++j)
+      fit.signature.push_back(g[Eigen::Index(j)]), fit.signature_sd.push_back(sd_g[Eigen::Index(j)]);
     r.which.push_back(fit);
   }
 
@@ -986,7 +1012,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   // when s is a further z = 0.8416 of the larger scatter beyond.
   if (!d.candidates.empty()) {
     const double tail = d.alpha / double(d.candidates.size());
-    const double z_c = std::sqrt(upper_quantile([](double x) { return chi2_survival(x, 1); }, tail)), z_power = 0.8416;
+    const double z_c = std::sqrt(
+        boost::math::quantile(boost::math::complement(boost::math::chi_squared_distribution<double>(1), tail)));
+    // The standard normal's 80% quantile, to the four digits the scoreboards were made with.
+    const double z_power = 0.8416;
     for (size_t e = 0; e < r.which.size(); ++e) {
       CandidateFit& fit = r.which[e];
       const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), Eigen::Index(m));
@@ -1034,7 +1063,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       Eigen::Index at = 0;
       const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
       const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
-      const Eigen::VectorXd diff = ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
+      const Eigen::VectorXd diff =
+          ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
       diff.cwiseAbs().maxCoeff(&at);
       return observable_name(size_t(at));
     };
@@ -1058,8 +1088,10 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
         size_t at = 0;
         double most = -1;
         for (size_t j = 0; j < m; ++j)
-          if (const double z = std::abs(fa.mean[j] - fc.mean[j]) / std::hypot(fa.sd[j], fc.sd[j]); z > most) most = z, at = j;
-        r.alike.push_back({fa.effect, fc.effect, observable_name(at), cosine, std::abs(fa.criterion - fc.criterion), true});
+          if (const double z = std::abs(fa.mean[j] - fc.mean[j]) / std::hypot(fa.sd[j], fc.sd[j]); z > most)
+            most = z, at = j;
+        r.alike.push_back(
+            {fa.effect, fc.effect, observable_name(at), cosine, std::abs(fa.criterion - fc.criterion), true});
       }
     // Two that act through a case key in common (a buoyancy deficit and a particle density error both change the
     // net weight) are alike by construction, whatever their signatures' angle on this experiment.
@@ -1081,15 +1113,22 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
       }
   }
 
-  std::stable_sort(r.which.begin(), r.which.end(), [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
-  if (r.gap && r.which.size() >= 2) r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, responses_without, s_grids, aic0, p_value, p_release_frame);
+  std::stable_sort(r.which.begin(), r.which.end(),
+                   [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
+  if (r.gap && r.which.size() >= 2)
+    r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, responses_without, s_grids, aic0,
+                            p_value, p_release_frame);
 
   auto at_end = [&](double k) { return k <= grid.front() || k >= grid.back(); };
   r.k_at_grid_end = at_end(r.k) || (!r.which.empty() && at_end(r.which.front().k));
-  if (!r.gap) r.verdict = "no significant gap";
-  else if (r.mixture && r.mixture->explains) r.verdict = r.mixture->a + " + " + r.mixture->b;
-  else if (!r.which.empty() && r.which.front().explains) r.verdict = r.which.front().effect;
-  else r.verdict = "unexplained";
+  if (!r.gap)
+    r.verdict = "no significant gap";
+  else if (r.mixture && r.mixture->explains)
+    r.verdict = r.mixture->a + " + " + r.mixture->b;
+  else if (!r.which.empty() && r.which.front().explains)
+    r.verdict = r.which.front().effect;
+  else
+    r.verdict = "unexplained";
   return r;
 }
 

@@ -8,9 +8,9 @@
 // g = (run_e − run_base)/s_e; their mean g_e and its variance V_e/n make the model mu(k) + s g_e with the
 // covariance Sigma(k) + s² diag(V_e/n): linear in the strength (or, read at several strengths, interpolated
 // between them: the mean response and its sd piecewise linear in s), the same at every k (the effect's response
-// is taken not to depend on k over the calibrated range), and no more certain than its runs. Each candidate's k and s are fitted together on a fine grid, so a
-// k that had absorbed part of the gap is given back. Candidates are ranked by the Akaike criterion against
-// the base (AIC = −2 ln L + 2 × parameters, k alone: 1, k and s: 2).
+// is taken not to depend on k over the calibrated range), and no more certain than its runs. Each candidate's k and s
+// are fitted together on a fine grid, so a k that had absorbed part of the gap is given back. Candidates are ranked by
+// the Akaike criterion against the base (AIC = −2 ln L + 2 × parameters, k alone: 1, k and s: 2).
 //
 // The posterior of s treats the observables' seed scatter as independent; a packing that falls faster is
 // faster at every time, so it can be narrower than the strength's true scatter. Each of the base's seeds in
@@ -32,17 +32,17 @@
 namespace cohesim::app {
 
 struct DiagnosisData {
-  CalibrationData base;              // the k grid × seeds × observables, the measurement and its noise
-  std::vector<std::string> metric;   // [observable], e.g. "front_velocity"
-  std::vector<std::string> window;   // [observable], e.g. "acceleration" (time_window() names them)
-  std::vector<double> time;          // [observable], s
+  CalibrationData base;             // the k grid × seeds × observables, the measurement and its noise
+  std::vector<std::string> metric;  // [observable], e.g. "front_velocity"
+  std::vector<std::string> window;  // [observable], e.g. "acceleration" (time_window() names them)
+  std::vector<double> time;         // [observable], s
   struct Candidate {
     std::string effect;
-    double strength = 0;                      // the strength its signature runs used
-    size_t grid_index = 0;                    // the base grid point they were run at
-    std::vector<std::vector<double>> runs;    // [seed][observable], the first seeds of base.runs[grid_index], in order
-    double max_strength = 0;                  // the fit's range is [min_strength, max_strength] (0: 5 × strength)
-    double min_strength = 0;                  // < 0 for an effect of either sign
+    double strength = 0;                    // the strength its signature runs used
+    size_t grid_index = 0;                  // the base grid point they were run at
+    std::vector<std::vector<double>> runs;  // [seed][observable], the first seeds of base.runs[grid_index], in order
+    double max_strength = 0;                // the fit's range is [min_strength, max_strength] (0: 5 × strength)
+    double min_strength = 0;                // < 0 for an effect of either sign
     // max_strength is the effect's largest physical strength (a blend weight's 1, a force's full value): a
     // mode there is a value the effect can take, not one pinned at the search's limit.
     bool top_is_physical = false;
@@ -80,9 +80,10 @@ struct DiagnosisData {
   // release's speed times the shift too, which on the base's blob, at rest at the start, it does not). A
   // mixture of the two is fitted with their cross term, read here.
   struct Joint {
-    size_t physical = 0, measurement = 0;    // indices into candidates
-    double physical_strength = 0;            // one of the physical candidate's strengths read: the runs read again
-    std::vector<Candidate::Level> levels;    // at each of the measurement's strengths read, [seed][observable] paired as its runs
+    size_t physical = 0, measurement = 0;  // indices into candidates
+    double physical_strength = 0;          // one of the physical candidate's strengths read: the runs read again
+    std::vector<Candidate::Level>
+        levels;  // at each of the measurement's strengths read, [seed][observable] paired as its runs
   };
   std::vector<Joint> joints;
   double alpha = 0.01;  // the significance level of "a gap"
@@ -105,12 +106,12 @@ struct CandidateFit {
   // Of the release frame's alone (the observables at t = 0: only the reading moves the blob there); 1 when
   // the experiment has none.
   double p_release_frame = 1;
-  double gap_reduction = 0;                // 1 − chi2 / chi2 of the base, both read under the same variances: the
-                                           // base's and the fit's in turn, the mean of the two (diagnosis.cpp)
-  double criterion = 0;                    // AIC − AIC of the base (negative: better)
-  double p_improvement = 1;                // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
-                                           // and (strength / packing sd)²'s (χ²₁)
-  double packing_sd = 0;                   // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
+  double gap_reduction = 0;  // 1 − chi2 / chi2 of the base, both read under the same variances: the
+                             // base's and the fit's in turn, the mean of the two (diagnosis.cpp)
+  double criterion = 0;      // AIC − AIC of the base (negative: better)
+  double p_improvement = 1;  // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
+                             // and (strength / packing sd)²'s (χ²₁)
+  double packing_sd = 0;     // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
   // The scatter at the mode, which the interval reaches 1.645 of: the packing sd measured at the strengths
   // read too (each seed's run with the effect as an experiment), interpolated; at least packing_sd.
   double interval_sd = 0;
@@ -118,15 +119,15 @@ struct CandidateFit {
   // clear of 0, with k refitted); infinite when k alone absorbs the signature. An effect weaker than this is
   // not excluded by "no significant gap": these data cannot decide it.
   double detectable = 0;
-  bool at_range_end = false;               // the mode is pinned at the end of the fit's range
-  bool explains = false;                   // improves beyond alpha/candidates, leaves no gap (p ≥ alpha) and none in
-                                           // the release frame, shrinks the chi-square, 0 outside the interval, not
-                                           // pinned at the range's end
+  bool at_range_end = false;  // the mode is pinned at the end of the fit's range
+  bool explains = false;      // improves beyond alpha/candidates, leaves no gap (p ≥ alpha) and none in
+                              // the release frame, shrinks the chi-square, 0 outside the interval, not
+                              // pinned at the range's end
   // Why a fit that improves explains nothing, where the release frame or the chi-square decides it
   // ("it moves the release frame (p 0.0023)", "the gap does not shrink"); empty otherwise.
   std::string not_named_because;
-  std::vector<double> residual;            // [observable] standardised, at (k, s)
-  std::vector<double> mean, sd;            // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
+  std::vector<double> residual;  // [observable] standardised, at (k, s)
+  std::vector<double> mean, sd;  // [observable] the prediction at (k, s) and its sd (seeds, signature, noise)
   std::vector<double> signature, signature_sd;  // [observable] g per unit strength and the sd of its seed mean
 };
 
@@ -141,28 +142,28 @@ struct MixtureFit {
   // together (a joint pair) each seed's run with both read as an experiment, if larger (CandidateFit's).
   double interval_sd_a = 0, interval_sd_b = 0;
   double k = 0, chi2 = 0, p = 1, gap_reduction = 0;
-  double p_release_frame = 1;  // as a single candidate's
+  double p_release_frame = 1;                      // as a single candidate's
   double k_low = 0, k_high = 0, k_packing_sd = 0;  // k's 90% interval (marginal over both strengths) and packing sd
-  double criterion = 0;       // AIC − AIC of the base (k and two strengths: 3 parameters)
+  double criterion = 0;                            // AIC − AIC of the base (k and two strengths: 3 parameters)
   double p_improvement = 1;   // against `a` alone: the largest p of the likelihood ratio's (χ²₁ at chi2_scale)
                               // and each strength's against its packing sd
   bool at_range_end = false;  // either strength pinned at its range's end
-  bool joint = false;         // fitted with the two's cross term (DiagnosisData::Joint), not their responses added alone
+  bool joint = false;  // fitted with the two's cross term (DiagnosisData::Joint), not their responses added alone
   // Improves on `a` alone beyond alpha / (pairs tried), leaves no gap (nor in the release frame), shrinks the
   // chi-square, ΔAIC 2 below the best single candidate's, both intervals clear of 0, neither pinned.
   bool explains = false;
-  std::string not_named_because;  // as a single candidate's
+  std::string not_named_because;           // as a single candidate's
   std::vector<double> residual, mean, sd;  // [observable] at (k, s_a, s_b)
 };
 
 struct DiagnosisResult {
-  double k = 0;                      // the base's best k
+  double k = 0;  // the base's best k
   // Its 90% interval and its scatter over the base's packings, as calibrate() gives them.
   double k_low = 0, k_high = 0, k_packing_sd = 0;
   // It, or the leading candidate's refitted k, at an end of the grid: the best fit may lie beyond it, and a
   // strength fitted there may be standing in for k. Widen the grid.
   bool k_at_grid_end = false;
-  double chi2 = 0, p = 1;            // of all observables at it, against m − 1 degrees of freedom, read at chi2_scale
+  double chi2 = 0, p = 1;  // of all observables at it, against m − 1 degrees of freedom, read at chi2_scale
   // A null chi-square's scale over its nominal distribution: the median over the base's packings read as
   // experiments (at least 1; 1 below 3 seeds). Observables that follow one another raise it: three readings of
   // one observable, 3. Every chi-square and p here is read at it.
@@ -170,10 +171,10 @@ struct DiagnosisResult {
   // p < alpha, or some candidate improves the fit beyond alpha / (number of candidates): the omnibus test
   // alone has little power against a gap that lies in a few observables.
   bool gap = false;
-  std::vector<double> residual;      // [observable] standardised, at k
-  std::vector<double> mean, sd;      // [observable] the prediction at k and its sd (seeds and noise)
-  std::vector<WindowGap> where;      // per metric and window
-  std::vector<CandidateFit> which;   // ranked, best criterion first
+  std::vector<double> residual;     // [observable] standardised, at k
+  std::vector<double> mean, sd;     // [observable] the prediction at k and its sd (seeds and noise)
+  std::vector<WindowGap> where;     // per metric and window
+  std::vector<CandidateFit> which;  // ranked, best criterion first
   // Pairs of candidates the data cannot tell apart: whitened signatures nearly parallel (|cos| > 0.95 after k
   // is projected out; `by_fits` false), or both explaining the gap with criteria less than 2 apart (`by_fits`
   // true). `separating` names the observable where they differ most: their signatures, or their fits.

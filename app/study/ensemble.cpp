@@ -29,7 +29,9 @@ std::string case_hash(const Case& c_in) {
   return text_hash(case_to_toml(c) + build_key_suffix());  // another build's run is another draw of the case
 }
 
-std::string member_dir(const std::string& cache, const Member& m) { return (fs::path(cache) / case_hash(m.c)).string(); }
+std::string member_dir(const std::string& cache, const Member& m) {
+  return (fs::path(cache) / case_hash(m.c)).string();
+}
 
 CacheState cache_state(const std::string& run_dir, std::string* why) {
   const fs::path dir(run_dir);
@@ -103,10 +105,11 @@ EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOp
         fs::remove_all(dir);
         state = CacheState::missing;
       }
-      if (state == CacheState::missing && fs::is_directory(dir) && !fs::exists(fs::path(dir) / "case.toml")) fs::remove_all(dir);
+      if (state == CacheState::missing && fs::is_directory(dir) && !fs::exists(fs::path(dir) / "case.toml"))
+        fs::remove_all(dir);
       char head[160];
-      std::snprintf(head, sizeof head, "rank %d/%d: member %zu/%zu (%s, %s)", o.rank, o.ranks, i + 1, members.size(), m.tag.c_str(),
-                    case_hash(m.c).c_str());
+      std::snprintf(head, sizeof head, "rank %d/%d: member %zu/%zu (%s, %s)", o.rank, o.ranks, i + 1, members.size(),
+                    m.tag.c_str(), case_hash(m.c).c_str());
       if (state == CacheState::completed) {
         ++hits;
         log(std::string(head) + ": cached");
@@ -134,7 +137,8 @@ EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOp
       }
       ++(state == CacheState::partial ? resumed : computed);
       char tail[96];
-      std::snprintf(tail, sizeof tail, ": %s in %.1f s on %d thread(s)", state == CacheState::partial ? "resumed" : "computed",
+      std::snprintf(tail, sizeof tail, ": %s in %.1f s on %d thread(s)",
+                    state == CacheState::partial ? "resumed" : "computed",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), threads);
       log(head + std::string(tail));
     }
@@ -144,7 +148,8 @@ EnsembleReport run_ensemble(const std::vector<Member>& members, const EnsembleOp
   work();
   for (auto& t : pool) t.join();
   if (!failure.empty()) throw InputError("ensemble member " + failure);
-  if (o.stop.requested()) throw Interrupted("interrupted: the finished runs are cached, run the same command again to resume");
+  if (o.stop.requested())
+    throw Interrupted("interrupted: the finished runs are cached, run the same command again to resume");
   report.hits = hits, report.resumed = resumed, report.computed = computed;
   return report;
 }

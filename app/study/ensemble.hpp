@@ -33,11 +33,11 @@ enum class CacheState { missing, partial, completed, damaged };
 CacheState cache_state(const std::string& run_dir, std::string* why = nullptr);
 
 struct EnsembleOptions {
-  std::string cache;      // the cache root
-  int workers = 0;        // runs at a time on this rank (0: one per core this rank has)
-  int threads = 0;        // threads per run (0: this rank's cores / workers)
-  int cores = 0;          // the cores this rank has (0: all of the machine's)
-  int rank = 0, ranks = 1;  // this process's share: members i with i % ranks == rank
+  std::string cache;                            // the cache root
+  int workers = 0;                              // runs at a time on this rank (0: one per core this rank has)
+  int threads = 0;                              // threads per run (0: this rank's cores / workers)
+  int cores = 0;                                // the cores this rank has (0: all of the machine's)
+  int rank = 0, ranks = 1;                      // this process's share: members i with i % ranks == rank
   std::function<void(const std::string&)> log;  // one line per event (nullptr: stderr)
   StopToken stop;  // asked: the runs under way checkpoint, no new one starts, Interrupted is thrown
 };

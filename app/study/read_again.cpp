@@ -8,7 +8,8 @@ namespace cohesim::app {
 
 double read_again_step(const EffectInfo& e) { return 0.25 * e.default_strength; }
 
-std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
+std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d,
+                                            const std::vector<const EffectInfo*>& physical,
                                             const std::function<bool(const EffectInfo&, double)>& runnable) {
   if (!r.gap) return {};
   std::vector<double> strengths(physical.size(), 0.0);
@@ -19,7 +20,8 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
   std::vector<Fitted> fits;
   if (!r.which.empty()) fits.push_back({r.which.front().effect, r.which.front().strength, r.which.front().high});
   if (r.mixture)
-    fits.push_back({r.mixture->a, r.mixture->strength_a, r.mixture->high_a}), fits.push_back({r.mixture->b, r.mixture->strength_b, r.mixture->high_b});
+    fits.push_back({r.mixture->a, r.mixture->strength_a, r.mixture->high_a}),
+        fits.push_back({r.mixture->b, r.mixture->strength_b, r.mixture->high_b});
   bool any = false;
   for (size_t q = 0; q < physical.size(); ++q) {
     const DiagnosisData::Candidate& c = d.candidates[q];
@@ -29,7 +31,8 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
     for (const auto& f : fits) {
       if (f.effect != c.effect || !(f.top > 1.25 * read)) continue;
       const double s = f.strength > 1.25 * read ? f.strength : f.top;
-      for (double n = std::min(std::round(s / step), std::floor(c.highest() / step + 1e-9)); n * step > read * (1 + 1e-9); --n)
+      for (double n = std::min(std::round(s / step), std::floor(c.highest() / step + 1e-9));
+           n * step > read * (1 + 1e-9); --n)
         if (runnable(*physical[q], n * step)) {
           strengths[q] = n * step, any = true;
           break;
@@ -39,7 +42,8 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
   return any ? strengths : std::vector<double>();
 }
 
-std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical, size_t packings) {
+std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical,
+                                                   size_t packings) {
   if (!r.gap || !r.mixture || !r.mixture->explains) return {};
   std::vector<bool> more(physical, false);
   bool any = false;

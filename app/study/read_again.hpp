@@ -25,7 +25,8 @@ double read_again_step(const EffectInfo& e);
 // physical top and below what the case accepts (`runnable`: a lubrication's range ends at half the neighbour
 // skin), the next step down otherwise, never at or below a strength read. The pair's, where the leading
 // candidate and a pair ask for the same effect.
-std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d, const std::vector<const EffectInfo*>& physical,
+std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d,
+                                            const std::vector<const EffectInfo*>& physical,
                                             const std::function<bool(const EffectInfo&, double)>& runnable);
 
 // Per physical candidate (the first `physical` of data.candidates), whether to run its signature on the base's
@@ -34,6 +35,7 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
 // are nearly parallel (a release and a late time origin: cosine −0.996) that difference is what a packing
 // moves most: read on two packings, the pair fell short of the truth on both draws of the withheld-effect
 // benchmark, and read on three it held it on both. Empty when there is none.
-std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical, size_t packings);
+std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical,
+                                                   size_t packings);
 
 }  // namespace cohesim::app

@@ -18,7 +18,8 @@ EnsembleOptions rank_ensemble_options(const MpiWorld& world, const std::string& 
   return eo;
 }
 
-EnsembleReport run_on_ranks(const MpiWorld& world, const std::vector<Member>& members, const EnsembleOptions& options, const std::string& label) {
+EnsembleReport run_on_ranks(const MpiWorld& world, const std::vector<Member>& members, const EnsembleOptions& options,
+                            const std::string& label) {
   std::string failure;
   bool interrupted = false;
   EnsembleReport rep;
@@ -34,10 +35,13 @@ EnsembleReport run_on_ranks(const MpiWorld& world, const std::vector<Member>& me
     throw InputError(failure.empty() ? "another rank failed (see its message)" : failure);
   }
   char line[200];
-  std::snprintf(line, sizeof line, "rank %d/%d: %s%s%zu members, %d cached, %d resumed, %d computed", world.rank(), world.size(), label.c_str(),
-                label.empty() ? "" : ": ", rep.mine.size(), rep.hits, rep.resumed, rep.computed);
-  if (options.log) options.log(line);
-  else std::fprintf(stderr, "%s\n", line);
+  std::snprintf(line, sizeof line, "rank %d/%d: %s%s%zu members, %d cached, %d resumed, %d computed", world.rank(),
+                world.size(), label.c_str(), label.empty() ? "" : ": ", rep.mine.size(), rep.hits, rep.resumed,
+                rep.computed);
+  if (options.log)
+    options.log(line);
+  else
+    std::fprintf(stderr, "%s\n", line);
   return rep;
 }
 

@@ -16,6 +16,7 @@ EnsembleOptions rank_ensemble_options(const MpiWorld& world, const std::string& 
 
 // A collective: every rank must call it. Logs "rank R/N: [LABEL: ]M members, H cached, S resumed, C computed"
 // on stderr; InputError on every rank when any rank failed (its own message where it failed).
-EnsembleReport run_on_ranks(const MpiWorld& world, const std::vector<Member>& members, const EnsembleOptions& options, const std::string& label = "");
+EnsembleReport run_on_ranks(const MpiWorld& world, const std::vector<Member>& members, const EnsembleOptions& options,
+                            const std::string& label = "");
 
 }  // namespace cohesim::app

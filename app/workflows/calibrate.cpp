@@ -19,22 +19,29 @@ namespace fs = std::filesystem;
 namespace cohesim::app {
 namespace {
 
-void write_png(const fs::path& file, const render::Image& img) { video::write_png(file.string(), img.width, img.height, img.rgb.data()); }
+void write_png(const fs::path& file, const render::Image& img) {
+  video::write_png(file.string(), img.width, img.height, img.rgb.data());
+}
 
 }  // namespace
 
 void add_calibrate_options(CLI::App& sub, CalibrateOptions& o) {
   sub.add_option("case", o.case_file, "Case file")->required();
-  sub.add_option("--against", o.against, "A velocity table (.csv, e.g. assets/paper/table3.csv) or a clip with its .calib.toml")->required();
+  sub.add_option("--against", o.against,
+                 "A velocity table (.csv, e.g. assets/paper/table3.csv) or a clip with its .calib.toml")
+      ->required();
   sub.add_option("--k", o.k_grid, "FIRST:LAST:STEP, both ends included (J/m^3)")->capture_default_str();
   sub.add_option("--seeds", o.seeds, "Runs per k, each from its own random packing")->capture_default_str();
   sub.add_option("--seed-base", o.seed_base, "The first seed (the others follow)")->capture_default_str();
-  sub.add_option("--metrics", o.metrics, "Observables: a table's 'velocity'; a clip's from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
+  sub.add_option(
+      "--metrics", o.metrics,
+      "Observables: a table's 'velocity'; a clip's from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
   sub.add_option("--noise", o.noise, "A table's measurement sd (m/s)")->capture_default_str();
   sub.add_option("--every-frame-until", o.every_frame_until, kEveryFrameHelp)->capture_default_str();
   sub.add_option("--out", o.out, "Output folder (default runs/calibrate-<case name>)");
   sub.add_option("--cache", o.cache, "Run cache shared by calibrations (default runs/cache)");
-  sub.add_option("--workers", o.workers, "Runs at a time on each rank (default: one per core; OMP_NUM_THREADS caps the cores)");
+  sub.add_option("--workers", o.workers,
+                 "Runs at a time on each rank (default: one per core; OMP_NUM_THREADS caps the cores)");
   sub.add_option("--threads", o.threads, "Threads per run (default: the rank's cores / workers)");
   sub.add_option("--set", o.sets, "dotted.key=value on the case, e.g. --set grid.cells=[60,60,200]");
   sub.add_flag("--plan", o.plan, "Only write DIR/plan.csv and the runs' cases (one per index) for an external driver");
@@ -67,7 +74,8 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
       const fs::path file = out / "members" / name;
       write_file_atomically(file.string(), case_to_toml(members[i].c));
       csv += std::to_string(i) + ",\"" + members[i].tag + "\"," + std::to_string(members[i].c.cohesion.k) + "," +
-             std::to_string(members[i].c.run.seed) + "," + case_hash(members[i].c) + "," + file.string() + "," + member_dir(cache, members[i]) + "\n";
+             std::to_string(members[i].c.run.seed) + "," + case_hash(members[i].c) + "," + file.string() + "," +
+             member_dir(cache, members[i]) + "\n";
     }
     write_file_atomically((out / "plan.csv").string(), csv);
     planned.runs = members.size();
@@ -77,10 +85,13 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   if (o.only >= 0) {
     CalibrateOutcome one{CalibrateOutcome::Kind::one_run, world.rank() == 0, out};
     if (!one.root) return one;  // one run: one rank
-    if (size_t(o.only) >= members.size()) throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) + " runs");
+    if (size_t(o.only) >= members.size())
+      throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) +
+                       " runs");
     eo.rank = 0, eo.ranks = 1;
     const EnsembleReport rep = run_ensemble({members[size_t(o.only)]}, eo);
-    one.only = o.only, one.only_tag = members[size_t(o.only)].tag, one.only_cached = rep.hits > 0, one.only_dir = member_dir(cache, members[size_t(o.only)]);
+    one.only = o.only, one.only_tag = members[size_t(o.only)].tag, one.only_cached = rep.hits > 0,
+    one.only_dir = member_dir(cache, members[size_t(o.only)]);
     return one;
   }
   const EnsembleReport rep = run_on_ranks(world, members, eo);
@@ -90,7 +101,8 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
 
   // The analysis, on rank 0: every run read back from the cache.
   CalibrationData data;
-  data.k = grid, data.measured = e.measured, data.noise = e.noise, data.shared_noise = e.shared_noise, data.series = e.series;
+  data.k = grid, data.measured = e.measured, data.noise = e.noise, data.shared_noise = e.shared_noise,
+  data.series = e.series;
   data.runs.assign(grid.size(), {});
   nlohmann::json runs = nlohmann::json::array();
   std::string csv = "index,tag,k_J_m3,seed,hash";
@@ -99,27 +111,41 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   for (size_t i = 0; i < members.size(); ++i) {
     const std::vector<double> v = e.read(fs::path(member_dir(cache, members[i])));
     data.runs[i / size_t(o.seeds)].push_back(v);
-    runs.push_back({{"index", i}, {"tag", members[i].tag}, {"k", members[i].c.cohesion.k}, {"seed", members[i].c.run.seed},
-                    {"hash", case_hash(members[i].c)}, {"dir", member_dir(cache, members[i])}, {"observables", v}});
+    runs.push_back({{"index", i},
+                    {"tag", members[i].tag},
+                    {"k", members[i].c.cohesion.k},
+                    {"seed", members[i].c.run.seed},
+                    {"hash", case_hash(members[i].c)},
+                    {"dir", member_dir(cache, members[i])},
+                    {"observables", v}});
     std::ostringstream row;
     row.precision(8);
-    row << i << ",\"" << members[i].tag << "\"," << members[i].c.cohesion.k << "," << members[i].c.run.seed << "," << case_hash(members[i].c);
+    row << i << ",\"" << members[i].tag << "\"," << members[i].c.cohesion.k << "," << members[i].c.run.seed << ","
+        << case_hash(members[i].c);
     for (double x : v) row << "," << x;
     csv += row.str() + "\n";
   }
   const CalibrationResult r = calibrate(data, e.calibration_shrinkage);
 
   // The plots, then every file.
-  render::Chart misfit{"misfit against k: RMS(seed mean - measured), and the posterior", "k (J/m^3)", "RMS misfit", {}, {}, 0, 0};
+  render::Chart misfit{
+      "misfit against k: RMS(seed mean - measured), and the posterior", "k (J/m^3)", "RMS misfit", {}, {}, 0, 0};
   render::ChartSeries mis{"correlation method", {0.1f, 0.3f, 0.8f}, grid, r.misfit, {}, {}, false, 2.0f};
-  for (size_t i = 0; i < grid.size(); ++i) mis.lo.push_back(std::max(0.0, r.misfit[i] - r.spread[i])), mis.hi.push_back(r.misfit[i] + r.spread[i]);
+  for (size_t i = 0; i < grid.size(); ++i)
+    mis.lo.push_back(std::max(0.0, r.misfit[i] - r.spread[i])), mis.hi.push_back(r.misfit[i] + r.spread[i]);
   render::ChartSeries post{"posterior (scaled)", {0.85f, 0.4f, 0.1f}, r.k_fine, {}, {}, {}, false, 1.5f};
-  const double mis_max = *std::max_element(mis.hi.begin(), mis.hi.end()), post_max = *std::max_element(r.posterior.begin(), r.posterior.end());
+  const double mis_max = *std::max_element(mis.hi.begin(), mis.hi.end()),
+               post_max = *std::max_element(r.posterior.begin(), r.posterior.end());
   for (double p : r.posterior) post.y.push_back(p / post_max * mis_max);
   misfit.series = {mis, post};
   misfit.markers = {{r.k_low, "5%"}, {r.k_high, "95%"}, {r.k_best, "best", {0.1f, 0.5f, 0.1f}}};
-  render::Chart curves{"the runs at every k (grey), the best grid k's seed mean and range (blue), the measurement", "t (s)",
-                       e.kind == "table" ? "velocity (m/s, downward)" : "front depth, width (m)", {}, {}, 0, 0};
+  render::Chart curves{"the runs at every k (grey), the best grid k's seed mean and range (blue), the measurement",
+                       "t (s)",
+                       e.kind == "table" ? "velocity (m/s, downward)" : "front depth, width (m)",
+                       {},
+                       {},
+                       0,
+                       0};
   const size_t nearest = nearest_grid_point(grid, r.k_best);
   // The curves of the first metric (a table's velocities; a clip's front depth, say).
   std::vector<size_t> first;
@@ -138,7 +164,8 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   for (size_t j : first) {
     double lo = 1e300, hi = -1e300, mean = 0;
     for (const auto& seed : data.runs[nearest]) lo = std::min(lo, seed[j]), hi = std::max(hi, seed[j]), mean += seed[j];
-    band.x.push_back(e.time[j]), band.y.push_back(mean / double(data.runs[nearest].size())), band.lo.push_back(lo), band.hi.push_back(hi);
+    band.x.push_back(e.time[j]), band.y.push_back(mean / double(data.runs[nearest].size())), band.lo.push_back(lo),
+        band.hi.push_back(hi);
   }
   curves.series.push_back(band);
   render::ChartSeries meas{"measured", {0.8f, 0.1f, 0.1f}, {}, {}, {}, {}, true};
@@ -150,16 +177,33 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   } catch (const render::RenderError& ex) {
     throw InputError(ex.what());
   }
-  nlohmann::json j = {{"case", o.case_file}, {"against", o.against}, {"kind", e.kind},
-                      {"k_best", r.k_best}, {"k_interval", {r.k_low, r.k_high}}, {"credible_level", 0.9},
-                      {"method", "likelihood: y ~ N(seed mean(k), diag(noise^2) + (1 + 1/n) seed covariance(k)), flat prior on the grid, "
-                                 "linear interpolation in k; best = posterior mode, interval = 5% and 95% quantiles, reaching at least 1.645 "
-                                 "packing sd either side of the mode (3 seeds or more)"},
-                      {"k_posterior_mean", r.k_mean}, {"k_posterior_sd", r.k_sd}, {"k_packing_sd", r.k_packing_sd}, {"interval_at_grid_edge", r.at_edge},
-                      {"correlation", {{"method", "the paper's: RMS(seed mean - measured) at each grid k, minimum refined by a parabola"},
-                                       {"k_best", r.k_correlation}, {"misfit", r.misfit}, {"seed_spread", r.spread}}},
-                      {"k_grid", grid}, {"seeds", o.seeds}, {"observables", e.names}, {"measured", e.measured}, {"noise", e.noise},
-                      {"runs", runs}, {"computed_now", computed}};
+  nlohmann::json j = {
+      {"case", o.case_file},
+      {"against", o.against},
+      {"kind", e.kind},
+      {"k_best", r.k_best},
+      {"k_interval", {r.k_low, r.k_high}},
+      {"credible_level", 0.9},
+      {"method",
+       "likelihood: y ~ N(seed mean(k), diag(noise^2) + (1 + 1/n) seed covariance(k)), flat prior on the grid, "
+       "linear interpolation in k; best = posterior mode, interval = 5% and 95% quantiles, reaching at least 1.645 "
+       "packing sd either side of the mode (3 seeds or more)"},
+      {"k_posterior_mean", r.k_mean},
+      {"k_posterior_sd", r.k_sd},
+      {"k_packing_sd", r.k_packing_sd},
+      {"interval_at_grid_edge", r.at_edge},
+      {"correlation",
+       {{"method", "the paper's: RMS(seed mean - measured) at each grid k, minimum refined by a parabola"},
+        {"k_best", r.k_correlation},
+        {"misfit", r.misfit},
+        {"seed_spread", r.spread}}},
+      {"k_grid", grid},
+      {"seeds", o.seeds},
+      {"observables", e.names},
+      {"measured", e.measured},
+      {"noise", e.noise},
+      {"runs", runs},
+      {"computed_now", computed}};
   make_directories(out.string());
   write_file_atomically((out / "calibration.json").string(), j.dump(2) + "\n");
   write_file_atomically((out / "runs.csv").string(), csv);
@@ -175,18 +219,21 @@ std::vector<std::string> calibration_summary(const CalibrateOutcome& c) {
   char line[400];
   switch (c.kind) {
     case CalibrateOutcome::Kind::planned:
-      std::snprintf(line, sizeof line, "%zu runs planned: %s (run one with --only INDEX, e.g. from a Slurm job array)", c.runs,
-                    (c.out / "plan.csv").string().c_str());
+      std::snprintf(line, sizeof line, "%zu runs planned: %s (run one with --only INDEX, e.g. from a Slurm job array)",
+                    c.runs, (c.out / "plan.csv").string().c_str());
       lines.push_back(line);
       break;
     case CalibrateOutcome::Kind::one_run:
-      std::snprintf(line, sizeof line, "run %d (%s): %s %s", c.only, c.only_tag.c_str(), c.only_cached ? "cached in" : "computed into", c.only_dir.c_str());
+      std::snprintf(line, sizeof line, "run %d (%s): %s %s", c.only, c.only_tag.c_str(),
+                    c.only_cached ? "cached in" : "computed into", c.only_dir.c_str());
       lines.push_back(line);
       break;
     case CalibrateOutcome::Kind::calibrated: {
       const CalibrationResult& r = c.result;
-      std::snprintf(line, sizeof line, "k = %.0f J/m^3, 90%% interval [%.0f, %.0f]%s (likelihood, %zu runs: %zu k x %d seeds)", r.k_best, r.k_low, r.k_high,
-                    r.at_edge ? " - it reaches the end of the grid: widen --k" : "", c.runs, c.grid_points, c.seeds);
+      std::snprintf(line, sizeof line,
+                    "k = %.0f J/m^3, 90%% interval [%.0f, %.0f]%s (likelihood, %zu runs: %zu k x %d seeds)", r.k_best,
+                    r.k_low, r.k_high, r.at_edge ? " - it reaches the end of the grid: widen --k" : "", c.runs,
+                    c.grid_points, c.seeds);
       lines.push_back(line);
       std::snprintf(line, sizeof line, "correlation method (the paper's): k = %.0f J/m^3", r.k_correlation);
       lines.push_back(line);

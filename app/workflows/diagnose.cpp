@@ -75,7 +75,9 @@ UserCandidate parse_user_candidate(const std::string& text) {
   for (char ch : u.name)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.')
       throw InputError(where + ": a name of letters, digits, '-', '_' and '.', not '" + u.name + "'");
-  if (find_effect(u.name)) throw InputError(where + ": '" + u.name + "' is an effect of the library (cohesim effects); name the change otherwise");
+  if (find_effect(u.name))
+    throw InputError(where + ": '" + u.name +
+                     "' is an effect of the library (cohesim effects); name the change otherwise");
   // The changes, split at the commas outside brackets (grid.cells=[20,20,60] is one).
   std::vector<std::string> items(1);
   int depth = 0;
@@ -88,8 +90,11 @@ UserCandidate parse_user_candidate(const std::string& text) {
   }
   for (const std::string& item : items) {
     CaseOverride c = parse_override(item);
-    if (c.key == "cohesion.k" || c.key.rfind("run.", 0) == 0 || c.key.rfind("output.", 0) == 0 || c.key.rfind("effects.", 0) == 0)
-      throw InputError(where + ": '" + c.key + "' cannot be a candidate's change (k is fitted; run, output and effects keys pair its runs with the base's)");
+    if (c.key == "cohesion.k" || c.key.rfind("run.", 0) == 0 || c.key.rfind("output.", 0) == 0 ||
+        c.key.rfind("effects.", 0) == 0)
+      throw InputError(
+          where + ": '" + c.key +
+          "' cannot be a candidate's change (k is fitted; run, output and effects keys pair its runs with the base's)");
     u.changes.push_back(std::move(c));
   }
   if (u.changes.empty()) throw InputError(where + ": no KEY=VALUE change");
@@ -116,13 +121,16 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   // is read at each (DiagnosisData::Candidate::more, scalar_response) instead of scaled from one alone.
   std::vector<double> fractions = o.signature_strengths;
   for (double f : fractions)
-    if (!(f > 0) || !(f <= 5)) throw InputError("--signature-strengths: fractions of each effect's default strength, in (0, 5], not '" + shown(f) + "'");
+    if (!(f > 0) || !(f <= 5))
+      throw InputError("--signature-strengths: fractions of each effect's default strength, in (0, 5], not '" +
+                       shown(f) + "'");
   std::sort(fractions.begin(), fractions.end());
   fractions.erase(std::unique(fractions.begin(), fractions.end()), fractions.end());
   if (fractions.empty()) throw InputError("--signature-strengths: no strength given");
   if (!(o.noise > 0)) throw InputError("--noise must be > 0 (m/s)");
   if (!(o.alpha > 0 && o.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
-  if (o.signature_k > 0 && std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
+  if (o.signature_k > 0 &&
+      std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
     throw InputError("--signature-k must be a point of the k grid");
   const auto candidates = candidate_effects(o.effects);
   std::vector<UserCandidate> user;
@@ -133,11 +141,13 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     Case changed = base;  // a bad key or value fails here, before any run
     apply_overrides(changed, user.back().changes);
     validate_case(changed);
-    if (case_hash(changed) == case_hash(base)) throw InputError("--candidate '" + text + "': its changes leave the case as it is");
+    if (case_hash(changed) == case_hash(base))
+      throw InputError("--candidate '" + text + "': its changes leave the case as it is");
   }
   const Vec3 box{base.domain.size[0], base.domain.size[1], base.domain.size[2]};
   std::vector<Experiment> drops;
-  for (const std::string& path : o.against) drops.push_back(read_experiment(path, o.metrics, box, base.run.duration, o.noise, o.every_frame_until));
+  for (const std::string& path : o.against)
+    drops.push_back(read_experiment(path, o.metrics, box, base.run.duration, o.noise, o.every_frame_until));
   const Experiment e = repeated_drops(std::move(drops), o.against);
   const fs::path out = o.out.empty() ? fs::path("runs") / ("diagnose-" + base.name) : fs::path(o.out);
   const std::string cache = o.cache.empty() ? (fs::path("runs") / "cache").string() : o.cache;
@@ -149,15 +159,18 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   run_all("base", members);
   DiagnosisData d;
   d.alpha = o.alpha;
-  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise, d.base.series = e.series, d.base.drops = e.drops;
+  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise,
+  d.base.series = e.series, d.base.drops = e.drops;
   d.base.runs.assign(grid.size(), {});
-  for (size_t i = 0; i < members.size(); ++i) d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
+  for (size_t i = 0; i < members.size(); ++i)
+    d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
   const CalibrationResult cal = calibrate(d.base, e.calibration_shrinkage);
   // The signatures' grid point: the one nearest the calibrated k, or the one asked for, which lets every
   // experiment diagnosed against this base share the same signature runs.
   const double k_sig = o.signature_k > 0 ? o.signature_k : cal.k_best;
   const size_t at = nearest_grid_point(grid, k_sig);
-  for (size_t j = 0; j < e.time.size(); ++j) d.metric.push_back(e.metric[j]), d.time.push_back(e.time[j]), d.window.push_back(time_window(e.time[j]));
+  for (size_t j = 0; j < e.time.size(); ++j)
+    d.metric.push_back(e.metric[j]), d.time.push_back(e.time[j]), d.window.push_back(time_window(e.time[j]));
 
   // 2. The candidates' signatures at that k, paired with its seeds.
   std::vector<std::string> skipped;
@@ -165,7 +178,8 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   std::vector<std::pair<const EffectInfo*, size_t>> physical;  // effect, first member index
   // The signature's packings, the base's at that grid point (the first `signature_seeds`, or from `first` to
   // `last`), with `changes` applied.
-  auto paired_runs = [&](const std::vector<CaseOverride>& changes, const std::string& tag, int first = 0, int last = 0) {
+  auto paired_runs = [&](const std::vector<CaseOverride>& changes, const std::string& tag, int first = 0,
+                         int last = 0) {
     std::vector<Member> runs;
     for (int s = first; s < (last > 0 ? last : signature_seeds); ++s) {
       Member m = members[at * size_t(o.seeds) + size_t(s)];
@@ -182,7 +196,8 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   auto strengths_of = [&](const EffectInfo& eff) {
     std::vector<double> s;
     for (double f : fractions) {
-      const double at = eff.max_strength > 0 ? std::min(eff.max_strength, f * eff.default_strength) : f * eff.default_strength;
+      const double at =
+          eff.max_strength > 0 ? std::min(eff.max_strength, f * eff.default_strength) : f * eff.default_strength;
       if (s.empty() || std::abs(at - s.back()) > 1e-9 * std::abs(at)) s.push_back(at);
     }
     return s;
@@ -270,7 +285,8 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   DiagnosisResult r;
   telling_the_others_on_failure([&] {
     auto read_signature = [&](DiagnosisData::Candidate& c, size_t first) {
-      for (int s = 0; s < signature_seeds; ++s) c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
+      for (int s = 0; s < signature_seeds; ++s)
+        c.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + size_t(s)]))));
     };
     for (const auto& [eff, first] : physical) {
       DiagnosisData::Candidate c;
@@ -286,9 +302,12 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
       for (size_t q = 0; q < levels.size(); ++q) {
         DiagnosisData::Candidate::Level level{levels[q], {}};
         for (int s = 0; s < signature_seeds; ++s)
-          level.runs.push_back(e.read(fs::path(member_dir(cache, signature_runs[first + q * size_t(signature_seeds) + size_t(s)]))));
-        if (q == own) c.strength = level.strength, c.runs = std::move(level.runs);
-        else c.more.push_back(std::move(level));
+          level.runs.push_back(
+              e.read(fs::path(member_dir(cache, signature_runs[first + q * size_t(signature_seeds) + size_t(s)]))));
+        if (q == own)
+          c.strength = level.strength, c.runs = std::move(level.runs);
+        else
+          c.more.push_back(std::move(level));
       }
       // A physical effect of either sign (buoyancy_deficit): the fit reaches as far the other way.
       if (eff->two_sided) c.min_strength = -(c.max_strength > 0 ? c.max_strength : 5 * c.strength);
@@ -305,11 +324,12 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
       if (!eff->measurement) continue;
       // What a measurement effect cannot be here: jitter only scatters the readings; a table has no frames to
       // threshold or to see in perspective; a clip's observables are depths and sizes, not a velocity's window.
-      const char* why = !e.read_as                                   ? "this experiment's reading cannot be redone"
-                        : !eff->shifts_mean                            ? "adds scatter, not a shift of the mean"
-                        : eff->needs_frames && e.kind == "table"       ? "needs the frames, a table has none"
-                        : eff->velocity_reading && e.kind == "footage" ? "a velocity's reading, the clip's observables are depths and sizes"
-                                                                       : nullptr;
+      const char* why = !e.read_as                               ? "this experiment's reading cannot be redone"
+                        : !eff->shifts_mean                      ? "adds scatter, not a shift of the mean"
+                        : eff->needs_frames && e.kind == "table" ? "needs the frames, a table has none"
+                        : eff->velocity_reading && e.kind == "footage"
+                            ? "a velocity's reading, the clip's observables are depths and sizes"
+                            : nullptr;
       if (why) {
         skipped.push_back(eff->name + ": " + why);
         continue;
@@ -328,7 +348,8 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
       auto read_at = [&](double strength) {
         const Measurement ms = measurement_at(*eff, strength);
         std::vector<std::vector<double>> runs;
-        for (int s = 0; s < o.seeds; ++s) runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), ms));
+        for (int s = 0; s < o.seeds; ++s)
+          runs.push_back(e.read_as(fs::path(member_dir(cache, members[at * size_t(o.seeds) + size_t(s)])), ms));
         return runs;
       };
       c.runs = read_at(c.strength);
@@ -378,7 +399,9 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     return runs;
   };
   auto index_of = [&](const std::string& effect) {
-    return size_t(std::find_if(d.candidates.begin(), d.candidates.end(), [&](const auto& c) { return c.effect == effect; }) - d.candidates.begin());
+    return size_t(
+        std::find_if(d.candidates.begin(), d.candidates.end(), [&](const auto& c) { return c.effect == effect; }) -
+        d.candidates.begin());
   };
   // A mixture of a physical and a measurement candidate: the measurement read on the physical's signature runs
   // at every strength each was read at (only filming), and the diagnosis made again with the two's cross term
@@ -403,7 +426,8 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
         }
         d.joints.push_back(std::move(joint));
       }
-      read_again_at.push_back(meas.name + " read on " + phys.name + "'s runs (" + std::to_string(readings) + " readings): the pair fitted with its cross term");
+      read_again_at.push_back(meas.name + " read on " + phys.name + "'s runs (" + std::to_string(readings) +
+                              " readings): the pair fitted with its cross term");
       r = diagnose(d);
     }
   };
@@ -417,13 +441,15 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
       for (size_t q = 0; q < asked.again.size(); ++q) {
         if (!(asked.again[q] > 0)) continue;
         DiagnosisData::Candidate& c = d.candidates[q];
-        const CandidateFit& was = *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
+        const CandidateFit& was =
+            *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
         char line[200];
-        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], beyond the strengths read", c.effect.c_str(), asked.again[q],
-                      unit_suffix(c.effect).c_str(), was.strength, was.low, was.high);
+        std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], beyond the strengths read",
+                      c.effect.c_str(), asked.again[q], unit_suffix(c.effect).c_str(), was.strength, was.low, was.high);
         read_again_at.push_back(line);
         DiagnosisData::Candidate::Level level{asked.again[q], {}};
-        for (int s = 0; s < signature_seeds; ++s) level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
+        for (int s = 0; s < signature_seeds; ++s)
+          level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
         c.more.push_back(std::move(level));
       }
       r = diagnose(d);
@@ -447,12 +473,15 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
           for (DiagnosisData::Joint& joint : d.joints) {
             if (joint.physical != q || joint.physical_strength != at) continue;
             const EffectInfo& meas = *find_effect(d.candidates[joint.measurement].effect);
-            for (auto& reading : joint.levels) reading.runs.push_back(e.read_as(dir, measurement_at(meas, reading.strength)));
+            for (auto& reading : joint.levels)
+              reading.runs.push_back(e.read_as(dir, measurement_at(meas, reading.strength)));
           }
         }
       }
-      read_again_at.push_back(c.effect + " run on " + std::to_string(o.seeds - signature_seeds) + " more packing" + (o.seeds - signature_seeds > 1 ? "s" : "") + " at " +
-                              std::to_string(strengths_run[q].size()) + " strength" + (strengths_run[q].size() > 1 ? "s" : "") +
+      read_again_at.push_back(c.effect + " run on " + std::to_string(o.seeds - signature_seeds) + " more packing" +
+                              (o.seeds - signature_seeds > 1 ? "s" : "") + " at " +
+                              std::to_string(strengths_run[q].size()) + " strength" +
+                              (strengths_run[q].size() > 1 ? "s" : "") +
                               ": a member of the pair named, fixed only by what differs between its two signatures");
     }
     r = diagnose(d);
@@ -469,11 +498,13 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     std::vector<double> times;
     for (double t : e.time)
       if (times.empty() || std::abs(times.back() - t) > 1e-9) times.push_back(t);
-    map = std::make_unique<BlobMap>(blob_difference_map(o.against.front(), member_dir(cache, members[near * size_t(o.seeds)]), box, times));
+    map = std::make_unique<BlobMap>(
+        blob_difference_map(o.against.front(), member_dir(cache, members[near * size_t(o.seeds)]), box, times));
   }
   std::vector<std::pair<std::string, std::string>> user_listed;
   for (const UserCandidate& u : user) user_listed.emplace_back(u.name, u.written);
-  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, read_again_at, grid[at], o.seeds, signature_seeds, map.get()});
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, read_again_at, grid[at], o.seeds,
+                               signature_seeds, map.get()});
   return DiagnoseOutcome{true, out, r, grid, e.names.size()};
 }
 
@@ -484,12 +515,13 @@ std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
   const std::vector<double>& grid = outcome.grid;
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
   char line[400];
-  std::snprintf(line, sizeof line, "verdict: %s (k = %.0f [%.0f, %.0f] J/m^3, p = %.3g over %zu observables)", r.verdict.c_str(), r.k, r.k_low, r.k_high, r.p,
-                outcome.observables);
+  std::snprintf(line, sizeof line, "verdict: %s (k = %.0f [%.0f, %.0f] J/m^3, p = %.3g over %zu observables)",
+                r.verdict.c_str(), r.k, r.k_low, r.k_high, r.p, outcome.observables);
   lines.push_back(line);
   if (best && r.gap) {
-    std::snprintf(line, sizeof line, "leading candidate: %s, strength %g [%g, %g]%s, gap reduced by %.0f%%", best->effect.c_str(), best->strength, best->low,
-                  best->high, unit_suffix(best->effect).c_str(), 100 * best->gap_reduction);
+    std::snprintf(line, sizeof line, "leading candidate: %s, strength %g [%g, %g]%s, gap reduced by %.0f%%",
+                  best->effect.c_str(), best->strength, best->low, best->high, unit_suffix(best->effect).c_str(),
+                  100 * best->gap_reduction);
     lines.push_back(line);
   }
   if (!r.gap && !r.which.empty()) {
@@ -498,7 +530,8 @@ std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
     for (const auto& f : r.which) {
       char one[200];
       if (std::isfinite(f.detectable))
-        std::snprintf(one, sizeof one, "%s%s %.3g%s", list.empty() ? "" : ", ", f.effect.c_str(), f.detectable, unit_suffix(f.effect).c_str());
+        std::snprintf(one, sizeof one, "%s%s %.3g%s", list.empty() ? "" : ", ", f.effect.c_str(), f.detectable,
+                      unit_suffix(f.effect).c_str());
       else
         std::snprintf(one, sizeof one, "%s%s never (k absorbs it)", list.empty() ? "" : ", ", f.effect.c_str());
       list += one;
@@ -506,7 +539,9 @@ std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
     lines.push_back("not ruled out below the strengths these data would detect (80% of the time): " + list);
   }
   if (r.k_at_grid_end) {
-    std::snprintf(line, sizeof line, "warning: k is at the grid's end (%g to %g J/m^3): the best fit may lie beyond it, widen --k", grid.front(), grid.back());
+    std::snprintf(line, sizeof line,
+                  "warning: k is at the grid's end (%g to %g J/m^3): the best fit may lie beyond it, widen --k",
+                  grid.front(), grid.back());
     lines.push_back(line);
   }
   lines.push_back(outcome.out.string());
@@ -516,18 +551,22 @@ std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
 void add_diagnose_options(CLI::App& sub, DiagnoseOptions& o) {
   sub.add_option("case", o.case_file, "The base case (TOML)")->required();
   sub.add_option("--against", o.against,
-                 "A velocity table (CSV, Table 3's format) or a clip with its calibration; again for each repeated drop of the case")
+                 "A velocity table (CSV, Table 3's format) or a clip with its calibration; again for each repeated "
+                 "drop of the case")
       ->required()
       ->expected(1)
       ->take_all();
-  sub.add_option("--effects", o.effects, "Candidates: all, or a comma-separated list (cohesim effects)")->capture_default_str();
+  sub.add_option("--effects", o.effects, "Candidates: all, or a comma-separated list (cohesim effects)")
+      ->capture_default_str();
   sub.add_option("--k", o.k_grid, "Grid of k: FIRST:LAST:STEP, J/m^3")->capture_default_str();
   sub.add_option("--seeds", o.seeds, "Packings per grid point (>= 2)")->capture_default_str();
   sub.add_option("--noise", o.noise, "A table's measurement sd, m/s")->capture_default_str();
-  sub.add_option("--metrics", o.metrics, "A clip's metrics, from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
+  sub.add_option("--metrics", o.metrics,
+                 "A clip's metrics, from " + clip_metric_list() + " (" + kClipMetrics + " by default)");
   sub.add_option("--every-frame-until", o.every_frame_until, kEveryFrameHelp)->capture_default_str();
   sub.add_option("--alpha", o.alpha, "Significance level of a gap")->capture_default_str();
-  sub.add_option("--signature-seeds", o.signature_seeds, "Packings per physical signature, the first of --seeds (default: all)");
+  sub.add_option("--signature-seeds", o.signature_seeds,
+                 "Packings per physical signature, the first of --seeds (default: all)");
   // Each fraction checked as given, so that the message names the item that is wrong.
   const CLI::Validator fraction(
       [](std::string& item) -> std::string {
@@ -539,16 +578,20 @@ void add_diagnose_options(CLI::App& sub, DiagnoseOptions& o) {
       },
       "FRACTION in (0, 5]");
   sub.add_option("--signature-strengths", o.signature_strengths,
-                 "Strengths each physical signature is run at, as fractions of the effect's default (default 1; e.g. 0.25,1: twice the runs)")
+                 "Strengths each physical signature is run at, as fractions of the effect's default (default 1; e.g. "
+                 "0.25,1: twice the runs)")
       ->delimiter(',')
       ->check(fraction);
-  sub.add_option("--signature-k", o.signature_k, "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
+  sub.add_option("--signature-k", o.signature_k,
+                 "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
   sub.add_option("--set", o.sets, "Override a key of the base case")->type_name("KEY=VALUE");
-  sub.add_option("--candidate", o.candidates, "A candidate of your own: a change of the case (strength 1: the change as given)")
+  sub.add_option("--candidate", o.candidates,
+                 "A candidate of your own: a change of the case (strength 1: the change as given)")
       ->type_name("NAME:KEY=VALUE[,KEY=VALUE]");
   sub.add_option("--out", o.out, "Output directory (default runs/diagnose-<case>)");
   sub.add_option("--cache", o.cache, "Run cache (default runs/cache), shared with calibrate");
-  sub.add_option("--workers", o.workers, "Runs at a time (0: one per core; OMP_NUM_THREADS caps the cores)")->capture_default_str();
+  sub.add_option("--workers", o.workers, "Runs at a time (0: one per core; OMP_NUM_THREADS caps the cores)")
+      ->capture_default_str();
   sub.add_option("--threads", o.threads, "Threads per run (0: cores / workers)")->capture_default_str();
 }
 

@@ -25,7 +25,7 @@ namespace cohesim::app {
 
 struct DiagnoseOptions {
   std::string case_file, effects = "all", k_grid = "2000:8000:1000", metrics, out, cache;
-  std::vector<double> signature_strengths = {1.0};  // fractions of each physical effect's default strength
+  std::vector<double> signature_strengths = {1.0};     // fractions of each physical effect's default strength
   std::vector<std::string> against, sets, candidates;  // one per drop; --set; --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: seeds
   double noise = 0.005, alpha = 0.01, signature_k = 0, every_frame_until = 0;

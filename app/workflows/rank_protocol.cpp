@@ -12,8 +12,10 @@ Asked told_to_ranks(const MpiWorld& world, const Asked& mine, const std::vector<
   Asked told;
   for (size_t q = 0; kind != 0 && q < physical.size(); ++q) {
     const double step = read_again_step(*physical[q]);
-    if (kind == 1) told.again.push_back(world.sum(root ? int(std::lround(mine.again[q] / step)) : 0) * step);
-    else told.more_packings.push_back(world.sum(root && mine.more_packings[q] ? 1 : 0) != 0);
+    if (kind == 1)
+      told.again.push_back(world.sum(root ? int(std::lround(mine.again[q] / step)) : 0) * step);
+    else
+      told.more_packings.push_back(world.sum(root && mine.more_packings[q] ? 1 : 0) != 0);
   }
   return told;
 }

@@ -45,13 +45,16 @@ inline const std::string kXvfbGui = "xvfb-run -a " + std::string(COHESIM_BINARY)
 inline const std::string kMpirun =
     "env ASAN_OPTIONS=detect_leaks=0 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe ";
 #else
-inline const std::string kMpirun = "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe ";
+inline const std::string kMpirun =
+    "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe ";
 #endif
 
 inline Result run_cli(const std::string& args) { return run_command(std::string(COHESIM_BINARY) + " " + args); }
 
 // A JSON file the command wrote (diagnosis.json, calibration.json, ...).
-inline nlohmann::json read_json(const std::filesystem::path& file) { return nlohmann::json::parse(cohesim::read_file(file.string())); }
+inline nlohmann::json read_json(const std::filesystem::path& file) {
+  return nlohmann::json::parse(cohesim::read_file(file.string()));
+}
 
 struct Scratch {
   std::filesystem::path dir;

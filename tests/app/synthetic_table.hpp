@@ -17,7 +17,8 @@
 
 namespace cohesim::test {
 
-inline std::string synthetic_table(const std::filesystem::path& run, double last, double noise, unsigned seed, double time_origin = 0.0) {
+inline std::string synthetic_table(const std::filesystem::path& run, double last, double noise, unsigned seed,
+                                   double time_origin = 0.0) {
   std::istringstream in(cohesim::read_file((run / "metrics.csv").string()));
   std::string line;
   std::getline(in, line);
@@ -39,7 +40,8 @@ inline std::string synthetic_table(const std::filesystem::path& run, double last
   auto z_at = [&](double t) {
     if (t < time.front()) return z.front();  // at rest before the release: a time origin early reads it there
     for (size_t i = 0; i + 1 < time.size(); ++i)
-      if (time[i] - 1e-9 <= t && t <= time[i + 1] + 1e-9) return z[i] + (z[i + 1] - z[i]) * (t - time[i]) / (time[i + 1] - time[i]);
+      if (time[i] - 1e-9 <= t && t <= time[i + 1] + 1e-9)
+        return z[i] + (z[i + 1] - z[i]) * (t - time[i]) / (time[i + 1] - time[i]);
     ADD_FAILURE() << "the run has no metrics at " << t << " s";
     return 0.0;
   };
@@ -48,7 +50,8 @@ inline std::string synthetic_table(const std::filesystem::path& run, double last
   std::string csv = "# quantity: front_interval\ntime_s,velocity_m_s\n";
   for (double t = 0.05, prev = 0.0; t <= last + 1e-9; prev = t, t += 0.05) {
     char row[64];
-    std::snprintf(row, sizeof row, "%.2f,%.6f\n", t, (z_at(prev + time_origin) - z_at(t + time_origin)) / (t - prev) + n(rng));
+    std::snprintf(row, sizeof row, "%.2f,%.6f\n", t,
+                  (z_at(prev + time_origin) - z_at(t + time_origin)) / (t - prev) + n(rng));
     csv += row;
   }
   return csv;

@@ -43,13 +43,17 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\n");
   const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3200 --set run.seed=101 --set run.duration=0.4 --set output.snapshot_every=0.04 --quiet --out " +
-                    truth.string()).status, 0);
+  ASSERT_EQ(run_cli("run " + c +
+                    " --set cohesion.k=3200 --set run.seed=101 --set run.duration=0.4 --set output.snapshot_every=0.04 "
+                    "--quiet --out " +
+                    truth.string())
+                .status,
+            0);
   const std::string clip = (s.dir / "clip.mp4").string();
   ASSERT_EQ(run_cli("synth " + truth.string() + " --calib " + cam + " --out " + clip + " --size 480x540").status, 0);
   fs::remove(s.dir / "clip.truth.toml");  // what made it stays unknown to the calibration
-  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2500:4000:500 --seeds 3 --cache " + (s.dir / "cache").string() +
-                         " --out " + (s.dir / "out").string());
+  const auto r = run_cli("calibrate " + c + " --against " + clip + " --k 2500:4000:500 --seeds 3 --cache " +
+                         (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "calibration.json");
   EXPECT_EQ(j["kind"], "footage");
@@ -74,20 +78,25 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
 TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   Scratch s("calibrate-mpi");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
-  const std::string table = s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.05,0.017\n0.10,0.030\n");
-  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:3500:500 --seeds 2 --noise 0.002 --workers 1";
+  const std::string table =
+      s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.05,0.017\n0.10,0.030\n");
+  const std::string args =
+      "calibrate " + c + " --against " + table + " --k 3000:3500:500 --seeds 2 --noise 0.002 --workers 1";
   // The local pool, then again: every run is a cache hit, the result the same.
-  const auto local = run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "local-out").string());
+  const auto local =
+      run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "local-out").string());
   ASSERT_EQ(local.status, 0) << local.output;
-  const auto again = run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "again-out").string());
+  const auto again =
+      run_cli(args + " --cache " + (s.dir / "local").string() + " --out " + (s.dir / "again-out").string());
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("4 members, 4 cached, 0 resumed, 0 computed"), std::string::npos) << again.output;
   const auto jl = read_json(s.dir / "local-out" / "calibration.json");
   EXPECT_EQ(read_json(s.dir / "again-out" / "calibration.json")["runs"], jl["runs"]);
 
   // Two MPI ranks: each computes its share (its log says so), and the results are the local pool's.
-  const auto mpi = cohesim::test::run_command(cohesim::test::kMpirun + "-n 2 " +
-                           std::string(COHESIM_BINARY) + " " + args + " --cache " + (s.dir / "mpi").string() + " --out " + (s.dir / "mpi-out").string());
+  const auto mpi =
+      cohesim::test::run_command(cohesim::test::kMpirun + "-n 2 " + std::string(COHESIM_BINARY) + " " + args +
+                                 " --cache " + (s.dir / "mpi").string() + " --out " + (s.dir / "mpi-out").string());
   ASSERT_EQ(mpi.status, 0) << mpi.output;
   EXPECT_EQ(count(mpi.output, "rank 0/2: member"), 2) << mpi.output;
   EXPECT_EQ(count(mpi.output, "rank 1/2: member"), 2) << mpi.output;
@@ -95,7 +104,8 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   const auto jm = read_json(s.dir / "mpi-out" / "calibration.json");
   EXPECT_EQ(jm["k_best"], jl["k_best"]);
   EXPECT_EQ(jm["k_interval"], jl["k_interval"]);
-  for (size_t i = 0; i < jl["runs"].size(); ++i) EXPECT_EQ(jm["runs"][i]["observables"], jl["runs"][i]["observables"]) << i;
+  for (size_t i = 0; i < jl["runs"].size(); ++i)
+    EXPECT_EQ(jm["runs"][i]["observables"], jl["runs"][i]["observables"]) << i;
 
   // A sweep killed (SIGKILL) after its first run: the rerun reuses the finished runs and resumes or redoes the
   // rest, with the same results.
@@ -105,7 +115,8 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
     const std::string log = (s.dir / "killed.log").string();
     std::freopen(log.c_str(), "w", stderr);
     std::freopen(log.c_str(), "a", stdout);
-    const std::string full = std::string(COHESIM_BINARY) + " " + args + " --cache " + cache.string() + " --out " + (s.dir / "killed-out").string();
+    const std::string full = std::string(COHESIM_BINARY) + " " + args + " --cache " + cache.string() + " --out " +
+                             (s.dir / "killed-out").string();
     ::execl("/bin/sh", "sh", "-c", ("exec " + full).c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -113,11 +124,14 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
     int n = 0;
     if (fs::is_directory(cache))
       for (const auto& d : fs::directory_iterator(cache))
-        if (fs::is_regular_file(d.path() / "summary.json") && cohesim::read_file((d.path() / "summary.json").string()).find("\"completed\"") != std::string::npos) ++n;
+        if (fs::is_regular_file(d.path() / "summary.json") &&
+            cohesim::read_file((d.path() / "summary.json").string()).find("\"completed\"") != std::string::npos)
+          ++n;
     return n;
   };
   const auto start = std::chrono::steady_clock::now();
-  while (finished() < 1 && std::chrono::steady_clock::now() - start < std::chrono::seconds(120)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  while (finished() < 1 && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -129,7 +143,8 @@ TEST(Calibrate, ResumesAfterAKillAndTwoMpiRanksShareTheWork) {
   EXPECT_EQ(count(resumed.output, ": cached"), done) << resumed.output;
   const auto jr = read_json(s.dir / "killed-out" / "calibration.json");
   EXPECT_EQ(jr["k_best"], jl["k_best"]);
-  for (size_t i = 0; i < jl["runs"].size(); ++i) EXPECT_EQ(jr["runs"][i]["observables"], jl["runs"][i]["observables"]) << i;
+  for (size_t i = 0; i < jl["runs"].size(); ++i)
+    EXPECT_EQ(jr["runs"][i]["observables"], jl["runs"][i]["observables"]) << i;
 }
 
 TEST(Calibrate, RefusesBadInput) {
@@ -156,8 +171,8 @@ TEST(Calibrate, PlanWritesOneCasePerIndexAndOnlyRunsOne) {
   Scratch s("calibrate-plan");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.05,0.02\n");
-  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:4000:500 --seeds 2 --cache " + (s.dir / "cache").string() +
-                           " --out " + (s.dir / "out").string();
+  const std::string args = "calibrate " + c + " --against " + table + " --k 3000:4000:500 --seeds 2 --cache " +
+                           (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
   ASSERT_EQ(run_cli(args + " --plan").status, 0);
   const std::string plan = cohesim::read_file((s.dir / "out" / "plan.csv").string());
   EXPECT_EQ(count(plan, "\n"), 7);  // header + 3 k x 2 seeds
@@ -181,7 +196,8 @@ TEST(Calibrate, AMemberDirectoryAKilledRunLeftHalfMadeIsComputedAgain) {
   namespace fs = std::filesystem;
   using namespace cohesim::app;
   Scratch s("ensemble-half-made");
-  const cohesim::Case c = cohesim::load_case(s.write("tiny.toml", cohesim::test::kTinyLiquidToml), {cohesim::parse_override("run.duration=0.02")});
+  const cohesim::Case c = cohesim::load_case(s.write("tiny.toml", cohesim::test::kTinyLiquidToml),
+                                             {cohesim::parse_override("run.duration=0.02")});
   const Member m{"half-made", c};
   const std::string cache = (s.dir / "cache").string();
   const fs::path dir = member_dir(cache, m);

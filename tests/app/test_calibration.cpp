@@ -25,7 +25,8 @@ namespace {
 // Observables linear in k, y_j = a_j + b_j k, on a grid of k; `seeds` runs per k with seed-to-seed noise tau
 // (drawn), the experiment at k_true with its own seed noise and measurement noise sigma. `common`: a packing's
 // shift of every observable together, common u_p (a packing that falls faster is faster at every time).
-CalibrationData linear_experiment(double k_true, double sigma, double tau, int seeds, std::mt19937& rng, double common = 0) {
+CalibrationData linear_experiment(double k_true, double sigma, double tau, int seeds, std::mt19937& rng,
+                                  double common = 0) {
   const std::vector<double> a = {0.01, 0.02, 0.015, 0.03}, b = {1e-5, 2e-5, 3e-5, 4e-5};
   std::normal_distribution<double> unit(0.0, 1.0);
   CalibrationData d;
@@ -90,7 +91,8 @@ TEST(Calibration, NinetyPercentIntervalsCoverTheTruthNinetyPercentOfTheTime) {
   }
   const double b2 = 1e-10 + 4e-10 + 9e-10 + 16e-10;
   const double exact = 2 * 1.6449 * std::sqrt((sigma * sigma + tau * tau) / b2);  // the truth's own scatter known
-  std::printf("coverage %.3f, mean interval width %.0f J/m^3 (exact posterior %.0f)\n", double(covered) / trials, width, exact);
+  std::printf("coverage %.3f, mean interval width %.0f J/m^3 (exact posterior %.0f)\n", double(covered) / trials, width,
+              exact);
   EXPECT_GE(covered, int(0.85 * trials));
   EXPECT_LE(covered, int(0.96 * trials));
   EXPECT_LT(width, 1.35 * exact);
@@ -114,8 +116,8 @@ TEST(Calibration, ThePackingSdIsTheScatterOfKOverPackings) {
     covered += r.k_low <= k && k <= r.k_high;
     covered_by_posterior += r.posterior_low <= k && k <= r.posterior_high;
   }
-  std::printf("packing sd %.0f J/m^3 against an RMS error of %.0f; coverage %.3f (the posterior alone %.3f)\n", packing_sd, std::sqrt(off2),
-              double(covered) / trials, double(covered_by_posterior) / trials);
+  std::printf("packing sd %.0f J/m^3 against an RMS error of %.0f; coverage %.3f (the posterior alone %.3f)\n",
+              packing_sd, std::sqrt(off2), double(covered) / trials, double(covered_by_posterior) / trials);
   EXPECT_NEAR(packing_sd, std::sqrt(off2), 0.25 * std::sqrt(off2));
   EXPECT_GE(covered, int(0.85 * trials));
   EXPECT_LE(covered, int(0.97 * trials));

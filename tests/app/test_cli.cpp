@@ -10,20 +10,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
+#include "app/cli_helpers.hpp"
+#include "app/film/footage_calibration.hpp"
 #include "engine/effect.hpp"
 #include "engine/file_util.hpp"
+#include "fixtures/small_blob.hpp"
+#include "fixtures/tiny_liquid.hpp"
 #include "video/footage.hpp"
 #include "video/image_io.hpp"
 #include "video/video_file.hpp"
-#include "app/cli_helpers.hpp"
-#include "app/film/footage_calibration.hpp"
-#include "fixtures/small_blob.hpp"
-#include "fixtures/tiny_liquid.hpp"
 
 namespace fs = std::filesystem;
 
@@ -256,7 +256,8 @@ TEST(Cli, BlowUpAndVoidFractionFloorStopTheRunNamingWhere) {
   EXPECT_TRUE(fs::exists(s.dir / "run" / "metrics.csv"));
   // The packed blob against a floor no packing can meet: stopped at the first coupling step, naming the cell.
   const std::string floor = s.write("floor.toml", kSmallCase);
-  r = run_cli("run " + floor + " --set fluid.enabled=true --set fluid.min_void_fraction=0.9 --set 'grid.cells=[30,30,100]'" +
+  r = run_cli("run " + floor +
+              " --set fluid.enabled=true --set fluid.min_void_fraction=0.9 --set 'grid.cells=[30,30,100]'" +
               " --quiet --out " + (s.dir / "floor").string());
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("void fraction"), std::string::npos) << r.output;
@@ -448,16 +449,21 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   Scratch s("render");
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path run = s.dir / "run", frames = s.dir / "frames";
-  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.004 --set output.snapshot_every=0.002 --quiet --out " +
-                    run.string()).status, 0);
+  ASSERT_EQ(
+      run_cli("run " + c + " --set run.duration=0.004 --set output.snapshot_every=0.002 --quiet --out " + run.string())
+          .status,
+      0);
   const auto r = run_cli("render " + run.string() + " --views front,top,3d --size 64x48 --out " + frames.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  for (const char* f : {"front_000000.png", "top_000001.png", "3d_000002.png"}) EXPECT_TRUE(fs::is_regular_file(frames / f)) << f;
+  for (const char* f : {"front_000000.png", "top_000001.png", "3d_000002.png"})
+    EXPECT_TRUE(fs::is_regular_file(frames / f)) << f;
   EXPECT_FALSE(fs::exists(frames / "front_000003.png"));  // three snapshots: t = 0, 0.002, 0.004 s
   // The video: one frame per 1/fps of simulated time (0.004 s at 500 fps: 3 frames), two views side by side.
   const fs::path mp4 = s.dir / "v.mp4";
   ASSERT_EQ(run_cli("render " + run.string() + " --views front,top --size 64x48 --fps 500 --video " + mp4.string() +
-                    " --out " + frames.string()).status, 0);
+                    " --out " + frames.string())
+                .status,
+            0);
   const cohesim::video::FootageInfo info = cohesim::video::Footage(mp4.string()).info();
   EXPECT_EQ(info.frames, 3);
   EXPECT_EQ(info.width, 128);
@@ -465,11 +471,16 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   expect_one_line_error(run_cli("render " + run.string() + " --size 63x48 --video " + (s.dir / "odd.mp4").string()),
                         "must be positive and even");
   EXPECT_FALSE(fs::exists(s.dir / "odd.mp4"));
-  expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "v.avi").string()), "must end in .mp4");
+  expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "v.avi").string()),
+                        "must end in .mp4");
   // Rendering while running: the live state every 1/fps of simulated time, nothing stored in between.
   const fs::path live = s.dir / "live";
-  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.004 --quiet --render --render-views front,slice --render-size 64x48 "
-                    "--render-fps 500 --out " + live.string()).status, 0);
+  ASSERT_EQ(run_cli("run " + c +
+                    " --set run.duration=0.004 --quiet --render --render-views front,slice --render-size 64x48 "
+                    "--render-fps 500 --out " +
+                    live.string())
+                .status,
+            0);
   const cohesim::video::FootageInfo li = cohesim::video::Footage((live / "render.mp4").string()).info();
   EXPECT_EQ(li.frames, 3);
   EXPECT_EQ(li.width, 128);
@@ -479,8 +490,9 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   expect_one_line_error(run_cli("render " + (s.dir / "missing").string()), "does not exist");
   // Incomplete: a listed snapshot gone; no half-written video left behind.
   fs::remove(run / "snapshots" / "particles_000002.vtu");
-  expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "broken.mp4").string() + " --fps 500"),
-                        "is missing: the run directory is incomplete");
+  expect_one_line_error(
+      run_cli("render " + run.string() + " --video " + (s.dir / "broken.mp4").string() + " --fps 500"),
+      "is missing: the run directory is incomplete");
   EXPECT_FALSE(fs::exists(s.dir / "broken.mp4"));
   EXPECT_FALSE(fs::exists(s.dir / "broken.mp4.part.mp4"));
   // From a newer cohesim.
@@ -493,7 +505,8 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
   expect_one_line_error(run_cli("render " + s.dir.string()), "not a run directory");
   expect_one_line_error(run_cli("render " + run.string() + " --views front,side"), "unknown view 'side'");
   expect_one_line_error(run_cli("render " + run.string() + " --size 0x100"), "--size 0x100");
-  expect_one_line_error(run_cli("render " + run.string() + " --out /proc/cohesim-frames"), "cannot create the output folder");
+  expect_one_line_error(run_cli("render " + run.string() + " --out /proc/cohesim-frames"),
+                        "cannot create the output folder");
   expect_one_line_error(run_cli("render " + run.string() + " --size 100000x100"), "exceeds");
 }
 
@@ -541,7 +554,8 @@ TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
   std::vector<std::pair<double, double>> first;  // (depth, width) of the first frame
   while (std::getline(prof, line)) {
     double t = 0, d = 0, wd = 0;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &t, &d, &wd) == 3 && std::fabs(t - rows[0][0]) < 1e-6) first.push_back({d, wd});
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &t, &d, &wd) == 3 && std::fabs(t - rows[0][0]) < 1e-6)
+      first.push_back({d, wd});
   }
   ASSERT_NEAR(double(first.size()), 60.0, 2.0);  // one row per pixel of the disc's height
   double widest = 0, sum = 0, count = 0;
@@ -557,23 +571,29 @@ TEST(Cli, MeasureReadsABlobFallingAtAKnownSpeed) {
     EXPECT_NEAR(rows[size_t(f)][6], v, 1.5 * px * fps / 5) << f;  // s/t over 5 frames
     EXPECT_NEAR(rows[size_t(f)][7], 60 * px, 1.5 * px) << f;      // width
   }
-  expect_one_line_error(run_cli("measure " + (s.dir / "none.mp4").string() + " --mm-per-px 0.1 --surface-row 3"), "no such file");
+  expect_one_line_error(run_cli("measure " + (s.dir / "none.mp4").string() + " --mm-per-px 0.1 --surface-row 3"),
+                        "no such file");
   s.write("bare.mp4", "");
-  expect_one_line_error(run_cli("measure " + (s.dir / "bare.mp4").string() + " --mm-per-px 0.1 --surface-row 3"), "empty file");
+  expect_one_line_error(run_cli("measure " + (s.dir / "bare.mp4").string() + " --mm-per-px 0.1 --surface-row 3"),
+                        "empty file");
   fs::copy(clip, s.dir / "raw.mp4");
   expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "no calibration");
   s.write("raw.calib.toml", "mm_per_px = -1\nsurface_row = 3\n");
   expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "give the scale");
   EXPECT_FALSE(fs::exists(s.dir / "raw.metrics.csv"));  // nothing written
   // The same scale from two points 30 mm apart, or from the tank's width: the same metrics.
-  s.write("raw.calib.toml", "scale_points = [[10.0, 50.0], [10.0, 350.0]]\nscale_distance_mm = 30.0\nsurface_row = 30\n");
+  s.write("raw.calib.toml",
+          "scale_points = [[10.0, 50.0], [10.0, 350.0]]\nscale_distance_mm = 30.0\nsurface_row = 30\n");
   ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "p.csv").string()).status, 0);
   EXPECT_EQ(cohesim::read_file((s.dir / "p.csv").string()), cohesim::read_file(csv.string()));
-  s.write("raw.calib.toml", "camera = \"perspective\"\ndistance_mm = 3000\nfocal_length_px = 30000\nsurface_row = 30\n");
+  s.write("raw.calib.toml",
+          "camera = \"perspective\"\ndistance_mm = 3000\nfocal_length_px = 30000\nsurface_row = 30\n");
   ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "l.csv").string()).status, 0);
-  EXPECT_EQ(cohesim::read_file((s.dir / "l.csv").string()), cohesim::read_file(csv.string()));  // 0.1 mm a pixel on the mid-plane
+  EXPECT_EQ(cohesim::read_file((s.dir / "l.csv").string()),
+            cohesim::read_file(csv.string()));  // 0.1 mm a pixel on the mid-plane
   s.write("raw.calib.toml", "camera = \"perspective\"\nsurface_row = 30\n");
-  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()), "needs 'distance_mm' > 0 and 'focal_length_px' > 0");
+  expect_one_line_error(run_cli("measure " + (s.dir / "raw.mp4").string()),
+                        "needs 'distance_mm' > 0 and 'focal_length_px' > 0");
   s.write("raw.calib.toml", "tank_width_px = 600\nsurface_row = 30\n");
   ASSERT_EQ(run_cli("measure " + (s.dir / "raw.mp4").string() + " --out " + (s.dir / "t.csv").string()).status, 0);
   EXPECT_EQ(cohesim::read_file((s.dir / "t.csv").string()), cohesim::read_file(csv.string()));
@@ -587,10 +607,12 @@ TEST(Cli, CompareReadsTheTableAsItWasMeasured) {
   std::string metrics = "time_s,centroid_z_m,centroid_vz_m_s,front_z_m\n";
   for (int i = 0; i <= 100; ++i) {
     const double t = 0.01 * i;
-    metrics += std::to_string(t) + "," + std::to_string(0.19 - 0.03 * t) + ",-0.03," + std::to_string(0.18 - 0.05 * t) + "\n";
+    metrics +=
+        std::to_string(t) + "," + std::to_string(0.19 - 0.03 * t) + ",-0.03," + std::to_string(0.18 - 0.05 * t) + "\n";
   }
   s.write("run/metrics.csv", metrics);
-  const std::string front = s.write("front.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.04\n0.4,0.05\n0.6,0.06\n");
+  const std::string front =
+      s.write("front.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.04\n0.4,0.05\n0.6,0.06\n");
   const auto r = run_cli("compare " + run.string() + " --table " + front + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(cohesim::read_file((s.dir / "out" / "summary.json").string()));
@@ -598,10 +620,15 @@ TEST(Cli, CompareReadsTheTableAsItWasMeasured) {
   EXPECT_NEAR(j["rms_difference_m_s"].get<double>(), std::sqrt(2e-4 / 3), 1e-6);
   const std::string centroid = s.write("centroid.csv", "# quantity: centroid\ntime_s,velocity_m_s\n0.5,0.03\n");
   ASSERT_EQ(run_cli("compare " + run.string() + " --table " + centroid + " --out " + (s.dir / "c").string()).status, 0);
-  EXPECT_NEAR(nlohmann::json::parse(cohesim::read_file((s.dir / "c" / "summary.json").string()))["rms_difference_m_s"].get<double>(), 0.0, 1e-9);
-  expect_one_line_error(run_cli("compare " + run.string() + " --table " + s.write("bad.csv", "time_s,velocity_m_s\n0.2\n")), "bad.csv:2:");
-  expect_one_line_error(run_cli("compare " + run.string() + " --table " + s.write("late.csv", "time_s,velocity_m_s\n2.0,0.05\n")),
-                        "late.csv:2: t = 2 s lies beyond the run's end");
+  EXPECT_NEAR(nlohmann::json::parse(cohesim::read_file((s.dir / "c" / "summary.json").string()))["rms_difference_m_s"]
+                  .get<double>(),
+              0.0, 1e-9);
+  expect_one_line_error(
+      run_cli("compare " + run.string() + " --table " + s.write("bad.csv", "time_s,velocity_m_s\n0.2\n")),
+      "bad.csv:2:");
+  expect_one_line_error(
+      run_cli("compare " + run.string() + " --table " + s.write("late.csv", "time_s,velocity_m_s\n2.0,0.05\n")),
+      "late.csv:2: t = 2 s lies beyond the run's end");
   expect_one_line_error(run_cli("compare " + (s.dir / "nope").string() + " --table " + front), "does not exist");
 }
 
@@ -611,36 +638,58 @@ TEST(Cli, CompareWithFootageMeasuresBothTheSameWay) {
   Scratch s("footage");
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path run = s.dir / "run";
-  ASSERT_EQ(run_cli("run " + c + " --set run.duration=0.04 --set output.snapshot_every=0.002 --quiet --out " + run.string()).status, 0);
+  ASSERT_EQ(
+      run_cli("run " + c + " --set run.duration=0.04 --set output.snapshot_every=0.002 --quiet --out " + run.string())
+          .status,
+      0);
   s.write("make.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\nrelease_time = 0\n");
   const fs::path clip = s.dir / "clip.mp4";
-  ASSERT_EQ(run_cli("render " + run.string() + " --views front --size 400x600 --plain --fps 500 --calib " +
-                    (s.dir / "make.calib.toml").string() + " --video " + clip.string() + " --out " + (s.dir / "f").string()).status, 0);
+  ASSERT_EQ(
+      run_cli("render " + run.string() + " --views front --size 400x600 --plain --fps 500 --calib " +
+              (s.dir / "make.calib.toml").string() + " --video " + clip.string() + " --out " + (s.dir / "f").string())
+          .status,
+      0);
   // (The blob barely moves in 0.04 s: no background from the clip's median; the grey level alone.)
-  s.write("clip.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\nrelease_time = 0\nopen_px = 0\nmin_fragment_px = 2\nbackground = \"none\"\n");
-  const auto same = run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "same").string());
+  s.write("clip.calib.toml",
+          "mm_per_px = 0.05\nsurface_row = 20\nrelease_time = 0\nopen_px = 0\nmin_fragment_px = 2\nbackground = "
+          "\"none\"\n");
+  const auto same =
+      run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "same").string());
   ASSERT_EQ(same.status, 0) << same.output;
   auto j = nlohmann::json::parse(cohesim::read_file((s.dir / "same" / "summary.json").string()));
   EXPECT_GT(j["frames"].get<int>(), 15);
   EXPECT_LE(j["front_depth_m"]["overall"]["mean_abs"].get<double>(), 0.05e-3);  // within 1 px
   EXPECT_LE(j["width_m"]["overall"]["mean_relative"].get<double>(), 0.02);
   EXPECT_TRUE(fs::is_regular_file(s.dir / "same" / "compare.mp4"));
-  s.write("clip.calib.toml", "mm_per_px = 0.05\nsurface_row = 30\nrelease_time = 0\nopen_px = 0\nmin_fragment_px = 2\nbackground = \"none\"\n");
-  ASSERT_EQ(run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "shift").string()).status, 0);
+  s.write("clip.calib.toml",
+          "mm_per_px = 0.05\nsurface_row = 30\nrelease_time = 0\nopen_px = 0\nmin_fragment_px = 2\nbackground = "
+          "\"none\"\n");
+  ASSERT_EQ(run_cli("compare " + run.string() + " --footage " + clip.string() + " --out " + (s.dir / "shift").string())
+                .status,
+            0);
   j = nlohmann::json::parse(cohesim::read_file((s.dir / "shift" / "summary.json").string()));
   EXPECT_NEAR(j["front_depth_m"]["overall"]["mean_abs"].get<double>(), 10 * 0.05e-3, 0.05e-3);
   // A synthetic experiment from the run: a lead-in, the clip, its sidecar calibration and, apart, the truth.
   const fs::path synth = s.dir / "synth" / "exp.mp4";
   fs::create_directories(synth.parent_path());
-  ASSERT_EQ(run_cli("synth " + run.string() + " --calib " + (s.dir / "make.calib.toml").string() + " --size 320x480 --fps 500 "
-                    "--lead-in 0.01 --out " + synth.string()).status, 0);
-  EXPECT_EQ(cohesim::video::Footage(synth.string()).info().frames, 5 + 21);  // 0.01 s of lead-in, 0.04 s of run at 500 fps
+  ASSERT_EQ(run_cli("synth " + run.string() + " --calib " + (s.dir / "make.calib.toml").string() +
+                    " --size 320x480 --fps 500 "
+                    "--lead-in 0.01 --out " +
+                    synth.string())
+                .status,
+            0);
+  EXPECT_EQ(cohesim::video::Footage(synth.string()).info().frames,
+            5 + 21);  // 0.01 s of lead-in, 0.04 s of run at 500 fps
   EXPECT_TRUE(fs::is_regular_file(s.dir / "synth" / "exp.calib.toml"));
-  EXPECT_EQ(cohesim::app::read_calibration((s.dir / "synth" / "exp.calib.toml").string()).blur_px, 1.0);  // the lens, --blur's default
-  EXPECT_NE(cohesim::read_file((s.dir / "synth" / "exp.truth.toml").string()).find("release_time = 0.01"), std::string::npos);
-  expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"), "give one of");
-  expect_one_line_error(run_cli("compare " + run.string() + " --footage " + (s.dir / "nope.mp4").string() + " --calib " +
-                                (s.dir / "clip.calib.toml").string()), "no such file");
+  EXPECT_EQ(cohesim::app::read_calibration((s.dir / "synth" / "exp.calib.toml").string()).blur_px,
+            1.0);  // the lens, --blur's default
+  EXPECT_NE(cohesim::read_file((s.dir / "synth" / "exp.truth.toml").string()).find("release_time = 0.01"),
+            std::string::npos);
+  expect_one_line_error(run_cli("compare " + run.string() + " --footage " + clip.string() + " --table x.csv"),
+                        "give one of");
+  expect_one_line_error(run_cli("compare " + run.string() + " --footage " + (s.dir / "nope.mp4").string() +
+                                " --calib " + (s.dir / "clip.calib.toml").string()),
+                        "no such file");
 }
 
 namespace {
@@ -662,12 +711,16 @@ double mean_grey(const cohesim::video::Frame& f, int x0, int y0, int x1, int y1)
 }
 
 // The fraction of pixels of [x0, x1) x [y0, y1) that differ between two frames.
-double changed_fraction(const cohesim::video::Frame& a, const cohesim::video::Frame& b, int x0, int y0, int x1, int y1) {
+double changed_fraction(const cohesim::video::Frame& a, const cohesim::video::Frame& b, int x0, int y0, int x1,
+                        int y1) {
   size_t changed = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       const size_t i = (size_t(y) * size_t(a.width) + size_t(x)) * 3;
-      if (std::abs(a.rgb[i] - b.rgb[i]) + std::abs(a.rgb[i + 1] - b.rgb[i + 1]) + std::abs(a.rgb[i + 2] - b.rgb[i + 2]) > 12) ++changed;
+      if (std::abs(a.rgb[i] - b.rgb[i]) + std::abs(a.rgb[i + 1] - b.rgb[i + 1]) +
+              std::abs(a.rgb[i + 2] - b.rgb[i + 2]) >
+          12)
+        ++changed;
     }
   return double(changed) / double((x1 - x0) * (y1 - y0));
 }
@@ -842,12 +895,13 @@ TEST(Cli, GuiRunsInAWindowAndSavesIt) {
   Scratch s("gui");
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path shot = s.dir / "gui.png";
-  const std::string cmd = cohesim::test::kXvfbGui + c + " --frames 30 --screenshot " + shot.string() + " > /dev/null 2>&1";
+  const std::string cmd =
+      cohesim::test::kXvfbGui + c + " --frames 30 --screenshot " + shot.string() + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const cohesim::video::Frame f = read_png(shot);
   EXPECT_EQ(f.width, 1600);
   EXPECT_EQ(f.height, 900);
-  EXPECT_LT(mean_grey(f, 250, 860, 370, 895), 80.0);  // the controls panel
+  EXPECT_LT(mean_grey(f, 250, 860, 370, 895), 80.0);   // the controls panel
   EXPECT_GT(mean_grey(f, 400, 150, 640, 500), 240.0);  // the white page beside the tank
 }
 
@@ -857,12 +911,18 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path a = s.dir / "a.png", b = s.dir / "b.png";
   const std::string footage = std::string(COHESIM_SOURCE_DIR) + "/assets/footage/synthetic-blob.mp4";
-  const std::string script = s.write("session.txt", "# open, look, change k, step, look again\n"
-                                                    "open " + c + "\nfootage " + footage + "\nview front\nstep 2\n"
-                                                    "screenshot " + a.string() + "\nk 9000\nstep 2\nrecord " + (s.dir / "session.mp4").string() +
-                                                    "\nstep 40\nstop\nscreenshot " + b.string() + "\noverlay off\nscreenshot " + (s.dir / "c.png").string() + "\n");
+  const std::string script = s.write("session.txt",
+                                     "# open, look, change k, step, look again\n"
+                                     "open " +
+                                         c + "\nfootage " + footage +
+                                         "\nview front\nstep 2\n"
+                                         "screenshot " +
+                                         a.string() + "\nk 9000\nstep 2\nrecord " + (s.dir / "session.mp4").string() +
+                                         "\nstep 40\nstop\nscreenshot " + b.string() + "\noverlay off\nscreenshot " +
+                                         (s.dir / "c.png").string() + "\n");
   // The case on the command line too: without one the app would first pack the paper's 6000 particles.
-  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string cmd =
+      cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const auto ja = nlohmann::json::parse(cohesim::read_file(a.string() + ".panels.json"));
   const auto jb = nlohmann::json::parse(cohesim::read_file(b.string() + ".panels.json"));
@@ -885,18 +945,23 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
   for (cohesim::video::Frame f; video.next(f);) ++frames;
   EXPECT_EQ(frames, 6);
   const cohesim::video::Frame fa = read_png(a), fb = read_png(b);
-  auto rect = [](const nlohmann::json& r) { return std::array<int, 4>{int(r[0]), int(r[1]), int(r[0]) + int(r[2]), int(r[1]) + int(r[3])}; };
-  const auto views = rect(ja["panels"]["Views"]), controls = rect(ja["panels"]["Controls"]), clip = rect(ja["panels"]["Footage"]),
-             plots = rect(ja["panels"]["Plots"]);
+  auto rect = [](const nlohmann::json& r) {
+    return std::array<int, 4>{int(r[0]), int(r[1]), int(r[0]) + int(r[2]), int(r[1]) + int(r[3])};
+  };
+  const auto views = rect(ja["panels"]["Views"]), controls = rect(ja["panels"]["Controls"]),
+             clip = rect(ja["panels"]["Footage"]), plots = rect(ja["panels"]["Plots"]);
   // The controls are dark ImGui panels that stayed put: only their readouts and the k fields changed.
   EXPECT_LT(mean_grey(fa, controls[0], controls[1], controls[2], controls[3]), 90.0);
   EXPECT_LT(changed_fraction(fa, fb, controls[0], controls[1], controls[2], controls[3]), 0.05);
   EXPECT_EQ(changed_fraction(fa, fb, controls[0], controls[1], controls[2], controls[1] + 20), 0.0);  // the title bar
   // The views drew the blob further down: their pixels changed below the captions (a 4-mm blob that
   // moved by about its size covers some 500 pixels).
-  EXPECT_GT(changed_fraction(fa, fb, views[0], views[1] + 100, views[2], views[3]) * (views[2] - views[0]) * (views[3] - views[1] - 100), 200.0);
+  EXPECT_GT(changed_fraction(fa, fb, views[0], views[1] + 100, views[2], views[3]) * (views[2] - views[0]) *
+                (views[3] - views[1] - 100),
+            200.0);
   // The footage panel shows the clip (its bright backlight) and moved on with the run; the plots drew more.
-  EXPECT_GT(mean_grey(fa, (clip[0] + clip[2]) / 2 - 40, clip[1] + 150, (clip[0] + clip[2]) / 2 + 40, clip[3] - 20), 150.0);
+  EXPECT_GT(mean_grey(fa, (clip[0] + clip[2]) / 2 - 40, clip[1] + 150, (clip[0] + clip[2]) / 2 + 40, clip[3] - 20),
+            150.0);
   EXPECT_GT(changed_fraction(fa, fb, clip[0], clip[1], clip[2], clip[3]), 0.001);
   EXPECT_GT(changed_fraction(fa, fb, plots[0], plots[1], plots[2], plots[3]), 0.0005);
   // The silhouette overlay: the run drawn in orange over the clip, gone when switched off.
@@ -929,10 +994,11 @@ size = [0.02, 0.02, 0.06]
 cells = [10, 10, 30]
 )");
   const fs::path shot = s.dir / "lesson.png", saved = s.dir / "published.toml";
-  const std::string script = s.write("l.txt", "open " + c + "\nmodel as-published\nsave " + saved.string() +
-                                              "\nopen " + c + "\nlesson why-so-fast\nstep 40\nscreenshot " + shot.string() +
-                                              "\nframes 2\n");
-  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string script =
+      s.write("l.txt", "open " + c + "\nmodel as-published\nsave " + saved.string() + "\nopen " + c +
+                           "\nlesson why-so-fast\nstep 40\nscreenshot " + shot.string() + "\nframes 2\n");
+  const std::string cmd =
+      cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const auto runs = nlohmann::json::parse(cohesim::read_file(shot.string() + ".panels.json"))["runs"];
   ASSERT_EQ(runs.size(), 2u) << runs.dump();
@@ -950,9 +1016,12 @@ TEST(Cli, GuiSwitchesAnEffectAndSavesItInTheCase) {
   Scratch s("gui-effect");
   const std::string c = s.write("small.toml", kSmallCase);
   const fs::path saved = s.dir / "saved.toml";
-  const std::string script = s.write("effect.txt", "open " + c + "\nset effects.release.enabled true\n"
-                                                   "set effects.release.strength 0.03\nstep 1\nsave " + saved.string() + "\n");
-  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string script = s.write("effect.txt", "open " + c +
+                                                       "\nset effects.release.enabled true\n"
+                                                       "set effects.release.strength 0.03\nstep 1\nsave " +
+                                                       saved.string() + "\n");
+  const std::string cmd =
+      cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const std::string text = cohesim::read_file(saved.string());
   EXPECT_NE(text.find("\nrelease.enabled = true"), std::string::npos) << text;  // in the [effects] table
@@ -969,22 +1038,42 @@ TEST(Cli, GuiShowsADiagnosisInItsDiagnosePanel) {
   const std::string c = s.write("small.toml", kSmallCase);
   nlohmann::json how = nlohmann::json::array();
   for (int j = 0; j < 4; ++j)
-    how.push_back({{"observable", "velocity_at_" + std::to_string(j)}, {"metric", "velocity"}, {"time", 0.2 * (j + 1)}, {"window", "acceleration"},
-                   {"measured", 0.05}, {"predicted_before", 0.04}, {"predicted_after", 0.05}, {"before", j % 2 ? -3.5 : 3.5}, {"after", 0.0}});
-  const nlohmann::json d = {{"verdict", "release"}, {"k", 7000.0}, {"p", 1e-6},
-                            {"where", {{{"metric", "velocity"}, {"window", "acceleration"}, {"observables", 4}, {"p", 1e-6}, {"significant", true}}}},
-                            {"which", {{{"effect", "release"}, {"strength", 0.05}, {"interval", {0.03, 0.07}}, {"gap_reduction", 0.9}, {"criterion", -20.0}, {"explains", true}}}},
-                            {"how_far", how}};
+    how.push_back({{"observable", "velocity_at_" + std::to_string(j)},
+                   {"metric", "velocity"},
+                   {"time", 0.2 * (j + 1)},
+                   {"window", "acceleration"},
+                   {"measured", 0.05},
+                   {"predicted_before", 0.04},
+                   {"predicted_after", 0.05},
+                   {"before", j % 2 ? -3.5 : 3.5},
+                   {"after", 0.0}});
+  const nlohmann::json d = {
+      {"verdict", "release"},
+      {"k", 7000.0},
+      {"p", 1e-6},
+      {"where",
+       {{{"metric", "velocity"}, {"window", "acceleration"}, {"observables", 4}, {"p", 1e-6}, {"significant", true}}}},
+      {"which",
+       {{{"effect", "release"},
+         {"strength", 0.05},
+         {"interval", {0.03, 0.07}},
+         {"gap_reduction", 0.9},
+         {"criterion", -20.0},
+         {"explains", true}}}},
+      {"how_far", how}};
   const std::string json = s.write("diagnosis.json", d.dump());
   const fs::path shot = s.dir / "d.png";
-  const std::string script = s.write("d.txt", "open " + c + "\ndiagnosis " + json + "\nframes 3\nscreenshot " + shot.string() + "\n");
-  const std::string cmd = cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
+  const std::string script =
+      s.write("d.txt", "open " + c + "\ndiagnosis " + json + "\nframes 3\nscreenshot " + shot.string() + "\n");
+  const std::string cmd =
+      cohesim::test::kXvfbGui + c + " --script " + script + " > " + (s.dir / "log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cohesim::read_file((s.dir / "log").string());
   const auto panels = nlohmann::json::parse(cohesim::read_file(shot.string() + ".panels.json"))["panels"];
   ASSERT_TRUE(panels.contains("Diagnose")) << panels.dump();
   EXPECT_EQ(panels["Diagnose"][1], panels["Plots"][1]);  // beside the plots
   const cohesim::video::Frame f = read_png(shot);
-  const int x0 = panels["Diagnose"][0], y0 = panels["Diagnose"][1], x1 = x0 + int(panels["Diagnose"][2]), y1 = y0 + int(panels["Diagnose"][3]);
+  const int x0 = panels["Diagnose"][0], y0 = panels["Diagnose"][1], x1 = x0 + int(panels["Diagnose"][2]),
+            y1 = y0 + int(panels["Diagnose"][3]);
   int red = 0, blue = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
@@ -992,13 +1081,14 @@ TEST(Cli, GuiShowsADiagnosisInItsDiagnosePanel) {
       red += p[0] > 230 && p[1] < 80 && p[2] < 80;
       blue += p[2] > 230 && p[0] < 80 && p[1] < 130;
     }
-  EXPECT_GT(red, 100);   // two cells of about 40 x 15 px each
+  EXPECT_GT(red, 100);  // two cells of about 40 x 15 px each
   EXPECT_GT(blue, 100);
   const std::string bad = s.write("bad.json", "{\"verdict\": \"x\"}");
   const std::string bad_script = s.write("bad.txt", "open " + c + "\ndiagnosis " + bad + "\n");
   const auto refused = cohesim::test::run_command(cohesim::test::kXvfbGui + c + " --script " + bad_script);
   EXPECT_NE(refused.status, 0);
-  EXPECT_NE(refused.output.find("bad.txt:2: " + bad + ": not a diagnosis (no 'where'"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("bad.txt:2: " + bad + ": not a diagnosis (no 'where'"), std::string::npos)
+      << refused.output;
   // Started with a case and no clip (without a case the app loads the sample clip).
   const std::string no_clip = s.write("noclip.txt", "diagnose " + (s.dir / "out").string() + " --seeds 2\n");
   const auto r = cohesim::test::run_command(cohesim::test::kXvfbGui + c + " --script " + no_clip);
@@ -1023,10 +1113,12 @@ TEST(Cli, EffectsListsTheRegistryWithItsKeys) {
   const Result keys = run_cli("keys");
   ASSERT_EQ(cohesim::effect_registry().size(), 18u);
   for (const auto& e : cohesim::effect_registry()) {
-    EXPECT_NE(r.output.find("effects." + e.name + ".enabled, effects." + e.name + ".strength"), std::string::npos) << e.name;
+    EXPECT_NE(r.output.find("effects." + e.name + ".enabled, effects." + e.name + ".strength"), std::string::npos)
+        << e.name;
     EXPECT_NE(keys.output.find("effects." + e.name + ".strength"), std::string::npos) << e.name;
     for (const auto& o : e.options) {
-      EXPECT_NE(r.output.find("option: effects." + e.name + "." + o.name), std::string::npos) << e.name << "." << o.name;
+      EXPECT_NE(r.output.find("option: effects." + e.name + "." + o.name), std::string::npos)
+          << e.name << "." << o.name;
       EXPECT_NE(keys.output.find("effects." + e.name + "." + o.name), std::string::npos) << e.name << "." << o.name;
     }
   }
@@ -1047,8 +1139,9 @@ TEST(Cli, SynthMakesAnExperimentWhoseEffectsStayOutsideIt) {
   const std::string tiny = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.1\nsurface_row = 10\nrelease_time = 0.5\n");
   const std::string out = (s.dir / "exp").string();
-  const std::string make = "synth " + tiny + " --set 'grid.cells=[10,10,30]' --set run.duration=0.4 --camera " + cam +
-                           " --size 240x640 --quiet --effect added_mass=0.5 --effect time_origin=0.04 --effect camera_scale --out ";
+  const std::string make =
+      "synth " + tiny + " --set 'grid.cells=[10,10,30]' --set run.duration=0.4 --camera " + cam +
+      " --size 240x640 --quiet --effect added_mass=0.5 --effect time_origin=0.04 --effect camera_scale --out ";
   const Result r = run_cli(make + out);
   ASSERT_EQ(r.status, 0) << r.output;
   std::set<std::string> files;
@@ -1066,14 +1159,16 @@ TEST(Cli, SynthMakesAnExperimentWhoseEffectsStayOutsideIt) {
   // The truth is beside the directory, and nothing inside names an effect.
   const std::string truth = cohesim::read_file(out + ".truth.toml");
   EXPECT_NE(truth.find("[effect.added_mass]\nstrength = 0.5"), std::string::npos) << truth;
-  EXPECT_NE(truth.find("[effect.camera_scale]\nstrength = 0.02"), std::string::npos) << truth;  // the registry's default
+  EXPECT_NE(truth.find("[effect.camera_scale]\nstrength = 0.02"), std::string::npos)
+      << truth;  // the registry's default
   for (const char* secret : {"added_mass", "camera_scale", "time_origin", "effect"})
     EXPECT_EQ((calib + table).find(secret), std::string::npos) << secret;
   // Bad input: nothing is overwritten.
   const auto stamp = fs::last_write_time(out + "/footage.mp4");
   expect_one_line_error(run_cli(make + out), "exists and is not empty");
   EXPECT_EQ(fs::last_write_time(out + "/footage.mp4"), stamp);
-  expect_one_line_error(run_cli("synth " + tiny + " --effect added_mas --out " + (s.dir / "x").string()), "unknown effect 'added_mas'");
+  expect_one_line_error(run_cli("synth " + tiny + " --effect added_mas --out " + (s.dir / "x").string()),
+                        "unknown effect 'added_mas'");
   expect_one_line_error(run_cli("synth " + tiny + " --effect camera_scale=0.9 --out " + (s.dir / "x").string()),
                         "effects.camera_scale.strength");
   expect_one_line_error(run_cli("synth " + tiny + " --effect lubrication=1e-3 --out " + (s.dir / "x").string()),

@@ -30,12 +30,17 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   Scratch s("diagnose");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " + truth.string()).status, 0);
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " +
+                    truth.string())
+                .status,
+            0);
   const std::string late = s.write("late.csv", synthetic_table(truth, 0.3, 0.002, 1, 0.04));
   const std::string right = s.write("right.csv", synthetic_table(truth, 0.3, 0.002, 2));
   // The signatures pinned at one grid k (--signature-k): the next experiment's k may be nearer another.
-  const std::string args = " --effects release,time_origin,camera_scale --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " +
-                           (s.dir / "cache").string();
+  const std::string args =
+      " --effects release,time_origin,camera_scale --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 "
+      "--cache " +
+      (s.dir / "cache").string();
 
   const auto r = run_cli("diagnose " + c + " --against " + late + args + " --out " + (s.dir / "late").string());
   ASSERT_EQ(r.status, 0) << r.output;
@@ -49,12 +54,13 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_TRUE(early) << j["where"].dump();
   // Which: ranked by the criterion, each with its strength, interval and gap reduction.
   ASSERT_EQ(j["which"].size(), 3u);
-  for (size_t i = 1; i < j["which"].size(); ++i) EXPECT_LE(j["which"][i - 1]["criterion"].get<double>(), j["which"][i]["criterion"].get<double>());
+  for (size_t i = 1; i < j["which"].size(); ++i)
+    EXPECT_LE(j["which"][i - 1]["criterion"].get<double>(), j["which"][i]["criterion"].get<double>());
   const auto& top = j["which"][0];
   EXPECT_EQ(top["effect"], "time_origin");
   const double lo = top["interval"][0], hi = top["interval"][1];
-  std::printf("time origin 0.04 s: %.4f [%.4f, %.4f] s, gap reduction %.2f, k %.0f\n", top["strength"].get<double>(), lo, hi,
-              top["gap_reduction"].get<double>(), top["k"].get<double>());
+  std::printf("time origin 0.04 s: %.4f [%.4f, %.4f] s, gap reduction %.2f, k %.0f\n", top["strength"].get<double>(),
+              lo, hi, top["gap_reduction"].get<double>(), top["k"].get<double>());
   EXPECT_LE(lo, 0.04);
   EXPECT_GE(hi, 0.04);
   EXPECT_GT(top["gap_reduction"].get<double>(), 0.7);
@@ -66,7 +72,8 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   // How far: every observable before and after; the residuals shrink.
   ASSERT_EQ(j["how_far"].size(), 6u);
   double before = 0, after = 0;
-  for (const auto& h : j["how_far"]) before += std::pow(h["before"].get<double>(), 2), after += std::pow(h["after"].get<double>(), 2);
+  for (const auto& h : j["how_far"])
+    before += std::pow(h["before"].get<double>(), 2), after += std::pow(h["after"].get<double>(), 2);
   EXPECT_LT(after, 0.3 * before);
   const std::string report = cohesim::read_file((s.dir / "late" / "report.md").string());
   EXPECT_NE(report.find("**Verdict: time_origin**"), std::string::npos) << report;
@@ -83,9 +90,13 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   // Their strength's packing sd is one drop's times sqrt((1/2 + 1/3) / (1 + 1/3)) = 0.79 (3 seeds): the
   // same packings read as one-drop experiments, the scatter of two drops' mean against three seeds'.
   const fs::path other = s.dir / "other";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=102 --set run.duration=0.4 --quiet --out " + other.string()).status, 0);
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=102 --set run.duration=0.4 --quiet --out " +
+                    other.string())
+                .status,
+            0);
   const std::string late2 = s.write("late2.csv", synthetic_table(other, 0.3, 0.002, 3, 0.04));
-  const auto t = run_cli("diagnose " + c + " --against " + late + " --against " + late2 + args + " --out " + (s.dir / "two").string());
+  const auto t = run_cli("diagnose " + c + " --against " + late + " --against " + late2 + args + " --out " +
+                         (s.dir / "two").string());
   ASSERT_EQ(t.status, 0) << t.output;
   EXPECT_NE(t.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << t.output;
   const auto two = read_json(s.dir / "two" / "diagnosis.json");
@@ -93,8 +104,9 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   ASSERT_EQ(two["against"].size(), 2u);
   EXPECT_EQ(two["verdict"], "time_origin");
   const auto& both = two["which"][0];
-  std::printf("two drops: time origin %.4f [%.4f, %.4f] s, packing sd %.4f (one drop's %.4f)\n", both["strength"].get<double>(),
-              both["interval"][0].get<double>(), both["interval"][1].get<double>(), both["packing_sd"].get<double>(), packing);
+  std::printf("two drops: time origin %.4f [%.4f, %.4f] s, packing sd %.4f (one drop's %.4f)\n",
+              both["strength"].get<double>(), both["interval"][0].get<double>(), both["interval"][1].get<double>(),
+              both["packing_sd"].get<double>(), packing);
   EXPECT_NEAR(both["packing_sd"].get<double>() / packing, std::sqrt((1.0 / 2 + 1.0 / 3) / (1 + 1.0 / 3)), 0.02);
   EXPECT_LE(both["interval"][0].get<double>(), 0.04);
   EXPECT_GE(both["interval"][1].get<double>(), 0.04);
@@ -103,11 +115,14 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
 
 // The tiny case at k = 3000 released at `release` m/s (seed 101) for `duration` s, read as a table up to
 // `last` with its time origin `time_origin` off (synthetic_table): the case file and the table, in `s`.
-std::pair<std::string, std::string> released_tiny_table(Scratch& s, double release, double duration, double last, double time_origin) {
+std::pair<std::string, std::string> released_tiny_table(Scratch& s, double release, double duration, double last,
+                                                        double time_origin) {
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const fs::path truth = s.dir / "truth";
   char sets[160];
-  std::snprintf(sets, sizeof sets, " --set cohesion.k=3000 --set run.seed=101 --set run.duration=%g --set effects.release.enabled=true --set effects.release.strength=%g",
+  std::snprintf(sets, sizeof sets,
+                " --set cohesion.k=3000 --set run.seed=101 --set run.duration=%g --set effects.release.enabled=true "
+                "--set effects.release.strength=%g",
                 duration, release);
   EXPECT_EQ(run_cli("run " + c + sets + " --quiet --out " + truth.string()).status, 0);
   return {c, s.write("released.csv", synthetic_table(truth, last, 0.002, 1, time_origin))};
@@ -120,17 +135,20 @@ TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
   // fits again: 0.127 at first here, run again at 0.125, then 0.158, run again at 0.1625: 0.156 [0.127, 0.184].
   Scratch s("diagnose-read-again");
   const auto [c, table] = released_tiny_table(s, 0.15, 0.4, 0.3, 0);
-  const std::string args = " --effects release,time_origin --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " + (s.dir / "cache").string();
+  const std::string args =
+      " --effects release,time_origin --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " +
+      (s.dir / "cache").string();
   const auto r = run_cli("diagnose " + c + " --against " + table + args + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("signatures read again: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("signatures read again: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos)
+      << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   ASSERT_GE(j["read_again"].size(), 1u) << j.dump();
   EXPECT_EQ(j["read_again"][0].get<std::string>().rfind("release run again at ", 0), 0u) << j["read_again"].dump();
   const auto& top = j["which"][0];
-  std::printf("release 0.15 m/s: verdict %s, %s; release %.4f [%.4f, %.4f], gap reduction %.2f\n", j["verdict"].get<std::string>().c_str(),
-              j["read_again"].dump().c_str(), top["strength"].get<double>(), top["interval"][0].get<double>(), top["interval"][1].get<double>(),
-              top["gap_reduction"].get<double>());
+  std::printf("release 0.15 m/s: verdict %s, %s; release %.4f [%.4f, %.4f], gap reduction %.2f\n",
+              j["verdict"].get<std::string>().c_str(), j["read_again"].dump().c_str(), top["strength"].get<double>(),
+              top["interval"][0].get<double>(), top["interval"][1].get<double>(), top["gap_reduction"].get<double>());
   EXPECT_EQ(j["verdict"], "release");
   EXPECT_LE(top["interval"][0].get<double>(), 0.15);
   EXPECT_GE(top["interval"][1].get<double>(), 0.15);
@@ -148,19 +166,23 @@ TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
   // runs again) and the time origin read on those runs too: the diagnosis made again with 3 packings of it.
   Scratch s("diagnose-more-packings");
   const auto [c, table] = released_tiny_table(s, 0.15, 0.5, 0.45, -0.06);
-  const std::string args = " --against " + table + " --effects release,time_origin --k 2000:4000:1000 --seeds 3 --signature-seeds 2 --signature-k 3000 " +
-                           "--noise 0.002 --cache ";
+  const std::string args =
+      " --against " + table +
+      " --effects release,time_origin --k 2000:4000:1000 --seeds 3 --signature-seeds 2 --signature-k 3000 " +
+      "--noise 0.002 --cache ";
   const std::string local = "diagnose " + c + args + (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
   const auto r = run_cli(local);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("signatures on more packings: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("signatures on more packings: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos)
+      << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   ASSERT_EQ(j["verdict"], "release + time_origin") << j.dump();
   const auto& m = j["mixture"];
-  std::printf("release 0.15 m/s, time origin -0.06 s: %s %.4f [%.4f, %.4f], %s %.4f [%.4f, %.4f]; %s\n", m["effects"][0].get<std::string>().c_str(),
-              m["strength"][0].get<double>(), m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(),
-              m["effects"][1].get<std::string>().c_str(), m["strength"][1].get<double>(), m["interval"][1][0].get<double>(),
-              m["interval"][1][1].get<double>(), j["read_again"].dump().c_str());
+  std::printf("release 0.15 m/s, time origin -0.06 s: %s %.4f [%.4f, %.4f], %s %.4f [%.4f, %.4f]; %s\n",
+              m["effects"][0].get<std::string>().c_str(), m["strength"][0].get<double>(),
+              m["interval"][0][0].get<double>(), m["interval"][0][1].get<double>(),
+              m["effects"][1].get<std::string>().c_str(), m["strength"][1].get<double>(),
+              m["interval"][1][0].get<double>(), m["interval"][1][1].get<double>(), j["read_again"].dump().c_str());
   EXPECT_TRUE(m["joint"].get<bool>());
   const size_t rel = m["effects"][0] == "release" ? 0 : 1;
   // One draw's 90% intervals leave a truth out one time in ten: each truth is asked to lie within the
@@ -178,15 +200,21 @@ TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
   // is the same to the last digit.
   const fs::path copy = s.dir / "mpi-cache";
   fs::copy(s.dir / "cache", copy, fs::copy_options::recursive);
-  for (size_t at = r.output.find("seed=3,release"); at != std::string::npos; at = r.output.find("seed=3,release", at + 1)) {
+  for (size_t at = r.output.find("seed=3,release"); at != std::string::npos;
+       at = r.output.find("seed=3,release", at + 1)) {
     const size_t from = r.output.find(", ", at) + 2, to = r.output.find(')', from);
     fs::remove_all(copy / r.output.substr(from, to - from));
   }
-  const auto mpi = cohesim::test::run_command(cohesim::test::kMpirun + "-n 2 " +
-                                              std::string(COHESIM_BINARY) + " diagnose " + c + args + copy.string() + " --workers 1 --out " + (s.dir / "mpi").string());
+  const auto mpi =
+      cohesim::test::run_command(cohesim::test::kMpirun + "-n 2 " + std::string(COHESIM_BINARY) + " diagnose " + c +
+                                 args + copy.string() + " --workers 1 --out " + (s.dir / "mpi").string());
   ASSERT_EQ(mpi.status, 0) << mpi.output;
-  EXPECT_NE(mpi.output.find("rank 1/2: signatures on more packings: 1 members, 0 cached, 0 resumed, 1 computed"), std::string::npos) << mpi.output;
-  EXPECT_NE(mpi.output.find("rank 0/2: signatures on more packings: 2 members, 0 cached, 0 resumed, 2 computed"), std::string::npos) << mpi.output;
+  EXPECT_NE(mpi.output.find("rank 1/2: signatures on more packings: 1 members, 0 cached, 0 resumed, 1 computed"),
+            std::string::npos)
+      << mpi.output;
+  EXPECT_NE(mpi.output.find("rank 0/2: signatures on more packings: 2 members, 0 cached, 0 resumed, 2 computed"),
+            std::string::npos)
+      << mpi.output;
   const auto jm = read_json(s.dir / "mpi" / "diagnosis.json");
   EXPECT_EQ(jm["mixture"], j["mixture"]);
   EXPECT_EQ(jm["read_again"], j["read_again"]);
@@ -200,21 +228,30 @@ TEST(Diagnose, NamesACandidateOfTheUsersOwn) {
   Scratch s("diagnose-user-candidate");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --set particles.density=878.6 --quiet --out " +
-                    truth.string()).status, 0);
+  ASSERT_EQ(run_cli("run " + c +
+                    " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --set particles.density=878.6 "
+                    "--quiet --out " +
+                    truth.string())
+                .status,
+            0);
   const std::string table = s.write("denser.csv", synthetic_table(truth, 0.3, 0.002, 1));
-  const auto r = run_cli("diagnose " + c + " --against " + table + " --effects time_origin --candidate denser:particles.density=878.6" +
-                         " --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " + (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
+  const auto r = run_cli("diagnose " + c + " --against " + table +
+                         " --effects time_origin --candidate denser:particles.density=878.6" +
+                         " --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " + (s.dir / "cache").string() +
+                         " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("signatures: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   ASSERT_EQ(j["which"].size(), 2u);
   const auto& top = j["which"][0];
   const auto& second = j["which"][1];
-  std::printf("3%% denser: verdict %s, chi2 %.1f (p %.2g); %s %.3f [%.3f, %.3f], gap reduction %.2f, p after %.2f, AIC %.1f; %s AIC %.1f\n",
-              j["verdict"].get<std::string>().c_str(), j["chi2"].get<double>(), j["p"].get<double>(), top["effect"].get<std::string>().c_str(),
-              top["strength"].get<double>(), top["interval"][0].get<double>(), top["interval"][1].get<double>(), top["gap_reduction"].get<double>(),
-              top["p_after"].get<double>(), top["criterion"].get<double>(), second["effect"].get<std::string>().c_str(), second["criterion"].get<double>());
+  std::printf(
+      "3%% denser: verdict %s, chi2 %.1f (p %.2g); %s %.3f [%.3f, %.3f], gap reduction %.2f, p after %.2f, AIC %.1f; "
+      "%s AIC %.1f\n",
+      j["verdict"].get<std::string>().c_str(), j["chi2"].get<double>(), j["p"].get<double>(),
+      top["effect"].get<std::string>().c_str(), top["strength"].get<double>(), top["interval"][0].get<double>(),
+      top["interval"][1].get<double>(), top["gap_reduction"].get<double>(), top["p_after"].get<double>(),
+      top["criterion"].get<double>(), second["effect"].get<std::string>().c_str(), second["criterion"].get<double>());
   EXPECT_TRUE(j["gap"].get<bool>());
   EXPECT_EQ(j["verdict"], "denser");
   EXPECT_EQ(top["effect"], "denser");
@@ -235,10 +272,15 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string cam = s.write("cam.calib.toml", "mm_per_px = 0.05\nsurface_row = 20\n");
   const fs::path clip = s.dir / "exp";
-  ASSERT_EQ(run_cli("synth " + c + " --effect camera_scale=0.05 --set 'grid.cells=[10,10,30]' --set run.duration=0.3 --set cohesion.k=3000 --size 480x540 --camera " +
-                    cam + " --quiet --out " + clip.string()).status, 0);
+  ASSERT_EQ(run_cli("synth " + c +
+                    " --effect camera_scale=0.05 --set 'grid.cells=[10,10,30]' --set run.duration=0.3 --set "
+                    "cohesion.k=3000 --size 480x540 --camera " +
+                    cam + " --quiet --out " + clip.string())
+                .status,
+            0);
   fs::remove(s.dir / "exp.truth.toml");  // what made it stays unknown to the diagnosis
-  const auto r = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() + " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " +
+  const auto r = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
+                         " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " +
                          (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
@@ -249,8 +291,8 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_EQ(j["verdict"], "camera_scale") << j.dump(1);
   ASSERT_FALSE(j["which"].empty());
   const auto& top = j["which"][0];
-  std::printf("camera scale 0.05: %.4f [%.4f, %.4f], gap reduction %.2f\n", top["strength"].get<double>(), top["interval"][0].get<double>(),
-              top["interval"][1].get<double>(), top["gap_reduction"].get<double>());
+  std::printf("camera scale 0.05: %.4f [%.4f, %.4f], gap reduction %.2f\n", top["strength"].get<double>(),
+              top["interval"][0].get<double>(), top["interval"][1].get<double>(), top["gap_reduction"].get<double>());
   EXPECT_EQ(top["effect"], "camera_scale");
   // One clip is one draw of the chaotic fall, and another build's arithmetic draws another (the sanitizer
   // build's misses 0.05 by 0.0006): a 90% interval leaves the truth out one time in ten, and its coverage is
@@ -264,7 +306,8 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   EXPECT_EQ(j["where_image"]["time"].size(), 3u);
   for (const auto& m : j["where_image"]["mismatch"]) EXPECT_TRUE(m.get<double>() > 0.05 && m.get<double>() < 0.6) << m;
   EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "blob_map.png"));
-  EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "residuals.png") && fs::is_regular_file(s.dir / "out" / "curves-front_depth.png"));
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "out" / "residuals.png") &&
+              fs::is_regular_file(s.dir / "out" / "curves-front_depth.png"));
   ASSERT_EQ(j["skipped"].size(), 1u);
   EXPECT_NE(j["skipped"][0].get<std::string>().find("velocity_window"), std::string::npos);
 
@@ -278,15 +321,18 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
       for (const auto& f : fs::directory_iterator(run.path() / "readings")) kept.push_back(f.path());
   EXPECT_EQ(kept.size(), 9u + 3u * 16u);
   // The same diagnosis again films nothing and gives the same answer, number for number.
-  const auto again = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
-                             " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " + (s.dir / "cache").string() +
-                             " --out " + (s.dir / "again").string());
+  const auto again =
+      run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
+              " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " +
+              (s.dir / "cache").string() + " --out " + (s.dir / "again").string());
   ASSERT_EQ(again.status, 0) << again.output;
   const auto j2 = read_json(s.dir / "again" / "diagnosis.json");
-  for (const char* key : {"k", "chi2", "chi2_scale", "which", "how_far", "where", "verdict"}) EXPECT_EQ(j[key], j2[key]) << key;
+  for (const char* key : {"k", "chi2", "chi2_scale", "which", "how_far", "where", "verdict"})
+    EXPECT_EQ(j[key], j2[key]) << key;
   // And it is the kept readings that are read: a run whose kept fronts are moved 1 mm down reads 1 mm deeper.
   const cohesim::Case base = cohesim::case_from_toml_text(cohesim::test::kTinyLiquidToml, "tiny");
-  const auto e = cohesim::app::footage_experiment((clip / "footage.mp4").string(), "", {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
+  const auto e = cohesim::app::footage_experiment((clip / "footage.mp4").string(), "",
+                                                  {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5);
   const fs::path run = kept.front().parent_path().parent_path();
   const std::vector<double> before = e.read(run);
   for (const auto& f : fs::directory_iterator(run / "readings")) {
@@ -309,7 +355,8 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   }
   const std::vector<double> moved = e.read(run);
   ASSERT_EQ(moved.size(), before.size());
-  for (size_t q = 0; q < moved.size(); ++q) EXPECT_NEAR(moved[q] - before[q], e.metric[q] == "front_depth" ? 1e-3 : 0.0, 1e-6) << e.names[q];
+  for (size_t q = 0; q < moved.size(); ++q)
+    EXPECT_NEAR(moved[q] - before[q], e.metric[q] == "front_depth" ? 1e-3 : 0.0, 1e-6) << e.names[q];
 }
 
 namespace {
@@ -334,10 +381,13 @@ cohesim::Case tiny_case() { return cohesim::case_from_toml_text(cohesim::test::k
 
 // The clip read with its release at `release` s into it, or found from the fall when negative, for `metrics`
 // (empty: the default ones), at every frame up to `every_frame_until`.
-cohesim::app::Experiment read_fall(const Scratch& s, double release, const std::string& metrics = "", double every_frame_until = 0) {
-  s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\n" + (release < 0 ? "" : "release_time = " + std::to_string(release) + "\n"));
+cohesim::app::Experiment read_fall(const Scratch& s, double release, const std::string& metrics = "",
+                                   double every_frame_until = 0) {
+  s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\n" +
+                                     (release < 0 ? "" : "release_time = " + std::to_string(release) + "\n"));
   const cohesim::Case base = tiny_case();
-  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), metrics, {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5,
+  return cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), metrics,
+                                          {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.5,
                                           every_frame_until);
 }
 
@@ -375,7 +425,8 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameAndATableOfTheSameFallShareThe
   EXPECT_NEAR(times[1], 0.08, 1e-9);
   EXPECT_NEAR(times[2], 0.2, 1e-9);
   const cohesim::Case base = tiny_case();
-  const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, on_time), b = cohesim::app::grid_members(base, {3000}, 1, 1, late);
+  const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, on_time),
+             b = cohesim::app::grid_members(base, {3000}, 1, 1, late);
   // To 1.0 s + 0.1 s of room for a shifted time origin, ended on a snapshot: 28 frames, 1.12 s.
   EXPECT_NEAR(a[0].c.run.duration, 1.12, 1e-9);
   EXPECT_NEAR(a[0].c.output.snapshot_every, 0.04, 1e-12);  // a snapshot at every frame of the clip
@@ -384,7 +435,10 @@ TEST(Diagnose, ClipsWhoseTimeOriginsDifferByAFrameAndATableOfTheSameFallShareThe
   // A velocity table read off a 25-fps film at Table 3's times asks for the same runs too, so that the paper's
   // table and a clip of the same fall share one ensemble: it reads metrics.csv, but its runs keep the frames.
   const auto table = cohesim::app::table_experiment(
-      s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.095\n0.4,0.080\n0.6,0.085\n0.8,0.080\n1.0,0.080\n"), 0.005, "");
+      s.write(
+          "table.csv",
+          "# quantity: front_interval\ntime_s,velocity_m_s\n0.2,0.095\n0.4,0.080\n0.6,0.085\n0.8,0.080\n1.0,0.080\n"),
+      0.005, "");
   const auto t = cohesim::app::grid_members(base, {3000}, 1, 1, table);
   EXPECT_EQ(t[0].c.run.duration, a[0].c.run.duration);
   EXPECT_EQ(t[0].c.output.snapshot_every, a[0].c.output.snapshot_every);
@@ -410,7 +464,8 @@ TEST(Diagnose, AClipIsReadAtEveryFrameThroughTheAccelerationWindowWhenAsked) {
   EXPECT_EQ(every.names[3], "front_depth_at_0.04_s");
   EXPECT_EQ(every.noise[3], steps.noise[3]);  // the noise is read at rest, whichever frames are read
   const cohesim::Case base = tiny_case();
-  const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, every), b = cohesim::app::grid_members(base, {3000}, 1, 1, steps);
+  const auto a = cohesim::app::grid_members(base, {3000}, 1, 1, every),
+             b = cohesim::app::grid_members(base, {3000}, 1, 1, steps);
   EXPECT_TRUE(cohesim::differing_keys(a[0].c, b[0].c).empty());  // the same runs
 }
 
@@ -428,20 +483,25 @@ TEST(Diagnose, AClipIsReadForItsCentroidAreaAndFragmentsEachWithItsOwnRounding) 
   std::map<std::string, double> noise;
   for (size_t i = 0; i + 4 < e.names.size(); i += 5) {
     ASSERT_EQ(e.metric[i + 1], "centroid_depth");
-    const double front = e.measured[i], centroid = e.measured[i + 1], rear = e.measured[i + 2], area = e.measured[i + 3];
+    const double front = e.measured[i], centroid = e.measured[i + 1], rear = e.measured[i + 2],
+                 area = e.measured[i + 3];
     EXPECT_NEAR(front - centroid, 3.2e-3, 0.4e-3) << e.names[i];
     EXPECT_NEAR(centroid - rear, 3.2e-3, 0.4e-3) << e.names[i];
     EXPECT_NEAR(area, 32.2e-6, 0.15 * 32.2e-6) << e.names[i];
     EXPECT_EQ(e.measured[i + 4], 1.0) << e.names[i];
     for (size_t q = 0; q < 5; ++q) noise[e.metric[i + q]] = e.noise[i + q];
   }
-  std::printf("noise: front %.3g mm, centroid %.3g mm, rear %.3g mm, area %.3g mm^2, fragments %.3g; area at 0 s %.3g mm^2\n", 1e3 * noise["front_depth"],
-              1e3 * noise["centroid_depth"], 1e3 * noise["rear_depth"], 1e6 * noise["area"], noise["fragments"], 1e6 * e.measured[3]);
-  EXPECT_NEAR(e.measured[6] - e.measured[1], 3.2e-3, 0.2e-3);  // the centroid falls 2 frames x 4 px by 0.08 s, as the front
+  std::printf(
+      "noise: front %.3g mm, centroid %.3g mm, rear %.3g mm, area %.3g mm^2, fragments %.3g; area at 0 s %.3g mm^2\n",
+      1e3 * noise["front_depth"], 1e3 * noise["centroid_depth"], 1e3 * noise["rear_depth"], 1e6 * noise["area"],
+      noise["fragments"], 1e6 * e.measured[3]);
+  EXPECT_NEAR(e.measured[6] - e.measured[1], 3.2e-3,
+              0.2e-3);  // the centroid falls 2 frames x 4 px by 0.08 s, as the front
   const double edge = cohesim::app::pixel_rounding(0.4e-3);
   EXPECT_GE(noise["front_depth"], edge);
   EXPECT_LT(noise["centroid_depth"], 0.5 * edge) << noise["centroid_depth"];
-  EXPECT_NEAR(cohesim::app::metric_rounding("centroid_depth", 0.4e-3, 32.2e-6), edge / std::sqrt(8 * std::numbers::pi), 0.02 * edge);
+  EXPECT_NEAR(cohesim::app::metric_rounding("centroid_depth", 0.4e-3, 32.2e-6), edge / std::sqrt(8 * std::numbers::pi),
+              0.02 * edge);
   try {
     read_fall(s, 0.2, "front_depth,speed");
     ADD_FAILURE() << "an unknown metric was read";
@@ -498,12 +558,14 @@ TEST(Diagnose, RefusesBadInput) {
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string table = s.write("t.csv", "time_s,velocity_m_s\n0.1,0.03\n");
   auto error = [&](const std::string& a, const std::string& needle) {
-    const auto r = run_cli("diagnose " + c + " --against " + table + " --cache " + (s.dir / "cache").string() + " --out " + (s.dir / "out").string() + " " + a);
+    const auto r = run_cli("diagnose " + c + " --against " + table + " --cache " + (s.dir / "cache").string() +
+                           " --out " + (s.dir / "out").string() + " " + a);
     EXPECT_NE(r.status, 0) << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
   };
   error("--effects release,gravity_waves", "unknown effect 'gravity_waves'");
-  error("--against " + s.write("t2.csv", "time_s,velocity_m_s\n0.1,0.03\n0.2,0.05\n"), "observables that are not the 1 of");
+  error("--against " + s.write("t2.csv", "time_s,velocity_m_s\n0.1,0.03\n0.2,0.05\n"),
+        "observables that are not the 1 of");
   error("--seeds 1", "--seeds must be >= 2");
   error("--k 2000:8000:700", "not a whole number of steps");
   error("--noise 0", "--noise must be > 0");
@@ -522,7 +584,8 @@ TEST(Diagnose, RefusesBadInput) {
   error("--candidate bath:fluid.colour=blue", "fluid.colour");
   error("--candidate same:fluid.density=700", "its changes leave the case as it is");
   error("--candidate a:fluid.density=704 --candidate a:fluid.density=710", "'a' is named twice");
-  error("--candidate 'coarse:grid.cells=[10,10,30],fluid.colour=blue'", "fluid.colour");  // the cells parse as one change
+  error("--candidate 'coarse:grid.cells=[10,10,30],fluid.colour=blue'",
+        "fluid.colour");  // the cells parse as one change
   error("--candidate 'coarse:grid.cells=[10,10,30]'", "its changes leave the case as it is");
   EXPECT_FALSE(fs::exists(s.dir / "out"));  // refused before anything is written
   EXPECT_FALSE(fs::exists(s.dir / "cache"));
@@ -541,11 +604,14 @@ TEST(Diagnose, KeptReadingsAreFoundOnlyForTheirSnapshotAndTheirCamera) {
   const std::string key = cohesim::app::filming_key(cam, cam, 480, 540, box);
   ASSERT_FALSE(key.empty());
   EXPECT_EQ(key, cohesim::app::filming_key(cam, cam, 480, 540, box));
-  for (const auto& other : {cohesim::app::filming_key(wider, cam, 480, 540, box), cohesim::app::filming_key(cam, biased, 480, 540, box),
-                            cohesim::app::filming_key(cam, cam, 480, 520, box), cohesim::app::filming_key(cam, cam, 480, 540, {0.024, 0.024, 0.06})})
+  for (const auto& other :
+       {cohesim::app::filming_key(wider, cam, 480, 540, box), cohesim::app::filming_key(cam, biased, 480, 540, box),
+        cohesim::app::filming_key(cam, cam, 480, 520, box),
+        cohesim::app::filming_key(cam, cam, 480, 540, {0.024, 0.024, 0.06})})
     EXPECT_NE(other, key);
   cohesim::video::BlobMeasurement b;
-  b.found = true, b.front_depth_m = 0.1 / 3, b.rear_depth_m = 1e-3 / 7, b.centroid_depth_m = 2.0 / 3e3, b.width_m = 5e-3, b.height_m = 0.7e-3;
+  b.found = true, b.front_depth_m = 0.1 / 3, b.rear_depth_m = 1e-3 / 7, b.centroid_depth_m = 2.0 / 3e3,
+  b.width_m = 5e-3, b.height_m = 0.7e-3;
   b.area_m2 = 2.4e-5 / 3, b.fragments = 2, b.width_profile_m = {1e-3, 2e-3};
   {
     SnapshotReadings kept(s.dir, key);
@@ -572,7 +638,9 @@ TEST(Diagnose, KeptReadingsAreFoundOnlyForTheirSnapshotAndTheirCamera) {
     // Another file or time at that index (a run made again) is filmed again.
     EXPECT_EQ(kept.find(3, "snapshots/p_3b.vtu", 0.12), nullptr);
     EXPECT_EQ(kept.find(3, "snapshots/p_3.vtu", 0.08), nullptr);
-    EXPECT_EQ(SnapshotReadings(s.dir, cohesim::app::filming_key(wider, cam, 480, 540, box)).find(3, "snapshots/p_3.vtu", 0.12), nullptr);
+    EXPECT_EQ(SnapshotReadings(s.dir, cohesim::app::filming_key(wider, cam, 480, 540, box))
+                  .find(3, "snapshots/p_3.vtu", 0.12),
+              nullptr);
   }
   // A damaged line is filmed again; the others are kept.
   std::string text = cohesim::read_file(file.string());

@@ -26,16 +26,24 @@ constexpr double kScatter = 0.004, kNoise = 0.002, kChaos = 0.001;
 
 double time_of(int j) { return 0.1 * (j + 1); }
 // The base model: a front velocity rising to a plateau that grows with k.
-double base_mean(double k, int j) { const double t = time_of(j); return (0.05 + 1e-5 * k) * (1 - std::exp(-t / 0.15)); }
+double base_mean(double k, int j) {
+  const double t = time_of(j);
+  return (0.05 + 1e-5 * k) * (1 - std::exp(-t / 0.15));
+}
 // Signatures per unit strength: an early bump, a late slope, a constant offset, and one outside the list.
 double shape(int e, int j) {
   const double t = time_of(j);
   switch (e) {
-    case 0: return std::exp(-std::pow((t - 0.2) / 0.1, 2));
-    case 1: return t - 0.55;
-    case 2: return 1.0;
-    case 4: return -(t / 0.15) * std::exp(1 - t / 0.15);  // a slower acceleration (added mass's), -1 at 0.15 s
-    default: return std::sin(6.0 * t);  // not a candidate
+    case 0:
+      return std::exp(-std::pow((t - 0.2) / 0.1, 2));
+    case 1:
+      return t - 0.55;
+    case 2:
+      return 1.0;
+    case 4:
+      return -(t / 0.15) * std::exp(1 - t / 0.15);  // a slower acceleration (added mass's), -1 at 0.15 s
+    default:
+      return std::sin(6.0 * t);  // not a candidate
   }
 }
 
@@ -50,7 +58,8 @@ struct World {
   explicit World(unsigned seed, double common_share = 0) : rng(seed), common(common_share) {}
   std::vector<double> run(double k, int effect, double strength) {
     std::vector<double> v(kObs);
-    const double shared = common > 0 ? unit(rng) : 0.0;  // drawn only when used: the other tests' streams stay as they were
+    const double shared =
+        common > 0 ? unit(rng) : 0.0;  // drawn only when used: the other tests' streams stay as they were
     for (int j = 0; j < kObs; ++j)
       v[size_t(j)] = base_mean(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) +
                      kScatter * scatter_at(k) * (std::sqrt(common) * shared + std::sqrt(1 - common) * unit(rng));
@@ -67,7 +76,8 @@ struct World {
     // falls a little (kChaos) besides its signature.
     d.base.measured = measured;
     d.base.noise.assign(kObs, kNoise);
-    for (int j = 0; j < kObs; ++j) d.metric.push_back("front_velocity"), d.time.push_back(time_of(j)), d.window.push_back(time_window(time_of(j)));
+    for (int j = 0; j < kObs; ++j)
+      d.metric.push_back("front_velocity"), d.time.push_back(time_of(j)), d.window.push_back(time_window(time_of(j)));
     for (int e : candidates) {
       DiagnosisData::Candidate c;
       c.effect = "effect" + std::to_string(e), c.strength = 1.0, c.grid_index = 2, c.max_strength = 6.0;
@@ -131,7 +141,9 @@ TEST(Diagnosis, AttributesTheGapToTheEffectThatMadeIt) {
       shrink += top.gap_reduction;
       if (std::getenv("DBG")) {
         std::printf("truth %d seed %u: verdict %s p %.3g |", truth, seed, r.verdict.c_str(), r.p);
-        for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] k=%.0f p=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.k, f.p, f.criterion);
+        for (const auto& f : r.which)
+          std::printf(" %s s=%.2f [%.2f,%.2f] k=%.0f p=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high,
+                      f.k, f.p, f.criterion);
         std::printf("\n");
       }
     }
@@ -161,7 +173,8 @@ TEST(Diagnosis, ATwoSidedEffectRecoversANegativeStrength) {
     const DiagnosisResult r1 = diagnose(d);
     for (const auto& f : r1.which) one_sided += f.effect == "effect0" && !f.explains && f.low == 0;
   }
-  std::printf("negative strength: %d of 10 attributed, %d covered; one-sided: %d of 10 at zero\n", right, covered, one_sided);
+  std::printf("negative strength: %d of 10 attributed, %d covered; one-sided: %d of 10 at zero\n", right, covered,
+              one_sided);
   EXPECT_GE(right, 9);
   EXPECT_GE(covered, 8);
   EXPECT_GE(one_sided, 9);
@@ -183,7 +196,9 @@ TEST(Diagnosis, SignaturesFromTwoOfTheBasesPackingsStillAttribute) {
       covered += top.effect == "effect" + std::to_string(truth) && top.low <= 4.0 && 4.0 <= top.high;
       if (std::getenv("DBG")) {
         std::printf("truth %d seed %u: verdict %s p %.3g |", truth, seed, r.verdict.c_str(), r.p);
-        for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion);
+        for (const auto& f : r.which)
+          std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f;", f.effect.c_str(), f.strength,
+                      f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion);
         std::printf("\n");
       }
     }
@@ -208,25 +223,31 @@ TEST(Diagnosis, AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive) {
       const unsigned world = 3000 + seed * 7 + unsigned(truth);
       World null_world(world);
       const DiagnosisResult null_r = diagnose(null_world.data(null_world.experiment(4300, -1, 0), {0, 1, 2}));
-      const auto it = std::find_if(null_r.which.begin(), null_r.which.end(), [&](const CandidateFit& f) { return f.effect == "effect" + std::to_string(truth); });
+      const auto it = std::find_if(null_r.which.begin(), null_r.which.end(),
+                                   [&](const CandidateFit& f) { return f.effect == "effect" + std::to_string(truth); });
       ASSERT_NE(it, null_r.which.end());
       ASSERT_TRUE(std::isfinite(it->detectable) && it->detectable > 0) << it->detectable;
       detectable[truth] += it->detectable / trials;
       for (double times : {0.5, 1.0, 2.0}) {
         World w(world);  // the same draws: the experiment's strength only scales its signature
         DiagnosisData d = w.data(w.experiment(4300, truth, times * it->detectable), {0, 1, 2});
-        for (auto& c : d.candidates) c.max_strength = 20;  // twice the detectable strength is not pinned at the range's end
+        for (auto& c : d.candidates)
+          c.max_strength = 20;  // twice the detectable strength is not pinned at the range's end
         const DiagnosisResult r = diagnose(d);
         named[times] += r.verdict == "effect" + std::to_string(truth);
         if (std::getenv("DBG") && r.verdict != "effect" + std::to_string(truth)) {
-          std::printf("truth %d x%.1f s=%.2f: %s p %.3g k %.0f |", truth, times, times * it->detectable, r.verdict.c_str(), r.p, r.k);
-          for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f end=%d;", f.effect.c_str(), f.strength, f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion, int(f.at_range_end));
+          std::printf("truth %d x%.1f s=%.2f: %s p %.3g k %.0f |", truth, times, times * it->detectable,
+                      r.verdict.c_str(), r.p, r.k);
+          for (const auto& f : r.which)
+            std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f k=%.0f p=%.3g pi=%.3g aic=%.1f end=%d;", f.effect.c_str(),
+                        f.strength, f.low, f.high, f.packing_sd, f.k, f.p, f.p_improvement, f.criterion,
+                        int(f.at_range_end));
           std::printf("\n");
         }
       }
     }
-    std::printf("effect%d: detectable from %.2f on average; named at 0.5, 1, 2 times it: %d, %d, %d of %d\n", truth, detectable[truth], named[0.5],
-                named[1.0], named[2.0], trials);
+    std::printf("effect%d: detectable from %.2f on average; named at 0.5, 1, 2 times it: %d, %d, %d of %d\n", truth,
+                detectable[truth], named[0.5], named[1.0], named[2.0], trials);
     // 0.8 of 60 is 48 ± 3.1 (binomial sd); the bounds leave room for the approximations (a normal mode, the
     // packing sd's own scatter, the ranking against the other candidates).
     EXPECT_GE(named[1.0], int(0.62 * trials));
@@ -260,7 +281,9 @@ TEST(Diagnosis, RepeatedDropsNameAnEffectOneDropCannot) {
     for (double& x : d.base.noise) x /= std::sqrt(double(drops));
     return d;
   };
-  auto bump = [](const DiagnosisResult& r) { return *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& f) { return f.effect == "effect0"; }); };
+  auto bump = [](const DiagnosisResult& r) {
+    return *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& f) { return f.effect == "effect0"; });
+  };
   for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
     const unsigned world = 4100 + seed * 11;
     World null_one(world);
@@ -277,15 +300,20 @@ TEST(Diagnosis, RepeatedDropsNameAnEffectOneDropCannot) {
     const CandidateFit f = bump(r);
     if (std::getenv("DBG") && r.verdict != "effect0") {
       std::printf("s=%.2f: %s p %.3g k %.0f scale %.2f |", s, r.verdict.c_str(), r.p, r.k, r.chi2_scale);
-      for (const auto& c : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f p=%.3g pi=%.3g aic=%.1f;", c.effect.c_str(), c.strength, c.low, c.high, c.packing_sd, c.p, c.p_improvement, c.criterion);
+      for (const auto& c : r.which)
+        std::printf(" %s s=%.2f [%.2f,%.2f] j=%.2f p=%.3g pi=%.3g aic=%.1f;", c.effect.c_str(), c.strength, c.low,
+                    c.high, c.packing_sd, c.p, c.p_improvement, c.criterion);
       std::printf("\n");
     }
     holds_four += f.low <= s && s <= f.high;
     sum2 += (f.strength - s) * (f.strength - s) / trials, packing += f.packing_sd / trials;
   }
-  std::printf("%d drops' detectable strength %.3f of one drop's; at it, named from %d drops %d of %d, from one drop %d; %d of %d null %d-drop "
-              "experiments quiet; RMS error %.3f, packing sd %.3f, the interval holds the truth in %d\n",
-              drops, ratio, drops, named_four, trials, named_one, quiet_four, trials, drops, std::sqrt(sum2), packing, holds_four);
+  std::printf(
+      "%d drops' detectable strength %.3f of one drop's; at it, named from %d drops %d of %d, from one drop %d; %d of "
+      "%d null %d-drop "
+      "experiments quiet; RMS error %.3f, packing sd %.3f, the interval holds the truth in %d\n",
+      drops, ratio, drops, named_four, trials, named_one, quiet_four, trials, drops, std::sqrt(sum2), packing,
+      holds_four);
   EXPECT_NEAR(ratio, std::sqrt((1.0 / drops + 1.0 / kSeeds) / (1 + 1.0 / kSeeds)), 0.06);
   // Nominally 0.8 of 60 (48 ± 3.1). Four drops' packing sd, scaled from one-drop pseudo-experiments, runs about
   // 7% above their RMS error, which the naming test divides by: about 2 in 3 are named (37 of 60 measured).
@@ -318,7 +346,8 @@ TEST(Diagnosis, NullExperimentsStayQuietWhenAPackingShiftsEveryObservable) {
     quiet += r.verdict == "no significant gap";
     named += r.verdict != "no significant gap" && r.verdict != "unexplained";
   }
-  std::printf("%d of %d null experiments with a common packing shift: no significant gap; %d named an effect\n", quiet, trials, named);
+  std::printf("%d of %d null experiments with a common packing shift: no significant gap; %d named an effect\n", quiet,
+              trials, named);
   EXPECT_GE(quiet, int(0.9 * trials));
 }
 
@@ -338,7 +367,8 @@ TEST(Diagnosis, AnObservableReadThreeTimesOverIsNotThreeTimesTheEvidence) {
     named_null += r.verdict != "no significant gap" && r.verdict != "unexplained";
     if (std::getenv("DBG") && r.verdict != "no significant gap") {
       std::printf("null %u: %s p %.3g |", seed, r.verdict.c_str(), r.p);
-      for (const auto& f : r.which) std::printf(" %s s=%.2f j=%.2f pi=%.3g;", f.effect.c_str(), f.strength, f.packing_sd, f.p_improvement);
+      for (const auto& f : r.which)
+        std::printf(" %s s=%.2f j=%.2f pi=%.3g;", f.effect.c_str(), f.strength, f.packing_sd, f.p_improvement);
       std::printf("\n");
     }
   }
@@ -349,8 +379,10 @@ TEST(Diagnosis, AnObservableReadThreeTimesOverIsNotThreeTimesTheEvidence) {
       ++effects;
       right += r.verdict == "effect" + std::to_string(truth);
     }
-  std::printf("read three times over: %d of %d null experiments quiet (%d named an effect); %d of %d effects at 4 named right\n", quiet, trials,
-              named_null, right, effects);
+  std::printf(
+      "read three times over: %d of %d null experiments quiet (%d named an effect); %d of %d effects at 4 named "
+      "right\n",
+      quiet, trials, named_null, right, effects);
   EXPECT_GE(quiet, int(0.9 * trials));
   EXPECT_GE(right, int(0.8 * effects));
 }
@@ -368,11 +400,16 @@ TEST(Diagnosis, AGapIsReadInTheSameUnitsBeforeAndAfter) {
     World w(900 + seed);
     w.scatter_at = [](double k) { return 1 + 7 * std::clamp((4000 - k) / 1000, 0.0, 1.0); };
     const DiagnosisResult r = diagnose(w.data(w.experiment(4300, 4, 4.0), {0, 1, 4}));
-    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& x) { return x.effect == "effect4"; });
-    if (std::getenv("DBG")) std::printf("seed %u: %s, base k %.0f, effect4 %.2f at k %.0f, gap reduction %.2f\n", seed, r.verdict.c_str(), r.k, f.strength, f.k, f.gap_reduction);
+    const CandidateFit& f =
+        *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& x) { return x.effect == "effect4"; });
+    if (std::getenv("DBG"))
+      std::printf("seed %u: %s, base k %.0f, effect4 %.2f at k %.0f, gap reduction %.2f\n", seed, r.verdict.c_str(),
+                  r.k, f.strength, f.k, f.gap_reduction);
     shrinks += f.gap_reduction > 0, shrink += f.gap_reduction / trials;
   }
-  std::printf("a base k where the packings scatter most: the effect's fit shrinks the gap in %d of %d, by %.2f on average\n", shrinks, trials, shrink);
+  std::printf(
+      "a base k where the packings scatter most: the effect's fit shrinks the gap in %d of %d, by %.2f on average\n",
+      shrinks, trials, shrink);
   EXPECT_EQ(shrinks, trials);
   EXPECT_GT(shrink, 0.7);
 }
@@ -386,7 +423,9 @@ TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
     unexplained += r.verdict == "unexplained";
     if (std::getenv("DBG")) {
       std::printf("out seed %u: verdict %s p %.3g chi2 %.1f |", seed, r.verdict.c_str(), r.p, r.chi2);
-      for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] p=%.3g red=%.2f aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.p, f.gap_reduction, f.criterion);
+      for (const auto& f : r.which)
+        std::printf(" %s s=%.2f [%.2f,%.2f] p=%.3g red=%.2f aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high,
+                    f.p, f.gap_reduction, f.criterion);
       std::printf("\n");
     }
   }
@@ -397,7 +436,8 @@ TEST(Diagnosis, AnEffectOutsideTheCandidatesIsUnexplained) {
 // A clip's depths: 3 metrics in the release frame (t = 0) and 27 later ones, each scattering on its own,
 // falling faster with k. A reading's error (a scale) moves every one, the release frame's too, by 1 + 2t per
 // unit; a physical effect (a bump at 0.3 s) leaves the release frame where it was.
-DiagnosisData clip_like(std::mt19937_64& rng, double reading, bool reading_in_release_frame, bool frame_read_as_release) {
+DiagnosisData clip_like(std::mt19937_64& rng, double reading, bool reading_in_release_frame,
+                        bool frame_read_as_release) {
   constexpr int m = 30;
   constexpr double scatter = 0.004, noise = 0.002;
   std::normal_distribution<double> unit(0.0, 1.0);
@@ -419,9 +459,11 @@ DiagnosisData clip_like(std::mt19937_64& rng, double reading, bool reading_in_re
   for (int j = 0; j < m; ++j) {
     const double t = frame_read_as_release || j >= 3 ? t_of(j) : 0.05;
     d.metric.push_back("front_depth"), d.time.push_back(t), d.window.push_back(time_window(t));
-    d.base.measured.push_back(depth(4000, j) + scatter * unit(rng) + noise * unit(rng) + (j >= 3 || reading_in_release_frame ? reading * scale(j) : 0.0));
+    d.base.measured.push_back(depth(4000, j) + scatter * unit(rng) + noise * unit(rng) +
+                              (j >= 3 || reading_in_release_frame ? reading * scale(j) : 0.0));
   }
-  for (const auto& [name, g] : {std::pair{std::string("scale"), std::function<double(int)>(scale)}, std::pair{std::string("bump"), std::function<double(int)>(bump)}}) {
+  for (const auto& [name, g] : {std::pair{std::string("scale"), std::function<double(int)>(scale)},
+                                std::pair{std::string("bump"), std::function<double(int)>(bump)}}) {
     DiagnosisData::Candidate c;
     c.effect = name, c.strength = 1, c.grid_index = 2, c.max_strength = 10;
     for (const auto& run : d.base.runs[2]) {
@@ -451,8 +493,10 @@ TEST(Diagnosis, AFitThatMovesTheReleaseFrameIsNotNamed) {
         const DiagnosisResult r = diagnose(clip_like(rng, s, in_frame, frame));
         named[frame][in_frame] += r.verdict == "scale";
       }
-  std::printf("the scale at %.1f but not in the release frame: named in %d of %d, %d with it read as the release frame; in it too: %d and %d\n", s,
-              named[0][0], trials, named[1][0], named[0][1], named[1][1]);
+  std::printf(
+      "the scale at %.1f but not in the release frame: named in %d of %d, %d with it read as the release frame; in it "
+      "too: %d and %d\n",
+      s, named[0][0], trials, named[1][0], named[0][1], named[1][1]);
   EXPECT_GE(named[0][0], 60);
   EXPECT_LE(named[1][0], 30);
   EXPECT_GE(named[1][1], 90);
@@ -469,9 +513,11 @@ TEST(Diagnosis, ParallelSignaturesAreFlaggedAsAlike) {
   d.candidates.push_back(twin);
   const DiagnosisResult r = diagnose(d);
   bool flagged = false;
-  for (const auto& a : r.alike) flagged = flagged || ((a.a == "effect1" && a.b == "twin") || (a.a == "twin" && a.b == "effect1"));
+  for (const auto& a : r.alike)
+    flagged = flagged || ((a.a == "effect1" && a.b == "twin") || (a.a == "twin" && a.b == "effect1"));
   EXPECT_TRUE(flagged);
-  for (const auto& a : r.alike) EXPECT_FALSE(a.a == "effect2" || a.b == "effect2") << "a constant offset is not a slope";
+  for (const auto& a : r.alike)
+    EXPECT_FALSE(a.a == "effect2" || a.b == "effect2") << "a constant offset is not a slope";
 }
 
 TEST(Diagnosis, CandidatesActingThroughOneKeyAreFlaggedAlikeWhateverTheirSignatures) {
@@ -507,16 +553,20 @@ TEST(Diagnosis, TwoFitsAsGoodAreFlaggedWithWhereTheyDiffer) {
     DiagnosisData::Candidate cousin = d.candidates[0];
     cousin.effect = "cousin";
     for (auto& run : cousin.runs)
-      for (int j = 0; j < kObs; ++j) run[size_t(j)] += 0.01 * (std::exp(-std::pow((time_of(j) - 0.2 - shift) / 0.1, 2)) - shape(0, j));
+      for (int j = 0; j < kObs; ++j)
+        run[size_t(j)] += 0.01 * (std::exp(-std::pow((time_of(j) - 0.2 - shift) / 0.1, 2)) - shape(0, j));
     d.candidates.push_back(cousin);
     const DiagnosisResult r = diagnose(d);
-    auto fit = [&](const std::string& e) { return *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == e; }); };
+    auto fit = [&](const std::string& e) {
+      return *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == e; });
+    };
     const CandidateFit a = fit("effect0"), c = fit("cousin");
     const bool tie = a.explains && c.explains && std::abs(a.criterion - c.criterion) < 2;
     bool by_fits = false;
     for (const auto& x : r.alike) {
       if (!x.by_fits) continue;
-      ASSERT_TRUE((x.a == "effect0" && x.b == "cousin") || (x.a == "cousin" && x.b == "effect0")) << seed << ": " << x.a << ", " << x.b;
+      ASSERT_TRUE((x.a == "effect0" && x.b == "cousin") || (x.a == "cousin" && x.b == "effect0"))
+          << seed << ": " << x.a << ", " << x.b;
       by_fits = true;
       EXPECT_NEAR(x.delta_criterion, std::abs(a.criterion - c.criterion), 1e-9);
       EXPECT_LE(std::abs(x.cosine), 0.95);
@@ -529,10 +579,14 @@ TEST(Diagnosis, TwoFitsAsGoodAreFlaggedWithWhereTheyDiffer) {
     }
     ties += tie, flagged += by_fits, wrong += r.verdict == "cousin";
     if (std::getenv("DBG"))
-      std::printf("seed %u: %s, effect0 %.1f (%d), cousin %.1f (%d)%s\n", seed, r.verdict.c_str(), a.criterion, int(a.explains), c.criterion,
-                  int(c.explains), by_fits ? ", flagged" : by_signature ? ", alike by signature" : "");
+      std::printf("seed %u: %s, effect0 %.1f (%d), cousin %.1f (%d)%s\n", seed, r.verdict.c_str(), a.criterion,
+                  int(a.explains), c.criterion, int(c.explains),
+                  by_fits        ? ", flagged"
+                  : by_signature ? ", alike by signature"
+                                 : "");
   }
-  std::printf("the two bumps' fits within 2 of each other in %d of 40, flagged in %d; the cousin named %d times\n", ties, flagged, wrong);
+  std::printf("the two bumps' fits within 2 of each other in %d of 40, flagged in %d; the cousin named %d times\n",
+              ties, flagged, wrong);
   EXPECT_GE(flagged, 3) << "the bumps were always told apart: the test shows nothing";
   for (unsigned seed = 1; seed <= 10; ++seed) {
     World w(2000 + seed);
@@ -575,8 +629,9 @@ TEST(Diagnosis, AStrengthsPackingScatterMatchesItsScatterOverExperiments) {
     }
     for (size_t e = 0; e < 3; ++e) {
       const double rms = std::sqrt(sum2[e]);
-      std::printf("common share %.1f, effect%zu: RMS of the strength %.3f, packing sd %.3f; the interval holds 0 in %d of %d\n", common, e, rms,
-                  packing[e], holds[e], trials);
+      std::printf(
+          "common share %.1f, effect%zu: RMS of the strength %.3f, packing sd %.3f; the interval holds 0 in %d of %d\n",
+          common, e, rms, packing[e], holds[e], trials);
       EXPECT_NEAR(packing[e] / rms, 1.0, 0.25) << "effect" << e << ", common share " << common;
       EXPECT_GE(holds[e], int(0.82 * trials)) << "effect" << e << ", common share " << common;  // 108 ± 3.3 of 120
     }
@@ -601,16 +656,20 @@ TEST(Diagnosis, KsIntervalHoldsTheTrueKWithAndWithoutAnEffect) {
       base_holds += null.k_low <= k_true && k_true <= null.k_high;
       base_err2 += std::pow(null.k - k_true, 2) / trials, base_packing += null.k_packing_sd / trials;
       const DiagnosisResult with = diagnose(w.data(w.experiment(k_true, 0, 4.0), {0, 1, 2}));
-      const CandidateFit& own = *std::find_if(with.which.begin(), with.which.end(), [](const CandidateFit& f) { return f.effect == "effect0"; });
+      const CandidateFit& own = *std::find_if(with.which.begin(), with.which.end(),
+                                              [](const CandidateFit& f) { return f.effect == "effect0"; });
       EXPECT_LE(own.k_low, own.k);
       EXPECT_GE(own.k_high, own.k);
       refit_holds += own.k_low <= k_true && k_true <= own.k_high;
       refit_err2 += std::pow(own.k - k_true, 2) / trials, refit_packing += own.k_packing_sd / trials;
       alone_err += std::abs(with.k - k_true) / trials;
     }
-    std::printf("common share %.1f: null experiments' k: RMS error %.0f, packing sd %.0f, interval holds %g in %d of %d; with the bump, "
-                "k refitted with it: RMS error %.0f, packing sd %.0f, holds it in %d; k alone misses by %.0f on average\n",
-                common, std::sqrt(base_err2), base_packing, k_true, base_holds, trials, std::sqrt(refit_err2), refit_packing, refit_holds, alone_err);
+    std::printf(
+        "common share %.1f: null experiments' k: RMS error %.0f, packing sd %.0f, interval holds %g in %d of %d; with "
+        "the bump, "
+        "k refitted with it: RMS error %.0f, packing sd %.0f, holds it in %d; k alone misses by %.0f on average\n",
+        common, std::sqrt(base_err2), base_packing, k_true, base_holds, trials, std::sqrt(refit_err2), refit_packing,
+        refit_holds, alone_err);
     EXPECT_GE(base_holds, int(0.82 * trials)) << "common share " << common;  // 72 ± 2.7 of 80
     EXPECT_GE(refit_holds, int(0.82 * trials)) << "common share " << common;
     EXPECT_NEAR(base_packing / std::sqrt(base_err2), 1.0, 0.3) << "common share " << common;
@@ -648,14 +707,18 @@ TEST(Diagnosis, AStrongEffectsIntervalHoldsEachPackingsOwnResponse) {
       }
     }
     const DiagnosisResult r = diagnose(d);
-    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+    const CandidateFit& f =
+        *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
     EXPECT_GE(f.interval_sd, f.packing_sd);
     holds += f.low <= 4 && 4 <= f.high;
     widths += (f.high - f.low) / trials, at_strength += f.interval_sd / trials, null_sd += f.packing_sd / trials;
     err2 += std::pow(f.strength - 4, 2) / trials;
   }
-  std::printf("each packing its own response: the interval holds 4 in %d of %d (mean width %.2f); the strength's RMS error %.2f, "
-              "its packing sd at the strength %.2f, under no effect %.2f\n", holds, trials, widths, std::sqrt(err2), at_strength, null_sd);
+  std::printf(
+      "each packing its own response: the interval holds 4 in %d of %d (mean width %.2f); the strength's RMS error "
+      "%.2f, "
+      "its packing sd at the strength %.2f, under no effect %.2f\n",
+      holds, trials, widths, std::sqrt(err2), at_strength, null_sd);
   EXPECT_GE(holds, 44);
   EXPECT_GT(at_strength, 1.5 * null_sd);
 }
@@ -669,7 +732,8 @@ TEST(Diagnosis, AnIntervalsPackingFloorReachesExactlyItsReach) {
   for (unsigned seed = 1; seed <= 20; ++seed) {
     World w(35000 + seed);
     const DiagnosisResult r = diagnose(w.data(w.experiment(4300, 0, 3), {0, 1, 2}));
-    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+    const CandidateFit& f =
+        *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
     const double reach = 1.645 * f.interval_sd;
     if (f.strength + reach < 6) {
       EXPECT_GE(f.high, f.strength + reach - 1e-9) << "seed " << seed;
@@ -759,7 +823,8 @@ std::vector<std::vector<double>> read_with_slope(std::vector<std::vector<double>
 
 // Candidate 1 made the late slope's reading of the base's runs at 1 and at 2.5 ... 10, and that reading done
 // on the bump's runs at each of `bump_reads` (its strength and runs) too: DiagnosisData::Joint.
-void read_the_slope_on_the_bump(DiagnosisData& d, const std::vector<std::pair<double, std::vector<std::vector<double>>>>& bump_reads) {
+void read_the_slope_on_the_bump(DiagnosisData& d,
+                                const std::vector<std::pair<double, std::vector<std::vector<double>>>>& bump_reads) {
   DiagnosisData::Candidate& slope = d.candidates[1];
   const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
   slope.runs = read_with_slope(paired, 1);  // a reading: the base's runs read again
@@ -807,7 +872,8 @@ TEST(Diagnosis, AResponseReadAtTwoStrengthsIsNotScaledFromOne) {
   // 0.06 sqrt(s / 9): its signature read at 9 alone scales the experiment's response at 4 (0.04) to 6. Read
   // at 4 as well, as a size on the pattern read at 9 (scalar_response), the strength is 4 again.
   const RootResponseFits f = fit_a_root_response(0.06, 9, 4, 9, 4, 1300);
-  std::printf("strength 4 read from 9 alone: %.2f on average; from 9 and 4: %.2f, %d of 20 intervals holding 4\n", f.one, f.two, f.covered);
+  std::printf("strength 4 read from 9 alone: %.2f on average; from 9 and 4: %.2f, %d of 20 intervals holding 4\n",
+              f.one, f.two, f.covered);
   EXPECT_GT(f.one, 5.0);
   EXPECT_NEAR(f.two, 4.0, 0.5);
   EXPECT_GE(f.covered, 15);
@@ -818,7 +884,8 @@ TEST(Diagnosis, AFitBeyondTheStrengthsReadIsRightOnceReadThere) {
   // response at 12 (sqrt 3 times the one at 4) is reached at 4 sqrt 3, about 7. Read at 12 too (cohesim
   // diagnose runs a signature again near a fit that lay beyond the strengths read), the strength is 12 again.
   const RootResponseFits f = fit_a_root_response(0.02, 4, 12, 4, 12, 1500);
-  std::printf("strength 12 read from 4 alone: %.2f on average; from 4 and 12: %.2f, %d of 20 intervals holding 12\n", f.one, f.two, f.covered);
+  std::printf("strength 12 read from 4 alone: %.2f on average; from 4 and 12: %.2f, %d of 20 intervals holding 12\n",
+              f.one, f.two, f.covered);
   EXPECT_LT(f.one, 9.0);
   EXPECT_NEAR(f.two, 12.0, 1.0);
   EXPECT_GE(f.covered, 15);
@@ -843,12 +910,16 @@ TEST(Diagnosis, AResponseThatSaturatesBoundsItsStrengthFromBelow) {
     c.strength = 4, c.runs = runs_at(4), c.max_strength = 20, c.scalar_response = true;
     for (double s : {6.0, 8.0}) c.more.push_back({s, runs_at(s)});
     const DiagnosisResult r = diagnose(d);
-    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& x) { return x.effect == "effect0"; });
-    if (std::getenv("DBG")) std::printf("seed %u: %s; effect0 %.2f [%.2f, %.2f] packing sd %.2f\n", seed, r.verdict.c_str(), f.strength, f.low, f.high, f.packing_sd);
+    const CandidateFit& f =
+        *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& x) { return x.effect == "effect0"; });
+    if (std::getenv("DBG"))
+      std::printf("seed %u: %s; effect0 %.2f [%.2f, %.2f] packing sd %.2f\n", seed, r.verdict.c_str(), f.strength,
+                  f.low, f.high, f.packing_sd);
     named += r.verdict == "effect0";
     covered += f.low <= 8 && 8 <= f.high && f.low > 0;
   }
-  std::printf("a response flat beyond 4, made at 8: named in %d of %d, the interval holding 8 and not 0 in %d\n", named, trials, covered);
+  std::printf("a response flat beyond 4, made at 8: named in %d of %d, the interval holding 8 and not 0 in %d\n", named,
+              trials, covered);
   EXPECT_GE(named, 16);
   EXPECT_GE(covered, 16);
 }
@@ -860,20 +931,23 @@ TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitOrIntervalPassesTheStrengthsR
   DiagnosisData::Candidate c;
   c.effect = "rolling_resistance", c.strength = 0.05;
   d.candidates.push_back(c);
-  auto again = [&](double strength, double top, bool gap = true, std::function<bool(const EffectInfo&, double)> runnable = nullptr) {
+  auto again = [&](double strength, double top, bool gap = true,
+                   std::function<bool(const EffectInfo&, double)> runnable = nullptr) {
     DiagnosisResult r;
     r.gap = gap;
     CandidateFit f;
     f.effect = "rolling_resistance", f.strength = strength, f.low = 0.5 * strength, f.high = top;
     r.which.push_back(f);
-    const std::vector<double> s = strengths_to_read_again(r, d, {&info}, runnable ? runnable : [](const EffectInfo&, double) { return true; });
+    const std::vector<double> s = strengths_to_read_again(
+        r, d, {&info}, runnable ? runnable : [](const EffectInfo&, double) { return true; });
     return s.empty() ? 0.0 : s[0];
   };
-  EXPECT_NEAR(again(0.0328, 0.07), 0.075, 1e-12);  // the interval past 1.25 times the strongest read: at its top, rounded
-  EXPECT_EQ(again(0.0328, 0.0533), 0.0);           // within 1.25 times it
-  EXPECT_NEAR(again(0.09, 0.1), 0.0875, 1e-12);    // the fit past it: at the fit, rounded
-  EXPECT_NEAR(again(0.4, 0.5), 0.25, 1e-12);       // held at the fit's range, 5 times the default
-  EXPECT_EQ(again(0.09, 0.1, false), 0.0);         // no gap, nothing to fit
+  EXPECT_NEAR(again(0.0328, 0.07), 0.075,
+              1e-12);                            // the interval past 1.25 times the strongest read: at its top, rounded
+  EXPECT_EQ(again(0.0328, 0.0533), 0.0);         // within 1.25 times it
+  EXPECT_NEAR(again(0.09, 0.1), 0.0875, 1e-12);  // the fit past it: at the fit, rounded
+  EXPECT_NEAR(again(0.4, 0.5), 0.25, 1e-12);     // held at the fit's range, 5 times the default
+  EXPECT_EQ(again(0.09, 0.1, false), 0.0);       // no gap, nothing to fit
   // What the case cannot run is stepped down from, never to a strength read.
   EXPECT_NEAR(again(0.09, 0.1, true, [](const EffectInfo&, double s) { return s < 0.08; }), 0.075, 1e-12);
   EXPECT_EQ(again(0.0328, 0.07, true, [](const EffectInfo&, double s) { return s < 0.06; }), 0.0);
@@ -899,11 +973,11 @@ TEST(Diagnosis, APairNamedIsRunOnTheRestOfThePackings) {
     r.mixture = m;
     return physical_to_run_on_more_packings(r, d, 2, 3);
   };
-  EXPECT_EQ(more("time_origin", "release"), (std::vector<bool>{true, false}));  // either way round
+  EXPECT_EQ(more("time_origin", "release"), (std::vector<bool>{true, false}));         // either way round
   EXPECT_EQ(more("release", "rolling_resistance"), (std::vector<bool>{true, false}));  // run on all 3 already
-  EXPECT_TRUE(more("rolling_resistance", "time_origin").empty());                // so is the pair's only physical one
-  EXPECT_TRUE(more("time_origin", "release", false).empty());                    // a pair not named
-  EXPECT_TRUE(more("time_origin", "release", true, false).empty());              // no gap
+  EXPECT_TRUE(more("rolling_resistance", "time_origin").empty());    // so is the pair's only physical one
+  EXPECT_TRUE(more("time_origin", "release", false).empty());        // a pair not named
+  EXPECT_TRUE(more("time_origin", "release", true, false).empty());  // no gap
   EXPECT_TRUE(physical_to_run_on_more_packings(DiagnosisResult{}, d, 2, 3).empty());  // no pair
 }
 
@@ -924,10 +998,13 @@ TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
     gaps += r.gap;
     if (std::getenv("DBG")) {
       std::printf("seed %u: verdict %s gap %d |", seed, r.verdict.c_str(), int(r.gap));
-      for (const auto& f : r.which) std::printf(" %s s=%.2f [%.2f,%.2f] p=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.p, f.criterion);
+      for (const auto& f : r.which)
+        std::printf(" %s s=%.2f [%.2f,%.2f] p=%.3g aic=%.1f;", f.effect.c_str(), f.strength, f.low, f.high, f.p,
+                    f.criterion);
       if (r.mixture)
-        std::printf(" pair %s %.2f [%.2f,%.2f] %s %.2f [%.2f,%.2f] p=%.3g p_improvement=%.3g aic=%.1f", r.mixture->a.c_str(), r.mixture->strength_a,
-                    r.mixture->low_a, r.mixture->high_a, r.mixture->b.c_str(), r.mixture->strength_b, r.mixture->low_b, r.mixture->high_b, r.mixture->p,
+        std::printf(" pair %s %.2f [%.2f,%.2f] %s %.2f [%.2f,%.2f] p=%.3g p_improvement=%.3g aic=%.1f",
+                    r.mixture->a.c_str(), r.mixture->strength_a, r.mixture->low_a, r.mixture->high_a,
+                    r.mixture->b.c_str(), r.mixture->strength_b, r.mixture->low_b, r.mixture->high_b, r.mixture->p,
                     r.mixture->p_improvement, r.mixture->criterion);
       std::printf("\n");
     }
@@ -940,8 +1017,10 @@ TEST(Diagnosis, TwoEffectsAtOnceAreNamedTogether) {
     if (right) shrink += m.gap_reduction;  // the scoreboard's: the named pair's
   }
   shrink /= std::max(1, named);
-  std::printf("two effects at 5: %d gaps found of %d, the pair named in %d, both strengths covered in %d, the named pair's mean gap reduction %.2f\n", gaps,
-              trials, named, covered, shrink);
+  std::printf(
+      "two effects at 5: %d gaps found of %d, the pair named in %d, both strengths covered in %d, the named pair's "
+      "mean gap reduction %.2f\n",
+      gaps, trials, named, covered, shrink);
   EXPECT_GE(named, 16);
   EXPECT_GE(covered, 13);  // 90% intervals, both: 16 of 20 expected
   EXPECT_GT(shrink, 0.7);
@@ -966,7 +1045,8 @@ TEST(Diagnosis, TwoEffectsThatActTogetherAreFittedWithTheirCrossTerm) {
     auto with = [&](const std::vector<std::vector<double>>& runs, double sp, double sm, bool chaos) {
       std::vector<std::vector<double>> out = runs;
       for (auto& v : out)
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += sm * 0.01 * shape(1, j) + cross(sp, sm, j) + (chaos ? kChaos * w.unit(w.rng) : 0.0);
+        for (int j = 0; j < kObs; ++j)
+          v[size_t(j)] += sm * 0.01 * shape(1, j) + cross(sp, sm, j) + (chaos ? kChaos * w.unit(w.rng) : 0.0);
       return out;
     };
     const std::vector<std::vector<double>> paired(d.base.runs[2].begin(), d.base.runs[2].end());
@@ -980,7 +1060,8 @@ TEST(Diagnosis, TwoEffectsThatActTogetherAreFittedWithTheirCrossTerm) {
       if (joint)
         for (const auto& [sp, runs] : {std::pair{1.0, &bump.runs}, std::pair{5.0, &bump5}}) {
           DiagnosisData::Joint j{0, 1, sp, {{1.0, with(*runs, sp, 1, false)}}};
-          for (const auto& level : slope.more) j.levels.push_back({level.strength, with(*runs, sp, level.strength, false)});
+          for (const auto& level : slope.more)
+            j.levels.push_back({level.strength, with(*runs, sp, level.strength, false)});
           d.joints.push_back(j);
         }
       const DiagnosisResult r = diagnose(d);
@@ -992,8 +1073,10 @@ TEST(Diagnosis, TwoEffectsThatActTogetherAreFittedWithTheirCrossTerm) {
       EXPECT_EQ(m.joint, bool(joint));
     }
   }
-  std::printf("two effects acting together at 5: added, the pair named in %d and both covered in %d of %d; with the cross term read, %d and %d\n",
-              named[0], covered[0], trials, named[1], covered[1]);
+  std::printf(
+      "two effects acting together at 5: added, the pair named in %d and both covered in %d of %d; with the cross term "
+      "read, %d and %d\n",
+      named[0], covered[0], trials, named[1], covered[1]);
   EXPECT_GE(named[1], 16);
   EXPECT_GE(covered[1], 13);  // 90% intervals, both: 16 of 20 expected
   EXPECT_LE(covered[0], covered[1] - 5);
@@ -1015,7 +1098,8 @@ DiagnosisResult bump_and_slope(unsigned world, double truth, double range) {
 bool names_bump_and_slope(const DiagnosisResult& r) {
   if (!r.mixture) return false;
   const MixtureFit& m = *r.mixture;
-  return ((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0")) && r.verdict == m.a + " + " + m.b;
+  return ((m.a == "effect0" && m.b == "effect1") || (m.a == "effect1" && m.b == "effect0")) &&
+         r.verdict == m.a + " + " + m.b;
 }
 
 }  // namespace
@@ -1041,8 +1125,10 @@ TEST(Diagnosis, APairsNarrowPosteriorsAreNotTheirStrengthGrids) {
     width += (m.high_a - m.low_a + m.high_b - m.low_b) / 2;
   }
   ASSERT_GT(named, 0);
-  std::printf("a pair's narrow posteriors on coarse grids: named in %d of %d, both intervals holding the truth in %d, %.2f wide on average; the strengths' RMS error %.2f\n",
-              named, trials, holds, width / named, std::sqrt(err2 / named));
+  std::printf(
+      "a pair's narrow posteriors on coarse grids: named in %d of %d, both intervals holding the truth in %d, %.2f "
+      "wide on average; the strengths' RMS error %.2f\n",
+      named, trials, holds, width / named, std::sqrt(err2 / named));
   EXPECT_GE(named, 26);
   EXPECT_GE(holds, 0.7 * named);
   EXPECT_LT(std::sqrt(err2 / named), 1.1);
@@ -1068,8 +1154,8 @@ TEST(Diagnosis, APairsPackingSdIsNotItsTablesStep) {
     packing += (m.packing_sd_a + m.packing_sd_b) / 2;
   }
   ASSERT_GE(named, trials / 2);
-  std::printf("a pair on tables stepping 4.2: named in %d of %d; the strengths' RMS error %.2f, packing sd %.2f\n", named, trials,
-              std::sqrt(err2 / named), packing / named);
+  std::printf("a pair on tables stepping 4.2: named in %d of %d; the strengths' RMS error %.2f, packing sd %.2f\n",
+              named, trials, std::sqrt(err2 / named), packing / named);
   EXPECT_GT(packing / named / std::sqrt(err2 / named), 0.5);
   EXPECT_LT(packing / named / std::sqrt(err2 / named), 1.3);
 }
@@ -1081,7 +1167,8 @@ TEST(Diagnosis, AnEffectWithNoResponseIsRankedNotRefused) {
   World w(1700);
   DiagnosisData d = w.data(w.experiment(4300, 0, 4.0), {0, 1});
   DiagnosisData::Candidate silent;
-  silent.effect = "silent", silent.strength = 1, silent.grid_index = 2, silent.max_strength = 6, silent.scalar_response = true;
+  silent.effect = "silent", silent.strength = 1, silent.grid_index = 2, silent.max_strength = 6,
+  silent.scalar_response = true;
   silent.runs = d.base.runs[2];
   d.candidates.push_back(silent);
   for (int levels : {1, 2}) {
@@ -1110,12 +1197,15 @@ TEST(Diagnosis, ANarrowPosteriorsStrengthAndIntervalAreNotTheStrengthGrids) {
     DiagnosisData d = w.data(w.experiment(4300, 0, 4), {0, 1});
     d.candidates[0].min_strength = -1000, d.candidates[0].max_strength = 1000;
     const DiagnosisResult r = diagnose(d);
-    const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+    const CandidateFit& f =
+        *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
     holds += f.low <= 4 && 4 <= f.high;
     err2 += std::pow(f.strength - 4, 2) / trials, width += (f.high - f.low) / trials;
   }
-  std::printf("a narrow posterior on a coarse grid (steps 8.3): the interval holds 4 in %d of %d, %.2f wide on average; the strength's RMS error %.2f\n",
-              holds, trials, width, std::sqrt(err2));
+  std::printf(
+      "a narrow posterior on a coarse grid (steps 8.3): the interval holds 4 in %d of %d, %.2f wide on average; the "
+      "strength's RMS error %.2f\n",
+      holds, trials, width, std::sqrt(err2));
   EXPECT_GE(holds, 15);
   EXPECT_LT(std::sqrt(err2), 1.0);
   EXPECT_LT(width, 4.0);
@@ -1136,13 +1226,18 @@ TEST(Diagnosis, ANarrowPosteriorsPackingSdIsNotItsStrengthGrids) {
       DiagnosisData d = w.data(w.experiment(4300, -1, 0), {0, 1});
       d.candidates[0].min_strength = bottom, d.candidates[0].max_strength = 1000;
       const DiagnosisResult r = diagnose(d);
-      const CandidateFit& f = *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
-      if (bottom < 0) sum2 += f.strength * f.strength / trials, two_sided += f.packing_sd / trials;
-      else one_sided += f.packing_sd / trials;
+      const CandidateFit& f =
+          *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
+      if (bottom < 0)
+        sum2 += f.strength * f.strength / trials, two_sided += f.packing_sd / trials;
+      else
+        one_sided += f.packing_sd / trials;
     }
   }
   const double rms = std::sqrt(sum2);
-  std::printf("a null on a coarse grid (steps 8.3): the strength's RMS %.3f; packing sd %.3f two-sided, %.3f one-sided\n", rms, two_sided, one_sided);
+  std::printf(
+      "a null on a coarse grid (steps 8.3): the strength's RMS %.3f; packing sd %.3f two-sided, %.3f one-sided\n", rms,
+      two_sided, one_sided);
   EXPECT_NEAR(two_sided / rms, 1.0, 0.3);
   EXPECT_NEAR(one_sided / rms, 1.0, 0.3);
 }
@@ -1162,7 +1257,8 @@ TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
     auto packing_response = [&] { return 0.01 * (1 + 0.3 * w.unit(w.rng)); };
     std::vector<double> y = w.run(4300, -1, 0);
     const double mine = packing_response();
-    for (int j = 0; j < kObs; ++j) y[size_t(j)] += 5 * mine * shape(0, j) + 5 * 0.01 * shape(1, j) + kNoise * w.unit(w.rng);
+    for (int j = 0; j < kObs; ++j)
+      y[size_t(j)] += 5 * mine * shape(0, j) + 5 * 0.01 * shape(1, j) + kNoise * w.unit(w.rng);
     DiagnosisData d = w.data(y, {0, 1, 2});
     for (auto& c : d.candidates) c.max_strength = 10;
     DiagnosisData::Candidate& bump = d.candidates[0];
@@ -1186,10 +1282,14 @@ TEST(Diagnosis, APairsIntervalHoldsEachPackingsOwnResponse) {
     EXPECT_GE(m.interval_sd_b, m.packing_sd_b);
     holds += m.low_a <= 5 && 5 <= m.high_a && m.low_b <= 5 && 5 <= m.high_b;
     const bool bump_is_a = m.a == "effect0";
-    at_strength += (bump_is_a ? m.interval_sd_a : m.interval_sd_b) / trials, null_sd += (bump_is_a ? m.packing_sd_a : m.packing_sd_b) / trials;
+    at_strength += (bump_is_a ? m.interval_sd_a : m.interval_sd_b) / trials,
+        null_sd += (bump_is_a ? m.packing_sd_a : m.packing_sd_b) / trials;
   }
-  std::printf("a pair, each packing its own response: named in %d of %d, both intervals holding 5 in %d; the bump's packing sd at the strengths "
-              "read %.2f, under no effect %.2f\n", named, trials, holds, at_strength, null_sd);
+  std::printf(
+      "a pair, each packing its own response: named in %d of %d, both intervals holding 5 in %d; the bump's packing sd "
+      "at the strengths "
+      "read %.2f, under no effect %.2f\n",
+      named, trials, holds, at_strength, null_sd);
   EXPECT_GE(named, 32);
   EXPECT_GE(holds, 0.75 * named);
   EXPECT_GT(at_strength, 1.5 * null_sd);

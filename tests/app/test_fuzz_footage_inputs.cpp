@@ -28,9 +28,31 @@ unsigned test_seed(unsigned fallback) {
   return s ? unsigned(std::atoi(s)) : fallback;
 }
 
-const char* const kNumbers[] = {"nan", "-nan", "inf", "-inf", "+inf", "1e308", "-1e308", "1e-320", "-0", "-0.0", "0",
-                                "9223372036854775807", "-9223372036854775808", "99999999999999999999", "4294967296",
-                                "2147483648", "-1", "1e9", "65536", "0x10", "1_000", "3.", ".5", "1e", "--1"};
+const char* const kNumbers[] = {"nan",
+                                "-nan",
+                                "inf",
+                                "-inf",
+                                "+inf",
+                                "1e308",
+                                "-1e308",
+                                "1e-320",
+                                "-0",
+                                "-0.0",
+                                "0",
+                                "9223372036854775807",
+                                "-9223372036854775808",
+                                "99999999999999999999",
+                                "4294967296",
+                                "2147483648",
+                                "-1",
+                                "1e9",
+                                "65536",
+                                "0x10",
+                                "1_000",
+                                "3.",
+                                ".5",
+                                "1e",
+                                "--1"};
 
 // One random change of `text`.
 std::string mutate(std::string text, std::mt19937& rng) {
@@ -40,7 +62,7 @@ std::string mutate(std::string text, std::mt19937& rng) {
       if (!text.empty()) text[pick(text.size())] = char(rng() % 256);
       break;
     case 1: {  // insert bytes: random ones or a piece of TOML / CSV syntax
-      static const std::string pieces[] = {"=",  "[",  "]", ",",  "\"", "#", "\n", "\r\n", std::string(1, '\0'),
+      static const std::string pieces[] = {"=",   "[",  "]", ",",  "\"", "#", "\n", "\r\n", std::string(1, '\0'),
                                            " = ", "[[", "'", "\\", "."};
       const std::string piece = rng() % 2 ? std::string(1, char(rng() % 256)) : pieces[pick(std::size(pieces))];
       text.insert(pick(text.size() + 1), piece);

@@ -33,7 +33,8 @@ TEST(RunDirectory, ForceRemovesWhatTheCommandsWroteAndKeepsTheRest) {
   Scratch s("run-directory");
   const std::string c = s.write("small.toml", kCase);
   const fs::path run = s.dir / "run";
-  const std::string table = s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.01,0.002\n0.02,0.003\n");
+  const std::string table =
+      s.write("table.csv", "# quantity: front_interval\ntime_s,velocity_m_s\n0.01,0.002\n0.02,0.003\n");
   ASSERT_EQ(run_cli("run " + c + " --out " + run.string() + " --quiet").status, 0);
   // compare writes RUN/comparison/, render RUN/frames/: both go into the manifest.
   const Result cmp = run_cli("compare " + run.string() + " --table " + table);

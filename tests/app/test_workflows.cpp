@@ -35,9 +35,9 @@ TEST(Workflows, ADiagnosisStoppedByItsTokenKeepsItsRunsAndResumesToTheCommandLin
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const std::string table = s.write("table.csv", kTable);
   const std::string cache = (s.dir / "cache").string();
-  cohesim::app::DiagnoseOptions o =
-      cohesim::app::parse_diagnose_arguments(c + " --against " + table + " --effects time_origin --k 2500:3500:1000 --seeds 2 --workers 1 --cache " + cache +
-                                             " --out " + (s.dir / "lib").string());
+  cohesim::app::DiagnoseOptions o = cohesim::app::parse_diagnose_arguments(
+      c + " --against " + table + " --effects time_origin --k 2500:3500:1000 --seeds 2 --workers 1 --cache " + cache +
+      " --out " + (s.dir / "lib").string());
   std::atomic<bool> stop{false};
   std::vector<std::string> lines;
   cohesim::app::WorkflowControl control;
@@ -62,13 +62,15 @@ TEST(Workflows, ADiagnosisStoppedByItsTokenKeepsItsRunsAndResumesToTheCommandLin
   stop = false, lines.clear();
   const cohesim::app::DiagnoseOutcome r = cohesim::app::run_diagnosis(o, alone, control);
   bool reused = false;
-  for (const std::string& line : lines) reused |= line.find(": cached") != std::string::npos || line.find("resumed in") != std::string::npos;
+  for (const std::string& line : lines)
+    reused |= line.find(": cached") != std::string::npos || line.find("resumed in") != std::string::npos;
   EXPECT_TRUE(reused) << "the second call computed every run afresh";
   ASSERT_TRUE(fs::exists(s.dir / "lib" / "diagnosis.json"));
 
   // The command line over the same cache: every run cached, and the same verdict and k.
-  const auto cli = run_cli("diagnose " + c + " --against " + table + " --effects time_origin --k 2500:3500:1000 --seeds 2 --cache " + cache + " --out " +
-                           (s.dir / "cli").string());
+  const auto cli =
+      run_cli("diagnose " + c + " --against " + table + " --effects time_origin --k 2500:3500:1000 --seeds 2 --cache " +
+              cache + " --out " + (s.dir / "cli").string());
   ASSERT_EQ(cli.status, 0) << cli.output;
   EXPECT_NE(cli.output.find("base: 4 members, 4 cached"), std::string::npos) << cli.output;
   const auto j = read_json(s.dir / "cli" / "diagnosis.json");
@@ -79,7 +81,8 @@ TEST(Workflows, ADiagnosisStoppedByItsTokenKeepsItsRunsAndResumesToTheCommandLin
 
 TEST(Workflows, TheAppsOptionLineIsParsedAndCheckedAsTheCommandLines) {
   const cohesim::app::DiagnoseOptions o = cohesim::app::parse_diagnose_arguments(
-      "\"my case.toml\" --against a.csv --against b.csv --k 1000:3000:500 --signature-strengths 0.25,1 --seeds 4 --candidate cool:fluid.density=704");
+      "\"my case.toml\" --against a.csv --against b.csv --k 1000:3000:500 --signature-strengths 0.25,1 --seeds 4 "
+      "--candidate cool:fluid.density=704");
   EXPECT_EQ(o.case_file, "my case.toml");
   EXPECT_EQ(o.against, (std::vector<std::string>{"a.csv", "b.csv"}));
   EXPECT_EQ(o.k_grid, "1000:3000:500");
@@ -94,7 +97,8 @@ TEST(Workflows, TheAppsOptionLineIsParsedAndCheckedAsTheCommandLines) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message("c.toml --against a.csv --signature-strengths 0.5,0").find("in (0, 5], not '0'"), std::string::npos);
+  EXPECT_NE(message("c.toml --against a.csv --signature-strengths 0.5,0").find("in (0, 5], not '0'"),
+            std::string::npos);
   EXPECT_NE(message("c.toml --against a.csv --seeds two").find("--seeds"), std::string::npos);
   EXPECT_NE(message("c.toml").find("--against"), std::string::npos);
 }
@@ -102,7 +106,8 @@ TEST(Workflows, TheAppsOptionLineIsParsedAndCheckedAsTheCommandLines) {
 TEST(Workflows, NothingInAppIncludesARoomAboveItsOwn) {
   // Lowest first; rooms on one level may not include each other either. The command line is the top floor:
   // its `gui` command opens the desktop app.
-  const std::map<std::string, int> level = {{"interop", 0}, {"study", 0}, {"film", 1}, {"workflows", 2}, {"gui", 3}, {"cli", 4}};
+  const std::map<std::string, int> level = {{"interop", 0},   {"study", 0}, {"film", 1},
+                                            {"workflows", 2}, {"gui", 3},   {"cli", 4}};
   const std::regex include(R"(#include\s+"app/([a-z_]+)/)");
   int files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(fs::path(COHESIM_SOURCE_DIR) / "app")) {

@@ -235,10 +235,18 @@ TEST(Fuzz, RunManifestTextNeverCrashesTheReader) {
   for (int trial = 0; trial < 3000; ++trial) {
     std::string t = good;
     switch (trial % 4) {
-      case 0: t[pick(t.size())] = char(pick(256)); break;
-      case 1: t.erase(pick(t.size()), 1 + pick(8)); break;
-      case 2: t.insert(pick(t.size()), tokens[pick(tokens.size())]); break;
-      case 3: t.resize(pick(t.size())); break;
+      case 0:
+        t[pick(t.size())] = char(pick(256));
+        break;
+      case 1:
+        t.erase(pick(t.size()), 1 + pick(8));
+        break;
+      case 2:
+        t.insert(pick(t.size()), tokens[pick(tokens.size())]);
+        break;
+      case 3:
+        t.resize(pick(t.size()));
+        break;
     }
     write_file_atomically((dir / RunManifest::kFileName).string(), t);
     try {

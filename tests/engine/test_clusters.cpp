@@ -12,8 +12,8 @@ TEST(Clusters, ChainsGroupsAndLoneParticlesAreRankedBySize) {
   const double r = 2.65e-4;
   std::vector<Vec3> x;
   for (int i = 0; i < 10; ++i) x.push_back({0.01 + 1.9 * r * i, 0.02, 0.05});  // a chain of 10
-  x.push_back({0.03, 0.03, 0.03});                                              // one alone
-  for (int i = 0; i < 3; ++i) x.push_back({0.04, 0.04 + 1.95 * r * i, 0.1});    // a group of 3
+  x.push_back({0.03, 0.03, 0.03});                                             // one alone
+  for (int i = 0; i < 3; ++i) x.push_back({0.04, 0.04 + 1.95 * r * i, 0.1});   // a group of 3
   const std::vector<double> radius(x.size(), r);
   const std::vector<int> l = cluster_labels(x, radius);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(l[size_t(i)], 0);
@@ -54,6 +54,6 @@ TEST(Clusters, SamePartitionAsBruteForce) {
     EXPECT_EQ(it->second, b[i]) << i;
   }
   EXPECT_EQ(int(map.size()), next);
-  EXPECT_GT(next, 20);       // a real mix of clusters
+  EXPECT_GT(next, 20);  // a real mix of clusters
   EXPECT_LT(next, 590);
 }

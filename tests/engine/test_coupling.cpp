@@ -21,8 +21,9 @@ namespace {
 // the quick grid (2 mm cells).
 Case blob_case(int count, double size) {
   char text[160];
-  std::snprintf(text, sizeof text, "[particles]\ncount = %d\nblob_diameter = %g\nblob_height = %g\n[grid]\ncells = [30, 30, 100]\n",
-                count, size, size);
+  std::snprintf(text, sizeof text,
+                "[particles]\ncount = %d\nblob_diameter = %g\nblob_height = %g\n[grid]\ncells = [30, 30, 100]\n", count,
+                size, size);
   return case_from_toml_text(text, "blob.toml");
 }
 
@@ -66,7 +67,8 @@ TEST(Coupling, LoneParticleSettlesAtTheDiFeliceTerminalVelocity) {
 TEST(Coupling, DragReEvaluatedEveryDemStepGivesTheSameTerminalVelocity) {
   const double vt = difelice_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81);
   const double v = lone_particle_speed(
-      case_from_toml_text("[grid]\ncells = [30, 30, 100]\n[coupling]\ndrag_every_dem_step = true\n", "lone.toml"), 0.25);
+      case_from_toml_text("[grid]\ncells = [30, 30, 100]\n[coupling]\ndrag_every_dem_step = true\n", "lone.toml"),
+      0.25);
   EXPECT_NEAR(v, vt, 0.03 * vt) << "v = " << v;
 }
 

@@ -4,22 +4,22 @@
 // lift, Beetstra's Stokes limit, the drawn size distribution's moments, and the release's wall layer.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <unistd.h>
 
 #include "engine/case.hpp"
 #include "engine/contact_law.hpp"
+#include "engine/dem_fixture.hpp"  // tests/engine
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/fluid_force.hpp"
 #include "engine/near_pair.hpp"
 #include "engine/packing.hpp"
 #include "engine/simulation.hpp"
-#include "engine/dem_fixture.hpp"  // tests/engine
 
 using namespace cohesim;
 namespace fs = std::filesystem;
@@ -42,9 +42,11 @@ Case single_sphere_case(const std::string& extra) {
   fs::create_directories(dir);
   std::ofstream(dir / "one.csv") << "x_m,y_m,z_m,radius_m\n0.01,0.01,0.04," << test::kRadius << "\n";
   const double c = 6.0 * kPi * 0.591e-3 * test::kRadius;
-  const std::string toml = "particles.init = \"one.csv\"\ndomain.size = [0.02, 0.02, 0.06]\ngrid.cells = [4, 4, 12]\n"
-                           "coupling.drag = \"none\"\ncoupling.pressure_gradient = false\ncoupling.viscous = false\n"
-                           "dem.linear_drag = " + exact(c) + "\nrun.threads = 1\n" + extra;
+  const std::string toml =
+      "particles.init = \"one.csv\"\ndomain.size = [0.02, 0.02, 0.06]\ngrid.cells = [4, 4, 12]\n"
+      "coupling.drag = \"none\"\ncoupling.pressure_gradient = false\ncoupling.viscous = false\n"
+      "dem.linear_drag = " +
+      exact(c) + "\nrun.threads = 1\n" + extra;
   return case_from_toml_text(toml, "one.toml", {}, dir.string());
 }
 
@@ -95,7 +97,8 @@ TEST(EffectPhysics, TalbotInversionReproducesTheExponentialRelaxation) {
 TEST(EffectPhysics, AddedMassStretchesTheRelaxationOfAReleasedSphereByTheLiquidItCarries) {
   const Sphere s;
   for (double cm : {0.0, 0.5, 1.0}) {
-    const std::string on = cm > 0 ? "effects.added_mass.enabled = true\neffects.added_mass.strength = " + exact(cm) + "\n" : "";
+    const std::string on =
+        cm > 0 ? "effects.added_mass.enabled = true\neffects.added_mass.strength = " + exact(cm) + "\n" : "";
     const auto v = fall(single_sphere_case(on), 0.1);
     const double tau = (s.mass() + cm * s.rho_f * s.volume()) / s.stokes(), vt = s.weight() / s.stokes();
     double worst = 0.0;
@@ -110,9 +113,10 @@ TEST(EffectPhysics, BuoyancyDeficitTakesItsFractionOfTheArchimedesForceAway) {
   // A Stokes sphere released from rest: v(t) = v_t (1 − exp(−t/τ)), τ = m/c, v_t = (m − (1 − s) ρ_f V) g / c.
   const Sphere s;
   for (double deficit : {0.0, 0.4, 1.0, -0.5}) {
-    const std::string on = deficit != 0 ? "effects.buoyancy_deficit.enabled = true\neffects.buoyancy_deficit.strength = " +
-                                              exact(deficit) + "\n"
-                                        : "";
+    const std::string on =
+        deficit != 0
+            ? "effects.buoyancy_deficit.enabled = true\neffects.buoyancy_deficit.strength = " + exact(deficit) + "\n"
+            : "";
     const auto v = fall(single_sphere_case(on), 0.1);
     const double tau = s.mass() / s.stokes();
     const double vt = (s.mass() - (1.0 - deficit) * s.rho_f * s.volume()) * s.g / s.stokes();
@@ -144,7 +148,8 @@ TEST(EffectPhysics, BassetForceMatchesTheExactSolutionOfASphereReleasedFromRest)
     worst = std::max(worst, std::abs(-vz - exact));
     effect = std::max(effect, std::abs(exact - vt * (1.0 - std::exp(-t * b / a))));  // Basset's share
   }
-  std::printf("Basset: worst |v - exact| = %.3g of v_t; the force's share up to %.3g of v_t\n", worst / vt, effect / vt);
+  std::printf("Basset: worst |v - exact| = %.3g of v_t; the force's share up to %.3g of v_t\n", worst / vt,
+              effect / vt);
   EXPECT_LT(worst, 0.01 * vt);
   EXPECT_GT(effect, 0.05 * vt);  // the force is there: it slows the sphere by more than 5% of v_t
   EXPECT_LT(worst, 0.15 * effect);
@@ -154,7 +159,8 @@ TEST(EffectPhysics, LubricationSlowsTwoApproachingSpheresAsTheFilmIntegralSays) 
   // m* dv/dt = −6πμR*² v/h and dh/dt = −v give v(h) = v0 − (6πμR*²/m*) ln(h0/h).
   Case cs;
   cs.fluid.enabled = false;
-  apply_overrides(cs, {{"effects.lubrication.enabled", "true"}, {"effects.lubrication.strength", "2.5e-5"},
+  apply_overrides(cs, {{"effects.lubrication.enabled", "true"},
+                       {"effects.lubrication.strength", "2.5e-5"},
                        {"effects.lubrication.min_gap", "1e-7"}});
   ContactLaw law = test::law(0.5, 0.3);
   apply_contact_effects(cs, law);
@@ -174,7 +180,8 @@ TEST(EffectPhysics, LubricationSlowsTwoApproachingSpheresAsTheFilmIntegralSays) 
     const double gap = p.position[j].x - p.position[i].x - 2 * r;
     if (gap <= checks[next]) {
       const double v = p.velocity[i].x - p.velocity[j].x;
-      std::printf("lubrication: gap %.3g m, v %.5g m/s, film integral %.5g m/s\n", gap, v, v0 - rate * std::log(h0 / gap));
+      std::printf("lubrication: gap %.3g m, v %.5g m/s, film integral %.5g m/s\n", gap, v,
+                  v0 - rate * std::log(h0 / gap));
       EXPECT_NEAR(v, v0 - rate * std::log(h0 / gap), 0.01 * v0) << "gap " << gap;
       ++next;
     }
@@ -207,7 +214,8 @@ TEST(EffectPhysics, WetRestitutionFallsWithTheCollisionStokesNumber) {
   // e = e_dry exp(−St_c/St), St = m* v/(6πμR*²), measured as the ratio of separation to approach speed.
   Case cs;
   cs.fluid.enabled = false;
-  apply_overrides(cs, {{"effects.wet_restitution.enabled", "true"}, {"effects.wet_restitution.strength", "5"},
+  apply_overrides(cs, {{"effects.wet_restitution.enabled", "true"},
+                       {"effects.wet_restitution.strength", "5"},
                        {"effects.wet_restitution.dry_restitution", "0.9"}});
   const double r = test::kRadius;
   for (double v0 : {0.02, 0.05, 0.2}) {
@@ -228,7 +236,8 @@ TEST(EffectPhysics, WetRestitutionFallsWithTheCollisionStokesNumber) {
     const auto& p = dem.particles();
     const double v_after = p.velocity[test::index_of(p, 1)].x - p.velocity[test::index_of(p, 0)].x;
     const double m_eff = 0.5 * w.particles.mass[0], stokes = m_eff * v0 / (6 * kPi * cs.fluid.viscosity * 0.25 * r * r);
-    std::printf("wet restitution: St = %.3g, e = %.4f, e_dry exp(-St_c/St) = %.4f\n", stokes, v_after / v0, 0.9 * std::exp(-5.0 / stokes));
+    std::printf("wet restitution: St = %.3g, e = %.4f, e_dry exp(-St_c/St) = %.4f\n", stokes, v_after / v0,
+                0.9 * std::exp(-5.0 / stokes));
     EXPECT_NEAR(v_after / v0, 0.9 * std::exp(-5.0 / stokes), 0.02) << "v0 = " << v0 << ", St = " << stokes;
   }
 }
@@ -278,7 +287,8 @@ TEST(EffectPhysics, BeetstraClosureHasTheStokesLimitAndBlends) {
   dense.void_fraction = 0.42;
   const ParticleState p{r, 1e-7, {}, 0};
   EXPECT_NEAR(half->coefficient(p, dense, l),
-              0.5 * (beetstra->coefficient(p, dense, l) + make_drag_model("difelice")->coefficient(p, dense, l)), 1e-15);
+              0.5 * (beetstra->coefficient(p, dense, l) + make_drag_model("difelice")->coefficient(p, dense, l)),
+              1e-15);
 }
 
 TEST(EffectPhysics, PolydispersityDrawsTheDistributionItIsAskedFor) {
@@ -296,8 +306,8 @@ TEST(EffectPhysics, PolydispersityDrawsTheDistributionItIsAskedFor) {
   for (const auto& [values, nominal, spread] : {std::tuple{s.radius, 0.5 * b.diameter, b.diameter_spread},
                                                 std::tuple{s.density, b.density, b.density_spread}}) {
     const auto [mean, sd, lo, hi] = moments(values, nominal);
-    EXPECT_NEAR(mean, 1.0, 4 * spread / std::sqrt(double(b.count)));   // 4 standard errors
-    EXPECT_NEAR(sd, spread, 0.05 * spread);                            // sd of the sd: 1.2% for N = 6000
+    EXPECT_NEAR(mean, 1.0, 4 * spread / std::sqrt(double(b.count)));  // 4 standard errors
+    EXPECT_NEAR(sd, spread, 0.05 * spread);                           // sd of the sd: 1.2% for N = 6000
     EXPECT_GE(lo, 1 - std::sqrt(3.0) * spread);
     EXPECT_LE(hi, 1 + std::sqrt(3.0) * spread);
     EXPECT_LT(lo, 1 - 0.99 * std::sqrt(3.0) * spread);  // uniform: the ends are reached
@@ -312,7 +322,8 @@ TEST(EffectPhysics, PolydispersityDrawsTheDistributionItIsAskedFor) {
 
 TEST(EffectPhysics, ReleaseLeavesTheSamplersWallLayerMoving) {
   Case c = case_from_toml_text(
-      "domain.size = [0.02, 0.02, 0.06]\ngrid.cells = [20, 20, 60]\nparticles.count = 300\nparticles.blob_diameter = 0.005\n"
+      "domain.size = [0.02, 0.02, 0.06]\ngrid.cells = [20, 20, 60]\nparticles.count = 300\nparticles.blob_diameter = "
+      "0.005\n"
       "particles.blob_height = 0.004\nparticles.blob_top_depth = 0.003\nrun.threads = 1\n"
       "effects.release.enabled = true\neffects.release.strength = 0.04\neffects.release.layer = 0.001\n",
       "release.toml");

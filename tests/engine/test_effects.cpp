@@ -28,7 +28,8 @@ TEST(Effects, EveryEffectHasItsKeysOffByDefault) {
 }
 
 TEST(Effects, SwitchedOnFromACaseFileAndEchoed) {
-  const Case c = case_from_toml_text("[effects]\nrolling_resistance.enabled = true\nrolling_resistance.strength = 0.08\n", "e.toml");
+  const Case c = case_from_toml_text(
+      "[effects]\nrolling_resistance.enabled = true\nrolling_resistance.strength = 0.08\n", "e.toml");
   ASSERT_NE(c.effect("rolling_resistance"), nullptr);
   EXPECT_DOUBLE_EQ(*c.effect("rolling_resistance"), 0.08);
   const Case again = case_from_toml_text(case_to_toml(c), "again.toml");

@@ -21,7 +21,9 @@ double manufactured_error(int n, bool variable_beta, int* iterations = nullptr) 
   g.dx = g.dy = g.dz = 1.0 / n;  // L = 1, H = 2
   ScalarField bx(g.extent(0), 0), by(g.extent(1), 0), bz(g.extent(2), 0), f(g.extent(-1), 1), p(g.extent(-1), 1);
   const double kx = kPi, kz = kPi / 4.0;
-  auto beta = [&](double x, double, double z) { return variable_beta ? 1.0 + 0.5 * std::sin(2 * kPi * x) * std::cos(kz * z) : 1.0; };
+  auto beta = [&](double x, double, double z) {
+    return variable_beta ? 1.0 + 0.5 * std::sin(2 * kPi * x) * std::cos(kz * z) : 1.0;
+  };
   auto exact = [&](double x, double y, double z) { return std::cos(kx * x) * std::cos(kx * y) * std::cos(kz * z); };
   for (int k = 0; k <= g.nz; ++k)
     for (int j = 0; j <= g.ny; ++j)
@@ -88,7 +90,8 @@ TEST(PressureSolver, RefreshingTheChangedCellsEqualsARebuild) {
     const auto n = b.extent();
     for (int k = box.lo[2]; k < std::min(n[2], box.hi[2] + (c == 2)); ++k)
       for (int j = box.lo[1]; j < std::min(n[1], box.hi[1] + (c == 1)); ++j)
-        for (int i = box.lo[0]; i < std::min(n[0], box.hi[0] + (c == 0)); ++i) b(i, j, k) = 0.3 + 0.01 * (i + 2 * j + 3 * k + c);
+        for (int i = box.lo[0]; i < std::min(n[0], box.hi[0] + (c == 0)); ++i)
+          b(i, j, k) = 0.3 + 0.01 * (i + 2 * j + 3 * k + c);
   };
   touch(bx, 0), touch(by, 1), touch(bz, 2);
   incremental.set_coefficients(g, bx, by, bz, true, box);
@@ -108,13 +111,15 @@ TEST(FluidSolver, TaylorGreenVortexConvergesAtSecondOrder) {
   // exp(−2νk²t). The error is the sum of the diffusion's (second order) and the advection's (third order,
   // of opposite sign): at U = 0.01 m/s (Re = 100) the total converges faster than second order here.
   const TaylorGreenResult r32 = taylor_green(32, 0.01);
-  const double e16 = taylor_green(16, 0.01).error, e32 = r32.error, e64 = taylor_green(64, 0.01).error, div = r32.max_divergence;
+  const double e16 = taylor_green(16, 0.01).error, e32 = r32.error, e64 = taylor_green(64, 0.01).error,
+               div = r32.max_divergence;
   EXPECT_GT(std::log2(e16 / e32), 1.8) << e16 << " " << e32;
   EXPECT_GT(std::log2(e32 / e64), 1.8) << e32 << " " << e64;
   EXPECT_LT(e64, 1e-5);
   EXPECT_LE(div, 1e-8);  // every projection reached the solver's tolerance
   // Viscous-dominated (Re = 0.001): the diffusion's second order alone.
-  const double d16 = taylor_green(16, 1e-5).error, d32 = taylor_green(32, 1e-5).error, d64 = taylor_green(64, 1e-5).error;
+  const double d16 = taylor_green(16, 1e-5).error, d32 = taylor_green(32, 1e-5).error,
+               d64 = taylor_green(64, 1e-5).error;
   EXPECT_NEAR(std::log2(d16 / d32), 2.0, 0.15);
   EXPECT_NEAR(std::log2(d32 / d64), 2.0, 0.1);
 }

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "engine/dem_fixture.hpp"
 #include "engine/case.hpp"
+#include "engine/dem_fixture.hpp"
 #include "engine/dem_solver.hpp"
 #include "engine/effect.hpp"
 

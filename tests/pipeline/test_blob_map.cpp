@@ -22,13 +22,17 @@ TEST(BlobMap, MaskOfADarkDiscHasItsArea) {
       const bool glare = x > 170 && y < 20;  // brighter than the background: not a blob
       for (int c = 0; c < 3; ++c) {
         background[size_t((y * w + x) * 3 + c)] = uint8_t(light);
-        frame[size_t((y * w + x) * 3 + c)] = uint8_t(std::clamp(disc ? 40 + noise(rng) : glare ? 255.0 : light + noise(rng), 0.0, 255.0));
+        frame[size_t((y * w + x) * 3 + c)] = uint8_t(std::clamp(disc    ? 40 + noise(rng)
+                                                                : glare ? 255.0
+                                                                        : light + noise(rng),
+                                                                0.0, 255.0));
       }
     }
   const auto mask = blob_mask(frame, background);
   int inside = 0, in_glare = 0;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) inside += mask[size_t(y * w + x)], in_glare += mask[size_t(y * w + x)] && x > 170 && y < 20;
+    for (int x = 0; x < w; ++x)
+      inside += mask[size_t(y * w + x)], in_glare += mask[size_t(y * w + x)] && x > 170 && y < 20;
   EXPECT_NEAR(inside, pi * r * r, 0.03 * pi * r * r);
   EXPECT_EQ(in_glare, 0);
 }

@@ -121,6 +121,7 @@ TEST(ImageRoute, ARunFilmedThroughTheLensBlurReadsAsTheClipThatLensBlurred) {
   EXPECT_EQ(filmed.front_depth_m, from_clip.front_depth_m);
   EXPECT_EQ(filmed.width_m, from_clip.width_m);
   EXPECT_EQ(filmed.area_m2, from_clip.area_m2);
-  std::printf("blob area read sharp %.2f mm^2, through the blur %.2f mm^2\n", read_sharp.area_m2 * 1e6, from_clip.area_m2 * 1e6);
+  std::printf("blob area read sharp %.2f mm^2, through the blur %.2f mm^2\n", read_sharp.area_m2 * 1e6,
+              from_clip.area_m2 * 1e6);
   EXPECT_GT(std::abs(read_sharp.area_m2 - from_clip.area_m2), 0.01 * from_clip.area_m2);
 }

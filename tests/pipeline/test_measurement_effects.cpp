@@ -64,7 +64,7 @@ TEST(MeasurementEffects, CameraScaleMagnifiesEveryLength) {
   const video::BlobMeasurement exact = film_and_read(nominal, nominal, disc);
   const video::BlobMeasurement scaled = film_and_read(app::filming_camera(nominal, m), nominal, disc);
   ASSERT_TRUE(exact.found && scaled.found);
-  EXPECT_NEAR(scaled.width_m / exact.width_m, 1.05, 2.0 * 2e-5 / exact.width_m);            // 2 px
+  EXPECT_NEAR(scaled.width_m / exact.width_m, 1.05, 2.0 * 2e-5 / exact.width_m);  // 2 px
   EXPECT_NEAR(scaled.front_depth_m / exact.front_depth_m, 1.05, 2.0 * 2e-5 / exact.front_depth_m);
   EXPECT_NEAR(scaled.area_m2 / exact.area_m2, 1.05 * 1.05, 0.005);
 }
@@ -161,7 +161,8 @@ TEST(MeasurementEffects, VelocityWindowReadsAConstantAccelerationAtItsMiddle) {
 TEST(MeasurementEffects, TheCaseSwitchesThemAndSynthRunsOnThePapersGrid) {
   app::ExperimentSpec spec;
   spec.case_file = COHESIM_SOURCE_DIR "/assets/cases/paper-85C-quick.toml";
-  spec.effects = {app::parse_effect("camera_scale=0.03"), app::parse_effect("velocity_window"), app::parse_effect("added_mass")};
+  spec.effects = {app::parse_effect("camera_scale=0.03"), app::parse_effect("velocity_window"),
+                  app::parse_effect("added_mass")};
   const Case c = app::experiment_case(spec);
   EXPECT_EQ(c.grid.cells, (std::array<int64_t, 3>{60, 60, 200}));  // not the quick preset's 2 mm grid
   EXPECT_EQ(c.run.seed, 101);

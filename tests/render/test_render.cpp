@@ -108,7 +108,7 @@ TEST(Render, AnalyticVelocitySliceRendersToItsColours) {
   renderer.draw(scene, cam, style);
   const Image img = ctx->read_frame();
   const Range r = range_of(slice_speeds(s));
-  EXPECT_NEAR(r.lo, 0.1 / 576.0, 1e-12);                   // the slowest cell: x = 1/24 L, k = 0
+  EXPECT_NEAR(r.lo, 0.1 / 576.0, 1e-12);                             // the slowest cell: x = 1/24 L, k = 0
   EXPECT_NEAR(r.hi, 0.1 * (23.0 / 24) * (23.0 / 24) * 1.39, 1e-12);  // the fastest: x = 23/24 L, k = 39
   int checked = 0;
   for (int k = 1; k < s.nz; k += 5)
@@ -128,7 +128,7 @@ TEST(Render, ClusterColoursTellTheBlobFromItsFragments) {
   const double r = 2.65e-4;
   for (int i = 0; i < 5; ++i) scene.particles.position.push_back({0.01 + 1.9 * r * i, 0.03, 0.1});  // the blob
   for (int i = 0; i < 2; ++i) scene.particles.position.push_back({0.04 + 1.9 * r * i, 0.03, 0.1});  // a fragment
-  scene.particles.position.push_back({0.03, 0.01, 0.05});                                            // alone
+  scene.particles.position.push_back({0.03, 0.01, 0.05});                                           // alone
   scene.particles.radius.assign(scene.particles.position.size(), r);
   Style style;
   Range range;
@@ -147,8 +147,8 @@ TEST(Render, FootageQuadShowsTheImageWhereAsked) {
   Renderer renderer;
   Image img;
   img.width = 4, img.height = 2;
-  img.rgb = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 0,     // top row: red, green, blue, yellow
-             0, 0, 0, 128, 128, 128, 255, 255, 255, 0, 255, 255};  // bottom row: black, grey, white, cyan
+  img.rgb = {255, 0, 0, 0,   255, 0,   0,   0,   255, 255, 255, 0,     // top row: red, green, blue, yellow
+             0,   0, 0, 128, 128, 128, 255, 255, 255, 0,   255, 255};  // bottom row: black, grey, white, cyan
   Scene empty;
   Style style;
   style.tank = false, style.annotations = false;

@@ -45,7 +45,9 @@ TEST(Window, SameFrameOnScreenAndOffScreen) {
     ASSERT_EQ(a.rgb.size(), b.rgb.size());
     size_t differ = 0, drawn = 0;
     for (size_t i = 0; i < a.rgb.size(); i += 3) {
-      differ += std::abs(a.rgb[i] - b.rgb[i]) + std::abs(a.rgb[i + 1] - b.rgb[i + 1]) + std::abs(a.rgb[i + 2] - b.rgb[i + 2]) > 6;
+      differ += std::abs(a.rgb[i] - b.rgb[i]) + std::abs(a.rgb[i + 1] - b.rgb[i + 1]) +
+                    std::abs(a.rgb[i + 2] - b.rgb[i + 2]) >
+                6;
       drawn += a.rgb[i] < 250;
     }
     EXPECT_GT(drawn, 1000u);                 // the blob and the text are there

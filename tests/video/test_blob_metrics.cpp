@@ -87,7 +87,8 @@ TEST(BlobMetrics, BackgroundSubtractionFindsAFaintBlobOnAnUnevenBacklight) {
   Picture bg(320, 240, 0);
   for (int y = 0; y < bg.h; ++y)
     for (int x = 0; x < bg.w; ++x)
-      for (int c = 0; c < 3; ++c) bg.rgb[(size_t(y) * 320 + size_t(x)) * 3 + size_t(c)] = uint8_t(120 + 0.4 * x);  // a ramp
+      for (int c = 0; c < 3; ++c)
+        bg.rgb[(size_t(y) * 320 + size_t(x)) * 3 + size_t(c)] = uint8_t(120 + 0.4 * x);  // a ramp
   Picture p = bg;
   for (int y = 0; y < p.h; ++y)
     for (int x = 0; x < p.w; ++x)
@@ -134,7 +135,8 @@ TEST(BlobMetrics, ABlurredEdgeIsReadToATenthOfAPixel) {
     ASSERT_TRUE(m.found);
     worst_front = std::max(worst_front, std::abs(m.front_depth_m / s.m_per_px - (cy + r)));
     worst_rear = std::max(worst_rear, std::abs(m.rear_depth_m / s.m_per_px - (cy - r)));
-    worst_width = std::max({worst_width, std::abs(m.width_m / s.m_per_px - 2 * r), std::abs(m.height_m / s.m_per_px - 2 * r)});
+    worst_width =
+        std::max({worst_width, std::abs(m.width_m / s.m_per_px - 2 * r), std::abs(m.height_m / s.m_per_px - 2 * r)});
   }
   EXPECT_LT(worst_front, 0.15);
   EXPECT_LT(worst_rear, 0.15);

@@ -21,8 +21,6 @@ const auto pattern = cohesim::test::moving_square;
 
 namespace {
 
-
-
 struct Dir {
   fs::path path = fs::temp_directory_path() / ("cohesim-footage-" + std::to_string(::getpid()));
   Dir() { fs::create_directories(path); }

@@ -17,8 +17,6 @@ const auto pattern = cohesim::test::moving_square;
 
 namespace {
 
-
-
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("cohesim-video-" + name + "-" + std::to_string(::getpid()));
   fs::create_directories(d);
@@ -50,7 +48,8 @@ TEST(Video, EncodeDecodeRoundTripsFramesTimesAndContent) {
     EXPECT_GT(psnr(frames[size_t(i)].rgb, pattern(w, h, i)), 35.0) << i;
   }
   // Every frame's timestamp as the file stores it (FFmpeg's own reader): i/25 s, the last ones included.
-  const std::string cmd = std::string(FFPROBE) + " -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 " + path;
+  const std::string cmd =
+      std::string(FFPROBE) + " -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 " + path;
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::vector<double> pts;
