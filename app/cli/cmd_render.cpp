@@ -30,23 +30,12 @@ namespace cohesim::app {
 namespace {
 
 struct RenderOptions {
-  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video, times;
+  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video;
+  std::vector<double> times;  // s
   std::string camera_position, camera_target, caption, calib;
   double fps = 25.0, fov = 25.0;
   bool montage = false, plain = false;
 };
-
-std::vector<double> parse_times(const std::string& list) {
-  std::vector<double> times;
-  std::stringstream in(list);
-  for (std::string t; std::getline(in, t, ',');) {
-    char* end = nullptr;
-    times.push_back(std::strtod(t.c_str(), &end));
-    if (t.empty() || *end != '\0' || times.back() < 0)
-      throw InputError("--times " + list + ": not a list of times in s");
-  }
-  return times;
-}
 
 int render_run(const RenderOptions& o) {
   const fs::path dir(o.run_dir);
@@ -67,7 +56,7 @@ int render_run(const RenderOptions& o) {
   if (!o.video.empty() && fs::path(o.video).extension() != ".mp4")
     throw InputError("--video " + o.video + " must end in .mp4");
   const auto [w, h] = parse_size(o.size);
-  const std::vector<double> times = parse_times(o.times);
+  const std::vector<double>& times = o.times;
 
   // A run written by a newer cohesim may hold what this one cannot read.
   if (fs::is_regular_file(dir / "summary.json")) {
@@ -205,7 +194,15 @@ Command add_render_command(CLI::App& app) {
   sub->add_flag("--montage", o->montage,
                 "The paper-style figures instead: each view at six instants in a row (montage_<view>.png)");
   sub->add_option("--times", o->times,
-                  "With --montage: the instants, comma-separated (s); default six spread over the run");
+                  "With --montage: the instants, comma-separated (s); default six spread over the run")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& t) -> std::string {
+            char* end = nullptr;
+            const double x = std::strtod(t.c_str(), &end);
+            return t.empty() || *end != '\0' || !(x >= 0) ? "not a time in s: '" + t + "'" : "";
+          },
+          "TIME"));
   return [o] { return render_run(*o); };
 }
 

@@ -16,6 +16,7 @@
 #include "app/film/velocity_table.hpp"
 #include "app/study/ensemble.hpp"
 #include "engine/errors.hpp"
+#include "engine/text_list.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
@@ -182,8 +183,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   video::FootageInfo info;
   const BlobSeries clip = measure_footage(path, cal, &info);
   std::vector<std::string> metrics;
-  std::stringstream list(metrics_list.empty() ? kClipMetrics : metrics_list);
-  for (std::string m; std::getline(list, m, ',');) {
+  for (const std::string& m : split_list(metrics_list.empty() ? kClipMetrics : metrics_list)) {
     if (std::find(kClipMetricNames.begin(), kClipMetricNames.end(), m) == kClipMetricNames.end())
       throw InputError("--metrics: '" + m + "' (footage: " + clip_metric_list(", ") + ")");
     metrics.push_back(m);

@@ -8,6 +8,7 @@
 #include "app/film/footage_calibration.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
+#include "engine/text_list.hpp"
 
 namespace cohesim::app {
 namespace {
@@ -40,9 +41,7 @@ render::Camera footage_camera(const CameraPlacement& p, const Vec3& box, int w, 
 
 std::vector<std::string> parse_views(const std::string& list) {
   std::vector<std::string> views;
-  std::stringstream in(list);
-  for (std::string v; std::getline(in, v, ',');) {
-    if (v.empty()) continue;
+  for (const std::string& v : split_list(list)) {
     if (std::find(std::begin(kViews), std::end(kViews), v) == std::end(kViews))
       throw InputError("unknown view '" + v + "' (front, top, 3d, slice, camera)");
     views.push_back(v);

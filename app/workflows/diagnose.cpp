@@ -19,6 +19,7 @@
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/run.hpp"
+#include "engine/text_list.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,8 +39,7 @@ std::vector<const EffectInfo*> candidate_effects(const std::string& list) {
       if (!e.named_only) out.push_back(&e);
     return out;
   }
-  std::stringstream in(list);
-  for (std::string name; std::getline(in, name, ',');) {
+  for (const std::string& name : split_list(list)) {
     const EffectInfo* e = find_effect(name);
     if (!e) throw InputError("--effects: unknown effect '" + name + "' (cohesim effects lists them)");
     out.push_back(e);
