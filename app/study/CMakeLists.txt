@@ -4,6 +4,11 @@ find_package(MPI REQUIRED COMPONENTS C)  # OpenMPI: calibration ensembles across
 add_library(cohesim_study STATIC
   calibration.cpp
   diagnosis.cpp
+  diagnosis_checks.cpp
+  diagnosis_distributions.cpp
+  diagnosis_grids.cpp
+  diagnosis_mixture.cpp
+  diagnosis_response.cpp
   ensemble.cpp
   read_again.cpp
   mpi_world.cpp

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "app/study/calibration.hpp"
+#include "app/study/diagnosis_distributions.hpp"  // chi2_survival
 
 namespace cohesim::app {
 
@@ -196,8 +197,5 @@ std::string time_window(double t);
 
 // InputError when shapes disagree (calibration.hpp's checks and the candidates').
 DiagnosisResult diagnose(const DiagnosisData& data);
-
-// The upper tail of the chi-square distribution with `dof` degrees of freedom.
-double chi2_survival(double chi2, double dof);
 
 }  // namespace cohesim::app
