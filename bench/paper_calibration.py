@@ -41,6 +41,7 @@ def main():
              "| calibration | k (J/m³) | 90% interval | at the grid's end | correlation method's k | grid | packings |",
              "|---|---|---|---|---|---|---|"]
     wanted = [f"calibrate-{m}-{r}" for m in ("physical", "as-published") for r in ("front", "centroid")]
+    wanted += [f"calibrate-physical-{r}-fine" for r in ("front", "centroid")]
     wanted += [f"young-{y}-{r}" for y in ("5e5", "1e6", "2e6") for r in ("front", "centroid")]
     missing = []
     for name in wanted:

@@ -16,7 +16,7 @@
 #include "app/film/velocity_table.hpp"
 #include "app/study/ensemble.hpp"
 #include "engine/errors.hpp"
-#include "engine/text_list.hpp"
+#include "engine/text_fields.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"

@@ -7,6 +7,7 @@
 #include "engine/file_util.hpp"
 #include "engine/measurement.hpp"
 #include "engine/run_manifest.hpp"
+#include "engine/text_fields.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,12 +32,10 @@ Metrics read_metrics(const fs::path& file) {
   std::istringstream in(read_file(file.string()));
   std::string line;
   std::getline(in, line);
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) m.names.push_back(c);
+  m.names = csv_cells(line);
   while (std::getline(in, line)) {
     std::vector<double> row;
-    std::stringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
+    for (const std::string& c : csv_cells(line)) row.push_back(std::strtod(c.c_str(), nullptr));
     if (row.size() == m.names.size()) m.rows.push_back(row);
   }
   if (m.rows.empty()) throw InputError(file.string() + " has no rows");

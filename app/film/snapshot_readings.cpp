@@ -6,6 +6,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
+#include "engine/text_fields.hpp"
 #include "engine/text_hash.hpp"
 
 namespace fs = std::filesystem;
@@ -62,10 +63,7 @@ SnapshotReadings::SnapshotReadings(const fs::path& run, const std::string& key) 
   std::string line;
   if (!in || !std::getline(in, line) || line != kHeader) return;
   while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(row, cell, ',')) cells.push_back(cell);
+    const std::vector<std::string> cells = csv_cells(line);
     if (cells.size() != 14) continue;  // a damaged line is filmed again
     try {
       Entry e;

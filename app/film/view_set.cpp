@@ -8,7 +8,7 @@
 #include "app/film/footage_calibration.hpp"
 #include "engine/case.hpp"
 #include "engine/errors.hpp"
-#include "engine/text_list.hpp"
+#include "engine/text_fields.hpp"
 
 namespace cohesim::app {
 namespace {

@@ -57,7 +57,7 @@ struct CalibrationResult {
 // With 3 seeds or more the interval reaches at least 1.645 packing sd (k_packing_sd) on each side of the
 // mode: the likelihood takes each observable's seed scatter as independent, but a packing that falls faster
 // falls faster at every time, and the posterior alone can be several times narrower than the scatter of k
-// over packings (a clip of k = 3200 gave 3275 [3214, 3341] from 2 seeds).
+// over packings.
 // `shrinkage` as the Predictive's. A clip's readings outnumber the degrees of freedom of a few seeds (15-33 of
 // them against 6; Experiment::calibration_shrinkage): with the clip's own reading noise, as small as it is, the
 // full covariance over-trusts the directions it has not seen, and the fits of 3 of 6 tiny null clips ran to

@@ -19,8 +19,8 @@ struct Fit {
 
 // The mode of (k, s) on the grids: every 4th point of each, then every point around the best of those, then
 // s 40 times finer over the grid steps either side of it (k over its neighbours). The packing sd is the RMS
-// of such modes: on the grid alone, a strength the data fix to a fraction of a step lands on 0 or a step off
-// (a release's steps are 0.0017 m/s, three drops fix it to about 0.0003: its packing sd came out 0).
+// of such modes: on the grid alone, a strength the data fix to a fraction of a step lands on 0 or a step off,
+// and the RMS of such modes would be 0.
 template <class Response>
 Fit coarse_to_fine(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid,
                    const std::vector<double>& s_grid, const Response& response) {

@@ -19,7 +19,7 @@
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"
 #include "engine/run.hpp"
-#include "engine/text_list.hpp"
+#include "engine/text_fields.hpp"
 
 namespace fs = std::filesystem;
 
