@@ -173,12 +173,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
                                     Eigen::Map<const Eigen::VectorXd>(paired[q].data(), Eigen::Index(m));
         sum += one, sum2 += one.cwiseProduct(one);
       }
-      const Eigen::VectorXd mean = sum / n;
-      // The variance of the mean response (zero from a single seed: then trusted as it is).
-      const Eigen::VectorXd var =
-          n > 1 ? Eigen::VectorXd(((sum2 / n - mean.cwiseProduct(mean)) * (n / (n - 1)) / n).cwiseMax(0.0))
-                : Eigen::VectorXd::Zero(Eigen::Index(m));
-      return Read{strength, mean, var.cwiseSqrt()};
+      return paired_read(strength, sum, sum2, n);
     };
     for (const auto& level : c.more)
       if (level.runs.size() != c.runs.size() || !(level.strength != 0))
@@ -493,8 +488,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   std::stable_sort(r.which.begin(), r.which.end(),
                    [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
   if (r.gap && r.which.size() >= 2)
-    r.mixture = fit_mixture(d, base, y, k_fine, pseudo, chi2_scale, r, responses, responses_without, s_grids, aic0,
-                            p_value, p_release_frame);
+    r.mixture = fit_mixture({d, base, y, k_fine, pseudo, chi2_scale, aic0, p_value, p_release_frame}, r,
+                            {responses, responses_without, s_grids});
 
   auto at_end = [&](double k) { return k <= grid.front() || k >= grid.back(); };
   r.k_at_grid_end = at_end(r.k) || (!r.which.empty() && at_end(r.which.front().k));

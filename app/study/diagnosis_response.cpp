@@ -7,6 +7,13 @@
 
 namespace cohesim::app::diag {
 
+Read paired_read(double s, const Eigen::VectorXd& sum, const Eigen::VectorXd& sum2, double n) {
+  const Eigen::VectorXd mean = sum / n;
+  const Eigen::VectorXd var = n > 1 ? Eigen::VectorXd(((sum2 / n - mean.cwiseProduct(mean)) / (n - 1)).cwiseMax(0.0))
+                                    : Eigen::VectorXd::Zero(sum.size());
+  return {s, mean, var.cwiseSqrt()};
+}
+
 void response_at(const std::vector<Read>& reads, double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
   size_t a = 0;
   while (a + 2 < reads.size() && s > reads[a + 1].s) ++a;
@@ -67,10 +74,7 @@ std::optional<Cross> cross_term(const DiagnosisData& d, size_t a, size_t b, cons
         const Eigen::VectorXd one = row(level.runs[q]) - row(alone[q]) - row(measured[q]) + row(paired[q]);
         sum += one, sum2 += one.cwiseProduct(one);
       }
-      const Eigen::VectorXd mean = sum / double(n);
-      const Eigen::VectorXd var =
-          n > 1 ? Eigen::VectorXd(((sum2 / double(n) - mean.cwiseProduct(mean)) / double(n - 1)).cwiseMax(0.0)) : zero;
-      reads.push_back({level.strength, mean, var.cwiseSqrt()});
+      reads.push_back(paired_read(level.strength, sum, sum2, double(n)));
     }
     std::sort(reads.begin(), reads.end(), [](const Read& p, const Read& q) { return p.s < q.s; });
     levels.emplace_back(j->physical_strength, tabulate(reads, grid_m));

@@ -17,6 +17,11 @@ struct Read {
   Eigen::VectorXd mean, sd;
 };
 
+// A response read from n paired differences (a candidate's run less its base run of the same packing): their
+// mean from the sum and the sum of squares, and the sd of that mean (0 from a single pair, then trusted as it
+// is).
+Read paired_read(double s, const Eigen::VectorXd& sum, const Eigen::VectorXd& sum2, double n);
+
 // The response at strength s: between the two strengths read around it, or along the outermost segment
 // beyond them; `extra` the variance of that shift.
 void response_at(const std::vector<Read>& reads, double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra);

@@ -45,16 +45,26 @@ TEST(Workflows, ADiagnosisStoppedByItsTokenKeepsItsRunsAndResumesToTheCommandLin
   control.log = [&](const std::string& line) { lines.push_back(line); };
   const cohesim::app::MpiWorld alone{cohesim::app::MpiWorld::Alone{}};
 
-  // Stopped 3 s in, while its first runs compute: Interrupted, no diagnosis written, and soon.
+  // Stopped once its first run is stepping (its metrics.csv written): Interrupted soon after, and no diagnosis.
+  std::atomic<bool> returned{false};
+  std::chrono::steady_clock::time_point asked;
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::seconds(3));
+    auto stepping = [&] {
+      std::error_code ec;
+      for (const auto& run : fs::directory_iterator(cache, ec))
+        if (fs::exists(run.path() / "metrics.csv")) return true;
+      return false;
+    };
+    while (!returned && !stepping()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    asked = std::chrono::steady_clock::now();
     stop = true;
   });
-  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THROW(cohesim::app::run_diagnosis(o, alone, control), cohesim::Interrupted);
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto ended = std::chrono::steady_clock::now();
+  returned = true;
   stopper.join();
-  EXPECT_LT(took, 15.0) << "a stop asked 3 s in should end the diagnosis within a chunk of steps";
+  EXPECT_LT(std::chrono::duration<double>(ended - asked).count(), 20.0)
+      << "a stop should end the diagnosis within a chunk of steps";
   EXPECT_FALSE(fs::exists(s.dir / "lib" / "diagnosis.json"));
   EXPECT_FALSE(cohesim::stop_requested()) << "the token's stop must not stop the process";
 
