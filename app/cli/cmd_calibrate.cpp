@@ -1,7 +1,6 @@
 // `cohesim calibrate CASE --against TABLE|CLIP`: the calibrate workflow (app/workflows/calibrate.hpp) on this
 // process's MPI world, stopped by SIGINT or SIGTERM (its finished runs stay in the cache), its result printed.
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -10,14 +9,6 @@
 #include "app/workflows/calibrate.hpp"
 
 namespace cohesim::app {
-namespace {
-
-void on_signal(int) {
-  request_stop();
-  std::signal(SIGINT, SIG_DFL);
-}
-
-}  // namespace
 
 Command add_calibrate_command(CLI::App& app) {
   auto* sub = app.add_subcommand(
@@ -27,8 +18,7 @@ Command add_calibrate_command(CLI::App& app) {
   add_calibrate_options(*sub, *o);
   return [o] {
     MpiWorld world;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    stop_on_signals();
     for (const std::string& line : calibration_summary(run_calibration(*o, world))) std::printf("%s\n", line.c_str());
     return 0;
   };

@@ -4,7 +4,6 @@
 //
 //   DIR/diagnosis.json, DIR/report.md and its plots (app/film/diagnosis_report.hpp)
 
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -13,14 +12,6 @@
 #include "app/workflows/diagnose.hpp"
 
 namespace cohesim::app {
-namespace {
-
-void on_signal(int) {
-  request_stop();
-  std::signal(SIGINT, SIG_DFL);
-}
-
-}  // namespace
 
 Command add_diagnose_command(CLI::App& app) {
   auto* sub = app.add_subcommand(
@@ -30,8 +21,7 @@ Command add_diagnose_command(CLI::App& app) {
   add_diagnose_options(*sub, *o);
   return [o] {
     MpiWorld world;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    stop_on_signals();
     for (const std::string& line : diagnosis_summary(run_diagnosis(*o, world))) std::printf("%s\n", line.c_str());
     return 0;
   };

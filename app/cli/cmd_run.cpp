@@ -1,5 +1,4 @@
 // `cohesim run CASE.toml [--set key=value]... [--out DIR] [--force] [--resume]`
-#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -65,11 +64,6 @@ std::string default_run_dir(const Case& c) {
   return "runs/" + c.name + "-" + stamp;
 }
 
-void on_signal(int) {
-  request_stop();
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends at once
-}
-
 }  // namespace
 
 Command add_run_command(CLI::App& app) {
@@ -109,8 +103,7 @@ Command add_run_command(CLI::App& app) {
       options.frame_every = live->every();
       options.on_frame = [&live](const Simulation& sim, double) { live->frame(sim); };
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    stop_on_signals();
     const RunStatus status = run_case(c, dir, options);
     if (live && status == RunStatus::completed) {
       live->finish();

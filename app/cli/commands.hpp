@@ -8,6 +8,10 @@ namespace cohesim::app {
 
 using Command = std::function<int()>;
 
+// SIGINT and SIGTERM ask the command to stop (request_stop: a run checkpoints at its next chunk, a study keeps
+// its finished runs); a second SIGINT ends it at once.
+void stop_on_signals();
+
 Command add_run_command(CLI::App& app);
 Command add_keys_command(CLI::App& app);
 Command add_liggghts_command(CLI::App& app);

@@ -1,6 +1,7 @@
 // cohesim: one executable, one subcommand per job. Exit status: 0 success, 2 bad input, 1 failure,
 // 130 interrupted (the run can be resumed).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -8,7 +9,25 @@
 
 #include "app/cli/commands.hpp"
 #include "engine/errors.hpp"
+#include "engine/stop_request.hpp"
 #include "engine/version.hpp"
+
+namespace cohesim::app {
+namespace {
+
+void on_signal(int) {
+  request_stop();
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends at once
+}
+
+}  // namespace
+
+void stop_on_signals() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+}  // namespace cohesim::app
 
 int main(int argc, char** argv) {
   CLI::App app{"cohesim: a laboratory for cohesive particle sedimentation (CFD-DEM, rendering, footage analysis)"};
