@@ -12,8 +12,11 @@
 #                                  blob stays compact above about 8000 on the quick grid)
 #   K_PUBLISHED="1000:9000:1000"   the as-published model's
 #   K_YOUNG="2000:14000:1000"      the Young's-modulus study's (the same pull-off force moves k as Y^(2/3))
+#   K_REFINE="8000:9000:250"       the physical model's grid again, finer, where its blob turns from dispersing to
+#                                  compact (step refine; set from the calibrate step's runs)
 #   SEEDS=2                        packings per k
-#   STEPS="calibrate young diagnose"  which parts to run
+#   STEPS="calibrate refine young diagnose"  which parts to run
+#   DIAGNOSES="fig13-physical table3-physical table3-as-published"  which diagnoses the diagnose step makes
 #   WORKERS=2 THREADS=1            runs at a time and threads per run
 #   RESULTS=DIR                    where the summary goes (default bench/results/paper-calibration)
 # Resumable: finished runs are read from the cache, interrupted ones continue from their checkpoints. About
@@ -26,8 +29,10 @@ WORK=${1:-$ROOT/runs/paper-calibration}
 K_PHYSICAL=${K_PHYSICAL:-3000:12000:1000}
 K_PUBLISHED=${K_PUBLISHED:-1000:9000:1000}
 K_YOUNG=${K_YOUNG:-2000:14000:1000}
+K_REFINE=${K_REFINE:-8000:9000:250}
 SEEDS=${SEEDS:-2}
-STEPS=${STEPS:-calibrate young diagnose}
+STEPS=${STEPS:-calibrate refine young diagnose}
+DIAGNOSES=${DIAGNOSES:-fig13-physical table3-physical table3-as-published}
 WORKERS=${WORKERS:-2}
 THREADS=${THREADS:-1}
 RESULTS=${RESULTS:-$ROOT/bench/results/paper-calibration}
@@ -51,6 +56,14 @@ for step in $STEPS; do
             --out "$WORK/calibrate-$model-$reading"
         done
       done ;;
+    refine)
+      for reading in front centroid; do
+        table=$PAPER/table3.csv
+        [[ $reading == centroid ]] && table=$PAPER/table3-read-as-centroid.csv
+        log "calibrate physical on the finer grid $K_REFINE, Table 3 read as $reading"
+        "$COHESIM" calibrate "$CASES/paper-85C.toml" --against "$table" --k "$K_REFINE" "${pool[@]}" \
+          --out "$WORK/calibrate-physical-$reading-fine"
+      done ;;
     young)
       for Y in 5e5 1e6 2e6; do
         for reading in front centroid; do
@@ -62,19 +75,27 @@ for step in $STEPS; do
         done
       done ;;
     diagnose)
-      log "diagnose the paper's simulated velocities (Fig. 13) against the physical case"
-      "$COHESIM" diagnose "$CASES/paper-85C.toml" --against "$PAPER/fig13-simulated-85C-k4000.csv" --noise 0.005 \
-        --effects buoyancy_deficit,added_mass --candidate density:particles.density=953 --k "$K_PHYSICAL" \
-        "${pool[@]}" --out "$WORK/diagnose-fig13-physical"
-      log "diagnose Table 3 against the physical case"
-      "$COHESIM" diagnose "$CASES/paper-85C.toml" --against "$PAPER/table3-read-as-centroid.csv" --noise 0.005 \
-        --effects buoyancy_deficit,added_mass,drag_closure,release --k "$K_PHYSICAL" "${pool[@]}" \
-        --out "$WORK/diagnose-table3-physical"
-      log "diagnose Table 3 against the as-published case"
-      "$COHESIM" diagnose "$CASES/paper-85C-as-published.toml" --against "$PAPER/table3-read-as-centroid.csv" \
-        --noise 0.005 --effects added_mass,drag_closure,release --k "$K_PUBLISHED" "${pool[@]}" \
-        --out "$WORK/diagnose-table3-as-published" ;;
-    *) echo "error: unknown step '$step' (calibrate, young, diagnose)" >&2; exit 2 ;;
+      for diagnosis in $DIAGNOSES; do
+        case $diagnosis in
+          fig13-physical)
+            log "diagnose the paper's simulated velocities (Fig. 13) against the physical case"
+            "$COHESIM" diagnose "$CASES/paper-85C.toml" --against "$PAPER/fig13-simulated-85C-k4000.csv" --noise 0.005 \
+              --effects buoyancy_deficit,added_mass --candidate density:particles.density=953 --k "$K_PHYSICAL" \
+              "${pool[@]}" --out "$WORK/diagnose-fig13-physical" ;;
+          table3-physical)
+            log "diagnose Table 3 against the physical case"
+            "$COHESIM" diagnose "$CASES/paper-85C.toml" --against "$PAPER/table3-read-as-centroid.csv" --noise 0.005 \
+              --effects buoyancy_deficit,added_mass,drag_closure,release --k "$K_PHYSICAL" "${pool[@]}" \
+              --out "$WORK/diagnose-table3-physical" ;;
+          table3-as-published)
+            log "diagnose Table 3 against the as-published case"
+            "$COHESIM" diagnose "$CASES/paper-85C-as-published.toml" --against "$PAPER/table3-read-as-centroid.csv" \
+              --noise 0.005 --effects added_mass,drag_closure,release --k "$K_PUBLISHED" "${pool[@]}" \
+              --out "$WORK/diagnose-table3-as-published" ;;
+          *) echo "error: unknown diagnosis '$diagnosis' (fig13-physical, table3-physical, table3-as-published)" >&2; exit 2 ;;
+        esac
+      done ;;
+    *) echo "error: unknown step '$step' (calibrate, refine, young, diagnose)" >&2; exit 2 ;;
   esac
 done
 python3 "$ROOT/bench/paper_calibration.py" "$WORK" "$RESULTS"
