@@ -4,6 +4,7 @@ find_package(MPI REQUIRED COMPONENTS C)  # OpenMPI: calibration ensembles across
 add_library(cohesim_study STATIC
   calibration.cpp
   diagnosis.cpp
+  diagnosis_alike.cpp
   diagnosis_checks.cpp
   diagnosis_distributions.cpp
   diagnosis_grids.cpp

@@ -12,6 +12,7 @@
 #include <tuple>
 #include <utility>
 
+#include "app/study/diagnosis_alike.hpp"
 #include "app/study/diagnosis_checks.hpp"
 #include "app/study/diagnosis_distributions.hpp"
 #include "app/study/diagnosis_grids.hpp"
@@ -375,115 +376,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
   const Eigen::VectorXd dmu = (base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo);
 
-  // Each candidate's detectable strength. For a signature linear in s (g per unit strength, sd_g the sd of its
-  // seed mean) the fitted mode scatters about s by sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
-  // s, its component along k's own direction removed since k is refitted (the Fisher information of s with k
-  // profiled out) and widened by the chi-square's scale, or by the packing sd when that is larger. The effect
-  // is named when both improvement tests pass, |ŝ| > z_c sigma_s and |ŝ| > z_c packing sd (z_c² the χ²₁
-  // quantile at alpha/candidates), which also clears its interval of 0 (1.645 packing sd); with probability 0.8
-  // when s is a further z = 0.8416 of the larger scatter beyond.
-  if (!d.candidates.empty()) {
-    const double tail = d.alpha / double(d.candidates.size());
-    const double z_c = std::sqrt(
-        boost::math::quantile(boost::math::complement(boost::math::chi_squared_distribution<double>(1), tail)));
-    // The standard normal's 80% quantile, to the four digits the scoreboards were made with.
-    const double z_power = 0.8416;
-    for (size_t e = 0; e < r.which.size(); ++e) {
-      CandidateFit& fit = r.which[e];
-      const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), Eigen::Index(m));
-      double s = 0;
-      for (int it = 0; it < 50; ++it) {  // the signature's own variance grows with s: a fixed point
-        Eigen::MatrixXd sigma = sigma0;
-        sigma.diagonal() += (s * sd_g).cwiseAbs2();
-        const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-        Eigen::VectorXd wk = llt.matrixL().solve(dmu);
-        if (wk.norm() > 0) wk.normalize();
-        Eigen::VectorXd w = llt.matrixL().solve(signature[e]);
-        w -= wk * wk.dot(w);
-        if (!(w.norm() > 0)) {
-          s = std::numeric_limits<double>::infinity();
-          break;
-        }
-        const double sigma_s = std::sqrt(chi2_scale) / w.norm();
-        const double next = (z_c + z_power) * std::max(sigma_s, fit.packing_sd);
-        const bool settled = std::abs(next - s) <= 1e-6 * next;
-        s = next;
-        if (settled) break;
-      }
-      fit.detectable = s;
-    }
-  }
-
-  // Candidates the data cannot tell apart: whitened signatures, with the direction of k projected out.
-  auto observable_name = [&](size_t j) {
-    char where[96];
-    std::snprintf(where, sizeof where, "%s at %g s", d.metric[j].c_str(), d.time[j]);
-    return std::string(where);
-  };
-  if (!d.candidates.empty()) {
-    const Eigen::LLT<Eigen::MatrixXd> llt(sigma0);
-    Eigen::VectorXd wk = llt.matrixL().solve(dmu);
-    if (wk.norm() > 0) wk.normalize();
-    std::vector<Eigen::VectorXd> w;
-    for (const auto& g : signature) {
-      Eigen::VectorXd v = llt.matrixL().solve(g);
-      v -= wk * wk.dot(v);
-      w.push_back(v.norm() > 0 ? Eigen::VectorXd(v.normalized()) : v);
-    }
-    // Where two candidates' (standardised) signatures differ most: the measurement that would separate them.
-    auto separating = [&](size_t a, size_t c, double cosine) {
-      Eigen::Index at = 0;
-      const Eigen::VectorXd sd = sigma0.diagonal().cwiseSqrt();
-      const Eigen::VectorXd ga = signature[a].cwiseQuotient(sd), gc = signature[c].cwiseQuotient(sd);
-      const Eigen::VectorXd diff =
-          ga / std::max(ga.norm(), 1e-300) - gc / std::max(gc.norm(), 1e-300) * (cosine < 0 ? -1.0 : 1.0);
-      diff.cwiseAbs().maxCoeff(&at);
-      return observable_name(size_t(at));
-    };
-    for (size_t a = 0; a < w.size(); ++a)
-      for (size_t c = a + 1; c < w.size(); ++c) {
-        const double cosine = w[a].dot(w[c]);
-        if (std::abs(cosine) <= 0.95) continue;
-        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, separating(a, c, cosine), cosine,
-                           std::abs(r.which[a].criterion - r.which[c].criterion), false});
-      }
-    // Two that both explain the gap, their criteria less than 2 apart, are as good an answer as each other
-    // (Burnham & Anderson 2002, sec. 2.6: a model within 2 of the best's AIC has substantial support), whatever
-    // their signatures' angle: a response curved in s, or each fit's k, can make unlike signatures fit alike.
-    // They are separated where their fitted predictions differ most against the sd of that difference.
-    for (size_t a = 0; a < w.size(); ++a)
-      for (size_t c = a + 1; c < w.size(); ++c) {
-        const CandidateFit &fa = r.which[a], &fc = r.which[c];
-        const double cosine = w[a].dot(w[c]);
-        if (std::abs(cosine) > 0.95) continue;  // flagged by their signatures above
-        if (!fa.explains || !fc.explains || !(std::abs(fa.criterion - fc.criterion) < 2)) continue;
-        size_t at = 0;
-        double most = -1;
-        for (size_t j = 0; j < m; ++j)
-          if (const double z = std::abs(fa.mean[j] - fc.mean[j]) / std::hypot(fa.sd[j], fc.sd[j]); z > most)
-            most = z, at = j;
-        r.alike.push_back(
-            {fa.effect, fc.effect, observable_name(at), cosine, std::abs(fa.criterion - fc.criterion), true});
-      }
-    // Two that act through a case key in common (a buoyancy deficit and a particle density error both change the
-    // net weight) are alike by construction, whatever their signatures' angle on this experiment.
-    auto flagged = [&](const std::string& a, const std::string& b) {
-      for (const auto& x : r.alike)
-        if ((x.a == a && x.b == b) || (x.a == b && x.b == a)) return true;
-      return false;
-    };
-    for (size_t a = 0; a < w.size(); ++a)
-      for (size_t c = a + 1; c < w.size(); ++c) {
-        const auto& ka = d.candidates[a].acts_through;
-        bool shared = false;
-        for (const std::string& key : d.candidates[c].acts_through)
-          shared = shared || std::find(ka.begin(), ka.end(), key) != ka.end();
-        if (!shared || flagged(d.candidates[a].effect, d.candidates[c].effect)) continue;
-        const double cosine = w[a].dot(w[c]);
-        r.alike.push_back({d.candidates[a].effect, d.candidates[c].effect, separating(a, c, cosine), cosine,
-                           std::abs(r.which[a].criterion - r.which[c].criterion), false, true});
-      }
-  }
+  set_detectable_strengths(r.which, signature, sigma0, dmu, chi2_scale, d.alpha / double(d.candidates.size()));
+  r.alike = alike_candidates(d, r.which, signature, sigma0, dmu);
 
   std::stable_sort(r.which.begin(), r.which.end(),
                    [](const CandidateFit& a, const CandidateFit& b) { return a.criterion < b.criterion; });
