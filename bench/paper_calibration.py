@@ -54,20 +54,24 @@ def main():
         lines.append(f"| {name} | {j['k_best']:.0f} | [{j['k_interval'][0]:.0f}, {j['k_interval'][1]:.0f}] | "
                      f"{'yes' if j['interval_at_grid_edge'] else 'no'} | {j['correlation']['k_best']:.0f} | "
                      f"{grid[0]:.0f}-{grid[-1]:.0f} ({len(grid)}) | {j['seeds']} |")
-    lines += ["", "| diagnosis | verdict | strength [90%] | k [90%] | gap reduced | alike |", "|---|---|---|---|---|---|"]
-    for name in ("diagnose-fig13-physical", "diagnose-table3-physical", "diagnose-table3-as-published"):
+    lines += ["", "| diagnosis | verdict | base k [90%], p | leading candidate: strength [90%] | its k [90%] | gap reduced | alike |",
+              "|---|---|---|---|---|---|---|"]
+    for name in ("diagnose-fig13-physical", "diagnose-fig13-physical-fine", "diagnose-table3-physical",
+                 "diagnose-table3-as-published"):
         path = os.path.join(work, name, "diagnosis.json")
         if not os.path.isfile(path):
             missing.append(name)
             continue
-        j = load(path, ("verdict", "which", "k", "k_interval", "alike"))
-        top = next((w for w in j["which"] if w.get("effect") == j["verdict"]), None)
-        strength = (f"{top['strength']:.3g} [{top['interval'][0]:.3g}, {top['interval'][1]:.3g}]" if top else "—")
-        k = (f"{top['k']:.0f} [{top['k_interval'][0]:.0f}, {top['k_interval'][1]:.0f}]" if top else
-             f"{j['k']:.0f} [{j['k_interval'][0]:.0f}, {j['k_interval'][1]:.0f}]")
+        j = load(path, ("verdict", "which", "k", "k_interval", "p", "alike"))
+        # The leading candidate, named or not (a verdict of no gap still ranks them).
+        top = j["which"][0] if j["which"] else None
+        base = f"{j['k']:.0f} [{j['k_interval'][0]:.0f}, {j['k_interval'][1]:.0f}], p = {j['p']:.2g}"
+        strength = (f"{top['effect']} {top['strength']:.3g} [{top['interval'][0]:.3g}, {top['interval'][1]:.3g}]"
+                    f"{'' if top.get('explains') else ' (not named)'}" if top else "—")
+        k = f"{top['k']:.0f} [{top['k_interval'][0]:.0f}, {top['k_interval'][1]:.0f}]" if top else "—"
         reduced = f"{100 * top['gap_reduction']:.0f}%" if top else "—"
         alike = "; ".join(f"{a['a']} ~ {a['b']} (cos {a['cosine']:.2f})" for a in j["alike"]) or "none"
-        lines.append(f"| {name} | {j['verdict']} | {strength} | {k} | {reduced} | {alike} |")
+        lines.append(f"| {name} | {j['verdict']} | {base} | {strength} | {k} | {reduced} | {alike} |")
         os.makedirs(os.path.join(results, name), exist_ok=True)
         for f in ("diagnosis.json", "report.md"):
             if os.path.isfile(os.path.join(work, name, f)):
