@@ -1,5 +1,11 @@
 #include "app/study/diagnosis_mixture.hpp"
 
+#include <algorithm>
+
+#include "app/study/diagnosis_checks.hpp"
+#include "app/study/diagnosis_distributions.hpp"
+#include "app/study/diagnosis_grids.hpp"
+
 namespace cohesim::app::diag {
 
 PairMode pair_mode(const Predictive& base, const Eigen::VectorXd& y, const std::vector<double>& k_grid,

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -12,9 +11,6 @@
 #include <vector>
 
 #include "app/study/diagnosis.hpp"
-#include "app/study/diagnosis_checks.hpp"
-#include "app/study/diagnosis_distributions.hpp"
-#include "app/study/diagnosis_grids.hpp"
 #include "app/study/diagnosis_response.hpp"
 
 namespace cohesim::app::diag {
