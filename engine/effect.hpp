@@ -1,4 +1,4 @@
-// Effects the paper's model leaves out (shared/PHYSICS.md, "Effects the paper's model leaves out"), each a
+// Effects the paper's model leaves out (docs/effects.md), each a
 // switchable model with a physical strength: `effects.<name>.enabled` (off by default),
 // `effects.<name>.strength`, and the effect's own options `effects.<name>.<option>`.
 //

@@ -1,5 +1,5 @@
 // Polydispersity: the swollen particles are not all alike — the paper's 85 °C particles span d = 510–530 µm
-// and ρ = 853–867 kg/m³ (shared/PHYSICS.md), ±6% in a single particle's settling speed. The blob is packed
+// and ρ = 853–867 kg/m³ (docs/effects.md), ±6% in a single particle's settling speed. The blob is packed
 // from diameters and densities drawn uniformly about the nominal ones (packing.hpp, draw_particle_sizes):
 // mean the nominal value, relative standard deviation the strength (diameter) and the option (density).
 // Defaults: the paper's ranges read as uniform, (20/520)/√12 = 0.011 and (14/860)/√12 = 0.0047.

@@ -1,5 +1,5 @@
 // Velocity window: a velocity table's v = s/t may be read per 0.2-s interval, from the release, or nearly
-// instantaneously (shared/PHYSICS.md); the table says which, but the reading may have used another. This one
+// instantaneously (docs/effects.md); the table says which, but the reading may have used another. This one
 // reads v(t) = (z(t − W) − z(t))/W. Exact: on a front at constant acceleration a, v(t) = a (t − W/2).
 #include "engine/effect.hpp"
 #include "engine/errors.hpp"

@@ -12,6 +12,7 @@ set(COHESIM_GTEST_PROPERTIES ENVIRONMENT "${COHESIM_TEST_CACHE}" ENVIRONMENT_MOD
 
 add_executable(engine_tests
   engine/test_effects.cpp
+  engine/test_piecewise_linear.cpp
   engine/test_effect_physics.cpp
   engine/test_case.cpp
   engine/test_cfdem_options.cpp

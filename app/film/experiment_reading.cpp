@@ -16,6 +16,7 @@
 #include "app/film/velocity_table.hpp"
 #include "app/study/ensemble.hpp"
 #include "engine/errors.hpp"
+#include "engine/metrics.hpp"
 #include "engine/text_fields.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/gl_context.hpp"
@@ -205,8 +206,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
   std::vector<double> areas;
   for (size_t i = 0; i < clip.time.size(); ++i)
     if (clip.time[i] > 0 && clip.blob[i].found) areas.push_back(clip.blob[i].area_m2);
-  std::nth_element(areas.begin(), areas.begin() + std::ptrdiff_t(areas.size() / 2), areas.end());
-  const double area = areas.empty() ? 0.0 : areas[areas.size() / 2];
+  const double area = quantile(areas, 0.5);  // 0 when the blob is never found
   std::map<std::string, double> noise, rounding;
   for (const auto& m : metrics) {
     std::vector<double> resting, falling;

@@ -6,6 +6,7 @@
 #include "engine/errors.hpp"
 #include "engine/file_util.hpp"
 #include "engine/measurement.hpp"
+#include "engine/piecewise_linear.hpp"
 #include "engine/run_manifest.hpp"
 #include "engine/text_fields.hpp"
 
@@ -18,11 +19,9 @@ double Metrics::at(double time, const std::string& column) const {
   if (c >= names.size()) throw InputError("metrics.csv has no column " + column);
   if (rows.empty() || time < rows.front()[0] - 1e-9 || time > rows.back()[0] + 1e-9)
     throw InputError("the run does not cover t = " + std::to_string(time) + " s");
-  size_t i = 1;
-  while (i < rows.size() && rows[i][0] < time) ++i;
-  if (i >= rows.size()) return rows.back()[c];
-  const double t0 = rows[i - 1][0], t1 = rows[i][0], f = t1 > t0 ? (time - t0) / (t1 - t0) : 0.0;
-  return rows[i - 1][c] * (1 - f) + rows[i][c] * f;
+  const Bracket b = bracket(
+      rows.size(), [&](size_t i) { return rows[i][0]; }, time);
+  return blend(rows[b.lo][c], rows[b.hi][c], b.f);
 }
 
 Metrics read_metrics(const fs::path& file) {

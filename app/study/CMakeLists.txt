@@ -10,6 +10,7 @@ add_library(cohesim_study STATIC
   diagnosis_grids.cpp
   diagnosis_mixture.cpp
   diagnosis_response.cpp
+  diagnosis_single.cpp
   ensemble.cpp
   read_again.cpp
   mpi_world.cpp

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "engine/errors.hpp"
+#include "engine/piecewise_linear.hpp"
 
 namespace cohesim::app {
 namespace {
@@ -127,9 +128,8 @@ Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) con
 }
 
 std::pair<size_t, double> Predictive::locate(double k) const {
-  const size_t i = std::min<size_t>(size_t(std::upper_bound(k_.begin(), k_.end(), k) - k_.begin()), k_.size() - 1);
-  const size_t lo = i ? i - 1 : 0;
-  return {lo, std::clamp((k - k_[lo]) / (k_[lo + 1] - k_[lo]), 0.0, 1.0)};
+  const Bracket b = bracket(k_, k);
+  return {b.lo, b.f};
 }
 
 Eigen::VectorXd Predictive::mean(double k) const {
@@ -238,12 +238,7 @@ CalibrationResult calibrate(const CalibrationData& d, double shrinkage, const Le
   const double total = cdf.back();
   for (auto& p : r.posterior) p /= total;
   for (auto& c : cdf) c /= total;
-  auto quantile = [&](double q) {
-    const size_t i = size_t(std::lower_bound(cdf.begin(), cdf.end(), q) - cdf.begin());
-    if (i == 0) return r.k_fine.front();
-    const double f = (q - cdf[i - 1]) / std::max(cdf[i] - cdf[i - 1], 1e-300);
-    return r.k_fine[i - 1] + f * (r.k_fine[i] - r.k_fine[i - 1]);
-  };
+  auto quantile = [&](double q) { return piecewise_linear(cdf, r.k_fine, q); };  // the inverse of the cdf
   r.k_best = r.k_fine[size_t(std::max_element(log_l.begin(), log_l.end()) - log_l.begin())];
   r.k_low = r.posterior_low = quantile(0.05), r.k_high = r.posterior_high = quantile(0.95);
   double mean = 0, second = 0;

@@ -2,19 +2,15 @@
 
 #include <algorithm>
 
+#include "engine/piecewise_linear.hpp"
+
 namespace cohesim::app::diag {
 
 std::pair<double, double> highest_density_90(const std::vector<double>& grid, const std::vector<double>& weight) {
   const size_t n = grid.size();
   std::vector<double> cdf(n, 0.0);
   for (size_t q = 1; q < n; ++q) cdf[q] = cdf[q - 1] + 0.5 * (weight[q - 1] + weight[q]) * (grid[q] - grid[q - 1]);
-  auto s_at = [&](double mass) {
-    const size_t q = size_t(std::lower_bound(cdf.begin(), cdf.end(), mass) - cdf.begin());
-    if (q == 0) return grid.front();
-    if (q >= n) return grid.back();
-    const double f = (mass - cdf[q - 1]) / std::max(cdf[q] - cdf[q - 1], 1e-300);
-    return grid[q - 1] + f * (grid[q] - grid[q - 1]);
-  };
+  auto s_at = [&](double mass) { return piecewise_linear(cdf, grid, mass); };  // the inverse of the cdf
   std::pair<double, double> best{grid.front(), grid.back()};
   for (int q = 0; q <= 400; ++q) {
     const double from = 0.1 * cdf.back() * q / 400;

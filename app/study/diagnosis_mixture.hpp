@@ -4,13 +4,13 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include "app/study/diagnosis.hpp"
+#include "app/study/diagnosis_context.hpp"
 #include "app/study/diagnosis_response.hpp"
 
 namespace cohesim::app::diag {
@@ -72,27 +72,6 @@ PairPoint polished(const DiagnosisData& d, size_t ia, size_t ib, bool crossed, c
                    const Eigen::VectorXd& y, const std::vector<double>& k_fine, const Tabulated& ta,
                    const Tabulated& tb, const std::vector<Read>& ra, const std::vector<Read>& rb, PairPoint mode,
                    size_t left = kNoSeedLeft);
-
-// What every fit of one diagnosis shares: the data, the base's predictive and the experiment y, the fine k grid,
-// the base's packings read as experiments, the chi-square's scale, the base's AIC, and the tests of a residual
-// (its p-value with `fitted` parameters taken off, and the release frame's).
-struct FitContext {
-  const DiagnosisData& d;
-  const Predictive& base;
-  const Eigen::VectorXd& y;
-  const std::vector<double>& k_fine;
-  const LeaveOneSeedOut& pseudo;
-  double chi2_scale, aic0;
-  std::function<double(double k, const Eigen::VectorXd& z, double fitted)> p_value;
-  std::function<double(double k, const Eigen::VectorXd& z)> p_release_frame;
-};
-
-// Every candidate's response: as given, without each seed's runs in turn, and the strengths its fit ranges over.
-struct Responses {
-  std::vector<std::vector<Read>> as_given;              // [candidate]
-  std::vector<std::vector<std::vector<Read>>> without;  // [candidate][seed left out]
-  std::vector<std::vector<double>> s_grids;             // [candidate]
-};
 
 // Two effects at once: every pair of candidates, (k, s_a, s_b) fitted together, the two responses added (their
 // variances too, and their cross term where the two were read together: cross_term). The best pair is kept when it

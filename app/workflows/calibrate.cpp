@@ -64,7 +64,8 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   // analysis reads (metrics) and a checkpoint to resume from.
   std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
   if (o.plan) {  // for an external driver: one run per index
-    CalibrateOutcome planned{CalibrateOutcome::Kind::planned, world.rank() == 0, out};
+    CalibrateOutcome planned;
+    planned.kind = CalibrateOutcome::Kind::planned, planned.root = world.rank() == 0, planned.out = out;
     if (!planned.root) return planned;
     make_directories((out / "members").string());
     std::string csv = "index,tag,k_J_m3,seed,hash,case,run_dir\n";
@@ -83,7 +84,8 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   }
   EnsembleOptions eo = control.applied_to(rank_ensemble_options(world, cache, o.workers, o.threads));
   if (o.only >= 0) {
-    CalibrateOutcome one{CalibrateOutcome::Kind::one_run, world.rank() == 0, out};
+    CalibrateOutcome one;
+    one.kind = CalibrateOutcome::Kind::one_run, one.root = world.rank() == 0, one.out = out;
     if (!one.root) return one;  // one run: one rank
     if (size_t(o.only) >= members.size())
       throw InputError("--only " + std::to_string(o.only) + ": the plan has " + std::to_string(members.size()) +
@@ -96,7 +98,8 @@ CalibrateOutcome run_calibration(const CalibrateOptions& o, const MpiWorld& worl
   }
   const EnsembleReport rep = run_on_ranks(world, members, eo);
   const int computed = world.sum(rep.computed + rep.resumed);
-  CalibrateOutcome done{CalibrateOutcome::Kind::calibrated, world.rank() == 0, out};
+  CalibrateOutcome done;
+  done.kind = CalibrateOutcome::Kind::calibrated, done.root = world.rank() == 0, done.out = out;
   if (!done.root) return done;
 
   // The analysis, on rank 0: every run read back from the cache.

@@ -33,7 +33,7 @@ struct CalibrateOptions {
 void add_calibrate_options(CLI::App& sub, CalibrateOptions& o);
 
 struct CalibrateOutcome {
-  enum class Kind { planned, one_run, calibrated } kind;
+  enum class Kind { planned, one_run, calibrated } kind = Kind::planned;
   bool root = true;  // false on ranks other than 0, which only ran their share
   std::filesystem::path out;
   size_t runs = 0, grid_points = 0;  // planned or used

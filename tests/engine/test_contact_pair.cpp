@@ -1,5 +1,5 @@
 // Two spheres: restitution and contact time of a head-on impact, and the resting overlap of a cohesive
-// pair, against the analytic answers and against LIGGGHTS 3.8.0 (numbers in shared/PHYSICS.md).
+// pair, against the analytic answers and against LIGGGHTS 3.8.0 (numbers in docs/validation.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,7 +83,7 @@ TEST(HeadOnImpact, NearlyElasticContactTimeIsHertzian) {
 
 TEST(CohesivePair, Sjkr2RestsAtTheAnalyticOverlap) {
   // (4/3)Y*√R* δ^1.5 = 4πkR*δ  ⇒  δ = 9π²k²R*/Y*²
-  const double liggghts_overlap[] = {6.2376e-7, 9.7463e-7, 1.4035e-6};  // LIGGGHTS 3.8.0, PHYSICS.md
+  const double liggghts_overlap[] = {6.2376e-7, 9.7463e-7, 1.4035e-6};  // LIGGGHTS 3.8.0, docs/validation.md
   const double liggghts_force[] = {4.154e-6, 8.114e-6, 14.02e-6};       // N
   int n = 0;
   for (double k : {4000.0, 5000.0, 6000.0}) {
@@ -98,7 +98,7 @@ TEST(CohesivePair, Sjkr2RestsAtTheAnalyticOverlap) {
 }
 
 TEST(CohesivePair, SjkrRestsAtLiggghtsOverlap) {
-  const double liggghts_overlap[] = {1.55895e-7, 2.43546e-7, 3.50636e-7};  // LIGGGHTS 3.8.0, PHYSICS.md
+  const double liggghts_overlap[] = {1.55895e-7, 2.43546e-7, 3.50636e-7};  // LIGGGHTS 3.8.0, docs/validation.md
   const double liggghts_force[] = {0.519e-6, 1.014e-6, 1.751e-6};
   int n = 0;
   for (double k : {4000.0, 5000.0, 6000.0}) {

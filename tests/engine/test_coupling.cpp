@@ -56,7 +56,7 @@ TEST(VoidFraction, ConservesSolidVolumeAndStaysInRange) {
 
 TEST(Coupling, LoneParticleSettlesAtTheDiFeliceTerminalVelocity) {
   const double vt = difelice_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81);
-  EXPECT_NEAR(vt, 0.0194, 0.0001);  // PHYSICS.md: 0.0194 m/s, Re = 12.2
+  EXPECT_NEAR(vt, 0.0194, 0.0001);  // docs/validation.md: 0.0194 m/s, Re = 12.2
   EXPECT_NEAR(schiller_naumann_terminal_velocity(530e-6, 853, 700, 0.591e-3, 9.81), 0.0210, 0.0001);
   // 2 mm cells: within 3%. The particle drags some liquid along, so it falls a little faster.
   const double v = lone_particle_speed(case_from_toml_text("[grid]\ncells = [30, 30, 100]\n", "lone.toml"), 0.25);
