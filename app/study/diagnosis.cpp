@@ -2,15 +2,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <map>
-#include <memory>
-#include <random>
-#include <tuple>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "app/study/diagnosis_alike.hpp"
 #include "app/study/diagnosis_checks.hpp"
@@ -20,6 +16,7 @@
 #include "app/study/diagnosis_response.hpp"
 #include "app/study/diagnosis_single.hpp"
 #include "engine/errors.hpp"
+#include "engine/metrics.hpp"
 
 namespace cohesim::app {
 
@@ -87,12 +84,7 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
     const double median = t_squares_upper_quantile(0.5, dof, nu);
     ratios.push_back(e.base->whitened(f.k, e.y, none).squaredNorm() / median);
   }
-  double chi2_scale = 1;
-  if (!ratios.empty()) {
-    std::sort(ratios.begin(), ratios.end());
-    const size_t n = ratios.size();
-    chi2_scale = std::max(1.0, n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]));
-  }
+  const double chi2_scale = ratios.empty() ? 1.0 : std::max(1.0, quantile(ratios, 0.5));
   // The statistic of a residual: |z|² of the standardised residuals over that scale, fitted parameters taken
   // off the count.
   auto p_value = [&](double k, const Eigen::VectorXd& z, double fitted) {
