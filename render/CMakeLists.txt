@@ -19,6 +19,7 @@ add_library(cohesim_render STATIC
   camera.cpp
   chart.cpp
   colour_map.cpp
+  figure.cpp
   context_glfw.cpp
   context_osmesa.cpp
   gl_context.cpp

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/figure.hpp"
 #include "render/overlay.hpp"
 #include "render/renderer.hpp"
 
 namespace cohesim::render {
 double tick_step(double span, int count) {
+  if (!(span > 0)) return 1.0;
   const double raw = span / std::max(count, 1);
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
   for (double m : {1.0, 2.0, 5.0})
@@ -22,6 +24,14 @@ Image draw_chart(const Chart& chart, int width, int height) {
   Style blank;
   blank.tank = false, blank.annotations = false;
   page.draw(Scene{}, front_camera(Vec3{1, 1, 1}, width, height), blank);  // a white page
+  Overlay o;
+  draw_chart_into(chart, o, 0, 0, float(width), float(height), std::max(11.0f, 0.028f * float(height)));
+  o.flush(width, height);
+  return context->read_frame();
+}
+
+void draw_chart_into(const Chart& chart, Overlay& o, float left, float top, float right, float bottom, float text) {
+  o.rect(left, top, right, bottom, Rgb{1.0f, 1.0f, 1.0f});
   double x_min = 1e300, x_max = -1e300, y_min = chart.y_min, y_max = chart.y_max;
   const bool fit_y = !(y_max > y_min);
   if (fit_y) y_min = 1e300, y_max = -1e300;
@@ -32,57 +42,65 @@ Image draw_chart(const Chart& chart, int width, int height) {
       for (double v : {s.y[i], s.lo.empty() ? s.y[i] : s.lo[i], s.hi.empty() ? s.y[i] : s.hi[i]})
         if (std::isfinite(v)) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
     }
+  if (chart.x_max > chart.x_min) x_min = chart.x_min, x_max = chart.x_max;
   if (!(x_max > x_min)) x_min -= 0.5, x_max += 0.5;
   if (fit_y) {
     if (!(y_max > y_min)) y_min -= 0.5, y_max += 0.5;
     const double pad = 0.08 * (y_max - y_min);
     y_min -= pad, y_max += pad;
   }
-  const float text = std::max(11.0f, 0.028f * float(height));
-  const float x0 = 0.13f * float(width), x1 = 0.97f * float(width), y0 = 0.10f * float(height),
-              y1 = 0.85f * float(height);
+  const double xs = tick_step(x_max - x_min, 6), ys = tick_step(y_max - y_min, 5);
+  // Margins in text heights: the widest y tick label on the left, the title and the y axis's name above, the
+  // x tick labels and the x axis's name below.
+  float widest = 0;
+  for (double y = std::ceil(y_min / ys) * ys; y <= y_max + 1e-9 * ys; y += ys)
+    widest = std::max(widest, Overlay::text_width(tick_label(y, ys), text));
+  const float x0 = left + widest + 0.9f * text, x1 = right - 0.6f * text,
+              y0 = top + (chart.title.empty() ? 1.6f : 3.0f) * text, y1 = bottom - 2.9f * text;
   auto px = [&](double x) { return float(x0 + (x1 - x0) * (x - x_min) / (x_max - x_min)); };
   auto py = [&](double y) { return float(y1 - (y1 - y0) * (y - y_min) / (y_max - y_min)); };
   const Rgb ink{0.1f, 0.1f, 0.1f}, grid{0.85f, 0.85f, 0.85f};
-  Overlay o;
-  char label[64];
-  const double xs = tick_step(x_max - x_min, 6), ys = tick_step(y_max - y_min, 5);
   for (double x = std::ceil(x_min / xs) * xs; x <= x_max + 1e-9 * xs; x += xs) {
+    const std::string label = tick_label(x, xs);
     o.line(px(x), y0, px(x), y1, grid);
-    std::snprintf(label, sizeof label, "%g", std::abs(x) < 1e-9 * xs ? 0.0 : x);
     o.text(px(x) - 0.5f * Overlay::text_width(label, text), y1 + 0.4f * text, label, text, ink);
   }
   for (double y = std::ceil(y_min / ys) * ys; y <= y_max + 1e-9 * ys; y += ys) {
+    const std::string label = tick_label(y, ys);
     o.line(x0, py(y), x1, py(y), grid);
-    std::snprintf(label, sizeof label, "%g", std::abs(y) < 1e-9 * ys ? 0.0 : y);
-    o.text(x0 - Overlay::text_width(label, text) - 0.4f * text, py(y) - 0.5f * text, label, text, ink);
+    o.text(x0 - Overlay::text_width(label, text) - 0.4f * text, py(y) - 0.35f * text, label, text, ink);
   }
   o.line(x0, y1, x1, y1, ink), o.line(x0, y0, x0, y1, ink);
-  o.text(x0, y0 - 2.6f * text, chart.title, 1.15f * text, ink);
+  if (!chart.title.empty()) o.text(x0, y0 - 2.7f * text, chart.title, 1.1f * text, ink);
   o.text(x0, y0 - 1.3f * text, chart.y_label, text, ink);
-  o.text(x1 - Overlay::text_width(chart.x_label, text), y1 + 1.8f * text, chart.x_label, text, ink);
+  o.text(x1 - Overlay::text_width(chart.x_label, text), y1 + 1.6f * text, chart.x_label, text, ink);
   auto clip_y = [&](double y) { return std::clamp(py(y), y0, y1); };
+  auto inside_x = [&](double x) {
+    return x >= x_min - 1e-12 * (x_max - x_min) && x <= x_max + 1e-12 * (x_max - x_min);
+  };
   for (const auto& s : chart.series) {  // bands first, lines over them
     if (s.lo.size() != s.x.size() || s.hi.size() != s.x.size()) continue;
     const Rgb pale{0.55f + 0.45f * s.colour[0], 0.55f + 0.45f * s.colour[1], 0.55f + 0.45f * s.colour[2]};
     for (size_t i = 1; i < s.x.size(); ++i) {
       if (!std::isfinite(s.lo[i - 1] + s.hi[i - 1] + s.lo[i] + s.hi[i])) continue;
+      if (!inside_x(s.x[i - 1]) || !inside_x(s.x[i])) continue;
       const float a = px(s.x[i - 1]), b = px(s.x[i]);
       o.triangle(a, clip_y(s.lo[i - 1]), b, clip_y(s.lo[i]), b, clip_y(s.hi[i]), pale);
       o.triangle(a, clip_y(s.lo[i - 1]), b, clip_y(s.hi[i]), a, clip_y(s.hi[i - 1]), pale);
     }
   }
   for (const auto& m : chart.markers) {
+    if (!inside_x(m.x)) continue;
     o.line(px(m.x), y0, px(m.x), y1, m.colour, 1.5f);
     o.text(px(m.x) + 0.3f * text, y0 + 0.3f * text, m.label, text, m.colour);
   }
   for (const auto& s : chart.series)
     for (size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.y[i])) continue;
+      if (!std::isfinite(s.y[i]) || !inside_x(s.x[i])) continue;
       if (s.markers) {
         const float r = 0.25f * text;
         o.rect(px(s.x[i]) - r, py(s.y[i]) - r, px(s.x[i]) + r, py(s.y[i]) + r, s.colour);
-      } else if (i && std::isfinite(s.y[i - 1])) {
+      } else if (i && std::isfinite(s.y[i - 1]) && inside_x(s.x[i - 1])) {
         o.line(px(s.x[i - 1]), clip_y(s.y[i - 1]), px(s.x[i]), clip_y(s.y[i]), s.colour, s.width);
       }
     }
@@ -97,8 +115,6 @@ Image draw_chart(const Chart& chart, int width, int height) {
     o.text(lx, ly, s.label, text, ink);
     ly += 1.4f * text;
   }
-  o.flush(width, height);
-  return context->read_frame();
 }
 
 }  // namespace cohesim::render

@@ -31,6 +31,7 @@ struct Chart {
   std::vector<ChartSeries> series;
   std::vector<ChartMarker> markers;  // vertical lines
   double y_min = 0, y_max = 0;       // y_max <= y_min: from the data
+  double x_min = 0, x_max = 0;       // x_max <= x_min: from the data; else what lies outside is not drawn
 };
 
 // A tick spacing of 1, 2 or 5 × 10^n giving about `count` ticks over `span` (also the GUI's plots).
@@ -38,5 +39,11 @@ double tick_step(double span, int count);
 
 // Draws the chart at width × height (RenderError when no off-screen context can be made).
 Image draw_chart(const Chart& chart, int width, int height);
+
+class Overlay;
+// The chart's primitives on a white rectangle [left, right) × [top, bottom) of the overlay's canvas, its text
+// `text` px high (Overlay::text): the margins follow the text, so any size and canvas read alike.
+void draw_chart_into(const Chart& chart, Overlay& overlay, float left, float top, float right, float bottom,
+                     float text);
 
 }  // namespace cohesim::render

@@ -3,6 +3,7 @@
 #include <glad/gl.h>
 
 #include "engine/clusters.hpp"
+#include "render/figure.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -145,7 +146,7 @@ std::vector<Rgb> particle_colours(const Scene& scene, const Style& style, Range*
       return c;
     }
   }
-  const Range r = range_of(q);
+  const Range r = style.value_range.hi > style.value_range.lo ? style.value_range : range_of(q);
   if (range) *range = r;
   std::vector<Rgb> c(p.size());
   for (size_t i = 0; i < p.size(); ++i) c[i] = colour_at(r.hi > r.lo ? (q[i] - r.lo) / (r.hi - r.lo) : 0.5);
@@ -301,10 +302,10 @@ void Renderer::draw_slice(const LiquidSlice& s, const Camera& camera, const Styl
   if (s.nx <= 0 || s.nz <= 0 || s.velocity.size() != size_t(s.nx) * size_t(s.nz)) return;
   // |u| through the colour map, one texel a cell (nearest: the cells stay visible), rows bottom up.
   const std::vector<double> speed = slice_speeds(s);
-  const Range r = range_of(speed);
+  const Range r = style.value_range.hi > style.value_range.lo ? style.value_range : range_of(speed);
   std::vector<uint8_t> texels(speed.size() * 3);
   for (size_t i = 0; i < speed.size(); ++i) {
-    const Rgb c = colour_at(r.hi > r.lo ? (speed[i] - r.lo) / (r.hi - r.lo) : 0.0);
+    const Rgb c = colour_at(r.hi > r.lo ? (speed[i] - r.lo) / (r.hi - r.lo) : 0.0);  // clamped to [0, 1]
     for (size_t a = 0; a < 3; ++a) texels[3 * i + a] = uint8_t(std::lround(255.0f * c[a]));
   }
   glBindTexture(GL_TEXTURE_2D, texture_);
@@ -367,12 +368,16 @@ void Renderer::legend(const Range& r, const std::string& label, const Camera& ca
     const Rgb four[4] = {hi, hi, lo, lo};
     overlay_->rect(x0, yb, x1, ya, four);
   }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g", r.hi);
-  overlay_->text(x0 - Overlay::text_width(buf, text) - 4, top - 0.4f * text, buf, text, style.ink);
-  std::snprintf(buf, sizeof buf, "%.3g", r.lo);
-  overlay_->text(x0 - Overlay::text_width(buf, text) - 4, bottom - 0.4f * text, buf, text, style.ink);
-  overlay_->text(x1 - Overlay::text_width(label, text), top - 1.8f * text, label, text, style.ink);
+  if (r.hi > r.lo) {  // round-number ticks, the name a full line above the top one
+    const double step = tick_step(r.hi - r.lo, 4);
+    for (double v : round_ticks(r.lo, r.hi, 4)) {
+      const float y = bottom - (bottom - top) * float((v - r.lo) / (r.hi - r.lo));
+      const std::string s = tick_label(v, step);
+      overlay_->rect(x0 - 0.25f * text, y - 1, x0, y + 1, style.ink);
+      overlay_->text(x0 - 0.4f * text - Overlay::text_width(s, text), y - 0.35f * text, s, text, style.ink);
+    }
+  }
+  overlay_->text(x1 - Overlay::text_width(label, text), top - 2.1f * text, label, text, style.ink);
 }
 
 void Renderer::draw_annotations(const Scene& scene, const Camera& camera, const Style& style) {
@@ -390,7 +395,8 @@ void Renderer::draw_annotations(const Scene& scene, const Camera& camera, const 
     overlay_->text(x0, y - 1.5f * text, "10 mm", text, style.ink);
   }
   if (scene.slice) {
-    legend(range_of(slice_speeds(*scene.slice)), "|u| (m/s)", camera, style);
+    legend(style.value_range.hi > style.value_range.lo ? style.value_range : range_of(slice_speeds(*scene.slice)),
+           "|u| (m/s)", camera, style);
   } else if (scene.colour != ColourMode::uniform && scene.colour != ColourMode::cluster) {
     Range r;
     particle_colours(scene, style, &r);

@@ -23,6 +23,9 @@ struct Style {
   bool tank = true;
   bool annotations = true;  // caption, scale bar (orthographic views), colour legend
   int arrows_across = 15;   // velocity arrows along the slice's width (0: none)
+  // The colour map's range for the slice's |u| or the particles' quantity: one for a whole video or montage
+  // when hi > lo (values beyond it take the end colours); else each frame's own range.
+  Range value_range{};
 };
 
 // The speeds of a slice's cells, |u| in m/s, x fastest.

@@ -64,7 +64,8 @@ target_compile_definitions(pipeline_tests PRIVATE COHESIM_SOURCE_DIR="${PROJECT_
 gtest_discover_tests(pipeline_tests PROPERTIES ${COHESIM_GTEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
 
 add_executable(app_tests app/test_cli.cpp app/test_run_directory.cpp app/test_calibration.cpp app/test_calibrate.cpp
-                         app/test_diagnosis.cpp app/test_read_again.cpp app/test_diagnosis_mixture.cpp app/test_ensemble.cpp app/test_diagnose.cpp app/test_fuzz_footage_inputs.cpp app/test_workflows.cpp)
+                         app/test_diagnosis.cpp app/test_read_again.cpp app/test_diagnosis_mixture.cpp app/test_ensemble.cpp app/test_diagnose.cpp app/test_fuzz_footage_inputs.cpp app/test_workflows.cpp
+                         app/test_comparison_figure.cpp)
 target_link_libraries(app_tests PRIVATE cohesim_workflows cohesim_film cohesim_study cohesim_engine cohesim_video GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(app_tests PRIVATE COHESIM_BINARY="$<TARGET_FILE:cohesim>"

@@ -3,14 +3,18 @@
 // centroid), on the table's times. Writes DIR/comparison.csv (time, measured, simulated, difference) and
 // DIR/summary.json (mean absolute and relative difference, RMS), and prints the table.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "app/cli/commands.hpp"
+#include "app/film/blob_map.hpp"
+#include "app/film/comparison_figure.hpp"
 #include "app/film/filmed_run.hpp"
 #include "app/film/footage_series.hpp"
 #include "app/film/run_metrics.hpp"
@@ -35,6 +39,8 @@ namespace {
 
 struct CompareOptions {
   std::string run_dir, table, footage, calib, out;
+  std::string layout = "grid", size = "1920x1080";
+  double speed_range = 0;  // m/s; 0: the fastest cell of the slices shown
 };
 
 // The files compare writes into its output folder.
@@ -67,11 +73,15 @@ fs::path output_folder(const CompareOptions& o) {
 // set from the clip's calibration, at the clip's size, in the backlit look (dark particles on white),
 // against the empty tank drawn the same way as its background, and measured by the same code at every
 // frame time of the clip (the nearest stored snapshot). Writes comparison.csv, summary.json (per metric,
-// overall and per 0.5-s window) and compare.mp4 (clip | simulation | liquid slice | both front depths).
+// overall and per 0.5-s window) and compare.mp4 (app/film/comparison_figure.hpp: the clip with the simulated
+// silhouette, the simulation, the liquid slice, both front depths).
 int compare_footage(const CompareOptions& o) {
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir) || !fs::is_regular_file(dir / "particles.pvd") || !fs::is_regular_file(dir / "case.toml"))
     throw InputError(o.run_dir + " is not a run directory (no case.toml or particles.pvd)");
+  const ComparisonLayout layout = parse_comparison_layout(o.layout);  // bad options before anything is written
+  const auto [video_width, video_height] = parse_size(o.size);
+  check_comparison_size(video_width, video_height);
   const fs::path out = output_folder(o);
   const FootageCalibration cal = resolve_calibration(o.footage, o.calib);
   video::FootageInfo info;
@@ -96,97 +106,92 @@ int compare_footage(const CompareOptions& o) {
   render::Renderer renderer;
   FilmedRun camera(*ctx, renderer, cal, box);
   const render::Camera& cam = camera.camera();
-  render::Style look;
-  look.tank = false, look.annotations = false;
 
+  // The frames compared: the clip's from the release on, while the run has snapshots.
+  std::vector<size_t> frames;
+  for (size_t i = 0; i < clip.time.size(); ++i)
+    if (clip.time[i] >= -1e-9 && clip.time[i] <= snapshots.back().first + 1e-9) frames.push_back(i);
+  if (frames.empty()) throw InputError("the clip and the run share no time after the release");
+  const size_t first_clip = frames.front();
+  auto scene_at = [&](size_t n) {
+    return render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
+  };
+  // The simulation filmed and measured at each frame (the nearest snapshot, each once), before any frame is
+  // drawn: the plot shows both whole curves from the first frame on.
   BlobSeries sim;
   sim.fps = clip.fps;
-  std::unique_ptr<video::VideoWriter> video;
-  const int vw = 4 * w - (4 * w) % 2, vh = h - h % 2;
-  const size_t first_clip =
-      size_t(std::find_if(clip.time.begin(), clip.time.end(), [](double t) { return t >= -1e-9; }) - clip.time.begin());
-  // The fourth panel: both front depths against time, drawn up to the current frame.
-  render::Overlay plot;
-  const double t_end = std::min(clip.time.back(), snapshots.back().first);
-  double depth_max = 0;
-  for (const auto& b : clip.blob)
-    if (b.found) depth_max = std::max(depth_max, b.front_depth_m);
-  depth_max = std::max(depth_max, 0.01) * 1.15;
-  auto draw_plot = [&]() {
-    renderer.draw(render::Scene{box, {}, {}, 0.0, render::ColourMode::uniform, ""}, cam, look);  // a white page
-    const float x0 = 0.16f * w, x1 = 0.95f * w, y0 = 0.08f * h, y1 = 0.88f * h, text = std::max(10.0f, 0.022f * h);
-    const render::Rgb ink{0.1f, 0.1f, 0.1f}, footage_colour{0.0f, 0.0f, 0.0f}, sim_colour{0.13f, 0.4f, 0.85f};
-    auto px = [&](double t, double d) {
-      return std::pair{float(x0 + (x1 - x0) * t / std::max(t_end, 1e-9)), float(y0 + (y1 - y0) * d / depth_max)};
-    };
-    plot.line(x0, y0, x0, y1, ink), plot.line(x0, y1, x1, y1, ink);
-    char label[64];
-    std::snprintf(label, sizeof label, "%.0f", depth_max * 1e3);
-    plot.text(x0 - render::Overlay::text_width(label, text) - 6, y1 - 0.5f * text, label, text, ink);
-    plot.text(x0 - render::Overlay::text_width("0", text) - 6, y0 - 0.5f * text, "0", text, ink);
-    std::snprintf(label, sizeof label, "%.1f s", t_end);
-    plot.text(x1 - render::Overlay::text_width(label, text), y1 + 0.5f * text, label, text, ink);
-    plot.text(x0, y0 - 2.2f * text, "front depth (mm) vs time", text, ink);
-    plot.text(x0 + 0.05f * w, y0 + text, "footage", text, footage_colour);
-    plot.text(x0 + 0.05f * w, y0 + 2.4f * text, "cohesim", text, sim_colour);
-    const std::vector<double> fd = clip.front_depth(), sd = sim.front_depth();
-    for (size_t k = 1; k < sim.time.size(); ++k) {
-      const size_t a = first_clip + k - 1, b = first_clip + k;
-      if (std::isfinite(fd[a]) && std::isfinite(fd[b])) {
-        const auto [xa, ya] = px(clip.time[a], fd[a]);
-        const auto [xb, yb] = px(clip.time[b], fd[b]);
-        plot.line(xa, ya, xb, yb, footage_colour, 2.0f);
-      }
-      if (std::isfinite(sd[k - 1]) && std::isfinite(sd[k])) {
-        const auto [xa, ya] = px(sim.time[k - 1], sd[k - 1]);
-        const auto [xb, yb] = px(sim.time[k], sd[k]);
-        plot.line(xa, ya, xb, yb, sim_colour, 2.0f);
-      }
+  {
+    size_t shown = snapshots.size();
+    video::BlobMeasurement blob;
+    for (size_t i : frames) {
+      const size_t n = nearest_entry(snapshots, clip.time[i]);
+      if (n != shown) blob = camera.measure(camera.film(scene_at(n))), shown = n;
+      sim.time.push_back(clip.time[i]), sim.blob.push_back(blob);
     }
-    plot.flush(w, h);
-    return ctx->read_frame();
-  };
-  video::Footage reader(o.footage);
-  std::vector<uint8_t> composite(size_t(vw) * size_t(vh) * 3);
+  }
+  // One colour range for the slice in every frame: from 0 to --range, or to the fastest cell of the slices shown.
+  render::Style slice_look;
+  slice_look.annotations = false, slice_look.tank = false;
+  slice_look.value_range = {0.0, o.speed_range};
+  if (!(o.speed_range > 0) && !slices.empty()) {
+    std::vector<size_t> used;
+    for (size_t i : frames)
+      used.push_back(nearest_entry(slices, snapshots[nearest_entry(snapshots, clip.time[i])].first));
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    for (size_t q : used) {
+      const std::string& f = slices[q].second;
+      for (double v : render::slice_speeds(render::slice_from_vti(read_cell_image((dir / f).string()), f)))
+        slice_look.value_range.hi = std::max(slice_look.value_range.hi, v);
+    }
+  }
+  // The clip's empty tank, the background its blob is segmented against for the overlay: the brightest
+  // value each pixel takes (as the blob map's).
+  std::vector<uint8_t> empty_tank(size_t(w) * size_t(h) * 3, 0);
   video::Frame fr;
-  size_t shown = snapshots.size();
+  {
+    video::Footage all(o.footage);
+    while (all.next(fr))
+      for (size_t p = 0; p < empty_tank.size(); ++p) empty_tank[p] = std::max(empty_tank[p], fr.rgb[p]);
+  }
+
+  ComparisonSetup setup;
+  setup.layout = layout, setup.width = video_width, setup.height = video_height;
+  setup.m_per_px = cal.scale.m_per_px, setup.speed = slice_look.value_range, setup.caption = caption_of(c);
+  setup.time = sim.time, setup.simulated_front = sim.front_depth();
+  for (size_t i : frames) setup.filmed_front.push_back(clip.blob[i].found ? clip.blob[i].front_depth_m : NAN);
+  ComparisonFigure figure(setup);
+  video::VideoWriter video((out / "compare.mp4").string(), setup.width, setup.height, clip.fps);
+  video::Footage reader(o.footage);
+  size_t shown = snapshots.size(), next = 0, drawn = 0;
+  double draw_s = 0;  // composing the frames (the figure alone, not filming or encoding)
   render::Image sim_img, slice_img;
-  video::BlobMeasurement sim_blob;  // of the snapshot shown
-  for (size_t i = 0; i < clip.time.size(); ++i) {
-    const double t = clip.time[i];
+  std::vector<bool> sim_mask;
+  for (size_t i = 0; i < clip.time.size() && next < frames.size(); ++i) {
     if (!reader.next(fr)) break;
-    if (t < -1e-9 || t > snapshots.back().first + 1e-9) continue;
-    const size_t n = nearest_entry(snapshots, t);
-    if (n != shown) {
-      render::Scene scene =
-          render::scene_from_vtu(read_particles_vtu((dir / snapshots[n].second).string()), box, snapshots[n].first);
+    if (i != frames[next]) continue;
+    ++next;
+    const double t = clip.time[i];
+    if (const size_t n = nearest_entry(snapshots, t); n != shown) {
+      render::Scene scene = scene_at(n);
       sim_img = camera.film(scene);
+      sim_mask = blob_mask(sim_img.rgb, camera.empty().rgb);
       if (!slices.empty()) {
         const std::string& f = slices[nearest_entry(slices, snapshots[n].first)].second;
         scene.slice = render::slice_from_vti(read_cell_image((dir / f).string()), f);
-        render::Style annotated;
-        renderer.draw(scene, cam, annotated);
+        ctx->make_current();
+        renderer.draw(scene, cam, slice_look);
         slice_img = ctx->read_frame();
       }
-      sim_blob = camera.measure(sim_img);
       shown = n;
     }
-    sim.time.push_back(t);
-    sim.blob.push_back(sim_blob);
-    // The video frame: the clip, the simulation, the slice.
-    if (!video) video = std::make_unique<video::VideoWriter>((out / "compare.mp4").string(), vw, vh, clip.fps);
-    const render::Image plot_img = draw_plot();
-    const std::vector<uint8_t>* panels[4] = {&fr.rgb, &sim_img.rgb,
-                                             slice_img.rgb.empty() ? &sim_img.rgb : &slice_img.rgb, &plot_img.rgb};
-    for (int y = 0; y < vh; ++y)
-      for (int p = 0; p < 4; ++p) {
-        const int cols = std::min(w, vw - p * w);
-        std::copy_n(&(*panels[p])[size_t(y) * size_t(w) * 3], size_t(cols) * 3,
-                    &composite[(size_t(y) * size_t(vw) + size_t(p * w)) * 3]);
-      }
-    video->write(composite.data());
+    const render::Image frame{w, h, fr.rgb};
+    const render::Image overlay = silhouettes_over(frame, blob_mask(fr.rgb, empty_tank), sim_mask);
+    const auto drawing = std::chrono::steady_clock::now();
+    const render::Image composed = figure.draw(t, overlay, sim_img, slice_img);
+    draw_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - drawing).count(), ++drawn;
+    video.write(composed.rgb.data());
   }
-  if (sim.time.empty()) throw InputError("the clip and the run share no time after the release");
   // Both series on the clip's frame times from the release on.
   BlobSeries measured;
   measured.fps = clip.fps;
@@ -237,12 +242,15 @@ int compare_footage(const CompareOptions& o) {
                   m["overall"]["rms"].get<double>());
     report += line;
   }
-  video->finish();
+  video.finish();
   write_file_atomically((out / "comparison.csv").string(), csv.str());
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
   record_outputs_in_run(o.run_dir, out, {"comparison.csv", "summary.json", "compare.mp4"}, "compare");
-  std::printf("%s%zu frames compared; %s/{comparison.csv, summary.json, compare.mp4}\n", report.c_str(),
-              sim.time.size(), out.string().c_str());
+  std::printf(
+      "%s%zu frames compared, each %dx%d frame composed in %.1f ms; %s/{comparison.csv, summary.json, "
+      "compare.mp4}\n",
+      report.c_str(), sim.time.size(), setup.width, setup.height, drawn ? 1e3 * draw_s / double(drawn) : 0.0,
+      out.string().c_str());
   return 0;
 }
 
@@ -312,6 +320,15 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--calib", o->calib, "With --footage: the calibration TOML (default: the clip's sidecar)");
   sub->add_option("--table", o->table,
                   "Velocity table CSV: time_s,velocity_m_s and a '# quantity:' line (assets/paper/table3.csv)");
+  sub->add_option("--layout", o->layout,
+                  "With --footage: the video's panels, grid (2 x 2: the clip with the simulated silhouette, the "
+                  "simulation, the liquid slice, the front depths), row (the four in a row) or overlay (the first "
+                  "alone)")
+      ->capture_default_str();
+  sub->add_option("--size", o->size, "With --footage: the video's WIDTHxHEIGHT, both even")->capture_default_str();
+  sub->add_option("--range", o->speed_range,
+                  "With --footage: the top of the slice's colour range, m/s (default: the fastest cell shown)")
+      ->check(CLI::PositiveNumber);
   sub->add_option(
       "--out", o->out,
       "Folder for comparison.csv and summary.json (default: RUN_DIR/comparison): new, empty, or one compare wrote");

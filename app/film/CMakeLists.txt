@@ -10,6 +10,7 @@ add_library(cohesim_film STATIC
   snapshot_readings.cpp
   diagnosis_report.cpp
   blob_map.cpp
+  comparison_figure.cpp
   synthetic_experiment.cpp
   view_set.cpp
   run_metrics.cpp

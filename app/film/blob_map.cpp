@@ -16,11 +16,25 @@
 namespace fs = std::filesystem;
 
 namespace cohesim::app {
-namespace {
+const uint8_t kMapBoth[3] = {90, 90, 90}, kMapFilmedOnly[3] = {220, 40, 40}, kMapSimulatedOnly[3] = {40, 80, 220};
 
-const uint8_t kBoth[3] = {90, 90, 90}, kFilmedOnly[3] = {220, 40, 40}, kSimulatedOnly[3] = {40, 80, 220};
+render::Rgb blob_map_colour(const uint8_t c[3]) { return {float(c[0]) / 255, float(c[1]) / 255, float(c[2]) / 255}; }
 
-}  // namespace
+render::Image silhouettes_over(const render::Image& frame, const std::vector<bool>& filmed,
+                               const std::vector<bool>& simulated) {
+  const size_t n = size_t(frame.width) * size_t(frame.height);
+  if (frame.rgb.size() != 3 * n || filmed.size() != n || simulated.size() != n)
+    throw InputError("blob map: the frame and the two masks differ in size");
+  render::Image out = frame;
+  for (size_t p = 0; p < n; ++p) {
+    const uint8_t* colour = filmed[p] && simulated[p] ? kMapBoth
+                            : filmed[p]               ? kMapFilmedOnly
+                            : simulated[p]            ? kMapSimulatedOnly
+                                                      : nullptr;
+    if (colour) out.rgb[3 * p] = colour[0], out.rgb[3 * p + 1] = colour[1], out.rgb[3 * p + 2] = colour[2];
+  }
+  return out;
+}
 
 std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<uint8_t>& background) {
   const size_t n = rgb.size() / 3;
@@ -110,7 +124,7 @@ BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const 
       for (int x = x0; x <= x1; ++x) {
         const bool e = filmed[size_t(k)][size_t(y * w + x)], s = simulated[size_t(k)][size_t(y * w + x)];
         both += e && s, either += e || s;
-        const uint8_t* colour = e && s ? kBoth : e ? kFilmedOnly : s ? kSimulatedOnly : nullptr;
+        const uint8_t* colour = e && s ? kMapBoth : e ? kMapFilmedOnly : s ? kMapSimulatedOnly : nullptr;
         if (!colour) continue;
         uint8_t* px = &map.image.rgb[(size_t(y - y0) * size_t(map.image.width) + size_t(k * (tw + gap) + x - x0)) * 3];
         px[0] = colour[0], px[1] = colour[1], px[2] = colour[2];

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/vec3.hpp"
+#include "render/colour_map.hpp"
 #include "render/gl_context.hpp"
 
 namespace cohesim::app {
@@ -26,5 +27,14 @@ BlobMap blob_difference_map(const std::string& clip, const std::filesystem::path
 // A pixel's membership of a backlit (dark) blob: its grey level is below the background's by more than half
 // the largest such difference in the image (sensor noise stays far below the blob's contrast).
 std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<uint8_t>& background);
+
+// The map's colours (RGB): both blobs, the experiment's only, the simulation's only.
+extern const uint8_t kMapBoth[3], kMapFilmedOnly[3], kMapSimulatedOnly[3];
+render::Rgb blob_map_colour(const uint8_t colour[3]);
+
+// A frame with the two silhouettes over it in the map's colours (the frame itself where neither is); the masks
+// one entry per pixel of the frame (InputError otherwise).
+render::Image silhouettes_over(const render::Image& frame, const std::vector<bool>& filmed,
+                               const std::vector<bool>& simulated);
 
 }  // namespace cohesim::app

@@ -31,6 +31,7 @@ const render::Image& FilmedRun::film(const render::Scene& scene) {
     particles_only.slice.reset();
     return film(particles_only);
   }
+  context_.make_current();  // a caller may draw into another context between two films
   renderer_.draw(scene, camera_, look_);
   frame_ = context_.read_frame();
   blur(frame_);
