@@ -104,7 +104,9 @@ void Figure::text(const std::string& s, float x, float y, const Rgb& colour, flo
 void Figure::scale_bar(const PanelRect& picture, double m_per_px, const Rgb& ink) {
   if (!(m_per_px > 0)) return;
   const double width_mm = picture.width() * m_per_px * 1e3;
-  const double mm = tick_step(0.2 * width_mm, 1);  // 1, 2 or 5 × 10^n mm, the first at least a fifth
+  // The largest of 1, 2 or 5 × 10^n mm within a sixth of the picture's width.
+  const double target = width_mm / 6, decade = std::pow(10.0, std::floor(std::log10(target)));
+  const double mm = 5 * decade <= target ? 5 * decade : 2 * decade <= target ? 2 * decade : decade;
   const float px = float(mm * 1e-3 / m_per_px);
   const float x0 = picture.x0 + 0.6f * text_, y = picture.y1 - 0.6f * text_;
   char label[32];

@@ -67,7 +67,7 @@ class Figure {
   void title(const std::string& text, const PanelRect& band);
   // Text at its top-left corner (x, y), at `scale` times the figure's text height.
   void text(const std::string& text, float x, float y, const Rgb& colour, float scale = 1.0f);
-  // A bar of a round length in millimetres (1, 2, 5 × 10^n, about a fifth of the picture's width) at the
+  // A bar of a round length in millimetres (1, 2, 5 × 10^n, at most a sixth of the picture's width) at the
   // picture's lower left, for a picture of `m_per_px` metres per canvas pixel, with its length written above.
   void scale_bar(const PanelRect& picture, double m_per_px, const Rgb& ink);
   // A vertical colour bar of the colour map over `range` at the right edge of `picture`: round-number ticks

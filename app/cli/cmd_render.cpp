@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <tuple>
 
@@ -19,6 +20,8 @@
 #include "engine/run_manifest.hpp"
 #include "engine/version.hpp"
 #include "engine/vtk_writer.hpp"
+#include "render/figure.hpp"
+#include "render/overlay.hpp"
 #include "render/snapshot.hpp"
 #include "video/image_io.hpp"
 #include "video/video_file.hpp"
@@ -29,8 +32,18 @@ namespace cohesim::app {
 
 namespace {
 
+// A view's title in a figure.
+std::string view_title(const std::string& view) {
+  if (view == "front") return "front projection (x-z)";
+  if (view == "top") return "top projection (x-y)";
+  if (view == "3d") return "the tank in 3D";
+  if (view == "slice") return "liquid speed, central plane";
+  return "camera view";
+}
+
 struct RenderOptions {
-  std::string run_dir, out, views = "front", size = "1280x720", colour = "uniform", video;
+  std::string run_dir, out, views = "front", size, colour = "uniform", video, layout = "grid";
+  double range = 0;           // the colour range's top (m/s, m or N); 0: the run's largest value
   std::vector<double> times;  // s
   std::string camera_position, camera_target, caption, calib;
   double fps = 25.0, fov = 25.0;
@@ -55,7 +68,22 @@ int render_run(const RenderOptions& o) {
   if (!(o.fps > 0) || o.fps > 1000) throw InputError("--fps must be in (0, 1000]");
   if (!o.video.empty() && fs::path(o.video).extension() != ".mp4")
     throw InputError("--video " + o.video + " must end in .mp4");
-  const auto [w, h] = parse_size(o.size);
+  // A figure by default: the views laid out on one canvas of --size (1920x1080), each titled, one time stamp,
+  // scale bars and colour bars drawn at the canvas's text size. --plain (the frames a camera records) and
+  // --montage draw each view at --size (1280x720) instead, side by side.
+  const bool figure_mode = !o.plain && !o.montage;
+  const auto [frame_w, frame_h] = parse_size(o.size.empty() ? (figure_mode ? "1920x1080" : "1280x720") : o.size);
+  if (o.layout != "grid" && o.layout != "row") throw InputError("--layout must be grid or row, not '" + o.layout + "'");
+  render::FigureGeometry geometry;
+  int w = frame_w, h = frame_h;
+  if (figure_mode) {
+    geometry = render::figure_geometry(frame_w, frame_h, views.size(),
+                                       o.layout == "row" ? render::FigureLayout::row : render::FigureLayout::grid);
+    w = int(geometry.picture[0].width()), h = int(geometry.picture[0].height());
+    if (w < 16 || h < 16)
+      throw InputError("--size " + o.size + " is too small for " + std::to_string(views.size()) + " views laid out");
+    style.annotations = false;
+  }
   const std::vector<double>& times = o.times;
 
   // A run written by a newer cohesim may hold what this one cannot read.
@@ -81,6 +109,35 @@ int render_run(const RenderOptions& o) {
     slices = read_pvd((dir / "liquid_slice.pvd").string());
     if (slices.empty()) throw InputError(o.run_dir + "/liquid_slice.pvd lists no slices");
   }
+  // One colour range for every frame, from 0: --range, or the largest value of the run (the slice's |u| when
+  // a view shows the slice, else the particles' coloured quantity).
+  const bool coloured = colour == render::ColourMode::speed || colour == render::ColourMode::height ||
+                        colour == render::ColourMode::cohesive_force;
+  render::Range fixed{0.0, o.range};
+  if (!(o.range > 0) && set.wants_slice()) {
+    for (const auto& [time, f] : slices) {
+      if (!fs::is_regular_file(dir / f)) continue;  // reported when a frame needs it
+      for (double v : render::slice_speeds(render::slice_from_vti(read_cell_image((dir / f).string()), f)))
+        fixed.hi = std::max(fixed.hi, v);
+    }
+  } else if (!(o.range > 0) && coloured) {
+    for (const auto& [time, f] : snapshots) {
+      if (!fs::is_regular_file(dir / f)) continue;
+      render::Scene scene = render::scene_from_vtu(read_particles_vtu((dir / f).string()), box, time);
+      scene.colour = colour;
+      render::Range r;
+      render::particle_colours(scene, style, &r);
+      fixed.hi = std::max(fixed.hi, r.hi);
+    }
+  }
+  if (fixed.hi > 0) set.set_value_range(fixed);
+  std::unique_ptr<render::Figure> figure;
+  if (figure_mode) try {
+      figure = std::make_unique<render::Figure>(frame_w, frame_h);
+    } catch (const render::RenderError& e) {
+      throw InputError(e.what());
+    }
+  render::Image composed;
   const fs::path out = o.out.empty() ? dir / "frames" : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -106,12 +163,38 @@ int render_run(const RenderOptions& o) {
       const std::string& f = slices[nearest_entry(slices, time)].second;
       scene.slice = render::slice_from_vti(read_cell_image((dir / f).string()), f);
     }
-    return set.draw(scene, [&](const std::string& view, const render::Image& img) {
+    std::vector<render::Image> drawn;
+    const std::vector<uint8_t>& side_by_side = set.draw(scene, [&](const std::string& view, const render::Image& img) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_%06zu.png", view.c_str(), n);
       video::write_png((out / name).string(), img.width, img.height, img.rgb.data());
       written.push_back(name);
+      if (figure) drawn.push_back(img);
     });
+    if (!figure) return side_by_side;
+    figure->clear();
+    const render::Rgb ink{0.08f, 0.08f, 0.08f};
+    for (size_t v = 0; v < views.size(); ++v) {
+      const render::PanelRect r = figure->image(drawn[v], geometry.picture[v], 1.0f);
+      figure->title(view_title(views[v]), geometry.title[v]);
+      const render::Camera cam = set.camera(views[v], box);
+      if (cam.orthographic) figure->scale_bar(r, 1.0 / cam.pixels_per_metre(box * 0.5), ink);
+      if (views[v] == "slice")
+        figure->colour_bar(r, fixed, "|u| (m/s)");
+      else if (coloured)
+        figure->colour_bar(r, fixed,
+                           colour == render::ColourMode::speed    ? "|v| (m/s)"
+                           : colour == render::ColourMode::height ? "z (m)"
+                                                                  : "F_coh (N)");
+    }
+    char stamp[64];
+    std::snprintf(stamp, sizeof stamp, "t = %.2f s", time);
+    figure->text(stamp, geometry.header.x0 + 0.5f * geometry.text, geometry.header.y0 + 0.35f * geometry.text, ink);
+    figure->text(caption,
+                 geometry.header.x1 - render::Overlay::text_width(caption, geometry.text) - 0.5f * geometry.text,
+                 geometry.header.y0 + 0.35f * geometry.text, ink);
+    composed = figure->finish();
+    return composed.rgb;
   };
 
   if (o.montage) {
@@ -146,7 +229,7 @@ int render_run(const RenderOptions& o) {
   }
   // The video: one frame per 1/fps of simulated time, each showing the snapshot nearest to it.
   const int count = int(std::floor(snapshots.back().first * o.fps + 1e-9)) + 1;
-  video::VideoWriter writer(o.video, set.width(), set.height(), o.fps);
+  video::VideoWriter writer(o.video, figure ? frame_w : set.width(), figure ? frame_h : set.height(), o.fps);
   size_t shown = snapshots.size();
   const std::vector<uint8_t>* frame = nullptr;
   for (int f = 0; f < count; ++f) {
@@ -156,8 +239,9 @@ int render_run(const RenderOptions& o) {
   }
   writer.finish();
   record();
-  std::printf("%s: %d frames at %g fps (%zu views side by side, %dx%d); PNG frames in %s\n", o.video.c_str(),
-              writer.frames(), o.fps, views.size(), set.width(), set.height(), out.string().c_str());
+  std::printf("%s: %d frames at %g fps (%zu views %s, %dx%d); PNG frames in %s\n", o.video.c_str(), writer.frames(),
+              o.fps, views.size(), figure ? "laid out" : "side by side", figure ? frame_w : set.width(),
+              figure ? frame_h : set.height(), out.string().c_str());
   return 0;
 }
 
@@ -172,7 +256,13 @@ Command add_render_command(CLI::App& app) {
                   "Comma-separated views: front (x-z), top (x-y), 3d, slice (liquid speed on the central x-z plane), "
                   "camera (a real camera's placement and lens)")
       ->capture_default_str();
-  sub->add_option("--size", o->size, "Frame size WIDTHxHEIGHT in pixels (of each view)")->capture_default_str();
+  sub->add_option("--size", o->size,
+                  "Frame size WIDTHxHEIGHT in pixels: the figure's (default 1920x1080); with --plain or --montage, "
+                  "each view's (default 1280x720)");
+  sub->add_option("--layout", o->layout, "The figure's views: grid or row")->capture_default_str();
+  sub->add_option("--range", o->range,
+                  "The top of the colour range, one for every frame (m/s, m or N; default the run's largest value)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--colour", o->colour,
                   "Particle colour: uniform, speed, height, cluster (the blob and its fragments), cohesive_force")
       ->capture_default_str();
@@ -189,7 +279,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--fov", o->fov, "View 'camera': vertical field of view (degrees); --size is its resolution")
       ->capture_default_str();
   sub->add_option("--video", o->video,
-                  "Also an H.264 .mp4: the views side by side, one frame per 1/fps of simulated time");
+                  "Also an H.264 .mp4, one frame per 1/fps of simulated time: the figure (with --plain, the views "
+                  "side by side)");
   sub->add_option("--fps", o->fps, "Video frames per second of simulated time")->capture_default_str();
   sub->add_flag("--montage", o->montage,
                 "The paper-style figures instead: each view at six instants in a row (montage_<view>.png)");

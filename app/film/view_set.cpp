@@ -112,10 +112,15 @@ ViewSet::ViewSet(std::vector<std::string> views, int width, int height, const Ca
   composite_.resize(size_t(this->width()) * size_t(height) * 3);
 }
 
+render::Camera ViewSet::camera(const std::string& view, const Vec3& box) const {
+  return camera_for(view, box, width_, height_, camera_);
+}
+
 bool ViewSet::wants_slice() const { return std::find(views_.begin(), views_.end(), "slice") != views_.end(); }
 
 const std::vector<uint8_t>& ViewSet::draw(const render::Scene& scene,
                                           const std::function<void(const std::string&, const render::Image&)>& each) {
+  context_->make_current();  // a figure may have drawn into its own context since
   render::Scene s = scene;
   const size_t row = size_t(width_) * 3, wide = row * views_.size();
   for (size_t v = 0; v < views_.size(); ++v) {

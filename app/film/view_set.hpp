@@ -55,6 +55,10 @@ class ViewSet {
   const std::vector<uint8_t>& draw(const render::Scene& scene,
                                    const std::function<void(const std::string&, const render::Image&)>& each = {});
   bool wants_slice() const;
+  // The camera a view is drawn through (for a figure's scale bar).
+  render::Camera camera(const std::string& view, const Vec3& box) const;
+  // One colour range for every frame drawn from now on (render::Style::value_range).
+  void set_value_range(const render::Range& range) { style_.value_range = range; }
   int width() const { return width_ * int(views_.size()); }
   int height() const { return height_; }
   const std::vector<std::string>& views() const { return views_; }

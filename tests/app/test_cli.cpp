@@ -453,23 +453,37 @@ TEST(Cli, RenderWritesFramesAndRefusesBadInput) {
       run_cli("run " + c + " --set run.duration=0.004 --set output.snapshot_every=0.002 --quiet --out " + run.string())
           .status,
       0);
-  const auto r = run_cli("render " + run.string() + " --views front,top,3d --size 64x48 --out " + frames.string());
+  const auto r =
+      run_cli("render " + run.string() + " --views front,top,3d --plain --size 64x48 --out " + frames.string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"front_000000.png", "top_000001.png", "3d_000002.png"})
     EXPECT_TRUE(fs::is_regular_file(frames / f)) << f;
   EXPECT_FALSE(fs::exists(frames / "front_000003.png"));  // three snapshots: t = 0, 0.002, 0.004 s
-  // The video: one frame per 1/fps of simulated time (0.004 s at 500 fps: 3 frames), two views side by side.
+  // The video: one frame per 1/fps of simulated time (0.004 s at 500 fps: 3 frames); plain, two views side by
+  // side at --size each; by default a 1920x1080 figure of the views.
   const fs::path mp4 = s.dir / "v.mp4";
-  ASSERT_EQ(run_cli("render " + run.string() + " --views front,top --size 64x48 --fps 500 --video " + mp4.string() +
-                    " --out " + frames.string())
+  ASSERT_EQ(run_cli("render " + run.string() + " --views front,top --plain --size 64x48 --fps 500 --video " +
+                    mp4.string() + " --out " + frames.string())
                 .status,
             0);
   const cohesim::video::FootageInfo info = cohesim::video::Footage(mp4.string()).info();
   EXPECT_EQ(info.frames, 3);
   EXPECT_EQ(info.width, 128);
   EXPECT_EQ(info.height, 48);
-  expect_one_line_error(run_cli("render " + run.string() + " --size 63x48 --video " + (s.dir / "odd.mp4").string()),
-                        "must be positive and even");
+  const fs::path figure = s.dir / "figure.mp4";
+  ASSERT_EQ(run_cli("render " + run.string() + " --views front,top --fps 500 --video " + figure.string() + " --out " +
+                    (s.dir / "figure-frames").string())
+                .status,
+            0);
+  const cohesim::video::FootageInfo fi = cohesim::video::Footage(figure.string()).info();
+  EXPECT_EQ(fi.frames, 3);
+  EXPECT_EQ(fi.width, 1920);
+  EXPECT_EQ(fi.height, 1080);
+  expect_one_line_error(run_cli("render " + run.string() + " --views front,top,3d --size 64x48"), "too small");
+  expect_one_line_error(run_cli("render " + run.string() + " --layout diagonal"), "--layout must be grid or row");
+  expect_one_line_error(
+      run_cli("render " + run.string() + " --plain --size 63x48 --video " + (s.dir / "odd.mp4").string()),
+      "must be positive and even");
   EXPECT_FALSE(fs::exists(s.dir / "odd.mp4"));
   expect_one_line_error(run_cli("render " + run.string() + " --video " + (s.dir / "v.avi").string()),
                         "must end in .mp4");
