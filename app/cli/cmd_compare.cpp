@@ -165,6 +165,7 @@ int compare_footage(const CompareOptions& o) {
   video::Footage reader(o.footage);
   size_t shown = snapshots.size(), next = 0, drawn = 0;
   double draw_s = 0;  // composing the frames (the figure alone, not filming or encoding)
+  const auto loop_start = std::chrono::steady_clock::now();
   render::Image sim_img, slice_img;
   std::vector<bool> sim_mask;
   for (size_t i = 0; i < clip.time.size() && next < frames.size(); ++i) {
@@ -192,6 +193,7 @@ int compare_footage(const CompareOptions& o) {
     draw_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - drawing).count(), ++drawn;
     video.write(composed.rgb.data());
   }
+  const double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
   // Both series on the clip's frame times from the release on.
   BlobSeries measured;
   measured.fps = clip.fps;
@@ -247,10 +249,10 @@ int compare_footage(const CompareOptions& o) {
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
   record_outputs_in_run(o.run_dir, out, {"comparison.csv", "summary.json", "compare.mp4"}, "compare");
   std::printf(
-      "%s%zu frames compared, each %dx%d frame composed in %.1f ms; %s/{comparison.csv, summary.json, "
-      "compare.mp4}\n",
+      "%s%zu frames compared, each %dx%d frame composed in %.1f ms (%.1f ms with the run filmed and the "
+      "frame encoded); %s/{comparison.csv, summary.json, compare.mp4}\n",
       report.c_str(), sim.time.size(), setup.width, setup.height, drawn ? 1e3 * draw_s / double(drawn) : 0.0,
-      out.string().c_str());
+      drawn ? 1e3 * loop_s / double(drawn) : 0.0, out.string().c_str());
   return 0;
 }
 
