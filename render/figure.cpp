@@ -118,27 +118,32 @@ void Figure::scale_bar(const PanelRect& picture, double m_per_px, const Rgb& ink
   overlay_->text(x0, y - 1.1f * text_, label, text_, ink);
 }
 
-void Figure::colour_bar(const PanelRect& picture, const Range& range, const std::string& label) {
-  const float x1 = picture.x1 - 0.5f * text_, x0 = x1 - 0.6f * text_;
-  const float top = picture.y0 + 2.6f * text_, bottom = picture.y0 + 0.6f * picture.height();
+void draw_colour_bar(Overlay& overlay, float x0, float x1, float top, float bottom, const Range& range,
+                     const std::string& label, float text, const Rgb& ink) {
   const int bands = 64;
   for (int b = 0; b < bands; ++b) {
     const float ya = bottom - (bottom - top) * float(b) / bands, yb = bottom - (bottom - top) * float(b + 1) / bands;
     const Rgb lo = colour_at(double(b) / bands), hi = colour_at(double(b + 1) / bands);
     const Rgb four[4] = {hi, hi, lo, lo};
-    overlay_->rect(x0, yb, x1, ya, four);
+    overlay.rect(x0, yb, x1, ya, four);
   }
   if (range.hi > range.lo) {
     const double step = tick_step(range.hi - range.lo, 4);
     for (double v : round_ticks(range.lo, range.hi, 4)) {
       const float y = bottom - (bottom - top) * float((v - range.lo) / (range.hi - range.lo));
       const std::string s = tick_label(v, step);
-      overlay_->rect(x0 - 0.25f * text_, y - 1, x0, y + 1, kInk);
-      overlay_->text(x0 - 0.4f * text_ - Overlay::text_width(s, text_), y - 0.35f * text_, s, text_, kInk);
+      overlay.rect(x0 - 0.25f * text, y - 1, x0, y + 1, ink);
+      overlay.text(x0 - 0.4f * text - Overlay::text_width(s, text), y - 0.35f * text, s, text, ink);
     }
   }
   // The name above the bar: its baseline a full line above the top tick's label.
-  overlay_->text(x1 - Overlay::text_width(label, text_), top - 2.1f * text_, label, text_, kInk);
+  overlay.text(x1 - Overlay::text_width(label, text), top - 2.1f * text, label, text, ink);
+}
+
+void Figure::colour_bar(const PanelRect& picture, const Range& range, const std::string& label) {
+  const float x1 = picture.x1 - 0.5f * text_, x0 = x1 - 0.6f * text_;
+  draw_colour_bar(*overlay_, x0, x1, picture.y0 + 2.6f * text_, picture.y0 + 0.6f * picture.height(), range, label,
+                  text_, kInk);
 }
 
 void Figure::legend(const PanelRect& picture, const std::vector<std::pair<Rgb, std::string>>& entries) {

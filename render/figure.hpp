@@ -47,6 +47,11 @@ std::vector<double> round_ticks(double lo, double hi, int count);
 // A tick's label with as many decimals as the step needs ("0.05", "120").
 std::string tick_label(double value, double step);
 
+// A vertical colour bar of the colour map over `range` on [x0, x1) × [top, bottom) of an overlay's canvas:
+// round-number ticks on its left, `label` above it clear of the top tick, text `text` px high.
+void draw_colour_bar(Overlay& overlay, float x0, float x1, float top, float bottom, const Range& range,
+                     const std::string& label, float text, const Rgb& ink);
+
 // A canvas of fixed size, off screen, drawn panel by panel and read back.
 class Figure {
  public:

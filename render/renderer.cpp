@@ -360,24 +360,8 @@ void Renderer::draw_slice(const LiquidSlice& s, const Camera& camera, const Styl
 void Renderer::legend(const Range& r, const std::string& label, const Camera& camera, const Style& style) {
   const float h = float(camera.height), w = float(camera.width);
   const float text = std::max(10.0f, 0.022f * h);
-  const float x1 = w - 0.03f * w, x0 = x1 - std::max(8.0f, 0.015f * w), top = 0.12f * h, bottom = 0.6f * h;
-  const int bands = 64;
-  for (int b = 0; b < bands; ++b) {
-    const float ya = bottom - (bottom - top) * b / bands, yb = bottom - (bottom - top) * (b + 1) / bands;
-    const Rgb lo = colour_at(double(b) / bands), hi = colour_at(double(b + 1) / bands);
-    const Rgb four[4] = {hi, hi, lo, lo};
-    overlay_->rect(x0, yb, x1, ya, four);
-  }
-  if (r.hi > r.lo) {  // round-number ticks, the name a full line above the top one
-    const double step = tick_step(r.hi - r.lo, 4);
-    for (double v : round_ticks(r.lo, r.hi, 4)) {
-      const float y = bottom - (bottom - top) * float((v - r.lo) / (r.hi - r.lo));
-      const std::string s = tick_label(v, step);
-      overlay_->rect(x0 - 0.25f * text, y - 1, x0, y + 1, style.ink);
-      overlay_->text(x0 - 0.4f * text - Overlay::text_width(s, text), y - 0.35f * text, s, text, style.ink);
-    }
-  }
-  overlay_->text(x1 - Overlay::text_width(label, text), top - 2.1f * text, label, text, style.ink);
+  const float x1 = w - 0.03f * w, x0 = x1 - std::max(8.0f, 0.015f * w);
+  draw_colour_bar(*overlay_, x0, x1, 0.12f * h, 0.6f * h, r, label, text, style.ink);
 }
 
 void Renderer::draw_annotations(const Scene& scene, const Camera& camera, const Style& style) {
