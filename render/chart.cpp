@@ -55,7 +55,11 @@ void draw_chart_into(const Chart& chart, Overlay& o, float left, float top, floa
   float widest = 0;
   for (double y = std::ceil(y_min / ys) * ys; y <= y_max + 1e-9 * ys; y += ys)
     widest = std::max(widest, Overlay::text_width(tick_label(y, ys), text));
-  const float x0 = left + widest + 0.9f * text, x1 = right - 0.6f * text,
+  // The last x tick's label is centred on the axis's end: room for its half on the right.
+  const double last_x = std::floor(x_max / xs + 1e-9) * xs;
+  const float x0 = left + widest + 0.9f * text,
+              x1 =
+                  right - std::max(0.6f * text, 0.5f * Overlay::text_width(tick_label(last_x, xs), text) + 0.2f * text),
               y0 = top + (chart.title.empty() ? 1.6f : 3.0f) * text, y1 = bottom - 2.9f * text;
   auto px = [&](double x) { return float(x0 + (x1 - x0) * (x - x_min) / (x_max - x_min)); };
   auto py = [&](double y) { return float(y1 - (y1 - y0) * (y - y_min) / (y_max - y_min)); };
@@ -71,7 +75,10 @@ void draw_chart_into(const Chart& chart, Overlay& o, float left, float top, floa
     o.text(x0 - Overlay::text_width(label, text) - 0.4f * text, py(y) - 0.35f * text, label, text, ink);
   }
   o.line(x0, y1, x1, y1, ink), o.line(x0, y0, x0, y1, ink);
-  if (!chart.title.empty()) o.text(x0, y0 - 2.7f * text, chart.title, 1.1f * text, ink);
+  if (!chart.title.empty()) {  // at 1.1 text heights, or smaller where it would run past the right edge
+    const float room = right - x0 - 0.3f * text, wide = Overlay::text_width(chart.title, text);
+    o.text(x0, y0 - 2.7f * text, chart.title, std::min(1.1f, room / std::max(wide, 1.0f)) * text, ink);
+  }
   o.text(x0, y0 - 1.3f * text, chart.y_label, text, ink);
   o.text(x1 - Overlay::text_width(chart.x_label, text), y1 + 1.6f * text, chart.x_label, text, ink);
   auto clip_y = [&](double y) { return std::clamp(py(y), y0, y1); };
@@ -89,10 +96,19 @@ void draw_chart_into(const Chart& chart, Overlay& o, float left, float top, floa
       o.triangle(a, clip_y(s.lo[i - 1]), b, clip_y(s.hi[i]), a, clip_y(s.hi[i - 1]), pale);
     }
   }
-  for (const auto& m : chart.markers) {
-    if (!inside_x(m.x)) continue;
-    o.line(px(m.x), y0, px(m.x), y1, m.colour, 1.5f);
-    o.text(px(m.x) + 0.3f * text, y0 + 0.3f * text, m.label, text, m.colour);
+  // Markers left to right, a label one line lower when it would run into the one before.
+  std::vector<const ChartMarker*> markers;
+  for (const auto& m : chart.markers)
+    if (inside_x(m.x)) markers.push_back(&m);
+  std::stable_sort(markers.begin(), markers.end(),
+                   [](const ChartMarker* a, const ChartMarker* b) { return a->x < b->x; });
+  float label_end = -1e30f, label_y = y0 + 0.3f * text;
+  for (const ChartMarker* m : markers) {
+    o.line(px(m->x), y0, px(m->x), y1, m->colour, 1.5f);
+    const float lx = px(m->x) + 0.3f * text;
+    label_y = lx < label_end ? label_y + 1.2f * text : y0 + 0.3f * text;
+    o.text(lx, label_y, m->label, text, m->colour);
+    if (!m->label.empty()) label_end = std::max(label_end, lx + Overlay::text_width(m->label, text) + 0.3f * text);
   }
   for (const auto& s : chart.series)
     for (size_t i = 0; i < s.x.size(); ++i) {
