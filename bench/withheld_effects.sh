@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The withheld-effect benchmark of `cohesim diagnose` (issue 9). Synthetic experiments are made by
+# The withheld-effect benchmark of `cohesim diagnose`. Synthetic experiments are made by
 # `cohesim synth` from the quick preset at k = 9000 J/m^3 with packings the diagnosis never uses (seeds 101 on):
 # single effects at realistic strengths, physical and measurement-side, two-effect mixtures, null experiments
 # (no effect: only other packings and the reading's noise) and experiments whose cause is outside the

@@ -7,7 +7,7 @@
 OUT/experiments holds the experiments and their truths, DIAGNOSES/<name>/diagnosis.json the diagnoses.
 
 kind: effect (the withheld effects are candidates), null (nothing withheld), outside (the cause is not a
-candidate). Scored as issue 9 asks:
+candidate). Scored so:
   effect:  top-1 right (the verdict names withheld effects only: one of a mixture's two, or both, "a + b"),
            and apart from it the ranking's first (the candidate with the best criterion is a withheld one,
            whether or not the verdict names it: the ranking is right where the verdict withholds its word),

@@ -296,8 +296,8 @@ TEST(Diagnosis, AGapIsReadInTheSameUnitsBeforeAndAfter) {
   // Packings that scatter 8 times more below k = 3000 (a blob beginning to break up), an experiment at 4300
   // with a slower acceleration: fitted without it, k falls to where the scatter hides the gap, and its
   // chi-square is small for its large variances. The effect's fit, back at 4300 where they are small, has
-  // residuals far smaller; read each under its own variances, its chi-square came out the larger in 5 of these
-  // 20 (a mean reduction of 0.17), and the effect "did not shrink the gap" it closes.
+  // residuals far smaller; read each under its own variances, its chi-square can be the larger, and the effect
+  // would be said not to shrink the gap it closes. Read in the same units, it shrinks it in every trial.
   int shrinks = 0;
   double shrink = 0;
   const int trials = 20;

@@ -176,8 +176,8 @@ TEST(Diagnosis, APairsNarrowPosteriorsAreNotTheirStrengthGrids) {
 TEST(Diagnosis, APairsPackingSdIsNotItsTablesStep) {
   // The same pair on ranges of ±500, its tables stepping 4.2, at 6.25 each while the data fix each to about
   // 1. The pair's packing sd is the RMS of its modes in pseudo-experiments (the base's seeds read as
-  // experiments): found on the tables alone they land on 0 or a step off, and it came out 0.08 (the build
-  // before). Polished below the step it is 0.71, against the named strengths' RMS error of 1.10 (which holds
+  // experiments): found on the tables alone they land on 0 or a step off, far below the strengths' real
+  // scatter. Polished below the step it lies between half and 1.3 times the named strengths' RMS error (which holds
   // the error of finding a pair's mode on such tables too).
   const double truth = 6.25, range = 500;
   const int trials = 30;
