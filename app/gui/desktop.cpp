@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "app/film/blob_map.hpp"
 #include "app/film/view_set.hpp"
 #include "app/gui/lessons.hpp"
 #include "app/gui/plot.hpp"
@@ -464,8 +465,11 @@ void Desktop::update_footage_image() {
     clip_target_->bind();
     renderer_.draw(scene, cam, look);
     const render::Image sil = clip_target_->read();
-    const uint8_t orange[3] = {255, 140, 0};
-    shown = overlay_silhouette(fr, sil, orange, 0.55);
+    // In the blob map's colours, as the comparison video shows it: grey where both show the blob, red where
+    // only the clip does, blue where only the run does.
+    const std::vector<uint8_t> white(sil.rgb.size(), 255);
+    shown = silhouettes_over(render::Image{fr.width, fr.height, fr.rgb}, blob_mask(fr.rgb, footage_->empty_tank()),
+                             blob_mask(sil.rgb, white));
   } else {
     shown.width = fr.width, shown.height = fr.height, shown.rgb = fr.rgb;
   }

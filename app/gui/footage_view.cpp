@@ -28,20 +28,19 @@ const video::Frame& FootageView::frame(int64_t index) {
   return frame_;
 }
 
-render::Image overlay_silhouette(const video::Frame& clip, const render::Image& silhouette, const uint8_t colour[3],
-                                 double alpha) {
-  render::Image out;
-  out.width = clip.width, out.height = clip.height;
-  out.rgb = clip.rgb;
-  if (silhouette.width != clip.width || silhouette.height != clip.height) return out;
-  const int a = int(std::lround(alpha * 256.0));
-  for (size_t i = 0; i < out.rgb.size(); i += 3) {
-    const int grey = (silhouette.rgb[i] + silhouette.rgb[i + 1] + silhouette.rgb[i + 2]) / 3;
-    if (grey >= 128) continue;
-    for (int c = 0; c < 3; ++c)
-      out.rgb[i + size_t(c)] = uint8_t((out.rgb[i + size_t(c)] * (256 - a) + colour[c] * a) >> 8);
+const std::vector<uint8_t>& FootageView::empty_tank() {
+  // The brightest value each pixel takes over the clip: the backlit tank wherever the blob ever leaves (the
+  // background the blob map segments a clip against, app/film/blob_map.cpp).
+  if (empty_tank_.empty()) {
+    video::Footage all(path_);
+    video::Frame f;
+    while (all.next(f)) {
+      if (empty_tank_.empty()) empty_tank_.assign(f.rgb.size(), 0);
+      if (f.rgb.size() != empty_tank_.size()) break;
+      for (size_t p = 0; p < f.rgb.size(); ++p) empty_tank_[p] = std::max(empty_tank_[p], f.rgb[p]);
+    }
   }
-  return out;
+  return empty_tank_;
 }
 
 render::Image crop_columns(const render::Image& image, int x0, int x1) {

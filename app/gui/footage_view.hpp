@@ -26,6 +26,8 @@ class FootageView {
   int64_t frame_at(double t) const;
   // Decodes frame `index` (the same one again costs nothing; the next one is read on, others seek).
   const video::Frame& frame(int64_t index);
+  // The clip's empty tank, the background its blob is segmented against (read once, on first use).
+  const std::vector<uint8_t>& empty_tank();
 
  private:
   std::string path_;
@@ -34,13 +36,9 @@ class FootageView {
   video::Footage reader_;
   video::Frame frame_;
   int64_t decoded_ = -1;
+  std::vector<uint8_t> empty_tank_;
 };
 
-// The clip with the simulated silhouette over it: pixels where `silhouette` (the simulation drawn through
-// the clip's camera, dark particles on white, the clip's size) is darker than mid-grey are blended with
-// `colour` by `alpha`.
-render::Image overlay_silhouette(const video::Frame& clip, const render::Image& silhouette, const uint8_t colour[3],
-                                 double alpha);
 // Columns [x0, x1) of an image.
 render::Image crop_columns(const render::Image& image, int x0, int x1);
 

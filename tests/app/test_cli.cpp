@@ -978,18 +978,22 @@ TEST(Cli, GuiScriptOpensACaseAndTheFootageChangesKAndSteps) {
             150.0);
   EXPECT_GT(changed_fraction(fa, fb, clip[0], clip[1], clip[2], clip[3]), 0.001);
   EXPECT_GT(changed_fraction(fa, fb, plots[0], plots[1], plots[2], plots[3]), 0.0005);
-  // The silhouette overlay: the run drawn in orange over the clip, gone when switched off.
-  auto orange = [&](const cohesim::video::Frame& f) {
+  // The silhouette overlay in the blob map's colours: where the run and the clip differ, red (the clip's blob
+  // alone) or blue (the run's alone) over the grey clip; none when switched off.
+  auto coloured = [&](const cohesim::video::Frame& f) {
     int n = 0;
     for (int y = clip[1]; y < clip[3]; ++y)
       for (int x = clip[0]; x < clip[2]; ++x) {
         const uint8_t* p = &f.rgb[(size_t(y) * size_t(f.width) + size_t(x)) * 3];
-        n += p[0] > 120 && p[0] - p[2] > 100;  // orange over the grey clip, light or dark
+        auto near = [&](int r, int g, int b) {
+          return std::abs(p[0] - r) < 30 && std::abs(p[1] - g) < 30 && std::abs(p[2] - b) < 30;
+        };
+        n += near(220, 40, 40) || near(40, 80, 220);  // the map's two one-sided colours (blob_map.hpp)
       }
     return n;
   };
-  EXPECT_GT(orange(fb), 20);
-  EXPECT_EQ(orange(read_png(s.dir / "c.png")), 0);
+  EXPECT_GT(coloured(fb), 20);
+  EXPECT_EQ(coloured(read_png(s.dir / "c.png")), 0);
 }
 
 TEST(Cli, GuiLessonShowsThePapersModelBesideThePhysicalOne) {
