@@ -97,6 +97,12 @@ void Figure::title(const std::string& s, const PanelRect& band) {
                  text_, kInk);
 }
 
+void Figure::header(const PanelRect& band, const std::string& left, const std::string& right) {
+  const float y = band.y0 + 0.35f * text_;
+  overlay_->text(band.x0 + 0.5f * text_, y, left, text_, kInk);
+  overlay_->text(band.x1 - Overlay::text_width(right, text_) - 0.5f * text_, y, right, text_, kInk);
+}
+
 void Figure::text(const std::string& s, float x, float y, const Rgb& colour, float scale) {
   overlay_->text(x, y, s, scale * text_, colour);
 }

@@ -70,6 +70,8 @@ class Figure {
   PanelRect image(const Image& image, const PanelRect& cell, float scale);
   // Text centred in `band`, at the figure's text height.
   void title(const std::string& text, const PanelRect& band);
+  // The header band's two texts: `left` at its left (the time stamp), `right` at its right (the case).
+  void header(const PanelRect& band, const std::string& left, const std::string& right);
   // Text at its top-left corner (x, y), at `scale` times the figure's text height.
   void text(const std::string& text, float x, float y, const Rgb& colour, float scale = 1.0f);
   // A bar of a round length in millimetres (1, 2, 5 × 10^n, at most a sixth of the picture's width) at the

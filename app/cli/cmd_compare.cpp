@@ -145,15 +145,9 @@ int compare_footage(const CompareOptions& o) {
         slice_look.value_range.hi = std::max(slice_look.value_range.hi, v);
     }
   }
-  // The clip's empty tank, the background its blob is segmented against for the overlay: the brightest
-  // value each pixel takes (as the blob map's).
-  std::vector<uint8_t> empty_tank(size_t(w) * size_t(h) * 3, 0);
+  // The background the clip's blob is segmented against for the overlay.
+  const std::vector<uint8_t> empty_tank = clip_empty_tank(o.footage);
   video::Frame fr;
-  {
-    video::Footage all(o.footage);
-    while (all.next(fr))
-      for (size_t p = 0; p < empty_tank.size(); ++p) empty_tank[p] = std::max(empty_tank[p], fr.rgb[p]);
-  }
 
   ComparisonSetup setup;
   setup.layout = layout, setup.width = video_width, setup.height = video_height;

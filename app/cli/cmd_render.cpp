@@ -21,7 +21,6 @@
 #include "engine/version.hpp"
 #include "engine/vtk_writer.hpp"
 #include "render/figure.hpp"
-#include "render/overlay.hpp"
 #include "render/snapshot.hpp"
 #include "video/image_io.hpp"
 #include "video/video_file.hpp"
@@ -189,10 +188,7 @@ int render_run(const RenderOptions& o) {
     }
     char stamp[64];
     std::snprintf(stamp, sizeof stamp, "t = %.2f s", time);
-    figure->text(stamp, geometry.header.x0 + 0.5f * geometry.text, geometry.header.y0 + 0.35f * geometry.text, ink);
-    figure->text(caption,
-                 geometry.header.x1 - render::Overlay::text_width(caption, geometry.text) - 0.5f * geometry.text,
-                 geometry.header.y0 + 0.35f * geometry.text, ink);
+    figure->header(geometry.header, stamp, caption);
     composed = figure->finish();
     return composed.rgb;
   };

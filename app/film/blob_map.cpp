@@ -50,6 +50,23 @@ std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<u
   return mask;
 }
 
+std::vector<uint8_t> clip_empty_tank(const std::string& clip) {
+  std::unique_ptr<video::Footage> f;
+  try {
+    f = std::make_unique<video::Footage>(clip);
+  } catch (const video::FootageError& e) {
+    throw InputError(e.what());
+  }
+  std::vector<uint8_t> empty;
+  video::Frame frame;
+  while (f->next(frame)) {
+    if (empty.empty()) empty.assign(frame.rgb.size(), 0);
+    if (frame.rgb.size() != empty.size()) throw InputError(clip + ": its frames change size");
+    for (size_t p = 0; p < empty.size(); ++p) empty[p] = std::max(empty[p], frame.rgb[p]);
+  }
+  return empty;
+}
+
 BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const Vec3& box,
                             const std::vector<double>& times) {
   const FootageCalibration cal = resolve_calibration(clip);
@@ -57,20 +74,16 @@ BlobMap blob_difference_map(const std::string& clip, const fs::path& run, const 
   const BlobSeries series = measure_footage(clip, cal, &info);
   const int w = info.width, h = info.height;
 
-  // The experiment's masks: the frame nearest each time, against the brightest value each pixel takes in
-  // the clip (the empty tank wherever the blob ever leaves, which a median misses where it rests for long).
+  // The experiment's masks: the frame nearest each time, against the clip's empty tank.
   std::vector<std::vector<bool>> filmed, simulated;
   {
+    const std::vector<uint8_t> empty = clip_empty_tank(clip);
     std::unique_ptr<video::Footage> f;
     try {
       f = std::make_unique<video::Footage>(clip);
     } catch (const video::FootageError& e) {
       throw InputError(e.what());
     }
-    std::vector<uint8_t> empty(size_t(w) * size_t(h) * 3, 0);
-    video::Frame all;
-    while (f->next(all))
-      for (size_t p = 0; p < empty.size(); ++p) empty[p] = std::max(empty[p], all.rgb[p]);
     for (double t : times) {
       const size_t i = size_t(std::min_element(series.time.begin(), series.time.end(),
                                                [&](double a, double b) { return std::abs(a - t) < std::abs(b - t); }) -

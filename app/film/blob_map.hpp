@@ -28,6 +28,10 @@ BlobMap blob_difference_map(const std::string& clip, const std::filesystem::path
 // the largest such difference in the image (sensor noise stays far below the blob's contrast).
 std::vector<bool> blob_mask(const std::vector<uint8_t>& rgb, const std::vector<uint8_t>& background);
 
+// A clip's empty tank: the brightest value each pixel takes over all its frames (the backlit tank wherever
+// the blob ever leaves, which a median misses where it rests for long). InputError when it cannot be read.
+std::vector<uint8_t> clip_empty_tank(const std::string& clip);
+
 // The map's colours (RGB): both blobs, the experiment's only, the simulation's only.
 extern const uint8_t kMapBoth[3], kMapFilmedOnly[3], kMapSimulatedOnly[3];
 render::Rgb blob_map_colour(const uint8_t colour[3]);

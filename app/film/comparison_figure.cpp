@@ -59,12 +59,12 @@ render::Image ComparisonFigure::draw(double t, const render::Image& overlay, con
                                            ? std::vector<render::PanelRect>{g.picture[0], g.picture[1], slice_cell}
                                            : std::vector<render::PanelRect>{g.picture[0]})
     scale = std::min({scale, cell.width() / float(overlay.width), cell.height() / float(overlay.height)});
-  auto spatial = [&](const render::Image& image, const render::PanelRect& cell, const render::Rgb& bar_ink) {
+  auto spatial = [&](const render::Image& image, const render::PanelRect& cell) {
     const render::PanelRect r = f.image(image, cell, scale);
-    if (image.width > 0) f.scale_bar(r, setup_.m_per_px / double(scale), bar_ink);
+    if (image.width > 0) f.scale_bar(r, setup_.m_per_px / double(scale), ink);
     return r;
   };
-  const render::PanelRect on_clip = spatial(overlay, g.picture[0], ink);
+  const render::PanelRect on_clip = spatial(overlay, g.picture[0]);
   // A panel's title, or its short form where the long one does not fit the band (a row of four).
   auto title = [&](const std::string& long_form, const std::string& short_form, size_t p) {
     const bool fits = render::Overlay::text_width(long_form, g.text) < g.title[p].width() - g.text;
@@ -75,10 +75,10 @@ render::Image ComparisonFigure::draw(double t, const render::Image& overlay, con
                      {blob_map_colour(kMapFilmedOnly), "experiment only"},
                      {blob_map_colour(kMapSimulatedOnly), "simulation only"}});
   if (g.picture.size() >= 4) {
-    spatial(simulation, g.picture[1], ink);
+    spatial(simulation, g.picture[1]);
     title("simulation, through the clip's camera", "simulation", 1);
     if (slice.width > 0) {
-      spatial(slice, slice_cell, ink);
+      spatial(slice, slice_cell);
       f.colour_bar(strip, setup_.speed, "|u| (m/s)");
     } else {
       f.text("no liquid slice in this run", slice_cell.x0 + g.text, slice_cell.y0 + g.text, ink);
@@ -103,9 +103,7 @@ render::Image ComparisonFigure::draw(double t, const render::Image& overlay, con
   }
   char stamp[64];
   std::snprintf(stamp, sizeof stamp, "t = %.2f s after the release", t);
-  f.text(stamp, g.header.x0 + 0.5f * g.text, g.header.y0 + 0.35f * g.text, ink);
-  const float caption_width = render::Overlay::text_width(setup_.caption, g.text);
-  f.text(setup_.caption, g.header.x1 - caption_width - 0.5f * g.text, g.header.y0 + 0.35f * g.text, ink);
+  f.header(g.header, stamp, setup_.caption);
   return f.finish();
 }
 

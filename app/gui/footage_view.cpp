@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "app/film/blob_map.hpp"
 #include "engine/errors.hpp"
 
 namespace cohesim::app::gui {
@@ -29,17 +30,7 @@ const video::Frame& FootageView::frame(int64_t index) {
 }
 
 const std::vector<uint8_t>& FootageView::empty_tank() {
-  // The brightest value each pixel takes over the clip: the backlit tank wherever the blob ever leaves (the
-  // background the blob map segments a clip against, app/film/blob_map.cpp).
-  if (empty_tank_.empty()) {
-    video::Footage all(path_);
-    video::Frame f;
-    while (all.next(f)) {
-      if (empty_tank_.empty()) empty_tank_.assign(f.rgb.size(), 0);
-      if (f.rgb.size() != empty_tank_.size()) break;
-      for (size_t p = 0; p < f.rgb.size(); ++p) empty_tank_[p] = std::max(empty_tank_[p], f.rgb[p]);
-    }
-  }
+  if (empty_tank_.empty()) empty_tank_ = clip_empty_tank(path_);
   return empty_tank_;
 }
 
