@@ -39,9 +39,21 @@
 # --every-frame-until T (with --read clip) reads each clip at every frame up to T s, then every 0.1 s
 # (`diagnose --every-frame-until`): the same runs, only more of their frames filmed. Into DIR/diagnoses-...-frames<T>.
 #
+# --tiny takes the tests' tiny liquid case instead (700 particles, 10 x 10 x 30 cells, 0.4 s; a run is about
+# 15 s): k grid 2500:3500:500, signatures at 3000, the true k 3000, clips of 480x540 at 0.05 mm/px read as
+# clips. Options after it override it. Cheap enough for hundreds of drawn experiments.
+# --draw N --seed S draws the benchmark instead of taking the fixed suite (bench/withheld_draw.py): N
+# experiments, each its own true k (uniform over the grid, never on a grid point), its own effect drawn from
+# those the reading can see at a strength drawn from the effect's realistic range (`cohesim effects`), nulls
+# and outside causes in fixed proportions (--draw-kinds, default effect:0.7,null:0.2,outside:0.1), and its own
+# camera (scale, blur, sensor noise, backlight) drawn about the base camera (--camera, default 0.4 mm/px with
+# the surface on row 20). Into DIR/draw<S>. A new S is a fresh draw: score a change of the method on a seed
+# not looked at before it was fixed. --size passes a frame size to synth (the tiny case's 480x540).
+#
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates] [--ship]
-#                             [--every-frame-until T] [--first-seed N]
+#                             [--every-frame-until T] [--first-seed N] [--draw N --seed S [--draw-kinds LIST]]
+#                             [--camera FILE.calib.toml] [--size WxH] [--tiny]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
 #
@@ -55,6 +67,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
 case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0 every_frame="" first_seed=101
+draw=0 draw_seed="" draw_kinds=effect:0.7,null:0.2,outside:0.1 camera="" size="" tiny=0
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -79,11 +92,25 @@ while (($#)); do
     --drops) drops=$2; shift 2 ;;
     --ship) ship=1; shift ;;
     --every-frame-until) every_frame=$2; shift 2 ;;
+    --tiny) tiny=1; k_grid=2500:3500:500 k_sig=3000 k_true=3000 cells='[10,10,30]' duration=0.4 read=clip size=480x540; shift ;;
+    --draw) draw=$2; shift 2 ;;
+    --seed) draw_seed=$2; shift 2 ;;
+    --draw-kinds) draw_kinds=$2; shift 2 ;;
+    --camera) camera=$2; shift 2 ;;
+    --size) size=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
 cohesim=$build/app/cohesim
 [[ -x $cohesim ]] || { echo "withheld_effects.sh: no $cohesim (run ./setup.sh)" >&2; exit 1; }
+if ((tiny)); then
+  # The tests' tiny liquid case (tests/fixtures/tiny_liquid.hpp) and tiny_withheld.sh's camera of 0.05 mm pixels.
+  mkdir -p "$out"
+  sed -n '/kTinyLiquidToml = R"(/,/^)";/p' "$here/tests/fixtures/tiny_liquid.hpp" | sed '1d;$d' > "$out/tiny.toml"
+  grep -q '^name = "tiny"' "$out/tiny.toml" || { echo "withheld_effects.sh: no tiny case in tests/fixtures/tiny_liquid.hpp" >&2; exit 1; }
+  [[ $case_file != "$here/assets/cases/paper-85C-quick.toml" ]] || case_file=$out/tiny.toml
+  [[ -n $camera ]] || { camera=$out/tiny-camera.calib.toml; printf 'mm_per_px = 0.05\nsurface_row = 20\n' > "$camera"; }
+fi
 [[ -n $cells ]] || cells=$(sed -n 's/^cells *= *\(\[[^]]*\]\).*/\1/p' "$case_file" | head -1)
 
 # name | kind (effect: in the candidates; null; outside: not a candidate) | what synth is given
@@ -107,6 +134,28 @@ experiments=(
 )
 
 [[ $read == table || $read == clip ]] || { echo "withheld_effects.sh: --read must be table or clip, not '$read'" >&2; exit 2; }
+[[ $draw =~ ^[0-9]+$ ]] || { echo "withheld_effects.sh: --draw must be a whole number, not '$draw'" >&2; exit 2; }
+[[ -z $camera || -f $camera ]] || { echo "withheld_effects.sh: --camera '$camera': no such file" >&2; exit 2; }
+# The base camera the drawn cameras vary about.
+base_mm=0.4 base_row=20
+if [[ -n $camera ]]; then
+  base_mm=$(sed -n 's/^mm_per_px *= *\([0-9.eE+-]*\).*/\1/p' "$camera" | head -1)
+  base_row=$(sed -n 's/^surface_row *= *\([0-9]*\).*/\1/p' "$camera" | head -1)
+  [[ -n $base_mm && -n $base_row ]] || { echo "withheld_effects.sh: --camera '$camera' gives no mm_per_px and surface_row" >&2; exit 2; }
+fi
+if ((draw > 0)); then
+  [[ $draw_seed =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --draw needs --seed S, a whole number >= 1" >&2; exit 2; }
+  ((ship == 0)) || { echo "withheld_effects.sh: a drawn benchmark is not shipped (--ship)" >&2; exit 2; }
+  out=$out/draw$draw_seed
+  mkdir -p "$out"
+  "$cohesim" effects --csv > "$out/effects.csv"
+  # The draw is kept: run again, the same experiments are resumed, whatever the registry says by then.
+  [[ -f $out/draw.txt ]] || python3 "$here/bench/withheld_draw.py" --n "$draw" --seed "$draw_seed" --effects-csv "$out/effects.csv" \
+    --reading "$read" --k-grid "$k_grid" --kinds "$draw_kinds" > "$out/draw.txt.part" && mv "$out/draw.txt.part" "$out/draw.txt"
+  mapfile -t experiments < "$out/draw.txt"
+elif [[ -n $draw_seed ]]; then
+  echo "withheld_effects.sh: --seed is the draw's (--draw N --seed S); the fixed suite's packings are --first-seed" >&2; exit 2
+fi
 diagnoses=$out/diagnoses-noise$noise
 [[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
 [[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
@@ -119,7 +168,7 @@ user_candidates=()
 if ((outside_candidates)); then
   diagnoses+=-outside-candidates
   for row in "${experiments[@]}"; do
-    IFS='|' read -r name kind args <<<"$row"
+    IFS='|' read -r name kind args _ <<<"$row"
     [[ $kind == outside ]] || continue
     changes=${args//--set /}
     user_candidates+=(--candidate "$name:${changes// /,}")
@@ -135,18 +184,30 @@ shipped=$here/assets/experiments/withheld
 settings="case $(sha256sum < "$case_file" | cut -c1-16) k $k_true cells $cells duration $duration"
 # Another draw of the suite (--first-seed other than 101) is never the shipped one.
 ((first_seed == 101)) || settings+=" first-seed $first_seed"
+((draw == 0)) || settings+=" draw $draw_seed"
 use_shipped=0
 [[ -f $shipped/made-with.txt && $(cat "$shipped/made-with.txt") == "$settings" ]] && use_shipped=1
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 drop_name() { if (($2 > 1)); then echo "$1.drop$2"; else echo "$1"; fi; }  # experiment NAME's drop Q
 
 if [[ $stage != diagnose ]]; then
-  echo "== generating the experiments (cohesim synth, k = $k_true, grid $cells, $duration s)"
+  echo "== generating the experiments (cohesim synth, k = $( ((draw > 0)) && echo "drawn, one each" || echo "$k_true"), grid $cells, $duration s)"
   seed=$first_seed
   for row in "${experiments[@]}"; do
-    IFS='|' read -r name kind args <<<"$row"
-    s=$seed; seed=$((seed + 1))
+    IFS='|' read -r name kind args k_row optics packing <<<"$row"
+    s=${packing:-$seed}; seed=$((seed + 1))
     selected "$name" || continue
+    # A drawn experiment's own true k and camera; the fixed suite's are k_true and the base camera.
+    synth_extra=(${size:+--size "$size"})
+    [[ -n $camera && -z $optics ]] && synth_extra+=(--camera "$camera")
+    if [[ -n $optics ]]; then
+      declare -A optic=()
+      for item in $optics; do optic[${item%%=*}]=${item#*=}; done
+      cam=$out/experiments/$name.camera.calib.toml
+      printf 'mm_per_px = %s\nsurface_row = %s\n' "$(awk -v m="$base_mm" -v f="${optic[scale]}" 'BEGIN { printf "%.6g", m * f }')" \
+        "$base_row" > "$cam"
+      synth_extra+=(--camera "$cam" --blur "${optic[blur]}" --noise "${optic[noise]}" --gradient "${optic[gradient]}" --vignette "${optic[vignette]}")
+    fi
     for ((q = 1; q <= drops; q++)); do
       drop=$(drop_name "$name" $q)
       dir=$out/experiments/$drop
@@ -160,8 +221,8 @@ if [[ $stage != diagnose ]]; then
       fi
       start=$SECONDS
       # shellcheck disable=SC2086  # the synth arguments are words
-      "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k_true" \
-        --seed "$((s + 100 * (q - 1)))" --quiet --out "$dir" > "$out/experiments/$drop.log" 2>&1 ||
+      "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=${k_row:-$k_true}" \
+        "${synth_extra[@]}" --seed "$((s + 100 * (q - 1)))" --quiet --out "$dir" > "$out/experiments/$drop.log" 2>&1 ||
         { echo "withheld_effects.sh: synth $drop failed:" >&2; tail -5 "$out/experiments/$drop.log" >&2; exit 1; }
       printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$drop.kind"
       echo "$drop: made in $((SECONDS - start)) s (seed $((s + 100 * (q - 1))))"
@@ -172,7 +233,7 @@ fi
 if ((ship)); then
   mkdir -p "$shipped"
   for row in "${experiments[@]}"; do
-    IFS='|' read -r name kind args <<<"$row"
+    IFS='|' read -r name kind args _ <<<"$row"
     selected "$name" || continue
     for ((q = 1; q <= drops; q++)); do
       drop=$(drop_name "$name" $q)
@@ -193,7 +254,7 @@ if ((ranks > 1)); then
 fi
 diagnosis_start=$SECONDS
 for row in "${experiments[@]}"; do
-  IFS='|' read -r name kind args <<<"$row"
+  IFS='|' read -r name kind args _ <<<"$row"
   selected "$name" || continue
   start=$SECONDS
   against=()
@@ -210,4 +271,6 @@ done
 echo "diagnosis of the suite: $((SECONDS - diagnosis_start)) s"
 
 echo "== scoreboard"
-python3 "$here/bench/withheld_scoreboard.py" "$out" "$diagnoses" "${experiments[@]}"
+scored=()
+for row in "${experiments[@]}"; do IFS='|' read -r name kind args _ <<<"$row"; scored+=("$name|$kind|$args"); done
+python3 "$here/bench/withheld_scoreboard.py" "$out" "$diagnoses" "${scored[@]}"

@@ -55,6 +55,21 @@ def chi2_quantile(p_upper, dof):
     return 0.5 * (lo + hi)
 
 
+def binomial_band(n, p, tail=0.05):
+    """The counts of a binomial(n, p) inside its central 1 - 2 tail: the smallest lo with P(X < lo) > tail
+    turned round, the largest hi with P(X > hi) <= tail (exact sums)."""
+    pmf = [math.comb(n, x) * p ** x * (1 - p) ** (n - x) for x in range(n + 1)]
+    below, lo = 0.0, 0
+    while lo < n and below + pmf[lo] <= tail:
+        below += pmf[lo]
+        lo += 1
+    above, hi = 0.0, n
+    while hi > 0 and above + pmf[hi] <= tail:
+        above += pmf[hi]
+        hi -= 1
+    return lo, hi
+
+
 def signal(d, withheld):
     """The withheld effects' shift of the observables, in predictive sd, in quadrature (None if not candidates)."""
     fits = {w["effect"]: w for w in d["which"]}
@@ -98,6 +113,9 @@ def main():
     out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
     lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": [], "own_cause": []}
     ranked, k_inside = [], []
+    per_effect = {}  # withheld effect -> [(named right, detectable by the diagnosis's own word)]
+    covered = []     # named right: (strength inside its interval, k inside its interval, k pinned at the grid's end)
+    null_named = []  # a null: an effect named (a false attribution), not merely a gap left unexplained
     print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6} "
           f"{'k [interval]':<24} {'ranked 1st':<20} result")
     visible = None
@@ -152,6 +170,11 @@ def main():
             score["effect"].append((right, inside, shrink if right else None, sig))
             ranked.append((first in withheld, d["gap"]))
             seeable.append(detectable(d, withheld))
+            for w in withheld:
+                per_effect.setdefault(w, []).append((right, seeable[-1]))
+            if right:
+                k_in = bool(k_interval) and k_interval[0] <= k_true(truth) <= k_interval[1]
+                covered.append((inside, k_in, bool(d.get("k_at_grid_end"))))
             alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & set(named_fits) and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
             flagged.append(not right and alike is not None)
             both = len(withheld) > 1 and right and set(named_fits) == set(withheld)
@@ -164,6 +187,7 @@ def main():
         elif kind == "null":
             ok = verdict == "no significant gap"
             score["null"].append(ok)
+            null_named.append(verdict not in ("no significant gap", "unexplained"))
             result = "right" if ok else "FALSE ALARM"
         elif own_cause:
             named = verdict not in ("unexplained", "no significant gap", name)
@@ -205,7 +229,22 @@ def main():
         print(f"in-library, the ranking's first candidate a withheld effect: {sum(r for r, _ in ranked)}/{len(ranked)} "
               f"({sum(r for r, g in ranked if g)} of them with a gap found), against {sum(r for r, _, _, _ in e)} named by the verdict")
     if n:
-        print(f"null: {sum(n)}/{len(n)} no significant gap (target: all)")
+        print(f"null: {sum(n)}/{len(n)} no significant gap; an effect named (false attribution) in {sum(null_named)} "
+              f"of {len(n)} = {sum(null_named) / len(n):.1%}")
+    if per_effect:
+        print("per withheld effect: named right / experiments (at or above its detectable strength: right / of them)")
+        for w in sorted(per_effect):
+            rows_w = per_effect[w]
+            above = [r for r, x in rows_w if x]
+            print(f"  {w:<20} {sum(r for r, _ in rows_w)}/{len(rows_w)}   ({sum(above)}/{len(above)})")
+    if covered:
+        c = len(covered)
+        s_in = sum(i and not pinned for i, _, pinned in covered)
+        k_in = sum(k and not pinned for _, k, pinned in covered)
+        lo, hi = binomial_band(c, 0.9)
+        print(f"coverage over the {c} effects named right (a fit with k at the grid's end a miss): strength's 90% interval "
+              f"{s_in}/{c} = {s_in / c:.0%}, k's {k_in}/{c} = {k_in / c:.0%} (the 90% binomial band for {c}: "
+              f"{lo / c:.0%}-{hi / c:.0%})")
     if score["unseen"]:
         u = score["unseen"]
         print(f"withheld effects this reading cannot show: {sum(u)}/{len(u)} no significant gap (scored as null)")

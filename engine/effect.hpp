@@ -52,6 +52,11 @@ struct EffectInfo {
   // A model error, not a physical effect (its realistic strength in an experiment is zero): a diagnosis's
   // candidate only when named, never in `all`, never drawn by a withheld-effect benchmark.
   bool named_only = false;
+  // The strengths it takes in a real experiment of the paper's kind (swollen polyethylene spheres settling in
+  // dodecane, filmed against a backlight at 25 fps), each effect's from its source (docs/effects.md): what a
+  // withheld-effect benchmark draws from, and what a power table sets beside the detectable strength. A
+  // two-sided effect's range may straddle 0. [0, 0] for a model error (named_only).
+  double realistic_low = 0, realistic_high = 0;
   // Case keys whose error acts as this effect does: a diagnosis flags it alike with a candidate of the user's
   // own that changes one of them.
   std::vector<std::string> acts_through = {};

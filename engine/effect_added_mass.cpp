@@ -55,6 +55,9 @@ class AddedMass final : public FluidForce {
 EffectInfo added_mass_effect() {
   EffectInfo e{"added_mass", "added mass of the liquid a particle accelerates, (m + C_m rho_f V) dv/dt", "", 0.5,
                false};
+  // Realistic: C_m = 1/2 for an isolated sphere (Maxey & Riley 1983) to 1 at φ = 0.25 by Zuber's
+  // C_m (1 + 2φ)/(1 − φ), the blob's solid fraction once it opens.
+  e.realistic_low = 0.5, e.realistic_high = 1.0;
   e.options = {{"concentration", "",
                 "1: Zuber's correction C_m (1 + 2 phi)/(1 - phi) for the local solid fraction; 0: dilute", 0.0}};
   e.check = [](const EffectSetting& s, const Case& c) {

@@ -75,6 +75,9 @@ class BassetForce final : public FluidForce {
 EffectInfo basset_effect() {
   EffectInfo e{"basset", "Basset history force 6 R^2 sqrt(pi rho_f mu) int dw/dtau / sqrt(t - tau), windowed", "", 1.0,
                false};
+  // Realistic: at Re_p of a few the kernel decays faster than (t − τ)^(−1/2) at long times (Mei & Adrian
+  // 1992), so the full windowed force is the upper end.
+  e.realistic_low = 0.3, e.realistic_high = 1.0;
   e.max_strength = 1.0;  // the multiplier of the Basset-Boussinesq-Oseen history force: 1 is its full value
   e.options = {{"window", "s", "history window of the Basset kernel (the tail beyond it is cut)", 0.05}};
   e.check = [](const EffectSetting& s, const Case& c) {

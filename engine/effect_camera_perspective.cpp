@@ -14,6 +14,8 @@ EffectInfo camera_perspective_effect() {
       "camera_perspective",
       "perspective of a pinhole camera at distance 1/s (refraction folded in) behind an orthographic calibration",
       "1/m", 2.0, true};
+  // Realistic: a lens 0.2-0.5 m from the tank's mid-plane (refraction folded in).
+  e.realistic_low = 2.0, e.realistic_high = 5.0;
   e.needs_frames = true;
   e.check = [](const EffectSetting& s, const Case&) {
     if (!(s.strength >= 0.0 && s.strength < 10.0))

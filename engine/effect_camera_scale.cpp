@@ -10,6 +10,8 @@ namespace cohesim {
 EffectInfo camera_scale_effect() {
   EffectInfo e{"camera_scale", "image scale error: the camera's true scale is (1 + s) times the calibrated one", "",
                0.02, true};
+  // Realistic: a scale bar of 50-100 px read to ±1 px.
+  e.realistic_low = -0.02, e.realistic_high = 0.02;
   e.two_sided = true;
   e.check = [](const EffectSetting& s, const Case&) {
     if (!(s.strength > -0.5 && s.strength < 0.5))

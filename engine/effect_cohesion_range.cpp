@@ -13,6 +13,8 @@ EffectInfo cohesion_range_effect() {
   EffectInfo e{"cohesion_range",
                "cohesion k acting across gaps up to a range D (liquid-bridge-like), F = 2 pi k R* (D - h)", "m", 1e-6,
                false};
+  // Realistic: a swollen polymer surface's layer, 0.1-2 µm.
+  e.realistic_low = 1e-7, e.realistic_high = 2e-6;
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 0.5 * c.dem.neighbor_skin)
       throw InputError(

@@ -48,6 +48,9 @@ EffectInfo drag_closure_effect() {
   EffectInfo e{"drag_closure",
                "Beetstra et al. (2007) dense drag closure, blended with the case's: (1 - w) beta + w beta_Beetstra", "",
                1.0, false};
+  // Realistic: Di Felice's closure, extrapolated to φ = 0.6, and Beetstra's, fitted there to
+  // lattice-Boltzmann arrays, bracket the drag of a packed blob (a weight of 0 is the case itself).
+  e.realistic_low = 0.05, e.realistic_high = 1.0;
   e.max_strength = 1.0;  // a blend weight: 1 is Beetstra's closure alone
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 1.0)

@@ -10,6 +10,8 @@ namespace cohesim {
 EffectInfo frame_jitter_effect() {
   EffectInfo e{"frame_jitter", "standard deviation of the frames' true times about their nominal ones", "s", 0.004,
                true};
+  // Realistic: a consumer camera's frame timing at 25 fps.
+  e.realistic_low = 0.001, e.realistic_high = 0.004;
   e.shifts_mean = false;
   e.check = [](const EffectSetting& s, const Case&) {
     if (!(s.strength >= 0.0 && s.strength < 0.1))

@@ -42,6 +42,8 @@ std::unique_ptr<FluidForce> make_mei_lift(double multiplier) { return std::make_
 EffectInfo lift_effect() {
   EffectInfo e{"lift", "Saffman shear lift with Mei's finite-Re correction, 1.615 d^2 sqrt(rho mu/|w|) f (u_r x w)", "",
                1.0, false};
+  // Realistic: Saffman-Mei against the smaller lift of Loth & Dorgan (2009) at Re_p ≈ 1-10.
+  e.realistic_low = 0.5, e.realistic_high = 1.0;
   e.max_strength = 1.0;  // the multiplier of Saffman-Mei's lift: 1 is its full value
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength <= 0.0 || s.strength > 10.0)

@@ -12,6 +12,9 @@ namespace cohesim {
 EffectInfo lubrication_effect() {
   EffectInfo e{"lubrication", "normal lubrication 6 pi mu R*^2 v_n / h between near particles, up to a cut-off gap",
                "m", 2.5e-5, false};
+  // Realistic: from twice the roughness gap to 0.2 R (53 µm), beyond which the liquid grid's drag
+  // carries the squeeze film.
+  e.realistic_low = 5e-6, e.realistic_high = 5e-5;
   e.options = {{"min_gap", "m",
                 "gap at which the lubrication force stops growing (surface roughness; also used in contact)", 2.5e-6}};
   e.check = [](const EffectSetting& s, const Case& c) {

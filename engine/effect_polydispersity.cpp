@@ -15,6 +15,8 @@ namespace cohesim {
 EffectInfo polydispersity_effect() {
   EffectInfo e{"polydispersity", "spread of particle diameter and density (uniform, relative standard deviations)", "",
                0.011, false};
+  // Realistic: the paper's 510-530 µm read as uniform, (20/520)/√12, to a 5% sieve fraction.
+  e.realistic_low = 0.011, e.realistic_high = 0.05;
   e.options = {{"density_spread", "", "relative standard deviation of the particle density", 0.0047}};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength < 0.0 || s.strength > 0.2)

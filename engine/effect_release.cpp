@@ -30,6 +30,8 @@ EffectInfo release_effect() {
   EffectInfo e{"release",
                "liquid motion left by the sampler's withdrawal: an upward wall layer U (1 - |r - R_s|/l) at t = 0",
                "m/s", 0.05, false};
+  // Realistic: a sampler tube drawn up by hand, 10-30 mm in 0.2-1 s.
+  e.realistic_low = 0.01, e.realistic_high = 0.1;
   e.options = {{"layer", "m", "thickness of the layer the withdrawal leaves on each side of the sampler's wall", 1e-3}};
   e.check = [](const EffectSetting& s, const Case& c) {
     if (s.strength < -1.0 || s.strength > 1.0)

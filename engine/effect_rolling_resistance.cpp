@@ -12,6 +12,9 @@ namespace cohesim {
 EffectInfo rolling_resistance_effect() {
   EffectInfo e{"rolling_resistance", "rolling resistance of the contacts (EPSD2, torque capped at mu_r R* F_n)", "",
                0.05, false};
+  // Realistic: the span of DEM rolling-friction coefficients for smooth polymer spheres (Ai et al.
+  // 2011, Powder Technol. 206).
+  e.realistic_low = 0.01, e.realistic_high = 0.1;
   e.check = [](const EffectSetting& s, const Case&) {
     if (s.strength < 0.0) throw InputError("key 'effects.rolling_resistance.strength' must be >= 0 (mu_r)");
   };

@@ -15,6 +15,8 @@ EffectInfo threshold_bias_effect() {
   EffectInfo e{"threshold_bias",
                "grey levels the experiment's reading raised its blob threshold by (b > 0: a smaller blob)", "grey",
                10.0, true};
+  // Realistic: two readers' or two programs' thresholds of one blob's contrast.
+  e.realistic_low = -15.0, e.realistic_high = 15.0;
   e.two_sided = true;
   e.needs_frames = true;
   e.check = [](const EffectSetting& s, const Case&) {

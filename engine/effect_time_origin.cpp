@@ -9,6 +9,8 @@ namespace cohesim {
 
 EffectInfo time_origin_effect() {
   EffectInfo e{"time_origin", "offset of the reading's time origin from the true release", "s", 0.02, true};
+  // Realistic: the release read off the film to ±1 frame at 25 fps.
+  e.realistic_low = -0.04, e.realistic_high = 0.04;
   e.two_sided = true;
   e.check = [](const EffectSetting& s, const Case&) {
     if (!(s.strength > -0.5 && s.strength < 0.5))

@@ -11,6 +11,8 @@ EffectInfo velocity_window_effect() {
   EffectInfo e{"velocity_window",
                "window of the v = s/t reading: v over the last W seconds instead of the table's own quantity", "s", 0.1,
                true};
+  // Realistic: from one frame at 25 fps to the table's own 0.2-s interval.
+  e.realistic_low = 0.04, e.realistic_high = 0.2;
   e.velocity_reading = true, e.bounded_by_table_spacing = true;
   e.check = [](const EffectSetting& s, const Case&) {
     if (!(s.strength >= 0.0 && s.strength <= 1.0))

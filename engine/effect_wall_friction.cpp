@@ -12,6 +12,8 @@ namespace cohesim {
 EffectInfo wall_friction_effect() {
   EffectInfo e{"wall_friction", "friction coefficient of particle-wall contacts (rough or sticky walls)", "", 0.6,
                false};
+  // Realistic: glass against a swollen polymer, lubricated to dry.
+  e.realistic_low = 0.2, e.realistic_high = 0.8;
   e.check = [](const EffectSetting& s, const Case&) {
     if (s.strength < 0.0) throw InputError("key 'effects.wall_friction.strength' must be >= 0 (mu against the walls)");
   };

@@ -13,6 +13,9 @@ namespace cohesim {
 EffectInfo wet_restitution_effect() {
   EffectInfo e{"wet_restitution", "restitution falling with the collision Stokes number, e = e_dry exp(-St_c/St)", "",
                35.0, false};
+  // Realistic: the critical Stokes number of Gondret et al. (2002) and Joseph et al. (2001),
+  // about 10, to Legendre et al.'s (2006) fitted 35.
+  e.realistic_low = 10.0, e.realistic_high = 35.0;
   e.options = {{"dry_restitution", "", "restitution of the same impact in air, e_dry in (0, 1]", 0.9}};
   e.check = [](const EffectSetting& s, const Case&) {
     if (s.strength <= 0.0)

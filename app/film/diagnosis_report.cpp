@@ -111,7 +111,51 @@ render::Chart curve_chart(const DiagnosisReport& in, const std::string& metric) 
   return c;
 }
 
+std::string range_text(const PowerRow& row) {
+  if (!row.has_range) return "none (not an effect of the library, or a model error)";
+  return number(row.realistic_low) + " to " + number(row.realistic_high) + (row.unit.empty() ? "" : " " + row.unit);
+}
+
+nlohmann::json power_json(const std::vector<PowerRow>& rows) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const PowerRow& row : rows)
+    j.push_back({{"effect", row.effect},
+                 {"unit", row.unit},
+                 {"detectable", std::isfinite(row.detectable) ? nlohmann::json(row.detectable) : nlohmann::json()},
+                 {"realistic", row.has_range ? nlohmann::json::array({row.realistic_low, row.realistic_high})
+                                             : nlohmann::json()},
+                 {"share_detectable", row.has_range ? nlohmann::json(row.share) : nlohmann::json()}});
+  return j;
+}
+
 }  // namespace
+
+std::string power_markdown(const std::vector<PowerRow>& rows) {
+  std::ostringstream md;
+  md << "| effect | detectable from | realistic range | of it detectable |\n|---|---|---|---|\n";
+  for (const PowerRow& row : rows) {
+    char share[32];
+    std::snprintf(share, sizeof share, "%.0f%%", 100 * row.share);
+    md << "| " << row.effect << " | "
+       << (std::isfinite(row.detectable) ? number(row.detectable) + (row.unit.empty() ? "" : " " + row.unit)
+                                         : std::string("never"))
+       << " | " << range_text(row) << " | " << (row.has_range ? share : "-") << " |\n";
+  }
+  md << "\n*Detectable from*: the strength (either sign for a two-sided effect) these observables, with their noise "
+        "and the packings' scatter, would name with 80% probability, k refitted; *never* where k absorbs its signature or "
+        "the signature's own scatter over the packings grows as fast as its mean. *Of it detectable*: the share of "
+        "the effect's realistic range (docs/effects.md), taken as uniform, at or beyond it; 0% means no "
+        "realistic strength of it can be told from these data.\n";
+  return md.str();
+}
+
+void write_power_report(const fs::path& out, const std::vector<PowerRow>& rows, const std::string& what) {
+  make_directories(out.string());
+  write_file_atomically((out / "power.md").string(),
+                        "# What this experiment can tell\n\n" + what + "\n\n" + power_markdown(rows));
+  write_file_atomically((out / "power.json").string(),
+                        nlohmann::json{{"computed_from", what}, {"power", power_json(rows)}}.dump(2) + "\n");
+}
 
 void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   const auto& e = in.experiment;
@@ -201,6 +245,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
       {"which", which},
       {"how_far", how_far},
       {"alike", alike},
+      {"power", power_json(power_table(r.which))},
       {"skipped", in.skipped},
       {"user_candidates", user},
       {"read_again", in.read_again},
@@ -272,10 +317,11 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << number(f.low) << ", " << number(f.high) << "] | " << number(f.packing_sd) << " | " << number(f.k) << " ["
        << number(f.k_low) << ", " << number(f.k_high) << "] | " << number(f.gap_reduction) << " | "
        << number(f.criterion) << " | " << explains(f.explains, f.not_named_because) << " | "
-       << (std::isfinite(f.detectable) ? number(f.detectable) : "never (k absorbs it)") << " |\n";
+       << (std::isfinite(f.detectable) ? number(f.detectable) : "never") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided "
-        "effect); below it, "
+        "effect; never: at no strength); below it, "
         "no significant gap does not mean the effect is absent.\n";
+  md << "\n### What these data can tell\n\n" << power_markdown(power_table(r.which));
   if (const auto& x = r.mixture)
     md << "\nTwo at once, the best pair (k = " << number(x->k) << " [" << number(x->k_low) << ", " << number(x->k_high)
        << "]): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", " << number(x->high_a)

@@ -13,6 +13,7 @@
 #include "app/film/blob_map.hpp"
 #include "app/film/experiment_reading.hpp"
 #include "app/study/diagnosis.hpp"
+#include "app/study/diagnosis_power.hpp"
 
 namespace cohesim::app {
 
@@ -31,6 +32,14 @@ struct DiagnosisReport {
   int seeds = 0, signature_seeds = 0;
   const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)
 };
+
+// The power table as Markdown: each candidate's detectable strength beside its realistic range and the share of
+// that range these data can tell, with a line on how to read it.
+std::string power_markdown(const std::vector<PowerRow>& rows);
+
+// The files of `cohesim diagnose --power`: DIR/power.md (the table, and what it was computed from) and
+// DIR/power.json, written atomically. `what` is a line saying from which runs and at which k.
+void write_power_report(const std::filesystem::path& out, const std::vector<PowerRow>& rows, const std::string& what);
 
 // The plots are drawn before any file is written (InputError when no off-screen context can be made); each
 // file is written atomically.

@@ -9,6 +9,7 @@ add_library(cohesim_study STATIC
   diagnosis_distributions.cpp
   diagnosis_grids.cpp
   diagnosis_mixture.cpp
+  diagnosis_power.cpp
   diagnosis_response.cpp
   diagnosis_single.cpp
   ensemble.cpp

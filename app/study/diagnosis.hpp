@@ -117,7 +117,8 @@ struct CandidateFit {
   // read too (each seed's run with the effect as an experiment), interpolated; at least packing_sd.
   double interval_sd = 0;
   // The smallest |strength| these data would name with 80% probability (the improvement test and the interval
-  // clear of 0, with k refitted); infinite when k alone absorbs the signature. An effect weaker than this is
+  // clear of 0, with k refitted); infinite when k alone absorbs the signature, or the signature's own scatter
+  // over the packings grows as fast as its mean. An effect weaker than this is
   // not excluded by "no significant gap": these data cannot decide it.
   double detectable = 0;
   bool at_range_end = false;  // the mode is pinned at the end of the fit's range

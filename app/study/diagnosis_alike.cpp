@@ -21,7 +21,10 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
     CandidateFit& fit = which[e];
     const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), sigma0.rows());
     double s = 0;
-    for (int it = 0; it < 50; ++it) {  // the signature's own variance grows with s: a fixed point
+    bool settled = false;
+    // The signature's own variance grows with s: a fixed point. None when the signature's scatter grows
+    // faster than its mean (the iteration grows without end): no strength is detectable.
+    for (int it = 0; it < 50 && !settled; ++it) {
       Eigen::MatrixXd sigma = sigma0;
       sigma.diagonal() += (s * sd_g).cwiseAbs2();
       const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
@@ -31,15 +34,15 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
       w -= wk * wk.dot(w);
       if (!(w.norm() > 0)) {
         s = std::numeric_limits<double>::infinity();
+        settled = true;
         break;
       }
       const double sigma_s = std::sqrt(chi2_scale) / w.norm();
       const double next = (z_c + z_power) * std::max(sigma_s, fit.packing_sd);
-      const bool settled = std::abs(next - s) <= 1e-6 * next;
+      settled = std::abs(next - s) <= 1e-6 * next;
       s = next;
-      if (settled) break;
     }
-    fit.detectable = s;
+    fit.detectable = settled ? s : std::numeric_limits<double>::infinity();
   }
 }
 

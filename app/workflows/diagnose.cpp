@@ -111,7 +111,7 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   std::vector<CaseOverride> overrides;
   for (const auto& s : o.sets) overrides.push_back(parse_override(s));
   const Case base = load_case(o.case_file, overrides);
-  const std::vector<double> grid = parse_grid(o.k_grid);
+  std::vector<double> grid = parse_grid(o.k_grid);
   if (o.seeds < 2) throw InputError("--seeds must be >= 2 (the seed scatter is part of the test)");
   if (o.seeds > kMaxSeeds) throw InputError("--seeds must be at most " + std::to_string(kMaxSeeds));
   const int signature_seeds = o.signature_seeds > 0 ? o.signature_seeds : o.seeds;
@@ -132,6 +132,15 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   if (o.signature_k > 0 &&
       std::none_of(grid.begin(), grid.end(), [&](double k) { return std::abs(k - o.signature_k) < 1e-6 * k; }))
     throw InputError("--signature-k must be a point of the k grid");
+  // --power: the grid cut to the power point and its neighbours.
+  double power_k = 0;
+  if (o.power) {
+    power_k = o.signature_k > 0 ? o.signature_k : grid[grid.size() / 2];
+    const size_t i = nearest_grid_point(grid, power_k), lo = i > 0 ? i - 1 : 0, hi = std::min(grid.size() - 1, i + 1);
+    power_k = grid[i];
+    grid = std::vector<double>(grid.begin() + std::ptrdiff_t(lo), grid.begin() + std::ptrdiff_t(hi) + 1);
+    if (grid.size() < 2) throw InputError("--power: the k grid needs 2 points or more (k's own direction)");
+  }
   const auto candidates = candidate_effects(o.effects);
   std::vector<UserCandidate> user;
   for (const auto& text : o.candidates) {
@@ -164,10 +173,18 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   d.base.runs.assign(grid.size(), {});
   for (size_t i = 0; i < members.size(); ++i)
     d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
+  if (o.power) {
+    // The measurement's values are not read: the base's own seed mean at the power point stands in for them.
+    const auto& runs = d.base.runs[nearest_grid_point(grid, power_k)];
+    std::vector<double> mean(d.base.measured.size(), 0.0);
+    for (const auto& run : runs)
+      for (size_t j = 0; j < mean.size(); ++j) mean[j] += run.at(j) / double(runs.size());
+    d.base.measured = mean;
+  }
   const CalibrationResult cal = calibrate(d.base, e.calibration_shrinkage);
   // The signatures' grid point: the one nearest the calibrated k, or the one asked for, which lets every
   // experiment diagnosed against this base share the same signature runs.
-  const double k_sig = o.signature_k > 0 ? o.signature_k : cal.k_best;
+  const double k_sig = o.power ? power_k : o.signature_k > 0 ? o.signature_k : cal.k_best;
   const size_t at = nearest_grid_point(grid, k_sig);
   for (size_t j = 0; j < e.time.size(); ++j)
     d.metric.push_back(e.metric[j]), d.time.push_back(e.time[j]), d.window.push_back(time_window(e.time[j]));
@@ -261,7 +278,7 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   if (world.rank() != 0) {
     for (;;) {
       const Asked asked = told_to_ranks(world, {}, physical_effects);
-      if (asked.empty()) return DiagnoseOutcome{false, out, {}, grid, e.names.size()};
+      if (asked.empty()) return DiagnoseOutcome{false, out, {}, grid, e.names.size(), o.power, {}, power_k};
       run_all(asked.again.empty() ? "signatures on more packings" : "signatures read again", runs_asked(asked));
     }
   }
@@ -373,6 +390,19 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     // 3. The diagnosis.
     r = diagnose(d);
   });
+  if (o.power) {
+    others_left = true;
+    told_to_ranks(world, {}, physical_effects);
+    DiagnoseOutcome outcome{true, out, r, grid, e.names.size(), true, power_table(r.which), power_k};
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "For %zu observables of %s with their noise, at k = %g J/m^3 (the base at k = %g to %g, %d packings "
+                  "each, and the signatures there: the experiment's own values are not read), against %s.",
+                  e.names.size(), o.against.front().c_str(), power_k, grid.front(), grid.back(), o.seeds,
+                  o.case_file.c_str());
+    write_power_report(out, outcome.power, what);
+    return outcome;
+  }
   // A physical candidate whose fit lies beyond every strength its signature was run at (the response extended
   // linearly past its last read) is run again near its fit, and the diagnosis made again with that strength
   // read too: a release twice its default's moves the blob less than twice as far.
@@ -505,12 +535,35 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   for (const UserCandidate& u : user) user_listed.emplace_back(u.name, u.written);
   write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, read_again_at, grid[at], o.seeds,
                                signature_seeds, map.get()});
-  return DiagnoseOutcome{true, out, r, grid, e.names.size()};
+  return DiagnoseOutcome{true, out, r, grid, e.names.size(), false, power_table(r.which), 0};
 }
 
 std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
   std::vector<std::string> lines;
   if (!outcome.root) return lines;
+  if (outcome.power_only) {
+    char head[160];
+    std::snprintf(head, sizeof head, "what this experiment can tell at k = %g J/m^3 (detectable from, 80%% power):",
+                  outcome.power_k);
+    lines.push_back(head);
+    for (const PowerRow& row : outcome.power) {
+      char one[300];
+      const std::string unit = row.unit.empty() ? "" : " " + row.unit;
+      if (std::isfinite(row.detectable))
+        std::snprintf(one, sizeof one, "  %-20s %.3g%s", row.effect.c_str(), row.detectable, unit.c_str());
+      else
+        std::snprintf(one, sizeof one, "  %-20s never", row.effect.c_str());
+      std::string text = one;
+      if (row.has_range) {
+        std::snprintf(one, sizeof one, "; realistic %g to %g%s, %.0f%% of it detectable", row.realistic_low,
+                      row.realistic_high, unit.c_str(), 100 * row.share);
+        text += one;
+      }
+      lines.push_back(text);
+    }
+    lines.push_back(outcome.out.string());
+    return lines;
+  }
   const DiagnosisResult& r = outcome.result;
   const std::vector<double>& grid = outcome.grid;
   const CandidateFit* best = r.which.empty() ? nullptr : &r.which.front();
@@ -533,7 +586,7 @@ std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
         std::snprintf(one, sizeof one, "%s%s %.3g%s", list.empty() ? "" : ", ", f.effect.c_str(), f.detectable,
                       unit_suffix(f.effect).c_str());
       else
-        std::snprintf(one, sizeof one, "%s%s never (k absorbs it)", list.empty() ? "" : ", ", f.effect.c_str());
+        std::snprintf(one, sizeof one, "%s%s never", list.empty() ? "" : ", ", f.effect.c_str());
       list += one;
     }
     lines.push_back("not ruled out below the strengths these data would detect (80% of the time): " + list);
@@ -584,6 +637,10 @@ void add_diagnose_options(CLI::App& sub, DiagnoseOptions& o) {
       ->check(fraction);
   sub.add_option("--signature-k", o.signature_k,
                  "Grid k of the signature runs (default: the grid point nearest the calibrated k)");
+  sub.add_flag("--power", o.power,
+               "Only what this experiment could tell: each candidate's detectable strength beside its realistic "
+               "range, from the base at --signature-k (or the grid's middle) and its neighbours, before the rest of "
+               "the grid is run");
   sub.add_option("--set", o.sets, "Override a key of the base case")->type_name("KEY=VALUE");
   sub.add_option("--candidate", o.candidates,
                  "A candidate of your own: a change of the case (strength 1: the change as given)")

@@ -10,6 +10,12 @@
 // runs at that k are read again as the experiment would have read them (app/film/measurement_model.hpp).
 //
 //   OUT/diagnosis.json, OUT/report.md and its plots (app/film/diagnosis_report.hpp)
+//
+// With `power`, only what the experiment could tell, before the base ensemble is spent: the base at one grid
+// k (--signature-k, or the grid's middle point) and its two neighbours, the signatures there, and each
+// candidate's detectable strength for an experiment with these observables and noise read at that k (the
+// base's own seed mean stands in for the measurement, whose values are not read). OUT/power.md and
+// OUT/power.json. Every run is one the full diagnosis on the same grid makes too.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,6 +24,7 @@
 #include <vector>
 
 #include "app/study/diagnosis.hpp"
+#include "app/study/diagnosis_power.hpp"
 #include "app/study/mpi_world.hpp"
 #include "app/workflows/workflow_control.hpp"
 
@@ -29,6 +36,7 @@ struct DiagnoseOptions {
   std::vector<std::string> against, sets, candidates;  // one per drop; --set; --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: seeds
   double noise = 0.005, alpha = 0.01, signature_k = 0, every_frame_until = 0;
+  bool power = false;  // the power table only
 };
 
 // The options as `cohesim diagnose` takes them, on `sub` (the command line's subcommand, or the app's parser).
@@ -43,6 +51,9 @@ struct DiagnoseOutcome {
   DiagnosisResult result;
   std::vector<double> grid;
   size_t observables = 0;
+  bool power_only = false;     // --power: `power` is the outcome, `result` its null diagnosis at power_k
+  std::vector<PowerRow> power;  // the power table (also of a full diagnosis)
+  double power_k = 0;
 };
 
 // Runs the diagnosis on every rank of `world` (a collective) and writes its files on rank 0. InputError for

@@ -1142,6 +1142,30 @@ TEST(Cli, EffectsListsTheRegistryWithItsKeys) {
   }
 }
 
+TEST(Cli, EffectsCsvGivesEachEffectsRealisticRangeAndWhatAReadingSees) {
+  const Result r = run_cli("effects --csv");
+  ASSERT_EQ(r.status, 0);
+  std::istringstream in(r.output);
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line.rfind("effect,acts_on,unit,default_strength,realistic_low,realistic_high,", 0), 0u) << line;
+  size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string item; std::getline(row, item, ',');) f.push_back(item);
+    ASSERT_EQ(f.size(), 12u) << line;
+    const cohesim::EffectInfo* e = cohesim::find_effect(f[0]);
+    ASSERT_NE(e, nullptr) << line;
+    EXPECT_EQ(std::stod(f[4]), e->realistic_low) << line;  // printed to 17 digits: exact
+    EXPECT_EQ(std::stod(f[5]), e->realistic_high) << line;
+    EXPECT_EQ(f[10], e->needs_frames ? "1" : "0") << line;
+    EXPECT_EQ(f[11], e->velocity_reading ? "1" : "0") << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, cohesim::effect_registry().size());
+}
+
 TEST(Cli, TheKeyTableInTheDocsIsTheOneKeysPrints) {
   // docs/cases.md carries `cohesim keys --markdown` as it is: a key added, renamed or given another default
   // without the page made again fails here.

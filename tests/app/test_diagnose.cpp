@@ -85,6 +85,35 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_NE(q.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << q.output;
   EXPECT_NE(q.output.find("signatures: 3 members, 3 cached, 0 resumed, 0 computed"), std::string::npos) << q.output;
   EXPECT_EQ(read_json(s.dir / "right" / "diagnosis.json")["verdict"], "no significant gap");
+  EXPECT_NE(report.find("### What these data can tell"), std::string::npos) << report;
+  EXPECT_EQ(j["power"].size(), 3u);
+
+  // --power: from the runs at the signature k and its neighbours (here the whole grid, all cached), and
+  // never from the measured values: the late table and the right one give the same table. The time origin
+  // the late table was named for lies above its detectable strength, which lies inside its realistic range.
+  const auto p1 = run_cli("diagnose " + c + " --against " + late + args + " --power --out " + (s.dir / "p1").string());
+  const auto p2 = run_cli("diagnose " + c + " --against " + right + args + " --power --out " + (s.dir / "p2").string());
+  ASSERT_EQ(p1.status, 0) << p1.output;
+  ASSERT_EQ(p2.status, 0) << p2.output;
+  EXPECT_NE(p1.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << p1.output;
+  EXPECT_NE(p1.output.find("what this experiment can tell at k = 3000"), std::string::npos) << p1.output;
+  const auto power1 = read_json(s.dir / "p1" / "power.json")["power"];
+  const auto power2 = read_json(s.dir / "p2" / "power.json")["power"];
+  ASSERT_EQ(power1.size(), 3u);
+  EXPECT_EQ(power1, power2);
+  bool time_origin = false;
+  for (const auto& row : power1) {
+    if (row["effect"] != "time_origin") continue;
+    time_origin = true;
+    const double detectable = row["detectable"];
+    std::printf("time origin detectable from %.4f s, %.0f%% of its realistic range\n", detectable,
+                100 * row["share_detectable"].get<double>());
+    EXPECT_LT(detectable, 0.04);
+    EXPECT_GT(detectable, 0.0);
+    EXPECT_NEAR(row["share_detectable"].get<double>(), (0.04 - detectable) / 0.04, 1e-9);  // realistic ±0.04 s
+  }
+  EXPECT_TRUE(time_origin) << power1.dump();
+  EXPECT_FALSE(fs::exists(s.dir / "p1" / "diagnosis.json"));
 
   // Two drops, the late one and another packing's read late too: diagnosed as their mean from the same runs.
   // Their strength's packing sd is one drop's times sqrt((1/2 + 1/3) / (1 + 1/3)) = 0.79 (3 seeds): the

@@ -9,11 +9,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <random>
 
 #include "app/diagnosis_world.hpp"
 #include "app/study/diagnosis.hpp"
+#include "app/study/diagnosis_power.hpp"
 #include "app/study/read_again.hpp"
 #include "engine/errors.hpp"
 
@@ -699,4 +701,18 @@ TEST(Diagnosis, AnExperimentBeyondTheGridIsFlagged) {
   }
   EXPECT_EQ(beyond, 10);
   EXPECT_GE(inside, 9);
+}
+
+TEST(DiagnosisPower, TheShareOfARealisticRangeAtOrBeyondTheDetectableStrength) {
+  using cohesim::app::detectable_share;
+  // One-sided [0.5, 1]: everything from 0.5 on, half from 0.75, none beyond 1 or when never detectable.
+  EXPECT_DOUBLE_EQ(detectable_share(0.3, 0.5, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(detectable_share(0.75, 0.5, 1.0), 0.5);
+  EXPECT_DOUBLE_EQ(detectable_share(1.2, 0.5, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(detectable_share(std::numeric_limits<double>::infinity(), 0.5, 1.0), 0.0);
+  // Two-sided [-0.02, 0.02]: |s| >= 0.01 is half of it; asymmetric [-0.01, 0.03] at 0.02: a quarter.
+  EXPECT_DOUBLE_EQ(detectable_share(0.01, -0.02, 0.02), 0.5);
+  EXPECT_DOUBLE_EQ(detectable_share(0.02, -0.01, 0.03), 0.25);
+  EXPECT_DOUBLE_EQ(detectable_share(0.005, -0.01, 0.03), 1.0 - 0.01 / 0.04);
+  EXPECT_DOUBLE_EQ(detectable_share(0.1, 0.0, 0.0), 0.0);  // no range
 }

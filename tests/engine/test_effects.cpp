@@ -27,6 +27,28 @@ TEST(Effects, EveryEffectHasItsKeysOffByDefault) {
   EXPECT_EQ(find_effect("no_such_effect"), nullptr);
 }
 
+TEST(Effects, EveryRealisticRangeIsAStrengthThePapersCaseAccepts) {
+  // The range a withheld-effect benchmark draws from: a model error has none; every other effect has a range
+  // of some width, one-sided ones on the positive side, within the physical top, and both of its ends pass the
+  // effect's own check on the paper's case.
+  const Case paper = load_case(std::string(COHESIM_SOURCE_DIR) + "/assets/cases/paper-85C.toml");
+  for (const auto& e : effect_registry()) {
+    if (e.named_only) {
+      EXPECT_EQ(e.realistic_low, 0.0) << e.name;
+      EXPECT_EQ(e.realistic_high, 0.0) << e.name;
+      continue;
+    }
+    EXPECT_LT(e.realistic_low, e.realistic_high) << e.name;
+    if (!e.two_sided) EXPECT_GE(e.realistic_low, 0.0) << e.name;
+    if (e.max_strength > 0) EXPECT_LE(e.realistic_high, e.max_strength) << e.name;
+    for (double s : {e.realistic_low, e.realistic_high}) {
+      EffectSetting setting{true, s, {}};
+      for (const auto& o : e.options) setting.options.emplace_back(o.name, o.default_value);
+      if (e.check) EXPECT_NO_THROW(e.check(setting, paper)) << e.name << " at " << s;
+    }
+  }
+}
+
 TEST(Effects, SwitchedOnFromACaseFileAndEchoed) {
   const Case c = case_from_toml_text(
       "[effects]\nrolling_resistance.enabled = true\nrolling_resistance.strength = 0.08\n", "e.toml");
