@@ -6,8 +6,8 @@
 # Usage: bench/cloud_validation.sh [RUN_DIR]        (default runs/cloud-bush2003)
 #   THREADS=N     threads of the run (run.threads; the result does not depend on it)
 #   RESULTS=DIR   where the table, the series and the figure go (default bench/results/cloud-bush2003)
-# Resumable: an interrupted run continues from its last checkpoint (every simulated second). About 50 minutes
-# on one core of the 2-core machine of docs/performance.md (16 s simulated, 1.1 million cells).
+# Resumable: an interrupted run continues from its last checkpoint (every simulated second). About 40 minutes
+# on one core of the 2-core machine of docs/performance.md beside another run (16 s simulated, 1.1 million cells).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 COHESIM=${COHESIM:-$ROOT/build/app/cohesim}
