@@ -1,6 +1,7 @@
 #include "app/study/calibration.hpp"
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -109,6 +110,27 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
     estimated_diagonal_.push_back(estimated);
     dof_.push_back(double((hi - lo + 1) * (seeds_ - 1)));
   }
+  // The error of the linear interpolation between grid points, f(1 − f)h²/2 |μ''| at a fraction f of an
+  // interval h (the remainder of linear interpolation), which the seed scatter does not carry: a k response
+  // that changes its shape with k leaves it in every experiment between grid points. μ'' from the second
+  // divided difference of the seed means at each interior grid point, D = a μ₋ + b μ₀ + c μ₊ with
+  // a = 2/(h₋(h₋ + h₊)), c = 2/(h₊(h₋ + h₊)), b = −(a + c); its square less the variance the seed means' own
+  // scatter gives it, a² v₋ + b² v₀ + c² v₊ (v the variance of a seed mean), floored at 0; and none at a grid
+  // point where the response is straight within that scatter: where Σ D²/var(D) over the observables stays
+  // below its chi-square's 99% quantile.
+  curvature2_.assign(g, Eigen::VectorXd::Zero(Eigen::Index(m)));
+  const double straight_within_scatter = boost::math::quantile(
+      boost::math::complement(boost::math::chi_squared_distribution<double>(double(m)), 0.01));
+  for (size_t i = 1; i + 1 < g; ++i) {
+    const double hl = d.k[i] - d.k[i - 1], hr = d.k[i + 1] - d.k[i];
+    const double a = 2 / (hl * (hl + hr)), c = 2 / (hr * (hl + hr)), b = -(a + c);
+    auto mean_variance = [&](size_t q) { return Eigen::VectorXd(mom[q].cov.diagonal() / double(d.runs[q].size())); };
+    const Eigen::VectorXd second = a * mom[i - 1].mean + b * mom[i].mean + c * mom[i + 1].mean;
+    const Eigen::VectorXd spread = a * a * mean_variance(i - 1) + b * b * mean_variance(i) + c * c * mean_variance(i + 1);
+    if (seeds_ < 2 || !(spread.minCoeff() > 0)) continue;  // no scatter to tell a bend from
+    if (second.cwiseAbs2().cwiseQuotient(spread).sum() <= straight_within_scatter) continue;
+    curvature2_[i] = (second.cwiseAbs2() - spread).cwiseMax(0.0);
+  }
   noise_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
   for (size_t j = 0; j < m; ++j) noise_(Eigen::Index(j), Eigen::Index(j)) = std::pow(d.own_noise(j), 2);
   noise_diagonal_ = noise_.diagonal();
@@ -120,9 +142,17 @@ double CalibrationData::own_noise(size_t j) const {
   return std::sqrt(std::max(0.0, noise[j] * noise[j] - shared * shared));  // >= 0 under a fused multiply-add too
 }
 
+Eigen::VectorXd Predictive::interpolation_variance(double k) const {
+  const auto [i, f] = locate(k);
+  const double h = k_[i + 1] - k_[i], e = 0.5 * f * (1 - f) * h * h;
+  // The larger of the two ends' estimates (an end of the grid has none: its neighbour's alone).
+  return e * e * curvature2_[i].cwiseMax(curvature2_[i + 1]);
+}
+
 Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) const {
   const auto [i, f] = locate(k);
-  Eigen::VectorXd v = noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1];
+  Eigen::VectorXd v = noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1] +
+                      interpolation_variance(k);
   if (extra.size()) v += extra;
   return v;
 }
@@ -139,7 +169,9 @@ Eigen::VectorXd Predictive::mean(double k) const {
 
 Eigen::MatrixXd Predictive::covariance(double k) const {
   const auto [i, f] = locate(k);
-  return noise_ + (1 - f) * pooled_[i] + f * pooled_[i + 1];
+  Eigen::MatrixXd sigma = noise_ + (1 - f) * pooled_[i] + f * pooled_[i + 1];
+  sigma.diagonal() += interpolation_variance(k);
+  return sigma;
 }
 
 Eigen::VectorXd Predictive::whitened(double k, const Eigen::VectorXd& y, const Eigen::VectorXd& shift,

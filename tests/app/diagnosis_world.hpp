@@ -54,13 +54,21 @@ struct World {
   double common = 0;
   // The packings' scatter at k over kScatter (1: the same everywhere; more where a blob begins to break up).
   std::function<double(double)> scatter_at = [](double) { return 1.0; };
+  // The time constant of the rise at k, s (0.15 everywhere: base_mean). A k response whose shape changes with
+  // k, as the blob's does where it begins to break up, is not linear between grid points.
+  std::function<double(double)> tau_at;
+  double noise = kNoise;  // the experiment's reading noise
+  double mean_at(double k, int j) const {
+    if (!tau_at) return base_mean(k, j);
+    return (0.05 + 1e-5 * k) * (1 - std::exp(-time_of(j) / tau_at(k)));
+  }
   explicit World(unsigned seed, double common_share = 0) : rng(seed), common(common_share) {}
   std::vector<double> run(double k, int effect, double strength) {
     std::vector<double> v(kObs);
     const double shared =
         common > 0 ? unit(rng) : 0.0;  // drawn only when used: the other tests' streams stay as they were
     for (int j = 0; j < kObs; ++j)
-      v[size_t(j)] = base_mean(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) +
+      v[size_t(j)] = mean_at(k, j) + (effect >= 0 ? strength * 0.01 * shape(effect, j) : 0.0) +
                      kScatter * scatter_at(k) * (std::sqrt(common) * shared + std::sqrt(1 - common) * unit(rng));
     return v;
   }
@@ -74,7 +82,7 @@ struct World {
     // Each candidate's runs: the base's packings at k = 4000 with the effect, which changes how a packing
     // falls a little (kChaos) besides its signature.
     d.base.measured = measured;
-    d.base.noise.assign(kObs, kNoise);
+    d.base.noise.assign(kObs, noise);
     for (int j = 0; j < kObs; ++j)
       d.metric.push_back("front_velocity"), d.time.push_back(time_of(j)), d.window.push_back(time_window(time_of(j)));
     for (int e : candidates) {
@@ -91,7 +99,7 @@ struct World {
   }
   std::vector<double> experiment(double k, int effect, double strength) {
     std::vector<double> v = run(k, effect, strength);
-    for (double& x : v) x += kNoise * unit(rng);
+    for (double& x : v) x += noise * unit(rng);
     return v;
   }
 };

@@ -242,6 +242,32 @@ TEST(Diagnosis, NullExperimentsShowNoSignificantGap) {
   EXPECT_GE(quiet, 36);  // at alpha = 0.01 about 0.4 of 40 would be false alarms; allow 4
 }
 
+TEST(Diagnosis, ANullExperimentBetweenGridPointsNamesNoEffect) {
+  // A k response whose shape changes with k (the rise's time constant 0.07 s at k = 3000, 0.15 at 4000, 0.23
+  // at 5000) is not linear between the grid points, and a null experiment at an off-grid k leaves a systematic
+  // residual there that no seed scatter carries. 100 nulls at k drawn uniformly over the grid, never on a grid
+  // point: at alpha = 0.01 about 1 names an effect by chance, and the interpolation's own error must keep the
+  // rest quiet (at most 3).
+  int named = 0, quiet = 0;
+  std::mt19937_64 draw(4242);
+  std::uniform_real_distribution<double> k_of(2000, 6000);
+  for (unsigned seed = 1; seed <= 100; ++seed) {
+    World w(9100 + seed);
+    w.tau_at = [](double k) { return 0.15 + 0.12 * std::tanh((k - 4000) / 1000); };
+    w.scatter_at = [](double) { return 0.25; };  // a clip's precise readings: 1 mm/s of scatter, 0.5 of noise
+    w.noise = 0.0005;
+    double k = k_of(draw);
+    while (std::abs(k - 1000 * std::round(k / 1000)) < 20) k = k_of(draw);
+    const DiagnosisResult r = diagnose(w.data(w.experiment(k, -1, 0), {0, 1, 2}));
+    quiet += r.verdict == "no significant gap";
+    named += r.verdict != "no significant gap" && r.verdict != "unexplained";
+    if (r.verdict != "no significant gap") std::printf("  k %.0f: %s (p %.2g, fit k %.0f)\n", k, r.verdict.c_str(), r.p, r.k);
+  }
+  std::printf("100 nulls between grid points of a curved k response: %d no significant gap, %d named an effect\n",
+              quiet, named);
+  EXPECT_LE(named, 3);
+}
+
 TEST(Diagnosis, NullExperimentsStayQuietWhenAPackingShiftsEveryObservable) {
   // A packing that falls faster does so at every time: 80% of the seed scatter common to all observables.
   // The likelihood takes them as independent, so a packing's shift looks like more evidence than it is.
