@@ -122,8 +122,8 @@ nlohmann::json power_json(const std::vector<PowerRow>& rows) {
     j.push_back({{"effect", row.effect},
                  {"unit", row.unit},
                  {"detectable", std::isfinite(row.detectable) ? nlohmann::json(row.detectable) : nlohmann::json()},
-                 {"realistic", row.has_range ? nlohmann::json::array({row.realistic_low, row.realistic_high})
-                                             : nlohmann::json()},
+                 {"realistic",
+                  row.has_range ? nlohmann::json::array({row.realistic_low, row.realistic_high}) : nlohmann::json()},
                  {"share_detectable", row.has_range ? nlohmann::json(row.share) : nlohmann::json()}});
   return j;
 }
@@ -142,7 +142,8 @@ std::string power_markdown(const std::vector<PowerRow>& rows) {
        << " | " << range_text(row) << " | " << (row.has_range ? share : "-") << " |\n";
   }
   md << "\n*Detectable from*: the strength (either sign for a two-sided effect) these observables, with their noise "
-        "and the packings' scatter, would name with 80% probability, k refitted; *never* where k absorbs its signature or "
+        "and the packings' scatter, would name with 80% probability, k refitted; *never* where k absorbs its signature "
+        "or "
         "the signature's own scatter over the packings grows as fast as its mean. *Of it detectable*: the share of "
         "the effect's realistic range (docs/effects.md), taken as uniform, at or beyond it; 0% means no "
         "realistic strength of it can be told from these data.\n";

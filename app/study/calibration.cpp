@@ -1,8 +1,8 @@
 #include "app/study/calibration.hpp"
 
 #include <Eigen/Dense>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -119,14 +119,15 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   // point where the response is straight within that scatter: where Σ D²/var(D) over the observables stays
   // below its chi-square's 99% quantile.
   curvature2_.assign(g, Eigen::VectorXd::Zero(Eigen::Index(m)));
-  const double straight_within_scatter = boost::math::quantile(
-      boost::math::complement(boost::math::chi_squared_distribution<double>(double(m)), 0.01));
+  const double straight_within_scatter =
+      boost::math::quantile(boost::math::complement(boost::math::chi_squared_distribution<double>(double(m)), 0.01));
   for (size_t i = 1; i + 1 < g; ++i) {
     const double hl = d.k[i] - d.k[i - 1], hr = d.k[i + 1] - d.k[i];
     const double a = 2 / (hl * (hl + hr)), c = 2 / (hr * (hl + hr)), b = -(a + c);
     auto mean_variance = [&](size_t q) { return Eigen::VectorXd(mom[q].cov.diagonal() / double(d.runs[q].size())); };
     const Eigen::VectorXd second = a * mom[i - 1].mean + b * mom[i].mean + c * mom[i + 1].mean;
-    const Eigen::VectorXd spread = a * a * mean_variance(i - 1) + b * b * mean_variance(i) + c * c * mean_variance(i + 1);
+    const Eigen::VectorXd spread =
+        a * a * mean_variance(i - 1) + b * b * mean_variance(i) + c * c * mean_variance(i + 1);
     if (seeds_ < 2 || !(spread.minCoeff() > 0)) continue;  // no scatter to tell a bend from
     if (second.cwiseAbs2().cwiseQuotient(spread).sum() <= straight_within_scatter) continue;
     curvature2_[i] = (second.cwiseAbs2() - spread).cwiseMax(0.0);
@@ -151,8 +152,8 @@ Eigen::VectorXd Predictive::interpolation_variance(double k) const {
 
 Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) const {
   const auto [i, f] = locate(k);
-  Eigen::VectorXd v = noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1] +
-                      interpolation_variance(k);
+  Eigen::VectorXd v =
+      noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1] + interpolation_variance(k);
   if (extra.size()) v += extra;
   return v;
 }

@@ -14,7 +14,7 @@ namespace cohesim::app {
 
 struct PowerRow {
   std::string effect, unit;
-  double detectable = 0;  // infinite: k absorbs it, never detectable
+  double detectable = 0;   // infinite: k absorbs it, never detectable
   bool has_range = false;  // a library effect (a candidate of the user's own has no realistic range)
   double realistic_low = 0, realistic_high = 0;
   double share = 0;  // of the realistic range, taken as uniform, the part with |s| >= detectable (0 to 1)

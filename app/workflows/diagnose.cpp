@@ -543,8 +543,8 @@ std::vector<std::string> diagnosis_summary(const DiagnoseOutcome& outcome) {
   if (!outcome.root) return lines;
   if (outcome.power_only) {
     char head[160];
-    std::snprintf(head, sizeof head, "what this experiment can tell at k = %g J/m^3 (detectable from, 80%% power):",
-                  outcome.power_k);
+    std::snprintf(head, sizeof head,
+                  "what this experiment can tell at k = %g J/m^3 (detectable from, 80%% power):", outcome.power_k);
     lines.push_back(head);
     for (const PowerRow& row : outcome.power) {
       char one[300];

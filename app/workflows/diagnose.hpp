@@ -51,7 +51,7 @@ struct DiagnoseOutcome {
   DiagnosisResult result;
   std::vector<double> grid;
   size_t observables = 0;
-  bool power_only = false;     // --power: `power` is the outcome, `result` its null diagnosis at power_k
+  bool power_only = false;      // --power: `power` is the outcome, `result` its null diagnosis at power_k
   std::vector<PowerRow> power;  // the power table (also of a full diagnosis)
   double power_k = 0;
 };

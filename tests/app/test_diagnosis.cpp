@@ -261,7 +261,8 @@ TEST(Diagnosis, ANullExperimentBetweenGridPointsNamesNoEffect) {
     const DiagnosisResult r = diagnose(w.data(w.experiment(k, -1, 0), {0, 1, 2}));
     quiet += r.verdict == "no significant gap";
     named += r.verdict != "no significant gap" && r.verdict != "unexplained";
-    if (r.verdict != "no significant gap") std::printf("  k %.0f: %s (p %.2g, fit k %.0f)\n", k, r.verdict.c_str(), r.p, r.k);
+    if (r.verdict != "no significant gap")
+      std::printf("  k %.0f: %s (p %.2g, fit k %.0f)\n", k, r.verdict.c_str(), r.p, r.k);
   }
   std::printf("100 nulls between grid points of a curved k response: %d no significant gap, %d named an effect\n",
               quiet, named);
