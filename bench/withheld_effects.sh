@@ -150,6 +150,9 @@ if ((draw > 0)); then
   mkdir -p "$out"
   "$cohesim" effects --csv > "$out/effects.csv"
   # The draw is kept: run again, the same experiments are resumed, whatever the registry says by then.
+  if [[ -f $out/draw.txt ]] && (($(wc -l < "$out/draw.txt") != draw)); then
+    echo "withheld_effects.sh: $out/draw.txt holds a draw of $(wc -l < "$out/draw.txt"), not $draw: use another --out or --seed" >&2; exit 2
+  fi
   [[ -f $out/draw.txt ]] || python3 "$here/bench/withheld_draw.py" --n "$draw" --seed "$draw_seed" --effects-csv "$out/effects.csv" \
     --reading "$read" --k-grid "$k_grid" --kinds "$draw_kinds" > "$out/draw.txt.part" && mv "$out/draw.txt.part" "$out/draw.txt"
   mapfile -t experiments < "$out/draw.txt"
