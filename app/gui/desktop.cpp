@@ -577,6 +577,7 @@ void Desktop::open_diagnosis(const std::string& file) {
 
 void Desktop::start_diagnosis(const std::string& out, const std::string& args) {
   if (!footage_) throw InputError("diagnose: load the experiment's clip first (Controls > Footage)");
+  DiagnosePanel::check(args);  // before the case is saved beside the output
   const std::string case_file = out + ".case.toml";
   fs::create_directories(fs::absolute(fs::path(case_file)).parent_path());
   save_case(case_file);

@@ -57,8 +57,14 @@ void DiagnosePanel::open(const std::string& file) {
   }
 }
 
+void DiagnosePanel::check(const std::string& args) {
+  if (parse_diagnose_arguments("case.toml --against clip.mp4 " + args).power)
+    throw InputError("diagnose: --power is cohesim diagnose's; the report here has the power table too");
+}
+
 void DiagnosePanel::start(const std::string& case_file, const std::string& against, const std::string& out,
                           const std::string& args) {
+  check(args);
   if (running()) throw InputError("a diagnosis is already running");
   if (worker_.joinable()) worker_.join();
   const DiagnoseOptions o =

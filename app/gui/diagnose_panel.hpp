@@ -32,6 +32,9 @@ class DiagnosePanel {
   // Starts the diagnosis `cohesim diagnose CASE --against AGAINST --out OUT ARGS` would make (InputError for
   // bad options, or when one is running).
   void start(const std::string& case_file, const std::string& against, const std::string& out, const std::string& args);
+  // The options ARGS checked as start() takes them, before anything is written (InputError). The panel shows a
+  // diagnosis.json, so it refuses --power: a power table alone is the command line's, and every report has one.
+  static void check(const std::string& args);
   // Asks a running diagnosis to stop: its runs under way checkpoint, and it ends as cancelled.
   void cancel();
   // Waits for a running diagnosis and opens its result (InputError when it failed or was cancelled).

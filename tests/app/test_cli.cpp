@@ -1113,6 +1113,14 @@ TEST(Cli, GuiShowsADiagnosisInItsDiagnosePanel) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("noclip.txt:1: diagnose: load the experiment's clip first"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(s.dir / "out.case.toml"));
+  // With a clip, --power (a power table alone, which the panel cannot show) is refused before anything is saved.
+  const std::string power = s.write("power.txt", "footage " + std::string(COHESIM_SOURCE_DIR) +
+                                                     "/assets/footage/synthetic-blob.mp4\ndiagnose " +
+                                                     (s.dir / "out").string() + " --seeds 2 --power\n");
+  const auto p = cohesim::test::run_command(cohesim::test::kXvfbGui + c + " --script " + power);
+  EXPECT_NE(p.status, 0);
+  EXPECT_NE(p.output.find("power.txt:2: diagnose: --power is cohesim diagnose's"), std::string::npos) << p.output;
+  EXPECT_FALSE(fs::exists(s.dir / "out.case.toml"));
 }
 
 TEST(Cli, GuiRefusesBadInputBeforeOpeningAWindow) {
