@@ -228,6 +228,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                      {"separated_by", a.separating}});
   nlohmann::json user = nlohmann::json::array();
   for (const auto& [name, changes] : in.user_candidates) user.push_back({{"name", name}, {"changes", changes}});
+  const std::vector<PowerRow> power = power_table(r.which);
   nlohmann::json j = {
       {"case", in.case_file},
       {"against", in.against.size() == 1 ? nlohmann::json(in.against.front()) : nlohmann::json(in.against)},
@@ -246,7 +247,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
       {"which", which},
       {"how_far", how_far},
       {"alike", alike},
-      {"power", power_json(power_table(r.which))},
+      {"power", power_json(power)},
       {"skipped", in.skipped},
       {"user_candidates", user},
       {"read_again", in.read_again},
@@ -322,7 +323,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided "
         "effect; never: at no strength); below it, "
         "no significant gap does not mean the effect is absent.\n";
-  md << "\n### What these data can tell\n\n" << power_markdown(power_table(r.which));
+  md << "\n### What these data can tell\n\n" << power_markdown(power);
   if (const auto& x = r.mixture)
     md << "\nTwo at once, the best pair (k = " << number(x->k) << " [" << number(x->k_low) << ", " << number(x->k_high)
        << "]): " << x->a << " " << number(x->strength_a) << " [" << number(x->low_a) << ", " << number(x->high_a)

@@ -121,14 +121,14 @@ Predictive::Predictive(const CalibrationData& d, double shrinkage) : k_(d.k) {
   curvature2_.assign(g, Eigen::VectorXd::Zero(Eigen::Index(m)));
   const double straight_within_scatter =
       boost::math::quantile(boost::math::complement(boost::math::chi_squared_distribution<double>(double(m)), 0.01));
-  for (size_t i = 1; i + 1 < g; ++i) {
+  auto mean_variance = [&](size_t q) { return Eigen::VectorXd(mom[q].cov.diagonal() / double(d.runs[q].size())); };
+  for (size_t i = 1; seeds_ >= 2 && i + 1 < g; ++i) {  // one seed: no scatter to tell a bend from
     const double hl = d.k[i] - d.k[i - 1], hr = d.k[i + 1] - d.k[i];
     const double a = 2 / (hl * (hl + hr)), c = 2 / (hr * (hl + hr)), b = -(a + c);
-    auto mean_variance = [&](size_t q) { return Eigen::VectorXd(mom[q].cov.diagonal() / double(d.runs[q].size())); };
     const Eigen::VectorXd second = a * mom[i - 1].mean + b * mom[i].mean + c * mom[i + 1].mean;
     const Eigen::VectorXd spread =
         a * a * mean_variance(i - 1) + b * b * mean_variance(i) + c * c * mean_variance(i + 1);
-    if (seeds_ < 2 || !(spread.minCoeff() > 0)) continue;  // no scatter to tell a bend from
+    if (!(spread.minCoeff() > 0)) continue;
     if (second.cwiseAbs2().cwiseQuotient(spread).sum() <= straight_within_scatter) continue;
     curvature2_[i] = (second.cwiseAbs2() - spread).cwiseMax(0.0);
   }
@@ -143,8 +143,7 @@ double CalibrationData::own_noise(size_t j) const {
   return std::sqrt(std::max(0.0, noise[j] * noise[j] - shared * shared));  // >= 0 under a fused multiply-add too
 }
 
-Eigen::VectorXd Predictive::interpolation_variance(double k) const {
-  const auto [i, f] = locate(k);
+Eigen::VectorXd Predictive::interpolation_variance(size_t i, double f) const {
   const double h = k_[i + 1] - k_[i], e = 0.5 * f * (1 - f) * h * h;
   // The larger of the two ends' estimates (an end of the grid has none: its neighbour's alone).
   return e * e * curvature2_[i].cwiseMax(curvature2_[i + 1]);
@@ -153,7 +152,7 @@ Eigen::VectorXd Predictive::interpolation_variance(double k) const {
 Eigen::VectorXd Predictive::variance(double k, const Eigen::VectorXd& extra) const {
   const auto [i, f] = locate(k);
   Eigen::VectorXd v =
-      noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1] + interpolation_variance(k);
+      noise_diagonal_ + (1 - f) * pooled_diagonal_[i] + f * pooled_diagonal_[i + 1] + interpolation_variance(i, f);
   if (extra.size()) v += extra;
   return v;
 }
@@ -171,7 +170,7 @@ Eigen::VectorXd Predictive::mean(double k) const {
 Eigen::MatrixXd Predictive::covariance(double k) const {
   const auto [i, f] = locate(k);
   Eigen::MatrixXd sigma = noise_ + (1 - f) * pooled_[i] + f * pooled_[i + 1];
-  sigma.diagonal() += interpolation_variance(k);
+  sigma.diagonal() += interpolation_variance(i, f);
   return sigma;
 }
 

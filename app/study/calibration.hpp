@@ -92,9 +92,10 @@ class Predictive {
 
  private:
   std::pair<size_t, double> locate(double k) const;  // the grid interval and the fraction in it
-  // The variance of the linear interpolation's own error at k, per observable: (f(1 − f) h²/2)² times the
-  // squared second derivative of the seed mean in k, estimated at the interval's interior ends.
-  Eigen::VectorXd interpolation_variance(double k) const;
+  // The variance of the linear interpolation's own error at a fraction f of grid interval i, per observable:
+  // (f(1 − f) h²/2)² times the squared second derivative of the seed mean in k, estimated at the interval's
+  // interior ends.
+  Eigen::VectorXd interpolation_variance(size_t i, double f) const;
   std::vector<Eigen::VectorXd> curvature2_;  // [grid point] the debiased squared second derivative (0 at an end)
   std::vector<double> k_;
   std::vector<Eigen::VectorXd> mean_;
