@@ -3,6 +3,7 @@
 
   withheld_draw.py --n N --seed S --effects-csv FILE --reading table|clip --k-grid FIRST:LAST:STEP
                    [--kinds effect:0.7,null:0.2,outside:0.1] [--first-packing P]
+                   [--power FILE [--factor LO:HI]] [--fixed-camera]
 
 Prints one experiment a line, `name|kind|synth arguments|true k|camera|packing seed`, for withheld_effects.sh:
   - kind in fixed proportions (--kinds; the counts rounded, the effects taking the remainder): `effect`, one
@@ -11,17 +12,23 @@ Prints one experiment a line, `name|kind|synth arguments|true k|camera|packing s
     a table never one that needs the frames, a clip never a velocity reading's); `null`, none; `outside`, a
     cause that is not a candidate: the bath's temperature off by 2-5 K either way (dodecane's density and
     viscosity at that temperature), or the particles' density off by 0.5-1.5% either way;
+  - with --power FILE (a power.json of `cohesim diagnose --power`, or a diagnosis.json) the strength is instead
+    the detectable strength that table reports times a factor drawn uniformly from --factor (default 1:1,
+    exactly the detectable strength), either sign for a two-sided effect; only effects whose detectable
+    strength is finite and, times the factor's top, inside the range the diagnosis fits are drawn;
   - the true k uniform over the grid's span but never within 2% of a step from a grid point (by rejection):
     the interpolation between grid points is part of what is scored;
   - the camera: its scale a factor 0.8-1.25 of the base camera's mm/px (log-uniform), lens blur 0.6-1.6 px,
     sensor noise 2-6 grey levels, backlight gradient 0.05-0.25 and vignette 0.1-0.3 (synth records the scale
     and blur in the clip's calibration, all of them in the truth file), as `scale=F blur=B noise=N
-    gradient=G vignette=V`;
+    gradient=G vignette=V`; with --fixed-camera every experiment has the middle of those ranges (scale 1, blur
+    1.1 px, noise 4, gradient 0.15, vignette 0.2), the camera a power table was made for;
   - each experiment's packing seed P + i (default P = 1000 S), never one of the diagnosis's own seeds.
 The draw depends on S only: the same S gives the same experiments, a new S a fresh draw.
 """
 import argparse
 import csv
+import json
 import math
 import random
 import sys
@@ -49,6 +56,9 @@ def main():
     a.add_argument("--k-grid", required=True)
     a.add_argument("--kinds", default="effect:0.7,null:0.2,outside:0.1")
     a.add_argument("--first-packing", type=int, default=0)
+    a.add_argument("--power", default="")
+    a.add_argument("--factor", default="1:1")
+    a.add_argument("--fixed-camera", action="store_true")
     o = a.parse_args()
     if o.n < 1 or o.seed < 1:
         sys.exit("withheld_draw.py: --n and --seed must be >= 1")
@@ -67,6 +77,20 @@ def main():
     if counts["effect"] < 0:
         sys.exit(f"withheld_draw.py: --kinds '{o.kinds}' asks for more than {o.n} experiments")
 
+    factor = [float(x) for x in o.factor.split(":")]
+    if len(factor) != 2 or not (0 < factor[0] <= factor[1]):
+        sys.exit(f"withheld_draw.py: bad --factor '{o.factor}' (LO:HI, 0 < LO <= HI)")
+    detectable = {}
+    if o.power:
+        try:
+            with open(o.power) as f:
+                table = json.load(f)["power"]
+            for row in table:
+                d = row["detectable"]  # null: never detectable
+                if d is not None and math.isfinite(float(d)) and float(d) > 0:
+                    detectable[row["effect"]] = float(d)
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            sys.exit(f"withheld_draw.py: --power '{o.power}': no power table ({e})")
     effects = []
     with open(o.effects_csv) as f:
         for row in csv.DictReader(f):
@@ -77,11 +101,21 @@ def main():
             if o.reading == "clip" and row["velocity_reading"] == "1":
                 continue
             lo, hi = float(row["realistic_low"]), float(row["realistic_high"])
+            if o.power:
+                # At the detectable strength: either sign where the effect is two-sided, none beyond the range the
+                # diagnosis fits (its maximum strength, or 5 times its default where it has none).
+                d = detectable.get(row["effect"])
+                top = float(row["max_strength"]) or 5 * float(row["default_strength"])
+                if d is None or d * factor[1] > top:
+                    continue
+                effects.append((row["effect"], d, row["two_sided"] == "1"))
+                continue
             if not hi > lo:
                 continue
             effects.append((row["effect"], lo, hi))
     if counts["effect"] and not effects:
-        sys.exit("withheld_draw.py: no effect this reading can see has a realistic range")
+        sys.exit("withheld_draw.py: no effect this reading can see has a realistic range"
+                 + (" and a detectable strength in --power" if o.power else ""))
 
     rng = random.Random(o.seed)
     kinds = ["effect"] * counts["effect"] + ["null"] * counts["null"] + ["outside"] * counts["outside"]
@@ -94,8 +128,14 @@ def main():
                 break
         k = round(k, 1)
         if kind == "effect":
-            name, lo, hi = rng.choice(effects)
-            s = rng.uniform(lo, hi)
+            if o.power:
+                name, d, two_sided = rng.choice(effects)
+                s = d * rng.uniform(factor[0], factor[1])
+                if two_sided and rng.random() < 0.5:
+                    s = -s
+            else:
+                name, lo, hi = rng.choice(effects)
+                s = rng.uniform(lo, hi)
             args = f"--effect {name}={s:.6g}"
             label = f"d{o.seed}-{i + 1:03d}-{name}"
         elif kind == "null":
@@ -108,8 +148,11 @@ def main():
                 f = rng.choice([-1, 1]) * rng.uniform(0.005, 0.015)
                 args = f"--set particles.density={PARTICLE_DENSITY * (1 + f):.6g}"
                 label = f"d{o.seed}-{i + 1:03d}-density{100 * f:+.2f}pct"
-        camera = (f"scale={math.exp(rng.uniform(math.log(0.8), math.log(1.25))):.4f} blur={rng.uniform(0.6, 1.6):.3f} "
-                  f"noise={rng.uniform(2, 6):.3f} gradient={rng.uniform(0.05, 0.25):.3f} vignette={rng.uniform(0.1, 0.3):.3f}")
+        if o.fixed_camera:
+            camera = "scale=1.0000 blur=1.100 noise=4.000 gradient=0.150 vignette=0.200"
+        else:
+            camera = (f"scale={math.exp(rng.uniform(math.log(0.8), math.log(1.25))):.4f} blur={rng.uniform(0.6, 1.6):.3f} "
+                      f"noise={rng.uniform(2, 6):.3f} gradient={rng.uniform(0.05, 0.25):.3f} vignette={rng.uniform(0.1, 0.3):.3f}")
         print(f"{label}|{kind}|{args}|{k:g}|{camera}|{packing + i}")
 
 

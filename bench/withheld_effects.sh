@@ -49,10 +49,21 @@
 # camera (scale, blur, sensor noise, backlight) drawn about the base camera (--camera, default 0.4 mm/px with
 # the surface on row 20). Into DIR/draw<S>. A new S is a fresh draw: score a change of the method on a seed
 # not looked at before it was fixed. --size passes a frame size to synth (the tiny case's 480x540).
+# --draw-power FILE draws each effect at the detectable strength a power table reports (a power.json of
+# `cohesim diagnose --power`, or a diagnosis.json) times a factor uniform in --draw-factor LO:HI (default 1:1:
+# exactly there, where the effect should be named in 80% of the draws); --draw-fixed-camera gives every drawn
+# experiment the middle of the camera ranges, the camera such a power table is made for.
+# --base-sets B (default 1) diagnoses experiment i against base set i mod B: base set b's packings are seeds
+# 1 + 100 b on (`diagnose --seed-base`), its signatures paired with them. Every experiment diagnosed against
+# one base shares that base's own error (the seed mean of a few packings is off the mean of all by about
+# 1/sqrt(seeds) of a packing's scatter, the same for every experiment), so a draw's coverage is one draw of that
+# error; over B bases it is an average over B of them, what a 90% interval promises. Each set costs the base's
+# and the signatures' runs once.
 #
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates] [--ship]
 #                             [--every-frame-until T] [--first-seed N] [--draw N --seed S [--draw-kinds LIST]]
+#                             [--draw-power FILE [--draw-factor LO:HI]] [--draw-fixed-camera] [--base-sets B]
 #                             [--camera FILE.calib.toml] [--size WxH] [--tiny]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
@@ -68,6 +79,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
 case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0 every_frame="" first_seed=101
 draw=0 draw_seed="" draw_kinds=effect:0.7,null:0.2,outside:0.1 camera="" size="" tiny=0
+draw_power="" draw_factor=1:1 draw_fixed_camera=0 base_sets=1
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -96,6 +108,10 @@ while (($#)); do
     --draw) draw=$2; shift 2 ;;
     --seed) draw_seed=$2; shift 2 ;;
     --draw-kinds) draw_kinds=$2; shift 2 ;;
+    --draw-power) draw_power=$2; shift 2 ;;
+    --draw-factor) draw_factor=$2; shift 2 ;;
+    --draw-fixed-camera) draw_fixed_camera=1; shift ;;
+    --base-sets) base_sets=$2; shift 2 ;;
     --camera) camera=$2; shift 2 ;;
     --size) size=$2; shift 2 ;;
     *) echo "withheld_effects.sh: unknown option '$1'" >&2; exit 2 ;;
@@ -106,10 +122,12 @@ cohesim=$build/app/cohesim
 if ((tiny)); then
   # The tests' tiny liquid case (tests/fixtures/tiny_liquid.hpp) and tiny_withheld.sh's camera of 0.05 mm pixels.
   mkdir -p "$out"
-  sed -n '/kTinyLiquidToml = R"(/,/^)";/p' "$here/tests/fixtures/tiny_liquid.hpp" | sed '1d;$d' > "$out/tiny.toml"
-  grep -q '^name = "tiny"' "$out/tiny.toml" || { echo "withheld_effects.sh: no tiny case in tests/fixtures/tiny_liquid.hpp" >&2; exit 1; }
+  # Written whole and moved into place: draws made side by side into one --out read it while it is rewritten.
+  sed -n '/kTinyLiquidToml = R"(/,/^)";/p' "$here/tests/fixtures/tiny_liquid.hpp" | sed '1d;$d' > "$out/tiny.toml.$$"
+  grep -q '^name = "tiny"' "$out/tiny.toml.$$" || { rm -f "$out/tiny.toml.$$"; echo "withheld_effects.sh: no tiny case in tests/fixtures/tiny_liquid.hpp" >&2; exit 1; }
+  mv "$out/tiny.toml.$$" "$out/tiny.toml"
   [[ $case_file != "$here/assets/cases/paper-85C-quick.toml" ]] || case_file=$out/tiny.toml
-  [[ -n $camera ]] || { camera=$out/tiny-camera.calib.toml; printf 'mm_per_px = 0.05\nsurface_row = 20\n' > "$camera"; }
+  [[ -n $camera ]] || { camera=$out/tiny-camera.calib.toml; printf 'mm_per_px = 0.05\nsurface_row = 20\n' > "$camera.$$"; mv "$camera.$$" "$camera"; }
 fi
 [[ -n $cells ]] || cells=$(sed -n 's/^cells *= *\(\[[^]]*\]\).*/\1/p' "$case_file" | head -1)
 
@@ -135,6 +153,7 @@ experiments=(
 
 [[ $read == table || $read == clip ]] || { echo "withheld_effects.sh: --read must be table or clip, not '$read'" >&2; exit 2; }
 [[ $draw =~ ^[0-9]+$ ]] || { echo "withheld_effects.sh: --draw must be a whole number, not '$draw'" >&2; exit 2; }
+[[ $base_sets =~ ^[1-9]$ ]] || { echo "withheld_effects.sh: --base-sets must be 1 to 9 (seeds 1 + 100 b stay below the experiments' 1000 on), not '$base_sets'" >&2; exit 2; }
 [[ -z $camera || -f $camera ]] || { echo "withheld_effects.sh: --camera '$camera': no such file" >&2; exit 2; }
 # The base camera the drawn cameras vary about.
 base_mm=0.4 base_row=20
@@ -153,11 +172,15 @@ if ((draw > 0)); then
   if [[ -f $out/draw.txt ]] && (($(wc -l < "$out/draw.txt") != draw)); then
     echo "withheld_effects.sh: $out/draw.txt holds a draw of $(wc -l < "$out/draw.txt"), not $draw: use another --out or --seed" >&2; exit 2
   fi
-  [[ -f $out/draw.txt ]] || python3 "$here/bench/withheld_draw.py" --n "$draw" --seed "$draw_seed" --effects-csv "$out/effects.csv" \
-    --reading "$read" --k-grid "$k_grid" --kinds "$draw_kinds" > "$out/draw.txt.part" && mv "$out/draw.txt.part" "$out/draw.txt"
+  if [[ ! -f $out/draw.txt ]]; then
+    python3 "$here/bench/withheld_draw.py" --n "$draw" --seed "$draw_seed" --effects-csv "$out/effects.csv" \
+      --reading "$read" --k-grid "$k_grid" --kinds "$draw_kinds" ${draw_power:+--power "$draw_power" --factor "$draw_factor"} \
+      $( ((draw_fixed_camera)) && echo --fixed-camera) > "$out/draw.txt.part"
+    mv "$out/draw.txt.part" "$out/draw.txt"
+  fi
   mapfile -t experiments < "$out/draw.txt"
-elif [[ -n $draw_seed ]]; then
-  echo "withheld_effects.sh: --seed is the draw's (--draw N --seed S); the fixed suite's packings are --first-seed" >&2; exit 2
+elif [[ -n $draw_seed || -n $draw_power ]] || ((draw_fixed_camera)); then
+  echo "withheld_effects.sh: --seed, --draw-power and --draw-fixed-camera are a draw's (--draw N --seed S); the fixed suite's packings are --first-seed" >&2; exit 2
 fi
 diagnoses=$out/diagnoses-noise$noise
 [[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
@@ -165,6 +188,7 @@ diagnoses=$out/diagnoses-noise$noise
 [[ $drops =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --drops must be a whole number >= 1, not '$drops'" >&2; exit 2; }
 [[ $first_seed =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --first-seed must be a whole number >= 1, not '$first_seed'" >&2; exit 2; }
 ((drops > 1)) && diagnoses+=-drops$drops
+((base_sets > 1)) && diagnoses+=-bases$base_sets
 [[ -z $every_frame || $read == clip ]] || { echo "withheld_effects.sh: --every-frame-until is for --read clip (a table has no frames)" >&2; exit 2; }
 [[ -n $every_frame ]] && diagnoses+=-frames$every_frame
 user_candidates=()
@@ -256,8 +280,10 @@ if ((ranks > 1)); then
   ((EUID == 0)) && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
 fi
 diagnosis_start=$SECONDS
+index=-1
 for row in "${experiments[@]}"; do
   IFS='|' read -r name kind args _ <<<"$row"
+  index=$((index + 1))
   selected "$name" || continue
   start=$SECONDS
   against=()
@@ -267,7 +293,8 @@ for row in "${experiments[@]}"; do
   done
   [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"} ${every_frame:+--every-frame-until "$every_frame"}) || against+=(--noise "$noise")
   "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" "${user_candidates[@]}" --k "$k_grid" --seeds 3 \
-    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
+    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --seed-base $((1 + 100 * (index % base_sets))) \
+    --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
     { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
   echo "$name: $(grep -m1 '^verdict' "$diagnoses/$name.log") in $((SECONDS - start)) s"
 done

@@ -86,6 +86,16 @@ def detectable_text(d, effect):
     return "never" if t is None else f"{t:.3g}"
 
 
+def detectable_ratio(d, withheld):
+    """A single withheld effect's true |strength| over the detectable strength its diagnosis reports (None
+    for a mixture, an effect not a candidate, or one never detectable)."""
+    if len(withheld) != 1:
+        return None
+    (e, s), = withheld.items()
+    t = next((w.get("detectable") for w in d["which"] if w["effect"] == e), None)
+    return abs(s) / t if t else None
+
+
 def detectable(d, withheld):
     """The diagnosis's own word on whether it could see the withheld effects (blind: from its candidates'
     detectable strengths, 80% power, in diagnosis.json): the true |strength| of at least one reaches it.
@@ -109,6 +119,16 @@ def k_reported(d, verdict):
     return fit["k"], fit.get("k_interval")
 
 
+def pinned_at_grid_end(d, k_fit):
+    """The named fit's k at an end of the k grid (within a hundredth of its first step): the effect may have
+    absorbed what k would have done beyond it. Without the grid (an older diagnosis.json), the diagnosis's own flag."""
+    grid = d.get("k_grid")
+    if not grid or len(grid) < 2:
+        return bool(d.get("k_at_grid_end"))
+    tol = 0.01 * (grid[1] - grid[0])
+    return k_fit <= grid[0] + tol or k_fit >= grid[-1] - tol
+
+
 def main():
     out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
     lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": [], "own_cause": []}
@@ -116,6 +136,7 @@ def main():
     per_effect = {}  # withheld effect -> [(named right, detectable by the diagnosis's own word)]
     covered = []     # named right: (strength inside its interval, k inside its interval, k pinned at the grid's end)
     null_named = []  # a null: an effect named (a false attribution), not merely a gap left unexplained
+    near = []        # drawn within 0.8-1.25 of its own reported detectable strength: (named right, or one alike)
     print(f"{'experiment':<16} {'kind':<8} {'withheld':<34} {'signal':>6} {'verdict':<20} {'strength [interval]':<30} {'shrink':>6} "
           f"{'k [interval]':<24} {'ranked 1st':<20} result")
     visible = None
@@ -174,9 +195,12 @@ def main():
                 per_effect.setdefault(w, []).append((right, seeable[-1]))
             if right:
                 k_in = bool(k_interval) and k_interval[0] <= k_true(truth) <= k_interval[1]
-                covered.append((inside, k_in, bool(d.get("k_at_grid_end"))))
+                covered.append((inside, k_in, pinned_at_grid_end(d, k_fit)))
             alike = next((a for a in d.get("alike", []) if {a["a"], a["b"]} & set(named_fits) and {a["a"], a["b"]} & set(withheld) and a["a"] != a["b"]), None)
             flagged.append(not right and alike is not None)
+            ratio = detectable_ratio(d, withheld)
+            if ratio is not None and 0.8 <= ratio <= 1.25:
+                near.append((right, right or alike is not None))
             both = len(withheld) > 1 and right and set(named_fits) == set(withheld)
             result = ("right" if right else "WRONG") + (" (both)" if both else "") + (", inside" if inside else (", outside the interval" if right else ""))
             if not right and alike:
@@ -237,12 +261,18 @@ def main():
             rows_w = per_effect[w]
             above = [r for r, x in rows_w if x]
             print(f"  {w:<20} {sum(r for r, _ in rows_w)}/{len(rows_w)}   ({sum(above)}/{len(above)})")
+    if near:
+        lo, hi = binomial_band(len(near), 0.8)
+        print(f"drawn at 0.8-1.25 times the detectable strength its own diagnosis reports ({len(near)}): named right in "
+              f"{sum(r for r, _ in near)} = {sum(r for r, _ in near) / len(near):.0%} (target 70-90%; the 90% binomial band "
+              f"about 80% for {len(near)}: {lo / len(near):.0%}-{hi / len(near):.0%}), it or an effect flagged alike to it "
+              f"in {sum(a for _, a in near)}")
     if covered:
         c = len(covered)
         s_in = sum(i and not pinned for i, _, pinned in covered)
         k_in = sum(k and not pinned for _, k, pinned in covered)
         lo, hi = binomial_band(c, 0.9)
-        print(f"coverage over the {c} effects named right (a fit with k at the grid's end a miss): strength's 90% interval "
+        print(f"coverage over the {c} effects named right (a named fit with k at the grid's end a miss): strength's 90% interval "
               f"{s_in}/{c} = {s_in / c:.0%}, k's {k_in}/{c} = {k_in / c:.0%} (the 90% binomial band for {c}: "
               f"{lo / c:.0%}-{hi / c:.0%})")
     if score["unseen"]:

@@ -99,6 +99,8 @@ BlobMeasurement measure_blob(const uint8_t* rgb, int width, int height, const Im
       left = std::min(left, row_lo[size_t(y)] + 0.5 - beyond(row_lo[size_t(y)], y, -1, 0));
   const double k = s.m_per_px, ox = roi.x, oy = roi.y;
   m.found = true;
+  m.clear_top_px = y_min, m.clear_bottom_px = roi.height - 1 - y_max;
+  m.clear_left_px = x_min, m.clear_right_px = roi.width - 1 - x_max;
   m.front_depth_m = (oy + front - s.surface_row) * k;
   m.rear_depth_m = (oy + rear - s.surface_row) * k;
   m.centroid_depth_m = (oy + sy / double(area) - s.surface_row) * k;

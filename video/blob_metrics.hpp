@@ -33,7 +33,10 @@ struct BlobMeasurement {
   double front_depth_m = 0, rear_depth_m = 0, centroid_depth_m = 0, centroid_x_m = 0;
   double width_m = 0, width_5_95_m = 0, height_m = 0, area_m2 = 0;
   int fragments = 0;
-  std::vector<double> width_profile_m;   // per image row from the rear to the front: extent of the blob
+  std::vector<double> width_profile_m;  // per image row from the rear to the front: extent of the blob
+  // Whole pixels between the blob's outermost pixels and the region's edges: 0 where the blob touches an edge,
+  // and the extent across it is cut there (a blob leaving the frame).
+  int clear_top_px = 0, clear_bottom_px = 0, clear_left_px = 0, clear_right_px = 0;
   Polarity polarity = Polarity::detect;  // as found
 };
 

@@ -142,9 +142,10 @@ std::string power_markdown(const std::vector<PowerRow>& rows) {
        << " | " << range_text(row) << " | " << (row.has_range ? share : "-") << " |\n";
   }
   md << "\n*Detectable from*: the strength (either sign for a two-sided effect) these observables, with their noise "
-        "and the packings' scatter, would name with 80% probability, k refitted; *never* where k absorbs its signature "
-        "or "
-        "the signature's own scatter over the packings grows as fast as its mean. *Of it detectable*: the share of "
+        "and the packings' scatter, would name with 80% probability, k refitted; *never* where k absorbs its "
+        "signature, "
+        "where the signature's own scatter over the packings grows as fast as its mean, or where it lies beyond the "
+        "strengths the fit spans. *Of it detectable*: the share of "
         "the effect's realistic range (docs/effects.md), taken as uniform, at or beyond it; 0% means no "
         "realistic strength of it can be told from these data.\n";
   return md.str();
@@ -192,6 +193,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
                      {"interval", {f.low, f.high}},
                      {"k", f.k},
                      {"k_interval", {f.k_low, f.k_high}},
+                     {"k_packing_sd", f.k_packing_sd},
                      {"gap_reduction", f.gap_reduction},
                      {"criterion", f.criterion},
                      {"p_improvement", f.p_improvement},
@@ -238,6 +240,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
       {"k_interval", {r.k_low, r.k_high}},
       {"k_packing_sd", r.k_packing_sd},
       {"k_at_grid_end", r.k_at_grid_end},
+      {"k_grid", d.base.k},
       {"chi2", r.chi2},
       {"chi2_scale", r.chi2_scale},
       {"p", r.p},
@@ -321,7 +324,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << number(f.criterion) << " | " << explains(f.explains, f.not_named_because) << " | "
        << (std::isfinite(f.detectable) ? number(f.detectable) : "never") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided "
-        "effect; never: at no strength); below it, "
+        "effect; never: at no strength the fit spans); below it, "
         "no significant gap does not mean the effect is absent.\n";
   md << "\n### What these data can tell\n\n" << power_markdown(power);
   if (const auto& x = r.mixture)

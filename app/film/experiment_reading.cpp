@@ -171,6 +171,23 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
   return mean;
 }
 
+// Whether a metric of the clip's blob is read where the frame does not cut it: an extent the frame's edge cuts
+// is censored, not measured (a blob leaving the frame's bottom keeps the front at the last row), and a run of
+// another packing may reach beyond it where the clip does not. A metric is read only while the blob stays
+// clear of the edges it depends on by a tenth of its extent across them (the packings' scatter of an extent
+// is a few percent of it) and at least 2 pixels: the front the bottom, the rear the top, the height both,
+// the width the sides, the centroid, area and fragments every edge.
+bool clear_of_the_frame(const video::BlobMeasurement& b, const std::string& metric, double m_per_px) {
+  const double down = std::max(2.0, 0.1 * b.height_m / m_per_px), across = std::max(2.0, 0.1 * b.width_m / m_per_px);
+  const bool top = b.clear_top_px >= down, bottom = b.clear_bottom_px >= down,
+             sides = b.clear_left_px >= across && b.clear_right_px >= across;
+  if (metric == "front_depth") return bottom;
+  if (metric == "rear_depth") return top;
+  if (metric == "height") return top && bottom;
+  if (metric == "width") return sides;
+  return top && bottom && sides;
+}
+
 // The clip measured as `cohesim measure` does and the runs filmed through its camera and measured by the same
 // code (filmed_run.hpp): the front's depth, the blob's width and height at the clip's frame nearest each 0.1 s
 // from 0.1 s on (a tie goes to the earlier frame), and at the release where the background allows. The runs
@@ -244,6 +261,7 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     if (!clip.blob[i].found || !(clip.time[i] > last_frame_time)) continue;
     const double t = clip.time[i];
     for (const auto& m : metrics) {
+      if (!clear_of_the_frame(clip.blob[i], m, cal.scale.m_per_px)) continue;
       char name[64];
       std::snprintf(name, sizeof name, "%s_at_%.3g_s", m.c_str(), t);
       e.names.push_back(name), e.metric.push_back(m), e.time.push_back(t), e.series.push_back(m);
@@ -255,7 +273,8 @@ Experiment footage_experiment(const std::string& path, const std::string& metric
     }
     e.last_time = last_frame_time = t;
   }
-  if (e.names.empty()) throw InputError(path + ": no blob found in the clip after the release");
+  if (e.names.empty())
+    throw InputError(path + ": no blob found clear of the frame's edges in the clip after the release");
   e.runs_until = std::max(e.last_time, std::min(until, 0.1 * std::round(clip.time.back() / 0.1)));
   // The runs filmed through the clip's camera, or under measurement effects through the camera that really
   // filmed and read with the reading's calibration (measurement_model.hpp). At a nominal time t the state is

@@ -16,6 +16,7 @@
 #include "engine/case.hpp"
 #include "engine/measurement.hpp"
 #include "engine/vec3.hpp"
+#include "video/blob_metrics.hpp"
 
 namespace cohesim::app {
 
@@ -85,6 +86,11 @@ std::string clip_metric_list(const std::string& separator = ",");
 // there, the runs keeping a snapshot at every frame. Noise: each metric's scatter from frame to frame in the
 // clip, at rest before the release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least
 // its rounding to pixels (metric_rounding), which is shared with the runs.
+// Whether the clip's blob is read for `metric` at that frame: clear of the frame's edges the metric depends on
+// (the front the bottom, the rear the top, the height both, the width the sides, the others every edge) by a
+// tenth of the blob's extent across them and at least 2 pixels. A cut extent is censored, not measured.
+bool clear_of_the_frame(const video::BlobMeasurement& b, const std::string& metric, double m_per_px);
+
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until,
                               double every_frame_until = 0);
 // The experiment at `path` as calibrate and diagnose read it: a clip (footage_experiment) or a velocity table

@@ -129,13 +129,16 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
   // at the candidate's grid point plus that seed's response there), against the other seeds' base and the
   // other seeds' response; the RMS of the fitted strength about the one read. A strong effect moves each
   // packing by its own amount, which the scatter under no effect does not hold.
+  // k's the same way: a packing whose own response to the effect is stronger than the signature's mean is fitted
+  // with a k that makes up the difference, which the scatter under no effect does not show.
   std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}};  // (strength, packing sd there)
-  std::vector<std::vector<Read>>& without = out.without;            // [seed left out]
+  std::vector<std::pair<double, double>> k_sd_at{{0.0, k_packing_sd}};
+  std::vector<std::vector<Read>>& without = out.without;  // [seed left out]
   if (!pseudo.experiments.empty() && c.runs.size() >= 2) {
     for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
     for (double at : c.strengths_read()) {
       const auto& runs = c.runs_at(at);
-      double sum2 = 0;
+      double sum2 = 0, k_sum2 = 0;
       int n = 0;
       for (const auto& e : pseudo.experiments) {
         if (e.grid_index != c.grid_index || e.seed >= c.runs.size()) continue;
@@ -144,19 +147,25 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
         auto its = [&](double s, Eigen::VectorXd& shift, Eigen::VectorXd& extra) {
           response_at(without[e.seed], s, shift, extra);
         };
-        sum2 += std::pow(coarse_to_fine(*e.base, with, k_fine, s_grid, its).s - at, 2), ++n;
+        const Fit one = coarse_to_fine(*e.base, with, k_fine, s_grid, its);
+        sum2 += std::pow(one.s - at, 2), k_sum2 += std::pow(one.k - grid[e.grid_index], 2), ++n;
       }
-      if (n) sd_at.emplace_back(at, std::sqrt(sum2 / n) * pseudo.to_full_base);
+      if (n) {
+        sd_at.emplace_back(at, std::sqrt(sum2 / n) * pseudo.to_full_base);
+        k_sd_at.emplace_back(at, std::sqrt(k_sum2 / n) * pseudo.to_full_base);
+      }
     }
     std::sort(sd_at.begin(), sd_at.end());
+    std::sort(k_sd_at.begin(), k_sd_at.end());
   }
   // The packing sd at s: linear between the strengths read, held beyond the outermost (a fit far beyond it
   // is run again there: cohesim diagnose); never below the scatter under no effect.
-  auto packing_sd_at = [&](double s) {
+  auto held_between = [](const std::vector<std::pair<double, double>>& table, double floor, double s) {
     const Bracket at = bracket(
-        sd_at.size(), [&](size_t q) { return sd_at[q].first; }, s);
-    return std::max(packing_sd, blend(sd_at[at.lo].second, sd_at[at.hi].second, at.f));
+        table.size(), [&](size_t q) { return table[q].first; }, s);
+    return std::max(floor, blend(table[at.lo].second, table[at.hi].second, at.f));
   };
+  auto packing_sd_at = [&](double s) { return held_between(sd_at, packing_sd, s); };
   Fit best;
   Eigen::VectorXd shift, extra;
   // The log-likelihood at every (k, s) of a strength grid, the response read once per s; the mode in `best`.
@@ -203,8 +212,8 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
   fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
   fit.interval_sd = packing_sd_at(best.s);
   std::tie(fit.low, fit.high) = floored_at_packing_sd(s_interval, best.s, packing_sd_at, s_grid);
-  std::tie(fit.k_low, fit.k_high) =
-      floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k, k_packing_sd, k_fine);
+  std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k,
+                                                          held_between(k_sd_at, k_packing_sd, best.s), k_fine);
   // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
   // would need more than the range allows, so it does not explain the gap, it only leans the same way.
   // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).

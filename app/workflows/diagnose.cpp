@@ -232,6 +232,15 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     }
     return paired_runs(changes, tag, first, last);
   };
+  // Whether the case accepts the effect at that strength (its checks, as a run would make them).
+  auto runnable = [&](const EffectInfo& eff, double strength) {
+    try {
+      level_runs(eff, strength);
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
+  };
   for (const EffectInfo* eff : candidates) {
     if (eff->measurement) continue;
     std::vector<Member> runs;
@@ -326,6 +335,13 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
         else
           c.more.push_back(std::move(level));
       }
+      // The fit spans no further than the case accepts (a lubrication's reach ends at half the neighbour skin):
+      // then its top is the strongest strength the case accepts, by bisection from the strongest read.
+      if (c.max_strength <= 0 && !runnable(*eff, c.highest())) {
+        double lo = levels.back(), hi = c.highest();
+        for (int it = 0; it < 40; ++it) (runnable(*eff, 0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+        c.max_strength = lo;
+      }
       // A physical effect of either sign (buoyancy_deficit): the fit reaches as far the other way.
       if (eff->two_sided) c.min_strength = -(c.max_strength > 0 ? c.max_strength : 5 * c.strength);
       d.candidates.push_back(c);
@@ -406,14 +422,6 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   // A physical candidate whose fit lies beyond every strength its signature was run at (the response extended
   // linearly past its last read) is run again near its fit, and the diagnosis made again with that strength
   // read too: a release twice its default's moves the blob less than twice as far.
-  auto runnable = [&](const EffectInfo& eff, double strength) {
-    try {
-      level_runs(eff, strength);
-      return true;
-    } catch (const InputError&) {
-      return false;
-    }
-  };
   std::vector<std::string> read_again_at;
   // The runs asked for, run on every rank; rank 0 reads them back in the order runs_asked gives them. A run
   // that fails throws on every rank (run_on_ranks), and the others leave with it: no one is left to tell.
@@ -613,6 +621,9 @@ void add_diagnose_options(CLI::App& sub, DiagnoseOptions& o) {
       ->capture_default_str();
   sub.add_option("--k", o.k_grid, "Grid of k: FIRST:LAST:STEP, J/m^3")->capture_default_str();
   sub.add_option("--seeds", o.seeds, "Packings per grid point (>= 2)")->capture_default_str();
+  sub.add_option("--seed-base", o.seed_base, "The base's first packing seed (the others follow; the signatures' too)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub.add_option("--noise", o.noise, "A table's measurement sd, m/s")->capture_default_str();
   sub.add_option("--metrics", o.metrics,
                  "A clip's metrics, from " + clip_metric_list() + " (" + kClipMetrics + " by default)");

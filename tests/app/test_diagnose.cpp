@@ -4,6 +4,7 @@
 // the gap closed; the second shows no significant gap, and reuses every run of the first from the cache.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -580,6 +581,31 @@ TEST(Diagnose, AClipIsReadAtTheReleaseOnlyWhereItsBackgroundShowsTheEmptyTank) {
     ASSERT_FALSE(e.time.empty());
     EXPECT_NEAR(e.time[0], 0.08, 1e-9);
   }
+}
+
+TEST(Diagnose, AClipIsNotReadWhereTheFrameCutsTheBlob) {
+  // The disc (16 px across, 200-px frame) falls 4 px a frame from frame 5: at 1.4 s (35 frames) its lowest
+  // row is 187, clear of the bottom; at 1.6 s (40 frames, centre on row 200) the frame cuts it through its
+  // middle. Its front and height are then not read, its width (clear of the sides) still is.
+  Scratch s("diagnose-leaves-the-frame");
+  film_falling_disc(s, 50, 5);
+  s.write("fall.mp4.calib.toml", "mm_per_px = 0.4\nsurface_row = 20\nrelease_time = 0.2\n");
+  const cohesim::Case base = tiny_case();
+  const auto e = cohesim::app::footage_experiment((s.dir / "fall.mp4").string(), "",
+                                                  {base.domain.size[0], base.domain.size[1], base.domain.size[2]}, 1.8);
+  auto read_at = [&](const std::string& name) {
+    return std::find(e.names.begin(), e.names.end(), name) != e.names.end();
+  };
+  EXPECT_TRUE(read_at("front_depth_at_1.4_s"));
+  EXPECT_TRUE(read_at("height_at_1.4_s"));
+  EXPECT_FALSE(read_at("front_depth_at_1.6_s"));
+  EXPECT_FALSE(read_at("height_at_1.6_s"));
+  EXPECT_TRUE(read_at("width_at_1.6_s"));
+  // Every front read is clear of the frame: none sits at its last row (199 - 20 rows = 71.6 mm).
+  for (size_t j = 0; j < e.names.size(); ++j)
+    if (e.metric[j] == "front_depth") {
+      EXPECT_LT(e.measured[j], 71.6e-3 - 0.4e-3) << e.names[j];
+    }
 }
 
 TEST(Diagnose, RefusesBadInput) {

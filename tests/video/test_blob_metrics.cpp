@@ -142,3 +142,24 @@ TEST(BlobMetrics, ABlurredEdgeIsReadToATenthOfAPixel) {
   EXPECT_LT(worst_rear, 0.15);
   EXPECT_LT(worst_width, 0.25);
 }
+
+TEST(BlobMetrics, ABlobCutByTheFrameSaysWhichEdgesItTouches) {
+  ImageScale s;
+  s.m_per_px = 1e-4, s.surface_row = 20;
+  Picture inside(200, 120, 220);
+  inside.disc(100.0, 50.0, 20.0, 40);  // rows 30-69, columns 80-119
+  const BlobMeasurement a = measure_blob(inside.rgb.data(), inside.w, inside.h, s);
+  ASSERT_TRUE(a.found);
+  EXPECT_EQ(a.clear_top_px, 30);
+  EXPECT_EQ(a.clear_bottom_px, 120 - 1 - 69);
+  EXPECT_EQ(a.clear_left_px, 80);
+  EXPECT_EQ(a.clear_right_px, 200 - 1 - 119);
+  // The same disc half below the frame's bottom: the front is the last row, and the reading says so.
+  Picture cut(200, 120, 220);
+  cut.disc(100.0, 115.0, 20.0, 40);
+  const BlobMeasurement b = measure_blob(cut.rgb.data(), cut.w, cut.h, s);
+  ASSERT_TRUE(b.found);
+  EXPECT_EQ(b.clear_bottom_px, 0);
+  EXPECT_GT(b.clear_top_px, 0);
+  EXPECT_NEAR(b.front_depth_m, (120 - 20) * 1e-4, 1e-4);  // at the frame's edge, not the disc's 135
+}
