@@ -23,8 +23,10 @@ double read_again_step(const EffectInfo& e);
 // response that saturates, as rolling resistance's does once it holds the contacts from rolling, would put
 // the fit at the strongest read whatever the truth beyond it); rounded to the step, within the effect's
 // physical top and below what the case accepts (`runnable`: a lubrication's range ends at half the neighbour
-// skin), the next step down otherwise, never at or below a strength read. The pair's, where the leading
-// candidate and a pair ask for the same effect.
+// skin), the next step down otherwise, never at or below a strength read. And when the fitted strength lies
+// below half the weakest strength read (the response there is the read pattern scaled down linearly to 0): at
+// the fit, rounded to the step and at least one step, when that is weaker than every strength read. The pair's,
+// where the leading candidate and a pair ask for the same effect.
 std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d,
                                             const std::vector<const EffectInfo*>& physical,
                                             const std::function<bool(const EffectInfo&, double)>& runnable);

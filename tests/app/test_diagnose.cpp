@@ -622,6 +622,7 @@ TEST(Diagnose, RefusesBadInput) {
   error("--against " + s.write("t2.csv", "time_s,velocity_m_s\n0.1,0.03\n0.2,0.05\n"),
         "observables that are not the 1 of");
   error("--seeds 1", "--seeds must be >= 2");
+  error("--seed-base 0", "--seed-base");
   error("--k 2000:8000:700", "not a whole number of steps");
   error("--noise 0", "--noise must be > 0");
   error("--alpha 1.5", "--alpha must be in (0, 1)");

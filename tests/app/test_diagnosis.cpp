@@ -743,3 +743,22 @@ TEST(DiagnosisPower, TheShareOfARealisticRangeAtOrBeyondTheDetectableStrength) {
   EXPECT_DOUBLE_EQ(detectable_share(0.005, -0.01, 0.03), 1.0 - 0.01 / 0.04);
   EXPECT_DOUBLE_EQ(detectable_share(0.1, 0.0, 0.0), 0.0);  // no range
 }
+
+TEST(DiagnosisPower, AStrengthBeyondTheRangeTheFitSpansIsNeverDetectable) {
+  // A mode beyond the candidate's range would be pinned at its end, and a pinned fit is never named: with the
+  // range cut to half the detectable strength, that strength is infinite ("never"); the others' stay as they were.
+  World w(3007);
+  DiagnosisData d = w.data(w.experiment(4300, -1, 0), {0, 1, 2});
+  auto detectable_of = [](const DiagnosisResult& r, const std::string& effect) {
+    return std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == effect; })
+        ->detectable;
+  };
+  const DiagnosisResult wide = diagnose(d);
+  const double s0 = detectable_of(wide, "effect0");
+  ASSERT_TRUE(std::isfinite(s0) && s0 > 0) << s0;
+  for (auto& c : d.candidates)
+    if (c.effect == "effect0") c.max_strength = 0.5 * s0;
+  const DiagnosisResult narrow = diagnose(d);
+  EXPECT_TRUE(std::isinf(detectable_of(narrow, "effect0")));
+  EXPECT_DOUBLE_EQ(detectable_of(narrow, "effect1"), detectable_of(wide, "effect1"));
+}

@@ -75,7 +75,7 @@ TEST(Diagnosis, AResponseThatSaturatesBoundsItsStrengthFromBelow) {
   EXPECT_GE(covered, 16);
 }
 
-TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitOrIntervalPassesTheStrengthsRead) {
+TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitLiesOutsideTheStrengthsRead) {
   // Rolling resistance's default is 0.05 (a step of 0.0125): its signature read there alone.
   const EffectInfo info{"rolling_resistance", "", "", 0.05, false};
   DiagnosisData d;
@@ -99,6 +99,8 @@ TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitOrIntervalPassesTheStrengthsR
   EXPECT_NEAR(again(0.09, 0.1), 0.0875, 1e-12);  // the fit past it: at the fit, rounded
   EXPECT_NEAR(again(0.4, 0.5), 0.25, 1e-12);     // held at the fit's range, 5 times the default
   EXPECT_EQ(again(0.09, 0.1, false), 0.0);       // no gap, nothing to fit
+  EXPECT_NEAR(again(0.02, 0.03), 0.025, 1e-12);  // below half the weakest read: at the fit, rounded
+  EXPECT_NEAR(again(0.004, 0.01), 0.0125, 1e-12);  // there at least one step
   // What the case cannot run is stepped down from, never to a strength read.
   EXPECT_NEAR(again(0.09, 0.1, true, [](const EffectInfo&, double s) { return s < 0.08; }), 0.075, 1e-12);
   EXPECT_EQ(again(0.0328, 0.07, true, [](const EffectInfo&, double s) { return s < 0.06; }), 0.0);
