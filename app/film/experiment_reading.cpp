@@ -171,12 +171,9 @@ Experiment repeated_drops(std::vector<Experiment> drops, const std::vector<std::
   return mean;
 }
 
-// Whether a metric of the clip's blob is read where the frame does not cut it: an extent the frame's edge cuts
-// is censored, not measured (a blob leaving the frame's bottom keeps the front at the last row), and a run of
-// another packing may reach beyond it where the clip does not. A metric is read only while the blob stays
-// clear of the edges it depends on by a tenth of its extent across them (the packings' scatter of an extent
-// is a few percent of it) and at least 2 pixels: the front the bottom, the rear the top, the height both,
-// the width the sides, the centroid, area and fragments every edge.
+// An extent the frame's edge cuts is censored, not measured (a blob leaving the frame's bottom keeps its front at
+// the last row), and a run of another packing may reach the edge where the clip does not: hence the margin of a
+// tenth of the extent (the packings' scatter of an extent is a few percent of it).
 bool clear_of_the_frame(const video::BlobMeasurement& b, const std::string& metric, double m_per_px) {
   const double down = std::max(2.0, 0.1 * b.height_m / m_per_px), across = std::max(2.0, 0.1 * b.width_m / m_per_px);
   const bool top = b.clear_top_px >= down, bottom = b.clear_bottom_px >= down,

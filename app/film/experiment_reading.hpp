@@ -79,18 +79,19 @@ inline constexpr std::array<std::string_view, 7> kClipMetricNames{
     "front_depth", "rear_depth", "centroid_depth", "width", "height", "area", "fragments"};
 // kClipMetricNames joined by `separator`, for help texts and errors.
 std::string clip_metric_list(const std::string& separator = ",");
+// Whether the clip's blob is read for `metric` at that frame: clear of the frame's edges the metric depends on
+// (the front the bottom, the rear the top, the height both, the width the sides, the others every edge) by a
+// tenth of the blob's extent across them and at least 2 pixels. A cut extent is censored, not measured.
+bool clear_of_the_frame(const video::BlobMeasurement& b, const std::string& metric, double m_per_px);
+
 // The clip measured as `cohesim measure` does; the runs filmed through its camera and measured by the same
 // code (`metrics_list`, or kClipMetrics when empty), at the clip's frame nearest each 0.1 s from 0.1 s on (up
 // to `until`), at every frame up to `every_frame_until` (0: none; the acceleration window's 0.2 s reads 5
 // frames at 25 fps where the 0.1-s steps read 2) and at the release where the background shows the empty tank
 // there, the runs keeping a snapshot at every frame. Noise: each metric's scatter from frame to frame in the
 // clip, at rest before the release when it holds 4 frames of it (footage_series.hpp's reading_noise), at least
-// its rounding to pixels (metric_rounding), which is shared with the runs.
-// Whether the clip's blob is read for `metric` at that frame: clear of the frame's edges the metric depends on
-// (the front the bottom, the rear the top, the height both, the width the sides, the others every edge) by a
-// tenth of the blob's extent across them and at least 2 pixels. A cut extent is censored, not measured.
-bool clear_of_the_frame(const video::BlobMeasurement& b, const std::string& metric, double m_per_px);
-
+// its rounding to pixels (metric_rounding), which is shared with the runs. A metric is read only at frames where
+// the blob is clear_of_the_frame for it.
 Experiment footage_experiment(const std::string& path, const std::string& metrics_list, const Vec3& box, double until,
                               double every_frame_until = 0);
 // The experiment at `path` as calibrate and diagnose read it: a clip (footage_experiment) or a velocity table

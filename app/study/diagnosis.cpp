@@ -29,6 +29,13 @@ std::vector<double> DiagnosisData::Candidate::strengths_read() const {
   return s;
 }
 
+double DiagnosisData::Candidate::weakest_read() const {
+  double weakest = std::numeric_limits<double>::infinity();
+  for (double s : strengths_read())
+    if (s > 0) weakest = std::min(weakest, s);
+  return weakest;
+}
+
 const std::vector<std::vector<double>>& DiagnosisData::Candidate::runs_at(double s) const {
   if (strength == s) return runs;
   for (const auto& level : more)

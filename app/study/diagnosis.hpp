@@ -72,6 +72,8 @@ struct DiagnosisData {
     // Every strength read, `strength` first and then `more`'s; the runs read at one of them (InputError at
     // another).
     std::vector<double> strengths_read() const;
+    // The weakest strength read above 0 (infinite when none is).
+    double weakest_read() const;
     const std::vector<std::vector<double>>& runs_at(double s) const;
     std::vector<std::vector<double>>& runs_at(double s);
   };

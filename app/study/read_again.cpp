@@ -28,14 +28,13 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
     const std::vector<double> strengths_read = c.strengths_read();
     const double read = *std::max_element(strengths_read.begin(), strengths_read.end());
     const double step = read_again_step(*physical[q]);
-    double weakest = read;  // the weakest strength read above 0
-    for (double at : strengths_read)
-      if (at > 0) weakest = std::min(weakest, at);
+    const double weakest = c.weakest_read();
     for (const auto& f : fits) {
       // A fit below half the weakest strength read rests on the response scaled down linearly from it to 0; a
       // response not linear there (a release's moves a blob more than in proportion at a fifth of its default)
       // is read at the fit, rounded to the step, at least one step.
-      if (f.effect == c.effect && f.strength > 0 && f.strength < 0.5 * weakest && !(strengths[q] > 0)) {
+      if (f.effect == c.effect && f.strength > 0 && std::isfinite(weakest) && f.strength < 0.5 * weakest &&
+          !(strengths[q] > 0)) {
         const double at = std::max(1.0, std::round(f.strength / step)) * step;
         if (at < weakest * (1 - 1e-9) && runnable(*physical[q], at)) strengths[q] = at, any = true;
       }

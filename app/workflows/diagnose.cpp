@@ -481,9 +481,7 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
         DiagnosisData::Candidate& c = d.candidates[q];
         const CandidateFit& was =
             *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
-        const std::vector<double> read_before = c.strengths_read();
-        const bool below = std::all_of(read_before.begin(), read_before.end(),
-                                       [&](double at) { return !(at > 0) || asked.again[q] < at; });
+        const bool below = asked.again[q] < c.weakest_read();
         char line[200];
         std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], %s the strengths read",
                       c.effect.c_str(), asked.again[q], unit_suffix(c.effect).c_str(), was.strength, was.low, was.high,
