@@ -3,8 +3,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/students_t.hpp>
+#include <boost/math/special_functions/erf.hpp>
+#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "engine/errors.hpp"
@@ -280,24 +284,104 @@ CalibrationResult calibrate(const CalibrationData& d, double shrinkage, const Le
     mean += w * k, second += w * k * k;
   }
   r.k_mean = mean, r.k_sd = std::sqrt(std::max(0.0, second - mean * mean));
-  // The packing sd of the mode, and the interval widened to 1.645 of it on each side (within the grid).
+  // The packing sd of the mode where it lies, and the interval widened to its reach on each side (within the
+  // grid): Student's t on its degrees of freedom times it (k_scatter_at).
   if (!pseudo.experiments.empty()) {
-    double sum = 0;
+    KErrors errors;
     for (const auto& e : pseudo.experiments) {
       size_t best = 0;
       double top_l = -std::numeric_limits<double>::infinity();
       for (size_t i = 0; i < r.k_fine.size(); ++i)
         if (const double l = e.base->log_likelihood(r.k_fine[i], e.y, none); l > top_l) top_l = l, best = i;
-      sum += std::pow(r.k_fine[best] - d.k[e.grid_index], 2);
+      errors.add(r.k_fine[best], e.grid_index, e.seed, d.k);
     }
-    r.k_packing_sd = std::sqrt(sum / double(pseudo.experiments.size())) * pseudo.to_full_base;
-    r.k_low = std::max(d.k.front(), std::min(r.k_low, r.k_best - 1.645 * r.k_packing_sd));
-    r.k_high = std::min(d.k.back(), std::max(r.k_high, r.k_best + 1.645 * r.k_packing_sd));
+    const PackingScatter k_scatter = k_scatter_at(r.k_best, d.k, errors, pseudo.to_full_base);
+    r.k_packing_sd = k_scatter.sd, r.k_floor_z = k_scatter.z;
+    r.k_low = std::max(d.k.front(), std::min(r.k_low, r.k_best - k_scatter.reach()));
+    r.k_high = std::min(d.k.back(), std::max(r.k_high, r.k_best + k_scatter.reach()));
   }
   // The posterior has not fallen off at an end of the grid: the grid cuts the interval.
   const double peak = *std::max_element(r.posterior.begin(), r.posterior.end());
   r.at_edge = r.posterior.front() > 0.1 * peak || r.posterior.back() > 0.1 * peak;
   return r;
+}
+
+double censored_rms(const std::vector<double>& errors, const std::vector<double>& pinned_beyond) {
+  if (errors.size() != pinned_beyond.size()) throw InputError("censored_rms: one entry per error");
+  double sum2 = 0, largest = 0;
+  size_t free = 0;
+  std::vector<double> beyond;  // the pinned fits' distances to their end
+  for (size_t i = 0; i < errors.size(); ++i) {
+    largest = std::max({largest, std::abs(errors[i]), pinned_beyond[i]});
+    if (pinned_beyond[i] < 0)
+      sum2 += errors[i] * errors[i], ++free;
+    else if (pinned_beyond[i] > 0)
+      beyond.push_back(pinned_beyond[i]);  // c = 0 adds log 1/2 at every sd: nothing to maximise
+  }
+  if (free == 0 && beyond.empty()) return 0.0;
+  if (beyond.empty()) return std::sqrt(sum2 / double(free));
+  if (free == 0) {  // every error only bounded from below (the likelihood grows without end): the bounds' RMS
+    double c2 = 0;
+    for (double c : beyond) c2 += c * c;
+    return std::sqrt(c2 / double(beyond.size()));
+  }
+  // log L(σ) = −n log σ − Σ e² / 2σ² + Σ log Q(c / σ), Q(x) = erfc(x / √2) / 2; maximised over log σ.
+  auto minus_log_l = [&](double log_sd) {
+    const double sd = std::exp(log_sd);
+    double l = -double(free) * log_sd - sum2 / (2 * sd * sd);
+    for (double c : beyond) l += std::log(0.5 * boost::math::erfc(c / (sd * std::sqrt(2.0))));
+    return -l;
+  };
+  const double scale = largest > 0 ? largest : 1.0;
+  const auto best =
+      boost::math::tools::brent_find_minima(minus_log_l, std::log(scale * 1e-3), std::log(scale * 1e3), 40);
+  return std::exp(best.first);
+}
+
+PackingScatter packing_scatter(const std::vector<double>& errors, const std::vector<double>& pinned_beyond,
+                               const std::vector<size_t>& packing, double to_full_base) {
+  if (packing.size() != errors.size()) throw InputError("packing_scatter: one packing per error");
+  PackingScatter r;
+  r.sd = censored_rms(errors, pinned_beyond) * to_full_base;
+  // ρ: the mean product of two errors of one packing over the mean square.
+  std::map<size_t, std::pair<double, double>> of;  // packing: (sum, sum of squares) of its errors
+  std::map<size_t, size_t> count;
+  double squares = 0;
+  for (size_t i = 0; i < errors.size(); ++i) {
+    of[packing[i]].first += errors[i], of[packing[i]].second += errors[i] * errors[i], ++count[packing[i]];
+    squares += errors[i] * errors[i];
+  }
+  double products = 0, pairs = 0;
+  for (const auto& [p, sums] : of)
+    products += sums.first * sums.first - sums.second, pairs += double(count[p]) * double(count[p] - 1);
+  const double n = double(errors.size());
+  const double rho = pairs > 0 && squares > 0 ? std::clamp((products / pairs) / (squares / n), 0.0, 1.0) : 0.0;
+  const double per_packing = n / double(of.size());
+  const double dof = n / (1 + (per_packing - 1) * rho);
+  if (dof >= 1) r.z = boost::math::quantile(boost::math::students_t_distribution<double>(dof), 0.95);
+  return r;
+}
+
+void KErrors::add(double fitted, size_t grid_index, size_t seed, const std::vector<double>& grid) {
+  errors.push_back(fitted - grid[grid_index]);
+  pinned.push_back(pinned_beyond(fitted, grid[grid_index], grid.front(), grid.back()));
+  packing.push_back(seed), at.push_back(grid_index);
+}
+
+PackingScatter k_scatter_at(double k, const std::vector<double>& grid, const KErrors& e, double to_full_base) {
+  const Bracket b = bracket(grid, k);
+  KErrors near;
+  for (size_t i = 0; i < e.errors.size(); ++i)
+    if (e.at[i] == b.lo || e.at[i] == b.hi)
+      near.errors.push_back(e.errors[i]), near.pinned.push_back(e.pinned[i]), near.packing.push_back(e.packing[i]);
+  return packing_scatter(near.errors, near.pinned, near.packing, to_full_base);
+}
+
+double pinned_beyond(double fitted, double made_at, double front, double back) {
+  const double tolerance = 1e-9 * (back - front);
+  if (fitted <= front + tolerance) return std::max(0.0, made_at - front);
+  if (fitted >= back - tolerance) return std::max(0.0, back - made_at);
+  return -1;
 }
 
 LeaveOneSeedOut leave_one_seed_out(const CalibrationData& data, double shrinkage) {

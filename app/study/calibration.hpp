@@ -49,12 +49,13 @@ struct CalibrationResult {
   // The scatter of the mode over packings: each seed in turn read as the experiment, against the other seeds
   // (leave_one_seed_out). 0 below 3 seeds.
   double k_packing_sd = 0;
+  double k_floor_z = 1.645;  // the interval reaches k_floor_z k_packing_sd either side (PackingScatter)
   double posterior_low = 0, posterior_high = 0;  // the posterior's own 90% interval, before that floor
   bool at_edge = false;                          // the interval touches the grid's end: widen the grid
 };
 
 // InputError when the shapes disagree, the grid has fewer than 2 points or a noise is not positive.
-// With 3 seeds or more the interval reaches at least 1.645 packing sd (k_packing_sd) on each side of the
+// With 3 seeds or more the interval reaches at least k_floor_z packing sd (k_packing_sd) on each side of the
 // mode: the likelihood takes each observable's seed scatter as independent, but a packing that falls faster
 // falls faster at every time, and the posterior alone can be several times narrower than the scatter of k
 // over packings.
@@ -132,6 +133,47 @@ struct LeaveOneSeedOut {
   // seeds; the experiment is m drops against n. A fit's scatter over them times this is the experiment's.
   double to_full_base = 1;
 };
+
+// A fitted value's scatter over the base's packings read as experiments, and the reach of a 90% interval
+// floored at it. The sd is censored_rms of the errors (times LeaveOneSeedOut::to_full_base); the reach is z
+// of it, z the 95% quantile of Student's t on the degrees of freedom the errors carry (the prediction
+// interval of a new value about a known centre, its sd estimated from ν values): the normal's 1.645 only
+// when the sd is known. A packing is read at every grid point, and its errors there move together (a packing
+// that falls faster falls faster at every k): ν is the number of errors over the design effect
+// 1 + (m − 1) ρ, m errors a packing, ρ their correlation within a packing (estimated, within [0, 1]); from
+// the packings' count (ρ = 1) to the errors' (ρ = 0).
+struct PackingScatter {
+  double sd = 0, z = 1.645;
+  double reach() const { return z * sd; }
+};
+PackingScatter packing_scatter(const std::vector<double>& errors, const std::vector<double>& pinned_beyond,
+                               const std::vector<size_t>& packing, double to_full_base);
+
+// k's errors over the base's packings read as experiments, each with the grid point it was made at.
+struct KErrors {
+  std::vector<double> errors, pinned;  // fitted − made at; pinned_beyond of each
+  std::vector<size_t> packing, at;     // the packing left out, the grid point
+  void add(double fitted, size_t grid_index, size_t seed, const std::vector<double>& grid);
+};
+
+// k's scatter where k is fitted: packing_scatter of the errors made at the two grid points that bracket `k`
+// (one where k is a grid point at the grid's end). A k response that flattens (a blob cohesion holds together
+// whatever k) scatters the fits made there far wider than where it is steep: pooled over the grid, its flat
+// end widened every interval.
+PackingScatter k_scatter_at(double k, const std::vector<double>& grid, const KErrors& e, double to_full_base);
+
+// The scatter of fitted values about the values they were made at (`errors`), where a fit can be pinned at
+// an end of the range it was fitted over (a k fitted on the grid, whose packing would have taken it beyond):
+// such a fit says only that its error reaches at least its distance to that end (`pinned_beyond`, the entry
+// of each pinned fit; negative for the others). The maximum-likelihood sd of a zero-mean normal so censored:
+// a pinned error contributes log Q(c / sd), Q the normal's upper tail, and one made at the end itself (c = 0)
+// log 1/2 whatever the sd. With no fit pinned, the RMS. Counting a pinned fit as its distance to the end, as
+// the RMS did, takes its error as 0 at a grid's end point, where half of the fits are pinned.
+double censored_rms(const std::vector<double>& errors, const std::vector<double>& pinned_beyond);
+
+// A fit's entry of `pinned_beyond` above: for a value fitted on [front, back] from one made at `made_at`, its
+// distance to the end it is pinned at, or −1 when it lies inside.
+double pinned_beyond(double fitted, double made_at, double front, double back);
 
 // Every seed at every grid point, with one drop's own noise drawn onto it (a fixed stream: the result stays
 // reproducible), against a Predictive of the other seeds with `shrinkage` (one drop each). None below 3 seeds.

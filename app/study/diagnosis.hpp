@@ -16,7 +16,8 @@
 // faster at every time, so it can be narrower than the strength's true scatter. Each of the base's seeds in
 // turn is therefore read as an experiment without the effect, against the other seeds (a leave-one-out
 // jackknife over packings, every grid point): the RMS of its fitted strength is the packing sd of s, and
-// the reported 90% interval reaches at least 1.645 of it on each side of the mode.
+// the reported 90% interval reaches at least z of it on each side of the mode, z Student's t on the degrees
+// of freedom so few packings give (PackingScatter).
 //
 // Two effects at once (MixtureFit): every pair of candidates, their responses added (and their cross term
 // where the two were read together, DiagnosisData::Joint), fitted with k; the best pair is named when it
@@ -115,9 +116,12 @@ struct CandidateFit {
   double p_improvement = 1;  // against k alone: the larger of the likelihood ratio's (χ²₁ at chi2_scale)
                              // and (strength / packing sd)²'s (χ²₁)
   double packing_sd = 0;     // the scatter of the mode over the base's packings (0: fewer than 3 seeds)
-  // The scatter at the mode, which the interval reaches 1.645 of: the packing sd measured at the strengths
+  // The scatter at the mode, which the interval reaches z of (reach_at): the packing sd measured at the strengths
   // read too (each seed's run with the effect as an experiment), interpolated; at least packing_sd.
   double interval_sd = 0;
+  // (strength read, the packing sd there) and (strength read, the interval floor's reach there: Student's t
+  // on the degrees of freedom of that sd, times it; PackingScatter), 0 among them, in increasing strength.
+  std::vector<std::pair<double, double>> sd_at, reach_at;
   // The smallest |strength| these data would name with 80% probability (the improvement test and the interval
   // clear of 0, with k refitted); infinite when k alone absorbs the signature, or the signature's own scatter
   // over the packings grows as fast as its mean. An effect weaker than this is

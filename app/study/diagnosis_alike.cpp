@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "app/study/diagnosis_grids.hpp"
+
 namespace cohesim::app::diag {
 
 void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<Eigen::VectorXd>& signature,
@@ -38,7 +40,13 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
         break;
       }
       const double sigma_s = std::sqrt(chi2_scale) / w.norm();
-      const double next = (z_c + z_power) * std::max(sigma_s, fit.packing_sd);
+      // The packing sd of the fit at ±s (the larger of the two signs where the effect takes both).
+      const double sd_s =
+          std::max(held_between(fit.sd_at, fit.packing_sd, s), held_between(fit.sd_at, fit.packing_sd, -s));
+      const double reach_s = std::max(held_between(fit.reach_at, 1.645 * fit.packing_sd, s),
+                                      held_between(fit.reach_at, 1.645 * fit.packing_sd, -s));
+      const double threshold = std::max(z_c * std::max(sigma_s, fit.packing_sd), reach_s);
+      const double next = threshold + z_power * std::max(sigma_s, sd_s);
       settled = std::abs(next - s) <= 1e-6 * next;
       s = next;
     }

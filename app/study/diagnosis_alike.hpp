@@ -10,12 +10,14 @@
 namespace cohesim::app::diag {
 
 // Each candidate's detectable strength. For a signature linear in s (g per unit strength, sd_g the sd of its
-// seed mean) the fitted mode scatters about s by sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
+// seed mean) the fitted mode's likelihood width is sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
 // s, its component along k's own direction removed since k is refitted (the Fisher information of s with k
-// profiled out) and widened by the chi-square's scale, or by the packing sd when that is larger. The effect
-// is named when both improvement tests pass, |ŝ| > z_c sigma_s and |ŝ| > z_c packing sd (z_c² the χ²₁
-// quantile at alpha/candidates), which also clears its interval of 0 (1.645 packing sd); with probability 0.8
-// when s is a further z = 0.8416 of the larger scatter beyond.
+// profiled out) and widened by the chi-square's scale. The effect is named when both improvement tests pass,
+// |ŝ| > z_c sigma_s and |ŝ| > z_c packing sd (z_c² the χ²₁ quantile at alpha/candidates), and its interval
+// clears 0, |ŝ| beyond its floor's reach (CandidateFit::reach_at, z of the packing sd at the strength).
+// The mode itself scatters about s by the larger of sigma_s and the packing sd at s, which grows with s where
+// each packing responds by its own amount: named with probability 0.8 when s lies z = 0.8416 of that scatter
+// beyond the larger threshold.
 // `signature` is each candidate's response per unit strength, sigma0 the base's covariance at its k, dmu k's
 // own direction in the observables there, `tail` the improvement test's level (alpha over the candidates).
 void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<Eigen::VectorXd>& signature,

@@ -28,6 +28,13 @@ std::optional<std::pair<double, double>> read_again_window(std::pair<double, dou
                    std::min(top, interval.second + width + 2 * step)};
 }
 
+double held_between(const std::vector<std::pair<double, double>>& table, double floor, double s) {
+  if (table.empty()) return floor;
+  const Bracket at = bracket(
+      table.size(), [&](size_t q) { return table[q].first; }, s);
+  return std::max(floor, blend(table[at.lo].second, table[at.hi].second, at.f));
+}
+
 std::vector<double> uniform_grid(double from, double to, int n) {
   std::vector<double> grid(size_t(n) + 1);
   for (int q = 0; q <= n; ++q) grid[size_t(q)] = from + (to - from) * q / n;
@@ -43,9 +50,9 @@ std::vector<double> mirrored_below_zero(const std::vector<double>& grid) {
 }
 
 std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, double packing_sd,
-                                                const std::vector<double>& grid) {
-  return {std::max(grid.front(), std::min(interval.first, mode - 1.645 * packing_sd)),
-          std::min(grid.back(), std::max(interval.second, mode + 1.645 * packing_sd))};
+                                                double z, const std::vector<double>& grid) {
+  return {std::max(grid.front(), std::min(interval.first, mode - z * packing_sd)),
+          std::min(grid.back(), std::max(interval.second, mode + z * packing_sd))};
 }
 
 }  // namespace cohesim::app::diag

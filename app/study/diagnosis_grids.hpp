@@ -65,6 +65,11 @@ std::pair<double, double> highest_density_90(const std::vector<double>& grid, co
 std::optional<std::pair<double, double>> read_again_window(std::pair<double, double> interval, double step,
                                                            double bottom, double top);
 
+// A packing sd measured at some strengths, `table` of (strength, sd) in increasing strength, at s: linear
+// between the strengths read, held beyond the outermost (a fit far beyond it is run again there: cohesim
+// diagnose); never below `floor`, the scatter under no effect.
+double held_between(const std::vector<std::pair<double, double>>& table, double floor, double s);
+
 // n + 1 points evenly from `from` to `to`.
 std::vector<double> uniform_grid(double from, double to, int n);
 
@@ -73,20 +78,20 @@ std::vector<double> uniform_grid(double from, double to, int n);
 std::vector<double> mirrored_below_zero(const std::vector<double>& grid);
 
 // With the observables' correlations left out the posterior is narrower than the packings' scatter of the
-// mode: each side of the interval reaches at least the 90% two-sided normal bound of that scatter (z = 1.645),
-// within the grid.
+// mode: each side of the interval reaches at least z of that scatter (the 90% two-sided bound: 1.645 for a
+// scatter known, Student's t on the degrees of freedom it was measured on: PackingScatter), within the grid.
 std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, double packing_sd,
-                                                const std::vector<double>& grid);
+                                                double z, const std::vector<double>& grid);
 
 // The same where the packing scatter changes with the strength (`sd_at(s)`): the floor holds every s whose own
-// scatter reaches the mode, |mode − s| ≤ 1.645 sd(s) (the 90% confidence set of that test, inverted), on a
-// grid ten times the fit's, its ends found between that grid's points by bisection. A response that flattens
-// is told apart from its flat part less well than from below it: the floor reaches further up than down.
-// With sd constant, mode ± 1.645 sd.
+// scatter reaches the mode, |mode − s| ≤ z sd(s) (the 90% confidence set of that test, inverted), on a grid
+// ten times the fit's, its ends found between that grid's points by bisection. A response that flattens is
+// told apart from its flat part less well than from below it: the floor reaches further up than down. With
+// sd constant, mode ± z sd.
 template <class SdAt>
 std::pair<double, double> floored_at_packing_sd(std::pair<double, double> interval, double mode, const SdAt& sd_at,
-                                                const std::vector<double>& grid) {
-  auto held = [&](double s) { return std::abs(mode - s) <= 1.645 * sd_at(s); };
+                                                double z, const std::vector<double>& grid) {
+  auto held = [&](double s) { return std::abs(mode - s) <= z * sd_at(s); };
   const int n = 10 * int(grid.size() - 1);
   const double ds = (grid.back() - grid.front()) / n;
   double low = mode, high = mode;

@@ -148,22 +148,27 @@ std::optional<MixtureFit> fit_mixture(const FitContext& context, const Diagnosis
 
   // Each strength's scatter over the packings, as a single candidate's: each of the base's seeds read as an
   // experiment, the pair fitted on ranges mirrored below 0 where they are one-sided.
+  PackingScatter a_scatter, b_scatter, k_scatter;  // their floors' reach: packing_scatter
   if (!pseudo.experiments.empty()) {
     const Tabulated wa = tabulate(as_given[ia], mirrored_below_zero(s_grids[ia])),
                     wb = tabulate(as_given[ib], mirrored_below_zero(s_grids[ib]));
     const std::optional<Cross> wide = cross_term(d, ia, ib, wa.s, wb.s);
+    std::vector<double> a_errors, b_errors;
+    std::vector<size_t> packing;
+    KErrors k_errors;
     for (const auto& e : pseudo.experiments) {
       const PairMode coarse_mode = pair_mode(*e.base, e.y, k_fine, wa, wb, wide ? &*wide : nullptr, 8);
       const PairPoint m =
           polished(d, ia, ib, wide.has_value(), *e.base, e.y, k_fine, wa, wb, as_given[ia], as_given[ib],
                    {coarse_mode.k, wa.s[coarse_mode.a], wb.s[coarse_mode.b], coarse_mode.log_l});
-      mix.packing_sd_a += std::pow(m.a, 2) / double(pseudo.experiments.size());
-      mix.packing_sd_b += std::pow(m.b, 2) / double(pseudo.experiments.size());
-      mix.k_packing_sd += std::pow(m.k - base.grid()[e.grid_index], 2) / double(pseudo.experiments.size());
+      a_errors.push_back(m.a), b_errors.push_back(m.b), packing.push_back(e.seed);
+      k_errors.add(m.k, e.grid_index, e.seed, base.grid());
     }
-    mix.packing_sd_a = std::sqrt(mix.packing_sd_a) * pseudo.to_full_base;
-    mix.packing_sd_b = std::sqrt(mix.packing_sd_b) * pseudo.to_full_base;
-    mix.k_packing_sd = std::sqrt(mix.k_packing_sd) * pseudo.to_full_base;
+    const std::vector<double> free(a_errors.size(), -1.0);
+    a_scatter = packing_scatter(a_errors, free, packing, pseudo.to_full_base);
+    b_scatter = packing_scatter(b_errors, free, packing, pseudo.to_full_base);
+    k_scatter = k_scatter_at(mix.k, base.grid(), k_errors, pseudo.to_full_base);
+    mix.packing_sd_a = a_scatter.sd, mix.packing_sd_b = b_scatter.sd, mix.k_packing_sd = k_scatter.sd;
   }
   // And where the two were read together, as a single candidate's at its strengths read: each seed's run with
   // both effects read as an experiment (its pseudo-experiment plus that seed's response) against the other
@@ -190,8 +195,8 @@ std::optional<MixtureFit> fit_mixture(const FitContext& context, const Diagnosis
                  read_b = x->physical_is_a ? level->strength : joint->physical_strength;
     const auto& paired = d.base.runs[d.candidates[phys].grid_index];
     const Eigen::Index m = Eigen::Index(y.size());
-    double sum2_a = 0, sum2_b = 0;
-    int read = 0;
+    std::vector<double> a_errors, b_errors;
+    std::vector<size_t> packing;
     for (const auto& e : pseudo.experiments) {
       if (e.grid_index != d.candidates[phys].grid_index || e.seed >= level->runs.size() ||
           e.seed >= responses_without[ia].size() || e.seed >= responses_without[ib].size())
@@ -205,17 +210,21 @@ std::optional<MixtureFit> fit_mixture(const FitContext& context, const Diagnosis
       const PairPoint fit = polished(d, ia, ib, its.has_value(), *e.base, with, k_fine, wa, wb,
                                      responses_without[ia][e.seed], responses_without[ib][e.seed],
                                      {coarse_fit.k, wa.s[coarse_fit.a], wb.s[coarse_fit.b], coarse_fit.log_l}, e.seed);
-      sum2_a += std::pow(fit.a - read_a, 2), sum2_b += std::pow(fit.b - read_b, 2), ++read;
+      a_errors.push_back(fit.a - read_a), b_errors.push_back(fit.b - read_b), packing.push_back(e.seed);
     }
-    if (read) {
-      mix.interval_sd_a = std::max(mix.packing_sd_a, std::sqrt(sum2_a / read) * pseudo.to_full_base);
-      mix.interval_sd_b = std::max(mix.packing_sd_b, std::sqrt(sum2_b / read) * pseudo.to_full_base);
+    if (!packing.empty()) {
+      const std::vector<double> free(packing.size(), -1.0);
+      const PackingScatter at_a = packing_scatter(a_errors, free, packing, pseudo.to_full_base),
+                           at_b = packing_scatter(b_errors, free, packing, pseudo.to_full_base);
+      if (at_a.sd > a_scatter.sd) a_scatter = at_a;
+      if (at_b.sd > b_scatter.sd) b_scatter = at_b;
+      mix.interval_sd_a = a_scatter.sd, mix.interval_sd_b = b_scatter.sd;
     }
   }
   std::tie(mix.k_low, mix.k_high) =
-      floored_at_packing_sd(highest_density_90(coarse.k, coarse.weight_k), mix.k, mix.k_packing_sd, k_fine);
-  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(interval_a, mix.strength_a, mix.interval_sd_a, ta.s);
-  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(interval_b, mix.strength_b, mix.interval_sd_b, tb.s);
+      floored_at_packing_sd(highest_density_90(coarse.k, coarse.weight_k), mix.k, k_scatter.sd, k_scatter.z, k_fine);
+  std::tie(mix.low_a, mix.high_a) = floored_at_packing_sd(interval_a, mix.strength_a, a_scatter.sd, a_scatter.z, ta.s);
+  std::tie(mix.low_b, mix.high_b) = floored_at_packing_sd(interval_b, mix.strength_b, b_scatter.sd, b_scatter.z, tb.s);
   // Pinned as a single candidate's mode is: within half a step of its table's top (not a physical end) or of
   // the bottom of a two-sided range.
   auto pinned = [](const DiagnosisData::Candidate& c, const Tabulated& t, double s) {

@@ -114,32 +114,44 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
     if (!(unit > 0) || std::abs(at) <= std::abs(first)) return at;
     return std::copysign(size_at(at) / unit, at);
   };
-  double packing_sd = 0, k_packing_sd = 0;
+  // The strength's and k's scatter over the base's packings read as experiments (packing_scatter: k's
+  // fits pinned at the grid's end censored there; the floors' reach on the degrees of freedom they carry).
+  PackingScatter s_scatter;
+  KErrors k_errors_under_none;  // k's scatter is taken where k is fitted (k_scatter_at)
+  struct Errors {
+    std::vector<double> errors, pinned;
+    std::vector<size_t> packing;
+    void add(double error, double pinned_beyond, size_t seed) {
+      errors.push_back(error), pinned.push_back(pinned_beyond), packing.push_back(seed);
+    }
+  };
   if (!pseudo.experiments.empty()) {
     const std::vector<double> wide = mirrored_below_zero(s_grid);
+    Errors s_errors;
     for (const auto& e : pseudo.experiments) {
       const Fit off = coarse_to_fine(*e.base, e.y, k_fine, wide, response);
-      packing_sd += std::pow(equivalent(off.s), 2) / double(pseudo.experiments.size());
-      k_packing_sd += std::pow(off.k - grid[e.grid_index], 2) / double(pseudo.experiments.size());
+      s_errors.add(equivalent(off.s), -1, e.seed);
+      k_errors_under_none.add(off.k, e.grid_index, e.seed, grid);
     }
-    packing_sd = std::sqrt(packing_sd) * pseudo.to_full_base;
-    k_packing_sd = std::sqrt(k_packing_sd) * pseudo.to_full_base;
+    s_scatter = packing_scatter(s_errors.errors, s_errors.pinned, s_errors.packing, pseudo.to_full_base);
   }
+  const double packing_sd = s_scatter.sd;
   // And at each strength read: each seed's run with the effect read as an experiment (its pseudo-experiment
   // at the candidate's grid point plus that seed's response there), against the other seeds' base and the
   // other seeds' response; the RMS of the fitted strength about the one read. A strong effect moves each
   // packing by its own amount, which the scatter under no effect does not hold.
   // k's the same way: a packing whose own response to the effect is stronger than the signature's mean is fitted
   // with a k that makes up the difference, which the scatter under no effect does not show.
-  std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}};  // (strength, packing sd there)
-  std::vector<std::pair<double, double>> k_sd_at{{0.0, k_packing_sd}};
+  // Each table holds (strength, sd) and (strength, the floor's reach z sd) there.
+  std::vector<std::pair<double, double>> sd_at{{0.0, packing_sd}}, reach_at{{0.0, s_scatter.reach()}};
+  std::vector<std::pair<double, double>> k_reach_at;      // at the strengths read; under no effect, at the fit's k
   std::vector<std::vector<Read>>& without = out.without;  // [seed left out]
   if (!pseudo.experiments.empty() && c.runs.size() >= 2) {
     for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
     for (double at : c.strengths_read()) {
       const auto& runs = c.runs_at(at);
-      double sum2 = 0, k_sum2 = 0;
-      int n = 0;
+      Errors s_errors;
+      KErrors k_errors;
       for (const auto& e : pseudo.experiments) {
         if (e.grid_index != c.grid_index || e.seed >= c.runs.size()) continue;
         const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(runs[e.seed].data(), Eigen::Index(m)) -
@@ -148,23 +160,20 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
           response_at(without[e.seed], s, shift, extra);
         };
         const Fit one = coarse_to_fine(*e.base, with, k_fine, s_grid, its);
-        sum2 += std::pow(one.s - at, 2), k_sum2 += std::pow(one.k - grid[e.grid_index], 2), ++n;
+        s_errors.add(one.s - at, -1, e.seed);
+        k_errors.add(one.k, e.grid_index, e.seed, grid);
       }
-      if (n) {
-        sd_at.emplace_back(at, std::sqrt(sum2 / n) * pseudo.to_full_base);
-        k_sd_at.emplace_back(at, std::sqrt(k_sum2 / n) * pseudo.to_full_base);
+      if (!s_errors.errors.empty()) {
+        const PackingScatter here =
+            packing_scatter(s_errors.errors, s_errors.pinned, s_errors.packing, pseudo.to_full_base);
+        sd_at.emplace_back(at, here.sd), reach_at.emplace_back(at, here.reach());
+        k_reach_at.emplace_back(at, k_scatter_at(grid[c.grid_index], grid, k_errors, pseudo.to_full_base).reach());
       }
     }
     std::sort(sd_at.begin(), sd_at.end());
-    std::sort(k_sd_at.begin(), k_sd_at.end());
+    std::sort(reach_at.begin(), reach_at.end());
+    std::sort(k_reach_at.begin(), k_reach_at.end());
   }
-  // The packing sd at s: linear between the strengths read, held beyond the outermost (a fit far beyond it
-  // is run again there: cohesim diagnose); never below the scatter under no effect.
-  auto held_between = [](const std::vector<std::pair<double, double>>& table, double floor, double s) {
-    const Bracket at = bracket(
-        table.size(), [&](size_t q) { return table[q].first; }, s);
-    return std::max(floor, blend(table[at.lo].second, table[at.hi].second, at.f));
-  };
   auto packing_sd_at = [&](double s) { return held_between(sd_at, packing_sd, s); };
   Fit best;
   Eigen::VectorXd shift, extra;
@@ -209,11 +218,18 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
   }
   CandidateFit& fit = out.fit;
   fit.effect = c.effect, fit.strength = best.s, fit.k = best.k;
-  fit.packing_sd = packing_sd, fit.k_packing_sd = k_packing_sd;
+  const PackingScatter k_scatter = pseudo.experiments.empty()
+                                       ? PackingScatter{}
+                                       : k_scatter_at(best.k, grid, k_errors_under_none, pseudo.to_full_base);
+  k_reach_at.emplace_back(0.0, k_scatter.reach());
+  std::sort(k_reach_at.begin(), k_reach_at.end());
+  fit.packing_sd = packing_sd, fit.k_packing_sd = k_scatter.sd;
   fit.interval_sd = packing_sd_at(best.s);
-  std::tie(fit.low, fit.high) = floored_at_packing_sd(s_interval, best.s, packing_sd_at, s_grid);
-  std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(highest_density_90(k_fine, k_weight), best.k,
-                                                          held_between(k_sd_at, k_packing_sd, best.s), k_fine);
+  fit.sd_at = sd_at, fit.reach_at = reach_at;
+  auto reach = [&](double s) { return held_between(reach_at, s_scatter.reach(), s); };
+  std::tie(fit.low, fit.high) = floored_at_packing_sd(s_interval, best.s, reach, 1.0, s_grid);
+  std::tie(fit.k_low, fit.k_high) = floored_at_packing_sd(
+      highest_density_90(k_fine, k_weight), best.k, held_between(k_reach_at, k_scatter.reach(), best.s), 1.0, k_fine);
   // A mode at the end of a two-sided range, or at the top of a one-sided one, is pinned there: the effect
   // would need more than the range allows, so it does not explain the gap, it only leans the same way.
   // Not at a top that is the effect's physical end (Beetstra's closure alone is a blend weight of 1).

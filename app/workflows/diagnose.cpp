@@ -163,25 +163,56 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   const EnsembleOptions eo = control.applied_to(rank_ensemble_options(world, cache, o.workers, o.threads));
   auto run_all = [&](const char* what, const std::vector<Member>& members) { run_on_ranks(world, members, eo, what); };
 
+  if (o.extend_k < 0) throw InputError("--extend-k must be >= 0 (grid points added at either end)");
   // 1. The base ensemble and its calibrated k.
-  const std::vector<Member> members = grid_members(base, grid, o.seeds, o.seed_base, e);
-  run_all("base", members);
+  std::vector<Member> members;
   DiagnosisData d;
   d.alpha = o.alpha;
-  d.base.k = grid, d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise,
-  d.base.series = e.series, d.base.drops = e.drops;
-  d.base.runs.assign(grid.size(), {});
-  for (size_t i = 0; i < members.size(); ++i)
-    d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
-  if (o.power) {
-    // The measurement's values are not read: the base's own seed mean at the power point stands in for them.
-    const auto& runs = d.base.runs[nearest_grid_point(grid, power_k)];
-    std::vector<double> mean(d.base.measured.size(), 0.0);
-    for (const auto& run : runs)
-      for (size_t j = 0; j < mean.size(); ++j) mean[j] += run.at(j) / double(runs.size());
-    d.base.measured = mean;
+  d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise, d.base.series = e.series,
+  d.base.drops = e.drops;
+  CalibrationResult cal;
+  auto run_the_base = [&] {
+    members = grid_members(base, grid, o.seeds, o.seed_base, e);
+    run_all("base", members);
+    d.base.k = grid;
+    d.base.runs.assign(grid.size(), {});
+    for (size_t i = 0; i < members.size(); ++i)
+      d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
+    if (o.power) {
+      // The measurement's values are not read: the base's own seed mean at the power point stands in for them.
+      const auto& runs = d.base.runs[nearest_grid_point(grid, power_k)];
+      std::vector<double> mean(d.base.measured.size(), 0.0);
+      for (const auto& run : runs)
+        for (size_t j = 0; j < mean.size(); ++j) mean[j] += run.at(j) / double(runs.size());
+      d.base.measured = mean;
+    }
+    cal = calibrate(d.base, e.calibration_shrinkage);
+  };
+  run_the_base();
+  // A k whose interval the grid cuts is not fitted: the grid grows by its end step there, up to --extend-k
+  // points a side, while k's interval (floored at its packing scatter) reaches that end, k stays positive
+  // and the case accepts it. Every rank grows it alike: the base's calibration is the same on each.
+  std::vector<std::string> grid_grown;
+  for (int added_low = 0, added_high = 0; !o.power;) {
+    const double step_low = grid[1] - grid[0], step_high = grid.back() - grid[grid.size() - 2];
+    const bool low = added_low < o.extend_k && cal.k_low <= grid.front() + 1e-9 * step_low && grid.front() > step_low;
+    const bool high = added_high < o.extend_k && cal.k_high >= grid.back() - 1e-9 * step_high;
+    if (!low && !high) break;
+    const std::vector<double> was = grid;
+    if (low) grid.insert(grid.begin(), grid.front() - step_low), ++added_low;
+    if (high) grid.push_back(grid.back() + step_high), ++added_high;
+    try {
+      grid_members(base, {low ? grid.front() : grid.back()}, 1, o.seed_base, e);
+    } catch (const InputError&) {
+      grid = was;  // the case refuses that k: the grid stays as it was
+      break;
+    }
+    char line[200];
+    std::snprintf(line, sizeof line, "k grid grown to %g-%g J/m^3: k's interval [%g, %g] reached its end", grid.front(),
+                  grid.back(), cal.k_low, cal.k_high);
+    grid_grown.push_back(line);
+    run_the_base();
   }
-  const CalibrationResult cal = calibrate(d.base, e.calibration_shrinkage);
   // The signatures' grid point: the one nearest the calibrated k, or the one asked for, which lets every
   // experiment diagnosed against this base share the same signature runs.
   const double k_sig = o.power ? power_k : o.signature_k > 0 ? o.signature_k : cal.k_best;
@@ -422,7 +453,7 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   // A physical candidate whose fit lies beyond every strength its signature was run at (the response extended
   // linearly past its last read) is run again near its fit, and the diagnosis made again with that strength
   // read too: a release twice its default's moves the blob less than twice as far.
-  std::vector<std::string> read_again_at;
+  std::vector<std::string> read_again_at = grid_grown;
   // The runs asked for, run on every rank; rank 0 reads them back in the order runs_asked gives them. A run
   // that fails throws on every rank (run_on_ranks), and the others leave with it: no one is left to tell.
   auto run_asked = [&](const Asked& asked) {
@@ -625,6 +656,10 @@ void add_diagnose_options(CLI::App& sub, DiagnoseOptions& o) {
   sub.add_option("--seeds", o.seeds, "Packings per grid point (>= 2)")->capture_default_str();
   sub.add_option("--seed-base", o.seed_base, "The base's first packing seed (the others follow; the signatures' too)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub.add_option("--extend-k", o.extend_k,
+                 "Grid points the k grid may grow by at either end, where k's interval reaches it (0: as given)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub.add_option("--noise", o.noise, "A table's measurement sd, m/s")->capture_default_str();
   sub.add_option("--metrics", o.metrics,

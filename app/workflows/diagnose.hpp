@@ -35,6 +35,7 @@ struct DiagnoseOptions {
   std::vector<double> signature_strengths = {1.0};     // fractions of each physical effect's default strength
   std::vector<std::string> against, sets, candidates;  // one per drop; --set; --candidate
   int seeds = 3, signature_seeds = 0, seed_base = 1, workers = 0, threads = 0;  // signature_seeds 0: seeds
+  int extend_k = 2;  // grid points the k grid may grow by at either end (0: the grid as given)
   double noise = 0.005, alpha = 0.01, signature_k = 0, every_frame_until = 0;
   bool power = false;  // the power table only
 };

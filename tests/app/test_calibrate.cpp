@@ -63,7 +63,7 @@ TEST(Calibrate, RecoversKFromAClipFilmedThroughItsCamera) {
   const double lo = j["k_interval"][0], hi = j["k_interval"][1];
   const double best = j["k_best"], packing = j["k_packing_sd"];
   std::printf("clip at k = 3200: k = %.0f [%.0f, %.0f], packing sd %.0f\n", best, lo, hi, packing);
-  // Three packings a grid point: the interval reaches 1.645 packing sd either side of the mode.
+  // Three packings a grid point: the interval reaches at least 1.645 packing sd either side of the mode.
   EXPECT_GT(packing, 0.0);
   EXPECT_LE(lo, std::max(2500.0, best - 1.645 * packing) + 1e-6);
   EXPECT_GE(hi, std::min(4000.0, best + 1.645 * packing) - 1e-6);

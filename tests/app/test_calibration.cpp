@@ -65,18 +65,83 @@ TEST(Calibration, LinearModelGivesTheAnalyticPosterior) {
   ASSERT_LT(k_hat + 2 * sd, 10000.0);
   const auto r = calibrate(d);
   EXPECT_NEAR(r.k_best, k_hat, 50.0);  // the fine grid: 50 J/m^3
-  EXPECT_NEAR(r.k_low, k_hat - 1.6449 * sd, 15.0);
-  EXPECT_NEAR(r.k_high, k_hat + 1.6449 * sd, 15.0);
+  EXPECT_NEAR(r.posterior_low, k_hat - 1.6449 * sd, 15.0);
+  EXPECT_NEAR(r.posterior_high, k_hat + 1.6449 * sd, 15.0);
+  // The reported interval holds the posterior's, and reaches no further than its packing floor does.
+  EXPECT_LE(r.k_low, r.posterior_low);
+  EXPECT_GE(r.k_high, r.posterior_high);
+  EXPECT_GE(r.k_low, std::min(r.posterior_low, r.k_best - r.k_floor_z * r.k_packing_sd) - 1e-6);
+  EXPECT_LE(r.k_high, std::max(r.posterior_high, r.k_best + r.k_floor_z * r.k_packing_sd) + 1e-6);
   EXPECT_NEAR(r.k_sd, sd, 0.01 * sd);
   EXPECT_FALSE(r.at_edge);
   // The correlation method: the misfit's minimum lies at the grid point nearest k_hat (or its neighbour).
   EXPECT_LT(std::abs(r.k_correlation - k_hat), 1000.0);
 }
 
+TEST(Calibration, AFitPinnedAtTheGridsEndIsCensoredThereNotCountedAsNoError) {
+  // 4000 errors of sd 2: the RMS of them all is 2 (within 3%). Those below 0 pinned at an end made at that
+  // end (c = 0): counted as 0 the RMS is 2 / √2; censored, the sd is 2 again. Those beyond 1.5 pinned 1.5 off
+  // their end: counted there the RMS falls below 2; censored, 2 again.
+  std::mt19937 rng(41);
+  std::normal_distribution<double> normal(0.0, 2.0);
+  std::vector<double> errors(4000), none(4000, -1.0), at_zero(4000, -1.0), beyond(4000, -1.0);
+  for (size_t i = 0; i < errors.size(); ++i) {
+    errors[i] = normal(rng);
+    if (errors[i] < 0) at_zero[i] = 0.0;
+    if (errors[i] > 1.5) beyond[i] = 1.5;
+  }
+  using cohesim::app::censored_rms;
+  EXPECT_NEAR(censored_rms(errors, none), 2.0, 0.06);
+  std::vector<double> as_zero = errors, as_bound = errors;
+  for (size_t i = 0; i < errors.size(); ++i) {
+    if (at_zero[i] >= 0) as_zero[i] = 0;
+    if (beyond[i] >= 0) as_bound[i] = 1.5;
+  }
+  EXPECT_NEAR(censored_rms(as_zero, none), 2.0 / std::sqrt(2.0), 0.06);
+  EXPECT_NEAR(censored_rms(as_zero, at_zero), 2.0, 0.08);
+  EXPECT_LT(censored_rms(as_bound, none), 1.7);
+  EXPECT_NEAR(censored_rms(as_bound, beyond), 2.0, 0.08);
+  // Every fit pinned: the likelihood has no maximum, the bounds' RMS is what is known.
+  EXPECT_NEAR(censored_rms({1.0, -2.0}, {1.0, 2.0}), std::sqrt(2.5), 1e-12);
+  // The entries of pinned_beyond.
+  using cohesim::app::pinned_beyond;
+  EXPECT_EQ(pinned_beyond(2500, 3000, 2500, 3500), 500.0);
+  EXPECT_EQ(pinned_beyond(3500, 3500, 2500, 3500), 0.0);
+  EXPECT_LT(pinned_beyond(3100, 3000, 2500, 3500), 0.0);
+}
+
+TEST(Calibration, APackingsErrorsThatMoveTogetherCarryOneDegreeOfFreedom) {
+  // 3 packings read at 5 grid points. Each packing's error the same at every point: 3 degrees of freedom,
+  // the floor's reach Student's t(3) of the sd, 2.353. Errors independent of the grid point: near 15, and t(15)
+  // is 1.753 (the estimated correlation scatters about 0, so a few more or less).
+  std::mt19937 rng(43);
+  std::normal_distribution<double> normal;
+  std::vector<double> together, apart, free(15, -1.0);
+  std::vector<size_t> packing;
+  for (size_t p = 0; p < 3; ++p) {
+    const double its = normal(rng);
+    for (int g = 0; g < 5; ++g) together.push_back(its), apart.push_back(normal(rng)), packing.push_back(p);
+  }
+  using cohesim::app::packing_scatter;
+  const auto one = packing_scatter(together, free, packing, 1.0);
+  EXPECT_NEAR(one.z, 2.353, 0.001);
+  double rms = 0;
+  for (double e : together) rms += e * e / 15;
+  EXPECT_NEAR(one.sd, std::sqrt(rms), 1e-12);
+  EXPECT_NEAR(one.reach(), one.z * one.sd, 1e-12);
+  const auto many = packing_scatter(apart, free, packing, 1.0);
+  EXPECT_LT(many.z, 2.0);
+  EXPECT_GT(many.z, 1.645);
+  // One error a packing (a fit's scatter at one grid point): as many degrees of freedom as packings.
+  EXPECT_NEAR(packing_scatter({0.5, -1.0, 0.2}, {-1, -1, -1}, {0, 1, 2}, 1.0).z, 2.353, 0.001);
+  EXPECT_THROW(packing_scatter({0.5}, {-1}, {0, 1}, 1.0), cohesim::InputError);
+}
+
 TEST(Calibration, NinetyPercentIntervalsCoverTheTruthNinetyPercentOfTheTime) {
   // With seed-to-seed scatter estimated from 3 seeds and measurement noise: over 400 experiments the 90%
   // interval covers the truth close to 90% of the time, and is not wider than the exact posterior would be
-  // by more than a third.
+  // by more than 60%: the packing floor reaches Student's t of a scatter estimated from the 3 packings at the
+  // two grid points about the fit, not the normal's 1.645 of a scatter known.
   std::mt19937 rng(std::getenv("COHESIM_TEST_SEED") ? unsigned(std::atoi(std::getenv("COHESIM_TEST_SEED"))) : 11u);
   std::uniform_real_distribution<double> truth(3000.0, 7000.0);
   int covered = 0;
@@ -95,14 +160,15 @@ TEST(Calibration, NinetyPercentIntervalsCoverTheTruthNinetyPercentOfTheTime) {
               exact);
   EXPECT_GE(covered, int(0.85 * trials));
   EXPECT_LE(covered, int(0.96 * trials));
-  EXPECT_LT(width, 1.35 * exact);
+  EXPECT_LT(width, 1.6 * exact);
   EXPECT_GT(width, 0.8 * exact);
 }
 
 TEST(Calibration, ThePackingSdIsTheScatterOfKOverPackings) {
   // Packings that shift all 4 observables together (sd 0.03, against 0.005 of their own and 0.005 of noise),
   // from 3 seeds a grid point: over 200 experiments the packing sd of k matches the RMS of the fitted k about
-  // the truth within 25%, and the 90% interval, which reaches 1.645 of it, covers the truth 85-97% of the time.
+  // the truth within 25%, and the 90% interval, which reaches Student's t of it, covers the truth 85-97% of the
+  // time.
   std::mt19937 rng(std::getenv("COHESIM_TEST_SEED") ? unsigned(std::atoi(std::getenv("COHESIM_TEST_SEED"))) : 5u);
   std::uniform_real_distribution<double> truth(3000.0, 7000.0);
   const int trials = 200;

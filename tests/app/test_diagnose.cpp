@@ -39,7 +39,8 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   const std::string right = s.write("right.csv", synthetic_table(truth, 0.3, 0.002, 2));
   // The signatures pinned at one grid k (--signature-k): the next experiment's k may be nearer another.
   const std::string args =
-      " --effects release,time_origin,camera_scale --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 "
+      " --effects release,time_origin,camera_scale --extend-k 0 --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise "
+      "0.002 "
       "--cache " +
       (s.dir / "cache").string();
 
@@ -65,7 +66,7 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   EXPECT_LE(lo, 0.04);
   EXPECT_GE(hi, 0.04);
   EXPECT_GT(top["gap_reduction"].get<double>(), 0.7);
-  // Three seeds: the strength's scatter over them is measured, and the interval reaches 1.645 of it.
+  // Three seeds: the strength's scatter over them is measured, and the interval reaches at least 1.645 of it.
   const double packing = top["packing_sd"], mode = top["strength"];
   EXPECT_GT(packing, 0.0);
   EXPECT_LE(lo, mode - 1.645 * packing + 1e-12);
@@ -166,7 +167,8 @@ TEST(Diagnose, RunsAReleaseAgainWhereItsFitLayBeyondItsSignature) {
   Scratch s("diagnose-read-again");
   const auto [c, table] = released_tiny_table(s, 0.15, 0.4, 0.3, 0);
   const std::string args =
-      " --effects release,time_origin --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 --cache " +
+      " --effects release,time_origin --extend-k 0 --k 2500:3500:500 --seeds 3 --signature-k 3000 --noise 0.002 "
+      "--cache " +
       (s.dir / "cache").string();
   const auto r = run_cli("diagnose " + c + " --against " + table + args + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
@@ -196,10 +198,10 @@ TEST(Diagnose, RunsAPairNamedOnTheRestOfThePackings) {
   // runs again) and the time origin read on those runs too: the diagnosis made again with 3 packings of it.
   Scratch s("diagnose-more-packings");
   const auto [c, table] = released_tiny_table(s, 0.15, 0.5, 0.45, -0.06);
-  const std::string args =
-      " --against " + table +
-      " --effects release,time_origin --k 2000:4000:1000 --seeds 3 --signature-seeds 2 --signature-k 3000 " +
-      "--noise 0.002 --cache ";
+  const std::string args = " --against " + table +
+                           " --effects release,time_origin --extend-k 0 --k 2000:4000:1000 --seeds 3 --signature-seeds "
+                           "2 --signature-k 3000 " +
+                           "--noise 0.002 --cache ";
   const std::string local = "diagnose " + c + args + (s.dir / "cache").string() + " --out " + (s.dir / "out").string();
   const auto r = run_cli(local);
   ASSERT_EQ(r.status, 0) << r.output;
@@ -267,8 +269,8 @@ TEST(Diagnose, NamesACandidateOfTheUsersOwn) {
   const std::string table = s.write("denser.csv", synthetic_table(truth, 0.3, 0.002, 1));
   const auto r = run_cli("diagnose " + c + " --against " + table +
                          " --effects time_origin --candidate denser:particles.density=878.6" +
-                         " --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " + (s.dir / "cache").string() +
-                         " --out " + (s.dir / "out").string());
+                         " --extend-k 0 --k 2500:3500:500 --seeds 3 --noise 0.002 --cache " +
+                         (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("signatures: 3 members, 0 cached, 0 resumed, 3 computed"), std::string::npos) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
@@ -309,9 +311,10 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
                 .status,
             0);
   fs::remove(s.dir / "exp.truth.toml");  // what made it stays unknown to the diagnosis
-  const auto r = run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
-                         " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " +
-                         (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
+  const auto r =
+      run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
+              " --effects camera_scale,time_origin,velocity_window --extend-k 0 --k 2500:3500:500 --seeds 3 --cache " +
+              (s.dir / "cache").string() + " --out " + (s.dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = read_json(s.dir / "out" / "diagnosis.json");
   EXPECT_EQ(j["kind"], "footage");
@@ -353,7 +356,7 @@ TEST(Diagnose, NamesAWithheldCameraScaleInAClip) {
   // The same diagnosis again films nothing and gives the same answer, number for number.
   const auto again =
       run_cli("diagnose " + c + " --against " + (clip / "footage.mp4").string() +
-              " --effects camera_scale,time_origin,velocity_window --k 2500:3500:500 --seeds 3 --cache " +
+              " --effects camera_scale,time_origin,velocity_window --extend-k 0 --k 2500:3500:500 --seeds 3 --cache " +
               (s.dir / "cache").string() + " --out " + (s.dir / "again").string());
   ASSERT_EQ(again.status, 0) << again.output;
   const auto j2 = read_json(s.dir / "again" / "diagnosis.json");
@@ -608,6 +611,46 @@ TEST(Diagnose, AClipIsNotReadWhereTheFrameCutsTheBlob) {
     }
 }
 
+TEST(Diagnose, GrowsItsKGridWhereKsIntervalReachesItsEnd) {
+  // A table at k = 3000 diagnosed on a grid from 3500: k fitted on it sits at its lower end. Grown by its step
+  // (3 more base runs at 3000, and again while the interval reaches the end), k is fitted inside the grid and
+  // its interval holds the truth; with --extend-k 0 the grid stays as given, k at its end.
+  Scratch s("diagnose-grows-its-grid");
+  const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
+  const fs::path truth = s.dir / "truth";
+  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " +
+                    truth.string())
+                .status,
+            0);
+  const std::string table = s.write("at-3000.csv", synthetic_table(truth, 0.3, 0.002, 1));
+  const std::string args = " --against " + table + " --effects time_origin --k 3500:4500:500 --seeds 3 --noise 0.002" +
+                           " --cache " + (s.dir / "cache").string();
+  const auto kept = run_cli("diagnose " + c + args + " --extend-k 0 --out " + (s.dir / "kept").string());
+  ASSERT_EQ(kept.status, 0) << kept.output;
+  const auto as_given = read_json(s.dir / "kept" / "diagnosis.json");
+  EXPECT_EQ(as_given["k_grid"].size(), 3u);
+  EXPECT_EQ(as_given["k"].get<double>(), 3500.0);
+  EXPECT_TRUE(as_given["k_at_grid_end"].get<bool>());
+
+  const auto grown = run_cli("diagnose " + c + args + " --out " + (s.dir / "grown").string());
+  ASSERT_EQ(grown.status, 0) << grown.output;
+  const auto j = read_json(s.dir / "grown" / "diagnosis.json");
+  const std::vector<double> grid = j["k_grid"];
+  std::printf("grown grid %g-%g: k = %g [%g, %g]\n", grid.front(), grid.back(), j["k"].get<double>(),
+              j["k_interval"][0].get<double>(), j["k_interval"][1].get<double>());
+  ASSERT_GE(grid.size(), 4u);
+  ASSERT_LE(grid.size(), 5u);  // at most --extend-k (2) points a side, and never above: the fit is below
+  EXPECT_EQ(grid.back(), 4500.0);
+  EXPECT_LE(grid.front(), 3000.0);
+  for (size_t i = 1; i < grid.size(); ++i) EXPECT_EQ(grid[i] - grid[i - 1], 500.0);
+  EXPECT_FALSE(j["k_at_grid_end"].get<bool>());
+  EXPECT_LE(j["k_interval"][0].get<double>(), 3000.0);
+  EXPECT_GE(j["k_interval"][1].get<double>(), 3000.0);
+  EXPECT_NE(j["read_again"].dump().find("k grid grown to"), std::string::npos) << j["read_again"].dump();
+  // Only the new grid points' runs are made: the given grid's 9 are found in the cache.
+  EXPECT_NE(grown.output.find("base: 12 members, 9 cached, 0 resumed, 3 computed"), std::string::npos) << grown.output;
+}
+
 TEST(Diagnose, RefusesBadInput) {
   Scratch s("diagnose-bad");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
@@ -623,6 +666,7 @@ TEST(Diagnose, RefusesBadInput) {
         "observables that are not the 1 of");
   error("--seeds 1", "--seeds must be >= 2");
   error("--seed-base 0", "--seed-base");
+  error("--extend-k -1", "--extend-k");
   error("--k 2000:8000:700", "not a whole number of steps");
   error("--noise 0", "--noise must be > 0");
   error("--alpha 1.5", "--alpha must be in (0, 1)");

@@ -659,7 +659,7 @@ TEST(Diagnosis, AStrongEffectsIntervalHoldsEachPackingsOwnResponse) {
 
 TEST(Diagnosis, AnIntervalsPackingFloorReachesExactlyItsReach) {
   // The early bump at 3, its signature read at 1 alone: beyond 1 the packing sd is held, so where the floor
-  // sets an end beyond 1 it is mode ± 1.645 sd to the last digit, not the last point of a grid ten times the
+  // sets an end beyond 1 it is mode ± its reach there to the last digit, not the last point of a grid ten times the
   // fit's (0.005 here) within it. An end a hair short of its reach left a truth on that reach outside (a
   // camera scale of -0.04 against -0.04000000000000001).
   int ends = 0;
@@ -668,7 +668,11 @@ TEST(Diagnosis, AnIntervalsPackingFloorReachesExactlyItsReach) {
     const DiagnosisResult r = diagnose(w.data(w.experiment(4300, 0, 3), {0, 1, 2}));
     const CandidateFit& f =
         *std::find_if(r.which.begin(), r.which.end(), [](const CandidateFit& c) { return c.effect == "effect0"; });
-    const double reach = 1.645 * f.interval_sd;
+    ASSERT_FALSE(f.reach_at.empty());
+    // Held beyond the strongest read (1), never below the reach under no effect (the table's first, at 0).
+    ASSERT_EQ(f.reach_at.front().first, 0.0);
+    const double reach = std::max(f.reach_at.front().second, f.reach_at.back().second);
+    EXPECT_GE(reach, 1.645 * f.sd_at.back().second - 1e-12);  // Student's t of the sd, above the normal's 1.645
     if (f.strength + reach < 6) {
       EXPECT_GE(f.high, f.strength + reach - 1e-9) << "seed " << seed;
       ++ends;

@@ -36,8 +36,9 @@ TEST(Workflows, ADiagnosisStoppedByItsTokenKeepsItsRunsAndResumesToTheCommandLin
   const std::string table = s.write("table.csv", kTable);
   const std::string cache = (s.dir / "cache").string();
   cohesim::app::DiagnoseOptions o = cohesim::app::parse_diagnose_arguments(
-      c + " --against " + table + " --effects time_origin --k 2500:3500:1000 --seeds 2 --workers 1 --cache " + cache +
-      " --out " + (s.dir / "lib").string());
+      c + " --against " + table +
+      " --effects time_origin --extend-k 0 --k 2500:3500:1000 --seeds 2 --workers 1 --cache " + cache + " --out " +
+      (s.dir / "lib").string());
   std::atomic<bool> stop{false};
   std::vector<std::string> lines;
   cohesim::app::WorkflowControl control;
@@ -78,9 +79,9 @@ TEST(Workflows, ADiagnosisStoppedByItsTokenKeepsItsRunsAndResumesToTheCommandLin
   ASSERT_TRUE(fs::exists(s.dir / "lib" / "diagnosis.json"));
 
   // The command line over the same cache: every run cached, and the same verdict and k.
-  const auto cli =
-      run_cli("diagnose " + c + " --against " + table + " --effects time_origin --k 2500:3500:1000 --seeds 2 --cache " +
-              cache + " --out " + (s.dir / "cli").string());
+  const auto cli = run_cli("diagnose " + c + " --against " + table +
+                           " --effects time_origin --extend-k 0 --k 2500:3500:1000 --seeds 2 --cache " + cache +
+                           " --out " + (s.dir / "cli").string());
   ASSERT_EQ(cli.status, 0) << cli.output;
   EXPECT_NE(cli.output.find("base: 4 members, 4 cached"), std::string::npos) << cli.output;
   const auto j = read_json(s.dir / "cli" / "diagnosis.json");
