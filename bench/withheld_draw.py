@@ -9,7 +9,9 @@ Prints one experiment a line, `name|kind|synth arguments|true k|camera|packing s
   - kind in fixed proportions (--kinds; the counts rounded, the effects taking the remainder): `effect`, one
     effect drawn uniformly from those the reading can see, at a strength drawn uniformly from its realistic
     range (`cohesim effects --csv`: never a model error such as buoyancy_deficit, never one that only scatters,
-    a table never one that needs the frames, a clip never a velocity reading's); `null`, none; `outside`, a
+    a table never one that needs the frames, a clip never a velocity reading's nor the threshold's bias: a
+    clip is thresholded by the diagnosis itself, and synth writes that bias into velocity.csv alone, the
+    experimenter's reading); `null`, none; `outside`, a
     cause that is not a candidate: the bath's temperature off by 2-5 K either way (dodecane's density and
     viscosity at that temperature), or the particles' density off by 0.5-1.5% either way;
   - with --power FILE (a power.json of `cohesim diagnose --power`, or a diagnosis.json) the strength is instead
@@ -99,6 +101,10 @@ def main():
             if o.reading == "table" and row["needs_frames"] == "1":
                 continue
             if o.reading == "clip" and row["velocity_reading"] == "1":
+                continue
+            # The threshold's bias is the experimenter's reading of the frames: synth applies it to velocity.csv,
+            # not to footage.mp4, which the diagnosis thresholds itself. Drawn for a clip, it is a null.
+            if o.reading == "clip" and row["effect"] == "threshold_bias":
                 continue
             lo, hi = float(row["realistic_low"]), float(row["realistic_high"])
             if o.power:

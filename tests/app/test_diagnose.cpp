@@ -613,8 +613,9 @@ TEST(Diagnose, AClipIsNotReadWhereTheFrameCutsTheBlob) {
 
 TEST(Diagnose, GrowsItsKGridWhereKsIntervalReachesItsEnd) {
   // A table at k = 3000 diagnosed on a grid from 3500: k fitted on it sits at its lower end. Grown by its step
-  // (3 more base runs at 3000, and again while the interval reaches the end), k is fitted inside the grid and
-  // its interval holds the truth; with --extend-k 0 the grid stays as given, k at its end.
+  // (3 more base runs at 3000, and again while the interval reaches an end: the blob holds together whatever
+  // k above 3500, so the interval reaches the top too), k is fitted inside the grid and its interval holds
+  // the truth; with --extend-k 0 the grid stays as given, k at its end.
   Scratch s("diagnose-grows-its-grid");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
   const fs::path truth = s.dir / "truth";
@@ -639,16 +640,19 @@ TEST(Diagnose, GrowsItsKGridWhereKsIntervalReachesItsEnd) {
   std::printf("grown grid %g-%g: k = %g [%g, %g]\n", grid.front(), grid.back(), j["k"].get<double>(),
               j["k_interval"][0].get<double>(), j["k_interval"][1].get<double>());
   ASSERT_GE(grid.size(), 4u);
-  ASSERT_LE(grid.size(), 5u);  // at most --extend-k (2) points a side, and never above: the fit is below
-  EXPECT_EQ(grid.back(), 4500.0);
+  ASSERT_LE(grid.size(), 7u);  // at most --extend-k (2) points a side
+  EXPECT_GE(grid.back(), 4500.0);
   EXPECT_LE(grid.front(), 3000.0);
   for (size_t i = 1; i < grid.size(); ++i) EXPECT_EQ(grid[i] - grid[i - 1], 500.0);
   EXPECT_FALSE(j["k_at_grid_end"].get<bool>());
   EXPECT_LE(j["k_interval"][0].get<double>(), 3000.0);
   EXPECT_GE(j["k_interval"][1].get<double>(), 3000.0);
   EXPECT_NE(j["read_again"].dump().find("k grid grown to"), std::string::npos) << j["read_again"].dump();
-  // Only the new grid points' runs are made: the given grid's 9 are found in the cache.
-  EXPECT_NE(grown.output.find("base: 12 members, 9 cached, 0 resumed, 3 computed"), std::string::npos) << grown.output;
+  // Only the new grid points' runs are made: the given grid's 9 are found in the cache, and the last base is
+  // every point of the grid grown.
+  EXPECT_NE(grown.output.find("base: 9 members, 9 cached, 0 resumed, 0 computed"), std::string::npos) << grown.output;
+  EXPECT_NE(grown.output.find("base: " + std::to_string(3 * grid.size()) + " members"), std::string::npos)
+      << grown.output;
 }
 
 TEST(Diagnose, RefusesBadInput) {
