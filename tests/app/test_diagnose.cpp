@@ -27,14 +27,20 @@ using cohesim::test::run_cli;
 using cohesim::test::Scratch;
 using cohesim::test::synthetic_table;
 
+// The tiny case (case file `c`) run at k = 3000 for 0.4 s with packing `seed`, into s.dir / `name`.
+fs::path tiny_truth(Scratch& s, const std::string& c, const std::string& name, int seed) {
+  const fs::path truth = s.dir / name;
+  EXPECT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=" + std::to_string(seed) +
+                    " --set run.duration=0.4 --quiet --out " + truth.string())
+                .status,
+            0);
+  return truth;
+}
+
 TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   Scratch s("diagnose");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
-  const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " +
-                    truth.string())
-                .status,
-            0);
+  const fs::path truth = tiny_truth(s, c, "truth", 101);
   const std::string late = s.write("late.csv", synthetic_table(truth, 0.3, 0.002, 1, 0.04));
   const std::string right = s.write("right.csv", synthetic_table(truth, 0.3, 0.002, 2));
   // The signatures pinned at one grid k (--signature-k): the next experiment's k may be nearer another.
@@ -120,11 +126,7 @@ TEST(Diagnose, NamesAWithheldTimeOriginAndReusesItsRunsForTheNextExperiment) {
   // Two drops, the late one and another packing's read late too: diagnosed as their mean from the same runs.
   // Their strength's packing sd is one drop's times sqrt((1/2 + 1/3) / (1 + 1/3)) = 0.79 (3 seeds): the
   // same packings read as one-drop experiments, the scatter of two drops' mean against three seeds'.
-  const fs::path other = s.dir / "other";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=102 --set run.duration=0.4 --quiet --out " +
-                    other.string())
-                .status,
-            0);
+  const fs::path other = tiny_truth(s, c, "other", 102);
   const std::string late2 = s.write("late2.csv", synthetic_table(other, 0.3, 0.002, 3, 0.04));
   const auto t = run_cli("diagnose " + c + " --against " + late + " --against " + late2 + args + " --out " +
                          (s.dir / "two").string());
@@ -618,11 +620,7 @@ TEST(Diagnose, GrowsItsKGridWhereKsIntervalReachesItsEnd) {
   // the truth; with --extend-k 0 the grid stays as given, k at its end.
   Scratch s("diagnose-grows-its-grid");
   const std::string c = s.write("tiny.toml", cohesim::test::kTinyLiquidToml);
-  const fs::path truth = s.dir / "truth";
-  ASSERT_EQ(run_cli("run " + c + " --set cohesion.k=3000 --set run.seed=101 --set run.duration=0.4 --quiet --out " +
-                    truth.string())
-                .status,
-            0);
+  const fs::path truth = tiny_truth(s, c, "truth", 101);
   const std::string table = s.write("at-3000.csv", synthetic_table(truth, 0.3, 0.002, 1));
   const std::string args = " --against " + table + " --effects time_origin --k 3500:4500:500 --seeds 3 --noise 0.002" +
                            " --cache " + (s.dir / "cache").string();
