@@ -287,13 +287,13 @@ CalibrationResult calibrate(const CalibrationData& d, double shrinkage, const Le
   // The packing sd of the mode where it lies, and the interval widened to its reach on each side (within the
   // grid): Student's t on its degrees of freedom times it (k_scatter_at).
   if (!pseudo.experiments.empty()) {
-    KErrors errors;
+    PackingErrors errors;
     for (const auto& e : pseudo.experiments) {
       size_t best = 0;
       double top_l = -std::numeric_limits<double>::infinity();
       for (size_t i = 0; i < r.k_fine.size(); ++i)
         if (const double l = e.base->log_likelihood(r.k_fine[i], e.y, none); l > top_l) top_l = l, best = i;
-      errors.add(r.k_fine[best], e.grid_index, e.seed, d.k);
+      errors.add_k(r.k_fine[best], e.grid_index, e.seed, d.k);
     }
     const PackingScatter k_scatter = k_scatter_at(r.k_best, d.k, errors, pseudo.to_full_base);
     r.k_packing_sd = k_scatter.sd, r.k_floor_z = k_scatter.z;
@@ -362,19 +362,26 @@ PackingScatter packing_scatter(const std::vector<double>& errors, const std::vec
   return r;
 }
 
-void KErrors::add(double fitted, size_t grid_index, size_t seed, const std::vector<double>& grid) {
-  errors.push_back(fitted - grid[grid_index]);
-  pinned.push_back(pinned_beyond(fitted, grid[grid_index], grid.front(), grid.back()));
-  packing.push_back(seed), at.push_back(grid_index);
+void PackingErrors::add(double error, size_t seed, size_t grid_index) {
+  errors.push_back(error), pinned.push_back(-1), packing.push_back(seed), at.push_back(grid_index);
 }
 
-PackingScatter k_scatter_at(double k, const std::vector<double>& grid, const KErrors& e, double to_full_base) {
+void PackingErrors::add_k(double fitted, size_t grid_index, size_t seed, const std::vector<double>& grid) {
+  add(fitted - grid[grid_index], seed, grid_index);
+  pinned.back() = pinned_beyond(fitted, grid[grid_index], grid.front(), grid.back());
+}
+
+PackingScatter packing_scatter(const PackingErrors& e, double to_full_base) {
+  return packing_scatter(e.errors, e.pinned, e.packing, to_full_base);
+}
+
+PackingScatter k_scatter_at(double k, const std::vector<double>& grid, const PackingErrors& e, double to_full_base) {
   const Bracket b = bracket(grid, k);
-  KErrors near;
+  PackingErrors near;
   for (size_t i = 0; i < e.errors.size(); ++i)
     if (e.at[i] == b.lo || e.at[i] == b.hi)
-      near.errors.push_back(e.errors[i]), near.pinned.push_back(e.pinned[i]), near.packing.push_back(e.packing[i]);
-  return packing_scatter(near.errors, near.pinned, near.packing, to_full_base);
+      near.add(e.errors[i], e.packing[i], e.at[i]), near.pinned.back() = e.pinned[i];
+  return packing_scatter(near, to_full_base);
 }
 
 double pinned_beyond(double fitted, double made_at, double front, double back) {

@@ -149,18 +149,22 @@ struct PackingScatter {
 PackingScatter packing_scatter(const std::vector<double>& errors, const std::vector<double>& pinned_beyond,
                                const std::vector<size_t>& packing, double to_full_base);
 
-// k's errors over the base's packings read as experiments, each with the grid point it was made at.
-struct KErrors {
-  std::vector<double> errors, pinned;  // fitted − made at; pinned_beyond of each
+// A fitted value's errors over the base's packings read as experiments, each with its packing and the grid
+// point it was made at.
+struct PackingErrors {
+  std::vector<double> errors, pinned;  // fitted − made at; pinned_beyond of each (−1: not pinned)
   std::vector<size_t> packing, at;     // the packing left out, the grid point
-  void add(double fitted, size_t grid_index, size_t seed, const std::vector<double>& grid);
+  void add(double error, size_t seed, size_t grid_index = 0);  // a fit that cannot be pinned (a strength)
+  // k fitted on `grid` from a run at grid[grid_index]: pinned where it lies at the grid's end.
+  void add_k(double fitted, size_t grid_index, size_t seed, const std::vector<double>& grid);
 };
+PackingScatter packing_scatter(const PackingErrors& e, double to_full_base);
 
 // k's scatter where k is fitted: packing_scatter of the errors made at the two grid points that bracket `k`
 // (one where k is a grid point at the grid's end). A k response that flattens (a blob cohesion holds together
 // whatever k) scatters the fits made there far wider than where it is steep: pooled over the grid, its flat
 // end widened every interval.
-PackingScatter k_scatter_at(double k, const std::vector<double>& grid, const KErrors& e, double to_full_base);
+PackingScatter k_scatter_at(double k, const std::vector<double>& grid, const PackingErrors& e, double to_full_base);
 
 // The scatter of fitted values about the values they were made at (`errors`), where a fit can be pinned at
 // an end of the range it was fitted over (a k fitted on the grid, whose packing would have taken it beyond):

@@ -153,20 +153,17 @@ std::optional<MixtureFit> fit_mixture(const FitContext& context, const Diagnosis
     const Tabulated wa = tabulate(as_given[ia], mirrored_below_zero(s_grids[ia])),
                     wb = tabulate(as_given[ib], mirrored_below_zero(s_grids[ib]));
     const std::optional<Cross> wide = cross_term(d, ia, ib, wa.s, wb.s);
-    std::vector<double> a_errors, b_errors;
-    std::vector<size_t> packing;
-    KErrors k_errors;
+    PackingErrors a_errors, b_errors, k_errors;
     for (const auto& e : pseudo.experiments) {
       const PairMode coarse_mode = pair_mode(*e.base, e.y, k_fine, wa, wb, wide ? &*wide : nullptr, 8);
       const PairPoint m =
           polished(d, ia, ib, wide.has_value(), *e.base, e.y, k_fine, wa, wb, as_given[ia], as_given[ib],
                    {coarse_mode.k, wa.s[coarse_mode.a], wb.s[coarse_mode.b], coarse_mode.log_l});
-      a_errors.push_back(m.a), b_errors.push_back(m.b), packing.push_back(e.seed);
-      k_errors.add(m.k, e.grid_index, e.seed, base.grid());
+      a_errors.add(m.a, e.seed), b_errors.add(m.b, e.seed);
+      k_errors.add_k(m.k, e.grid_index, e.seed, base.grid());
     }
-    const std::vector<double> free(a_errors.size(), -1.0);
-    a_scatter = packing_scatter(a_errors, free, packing, pseudo.to_full_base);
-    b_scatter = packing_scatter(b_errors, free, packing, pseudo.to_full_base);
+    a_scatter = packing_scatter(a_errors, pseudo.to_full_base);
+    b_scatter = packing_scatter(b_errors, pseudo.to_full_base);
     k_scatter = k_scatter_at(mix.k, base.grid(), k_errors, pseudo.to_full_base);
     mix.packing_sd_a = a_scatter.sd, mix.packing_sd_b = b_scatter.sd, mix.k_packing_sd = k_scatter.sd;
   }
@@ -195,8 +192,7 @@ std::optional<MixtureFit> fit_mixture(const FitContext& context, const Diagnosis
                  read_b = x->physical_is_a ? level->strength : joint->physical_strength;
     const auto& paired = d.base.runs[d.candidates[phys].grid_index];
     const Eigen::Index m = Eigen::Index(y.size());
-    std::vector<double> a_errors, b_errors;
-    std::vector<size_t> packing;
+    PackingErrors a_errors, b_errors;
     for (const auto& e : pseudo.experiments) {
       if (e.grid_index != d.candidates[phys].grid_index || e.seed >= level->runs.size() ||
           e.seed >= responses_without[ia].size() || e.seed >= responses_without[ib].size())
@@ -210,12 +206,11 @@ std::optional<MixtureFit> fit_mixture(const FitContext& context, const Diagnosis
       const PairPoint fit = polished(d, ia, ib, its.has_value(), *e.base, with, k_fine, wa, wb,
                                      responses_without[ia][e.seed], responses_without[ib][e.seed],
                                      {coarse_fit.k, wa.s[coarse_fit.a], wb.s[coarse_fit.b], coarse_fit.log_l}, e.seed);
-      a_errors.push_back(fit.a - read_a), b_errors.push_back(fit.b - read_b), packing.push_back(e.seed);
+      a_errors.add(fit.a - read_a, e.seed), b_errors.add(fit.b - read_b, e.seed);
     }
-    if (!packing.empty()) {
-      const std::vector<double> free(packing.size(), -1.0);
-      const PackingScatter at_a = packing_scatter(a_errors, free, packing, pseudo.to_full_base),
-                           at_b = packing_scatter(b_errors, free, packing, pseudo.to_full_base);
+    if (!a_errors.errors.empty()) {
+      const PackingScatter at_a = packing_scatter(a_errors, pseudo.to_full_base),
+                           at_b = packing_scatter(b_errors, pseudo.to_full_base);
       if (at_a.sd > a_scatter.sd) a_scatter = at_a;
       if (at_b.sd > b_scatter.sd) b_scatter = at_b;
       mix.interval_sd_a = a_scatter.sd, mix.interval_sd_b = b_scatter.sd;

@@ -117,23 +117,16 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
   // The strength's and k's scatter over the base's packings read as experiments (packing_scatter: k's
   // fits pinned at the grid's end censored there; the floors' reach on the degrees of freedom they carry).
   PackingScatter s_scatter;
-  KErrors k_errors_under_none;  // k's scatter is taken where k is fitted (k_scatter_at)
-  struct Errors {
-    std::vector<double> errors, pinned;
-    std::vector<size_t> packing;
-    void add(double error, double pinned_beyond, size_t seed) {
-      errors.push_back(error), pinned.push_back(pinned_beyond), packing.push_back(seed);
-    }
-  };
+  PackingErrors k_errors_under_none;  // k's scatter is taken where k is fitted (k_scatter_at)
   if (!pseudo.experiments.empty()) {
     const std::vector<double> wide = mirrored_below_zero(s_grid);
-    Errors s_errors;
+    PackingErrors s_errors;
     for (const auto& e : pseudo.experiments) {
       const Fit off = coarse_to_fine(*e.base, e.y, k_fine, wide, response);
-      s_errors.add(equivalent(off.s), -1, e.seed);
-      k_errors_under_none.add(off.k, e.grid_index, e.seed, grid);
+      s_errors.add(equivalent(off.s), e.seed);
+      k_errors_under_none.add_k(off.k, e.grid_index, e.seed, grid);
     }
-    s_scatter = packing_scatter(s_errors.errors, s_errors.pinned, s_errors.packing, pseudo.to_full_base);
+    s_scatter = packing_scatter(s_errors, pseudo.to_full_base);
   }
   const double packing_sd = s_scatter.sd;
   // And at each strength read: each seed's run with the effect read as an experiment (its pseudo-experiment
@@ -150,8 +143,7 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
     for (size_t q = 0; q < c.runs.size(); ++q) without.push_back(reads_without(q));
     for (double at : c.strengths_read()) {
       const auto& runs = c.runs_at(at);
-      Errors s_errors;
-      KErrors k_errors;
+      PackingErrors s_errors, k_errors;
       for (const auto& e : pseudo.experiments) {
         if (e.grid_index != c.grid_index || e.seed >= c.runs.size()) continue;
         const Eigen::VectorXd with = e.y + Eigen::Map<const Eigen::VectorXd>(runs[e.seed].data(), Eigen::Index(m)) -
@@ -160,12 +152,11 @@ SingleFit fit_single(const FitContext& x, const DiagnosisData::Candidate& c) {
           response_at(without[e.seed], s, shift, extra);
         };
         const Fit one = coarse_to_fine(*e.base, with, k_fine, s_grid, its);
-        s_errors.add(one.s - at, -1, e.seed);
-        k_errors.add(one.k, e.grid_index, e.seed, grid);
+        s_errors.add(one.s - at, e.seed);
+        k_errors.add_k(one.k, e.grid_index, e.seed, grid);
       }
       if (!s_errors.errors.empty()) {
-        const PackingScatter here =
-            packing_scatter(s_errors.errors, s_errors.pinned, s_errors.packing, pseudo.to_full_base);
+        const PackingScatter here = packing_scatter(s_errors, pseudo.to_full_base);
         sd_at.emplace_back(at, here.sd), reach_at.emplace_back(at, here.reach());
         k_reach_at.emplace_back(at, k_scatter_at(grid[c.grid_index], grid, k_errors, pseudo.to_full_base).reach());
       }

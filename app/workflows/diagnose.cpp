@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -171,13 +172,18 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   d.base.measured = e.measured, d.base.noise = e.noise, d.base.shared_noise = e.shared_noise, d.base.series = e.series,
   d.base.drops = e.drops;
   CalibrationResult cal;
+  std::map<double, std::vector<std::vector<double>>> read_at_k;  // a grid point's readings, read once
   auto run_the_base = [&] {
     members = grid_members(base, grid, o.seeds, o.seed_base, e);
     run_all("base", members);
     d.base.k = grid;
     d.base.runs.assign(grid.size(), {});
-    for (size_t i = 0; i < members.size(); ++i)
-      d.base.runs[i / size_t(o.seeds)].push_back(e.read(fs::path(member_dir(cache, members[i]))));
+    for (size_t i = 0; i < grid.size(); ++i) {
+      auto& readings = read_at_k[grid[i]];
+      for (size_t s = readings.size(); s < size_t(o.seeds); ++s)
+        readings.push_back(e.read(fs::path(member_dir(cache, members[i * size_t(o.seeds) + s]))));
+      d.base.runs[i] = readings;
+    }
     if (o.power) {
       // The measurement's values are not read: the base's own seed mean at the power point stands in for them.
       const auto& runs = d.base.runs[nearest_grid_point(grid, power_k)];
@@ -202,9 +208,9 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     if (low) grid.insert(grid.begin(), grid.front() - step_low), ++added_low;
     if (high) grid.push_back(grid.back() + step_high), ++added_high;
     try {
-      grid_members(base, {low ? grid.front() : grid.back()}, 1, o.seed_base, e);
+      grid_members(base, {grid.front(), grid.back()}, 1, o.seed_base, e);
     } catch (const InputError&) {
-      grid = was;  // the case refuses that k: the grid stays as it was
+      grid = was;  // the case refuses a k there: the grid stays as it was
       break;
     }
     char line[200];
