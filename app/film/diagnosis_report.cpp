@@ -142,10 +142,10 @@ std::string power_markdown(const std::vector<PowerRow>& rows) {
        << " | " << range_text(row) << " | " << (row.has_range ? share : "-") << " |\n";
   }
   md << "\n*Detectable from*: the strength (either sign for a two-sided effect) these observables, with their noise "
-        "and the packings' scatter, would name with 80% probability, k refitted; *never* where k absorbs its "
-        "signature, "
-        "where the signature's own scatter over the packings grows as fast as its mean, or where it lies beyond the "
-        "strengths the fit spans. *Of it detectable*: the share of "
+        "and the packings' scatter, would name with 80% probability, k refitted and every other candidate fitted "
+        "to the same data; *never* where no strength up to the strongest its signature was read at "
+        "(--signature-strengths) is named that often: k or another candidate takes up its signature, or its "
+        "scatter over the packings grows as fast as its mean. *Of it detectable*: the share of "
         "the effect's realistic range (docs/effects.md), taken as uniform, at or beyond it; 0% means no "
         "realistic strength of it can be told from these data.\n";
   return md.str();
@@ -324,7 +324,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
        << number(f.criterion) << " | " << explains(f.explains, f.not_named_because) << " | "
        << (std::isfinite(f.detectable) ? number(f.detectable) : "never") << " |\n";
   md << "\n*Detectable from*: the strength these data would name with 80% probability (either sign for a two-sided "
-        "effect; never: at no strength the fit spans); below it, "
+        "effect; never: at no strength up to the strongest read); below it, "
         "no significant gap does not mean the effect is absent.\n";
   md << "\n### What these data can tell\n\n" << power_markdown(power);
   if (const auto& x = r.mixture)

@@ -166,7 +166,8 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
   const double k_lo = std::max(grid.front(), b.k - dk), k_hi = std::min(grid.back(), b.k + dk);
   const Eigen::VectorXd dmu = (base.mean(k_hi) - base.mean(k_lo)) / (k_hi - k_lo);
 
-  set_detectable_strengths(r.which, signature, sigma0, dmu, chi2_scale, d.alpha / double(d.candidates.size()));
+  set_detectable_strengths(r.which, d.candidates, signature, sigma0, dmu, chi2_scale,
+                           d.alpha / double(d.candidates.size()));
   // A strength beyond the range the fit spans is never named: its mode would be pinned at the range's end.
   for (size_t e = 0; e < r.which.size(); ++e)
     if (const auto& c = d.candidates[e]; r.which[e].detectable >= std::max(c.highest(), -c.lowest()))

@@ -5,52 +5,120 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "app/study/diagnosis_grids.hpp"
 
 namespace cohesim::app::diag {
 
-void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<Eigen::VectorXd>& signature,
-                              const Eigen::MatrixXd& sigma0, const Eigen::VectorXd& dmu, double chi2_scale,
-                              double tail) {
-  if (which.empty()) return;
+void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<DiagnosisData::Candidate>& candidates,
+                              const std::vector<Eigen::VectorXd>& signature, const Eigen::MatrixXd& sigma0,
+                              const Eigen::VectorXd& dmu, double chi2_scale, double tail) {
+  const size_t n = which.size();
+  if (n == 0) return;
+  const Eigen::Index m = sigma0.rows();
   const double z_c =
       std::sqrt(boost::math::quantile(boost::math::complement(boost::math::chi_squared_distribution<double>(1), tail)));
-  // The standard normal's 80% quantile, to the four digits the scoreboards were made with.
-  const double z_power = 0.8416;
-  for (size_t e = 0; e < which.size(); ++e) {
-    CandidateFit& fit = which[e];
-    const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), sigma0.rows());
-    double s = 0;
-    bool settled = false;
-    // The signature's own variance grows with s: a fixed point. None when the signature's scatter grows
-    // faster than its mean (the iteration grows without end): no strength is detectable.
-    for (int it = 0; it < 50 && !settled; ++it) {
+  // The geometry of the competition: each candidate's signature whitened by the base's covariance with k's
+  // own direction taken out (k is refitted with every candidate), as a unit vector u and its length.
+  const Eigen::LLT<Eigen::MatrixXd> llt0(sigma0);
+  auto whiten = [&](const Eigen::LLT<Eigen::MatrixXd>& llt, const Eigen::VectorXd& g) {
+    Eigen::VectorXd wk = llt.matrixL().solve(dmu);
+    if (wk.norm() > 0) wk.normalize();
+    Eigen::VectorXd w = llt.matrixL().solve(g);
+    return Eigen::VectorXd(w - wk * wk.dot(w));
+  };
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(m, Eigen::Index(n));
+  std::vector<double> length(n, 0.0);
+  for (size_t a = 0; a < n; ++a) {
+    const Eigen::VectorXd w = whiten(llt0, signature[a]);
+    length[a] = w.norm();
+    if (length[a] > 0) u.col(Eigen::Index(a)) = w / length[a];
+  }
+  const Eigen::MatrixXd gram = u.transpose() * u;
+  // The experiment's noise in that space, drawn once and shared by every candidate and strength (common random
+  // numbers: the share named is then a step function of s that bisection can follow): each draw's projection
+  // on every u.
+  constexpr int kDraws = 4000;
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Eigen::MatrixXd draws(m, kDraws);
+  for (Eigen::Index q = 0; q < kDraws; ++q)
+    for (Eigen::Index j = 0; j < m; ++j) draws(j, q) = unit(rng);
+  const Eigen::MatrixXd noise = u.transpose() * draws;  // [candidate, draw]
+  auto one_sided = [&](size_t a) { return !(candidates[a].lowest() < 0); };
+  // Each rival's gain scatters as its own fit does over the packings (its packing sd under no effect, times
+  // |w|: the noise along its u as measured), at least as the chi-square's scale has it.
+  std::vector<double> rival_sd(n);
+  for (size_t a = 0; a < n; ++a) rival_sd[a] = std::max(std::sqrt(chi2_scale), which[a].packing_sd * length[a]);
+
+  for (size_t c = 0; c < n; ++c) {
+    CandidateFit& fit = which[c];
+    const Eigen::VectorXd sd_g = Eigen::Map<const Eigen::VectorXd>(fit.signature_sd.data(), m);
+    // The share of experiments made at strength s that name c: the linear model's fit of every candidate
+    // (t_a = u_a·y, ŝ_a = t_a / |w_a|, its χ² gain t_a², 0 for a one-sided candidate whose fit would go
+    // below 0), c named when its gain is the largest (every single fit has the same two parameters, so
+    // this is the lowest criterion), beats the criterion's −2 and both improvement tests (the likelihood
+    // ratio at the chi-square's scale, |ŝ| > z_c packing sd) and clears its interval's floor. c's mode
+    // scatters by the larger of its likelihood width at s (the signature's own variance added to the base's)
+    // and the packings' sd at s; the noise along every u is scaled with it.
+    auto named_share = [&](double s) {
+      if (!(length[c] > 0)) return 0.0;
       Eigen::MatrixXd sigma = sigma0;
       sigma.diagonal() += (s * sd_g).cwiseAbs2();
       const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-      Eigen::VectorXd wk = llt.matrixL().solve(dmu);
-      if (wk.norm() > 0) wk.normalize();
-      Eigen::VectorXd w = llt.matrixL().solve(signature[e]);
-      w -= wk * wk.dot(w);
-      if (!(w.norm() > 0)) {
-        s = std::numeric_limits<double>::infinity();
-        settled = true;
-        break;
+      const double w_s = whiten(llt, signature[c]).norm();
+      if (!(w_s > 0)) return 0.0;
+      const double sigma_s = std::sqrt(chi2_scale) / w_s;
+      const double sd_s = held_between(fit.sd_at, fit.packing_sd, s);
+      const double tau = std::max(sigma_s, sd_s) * length[c];
+      const double gain_floor = std::max(4.0, z_c * z_c * chi2_scale);
+      int named = 0;
+      for (Eigen::Index q = 0; q < kDraws; ++q) {
+        const double t_c = s * length[c] + tau * noise(Eigen::Index(c), q);
+        const double s_hat = t_c / length[c];
+        if (s_hat * s <= 0 || t_c * t_c <= gain_floor) continue;
+        const double floor = std::max(z_c * fit.packing_sd, held_between(fit.reach_at, 1.645 * fit.packing_sd, s_hat));
+        if (std::abs(s_hat) <= floor) continue;
+        bool best = true;
+        for (size_t a = 0; a < n && best; ++a) {
+          if (a == c) continue;
+          const double t_a =
+              s * length[c] * gram(Eigen::Index(a), Eigen::Index(c)) + rival_sd[a] * noise(Eigen::Index(a), q);
+          best = (one_sided(a) && t_a <= 0) || t_a * t_a < t_c * t_c;
+        }
+        named += best;
       }
-      const double sigma_s = std::sqrt(chi2_scale) / w.norm();
-      // The packing sd of the fit at ±s (the larger of the two signs where the effect takes both).
-      const double sd_s =
-          std::max(held_between(fit.sd_at, fit.packing_sd, s), held_between(fit.sd_at, fit.packing_sd, -s));
-      const double reach_s = std::max(held_between(fit.reach_at, 1.645 * fit.packing_sd, s),
-                                      held_between(fit.reach_at, 1.645 * fit.packing_sd, -s));
-      const double threshold = std::max(z_c * std::max(sigma_s, fit.packing_sd), reach_s);
-      const double next = threshold + z_power * std::max(sigma_s, sd_s);
-      settled = std::abs(next - s) <= 1e-6 * next;
-      s = next;
-    }
-    fit.detectable = settled ? s : std::numeric_limits<double>::infinity();
+      return double(named) / kDraws;
+    };
+    // The smallest |s| named 80% of the time, of either sign the effect takes (the larger of the two):
+    // stepped up from nothing by 10% a step to the range's end, then bisected. Not beyond the strongest
+    // strength the signature was read at: the response there is an extrapolation, and an effect whose
+    // response bends (a restitution that saturates, a rolling resistance k takes up) is fitted far from its
+    // truth (on the tiny case's drawn benchmark, wet restitution at 2.5 times its strength read by 5-7 sd).
+    auto smallest = [&](double sign, double top) {
+      const double start = 1e-3 * top;
+      double below = 0.0;
+      for (double s = start; s <= top * (1 + 1e-12); s *= 1.1) {
+        if (named_share(sign * s) >= 0.8) {
+          double lo = below, hi = s;
+          for (int it = 0; it < 30 && hi - lo > 1e-6 * hi; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (named_share(sign * mid) >= 0.8 ? hi : lo) = mid;
+          }
+          return hi;
+        }
+        below = s;
+      }
+      return std::numeric_limits<double>::infinity();
+    };
+    const DiagnosisData::Candidate& cand = candidates[c];
+    double read = 0;
+    for (double r : cand.strengths_read()) read = std::max(read, std::abs(r));
+    double detectable = smallest(1.0, std::min(cand.highest(), read));
+    if (cand.lowest() < 0) detectable = std::max(detectable, smallest(-1.0, std::min(-cand.lowest(), read)));
+    fit.detectable = detectable;
   }
 }
 

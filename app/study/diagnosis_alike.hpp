@@ -9,20 +9,25 @@
 
 namespace cohesim::app::diag {
 
-// Each candidate's detectable strength. For a signature linear in s (g per unit strength, sd_g the sd of its
-// seed mean) the fitted mode's likelihood width is sigma_s = 1/|w⊥|, w = L⁻¹g whitened by the predictive at
-// s, its component along k's own direction removed since k is refitted (the Fisher information of s with k
-// profiled out) and widened by the chi-square's scale. The effect is named when both improvement tests pass,
-// |ŝ| > z_c sigma_s and |ŝ| > z_c packing sd (z_c² the χ²₁ quantile at alpha/candidates), and its interval
-// clears 0, |ŝ| beyond its floor's reach (CandidateFit::reach_at, z of the packing sd at the strength).
-// The mode itself scatters about s by the larger of sigma_s and the packing sd at s, which grows with s where
-// each packing responds by its own amount: named with probability 0.8 when s lies z = 0.8416 of that scatter
-// beyond the larger threshold.
-// `signature` is each candidate's response per unit strength, sigma0 the base's covariance at its k, dmu k's
-// own direction in the observables there, `tail` the improvement test's level (alpha over the candidates).
-void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<Eigen::VectorXd>& signature,
-                              const Eigen::MatrixXd& sigma0, const Eigen::VectorXd& dmu, double chi2_scale,
-                              double tail);
+// Each candidate's detectable strength: the smallest |strength| an experiment made with that effect alone would
+// be named at in 80% of draws, the rule diagnose names by simulated on the linear model of the signatures. Every
+// candidate is fitted to the same draw, so an effect is detectable only where it also beats the others: a
+// signature another candidate nearly copies is won half the time at most, and its detectable strength is
+// infinite. Per draw: the whitened signatures w (the base's covariance, k's own direction taken out since k is
+// refitted), each candidate's gain t_a² with t_a = (w_a/|w_a|)·y (0 for a one-sided one whose fit would go
+// below 0); c named when its gain is the largest (every single fit has the same two parameters), beats the
+// criterion's −2 and both improvement tests (t_c² > z_c² times the chi-square's scale, |ŝ| > z_c packing sd,
+// z_c² the χ²₁ quantile at `tail`), with |ŝ| beyond its interval floor's reach and of the sign drawn. The noise
+// is white in that space, scaled along c so that c's mode scatters by the larger of its likelihood width at s
+// (the signature's own variance added to the base's) and the packings' sd at s, and along each rival by its own
+// packing sd under no effect (at least the chi-square's scale). Only strengths up to the strongest the
+// signature was read at are searched: beyond, the response is extrapolated.
+// `which` and `candidates` in the same order; `signature` each candidate's response per unit strength, sigma0
+// the base's covariance at its k, dmu k's own direction in the observables there, `tail` the improvement
+// test's level (alpha over the candidates).
+void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<DiagnosisData::Candidate>& candidates,
+                              const std::vector<Eigen::VectorXd>& signature, const Eigen::MatrixXd& sigma0,
+                              const Eigen::VectorXd& dmu, double chi2_scale, double tail);
 
 // Candidates the data cannot tell apart: whitened signatures, with the direction of k projected out.
 // `which` in the candidates' order, with their fits.

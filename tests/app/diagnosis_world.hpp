@@ -29,7 +29,8 @@ inline double base_mean(double k, int j) {
   const double t = time_of(j);
   return (0.05 + 1e-5 * k) * (1 - std::exp(-t / 0.15));
 }
-// Signatures per unit strength: an early bump, a late slope, a constant offset, and one outside the list.
+// Signatures per unit strength: an early bump, a late slope, a constant offset, one outside the list, a slower
+// acceleration and a later bump.
 inline double shape(int e, int j) {
   const double t = time_of(j);
   switch (e) {
@@ -41,6 +42,8 @@ inline double shape(int e, int j) {
       return 1.0;
     case 4:
       return -(t / 0.15) * std::exp(1 - t / 0.15);  // a slower acceleration (added mass's), -1 at 0.15 s
+    case 5:
+      return std::exp(-std::pow((t - 0.25) / 0.1, 2));  // the early bump 0.05 s later: nearly effect 0's
     default:
       return std::sin(6.0 * t);  // not a candidate
   }
@@ -58,6 +61,9 @@ struct World {
   // k, as the blob's does where it begins to break up, is not linear between grid points.
   std::function<double(double)> tau_at;
   double noise = kNoise;  // the experiment's reading noise
+  // The strength the candidates' signatures are read at: their runs are the base's plus that many times the
+  // signature (and its chaos), so that per unit strength they are the same whatever it is.
+  double read_strength = 1.0;
   double mean_at(double k, int j) const {
     if (!tau_at) return base_mean(k, j);
     return (0.05 + 1e-5 * k) * (1 - std::exp(-time_of(j) / tau_at(k)));
@@ -87,10 +93,10 @@ struct World {
       d.metric.push_back("front_velocity"), d.time.push_back(time_of(j)), d.window.push_back(time_window(time_of(j)));
     for (int e : candidates) {
       DiagnosisData::Candidate c;
-      c.effect = "effect" + std::to_string(e), c.strength = 1.0, c.grid_index = 2, c.max_strength = 6.0;
+      c.effect = "effect" + std::to_string(e), c.strength = read_strength, c.grid_index = 2, c.max_strength = 6.0;
       for (int s = 0; s < kSeeds; ++s) {
         std::vector<double> v = d.base.runs[2][size_t(s)];
-        for (int j = 0; j < kObs; ++j) v[size_t(j)] += 0.01 * shape(e, j) + kChaos * unit(rng);
+        for (int j = 0; j < kObs; ++j) v[size_t(j)] += read_strength * (0.01 * shape(e, j) + kChaos * unit(rng));
         c.runs.push_back(v);
       }
       d.candidates.push_back(c);

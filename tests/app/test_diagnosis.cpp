@@ -129,6 +129,8 @@ TEST(Diagnosis, AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive) {
     for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
       const unsigned world = 3000 + seed * 7 + unsigned(truth);
       World null_world(world);
+      null_world.read_strength =
+          6;  // the signatures read at the end of the fit's range, beyond the detectable strengths
       const DiagnosisResult null_r = diagnose(null_world.data(null_world.experiment(4300, -1, 0), {0, 1, 2}));
       const auto it = std::find_if(null_r.which.begin(), null_r.which.end(),
                                    [&](const CandidateFit& f) { return f.effect == "effect" + std::to_string(truth); });
@@ -137,6 +139,7 @@ TEST(Diagnosis, AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive) {
       detectable[truth] += it->detectable / trials;
       for (double times : {0.5, 1.0, 2.0}) {
         World w(world);  // the same draws: the experiment's strength only scales its signature
+        w.read_strength = 6;
         DiagnosisData d = w.data(w.experiment(4300, truth, times * it->detectable), {0, 1, 2});
         for (auto& c : d.candidates)
           c.max_strength = 20;  // twice the detectable strength is not pinned at the range's end
@@ -163,6 +166,50 @@ TEST(Diagnosis, AnEffectAtItsDetectableStrengthIsNamedFourTimesInFive) {
     EXPECT_GE(named[2.0], int(0.93 * trials));
   }
   EXPECT_GT(detectable[2], std::max(detectable[0], detectable[1]));
+}
+
+TEST(Diagnosis, ADetectableStrengthCountsTheCandidatesThatCompeteForTheGap) {
+  // A later bump (effect 5) nearly copies the early one: an experiment made with the early bump is also fitted
+  // well by it, and is named only where the early bump's fit beats it. The early bump's detectable strength must
+  // then be larger than without the look-alike among the candidates (or never, where no strength in the range
+  // wins four times in five), and an experiment made at it still named four times in five.
+  const int trials = 60;
+  double alone = 0, beside = 0;
+  int named = 0, named_half = 0, finite = 0;
+  for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
+    const unsigned world = 9000 + seed * 7;
+    auto detectable_of = [&](std::vector<int> candidates) {
+      World w(world);
+      w.read_strength = 6;
+      const DiagnosisResult r = diagnose(w.data(w.experiment(4300, -1, 0), candidates));
+      for (const auto& f : r.which)
+        if (f.effect == "effect0") return f.detectable;
+      return 0.0;
+    };
+    const double d0 = detectable_of({0, 1, 2}), d5 = detectable_of({0, 1, 2, 5});
+    ASSERT_TRUE(std::isfinite(d0) && d0 > 0) << d0;
+    if (!std::isfinite(d5)) continue;
+    ++finite, alone += d0, beside += d5;
+    for (double times : {0.5, 1.0}) {
+      World w(world);
+      w.read_strength = 6;
+      DiagnosisData d = w.data(w.experiment(4300, 0, times * d5), {0, 1, 2, 5});
+      for (auto& c : d.candidates) c.max_strength = 20;
+      const bool right = diagnose(d).verdict == "effect0";
+      (times == 1.0 ? named : named_half) += right;
+    }
+  }
+  std::printf(
+      "early bump detectable beside a later bump in %d of %d worlds: from %.2f on average there, %.2f without it; "
+      "named at it %d, at half of it %d\n",
+      finite, trials, beside / finite, alone / finite, named, named_half);
+  ASSERT_GE(finite, trials / 2);
+  // (The fourth candidate's Bonferroni share alone raises it by 3%: z_c from 2.94 to 3.02.)
+  EXPECT_GT(beside, 1.1 * alone);
+  // 0.8 of the worlds, within the binomial band the lone candidates' test allows.
+  EXPECT_GE(named, int(0.62 * finite));
+  EXPECT_LE(named, int(0.95 * finite));
+  EXPECT_LE(named_half, int(0.35 * finite));
 }
 
 TEST(Diagnosis, RepeatedDropsNameAnEffectOneDropCannot) {
@@ -193,14 +240,16 @@ TEST(Diagnosis, RepeatedDropsNameAnEffectOneDropCannot) {
   };
   for (unsigned seed = 1; seed <= unsigned(trials); ++seed) {
     const unsigned world = 4100 + seed * 11;
-    World null_one(world);
+    World null_one(world), null_four(world);
+    null_one.read_strength = null_four.read_strength =
+        6;  // the signatures read at the end of the fit's range, beyond the detectable strengths
     const double detectable_one = bump(diagnose(null_one.data(null_one.experiment(4300, -1, 0), {0, 1, 2}))).detectable;
-    World null_four(world);
     const DiagnosisResult quiet = diagnose(of_four(null_four.data(averaged(null_four, -1, 0), {0, 1, 2})));
     quiet_four += quiet.verdict == "no significant gap";
     const double s = bump(quiet).detectable;
     ratio += s / detectable_one / trials;
     World one(world + 1), four(world + 1);
+    one.read_strength = four.read_strength = 6;
     named_one += diagnose(one.data(one.experiment(4300, 0, s), {0, 1, 2})).verdict == "effect0";
     const DiagnosisResult r = diagnose(of_four(four.data(averaged(four, 0, s), {0, 1, 2})));
     named_four += r.verdict == "effect0";
@@ -751,7 +800,13 @@ TEST(DiagnosisPower, TheShareOfARealisticRangeAtOrBeyondTheDetectableStrength) {
 TEST(DiagnosisPower, AStrengthBeyondTheRangeTheFitSpansIsNeverDetectable) {
   // A mode beyond the candidate's range would be pinned at its end, and a pinned fit is never named: with the
   // range cut to half the detectable strength, that strength is infinite ("never"); the others' stay as they were.
+  // Nor is a strength beyond the strongest the signature was read at claimed: the same world with its signatures
+  // read at 1, below every detectable strength (2-4), detects none.
+  World low(3007);
+  const DiagnosisResult read_low = diagnose(low.data(low.experiment(4300, -1, 0), {0, 1, 2}));
+  for (const auto& f : read_low.which) EXPECT_TRUE(std::isinf(f.detectable)) << f.effect << " " << f.detectable;
   World w(3007);
+  w.read_strength = 6;
   DiagnosisData d = w.data(w.experiment(4300, -1, 0), {0, 1, 2});
   auto detectable_of = [](const DiagnosisResult& r, const std::string& effect) {
     return std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == effect; })
