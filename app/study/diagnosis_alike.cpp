@@ -62,7 +62,7 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
     // this is the lowest criterion), beats the criterion's −2 and both improvement tests (the likelihood
     // ratio at the chi-square's scale, |ŝ| > z_c packing sd) and clears its interval's floor. c's mode
     // scatters by the larger of its likelihood width at s (the signature's own variance added to the base's)
-    // and the packings' sd at s; the noise along every u is scaled with it.
+    // and the packings' sd at s; each rival's gain by its own (rival_sd).
     auto named_share = [&](double s) {
       if (!(length[c] > 0)) return 0.0;
       Eigen::MatrixXd sigma = sigma0;
@@ -94,9 +94,9 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
     };
     // The smallest |s| named 80% of the time, of either sign the effect takes (the larger of the two):
     // stepped up from nothing by 10% a step to the range's end, then bisected. Not beyond the strongest
-    // strength the signature was read at: the response there is an extrapolation, and an effect whose
-    // response bends (a restitution that saturates, a rolling resistance k takes up) is fitted far from its
-    // truth (on the tiny case's drawn benchmark, wet restitution at 2.5 times its strength read by 5-7 sd).
+    // strength the signature was read at: the response there is an extrapolation, and where it bends (a
+    // restitution that saturates, a rolling resistance k takes up) the fit lands far from the truth, which
+    // the linear model above cannot see (docs/diagnosis.md, "never").
     auto smallest = [&](double sign, double top) {
       const double start = 1e-3 * top;
       double below = 0.0;
