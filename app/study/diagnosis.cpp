@@ -168,10 +168,6 @@ DiagnosisResult diagnose(const DiagnosisData& d) {
 
   set_detectable_strengths(r.which, d.candidates, signature, sigma0, dmu, chi2_scale,
                            d.alpha / double(d.candidates.size()));
-  // A strength beyond the range the fit spans is never named: its mode would be pinned at the range's end.
-  for (size_t e = 0; e < r.which.size(); ++e)
-    if (const auto& c = d.candidates[e]; r.which[e].detectable >= std::max(c.highest(), -c.lowest()))
-      r.which[e].detectable = std::numeric_limits<double>::infinity();
   r.alike = alike_candidates(d, r.which, signature, sigma0, dmu);
 
   std::stable_sort(r.which.begin(), r.which.end(),

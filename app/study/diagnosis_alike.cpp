@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -11,6 +12,19 @@
 #include "app/study/diagnosis_grids.hpp"
 
 namespace cohesim::app::diag {
+namespace {
+
+// A signature g whitened by the covariance llt factors, with its part along k's own direction dmu (whitened
+// the same way) taken out: k is refitted with every candidate.
+Eigen::VectorXd whitened_without_k(const Eigen::LLT<Eigen::MatrixXd>& llt, const Eigen::VectorXd& dmu,
+                                   const Eigen::VectorXd& g) {
+  Eigen::VectorXd wk = llt.matrixL().solve(dmu);
+  if (wk.norm() > 0) wk.normalize();
+  Eigen::VectorXd w = llt.matrixL().solve(g);
+  return w - wk * wk.dot(w);
+}
+
+}  // namespace
 
 void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vector<DiagnosisData::Candidate>& candidates,
                               const std::vector<Eigen::VectorXd>& signature, const Eigen::MatrixXd& sigma0,
@@ -23,16 +37,10 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
   // The geometry of the competition: each candidate's signature whitened by the base's covariance with k's
   // own direction taken out (k is refitted with every candidate), as a unit vector u and its length.
   const Eigen::LLT<Eigen::MatrixXd> llt0(sigma0);
-  auto whiten = [&](const Eigen::LLT<Eigen::MatrixXd>& llt, const Eigen::VectorXd& g) {
-    Eigen::VectorXd wk = llt.matrixL().solve(dmu);
-    if (wk.norm() > 0) wk.normalize();
-    Eigen::VectorXd w = llt.matrixL().solve(g);
-    return Eigen::VectorXd(w - wk * wk.dot(w));
-  };
   Eigen::MatrixXd u = Eigen::MatrixXd::Zero(m, Eigen::Index(n));
   std::vector<double> length(n, 0.0);
   for (size_t a = 0; a < n; ++a) {
-    const Eigen::VectorXd w = whiten(llt0, signature[a]);
+    const Eigen::VectorXd w = whitened_without_k(llt0, dmu, signature[a]);
     length[a] = w.norm();
     if (length[a] > 0) u.col(Eigen::Index(a)) = w / length[a];
   }
@@ -47,7 +55,9 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
   for (Eigen::Index q = 0; q < kDraws; ++q)
     for (Eigen::Index j = 0; j < m; ++j) draws(j, q) = unit(rng);
   const Eigen::MatrixXd noise = u.transpose() * draws;  // [candidate, draw]
-  auto one_sided = [&](size_t a) { return !(candidates[a].lowest() < 0); };
+  std::vector<uint8_t> one_sided(n);
+  for (size_t a = 0; a < n; ++a) one_sided[a] = !(candidates[a].lowest() < 0);
+  const double gain_floor = std::max(4.0, z_c * z_c * chi2_scale);  // the criterion's −2, the likelihood ratio
   // Each rival's gain scatters as its own fit does over the packings (its packing sd under no effect, times
   // |w|: the noise along its u as measured), at least as the chi-square's scale has it.
   std::vector<double> rival_sd(n);
@@ -68,12 +78,11 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
       Eigen::MatrixXd sigma = sigma0;
       sigma.diagonal() += (s * sd_g).cwiseAbs2();
       const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-      const double w_s = whiten(llt, signature[c]).norm();
+      const double w_s = whitened_without_k(llt, dmu, signature[c]).norm();
       if (!(w_s > 0)) return 0.0;
       const double sigma_s = std::sqrt(chi2_scale) / w_s;
       const double sd_s = held_between(fit.sd_at, fit.packing_sd, s);
       const double tau = std::max(sigma_s, sd_s) * length[c];
-      const double gain_floor = std::max(4.0, z_c * z_c * chi2_scale);
       int named = 0;
       for (Eigen::Index q = 0; q < kDraws; ++q) {
         const double t_c = s * length[c] + tau * noise(Eigen::Index(c), q);
@@ -86,7 +95,7 @@ void set_detectable_strengths(std::vector<CandidateFit>& which, const std::vecto
           if (a == c) continue;
           const double t_a =
               s * length[c] * gram(Eigen::Index(a), Eigen::Index(c)) + rival_sd[a] * noise(Eigen::Index(a), q);
-          best = (one_sided(a) && t_a <= 0) || t_a * t_a < t_c * t_c;
+          best = (one_sided[a] && t_a <= 0) || t_a * t_a < t_c * t_c;
         }
         named += best;
       }
@@ -134,12 +143,9 @@ std::vector<DiagnosisResult::Alike> alike_candidates(const DiagnosisData& d, con
     return std::string(where);
   };
   const Eigen::LLT<Eigen::MatrixXd> llt(sigma0);
-  Eigen::VectorXd wk = llt.matrixL().solve(dmu);
-  if (wk.norm() > 0) wk.normalize();
   std::vector<Eigen::VectorXd> w;
   for (const auto& g : signature) {
-    Eigen::VectorXd v = llt.matrixL().solve(g);
-    v -= wk * wk.dot(v);
+    const Eigen::VectorXd v = whitened_without_k(llt, dmu, g);
     w.push_back(v.norm() > 0 ? Eigen::VectorXd(v.normalized()) : v);
   }
   // Where two candidates' (standardised) signatures differ most: the measurement that would separate them.

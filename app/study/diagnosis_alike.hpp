@@ -20,8 +20,9 @@ namespace cohesim::app::diag {
 // z_c² the χ²₁ quantile at `tail`), with |ŝ| beyond its interval floor's reach and of the sign drawn. The noise
 // is white in that space, scaled along c so that c's mode scatters by the larger of its likelihood width at s
 // (the signature's own variance added to the base's) and the packings' sd at s, and along each rival by its own
-// packing sd under no effect (at least the chi-square's scale). Only strengths up to the strongest the
-// signature was read at are searched: beyond, the response is extrapolated.
+// packing sd under no effect (at least the chi-square's scale). Only strengths inside the fit's range and up to
+// the strongest the signature was read at are searched: a mode beyond the range would be pinned at its end and
+// never named, and beyond the strongest read the response is extrapolated.
 // `which` and `candidates` in the same order; `signature` each candidate's response per unit strength, sigma0
 // the base's covariance at its k, dmu k's own direction in the observables there, `tail` the improvement
 // test's level (alpha over the candidates).
