@@ -53,6 +53,11 @@
 # `cohesim diagnose --power`, or a diagnosis.json) times a factor uniform in --draw-factor LO:HI (default 1:1:
 # exactly there, where the effect should be named in 80% of the draws); --draw-fixed-camera gives every drawn
 # experiment the middle of the camera ranges, the camera such a power table is made for.
+# --draw-own-power makes each drawn effect at the detectable strength of its own experiment instead: first its
+# null twin (the same packing, true k, camera and base set, no effect; into DIR/draw<S>/twins) is made and
+# diagnosed, then the effect is made at the detectable strength that diagnosis reports for it (the sign drawn),
+# the strength the report says is named in 80% of such experiments. An effect its twin calls never detectable
+# is left out (listed). The twins are scored as nulls. Needs --draw-power (it picks the effects and signs).
 # --base-sets B (default 1) diagnoses experiment i against base set i mod B: base set b's packings are seeds
 # 1 + 100 b on (`diagnose --seed-base`), its signatures paired with them. Every experiment diagnosed against
 # one base shares that base's own error (the seed mean of a few packings is off the mean of all by about
@@ -63,7 +68,7 @@
 #   bench/withheld_effects.sh [--ranks N] [--out DIR] [--cache DIR] [--only NAME,NAME] [--effects LIST] [--stage make|diagnose|all]
 #                             [--noise SD] [--read table|clip] [--metrics LIST] [--drops N] [--outside-candidates] [--ship]
 #                             [--every-frame-until T] [--first-seed N] [--draw N --seed S [--draw-kinds LIST]]
-#                             [--draw-power FILE [--draw-factor LO:HI]] [--draw-fixed-camera] [--base-sets B]
+#                             [--draw-power FILE [--draw-factor LO:HI] [--draw-own-power]] [--draw-fixed-camera] [--base-sets B]
 #                             [--camera FILE.calib.toml] [--size WxH] [--tiny]
 #                             [--build DIR]
 #                             [--case FILE --k GRID --signature-k K --signature-seeds N --k-true K --cells '[X,Y,Z]' --duration T]
@@ -79,7 +84,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build ranks=1 out=$here/runs/bench-withheld cache=$here/runs/cache only="" effects=all stage=all
 case_file=$here/assets/cases/paper-85C-quick.toml k_grid=6000:11000:1000 k_sig=9000 sig_seeds=2 k_true=9000 cells="" duration=1.0 noise=0.002 read=table metrics="" outside_candidates=0 drops=1 ship=0 every_frame="" first_seed=101
 draw=0 draw_seed="" draw_kinds=effect:0.7,null:0.2,outside:0.1 camera="" size="" tiny=0
-draw_power="" draw_factor=1:1 draw_fixed_camera=0 base_sets=1
+draw_power="" draw_factor=1:1 draw_fixed_camera=0 draw_own_power=0 base_sets=1
 while (($#)); do
   case $1 in
     --ranks) ranks=$2; shift 2 ;;
@@ -111,6 +116,7 @@ while (($#)); do
     --draw-power) draw_power=$2; shift 2 ;;
     --draw-factor) draw_factor=$2; shift 2 ;;
     --draw-fixed-camera) draw_fixed_camera=1; shift ;;
+    --draw-own-power) draw_own_power=1; shift ;;
     --base-sets) base_sets=$2; shift 2 ;;
     --camera) camera=$2; shift 2 ;;
     --size) size=$2; shift 2 ;;
@@ -179,14 +185,19 @@ if ((draw > 0)); then
     mv "$out/draw.txt.part" "$out/draw.txt"
   fi
   mapfile -t experiments < "$out/draw.txt"
-elif [[ -n $draw_seed || -n $draw_power ]] || ((draw_fixed_camera)); then
-  echo "withheld_effects.sh: --seed, --draw-power and --draw-fixed-camera are a draw's (--draw N --seed S); the fixed suite's packings are --first-seed" >&2; exit 2
+elif [[ -n $draw_seed || -n $draw_power ]] || ((draw_fixed_camera || draw_own_power)); then
+  echo "withheld_effects.sh: --seed, --draw-power, --draw-own-power and --draw-fixed-camera are a draw's (--draw N --seed S); the fixed suite's packings are --first-seed" >&2; exit 2
 fi
 diagnoses=$out/diagnoses-noise$noise
 [[ $read == clip ]] && diagnoses=$out/diagnoses-clip${metrics:+-${metrics//,/-}}
 [[ -z $metrics || $read == clip ]] || { echo "withheld_effects.sh: --metrics is for --read clip (a table gives its velocities)" >&2; exit 2; }
 [[ $drops =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --drops must be a whole number >= 1, not '$drops'" >&2; exit 2; }
 [[ $first_seed =~ ^[1-9][0-9]*$ ]] || { echo "withheld_effects.sh: --first-seed must be a whole number >= 1, not '$first_seed'" >&2; exit 2; }
+if ((draw_own_power)); then
+  [[ -n $draw_power ]] || { echo "withheld_effects.sh: --draw-own-power needs --draw-power FILE (it picks the effects and their signs)" >&2; exit 2; }
+  ((drops == 1 && outside_candidates == 0)) || { echo "withheld_effects.sh: --draw-own-power is for one drop and the library's candidates" >&2; exit 2; }
+  [[ $stage == all ]] || { echo "withheld_effects.sh: --draw-own-power makes and diagnoses in turn (--stage all)" >&2; exit 2; }
+fi
 ((drops > 1)) && diagnoses+=-drops$drops
 ((base_sets > 1)) && diagnoses+=-bases$base_sets
 [[ -z $every_frame || $read == clip ]] || { echo "withheld_effects.sh: --every-frame-until is for --read clip (a table has no frames)" >&2; exit 2; }
@@ -217,28 +228,98 @@ use_shipped=0
 selected() { [[ -z $only ]] || [[ ",$only," == *",$1,"* ]]; }
 drop_name() { if (($2 > 1)); then echo "$1.drop$2"; else echo "$1"; fi; }  # experiment NAME's drop Q
 
+runner=()
+if ((ranks > 1)); then
+  runner=(mpirun --oversubscribe -n "$ranks")
+  ((EUID == 0)) && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
+fi
+# synth_experiment DIR ARGS K SEED OPTICS: one experiment made by cohesim synth into DIR (its log DIR.log), at true
+# k K from packing SEED; OPTICS (a drawn camera, `scale=F blur=B ...`) or empty for the base camera.
+synth_experiment() {
+  local dir=$1 args=$2 k=$3 seed=$4 optics=$5
+  local extra=(${size:+--size "$size"})
+  [[ -n $camera && -z $optics ]] && extra+=(--camera "$camera")
+  if [[ -n $optics ]]; then
+    local -A optic=()
+    local item
+    for item in $optics; do optic[${item%%=*}]=${item#*=}; done
+    printf 'mm_per_px = %s\nsurface_row = %s\n' "$(awk -v m="$base_mm" -v f="${optic[scale]}" 'BEGIN { printf "%.6g", m * f }')" \
+      "$base_row" > "$dir.camera.calib.toml"
+    extra+=(--camera "$dir.camera.calib.toml" --blur "${optic[blur]}" --noise "${optic[noise]}" --gradient "${optic[gradient]}" --vignette "${optic[vignette]}")
+  fi
+  rm -rf "$dir" "$dir.truth.toml"
+  # shellcheck disable=SC2086  # the synth arguments are words
+  "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=$k" \
+    "${extra[@]}" --seed "$seed" --quiet --out "$dir" > "$dir.log" 2>&1 ||
+    { echo "withheld_effects.sh: synth $(basename "$dir") failed:" >&2; tail -5 "$dir.log" >&2; exit 1; }
+}
+# diagnose_experiment INTO INDEX DIR...: the blind diagnosis of the experiment(s) DIR... (an experiment's drops)
+# into INTO (its log INTO.log), against base set INDEX mod B.
+diagnose_experiment() {
+  local into=$1 index=$2 dir
+  shift 2
+  local against=()
+  for dir in "$@"; do
+    [[ $read == clip ]] && against+=(--against "$dir/footage.mp4") || against+=(--against "$dir/velocity.csv")
+  done
+  [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"} ${every_frame:+--every-frame-until "$every_frame"}) || against+=(--noise "$noise")
+  "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" "${user_candidates[@]}" --k "$k_grid" --seeds 3 \
+    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --seed-base $((1 + 100 * (index % base_sets))) \
+    --cache "$cache" --out "$into" > "$into.log" 2>&1 ||
+    { echo "withheld_effects.sh: diagnose $(basename "$into") failed:" >&2; tail -5 "$into.log" >&2; exit 1; }
+}
+
+# --draw-own-power: each effect's strength is the detectable strength its null twin's diagnosis reports.
+if ((draw_own_power)); then
+  twins=$out/twins
+  mkdir -p "$twins/experiments" "$twins/diagnoses"
+  echo "== the null twins (the same packing, k, camera and base set, no effect), made and diagnosed"
+  own=()
+  index=-1
+  for row in "${experiments[@]}"; do
+    IFS='|' read -r name kind args k_row optics packing <<<"$row"
+    index=$((index + 1))
+    if [[ $kind != effect ]] || ! selected "$name"; then own+=("$row"); continue; fi
+    effect=${args#--effect }
+    drawn=${effect#*=} effect=${effect%%=*}
+    dir=$twins/experiments/$name
+    [[ -f $dir/velocity.csv ]] || synth_experiment "$dir" "" "$k_row" "$packing" "$optics"
+    [[ -f $twins/diagnoses/$name/diagnosis.json ]] || diagnose_experiment "$twins/diagnoses/$name" "$index" "$dir"
+    # The twin's detectable strength for the drawn effect, with the drawn sign; "never" when it has none.
+    strength=$(python3 -c '
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+t = next((w.get("detectable") for w in d["which"] if w["effect"] == sys.argv[2]), None)
+print("never" if t is None or not math.isfinite(t) or t <= 0 else f"{math.copysign(t, float(sys.argv[3])):.6g}")' \
+      "$twins/diagnoses/$name/diagnosis.json" "$effect" "$drawn")
+    echo "$name: its twin $(grep -m1 '^verdict' "$twins/diagnoses/$name.log"); $effect detectable from $strength"
+    # An effect never detectable in its twin stays in the list (the base sets go by position), not made.
+    if [[ $strength == never ]]; then own+=("$name|never|$args|$k_row|$optics|$packing"); continue; fi
+    own+=("$name|effect|--effect $effect=$strength|$k_row|$optics|$packing")
+  done
+  experiments=("${own[@]}")
+  twin_rows=()
+  for row in "${experiments[@]}"; do
+    IFS='|' read -r name kind _ <<<"$row"
+    [[ $kind == effect || $kind == never ]] && twin_rows+=("$name|null|")
+  done
+  echo "== the twins' scoreboard (nulls)"
+  python3 "$here/bench/withheld_scoreboard.py" "$twins" "$twins/diagnoses" "${twin_rows[@]}" > "$twins/scoreboard.txt"
+  tail -3 "$twins/scoreboard.txt"
+fi
+
 if [[ $stage != diagnose ]]; then
   echo "== generating the experiments (cohesim synth, k = $( ((draw > 0)) && echo "drawn, one each" || echo "$k_true"), grid $cells, $duration s)"
   seed=$first_seed
   for row in "${experiments[@]}"; do
     IFS='|' read -r name kind args k_row optics packing <<<"$row"
     s=${packing:-$seed}; seed=$((seed + 1))
-    selected "$name" || continue
-    # A drawn experiment's own true k and camera; the fixed suite's are k_true and the base camera.
-    synth_extra=(${size:+--size "$size"})
-    [[ -n $camera && -z $optics ]] && synth_extra+=(--camera "$camera")
-    if [[ -n $optics ]]; then
-      declare -A optic=()
-      for item in $optics; do optic[${item%%=*}]=${item#*=}; done
-      cam=$out/experiments/$name.camera.calib.toml
-      printf 'mm_per_px = %s\nsurface_row = %s\n' "$(awk -v m="$base_mm" -v f="${optic[scale]}" 'BEGIN { printf "%.6g", m * f }')" \
-        "$base_row" > "$cam"
-      synth_extra+=(--camera "$cam" --blur "${optic[blur]}" --noise "${optic[noise]}" --gradient "${optic[gradient]}" --vignette "${optic[vignette]}")
-    fi
+    if ! selected "$name" || [[ $kind == never ]]; then continue; fi
     for ((q = 1; q <= drops; q++)); do
       drop=$(drop_name "$name" $q)
       dir=$out/experiments/$drop
-      if [[ -f $dir/velocity.csv ]]; then echo "$drop: made"; continue; fi
+      # Made already, with these arguments (a draw's own-power strength is known only once its twin is diagnosed).
+      if [[ -f $dir/velocity.csv && $(cat "$out/experiments/$drop.kind" 2>/dev/null) == "$kind|$args" ]]; then echo "$drop: made"; continue; fi
       rm -rf "$dir" "$dir.truth.toml"
       if ((use_shipped)) && [[ -f $shipped/$drop/velocity.csv && -f $shipped/$drop.truth.toml ]]; then
         cp -r "$shipped/$drop" "$dir" && cp "$shipped/$drop.truth.toml" "$dir.truth.toml"
@@ -247,10 +328,7 @@ if [[ $stage != diagnose ]]; then
         continue
       fi
       start=$SECONDS
-      # shellcheck disable=SC2086  # the synth arguments are words
-      "$cohesim" synth "$case_file" $args --set "grid.cells=$cells" --set "run.duration=$duration" --set "cohesion.k=${k_row:-$k_true}" \
-        "${synth_extra[@]}" --seed "$((s + 100 * (q - 1)))" --quiet --out "$dir" > "$out/experiments/$drop.log" 2>&1 ||
-        { echo "withheld_effects.sh: synth $drop failed:" >&2; tail -5 "$out/experiments/$drop.log" >&2; exit 1; }
+      synth_experiment "$dir" "$args" "${k_row:-$k_true}" "$((s + 100 * (q - 1)))" "$optics"
       printf '%s|%s\n' "$kind" "$args" > "$out/experiments/$drop.kind"
       echo "$drop: made in $((SECONDS - start)) s (seed $((s + 100 * (q - 1))))"
     done
@@ -274,28 +352,16 @@ if ((ship)); then
 fi
 [[ $stage == make ]] && exit 0
 echo "== diagnosing them blind ($ranks rank(s), reading the $read, cache $cache)"
-runner=()
-if ((ranks > 1)); then
-  runner=(mpirun --oversubscribe -n "$ranks")
-  ((EUID == 0)) && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # Open MPI refuses root otherwise
-fi
 diagnosis_start=$SECONDS
 index=-1
 for row in "${experiments[@]}"; do
   IFS='|' read -r name kind args _ <<<"$row"
   index=$((index + 1))
-  selected "$name" || continue
+  if ! selected "$name" || [[ $kind == never ]]; then continue; fi
   start=$SECONDS
-  against=()
-  for ((q = 1; q <= drops; q++)); do
-    dir=$out/experiments/$(drop_name "$name" $q)
-    [[ $read == clip ]] && against+=(--against "$dir/footage.mp4") || against+=(--against "$dir/velocity.csv")
-  done
-  [[ $read == clip ]] && against+=(${metrics:+--metrics "$metrics"} ${every_frame:+--every-frame-until "$every_frame"}) || against+=(--noise "$noise")
-  "${runner[@]}" "$cohesim" diagnose "$case_file" "${against[@]}" --effects "$effects" "${user_candidates[@]}" --k "$k_grid" --seeds 3 \
-    --signature-k "$k_sig" --signature-seeds "$sig_seeds" --seed-base $((1 + 100 * (index % base_sets))) \
-    --cache "$cache" --out "$diagnoses/$name" > "$diagnoses/$name.log" 2>&1 ||
-    { echo "withheld_effects.sh: diagnose $name failed:" >&2; tail -5 "$diagnoses/$name.log" >&2; exit 1; }
+  dirs=()
+  for ((q = 1; q <= drops; q++)); do dirs+=("$out/experiments/$(drop_name "$name" $q)"); done
+  diagnose_experiment "$diagnoses/$name" "$index" "${dirs[@]}"
   echo "$name: $(grep -m1 '^verdict' "$diagnoses/$name.log") in $((SECONDS - start)) s"
 done
 echo "diagnosis of the suite: $((SECONDS - diagnosis_start)) s"
@@ -303,4 +369,6 @@ echo "diagnosis of the suite: $((SECONDS - diagnosis_start)) s"
 echo "== scoreboard"
 scored=()
 for row in "${experiments[@]}"; do IFS='|' read -r name kind args _ <<<"$row"; scored+=("$name|$kind|$args"); done
-python3 "$here/bench/withheld_scoreboard.py" "$out" "$diagnoses" "${scored[@]}"
+own_flag=()
+((draw_own_power)) && own_flag=(--own-power)
+python3 "$here/bench/withheld_scoreboard.py" "${own_flag[@]}" "$out" "$diagnoses" "${scored[@]}"

@@ -2,7 +2,7 @@
 """The withheld-effect benchmark's scoreboard: each experiment's truth (DIR.truth.toml, written by
 `cohesim synth`, never read by the diagnosis) against its diagnosis (diagnosis.json).
 
-  withheld_scoreboard.py OUT DIAGNOSES 'name|kind|synth args' ...
+  withheld_scoreboard.py [--own-power] OUT DIAGNOSES 'name|kind|synth args' ...
 
 OUT/experiments holds the experiments and their truths, DIAGNOSES/<name>/diagnosis.json the diagnoses.
 
@@ -11,6 +11,9 @@ candidate). Scored so:
   effect:  top-1 right (the verdict names withheld effects only: one of a mixture's two, or both, "a + b"),
            and apart from it the ranking's first (the candidate with the best criterion is a withheld one,
            whether or not the verdict names it: the ranking is right where the verdict withholds its word),
+           with --own-power (every effect made at the detectable strength its null twin's diagnosis reports:
+           `withheld_effects.sh --draw-own-power`) the share named right, against the 80% that strength means;
+           kind `never` is an effect its twin called never detectable, not made, only counted;
            each named strength inside its reported interval,
            the gap's shrinkage of the named effect (its gap_reduction: 1 - chi2 after / chi2 before, both
            read under the same variances);
@@ -130,7 +133,12 @@ def pinned_at_grid_end(d, k_fit):
 
 
 def main():
-    out, diagnoses, rows = sys.argv[1], sys.argv[2], sys.argv[3:]
+    args = sys.argv[1:]
+    own_power = bool(args) and args[0] == "--own-power"
+    if own_power:
+        args = args[1:]
+    out, diagnoses, rows = args[0], args[1], args[2:]
+    never = sum(1 for row in rows if row.split("|", 2)[1] == "never")
     lines, score = [], {"effect": [], "null": [], "outside": [], "unseen": [], "own_cause": []}
     ranked, k_inside = [], []
     per_effect = {}  # withheld effect -> [(named right, detectable by the diagnosis's own word)]
@@ -267,6 +275,12 @@ def main():
               f"{sum(r for r, _ in near)} = {sum(r for r, _ in near) / len(near):.0%} (target 70-90%; the 90% binomial band "
               f"about 80% for {len(near)}: {lo / len(near):.0%}-{hi / len(near):.0%}), it or an effect flagged alike to it "
               f"in {sum(a for _, a in near)}")
+    if own_power and e:
+        right = sum(r for r, _, _, _ in e)
+        lo, hi = binomial_band(len(e), 0.8)
+        print(f"made at the detectable strength its null twin's diagnosis reports ({len(e)}; {never} more never detectable "
+              f"in their twins, not made): named right in {right} = {right / len(e):.0%} (target 70-90%; the 90% binomial "
+              f"band about 80% for {len(e)}: {lo / len(e):.0%}-{hi / len(e):.0%})")
     if covered:
         c = len(covered)
         s_in = sum(i and not pinned for i, _, pinned in covered)
