@@ -51,6 +51,24 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
   return any ? strengths : std::vector<double>();
 }
 
+std::vector<double> strengths_to_read_for_power(const DiagnosisResult& r, const DiagnosisData& d,
+                                                const std::vector<const EffectInfo*>& physical,
+                                                const std::function<bool(const EffectInfo&, double)>& runnable) {
+  std::vector<double> strengths(physical.size(), 0.0);
+  bool any = false;
+  for (size_t q = 0; q < physical.size(); ++q) {
+    const DiagnosisData::Candidate& c = d.candidates[q];
+    const auto fit =
+        std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
+    if (fit == r.which.end() || !std::isfinite(fit->detectable) || !(fit->detectable > 0)) continue;
+    const double step = read_again_step(*physical[q]), weakest = c.weakest_read();
+    const double at = std::max(1.0, std::round(std::abs(fit->detectable) / step)) * step;
+    if (std::isfinite(weakest) && at < weakest * (1 - 1e-9) && runnable(*physical[q], at))
+      strengths[q] = at, any = true;
+  }
+  return any ? strengths : std::vector<double>();
+}
+
 std::vector<bool> physical_to_run_on_more_packings(const DiagnosisResult& r, const DiagnosisData& d, size_t physical,
                                                    size_t packings) {
   if (!r.gap || !r.mixture || !r.mixture->explains) return {};

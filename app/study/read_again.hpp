@@ -31,6 +31,17 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
                                             const std::vector<const EffectInfo*>& physical,
                                             const std::function<bool(const EffectInfo&, double)>& runnable);
 
+// Per physical candidate (`physical`, the first of data.candidates), the strength to run its signature at again
+// for its detectable strength, or 0; empty when there is none. A detectable strength below the weakest strength
+// read is claimed from the response scaled down linearly from it to 0, and a response not linear there is not
+// what an experiment at that strength shows: a cohesion range holds the nearest pairs first, and at half its
+// default moves a blob two to four times as far as half its default's response, the way a larger k does. It is
+// read at the detectable strength, rounded to the step and at least one step, when that is weaker than every
+// strength read and runnable.
+std::vector<double> strengths_to_read_for_power(const DiagnosisResult& r, const DiagnosisData& d,
+                                                const std::vector<const EffectInfo*>& physical,
+                                                const std::function<bool(const EffectInfo&, double)>& runnable);
+
 // Per physical candidate (the first `physical` of data.candidates), whether to run its signature on the base's
 // packings it was not run on, up to `packings`, at every strength it was read at: a physical member of the
 // pair named. A pair is fixed along its two signatures only by what differs between them, and where these

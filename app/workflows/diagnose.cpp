@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -443,19 +444,6 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     // 3. The diagnosis.
     r = diagnose(d);
   });
-  if (o.power) {
-    others_left = true;
-    told_to_ranks(world, {}, physical_effects);
-    DiagnoseOutcome outcome{true, out, r, grid, e.names.size(), true, power_table(r.which), power_k};
-    char what[400];
-    std::snprintf(what, sizeof what,
-                  "For %zu observables of %s with their noise, at k = %g J/m^3 (the base at k = %g to %g, %d packings "
-                  "each, and the signatures there: the experiment's own values are not read), against %s.",
-                  e.names.size(), o.against.front().c_str(), power_k, grid.front(), grid.back(), o.seeds,
-                  o.case_file.c_str());
-    write_power_report(out, outcome.power, what);
-    return outcome;
-  }
   // A physical candidate whose fit lies beyond every strength its signature was run at (the response extended
   // linearly past its last read) is run again near its fit, and the diagnosis made again with that strength
   // read too: a release twice its default's moves the blob less than twice as far.
@@ -473,6 +461,53 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
     }
     return runs;
   };
+  // The runs of a read-again ask (`asked.again`, per physical candidate) added as further strengths read, each
+  // with a line for the report from `why` (the candidate, the strength): and the diagnosis made again.
+  auto read_levels = [&](const Asked& asked,
+                         const std::function<std::string(const DiagnosisData::Candidate&, double)>& why) {
+    const std::vector<Member> runs = run_asked(asked);
+    size_t next = 0;
+    for (size_t q = 0; q < asked.again.size(); ++q) {
+      if (!(asked.again[q] > 0)) continue;
+      DiagnosisData::Candidate& c = d.candidates[q];
+      read_again_at.push_back(why(c, asked.again[q]));
+      DiagnosisData::Candidate::Level level{asked.again[q], {}};
+      for (int s = 0; s < signature_seeds; ++s) level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
+      c.more.push_back(std::move(level));
+    }
+    r = diagnose(d);
+  };
+  // A detectable strength below every strength its signature was read at rests on the response scaled down
+  // linearly to 0: the signature is read there too and the diagnosis made again (strengths_to_read_for_power),
+  // for the power table and the full diagnosis alike.
+  telling_the_others_on_failure([&] {
+    for (int round = 0; round < kReadAgainRounds; ++round) {
+      Asked asked;
+      asked.again = strengths_to_read_for_power(r, d, physical_effects, runnable);
+      if (asked.empty()) break;
+      read_levels(asked, [&](const DiagnosisData::Candidate& c, double at) {
+        const CandidateFit& was =
+            *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
+        char line[200];
+        std::snprintf(line, sizeof line, "%s run again at %g%s: detectable from %g, below the strengths read",
+                      c.effect.c_str(), at, unit_suffix(c.effect).c_str(), was.detectable);
+        return std::string(line);
+      });
+    }
+  });
+  if (o.power) {
+    others_left = true;
+    told_to_ranks(world, {}, physical_effects);
+    DiagnoseOutcome outcome{true, out, r, grid, e.names.size(), true, power_table(r.which), power_k};
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "For %zu observables of %s with their noise, at k = %g J/m^3 (the base at k = %g to %g, %d packings "
+                  "each, and the signatures there: the experiment's own values are not read), against %s.",
+                  e.names.size(), o.against.front().c_str(), power_k, grid.front(), grid.back(), o.seeds,
+                  o.case_file.c_str());
+    write_power_report(out, outcome.power, what);
+    return outcome;
+  }
   auto index_of = [&](const std::string& effect) {
     return size_t(
         std::find_if(d.candidates.begin(), d.candidates.end(), [&](const auto& c) { return c.effect == effect; }) -
@@ -511,25 +546,15 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
       Asked asked;
       asked.again = strengths_to_read_again(r, d, physical_effects, runnable);
       if (asked.empty()) break;
-      const std::vector<Member> runs = run_asked(asked);
-      size_t next = 0;
-      for (size_t q = 0; q < asked.again.size(); ++q) {
-        if (!(asked.again[q] > 0)) continue;
-        DiagnosisData::Candidate& c = d.candidates[q];
+      read_levels(asked, [&](const DiagnosisData::Candidate& c, double at) {
         const CandidateFit& was =
             *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
-        const bool below = asked.again[q] < c.weakest_read();
         char line[200];
         std::snprintf(line, sizeof line, "%s run again at %g%s: fitted %g [%g, %g], %s the strengths read",
-                      c.effect.c_str(), asked.again[q], unit_suffix(c.effect).c_str(), was.strength, was.low, was.high,
-                      below ? "below" : "beyond");
-        read_again_at.push_back(line);
-        DiagnosisData::Candidate::Level level{asked.again[q], {}};
-        for (int s = 0; s < signature_seeds; ++s)
-          level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
-        c.more.push_back(std::move(level));
-      }
-      r = diagnose(d);
+                      c.effect.c_str(), at, unit_suffix(c.effect).c_str(), was.strength, was.low, was.high,
+                      at < c.weakest_read() ? "below" : "beyond");
+        return std::string(line);
+      });
     }
     read_the_pair_together();
     // The pair named, its physical members run on the rest of the base's packings at every strength they were

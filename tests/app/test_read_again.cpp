@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -106,6 +107,36 @@ TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitLiesOutsideTheStrengthsRead) 
   EXPECT_EQ(again(0.0328, 0.07, true, [](const EffectInfo&, double s) { return s < 0.06; }), 0.0);
   d.candidates[0].more.push_back({0.075, {}});
   EXPECT_EQ(again(0.0328, 0.07), 0.0);  // read there already
+}
+
+TEST(Diagnosis, ASignatureIsReadAgainWhereItsDetectableStrengthLiesBelowTheStrengthsRead) {
+  // Rolling resistance read at its default, 0.05 (a step of 0.0125). A detectable strength below it is claimed
+  // from the response scaled down linearly: the signature is read there, rounded to the step, gap or none.
+  const EffectInfo info{"rolling_resistance", "", "", 0.05, false};
+  DiagnosisData d;
+  DiagnosisData::Candidate c;
+  c.effect = "rolling_resistance", c.strength = 0.05;
+  d.candidates.push_back(c);
+  auto again = [&](double detectable, std::function<bool(const EffectInfo&, double)> runnable = nullptr) {
+    DiagnosisResult r;
+    r.gap = false;
+    CandidateFit f;
+    f.effect = "rolling_resistance", f.detectable = detectable;
+    r.which.push_back(f);
+    const std::vector<double> s = strengths_to_read_for_power(
+        r, d, {&info}, runnable ? runnable : [](const EffectInfo&, double) { return true; });
+    return s.empty() ? 0.0 : s[0];
+  };
+  EXPECT_NEAR(again(0.02), 0.025, 1e-12);    // at the detectable strength, rounded
+  EXPECT_NEAR(again(0.04), 0.0375, 1e-12);   // rounded down
+  EXPECT_NEAR(again(0.004), 0.0125, 1e-12);  // at least one step
+  EXPECT_EQ(again(0.048), 0.0);              // rounds to the strength read
+  EXPECT_EQ(again(0.08), 0.0);               // beyond it: the strongest read caps the claim instead
+  EXPECT_EQ(again(std::numeric_limits<double>::infinity()), 0.0);  // never detectable: nothing to check
+  EXPECT_EQ(again(0.02, [](const EffectInfo&, double s) { return s > 0.03; }), 0.0);  // not runnable there
+  d.candidates[0].more.push_back({0.025, {}});
+  EXPECT_EQ(again(0.02), 0.0);               // read there already
+  EXPECT_NEAR(again(0.004), 0.0125, 1e-12);  // and below that too
 }
 
 TEST(Diagnosis, APairNamedIsRunOnTheRestOfThePackings) {
