@@ -255,6 +255,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
       {"skipped", in.skipped},
       {"user_candidates", user},
       {"read_again", in.read_again},
+      {"read_for_power", in.read_for_power},
       {"verdict", r.verdict},
       {"signature_grid_k", in.signature_k},
       {"seeds", in.seeds},
@@ -350,6 +351,7 @@ void write_diagnosis_report(const fs::path& out, const DiagnosisReport& in) {
   for (const auto& [name, changes] : in.user_candidates)
     md << "\n" << name << " is a change of the case, " << changes << " at strength 1.\n";
   for (const auto& s : in.read_again) md << "\n" << s << " (the diagnosis above reads it there too).\n";
+  for (const auto& s : in.read_for_power) md << "\n" << s << " (for the detectable strengths alone).\n";
   for (const auto& s : in.skipped) md << "\nnot a candidate here: " << s << "\n";
   md << "\n## How far\n\n";
   for (const auto& m : metrics) md << "![" << m << "](curves-" << m << ".png)\n\n";

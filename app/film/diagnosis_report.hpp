@@ -28,6 +28,9 @@ struct DiagnosisReport {
   std::vector<std::pair<std::string, std::string>> user_candidates;
   // Physical signatures run again near their fit, which lay beyond the strengths read: "effect run again at ...".
   std::vector<std::string> read_again;
+  // Physical signatures read again for the power table alone, where a detectable strength lay below the
+  // strengths read: "effect read again at ...".
+  std::vector<std::string> read_for_power;
   double signature_k = 0;
   int seeds = 0, signature_seeds = 0;
   const BlobMap* map = nullptr;  // a clip's: where the filmed and simulated silhouettes differ (DIR/blob_map.png)

@@ -463,38 +463,56 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   };
   // The runs of a read-again ask (`asked.again`, per physical candidate) added as further strengths read, each
   // with a line for the report from `why` (the candidate, the strength): and the diagnosis made again.
-  auto read_levels = [&](const Asked& asked,
-                         const std::function<std::string(const DiagnosisData::Candidate&, double)>& why) {
+  std::vector<std::string> read_for_power;
+  auto read_levels_into = [&](DiagnosisData& into, DiagnosisResult& result, std::vector<std::string>& lines,
+                              const Asked& asked,
+                              const std::function<std::string(const DiagnosisData::Candidate&, double)>& why) {
     const std::vector<Member> runs = run_asked(asked);
     size_t next = 0;
     for (size_t q = 0; q < asked.again.size(); ++q) {
       if (!(asked.again[q] > 0)) continue;
-      DiagnosisData::Candidate& c = d.candidates[q];
-      read_again_at.push_back(why(c, asked.again[q]));
+      DiagnosisData::Candidate& c = into.candidates[q];
+      lines.push_back(why(c, asked.again[q]));
       DiagnosisData::Candidate::Level level{asked.again[q], {}};
       for (int s = 0; s < signature_seeds; ++s) level.runs.push_back(e.read(fs::path(member_dir(cache, runs[next++]))));
       c.more.push_back(std::move(level));
     }
-    r = diagnose(d);
+    result = diagnose(into);
+  };
+  auto read_levels = [&](const Asked& asked,
+                         const std::function<std::string(const DiagnosisData::Candidate&, double)>& why) {
+    read_levels_into(d, r, read_again_at, asked, why);
   };
   // A detectable strength below every strength its signature was read at rests on the response scaled down
-  // linearly to 0: the signature is read there too and the diagnosis made again (strengths_to_read_for_power),
-  // for the power table and the full diagnosis alike.
+  // linearly to 0: the signature is read there too and the detectable strengths found again
+  // (strengths_to_read_for_power). Into a copy of the data: these reads set the power table and never a name,
+  // which stays that of the reads the diagnosis asks for near its own fits.
+  DiagnosisData d_power = d;
+  DiagnosisResult r_power = r;
+  const std::vector<std::vector<double>> strengths_run_before_power = strengths_run;
   telling_the_others_on_failure([&] {
     for (int round = 0; round < kReadAgainRounds; ++round) {
       Asked asked;
-      asked.again = strengths_to_read_for_power(r, d, physical_effects, runnable);
+      asked.again = strengths_to_read_for_power(r_power, d_power, physical_effects, runnable);
       if (asked.empty()) break;
-      read_levels(asked, [&](const DiagnosisData::Candidate& c, double at) {
-        const CandidateFit& was =
-            *std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
+      read_levels_into(d_power, r_power, read_for_power, asked, [&](const DiagnosisData::Candidate& c, double at) {
+        const CandidateFit& was = *std::find_if(r_power.which.begin(), r_power.which.end(),
+                                                [&](const CandidateFit& f) { return f.effect == c.effect; });
         char line[200];
-        std::snprintf(line, sizeof line, "%s run again at %g%s: detectable from %g, below the strengths read",
+        std::snprintf(line, sizeof line, "%s read again at %g%s: detectable from %g, below the strengths read",
                       c.effect.c_str(), at, unit_suffix(c.effect).c_str(), was.detectable);
         return std::string(line);
       });
     }
   });
+  strengths_run = strengths_run_before_power;  // the diagnosis's own reads (more packings go by them)
+  // Each candidate's detectable strength, the power reads' (the later reads near a fit leave it as it is).
+  auto with_power_detectable = [&](DiagnosisResult& into) {
+    for (CandidateFit& f : into.which)
+      for (const CandidateFit& p : r_power.which)
+        if (p.effect == f.effect) f.detectable = p.detectable;
+  };
+  with_power_detectable(r);
   if (o.power) {
     others_left = true;
     told_to_ranks(world, {}, physical_effects);
@@ -605,8 +623,9 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
   }
   std::vector<std::pair<std::string, std::string>> user_listed;
   for (const UserCandidate& u : user) user_listed.emplace_back(u.name, u.written);
-  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, read_again_at, grid[at], o.seeds,
-                               signature_seeds, map.get()});
+  with_power_detectable(r);
+  write_diagnosis_report(out, {o.case_file, o.against, e, d, r, skipped, user_listed, read_again_at, read_for_power,
+                               grid[at], o.seeds, signature_seeds, map.get()});
   return DiagnoseOutcome{true, out, r, grid, e.names.size(), false, power_table(r.which), 0};
 }
 
