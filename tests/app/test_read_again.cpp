@@ -76,13 +76,21 @@ TEST(Diagnosis, AResponseThatSaturatesBoundsItsStrengthFromBelow) {
   EXPECT_GE(covered, 16);
 }
 
-TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitLiesOutsideTheStrengthsRead) {
-  // Rolling resistance's default is 0.05 (a step of 0.0125): its signature read there alone.
-  const EffectInfo info{"rolling_resistance", "", "", 0.05, false};
+namespace {
+// Rolling resistance's signature read at its default alone, 0.05 (a step of 0.0125), and a case that runs anything.
+const EffectInfo kRollingResistance{"rolling_resistance", "", "", 0.05, false};
+DiagnosisData rolling_resistance_read_at_default() {
   DiagnosisData d;
   DiagnosisData::Candidate c;
   c.effect = "rolling_resistance", c.strength = 0.05;
   d.candidates.push_back(c);
+  return d;
+}
+bool any_runnable(const EffectInfo&, double) { return true; }
+}  // namespace
+
+TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitLiesOutsideTheStrengthsRead) {
+  DiagnosisData d = rolling_resistance_read_at_default();
   auto again = [&](double strength, double top, bool gap = true,
                    std::function<bool(const EffectInfo&, double)> runnable = nullptr) {
     DiagnosisResult r;
@@ -90,8 +98,8 @@ TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitLiesOutsideTheStrengthsRead) 
     CandidateFit f;
     f.effect = "rolling_resistance", f.strength = strength, f.low = 0.5 * strength, f.high = top;
     r.which.push_back(f);
-    const std::vector<double> s = strengths_to_read_again(
-        r, d, {&info}, runnable ? runnable : [](const EffectInfo&, double) { return true; });
+    const std::vector<double> s =
+        strengths_to_read_again(r, d, {&kRollingResistance}, runnable ? runnable : any_runnable);
     return s.empty() ? 0.0 : s[0];
   };
   EXPECT_NEAR(again(0.0328, 0.07), 0.075,
@@ -110,21 +118,17 @@ TEST(Diagnosis, ASignatureIsRunAgainOnlyWhereItsFitLiesOutsideTheStrengthsRead) 
 }
 
 TEST(Diagnosis, ASignatureIsReadAgainWhereItsDetectableStrengthLiesBelowTheStrengthsRead) {
-  // Rolling resistance read at its default, 0.05 (a step of 0.0125). A detectable strength below it is claimed
-  // from the response scaled down linearly: the signature is read there, rounded to the step, gap or none.
-  const EffectInfo info{"rolling_resistance", "", "", 0.05, false};
-  DiagnosisData d;
-  DiagnosisData::Candidate c;
-  c.effect = "rolling_resistance", c.strength = 0.05;
-  d.candidates.push_back(c);
+  // A detectable strength below the strength read is claimed from the response scaled down linearly: the
+  // signature is read there, rounded to the step, gap or none.
+  DiagnosisData d = rolling_resistance_read_at_default();
   auto again = [&](double detectable, std::function<bool(const EffectInfo&, double)> runnable = nullptr) {
     DiagnosisResult r;
     r.gap = false;
     CandidateFit f;
     f.effect = "rolling_resistance", f.detectable = detectable;
     r.which.push_back(f);
-    const std::vector<double> s = strengths_to_read_for_power(
-        r, d, {&info}, runnable ? runnable : [](const EffectInfo&, double) { return true; });
+    const std::vector<double> s =
+        strengths_to_read_for_power(r, d, {&kRollingResistance}, runnable ? runnable : any_runnable);
     return s.empty() ? 0.0 : s[0];
   };
   EXPECT_NEAR(again(0.02), 0.025, 1e-12);    // at the detectable strength, rounded
