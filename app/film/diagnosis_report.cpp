@@ -146,7 +146,7 @@ std::string power_markdown(const std::vector<PowerRow>& rows) {
         "to the same data; *never* where no strength up to the strongest its signature was read at "
         "(--signature-strengths) is named that often: k or another candidate takes up its signature, or its "
         "scatter over the packings grows as fast as its mean. A physical effect's strength below the weakest its "
-        "signature was read at is read there first (the runs listed as run again). *Of it detectable*: the share of "
+        "signature was read at is read there first (the runs listed as read again). *Of it detectable*: the share of "
         "the effect's realistic range (docs/effects.md), taken as uniform, at or beyond it; 0% means no "
         "realistic strength of it can be told from these data.\n";
   return md.str();

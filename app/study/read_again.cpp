@@ -8,6 +8,17 @@ namespace cohesim::app {
 
 double read_again_step(const EffectInfo& e) { return 0.25 * e.default_strength; }
 
+namespace {
+// A strength `s` below the weakest read, as a level to read: rounded to the step, at least one step; 0 when that
+// is not weaker than every strength read or the case cannot run it.
+double level_below(const EffectInfo& e, double s, double weakest,
+                   const std::function<bool(const EffectInfo&, double)>& runnable) {
+  const double step = read_again_step(e);
+  const double at = std::max(1.0, std::round(s / step)) * step;
+  return std::isfinite(weakest) && at < weakest * (1 - 1e-9) && runnable(e, at) ? at : 0.0;
+}
+}  // namespace
+
 std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const DiagnosisData& d,
                                             const std::vector<const EffectInfo*>& physical,
                                             const std::function<bool(const EffectInfo&, double)>& runnable) {
@@ -33,11 +44,9 @@ std::vector<double> strengths_to_read_again(const DiagnosisResult& r, const Diag
       // A fit below half the weakest strength read rests on the response scaled down linearly from it to 0; a
       // response not linear there (a release's moves a blob more than in proportion at a fifth of its default)
       // is read at the fit, rounded to the step, at least one step.
-      if (f.effect == c.effect && f.strength > 0 && std::isfinite(weakest) && f.strength < 0.5 * weakest &&
-          !(strengths[q] > 0)) {
-        const double at = std::max(1.0, std::round(f.strength / step)) * step;
-        if (at < weakest * (1 - 1e-9) && runnable(*physical[q], at)) strengths[q] = at, any = true;
-      }
+      if (f.effect == c.effect && f.strength > 0 && f.strength < 0.5 * weakest && !(strengths[q] > 0))
+        if (const double at = level_below(*physical[q], f.strength, weakest, runnable); at > 0)
+          strengths[q] = at, any = true;
       if (f.effect != c.effect || !(f.top > 1.25 * read)) continue;
       const double s = f.strength > 1.25 * read ? f.strength : f.top;
       for (double n = std::min(std::round(s / step), std::floor(c.highest() / step + 1e-9));
@@ -61,9 +70,7 @@ std::vector<double> strengths_to_read_for_power(const DiagnosisResult& r, const 
     const auto fit =
         std::find_if(r.which.begin(), r.which.end(), [&](const CandidateFit& f) { return f.effect == c.effect; });
     if (fit == r.which.end() || !std::isfinite(fit->detectable) || !(fit->detectable > 0)) continue;
-    const double step = read_again_step(*physical[q]), weakest = c.weakest_read();
-    const double at = std::max(1.0, std::round(std::abs(fit->detectable) / step)) * step;
-    if (std::isfinite(weakest) && at < weakest * (1 - 1e-9) && runnable(*physical[q], at))
+    if (const double at = level_below(*physical[q], fit->detectable, c.weakest_read(), runnable); at > 0)
       strengths[q] = at, any = true;
   }
   return any ? strengths : std::vector<double>();

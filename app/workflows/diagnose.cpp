@@ -512,8 +512,8 @@ DiagnoseOutcome run_diagnosis(const DiagnoseOptions& o, const MpiWorld& world, c
       for (const CandidateFit& p : r_power.which)
         if (p.effect == f.effect) f.detectable = p.detectable;
   };
-  with_power_detectable(r);
   if (o.power) {
+    with_power_detectable(r);
     others_left = true;
     told_to_ranks(world, {}, physical_effects);
     DiagnoseOutcome outcome{true, out, r, grid, e.names.size(), true, power_table(r.which), power_k};
