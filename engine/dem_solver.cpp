@@ -235,7 +235,8 @@ void DemSolver::pair_forces(bool update_history) {
       }
     }
     // Near-pair forces (near_pair.hpp) on the pairs within reach, touching or not, after the contacts: the
-    // list holds all pairs closer than skin/2 beyond contact, which the effects' checks keep above the reach.
+    // list holds every pair within reach (advance() rebuilds it before one could come that near unlisted; the
+    // effects' checks keep the reach at most skin/2).
     ia = ib = i0;
     for (uint32_t s0 = off[i0], s1; near && s0 < off[i1]; s0 = s1) {
       s1 = next_piece(off, i1, s0, ia, ib);
@@ -433,7 +434,12 @@ void DemSolver::rebuild_neighbors(bool rolling) {
 
 void DemSolver::advance(int64_t steps) {
   const double dt = settings_.dt, half = 0.5 * dt;
-  const double limit2 = 0.25 * settings_.neighbor_skin * settings_.neighbor_skin;
+  // The list is rebuilt once some particle has moved more than (skin − reach)/2 from its reference position:
+  // two particles then come at most skin − reach closer, so that a pair not listed (farther than skin beyond
+  // contact at the build) is still farther than the reach of the near-pair forces (0 without them: no contact
+  // goes unlisted).
+  const double limit = 0.5 * (settings_.neighbor_skin - settings_.contact.near_reach());
+  const double limit2 = limit * limit;
   const bool rolling = settings_.contact.rolling();
   bool flags[2] = {false, false};  // "a particle left its skin" in step s, alternating by parity
   auto& p = particles_;

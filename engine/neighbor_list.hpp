@@ -3,7 +3,8 @@
 // A half list in CSR form: the partners of particle i are partner[offset[i] .. offset[i+1]), each j > i
 // in storage order, and every pair with |x_i − x_j| < R_i + R_j + skin is listed. The list stays valid
 // until some particle has moved more than skin/2 since the build (then no pair can have come closer than
-// R_i + R_j unseen). Particles are sorted by cell before each build, so neighbours are close in memory.
+// R_i + R_j unseen), or (skin − reach)/2 where near-pair forces act up to a gap `reach` (DemSolver::advance).
+// Particles are sorted by cell before each build, so neighbours are close in memory.
 //
 // Each slot carries the pair's contact history (tangential spring, rolling torque), carried over from
 // the previous list by particle identity, and the force/torque the pair put on the partner j in the last
@@ -30,7 +31,7 @@ class NeighborList {
   size_t builds() const { return builds_; }
 
   // Positions at the last build; the list must be rebuilt once some particle has moved more than skin/2
-  // from its reference position (valid() is false before the first build).
+  // from its reference position, less half the near-pair forces' reach (valid() is false before the first build).
   const std::vector<Vec3>& reference_position() const { return reference_position_; }
   bool valid(size_t particle_count) const { return builds_ > 0 && reference_position_.size() == particle_count; }
 

@@ -15,6 +15,11 @@ inline constexpr const char* kBuildTarget = COHESIM_BUILD_TARGET;
 // last bits; DEM-only runs, packings included, compute the same bits as under 2).
 inline constexpr int kArithmeticRevision = 3;
 
+// The revision of the neighbour list's rule where near-pair forces act (lubrication, the cohesion range), in the
+// cache key of those cases alone: the others compute the same bits under it. 2: the list rebuilt once a
+// particle moved (skin − reach)/2, not skin/2, so that no pair within reach goes unlisted.
+inline constexpr int kNearPairRevision = 2;
+
 // What a cache key adds for this build: the arithmetic's revision, and " build=<target>" for any build but the
 // reference (Release, x86-64-v3), so that its packings and runs never pass for the reference's.
 inline std::string build_key_suffix() {

@@ -15,6 +15,7 @@
 #include "engine/file_util.hpp"
 #include "engine/run.hpp"
 #include "engine/run_manifest.hpp"
+#include "engine/simulation.hpp"
 #include "engine/text_hash.hpp"
 #include "engine/version.hpp"
 
@@ -26,7 +27,10 @@ std::string case_hash(const Case& c_in) {
   Case c = c_in;
   c.name = "member";
   c.run.threads = 0;
-  return text_hash(case_to_toml(c) + build_key_suffix());  // another build's run is another draw of the case
+  // Another build's run is another draw of the case; so is one whose near pairs were listed by another rule.
+  const std::string near =
+      dem_settings_from_case(c).contact.near_forces() ? " near_pairs=" + std::to_string(kNearPairRevision) : "";
+  return text_hash(case_to_toml(c) + build_key_suffix() + near);
 }
 
 std::string member_dir(const std::string& cache, const Member& m) {

@@ -190,6 +190,44 @@ TEST(EffectPhysics, LubricationSlowsTwoApproachingSpheresAsTheFilmIntegralSays) 
   EXPECT_GT(rate * std::log(h0 / 1e-6), 0.5 * v0);  // the film takes more than half the speed
 }
 
+TEST(EffectPhysics, LubricationActsOnAPairTheListDidNotHoldWhenItWasBuilt) {
+  // Two spheres farther apart than the skin when the list is built, approaching each other: they are not
+  // listed, and each moves less than skin/2 before they are within the lubrication's reach. The list must be
+  // rebuilt before then ((skin − reach)/2 of travel), or the film acts only once they nearly touch; from the
+  // cut-off on, v(h) = v0 − (6πμR*²/m*) ln(h_c/h) as above.
+  Case cs;
+  cs.fluid.enabled = false;
+  const double cutoff = 2.5e-5;
+  apply_overrides(cs, {{"effects.lubrication.enabled", "true"},
+                       {"effects.lubrication.strength", "2.5e-5"},
+                       {"effects.lubrication.min_gap", "1e-7"}});
+  ContactLaw law = test::law(0.5, 0.3);
+  apply_contact_effects(cs, law);
+  test::World w(law, 1e-6);
+  ASSERT_LE(cutoff, 0.5 * w.settings.neighbor_skin);
+  const double r = test::kRadius, h0 = w.settings.neighbor_skin + 2e-6, v0 = 0.02;
+  w.add({0, 0, 0}, {0.5 * v0, 0, 0});
+  w.add({2 * r + h0, 0, 0}, {-0.5 * v0, 0, 0});
+  DemSolver dem = w.build();
+  const double r_eff = 0.5 * r, m_eff = 0.5 * w.particles.mass[0];
+  const double rate = 6.0 * kPi * cs.fluid.viscosity * r_eff * r_eff / m_eff;
+  std::vector<double> checks = {2e-5, 1e-5, 5e-6};
+  size_t next = 0;
+  for (int step = 0; step < 200000 && next < checks.size(); ++step) {
+    dem.advance(1);
+    const auto& p = dem.particles();
+    const size_t i = test::index_of(p, 0), j = test::index_of(p, 1);
+    const double gap = p.position[j].x - p.position[i].x - 2 * r;
+    if (gap <= checks[next]) {
+      const double v = p.velocity[i].x - p.velocity[j].x;
+      EXPECT_NEAR(v, v0 - rate * std::log(cutoff / gap), 0.01 * v0) << "gap " << gap;
+      ++next;
+    }
+  }
+  EXPECT_EQ(next, checks.size()) << "the spheres stopped before the last gap";
+  EXPECT_GT(rate * std::log(cutoff / 1e-5), 0.05 * v0);  // the film has taken 5% of the speed by 10 µm
+}
+
 TEST(EffectPhysics, CohesionRangePullsAcrossAGapBelowTheRangeOnly) {
   Case cs;
   cs.fluid.enabled = false;
