@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "engine/case.hpp"
 #include "engine/contact_law.hpp"
@@ -86,6 +88,39 @@ double released_sphere_speed(double a, double b, double c, double f, double t) {
   return r / m * sum;
 }
 
+// Two spheres approaching each other at v0 from a gap h0 under lubrication alone (its cut-off `cutoff`, its
+// minimum gap 0.1 µm), no liquid: the film's rate 6πμR*²/m* and the relative speed when the gap first falls
+// below each of `gaps`.
+struct Approach {
+  double rate = 0;                            // m/s: the speed the film takes per unit of ln(h0 / h)
+  std::vector<std::pair<double, double>> at;  // (gap, relative speed)
+};
+Approach approach_under_lubrication(double cutoff, double h0, double v0, const std::vector<double>& gaps) {
+  Case cs;
+  cs.fluid.enabled = false;
+  apply_overrides(cs, {{"effects.lubrication.enabled", "true"},
+                       {"effects.lubrication.strength", exact(cutoff)},
+                       {"effects.lubrication.min_gap", "1e-7"}});
+  ContactLaw law = test::law(0.5, 0.3);
+  apply_contact_effects(cs, law);
+  test::World w(law, 1e-6);
+  const double r = test::kRadius;
+  w.add({0, 0, 0}, {0.5 * v0, 0, 0});
+  w.add({2 * r + h0, 0, 0}, {-0.5 * v0, 0, 0});
+  DemSolver dem = w.build();
+  Approach out;
+  const double r_eff = 0.5 * r, m_eff = 0.5 * w.particles.mass[0];
+  out.rate = 6.0 * kPi * cs.fluid.viscosity * r_eff * r_eff / m_eff;
+  for (int step = 0; step < 200000 && out.at.size() < gaps.size(); ++step) {
+    dem.advance(1);
+    const auto& p = dem.particles();
+    const size_t i = test::index_of(p, 0), j = test::index_of(p, 1);
+    const double gap = p.position[j].x - p.position[i].x - 2 * r;
+    if (gap <= gaps[out.at.size()]) out.at.emplace_back(gap, p.velocity[i].x - p.velocity[j].x);
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST(EffectPhysics, TalbotInversionReproducesTheExponentialRelaxation) {
@@ -157,37 +192,15 @@ TEST(EffectPhysics, BassetForceMatchesTheExactSolutionOfASphereReleasedFromRest)
 
 TEST(EffectPhysics, LubricationSlowsTwoApproachingSpheresAsTheFilmIntegralSays) {
   // m* dv/dt = −6πμR*² v/h and dh/dt = −v give v(h) = v0 − (6πμR*²/m*) ln(h0/h).
-  Case cs;
-  cs.fluid.enabled = false;
-  apply_overrides(cs, {{"effects.lubrication.enabled", "true"},
-                       {"effects.lubrication.strength", "2.5e-5"},
-                       {"effects.lubrication.min_gap", "1e-7"}});
-  ContactLaw law = test::law(0.5, 0.3);
-  apply_contact_effects(cs, law);
-  test::World w(law, 1e-6);
-  const double r = test::kRadius, h0 = 2e-5, v0 = 0.02;
-  w.add({0, 0, 0}, {0.5 * v0, 0, 0});
-  w.add({2 * r + h0, 0, 0}, {-0.5 * v0, 0, 0});
-  DemSolver dem = w.build();
-  const double r_eff = 0.5 * r, m_eff = 0.5 * w.particles.mass[0];
-  const double rate = 6.0 * kPi * cs.fluid.viscosity * r_eff * r_eff / m_eff;
-  std::vector<double> checks = {1e-5, 5e-6, 2e-6, 1e-6};
-  size_t next = 0;
-  for (int step = 0; step < 200000 && next < checks.size(); ++step) {
-    dem.advance(1);
-    const auto& p = dem.particles();
-    const size_t i = test::index_of(p, 0), j = test::index_of(p, 1);
-    const double gap = p.position[j].x - p.position[i].x - 2 * r;
-    if (gap <= checks[next]) {
-      const double v = p.velocity[i].x - p.velocity[j].x;
-      std::printf("lubrication: gap %.3g m, v %.5g m/s, film integral %.5g m/s\n", gap, v,
-                  v0 - rate * std::log(h0 / gap));
-      EXPECT_NEAR(v, v0 - rate * std::log(h0 / gap), 0.01 * v0) << "gap " << gap;
-      ++next;
-    }
+  const double h0 = 2e-5, v0 = 0.02;
+  const Approach a = approach_under_lubrication(2.5e-5, h0, v0, {1e-5, 5e-6, 2e-6, 1e-6});
+  ASSERT_EQ(a.at.size(), 4u) << "the spheres stopped before the last gap";
+  for (const auto& [gap, v] : a.at) {
+    std::printf("lubrication: gap %.3g m, v %.5g m/s, film integral %.5g m/s\n", gap, v,
+                v0 - a.rate * std::log(h0 / gap));
+    EXPECT_NEAR(v, v0 - a.rate * std::log(h0 / gap), 0.01 * v0) << "gap " << gap;
   }
-  EXPECT_EQ(next, checks.size()) << "the spheres stopped before the last gap";
-  EXPECT_GT(rate * std::log(h0 / 1e-6), 0.5 * v0);  // the film takes more than half the speed
+  EXPECT_GT(a.rate * std::log(h0 / 1e-6), 0.5 * v0);  // the film takes more than half the speed
 }
 
 TEST(EffectPhysics, LubricationActsOnAPairTheListDidNotHoldWhenItWasBuilt) {
@@ -195,37 +208,13 @@ TEST(EffectPhysics, LubricationActsOnAPairTheListDidNotHoldWhenItWasBuilt) {
   // listed, and each moves less than skin/2 before they are within the lubrication's reach. The list must be
   // rebuilt before then ((skin − reach)/2 of travel), or the film acts only once they nearly touch; from the
   // cut-off on, v(h) = v0 − (6πμR*²/m*) ln(h_c/h) as above.
-  Case cs;
-  cs.fluid.enabled = false;
-  const double cutoff = 2.5e-5;
-  apply_overrides(cs, {{"effects.lubrication.enabled", "true"},
-                       {"effects.lubrication.strength", "2.5e-5"},
-                       {"effects.lubrication.min_gap", "1e-7"}});
-  ContactLaw law = test::law(0.5, 0.3);
-  apply_contact_effects(cs, law);
-  test::World w(law, 1e-6);
-  ASSERT_LE(cutoff, 0.5 * w.settings.neighbor_skin);
-  const double r = test::kRadius, h0 = w.settings.neighbor_skin + 2e-6, v0 = 0.02;
-  w.add({0, 0, 0}, {0.5 * v0, 0, 0});
-  w.add({2 * r + h0, 0, 0}, {-0.5 * v0, 0, 0});
-  DemSolver dem = w.build();
-  const double r_eff = 0.5 * r, m_eff = 0.5 * w.particles.mass[0];
-  const double rate = 6.0 * kPi * cs.fluid.viscosity * r_eff * r_eff / m_eff;
-  std::vector<double> checks = {2e-5, 1e-5, 5e-6};
-  size_t next = 0;
-  for (int step = 0; step < 200000 && next < checks.size(); ++step) {
-    dem.advance(1);
-    const auto& p = dem.particles();
-    const size_t i = test::index_of(p, 0), j = test::index_of(p, 1);
-    const double gap = p.position[j].x - p.position[i].x - 2 * r;
-    if (gap <= checks[next]) {
-      const double v = p.velocity[i].x - p.velocity[j].x;
-      EXPECT_NEAR(v, v0 - rate * std::log(cutoff / gap), 0.01 * v0) << "gap " << gap;
-      ++next;
-    }
-  }
-  EXPECT_EQ(next, checks.size()) << "the spheres stopped before the last gap";
-  EXPECT_GT(rate * std::log(cutoff / 1e-5), 0.05 * v0);  // the film has taken 5% of the speed by 10 µm
+  const double cutoff = 2.5e-5, v0 = 0.02;
+  const double skin = test::World(test::law(0.5, 0.3), 1e-6).settings.neighbor_skin;
+  ASSERT_LE(cutoff, 0.5 * skin);
+  const Approach a = approach_under_lubrication(cutoff, skin + 2e-6, v0, {2e-5, 1e-5, 5e-6});
+  ASSERT_EQ(a.at.size(), 3u) << "the spheres stopped before the last gap";
+  for (const auto& [gap, v] : a.at) EXPECT_NEAR(v, v0 - a.rate * std::log(cutoff / gap), 0.01 * v0) << "gap " << gap;
+  EXPECT_GT(a.rate * std::log(cutoff / 1e-5), 0.05 * v0);  // the film has taken 5% of the speed by 10 µm
 }
 
 TEST(EffectPhysics, CohesionRangePullsAcrossAGapBelowTheRangeOnly) {
