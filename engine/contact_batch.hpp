@@ -39,6 +39,11 @@ struct ContactBatch {
   // outputs: force on i, torques on i and j
   alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity];
   alignas(64) double tix[kCapacity], tiy[kCapacity], tiz[kCapacity], tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
+  // near pairs (near_pair.hpp): x_i − x_j, v_i − v_j, radii in; the force on i out
+  alignas(64) double near_dx[kCapacity], near_dy[kCapacity], near_dz[kCapacity];
+  alignas(64) double near_dvx[kCapacity], near_dvy[kCapacity], near_dvz[kCapacity];
+  alignas(64) double near_ri[kCapacity], near_rj[kCapacity];
+  alignas(64) double near_fx[kCapacity], near_fy[kCapacity], near_fz[kCapacity];
 };
 
 // Geometry and relative velocity as LIGGGHTS's surface_model_default.h: n points from j to i,

@@ -174,8 +174,9 @@ void DemSolver::pair_forces(bool update_history) {
     size_t ia = i0, ib = i0;
     for (uint32_t s0 = off[i0], s1; s0 < off[i1]; s0 = s1) {
       s1 = next_piece(off, i1, s0, ia, ib);
-      // Touching pairs keep their history only if they touched at the last evaluation as well.
-      size_t count = 0;
+      // Touching pairs keep their history only if they touched at the last evaluation as well. The pairs within
+      // the near-pair forces' reach, touching or not, are listed too.
+      size_t count = 0, near_count = 0;
       for (size_t i = ia; i <= ib; ++i) {
         const Vec3 xi = x[i];
         const double ri = rad[i];
@@ -190,6 +191,14 @@ void DemSolver::pair_forces(bool update_history) {
           b.owner[count] = uint32_t(i);
           b.dx[count] = d.x, b.dy[count] = d.y, b.dz[count] = d.z;
           count += touch;
+          if (near) {
+            const double reach = radsum + near_reach;
+            const bool close = d2 < reach * reach;
+            near_flag[s] = close;
+            b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
+            b.near_dx[near_count] = d.x, b.near_dy[near_count] = d.y, b.near_dz[near_count] = d.z;
+            near_count += close;
+          }
         }
       }
       b.count = count;
@@ -233,36 +242,28 @@ void DemSolver::pair_forces(bool update_history) {
         if constexpr (Rolling) rolling[s] = {b.qx[c], b.qy[c], b.qz[c]};
         if constexpr (Wet) wet_damping[s] = b.wet_gamma[c];
       }
-    }
-    // Near-pair forces (near_pair.hpp) on the pairs within reach, touching or not, after the contacts: the
-    // list holds every pair within reach (advance() rebuilds it before one could come that near unlisted; the
-    // effects' checks keep the reach at most skin/2).
-    ia = ib = i0;
-    for (uint32_t s0 = off[i0], s1; near && s0 < off[i1]; s0 = s1) {
-      s1 = next_piece(off, i1, s0, ia, ib);
-      size_t near_count = 0;
-      for (size_t i = ia; i <= ib; ++i) {
-        const uint32_t lo = std::max(off[i], s0), hi = std::min(off[i + 1], s1);
-        for (uint32_t s = lo; s < hi; ++s) {
-          const Vec3 d = x[i] - x[partner[s]];
-          const double reach = rad[i] + rad[partner[s]] + near_reach;
-          const bool close = dot(d, d) < reach * reach;
-          near_flag[s] = close;
-          b.near_slot[near_count] = s, b.near_owner[near_count] = uint32_t(i);
-          near_count += close;
+      if (near) {
+        for (size_t c = 0; c < near_count; ++c) {
+          const uint32_t i = b.near_owner[c], j = partner[b.near_slot[c]];
+          const Vec3 dv = v[i] - v[j];
+          b.near_dvx[c] = dv.x, b.near_dvy[c] = dv.y, b.near_dvz[c] = dv.z;
+          b.near_ri[c] = rad[i], b.near_rj[c] = rad[j];
         }
-      }
-      for (size_t c = 0; c < near_count; ++c) {
-        const uint32_t s = b.near_slot[c], i = b.near_owner[c], j = partner[s];
-        const Vec3 d = x[i] - x[j];
-        const double r = std::sqrt(dot(d, d));
-        const Vec3 en = d * (1.0 / r);
-        const double r_eff = rad[i] * rad[j] / (rad[i] + rad[j]);
-        const Vec3 f = en * near_pair_force(law, r - rad[i] - rad[j], dot(v[i] - v[j], en), r_eff);
-        fi[i - i0] += f;
-        near_force[s] = -f;
+        resolve_near_pairs(law, b, near_count);
+        for (size_t c = 0; c < near_count; ++c)  // the force on the partner, −f
+          near_force[b.near_slot[c]] = {-b.near_fx[c], -b.near_fy[c], -b.near_fz[c]};
       }
     }
+    // Near-pair forces (near_pair.hpp) on the pairs within reach, added after the block's contacts, in slot
+    // order (a slot not within reach adds its stale force times 0). The list holds every pair within reach
+    // (advance() rebuilds it before one could come that near unlisted; the effects' checks keep the reach at
+    // most skin/2).
+    for (size_t i = i0; near && i < i1; ++i)
+      for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
+        const double close = double(near_flag[s]);
+        fi[i - i0].x -= near_force[s].x * close, fi[i - i0].y -= near_force[s].y * close,
+            fi[i - i0].z -= near_force[s].z * close;
+      }
     for (size_t i = i0; i < i1; ++i) {
       particles_.force[i] = fi[i - i0];
       particles_.torque[i] = ti[i - i0];
@@ -393,19 +394,28 @@ void DemSolver::compute_forces(bool update_history) {
   const Vec3* __restrict pf = nl.partner_force.data();
   const Vec3* __restrict pt = nl.partner_torque.data();
   const Vec3* __restrict nf = nl.near_force.data();
-  // Summed in registers and without a branch: a slot that does not touch adds its stale force times 0.
-  // That leaves the sum's bits as they were, since a sum that starts from +0 is never −0 (x + 0 = x).
-  for (size_t j = begin; j < end; ++j) {
-    Vec3 f = p.force[j], t = p.torque[j];
-    for (uint32_t r = rev_off[j]; r < rev_off[j + 1]; ++r) {
-      const uint32_t s = rev_slot[r];
-      if (near && near_flag[s]) f += nf[s];
-      const double on = double(touching[s]);
-      f.x += pf[s].x * on, f.y += pf[s].y * on, f.z += pf[s].z * on;
-      t.x += pt[s].x * on, t.y += pt[s].y * on, t.z += pt[s].z * on;
+  // Summed in registers and without a branch: a slot that does not touch (or is not near) adds its stale
+  // force times 0, ±0, which leaves every sum's bits as they were (x + ±0 = x).
+  auto partner_sums = [&]<bool Near>() {
+    for (size_t j = begin; j < end; ++j) {
+      Vec3 f = p.force[j], t = p.torque[j];
+      for (uint32_t r = rev_off[j]; r < rev_off[j + 1]; ++r) {
+        const uint32_t s = rev_slot[r];
+        if constexpr (Near) {
+          const double close = double(near_flag[s]);
+          f.x += nf[s].x * close, f.y += nf[s].y * close, f.z += nf[s].z * close;
+        }
+        const double on = double(touching[s]);
+        f.x += pf[s].x * on, f.y += pf[s].y * on, f.z += pf[s].z * on;
+        t.x += pt[s].x * on, t.y += pt[s].y * on, t.z += pt[s].z * on;
+      }
+      p.force[j] = f, p.torque[j] = t;
     }
-    p.force[j] = f, p.torque[j] = t;
-  }
+  };
+  if (near)
+    partner_sums.template operator()<true>();
+  else
+    partner_sums.template operator()<false>();
   wall_forces_dispatch(begin, end, update_history);
   for (size_t i = begin; i < end; ++i) p.fluid_force[i] = {};
   for (const auto& model : forces_) model->add(p, begin, end, model->fluid() ? p.fluid_force : p.force, p.torque);

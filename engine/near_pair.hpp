@@ -15,20 +15,41 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
+#include "engine/contact_batch.hpp"
 #include "engine/contact_law.hpp"
+#include "engine/vec3.hpp"
 
 namespace cohesim {
 
+// Written without branches (each term computed, then kept or not: f − 0 = f), so batches of pairs vectorise.
 inline double near_pair_force(const ContactLaw& law, double gap, double vn, double r_eff) {
+  const double film =
+      6.0 * std::numbers::pi * law.lubrication_viscosity * r_eff * r_eff * vn / std::max(gap, law.lubrication_min_gap);
+  const double range = 2.0 * std::numbers::pi * law.cohesion_k * r_eff * (law.cohesion_range - std::max(gap, 0.0));
   double f = 0.0;
-  if (law.lubrication_cutoff > 0.0 && gap < law.lubrication_cutoff)
-    f -= 6.0 * std::numbers::pi * law.lubrication_viscosity * r_eff * r_eff * vn /
-         std::max(gap, law.lubrication_min_gap);
-  if (law.cohesion_range > 0.0 && gap < law.cohesion_range)
-    f -= 2.0 * std::numbers::pi * law.cohesion_k * r_eff * (law.cohesion_range - std::max(gap, 0.0));
+  f -= law.lubrication_cutoff > 0.0 && gap < law.lubrication_cutoff ? film : 0.0;
+  f -= law.cohesion_range > 0.0 && gap < law.cohesion_range ? range : 0.0;
   return f;
+}
+
+// The near-pair forces of a batch's near pairs (ContactBatch::near_*), along n.
+inline void resolve_near_pairs(const ContactLaw& law, ContactBatch& b, size_t n) {
+  const double* __restrict dx = b.near_dx, * __restrict dy = b.near_dy, * __restrict dz = b.near_dz;
+  const double* __restrict dvx = b.near_dvx, * __restrict dvy = b.near_dvy, * __restrict dvz = b.near_dvz;
+  const double* __restrict ri = b.near_ri, * __restrict rj = b.near_rj;
+  double* __restrict fx = b.near_fx, * __restrict fy = b.near_fy, * __restrict fz = b.near_fz;
+#pragma GCC ivdep
+  for (size_t c = 0; c < n; ++c) {
+    const Vec3 d{dx[c], dy[c], dz[c]};
+    const double r = std::sqrt(dot(d, d));
+    const Vec3 en = d * (1.0 / r);
+    const double r_eff = ri[c] * rj[c] / (ri[c] + rj[c]);
+    const Vec3 f = en * near_pair_force(law, r - ri[c] - rj[c], dot(Vec3{dvx[c], dvy[c], dvz[c]}, en), r_eff);
+    fx[c] = f.x, fy[c] = f.y, fz[c] = f.z;
+  }
 }
 
 }  // namespace cohesim
