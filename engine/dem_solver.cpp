@@ -255,9 +255,9 @@ void DemSolver::pair_forces(bool update_history) {
       }
     }
     // Near-pair forces (near_pair.hpp) on the pairs within reach, added after the block's contacts, in slot
-    // order (a slot not within reach adds its stale force times 0). The list holds every pair within reach
-    // (advance() rebuilds it before one could come that near unlisted; the effects' checks keep the reach at
-    // most skin/2).
+    // order: i takes minus its partner's force, exactly f (a slot not within reach takes its stale value times
+    // 0). The list holds every pair within reach (advance() rebuilds it before one could come that near
+    // unlisted; the effects' checks keep the reach at most skin/2).
     for (size_t i = i0; near && i < i1; ++i)
       for (uint32_t s = off[i]; s < off[i + 1]; ++s) {
         const double close = double(near_flag[s]);
