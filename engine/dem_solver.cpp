@@ -395,7 +395,8 @@ void DemSolver::compute_forces(bool update_history) {
   const Vec3* __restrict pt = nl.partner_torque.data();
   const Vec3* __restrict nf = nl.near_force.data();
   // Summed in registers and without a branch: a slot that does not touch (or is not near) adds its stale
-  // force times 0, ±0, which leaves every sum's bits as they were (x + ±0 = x).
+  // force times 0, ±0. That leaves the sum's bits as they were, since a sum that starts from +0 is never −0
+  // (x + ±0 = x for x ≠ −0).
   auto partner_sums = [&]<bool Near>() {
     for (size_t j = begin; j < end; ++j) {
       Vec3 f = p.force[j], t = p.torque[j];
